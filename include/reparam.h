@@ -1,0 +1,248 @@
+/*
+ * reparam.h - retime sampled signals by a velocity curve.
+ *
+ * The whole public API of libreparam. Two objects:
+ *
+ *   rp_map     the exact time map built from velocity breakpoints: source
+ *              position s -> output position tau(s), and its inverse p(k).
+ *   rp_stream  a streaming resampler that turns input frames into output
+ *              frames along a map, block by block, in bounded memory, with
+ *              the same bytes for every way of cutting the blocks.
+ *
+ * Conventions (as in libsamplerate and libsndfile):
+ *   - every fallible call returns an int status: RP_OK (0) or a negative
+ *     RP_ERR_* code; rp_strerror() turns a code into text;
+ *   - constructors return NULL on failure and store the code in *error
+ *     (error may be NULL);
+ *   - rp_map_error() gives a detail text such as "fig3.vel:7: time 0.40 is
+ *     before the previous 0.55" for the map's last failed call;
+ *   - destructors accept NULL;
+ *   - the library never prints, never exits and keeps no global state. One
+ *     object's calls are not thread-safe; distinct objects are independent.
+ *   - samples are interleaved; counts are in frames (one sample per channel).
+ */
+#ifndef REPARAM_H
+#define REPARAM_H
+
+#include <stddef.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define RP_VERSION_MAJOR 0
+#define RP_VERSION_MINOR 1
+#define RP_VERSION_PATCH 0
+#define RP_VERSION_STRING "0.1.0"
+
+/* The library's version as a string, e.g. "0.1.0" (may differ from the
+ * header's RP_VERSION_STRING when linked against another build). */
+const char *rp_version(void);
+
+/* ------------------------------------------------------------------ */
+/* Status codes                                                        */
+
+enum {
+    RP_OK = 0,
+    RP_END = 1,                /* rp_stream_process: the last frame is out  */
+    RP_ERR_NOMEM = -1,         /* out of memory                             */
+    RP_ERR_ARG = -2,           /* a NULL pointer or an argument out of range */
+    RP_ERR_SYNTAX = -3,        /* a velocity line that does not parse       */
+    RP_ERR_VALUE = -4,         /* a value out of range, times that decrease */
+    RP_ERR_IO = -5,            /* a velocity file cannot be read            */
+    RP_ERR_NEEDS_LENGTH = -6,  /* % times or a rescale need the input length */
+    RP_ERR_NEEDS_RATE = -7,    /* times in s or ms need the sample rate     */
+    RP_ERR_UNSUPPORTED = -8,   /* a mode, curve or kernel not built yet     */
+    RP_ERR_STATE = -9,         /* a call out of order (e.g. input after end) */
+    RP_ERR_LENGTH = -10,       /* input length differs from the map's N     */
+    RP_ERR_TYPE = -11,         /* float call on a double stream or reverse  */
+    RP_ERR_INTERNAL = -12      /* a limit the stream cannot meet (a bug)    */
+};
+
+/* A static English text for any code, "unknown error" for others. */
+const char *rp_strerror(int code);
+
+/* ------------------------------------------------------------------ */
+/* The time map                                                        */
+
+typedef enum {
+    RP_MODE_SOURCE = 0,   /* curve over the source timeline, tau = int du/v   */
+    RP_MODE_OUTPUT = 1,   /* curve over the output timeline (not built yet)   */
+    RP_MODE_PAPER = 2     /* the paper's per-region rule Delta_c / Delta_n    */
+} rp_mode;
+
+typedef enum {
+    RP_CURVE_LINEAR = 0,  /* velocity linear between breakpoints              */
+    RP_CURVE_SMOOTH = 1   /* monotone cubic through the points (not built yet) */
+} rp_curve;
+
+typedef enum {
+    RP_RESCALE_NONE = 0,
+    RP_RESCALE_LENGTH = 1,     /* scale tau so that the output has `length`  */
+    RP_RESCALE_KEEP_ENDS = 2   /* output frame M-1 sits on input frame N-1;  */
+                               /* with length > 0, M = length                */
+} rp_rescale;
+
+/* A plain value struct, filled by rp_map_config_init() and then adjusted.
+ * struct_size lets later versions add fields at the end. */
+typedef struct rp_map_config {
+    size_t struct_size;   /* sizeof(rp_map_config), set by _init          */
+    rp_mode mode;         /* default RP_MODE_SOURCE                       */
+    rp_curve curve;       /* default RP_CURVE_LINEAR                      */
+    double rate;          /* frames per second; 0 = unknown (default)     */
+    long long frames;     /* input length N; -1 = unknown (default)       */
+    rp_rescale rescale;   /* default RP_RESCALE_NONE                      */
+    long long length;     /* target M for RP_RESCALE_LENGTH (or KEEP_ENDS) */
+} rp_map_config;
+
+void rp_map_config_init(rp_map_config *config);
+
+typedef struct rp_map rp_map;
+
+/* A new map that is the identity (v = 1 everywhere) until a load succeeds.
+ * Returns NULL with *error = RP_ERR_ARG for a bad config (rate < 0,
+ * frames < -1, a rescale that needs `frames` without it: RP_ERR_NEEDS_LENGTH)
+ * or RP_ERR_NOMEM. */
+rp_map *rp_map_new(const rp_map_config *config, int *error);
+void rp_map_free(rp_map *map);
+
+/* Load breakpoints. On failure the map is unchanged and rp_map_error()
+ * names the place: "NAME:LINE: message". Returns RP_OK, RP_ERR_IO (file),
+ * RP_ERR_SYNTAX, RP_ERR_VALUE, RP_ERR_NEEDS_LENGTH (a % time without
+ * frames), RP_ERR_NEEDS_RATE (s or ms without rate), RP_ERR_NOMEM,
+ * RP_ERR_ARG (NULL). The grammar is in README and doc/reparam.1.
+ * rp_map_load_string uses `name` in messages ("<string>" if NULL). */
+int rp_map_load_file(rp_map *map, const char *path);
+int rp_map_load_string(rp_map *map, const char *text, const char *name);
+
+/* Load n breakpoints given in frames: times[] never decreasing, at most two
+ * equal in a row; velocities in [1e-6, 1e6]. Messages name "point I". */
+int rp_map_set_points(rp_map *map, const double *times, const double *velocity,
+                      size_t n);
+
+/* The detail text of the last failed call on this map ("" if none). */
+const char *rp_map_error(const rp_map *map);
+
+/* The config the map was made with (struct_size as at creation). */
+const rp_map_config *rp_map_get_config(const rp_map *map);
+
+/* The map, all in frames. tau(s) is the output position of source position
+ * s; p(k) the source position of output position k (tau^-1); h(k) = p'(k);
+ * v(s) the velocity curve. Defined for s, k >= 0; beyond the input the map
+ * continues with the last velocity. */
+double rp_map_tau(const rp_map *map, double s);
+double rp_map_position(const rp_map *map, double k);
+double rp_map_step(const rp_map *map, double k);
+double rp_map_velocity(const rp_map *map, double s);
+
+/* p(k) and h(k) for the integer output frames first .. first+count-1, the
+ * same values rp_map_position/step give. h may be NULL. */
+void rp_map_positions(const rp_map *map, long long first, size_t count,
+                      double *p, double *h);
+
+/* The output length M for an input of `frames` frames (the length rule
+ * M = floor(tau(N) + 1/2), or the rescale's). -1 if frames < 0. */
+long long rp_map_output_length(const rp_map *map, long long frames);
+
+/* The scale factor that the rescale applied to tau (1 without one). */
+double rp_map_scale(const rp_map *map);
+
+/* The region table: the pieces of the curve between breakpoints and the
+ * held stretches at the ends, clipped to [0, N) (to [0, last breakpoint]
+ * and one held region after it when N is unknown). */
+typedef struct rp_region {
+    double start, end;     /* source frames                                */
+    long long frames_in;   /* input frames i with start <= i < end (n_i)   */
+    double delta_c;        /* end - start: area under v = 1                */
+    double delta_n;        /* integral of v over the region                */
+    double delta_r;        /* delta_c / delta_n                            */
+    double out_frames;     /* output span under this map (mode and rescale) */
+    double out_source;     /* span under the source rule: integral of 1/v  */
+    double out_paper;      /* span under the paper's rule: delta_c*delta_r */
+} rp_region;
+
+size_t rp_map_region_count(const rp_map *map);
+/* RP_OK, or RP_ERR_ARG for a NULL or an index past the end. */
+int rp_map_region(const rp_map *map, size_t index, rp_region *region);
+
+/* ------------------------------------------------------------------ */
+/* The stream                                                          */
+
+typedef enum {
+    RP_KERNEL_LINEAR = 0,     /* tent, width max(1, h): the paper's method   */
+    RP_KERNEL_CUBIC = 1,      /* Keys a = -0.5, width max(1, h)              */
+    RP_KERNEL_SINC = 2,       /* windowed sinc (not built yet)               */
+    RP_KERNEL_SINC_BEST = 3   /* longer windowed sinc (not built yet)        */
+} rp_kernel;
+
+/* "linear", "cubic", "sinc", "sinc-best"; NULL for an unknown value. */
+const char *rp_kernel_name(rp_kernel kernel);
+/* By name: RP_OK, RP_ERR_UNSUPPORTED (known, not built yet; *kernel is
+ * set), RP_ERR_ARG (unknown name or NULL). */
+int rp_kernel_from_name(const char *name, rp_kernel *kernel);
+
+typedef enum {
+    RP_SAMPLE_FLOAT = 0,
+    RP_SAMPLE_DOUBLE = 1
+} rp_sample;
+
+typedef struct rp_stream rp_stream;
+
+/* A stream over a copy of `map` (the map may be freed or reloaded after).
+ * channels in 1 .. RP_MAX_CHANNELS. Errors: RP_ERR_ARG, RP_ERR_NOMEM,
+ * RP_ERR_UNSUPPORTED (a kernel not built yet). All memory is allocated
+ * here; rp_stream_process never allocates. */
+#define RP_MAX_CHANNELS 65536
+rp_stream *rp_stream_new(const rp_map *map, int channels, rp_kernel kernel,
+                         rp_sample sample, int *error);
+void rp_stream_free(rp_stream *stream);
+
+/* Consume up to in_frames frames of `in` and produce up to out_capacity
+ * frames into `out`; *used and *made say how many. It returns when the
+ * input is used up or the output is full (backpressure): call again with
+ * the rest of the input (in + *used) and room in the output. Pass
+ * end_of_input = 1 with the last input (and on every later call); the
+ * stream then drains. in may be NULL when in_frames is 0.
+ * Returns RP_OK (more to come), RP_END (every output frame has been
+ * produced; later calls produce nothing), RP_ERR_ARG, RP_ERR_TYPE (float
+ * call on a double stream), RP_ERR_LENGTH (the map was made for N frames
+ * and the input is longer, or ended shorter), RP_ERR_STATE (input after
+ * end of input). After an error the stream stays in error until reset. */
+int rp_stream_process(rp_stream *stream, const float *in, size_t in_frames,
+                      size_t *used, float *out, size_t out_capacity,
+                      size_t *made, int end_of_input);
+int rp_stream_process_double(rp_stream *stream, const double *in,
+                             size_t in_frames, size_t *used, double *out,
+                             size_t out_capacity, size_t *made,
+                             int end_of_input);
+
+/* Back to the state after rp_stream_new. RP_OK or RP_ERR_ARG. */
+int rp_stream_reset(rp_stream *stream);
+
+/* Frames consumed and produced since creation or reset. */
+long long rp_stream_frames_in(const rp_stream *stream);
+long long rp_stream_frames_out(const rp_stream *stream);
+
+/* Bytes the stream holds (its fixed working memory). */
+size_t rp_stream_memory(const rp_stream *stream);
+
+/* ------------------------------------------------------------------ */
+/* Batch helpers for whole arrays in memory                            */
+
+/* Retime all n_in frames of `in` into `out`. out_capacity must be at least
+ * rp_map_output_length(map, n_in); *made gets that length. If the map was
+ * made with frames = N, n_in must equal N (RP_ERR_LENGTH otherwise).
+ * Returns RP_OK or an error of rp_stream_new / rp_stream_process;
+ * RP_ERR_ARG if out is too small. */
+int rp_retime(const rp_map *map, int channels, rp_kernel kernel,
+              const float *in, size_t n_in, float *out, size_t out_capacity,
+              size_t *made);
+int rp_retime_double(const rp_map *map, int channels, rp_kernel kernel,
+                     const double *in, size_t n_in, double *out,
+                     size_t out_capacity, size_t *made);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* REPARAM_H */
