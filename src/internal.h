@@ -1,0 +1,75 @@
+/*
+ * internal.h - what the library's modules share and hosts never see.
+ */
+#ifndef RP_INTERNAL_H
+#define RP_INTERNAL_H
+
+#include <stddef.h>
+#include "reparam.h"
+
+/* ---- velocity.c: the velocity-file grammar -------------------------- */
+
+typedef enum { RP_UNIT_SECONDS, RP_UNIT_MS, RP_UNIT_FRAMES, RP_UNIT_PERCENT } rp_unit;
+
+/* One breakpoint as written, before units are resolved. The texts are kept
+ * so that messages quote what the user wrote. */
+typedef struct rp_point {
+    double time;           /* in `unit`                                  */
+    rp_unit unit;
+    double velocity;
+    long line;             /* 1-based; for arrays, the point's index + 1 */
+    char time_text[32];
+    char velocity_text[32];
+} rp_point;
+
+/* Parse a whole velocity text of `len` bytes. On success *points (malloc'd,
+ * caller frees) and *count; on failure a message "NAME:LINE: ..." in err.
+ * Returns RP_OK, RP_ERR_SYNTAX or RP_ERR_NOMEM. */
+int rpi_velocity_parse(const char *text, size_t len, const char *name,
+                      rp_point **points, size_t *count, char *err,
+                      size_t err_size);
+
+/* ---- curve.c: integrals of a linear velocity segment ---------------- */
+
+/* Source distance d covered from a segment start where v = va with slope
+ * m (dv/ds) in local output time t: d(t) = va t E(m t), E(y) = expm1(y)/y.
+ * And the inverse, t(d) = (d / va) L(m d / va), L(x) = log1p(x)/x. Both are
+ * closed forms: nothing is stepped, so nothing drifts. */
+double rpi_seg_distance(double va, double m, double t);
+double rpi_seg_time(double va, double m, double d);
+
+/* ---- map.c ----------------------------------------------------------- */
+
+/* One piece of the map: on source [a, b) the velocity is va + m (s - a).
+ * Its output starts at t0 (before the rescale). In paper mode a piece is
+ * traversed with the source-mode density stretched to the paper's span:
+ * local source-rule time = (output offset) * scale. */
+typedef struct rp_piece {
+    double a, b;
+    double va, m;
+    double t0;
+    double scale;
+} rp_piece;
+
+struct rp_map {
+    rp_map_config config;
+    rp_piece *pieces;      /* evaluation pieces, flat neighbours merged  */
+    size_t n_pieces;
+    rp_region *regions;
+    size_t n_regions;
+    double c, inv_c;       /* rescale: tau = c * tau0                    */
+    long long length;      /* M for config.frames, -1 if unknown         */
+    double h_max;          /* largest step h anywhere on [0, N)          */
+    double h_change;       /* largest h where h changes (ramps, steps)   */
+    char error[512];
+};
+
+/* A deep copy, for streams that must not see later loads. */
+rp_map *rpi_map_clone(const rp_map *map, int *error);
+
+/* p(k) and h(k) for integer k, starting the piece search at *hint (which
+ * is updated). The one evaluation every caller shares. */
+void rpi_map_eval(const rp_map *map, long long k, size_t *hint, double *p,
+                 double *h);
+
+#endif

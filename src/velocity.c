@@ -1,0 +1,278 @@
+/*
+ * velocity.c - the velocity-file grammar (SPEC 3) -> breakpoints.
+ *
+ *   file     = [BOM] { line }            LF or CRLF line ends
+ *   line     = [ TIME SEP VELOCITY ] [ "#" comment ]
+ *   SEP      = blanks | [blanks] "," [blanks]      blanks: spaces, tabs
+ *   TIME     = number [ "s" | "ms" | "f" | "%" ]
+ *   VELOCITY = number
+ *   number   = [+-] ( digits ["." digits] | "." digits ) [ (e|E) [+-] digits ]
+ *
+ * Only the syntax is checked here; units are resolved, and ranges and the
+ * order of times checked, where the map knows the rate and the length
+ * (map.c), with the line numbers and texts kept in rp_point.
+ */
+#include <locale.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "internal.h"
+
+typedef struct parser {
+    const char *name;
+    long line;
+    char *err;
+    size_t err_size;
+} parser;
+
+static int is_blank(char c)
+{
+    return c == ' ' || c == '\t';
+}
+
+/* Copy a field into dst for a message: at most 24 visible characters,
+ * control and non-ASCII bytes shown as '?', "..." when cut. */
+static void quote(char *dst, size_t size, const char *s, size_t len)
+{
+    size_t i, n = 0, max = 24;
+    for (i = 0; i < len && i < max && n + 1 < size; i++) {
+        unsigned char c = (unsigned char)s[i];
+        dst[n++] = (c < 0x20 || c >= 0x7f) ? '?' : (char)c;
+    }
+    if (i < len && n + 4 < size) {
+        memcpy(dst + n, "...", 3);
+        n += 3;
+    }
+    dst[n] = '\0';
+}
+
+static int fail(parser *ps, const char *fmt, const char *a, const char *b)
+{
+    char msg[256];
+    snprintf(msg, sizeof msg, fmt, a, b ? b : "");
+    if (ps->line > 0)
+        snprintf(ps->err, ps->err_size, "%s:%ld: %s", ps->name, ps->line, msg);
+    else
+        snprintf(ps->err, ps->err_size, "%s: %s", ps->name, msg);
+    return RP_ERR_SYNTAX;
+}
+
+/* Length of the longest prefix of s[0..len) that is a decimal number, or 0. */
+static size_t scan_number(const char *s, size_t len)
+{
+    size_t i = 0, digits = 0;
+    if (i < len && (s[i] == '+' || s[i] == '-'))
+        i++;
+    while (i < len && s[i] >= '0' && s[i] <= '9') {
+        i++;
+        digits++;
+    }
+    if (i < len && s[i] == '.') {
+        i++;
+        while (i < len && s[i] >= '0' && s[i] <= '9') {
+            i++;
+            digits++;
+        }
+    }
+    if (digits == 0)
+        return 0;
+    if (i < len && (s[i] == 'e' || s[i] == 'E')) {
+        size_t j = i + 1, exp_digits = 0;
+        if (j < len && (s[j] == '+' || s[j] == '-'))
+            j++;
+        while (j < len && s[j] >= '0' && s[j] <= '9') {
+            j++;
+            exp_digits++;
+        }
+        if (exp_digits > 0)
+            i = j;
+    }
+    return i;
+}
+
+/* Convert a scanned number without depending on the C locale's decimal
+ * point (a host may have set one that is a comma). 0 ok, -1 too long. */
+static int to_double(const char *s, size_t len, double *out)
+{
+    char buf[512];
+    const struct lconv *lc = localeconv();
+    char point = (lc && lc->decimal_point && lc->decimal_point[0])
+                     ? lc->decimal_point[0] : '.';
+    size_t i;
+    if (len >= sizeof buf)
+        return -1;
+    for (i = 0; i < len; i++)
+        buf[i] = (s[i] == '.') ? point : s[i];
+    buf[len] = '\0';
+    *out = strtod(buf, NULL);
+    return 0;
+}
+
+static int parse_time(parser *ps, const char *s, size_t len, rp_point *pt)
+{
+    char q[40], u[40];
+    size_t n = scan_number(s, len);
+    const char *unit = s + n;
+    size_t ulen = len - n;
+    quote(q, sizeof q, s, len);
+    if (n == 0)
+        return fail(ps, "time '%s' is not a number", q, NULL);
+    if (ulen == 0 || (ulen == 1 && unit[0] == 's'))
+        pt->unit = RP_UNIT_SECONDS;
+    else if (ulen == 2 && unit[0] == 'm' && unit[1] == 's')
+        pt->unit = RP_UNIT_MS;
+    else if (ulen == 1 && unit[0] == 'f')
+        pt->unit = RP_UNIT_FRAMES;
+    else if (ulen == 1 && unit[0] == '%')
+        pt->unit = RP_UNIT_PERCENT;
+    else {
+        quote(u, sizeof u, unit, ulen);
+        return fail(ps, "time '%s' has an unknown unit '%s' (use s, ms, f or %%)",
+                    q, u);
+    }
+    if (to_double(s, n, &pt->time) != 0)
+        return fail(ps, "time '%s' is too long", q, NULL);
+    if (!isfinite(pt->time))
+        return fail(ps, "time '%s' is out of range", q, NULL);
+    quote(pt->time_text, sizeof pt->time_text, s, len);
+    return RP_OK;
+}
+
+static int parse_velocity(parser *ps, const char *s, size_t len, rp_point *pt)
+{
+    char q[40];
+    size_t n = scan_number(s, len);
+    quote(q, sizeof q, s, len);
+    if (n == 0 || n != len)
+        return fail(ps, "velocity '%s' is not a number", q, NULL);
+    if (to_double(s, n, &pt->velocity) != 0)
+        return fail(ps, "velocity '%s' is too long", q, NULL);
+    if (!isfinite(pt->velocity))
+        return fail(ps, "velocity '%s' is out of range", q, NULL);
+    quote(pt->velocity_text, sizeof pt->velocity_text, s, len);
+    return RP_OK;
+}
+
+/* One line without its line end. *has_point says whether it held one. */
+static int parse_line(parser *ps, const char *s, size_t len, rp_point *pt,
+                      int *has_point)
+{
+    size_t i = 0, start, tlen, vstart, vlen;
+    const char *hash = memchr(s, '#', len);
+    char q[40];
+    int commas = 0;
+
+    *has_point = 0;
+    if (hash)
+        len = (size_t)(hash - s);
+    for (i = 0; i < len; i++) {
+        if (s[i] == '\r')
+            return fail(ps, "carriage return inside a line", NULL, NULL);
+        if (s[i] == '\0')
+            return fail(ps, "NUL byte in the text", NULL, NULL);
+    }
+    i = 0;
+    while (i < len && is_blank(s[i]))
+        i++;
+    while (len > i && is_blank(s[len - 1]))
+        len--;
+    if (i == len)
+        return RP_OK;
+
+    start = i;
+    while (i < len && !is_blank(s[i]) && s[i] != ',')
+        i++;
+    tlen = i - start;
+    if (tlen == 0)
+        return fail(ps, "a line starts with ',': expected TIME VELOCITY", NULL, NULL);
+    /* separator: blanks, or one comma with optional blanks around it */
+    while (i < len && (is_blank(s[i]) || s[i] == ',')) {
+        if (s[i] == ',' && ++commas > 1)
+            return fail(ps, "two commas: expected TIME VELOCITY", NULL, NULL);
+        i++;
+    }
+    if (i == len) {
+        quote(q, sizeof q, s + start, tlen);
+        if (parse_time(ps, s + start, tlen, pt) != RP_OK)
+            return RP_ERR_SYNTAX;
+        return fail(ps, "missing velocity after time '%s'", q, NULL);
+    }
+    vstart = i;
+    while (i < len && !is_blank(s[i]) && s[i] != ',')
+        i++;
+    vlen = i - vstart;
+    if (parse_time(ps, s + start, tlen, pt) != RP_OK)
+        return RP_ERR_SYNTAX;
+    if (parse_velocity(ps, s + vstart, vlen, pt) != RP_OK)
+        return RP_ERR_SYNTAX;
+    while (i < len && is_blank(s[i]))
+        i++;
+    if (i < len) {
+        quote(q, sizeof q, s + i, len - i);
+        return fail(ps, "unexpected '%s' after the velocity", q, NULL);
+    }
+    pt->line = ps->line;
+    *has_point = 1;
+    return RP_OK;
+}
+
+int rpi_velocity_parse(const char *text, size_t len, const char *name,
+                      rp_point **points, size_t *count, char *err,
+                      size_t err_size)
+{
+    parser ps;
+    rp_point *pts = NULL, pt;
+    size_t n = 0, cap = 0, pos = 0;
+    int rc = RP_OK;
+
+    ps.name = name;
+    ps.line = 0;
+    ps.err = err;
+    ps.err_size = err_size;
+    *points = NULL;
+    *count = 0;
+
+    if (len >= 3 && (unsigned char)text[0] == 0xEF &&
+        (unsigned char)text[1] == 0xBB && (unsigned char)text[2] == 0xBF)
+        pos = 3;
+    while (pos < len) {
+        const char *nl = memchr(text + pos, '\n', len - pos);
+        size_t end = nl ? (size_t)(nl - text) : len, line_len = end - pos;
+        int has_point;
+        ps.line++;
+        if (line_len > 0 && text[end - 1] == '\r' && nl)
+            line_len--;
+        memset(&pt, 0, sizeof pt);
+        rc = parse_line(&ps, text + pos, line_len, &pt, &has_point);
+        if (rc != RP_OK)
+            break;
+        if (has_point) {
+            if (n == cap) {
+                size_t ncap = cap ? cap * 2 : 16;
+                rp_point *np = realloc(pts, ncap * sizeof *np);
+                if (!np) {
+                    snprintf(err, err_size, "%s: out of memory", name);
+                    rc = RP_ERR_NOMEM;
+                    break;
+                }
+                pts = np;
+                cap = ncap;
+            }
+            pts[n++] = pt;
+        }
+        pos = end + 1;
+    }
+    if (rc == RP_OK && n == 0) {
+        ps.line = 0;
+        rc = fail(&ps, "no breakpoints (expected lines of TIME VELOCITY)", NULL, NULL);
+    }
+    if (rc != RP_OK) {
+        free(pts);
+        return rc;
+    }
+    *points = pts;
+    *count = n;
+    return RP_OK;
+}
