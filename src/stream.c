@@ -1,0 +1,596 @@
+/*
+ * stream.c - the streaming resampler (SPEC 4 and 6).
+ *
+ * Output frame k is the normalized weighted sum
+ *     y[k] = sum_i K((i - p) / w) x[i]  /  sum_i K((i - p) / w)
+ * with p = p(k), w = max(1, h(k)), frames beyond the ends equal to the end
+ * frames. The sum runs over i in ascending order, skipping zero weights,
+ * in double accumulators that start at -0.0 (the additive identity, so a
+ * single tap of weight 1 returns the sample bit for bit). That order is the
+ * definition: every path below computes exactly it, so the output does not
+ * depend on how the input and output are cut into blocks.
+ *
+ * Two ways to reach the same sum:
+ *   gather   (w <= GATHER_W): once all frames an output needs are in the
+ *            input window, compute it at once. The window holds a few
+ *            kernel widths.
+ *   scatter  (w > GATHER_W, strong compression): the output takes a slot
+ *            when its first frame arrives; each arriving frame adds into
+ *            the few slots it touches. No window h times the kernel wide.
+ * Outputs leave in order; a slot queue holds those that are complete but
+ * wait behind an earlier one.
+ *
+ * All memory is allocated in rp_stream_new; process never allocates.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "internal.h"
+#include "kernel.h"
+
+#define GATHER_W 16.0   /* widest kernel computed by gather               */
+#define POS_CHUNK 64    /* positions are computed this many at a time     */
+
+typedef struct slot {
+    double p, inv_w;
+    long long lo, hi;   /* candidate taps, inclusive                      */
+    long long next;     /* next tap to add                                */
+    double wsum;
+    double *acc;        /* one accumulator per channel                    */
+    int done;
+} slot;
+
+struct rp_stream {
+    rp_map *map;
+    int ch;
+    rp_kernel kernel;
+    rp_sample sample;
+    double support;     /* kernel half-width in units of w               */
+    long long r1;       /* candidate half-range at w = 1                  */
+
+    /* input window: frames [buf_first, n_recv) at buf */
+    double *buf;
+    long long buf_cap;
+    long long buf_first;
+    long long n_recv;
+    double *x0, *xlast; /* the first and the last frame, for the edges    */
+    long long margin;   /* how far later outputs may reach back           */
+
+    long long N;        /* input length, -1 until known                   */
+    long long M;        /* output length, -1 until known                  */
+    long long m_bound;  /* outputs below this are known to exist          */
+    int ended;
+    int error;
+
+    /* outputs */
+    long long k_act;    /* next output to compute or give a slot          */
+    long long k_out;    /* frames produced                                */
+    slot *q;
+    size_t q_cap, q_head, q_len;
+    double *q_mem;
+
+    /* positions of outputs [pc_k0, pc_k0 + pc_n) */
+    long long pc_k0;
+    size_t pc_n, hint;
+    double pc_p[POS_CHUNK], pc_h[POS_CHUNK];
+
+    /* the next output's parameters, for k_act */
+    int nx_valid;
+    slot nx;
+
+    double *scratch;    /* ch accumulators for direct gathers             */
+};
+
+/* ---- creation --------------------------------------------------------- */
+
+static void reset_state(rp_stream *st)
+{
+    st->buf_first = 0;
+    st->n_recv = 0;
+    st->N = st->map->config.frames;
+    st->M = st->N >= 0 ? rp_map_output_length(st->map, st->N) : -1;
+    st->m_bound = st->M >= 0 ? st->M : 0;
+    st->ended = 0;
+    st->error = RP_OK;
+    st->k_act = 0;
+    st->k_out = 0;
+    st->q_head = 0;
+    st->q_len = 0;
+    st->pc_k0 = 0;
+    st->pc_n = 0;
+    st->hint = 0;
+    st->nx_valid = 0;
+}
+
+rp_stream *rp_stream_new(const rp_map *map, int channels, rp_kernel kernel,
+                         rp_sample sample, int *error)
+{
+    rp_stream *st;
+    int dummy, rc;
+    double S, reach, window;
+    size_t i;
+    if (!error)
+        error = &dummy;
+    if (!map || channels < 1 || channels > RP_MAX_CHANNELS ||
+        (sample != RP_SAMPLE_FLOAT && sample != RP_SAMPLE_DOUBLE) ||
+        !rp_kernel_name(kernel)) {
+        *error = RP_ERR_ARG;
+        return NULL;
+    }
+    S = rpi_kernel_support(kernel);
+    if (S <= 0) {
+        *error = RP_ERR_UNSUPPORTED;
+        return NULL;
+    }
+    st = calloc(1, sizeof *st);
+    if (!st) {
+        *error = RP_ERR_NOMEM;
+        return NULL;
+    }
+    st->map = rpi_map_clone(map, &rc);
+    if (!st->map) {
+        free(st);
+        *error = rc;
+        return NULL;
+    }
+    st->ch = channels;
+    st->kernel = kernel;
+    st->sample = sample;
+    st->support = S;
+    st->r1 = (long long)ceil(S);
+
+    /* Later outputs reach back at most S * (their w - ours) frames, and w
+     * only grows where h changes (map.c's h_change). The window must hold
+     * that, a gathered kernel, and what arrives while a scatter slot at a
+     * change waits for its far end. */
+    reach = S * st->map->h_change;
+    st->margin = (long long)ceil(reach) + 4;
+    window = 2.0 * S * fmin(fmax(st->map->h_max, 1.0), GATHER_W) + 8.0 +
+             2.0 * reach + (double)st->margin;
+    st->buf_cap = 2 * (long long)ceil(window) + (channels < 64 ? 4096 / channels + 256 : 256);
+    st->q_cap = (size_t)(4 * st->r1 + 16);
+
+    st->buf = malloc((size_t)st->buf_cap * (size_t)channels * sizeof(double));
+    st->x0 = malloc((size_t)channels * sizeof(double));
+    st->xlast = malloc((size_t)channels * sizeof(double));
+    st->scratch = malloc((size_t)channels * sizeof(double));
+    st->q = calloc(st->q_cap, sizeof *st->q);
+    st->q_mem = malloc(st->q_cap * (size_t)channels * sizeof(double));
+    if (!st->buf || !st->x0 || !st->xlast || !st->scratch || !st->q || !st->q_mem) {
+        rp_stream_free(st);
+        *error = RP_ERR_NOMEM;
+        return NULL;
+    }
+    for (i = 0; i < st->q_cap; i++)
+        st->q[i].acc = st->q_mem + i * (size_t)channels;
+    reset_state(st);
+    *error = RP_OK;
+    return st;
+}
+
+void rp_stream_free(rp_stream *st)
+{
+    if (!st)
+        return;
+    rp_map_free(st->map);
+    free(st->buf);
+    free(st->x0);
+    free(st->xlast);
+    free(st->scratch);
+    free(st->q);
+    free(st->q_mem);
+    free(st);
+}
+
+int rp_stream_reset(rp_stream *st)
+{
+    if (!st)
+        return RP_ERR_ARG;
+    reset_state(st);
+    return RP_OK;
+}
+
+long long rp_stream_frames_in(const rp_stream *st)
+{
+    return st ? st->n_recv : -1;
+}
+
+long long rp_stream_frames_out(const rp_stream *st)
+{
+    return st ? st->k_out : -1;
+}
+
+size_t rp_stream_memory(const rp_stream *st)
+{
+    if (!st)
+        return 0;
+    return sizeof *st + ((size_t)st->buf_cap + 3) * (size_t)st->ch * sizeof(double) +
+           st->q_cap * (sizeof(slot) + (size_t)st->ch * sizeof(double)) +
+           st->map->n_pieces * sizeof(rp_piece) + st->map->n_regions * sizeof(rp_region);
+}
+
+/* ---- frames and taps ---------------------------------------------------- */
+
+/* Frame i, with the ends held. Only called for frames that are there. */
+static inline const double *frame(const rp_stream *st, long long i)
+{
+    if (i <= 0)
+        return st->x0;
+    if (st->N >= 0 && i >= st->N - 1)
+        return st->xlast;
+    return st->buf + (size_t)(i - st->buf_first) * (size_t)st->ch;
+}
+
+/* Add taps [from, to] of output s into its accumulators, ascending. */
+static void add_taps(const rp_stream *st, slot *s, long long from, long long to)
+{
+    long long i;
+    int c, ch = st->ch;
+    for (i = from; i <= to; i++) {
+        double wt = rp_kernel_eval(st->kernel, ((double)i - s->p) * s->inv_w);
+        const double *x;
+        if (wt == 0.0)
+            continue;
+        x = frame(st, i);
+        s->wsum += wt;
+        for (c = 0; c < ch; c++)
+            s->acc[c] += wt * x[c];
+    }
+}
+
+static void slot_clear(const rp_stream *st, slot *s)
+{
+    int c;
+    s->wsum = -0.0;
+    for (c = 0; c < st->ch; c++)
+        s->acc[c] = -0.0;
+}
+
+/* The last frame index an output may need: its last tap, clamped at the
+ * end when the length is known. */
+static inline long long need_upto(const rp_stream *st, long long hi)
+{
+    if (st->N >= 0 && hi > st->N - 1)
+        return st->N - 1;
+    return hi;
+}
+
+/* Whether the real frames from tap `lo` on are still in the window (the
+ * margin guarantees it; a failure here is a bug, reported, not read). */
+static inline int taps_present(const rp_stream *st, long long lo)
+{
+    return lo <= 0 || lo >= st->buf_first || (st->N >= 0 && lo >= st->N - 1);
+}
+
+/* Parameters of output k_act into st->nx. */
+static void next_params(rp_stream *st)
+{
+    size_t j;
+    double p, h, w;
+    long long i0, r;
+    if (st->nx_valid)
+        return;
+    if (st->k_act < st->pc_k0 || st->k_act >= st->pc_k0 + (long long)st->pc_n) {
+        st->pc_k0 = st->k_act;
+        st->pc_n = POS_CHUNK;
+        for (j = 0; j < POS_CHUNK; j++)
+            rpi_map_eval(st->map, st->pc_k0 + (long long)j, &st->hint,
+                        &st->pc_p[j], &st->pc_h[j]);
+    }
+    j = (size_t)(st->k_act - st->pc_k0);
+    p = st->pc_p[j];
+    h = st->pc_h[j];
+    w = h > 1.0 ? h : 1.0;
+    i0 = (long long)floor(p);
+    r = w == 1.0 ? st->r1 : (long long)ceil(st->support * w);
+    st->nx.p = p;
+    st->nx.inv_w = w == 1.0 ? 1.0 : 1.0 / w;
+    st->nx.lo = i0 - r;
+    st->nx.hi = i0 + r + 1;
+    st->nx.next = st->nx.lo;
+    st->nx_valid = 1;
+}
+
+/* The gathered sum of output `s` (all its frames present) into acc/wsum.
+ * At w = 1 only 2 (tent) or 4 (Keys) candidates can weigh anything; the
+ * loop is the same sum over fewer candidates. */
+static void gather(const rp_stream *st, const slot *s, double *acc, double *wsum)
+{
+    long long i, from = s->lo, to = s->hi;
+    int c, ch = st->ch;
+    double ws = -0.0;
+    if (s->inv_w == 1.0) {
+        long long i0 = (long long)floor(s->p);
+        from = st->kernel == RP_KERNEL_LINEAR ? i0 : i0 - 1;
+        to = st->kernel == RP_KERNEL_LINEAR ? i0 + 1 : i0 + 2;
+    }
+    for (c = 0; c < ch; c++)
+        acc[c] = -0.0;
+    if (st->kernel == RP_KERNEL_LINEAR) {
+        for (i = from; i <= to; i++) {
+            double wt = rp_tent(((double)i - s->p) * s->inv_w);
+            const double *x;
+            if (wt == 0.0)
+                continue;
+            x = frame(st, i);
+            ws += wt;
+            for (c = 0; c < ch; c++)
+                acc[c] += wt * x[c];
+        }
+    } else {
+        for (i = from; i <= to; i++) {
+            double wt = rp_keys(((double)i - s->p) * s->inv_w);
+            const double *x;
+            if (wt == 0.0)
+                continue;
+            x = frame(st, i);
+            ws += wt;
+            for (c = 0; c < ch; c++)
+                acc[c] += wt * x[c];
+        }
+    }
+    *wsum = ws;
+}
+
+static void put(const rp_stream *st, void *out, size_t at, const double *acc, double wsum)
+{
+    double inv = 1.0 / wsum;
+    int c, ch = st->ch;
+    if (st->sample == RP_SAMPLE_FLOAT) {
+        float *o = (float *)out + at * (size_t)ch;
+        for (c = 0; c < ch; c++)
+            o[c] = (float)(acc[c] * inv);
+    } else {
+        double *o = (double *)out + at * (size_t)ch;
+        for (c = 0; c < ch; c++)
+            o[c] = acc[c] * inv;
+    }
+}
+
+/* ---- the output side ------------------------------------------------------ */
+
+enum { NEED_INPUT = 1, OUT_FULL = 2, ALL_OUT = 3 };
+
+/* Produce what can be produced now: NEED_INPUT, OUT_FULL, ALL_OUT or a
+ * negative error. */
+static int produce(rp_stream *st, void *out, size_t cap, size_t *made)
+{
+    for (;;) {
+        slot *s;
+        /* complete slots at the head leave in order */
+        while (st->q_len > 0 && st->q[st->q_head].done) {
+            if (*made == cap)
+                return OUT_FULL;
+            s = &st->q[st->q_head];
+            put(st, out, *made, s->acc, s->wsum);
+            (*made)++;
+            st->k_out++;
+            st->q_head = (st->q_head + 1) % st->q_cap;
+            st->q_len--;
+        }
+        if (st->M >= 0 && st->k_out >= st->M)
+            return ALL_OUT;
+        if (st->k_act >= st->m_bound || st->n_recv == 0)
+            return NEED_INPUT;
+        next_params(st);
+        if (!taps_present(st, st->nx.lo))
+            return RP_ERR_INTERNAL;
+        if (st->nx.inv_w * GATHER_W >= 1.0) {
+            /* gather: wait for the last frame it needs */
+            if (!st->ended && need_upto(st, st->nx.hi) >= st->n_recv)
+                return NEED_INPUT;
+            if (st->q_len == 0) {
+                double wsum;
+                if (*made == cap)
+                    return OUT_FULL;
+                gather(st, &st->nx, st->scratch, &wsum);
+                put(st, out, *made, st->scratch, wsum);
+                (*made)++;
+                st->k_out++;
+            } else {
+                if (st->q_len == st->q_cap)
+                    return NEED_INPUT;
+                s = &st->q[(st->q_head + st->q_len) % st->q_cap];
+                st->q_len++;
+                s->p = st->nx.p;
+                gather(st, &st->nx, s->acc, &s->wsum);
+                s->done = 1;
+            }
+        } else {
+            /* scatter: take a slot once its first frame is in */
+            long long upto;
+            if (st->q_len == st->q_cap)
+                return NEED_INPUT;
+            if (!st->ended && st->nx.lo > 0 && st->nx.lo >= st->n_recv)
+                return NEED_INPUT;
+            s = &st->q[(st->q_head + st->q_len) % st->q_cap];
+            st->q_len++;
+            s->p = st->nx.p;
+            s->inv_w = st->nx.inv_w;
+            s->lo = st->nx.lo;
+            s->hi = st->nx.hi;
+            slot_clear(st, s);
+            upto = st->ended ? s->hi : (s->hi < st->n_recv - 1 ? s->hi : st->n_recv - 1);
+            if (need_upto(st, s->hi) < st->n_recv)
+                upto = s->hi; /* the rest is the held last frame */
+            add_taps(st, s, s->lo, upto);
+            s->next = upto + 1;
+            s->done = s->next > s->hi;
+        }
+        st->k_act++;
+        st->nx_valid = 0;
+    }
+}
+
+/* Feed newly arrived frames (up to n_recv - 1) into the waiting slots. */
+static void feed_slots(rp_stream *st)
+{
+    size_t j;
+    for (j = 0; j < st->q_len; j++) {
+        slot *s = &st->q[(st->q_head + j) % st->q_cap];
+        long long upto;
+        if (s->done)
+            continue;
+        upto = s->hi < st->n_recv - 1 ? s->hi : st->n_recv - 1;
+        if (st->ended || need_upto(st, s->hi) < st->n_recv)
+            upto = s->hi;
+        if (upto >= s->next) {
+            add_taps(st, s, s->next, upto);
+            s->next = upto + 1;
+        }
+        s->done = s->next > s->hi;
+    }
+}
+
+/* ---- the input side ---------------------------------------------------- */
+
+/* Take up to n frames of input into the window. Returns frames taken or
+ * a negative error. */
+static long long take_input(rp_stream *st, const void *in, size_t n)
+{
+    long long keep_from, held, room, take, f;
+    size_t c, ch = (size_t)st->ch;
+    double *dst;
+
+    /* the oldest frame a later output can need */
+    if (st->k_act < st->m_bound || st->N < 0) {
+        next_params(st);
+        keep_from = st->nx.lo - st->margin;
+    } else {
+        keep_from = st->n_recv;
+    }
+    if (keep_from > st->n_recv - 1)
+        keep_from = st->n_recv - 1;
+    if (keep_from < st->buf_first)
+        keep_from = st->buf_first;
+    held = st->n_recv - st->buf_first;
+    if (held + (long long)n > st->buf_cap && keep_from > st->buf_first) {
+        long long drop = keep_from - st->buf_first;
+        memmove(st->buf, st->buf + (size_t)drop * ch,
+                (size_t)(held - drop) * ch * sizeof(double));
+        st->buf_first = keep_from;
+        held -= drop;
+    }
+    room = st->buf_cap - held;
+    if (room <= 0)
+        return RP_ERR_INTERNAL;
+    take = (long long)n < room ? (long long)n : room;
+    if (st->N >= 0 && st->n_recv + take > st->N)
+        return RP_ERR_LENGTH;
+    dst = st->buf + (size_t)held * ch;
+    if (st->sample == RP_SAMPLE_FLOAT) {
+        const float *src = in;
+        for (f = 0; f < take * (long long)ch; f++)
+            dst[f] = (double)src[f];
+    } else {
+        memcpy(dst, in, (size_t)take * ch * sizeof(double));
+    }
+    if (st->n_recv == 0 && take > 0)
+        memcpy(st->x0, dst, ch * sizeof(double));
+    if (take > 0)
+        for (c = 0; c < ch; c++)
+            st->xlast[c] = dst[(size_t)(take - 1) * ch + c];
+    st->n_recv += take;
+    if (st->M < 0)
+        st->m_bound = rp_map_output_length(st->map, st->n_recv);
+    return take;
+}
+
+static int finish_input(rp_stream *st)
+{
+    if (st->N >= 0 && st->n_recv != st->N)
+        return RP_ERR_LENGTH;
+    st->N = st->n_recv;
+    st->M = rp_map_output_length(st->map, st->N);
+    st->m_bound = st->M;
+    st->ended = 1;
+    feed_slots(st);
+    return RP_OK;
+}
+
+/* ---- process ------------------------------------------------------------ */
+
+static int process(rp_stream *st, rp_sample type, const void *in, size_t in_frames,
+                   size_t *used, void *out, size_t out_cap, size_t *made, int eoi)
+{
+    size_t ch;
+    if (used)
+        *used = 0;
+    if (made)
+        *made = 0;
+    if (!st || !used || !made || (!in && in_frames > 0) || (!out && out_cap > 0))
+        return RP_ERR_ARG;
+    if (type != st->sample)
+        return RP_ERR_TYPE;
+    if (st->error != RP_OK)
+        return st->error;
+    if (st->ended && in_frames > 0)
+        return st->error = RP_ERR_STATE;
+    ch = (size_t)st->ch;
+    for (;;) {
+        int r = produce(st, out, out_cap, made);
+        if (r < 0)
+            return st->error = r;
+        if (r == ALL_OUT) {
+            if (*used < in_frames || !st->ended) {
+                /* the output is complete; the rest of the input must still
+                 * be counted (and checked against N) */
+                if (*used < in_frames) {
+                    long long got = take_input(st, (const char *)in + *used * ch *
+                                               (type == RP_SAMPLE_FLOAT ? sizeof(float) : sizeof(double)),
+                                               in_frames - *used);
+                    if (got < 0)
+                        return st->error = (int)got;
+                    *used += (size_t)got;
+                    continue;
+                }
+                if (eoi) {
+                    int rc = finish_input(st);
+                    if (rc != RP_OK)
+                        return st->error = rc;
+                    continue;
+                }
+                return RP_OK;
+            }
+            return RP_END;
+        }
+        if (r == OUT_FULL)
+            return RP_OK;
+        /* NEED_INPUT */
+        if (*used < in_frames) {
+            long long got = take_input(st, (const char *)in + *used * ch *
+                                       (type == RP_SAMPLE_FLOAT ? sizeof(float) : sizeof(double)),
+                                       in_frames - *used);
+            if (got < 0)
+                return st->error = (int)got;
+            *used += (size_t)got;
+            feed_slots(st);
+            continue;
+        }
+        if (eoi && !st->ended) {
+            int rc = finish_input(st);
+            if (rc != RP_OK)
+                return st->error = rc;
+            continue;
+        }
+        if (st->ended)
+            return RP_ERR_INTERNAL; /* nothing left to wait for */
+        return RP_OK;
+    }
+}
+
+int rp_stream_process(rp_stream *st, const float *in, size_t in_frames, size_t *used,
+                      float *out, size_t out_capacity, size_t *made, int end_of_input)
+{
+    return process(st, RP_SAMPLE_FLOAT, in, in_frames, used, out, out_capacity, made,
+                   end_of_input);
+}
+
+int rp_stream_process_double(rp_stream *st, const double *in, size_t in_frames,
+                             size_t *used, double *out, size_t out_capacity,
+                             size_t *made, int end_of_input)
+{
+    return process(st, RP_SAMPLE_DOUBLE, in, in_frames, used, out, out_capacity, made,
+                   end_of_input);
+}
