@@ -1,0 +1,426 @@
+/*
+ * check_stream.c - the streaming resampler (SPEC 4 and 6): identity, block
+ * invariance, the formula against a naive evaluation, ramps and constants,
+ * lengths, memory, and misuse.
+ */
+#include "kernel.h"
+#include "testutil.h"
+
+/* a map shaped like the paper's Figure 3, over 3000 frames */
+static const char *RAMPED = "0f 1\n400f 1\n800f 2\n1200f 2\n1600f 0.5\n2000f 0.5\n2400f 1\n";
+/* steps and speeds wide enough for the scatter path (w > 16), a drop from
+ * 40 to 0.3 and a rise from 0.05 to 25 */
+static const char *WILD = "0f 1\n300f 1\n300f 40\n900f 40\n1000f 0.3\n1300f 0.3\n1300f 25\n"
+                          "2000f 25\n2000f 0.05\n2040f 0.05\n2100f 3\n";
+
+static float *noise_f(size_t n, int ch, uint64_t seed)
+{
+    float *x = malloc(n * (size_t)ch * sizeof *x);
+    size_t i;
+    for (i = 0; i < n * (size_t)ch; i++)
+        x[i] = (float)(2 * tu_uniform(&seed) - 1);
+    return x;
+}
+
+static double *smooth_d(size_t n, int ch)
+{
+    double *x = malloc(n * (size_t)ch * sizeof *x);
+    size_t i;
+    int c;
+    for (i = 0; i < n; i++)
+        for (c = 0; c < ch; c++)
+            x[i * (size_t)ch + (size_t)c] = sin(0.01 * (double)i * (c + 1)) + 0.1 * c;
+    return x;
+}
+
+START_TEST(identity_bit_exact)
+{
+    const int chans[] = { 1, 2, 3, 8, 64 };
+    const tu_blocks blocks[] = { { 1u << 20, 1u << 20, 0, 0 }, { 1, 1, 0, 0 }, { 7, 3, 0, 0 },
+                                 { 0, 0, 100, 9 } };
+    const char *ones[] = { NULL, "0 1\n33f 1\n50% 1\n50% 1\n" };
+    const size_t n = 1001;
+    size_t ci, bi, oi;
+    for (oi = 0; oi < 2; oi++)
+        for (ci = 0; ci < sizeof chans / sizeof chans[0]; ci++) {
+            int ch = chans[ci];
+            rp_map *map = tu_map(ones[oi], RP_MODE_SOURCE, 100, (long long)n);
+            float *xf = noise_f(n, ch, 7 + (uint64_t)ch), *yf = malloc((n + 1) * (size_t)ch * sizeof *yf);
+            double *xd = malloc(n * (size_t)ch * sizeof *xd), *yd = malloc((n + 1) * (size_t)ch * sizeof *yd);
+            size_t i;
+            xf[0] = -0.0f;               /* signs of zero survive */
+            xf[1] = 1e-42f;              /* and subnormals */
+            for (i = 0; i < n * (size_t)ch; i++)
+                xd[i] = (double)xf[i] * 1.0000001 + 1e-300;
+            xd[0] = -0.0;
+            for (bi = 0; bi < sizeof blocks / sizeof blocks[0]; bi++) {
+                int k;
+                for (k = 0; k < 2; k++) {
+                    rp_kernel kern = k ? RP_KERNEL_CUBIC : RP_KERNEL_LINEAR;
+                    ck_assert_uint_eq(tu_run(map, ch, kern, RP_SAMPLE_FLOAT, xf, n, yf, n + 1,
+                                             blocks[bi]), n);
+                    ck_assert_msg(memcmp(xf, yf, n * (size_t)ch * sizeof *xf) == 0,
+                                  "float, %d channels, kernel %d", ch, k);
+                    ck_assert_uint_eq(tu_run(map, ch, kern, RP_SAMPLE_DOUBLE, xd, n, yd, n + 1,
+                                             blocks[bi]), n);
+                    ck_assert_msg(memcmp(xd, yd, n * (size_t)ch * sizeof *xd) == 0,
+                                  "double, %d channels, kernel %d", ch, k);
+                }
+            }
+            free(xf);
+            free(yf);
+            free(xd);
+            free(yd);
+            rp_map_free(map);
+        }
+}
+END_TEST
+
+/* Every way of cutting input and output gives the bytes of one call. */
+static void check_blocks(const char *text, long long frames_known, rp_kernel kern)
+{
+    const int ch = 5;
+    const size_t n = 3000;
+    const size_t sizes[] = { 1, 2, 7, 64, 4096, 0, 1u << 20 };
+    const size_t ns = sizeof sizes / sizeof sizes[0];
+    rp_map *map = tu_map(text, RP_MODE_SOURCE, 100, frames_known);
+    long long M = rp_map_output_length(map, (long long)n);
+    size_t cap = (size_t)M + 16, i, j;
+    float *x = noise_f(n, ch, 99), *ref = malloc(cap * ch * sizeof *ref),
+          *y = malloc(cap * ch * sizeof *y);
+    tu_blocks whole = { 1u << 20, 1u << 20, 0, 0 };
+    ck_assert_uint_eq(tu_run(map, ch, kern, RP_SAMPLE_FLOAT, x, n, ref, cap, whole), (size_t)M);
+    for (i = 0; i < ns; i++)
+        for (j = 0; j < ns; j++) {
+            tu_blocks b = { sizes[i], sizes[(j + i) % ns], 97, 1000 + i * 10 + j };
+            ck_assert_uint_eq(tu_run(map, ch, kern, RP_SAMPLE_FLOAT, x, n, y, cap, b), (size_t)M);
+            ck_assert_msg(memcmp(ref, y, (size_t)M * ch * sizeof *y) == 0,
+                          "blocks in %zu out %zu differ (map %.20s, kernel %d)", b.in, b.out,
+                          text, (int)kern);
+        }
+    free(x);
+    free(ref);
+    free(y);
+    rp_map_free(map);
+}
+
+START_TEST(block_invariance_ramped)
+{
+    check_blocks(RAMPED, 3000, RP_KERNEL_LINEAR);
+    check_blocks(RAMPED, 3000, RP_KERNEL_CUBIC);
+}
+END_TEST
+
+START_TEST(block_invariance_wild_and_unknown_length)
+{
+    check_blocks(WILD, 3000, RP_KERNEL_LINEAR);
+    check_blocks(WILD, 3000, RP_KERNEL_CUBIC);
+    check_blocks(WILD, -1, RP_KERNEL_CUBIC);
+}
+END_TEST
+
+/* y[k] by the formula, naively: all taps, ends held, in long double. */
+static void naive(const rp_map *map, rp_kernel kern, const double *x, size_t n, int ch,
+                  double *y, size_t M)
+{
+    double S = kern == RP_KERNEL_LINEAR ? 1 : 2;
+    size_t k;
+    for (k = 0; k < M; k++) {
+        double p = rp_map_position(map, (double)k), h = rp_map_step(map, (double)k);
+        double w = h > 1 ? h : 1;
+        long long lo = (long long)floor(p - S * w) - 1, hi = (long long)ceil(p + S * w) + 1, i;
+        long double ws = 0, acc[8] = { 0 };
+        int c;
+        for (i = lo; i <= hi; i++) {
+            long long ii = i < 0 ? 0 : (i >= (long long)n ? (long long)n - 1 : i);
+            double wt = rp_kernel_eval(kern, ((double)i - p) / w);
+            ws += wt;
+            for (c = 0; c < ch; c++)
+                acc[c] += (long double)wt * x[(size_t)ii * (size_t)ch + (size_t)c];
+        }
+        for (c = 0; c < ch; c++)
+            y[k * (size_t)ch + (size_t)c] = (double)(acc[c] / ws);
+    }
+}
+
+static void check_naive(const char *text, size_t n, rp_kernel kern, double tol)
+{
+    const int ch = 3;
+    rp_map *map = tu_map(text, RP_MODE_SOURCE, 100, (long long)n);
+    size_t M = (size_t)rp_map_output_length(map, (long long)n), i;
+    double *x = smooth_d(n, ch), *y = malloc((M + 1) * ch * sizeof *y),
+           *r = malloc((M + 1) * ch * sizeof *r);
+    tu_blocks b = { 61, 17, 0, 0 };
+    ck_assert_uint_eq(tu_run(map, ch, kern, RP_SAMPLE_DOUBLE, x, n, y, M + 1, b), M);
+    naive(map, kern, x, n, ch, r, M);
+    for (i = 0; i < M * ch; i++)
+        ck_assert_msg(fabs(y[i] - r[i]) <= tol, "frame %zu: %.17g vs %.17g (map %.12s)", i / ch,
+                      y[i], r[i], text);
+    free(x);
+    free(y);
+    free(r);
+    rp_map_free(map);
+}
+
+START_TEST(formula_against_naive)
+{
+    int k;
+    for (k = 0; k < 2; k++) {
+        rp_kernel kern = k ? RP_KERNEL_CUBIC : RP_KERNEL_LINEAR;
+        check_naive(RAMPED, 3000, kern, 1e-12);
+        check_naive(WILD, 3000, kern, 1e-12);
+        check_naive("0 100", 20000, kern, 1e-12);          /* scatter, constant */
+        check_naive("0 7\n1000f 300\n", 40000, kern, 1e-12);  /* scatter on a ramp */
+        check_naive("0 0.01\n", 50, kern, 1e-12);          /* deep slow motion */
+    }
+}
+END_TEST
+
+START_TEST(ramp_signal_gives_positions)
+{
+    /* x[i] = i through the tent wherever h <= 1 gives y[k] = p(k) */
+    const char *maps[] = { "0f 1\n300f 0.25\n600f 0.5\n900f 1\n", "0 0.3", "0 1\n500f 0.999\n" };
+    const size_t n = 1000;
+    double *x = malloc(n * sizeof *x);
+    size_t i, m;
+    for (i = 0; i < n; i++)
+        x[i] = (double)i;
+    for (m = 0; m < 3; m++) {
+        rp_map *map = tu_map(maps[m], RP_MODE_SOURCE, 100, (long long)n);
+        size_t M = (size_t)rp_map_output_length(map, (long long)n), k;
+        double *y = malloc((M + 1) * sizeof *y);
+        tu_blocks b = { 0, 0, 50, 3 };
+        ck_assert_uint_eq(tu_run(map, 1, RP_KERNEL_LINEAR, RP_SAMPLE_DOUBLE, x, n, y, M + 1, b), M);
+        for (k = 0; k < M; k++) {
+            double p = rp_map_position(map, (double)k);
+            ck_assert(rp_map_step(map, (double)k) <= 1.0);
+            if (p <= (double)(n - 1))
+                ck_assert_msg(fabs(y[k] - p) < 1e-9, "k %zu: y %.17g p %.17g", k, y[k], p);
+            else
+                ck_assert(y[k] == (double)(n - 1)); /* held end */
+        }
+        free(y);
+        rp_map_free(map);
+    }
+    free(x);
+}
+END_TEST
+
+START_TEST(constant_stays_constant)
+{
+    const char *maps[] = { RAMPED, WILD, "0 0.07\n100f 50\n", "0 2000" };
+    const int ch = 3;
+    const size_t n = 3000;
+    const float cf[3] = { 0.3f, -1234.5f, 1e-3f };
+    float *x = malloc(n * ch * sizeof *x);
+    size_t i, m;
+    int k;
+    for (i = 0; i < n * ch; i++)
+        x[i] = cf[i % ch];
+    for (m = 0; m < 4; m++)
+        for (k = 0; k < 2; k++) {
+            rp_map *map = tu_map(maps[m], RP_MODE_SOURCE, 100, (long long)n);
+            size_t M = (size_t)rp_map_output_length(map, (long long)n);
+            float *y = malloc((M + 1) * ch * sizeof *y);
+            tu_blocks b = { 333, 77, 0, 0 };
+            ck_assert_uint_eq(tu_run(map, ch, k ? RP_KERNEL_CUBIC : RP_KERNEL_LINEAR,
+                                     RP_SAMPLE_FLOAT, x, n, y, M + 1, b), M);
+            ck_assert_uint_gt(M, 0);
+            for (i = 0; i < M * ch; i++)
+                ck_assert_msg(fabsf(y[i] - cf[i % ch]) <= 1e-6f * fabsf(cf[i % ch]),
+                              "map %zu kernel %d frame %zu: %.9g", m, k, i / ch, y[i]);
+            free(y);
+            rp_map_free(map);
+        }
+    free(x);
+}
+END_TEST
+
+START_TEST(lengths_follow_the_map)
+{
+    const char *maps[] = { "0 2", "0 0.5", RAMPED, WILD, "0 3" };
+    const size_t lens[] = { 0, 1, 2, 3, 10, 1001 };
+    size_t m, l;
+    for (m = 0; m < 5; m++)
+        for (l = 0; l < 6; l++) {
+            int known;
+            for (known = 0; known < 2; known++) {
+                size_t n = lens[l];
+                rp_map *map = tu_map(maps[m], RP_MODE_SOURCE, 100, known ? (long long)n : -1);
+                size_t M = (size_t)rp_map_output_length(map, (long long)n);
+                float *x = noise_f(n ? n : 1, 2, 5), *y = malloc((M + 1) * 2 * sizeof *y);
+                tu_blocks b = { 4, 3, 0, 0 };
+                ck_assert_uint_eq(tu_run(map, 2, RP_KERNEL_CUBIC, RP_SAMPLE_FLOAT, x, n, y, M + 1, b),
+                                  M);
+                free(x);
+                free(y);
+                rp_map_free(map);
+            }
+        }
+}
+END_TEST
+
+START_TEST(keep_ends_keeps_poses)
+{
+    rp_map_config cfg;
+    rp_map *map;
+    int err;
+    const size_t n = 500;
+    double *x = smooth_d(n, 4), *y;
+    size_t M, made;
+    rp_map_config_init(&cfg);
+    cfg.frames = (long long)n;
+    cfg.rescale = RP_RESCALE_KEEP_ENDS;
+    map = rp_map_new(&cfg, &err);
+    /* ends at v <= 1, where the kernel is not widened: the poses are the
+     * input's own, bit for bit (with v > 1 at an end, the end sits on the
+     * frame but the widened kernel averages its neighbours, as everywhere) */
+    ck_assert_int_eq(rp_map_load_string(map, "0f 0.8\n200f 2.4\n400f 0.6\n", "k"), RP_OK);
+    M = (size_t)rp_map_output_length(map, (long long)n);
+    y = malloc(M * 4 * sizeof *y);
+    ck_assert_int_eq(rp_retime_double(map, 4, RP_KERNEL_CUBIC, x, n, y, M, &made), RP_OK);
+    ck_assert_uint_eq(made, M);
+    ck_assert(memcmp(y, x, 4 * sizeof *y) == 0);
+    ck_assert(memcmp(y + (M - 1) * 4, x + (n - 1) * 4, 4 * sizeof *y) == 0);
+    free(x);
+    free(y);
+    rp_map_free(map);
+}
+END_TEST
+
+START_TEST(memory_is_bounded)
+{
+    const char *maps[] = { "0 1e6", "0 1e-6", "0 1", RAMPED, "0 1\n100f 0.25\n200f 4\n" };
+    size_t m;
+    for (m = 0; m < 5; m++) {
+        rp_map *map = tu_map(maps[m], RP_MODE_SOURCE, 100, -1);
+        int err;
+        rp_stream *st = rp_stream_new(map, 64, RP_KERNEL_CUBIC, RP_SAMPLE_FLOAT, &err);
+        ck_assert(st != NULL);
+        ck_assert_msg(rp_stream_memory(st) < 4u << 20, "map %zu: %zu bytes", m,
+                      rp_stream_memory(st));
+        rp_stream_free(st);
+        rp_map_free(map);
+    }
+    /* 1024 channels work and stay modest */
+    {
+        rp_map *map = tu_map(RAMPED, RP_MODE_SOURCE, 100, 3000);
+        int err;
+        rp_stream *st = rp_stream_new(map, 1024, RP_KERNEL_CUBIC, RP_SAMPLE_FLOAT, &err);
+        ck_assert(st != NULL);
+        ck_assert_uint_lt(rp_stream_memory(st), 16u << 20);
+        rp_stream_free(st);
+        rp_map_free(map);
+    }
+}
+END_TEST
+
+START_TEST(extreme_compression_is_exact)
+{
+    /* v = 1e5 over 400000 frames: 4 output frames, each the weighted mean
+     * of ~4e5 inputs, streamed through a few slots */
+    check_naive("0 1e5", 400000, RP_KERNEL_LINEAR, 1e-12);
+    check_naive("0 1e5", 400000, RP_KERNEL_CUBIC, 1e-12);
+}
+END_TEST
+
+START_TEST(misuse_gives_errors)
+{
+    rp_map *map = tu_map("0 0.5", RP_MODE_SOURCE, 100, 10);
+    int err;
+    rp_stream *st = rp_stream_new(map, 2, RP_KERNEL_LINEAR, RP_SAMPLE_FLOAT, &err);
+    float in[40] = { 0 }, out[100];
+    double din[4] = { 0 }, dout[4];
+    size_t used, made;
+    ck_assert(st != NULL);
+    ck_assert(rp_stream_new(NULL, 2, RP_KERNEL_LINEAR, RP_SAMPLE_FLOAT, &err) == NULL);
+    ck_assert_int_eq(err, RP_ERR_ARG);
+    ck_assert(rp_stream_new(map, 0, RP_KERNEL_LINEAR, RP_SAMPLE_FLOAT, &err) == NULL);
+    ck_assert_int_eq(err, RP_ERR_ARG);
+    ck_assert(rp_stream_new(map, 2, RP_KERNEL_SINC, RP_SAMPLE_FLOAT, &err) == NULL);
+    ck_assert_int_eq(err, RP_ERR_UNSUPPORTED);
+    ck_assert(rp_stream_new(map, 2, (rp_kernel)77, RP_SAMPLE_FLOAT, &err) == NULL);
+    ck_assert_int_eq(err, RP_ERR_ARG);
+    ck_assert_int_eq(rp_stream_process(NULL, in, 1, &used, out, 1, &made, 0), RP_ERR_ARG);
+    ck_assert_int_eq(rp_stream_process(st, NULL, 1, &used, out, 1, &made, 0), RP_ERR_ARG);
+    ck_assert_int_eq(rp_stream_process(st, in, 1, NULL, out, 1, &made, 0), RP_ERR_ARG);
+    ck_assert_int_eq(rp_stream_process(st, in, 1, &used, NULL, 1, &made, 0), RP_ERR_ARG);
+    ck_assert_int_eq(rp_stream_process_double(st, din, 1, &used, dout, 1, &made, 0), RP_ERR_TYPE);
+    /* nothing to do is fine */
+    ck_assert_int_eq(rp_stream_process(st, NULL, 0, &used, NULL, 0, &made, 0), RP_OK);
+    /* longer than the map's N */
+    ck_assert_int_eq(rp_stream_process(st, in, 20, &used, out, 50, &made, 1), RP_ERR_LENGTH);
+    /* the error sticks until reset */
+    ck_assert_int_eq(rp_stream_process(st, in, 1, &used, out, 1, &made, 0), RP_ERR_LENGTH);
+    ck_assert_int_eq(rp_stream_reset(st), RP_OK);
+    /* shorter than N */
+    ck_assert_int_eq(rp_stream_process(st, in, 5, &used, out, 50, &made, 1), RP_ERR_LENGTH);
+    rp_stream_reset(st);
+    /* right length: 20 frames out, then the end */
+    ck_assert_int_eq(rp_stream_process(st, in, 10, &used, out, 50, &made, 1), RP_END);
+    ck_assert_uint_eq(used, 10);
+    ck_assert_uint_eq(made, 20);
+    ck_assert_int_eq(rp_stream_frames_in(st), 10);
+    ck_assert_int_eq(rp_stream_frames_out(st), 20);
+    ck_assert_int_eq(rp_stream_process(st, NULL, 0, &used, out, 50, &made, 1), RP_END);
+    ck_assert_uint_eq(made, 0);
+    /* input after the end */
+    ck_assert_int_eq(rp_stream_process(st, in, 1, &used, out, 50, &made, 1), RP_ERR_STATE);
+    ck_assert_int_eq(rp_stream_reset(NULL), RP_ERR_ARG);
+    rp_stream_free(st);
+    rp_stream_free(NULL);
+    rp_map_free(map);
+}
+END_TEST
+
+START_TEST(backpressure_and_map_copy)
+{
+    /* the stream copies the map: freeing the map after creation is fine;
+     * a full output stops the stream without consuming all input */
+    rp_map *map = tu_map("0 0.25", RP_MODE_SOURCE, 100, -1);
+    int err;
+    rp_stream *st = rp_stream_new(map, 1, RP_KERNEL_CUBIC, RP_SAMPLE_FLOAT, &err);
+    float *in = malloc(100000 * sizeof *in), out[8];
+    size_t used, made, i;
+    for (i = 0; i < 100000; i++)
+        in[i] = (float)i;
+    rp_map_free(map);
+    ck_assert_int_eq(rp_stream_process(st, in, 100000, &used, out, 8, &made, 0), RP_OK);
+    ck_assert_uint_eq(made, 8);
+    ck_assert_uint_lt(used, 100000);
+    ck_assert(out[0] == 0.0f && out[4] == 1.0f);
+    /* the rest goes on where it stopped */
+    ck_assert_int_eq(rp_stream_process(st, in + used, 0, &used, out, 8, &made, 0), RP_OK);
+    ck_assert_uint_eq(made, 8);
+    ck_assert(out[0] == 2.0f);
+    rp_stream_free(st);
+    free(in);
+}
+END_TEST
+
+int main(void)
+{
+    Suite *s = suite_create("stream");
+    TCase *tc = tcase_create("stream");
+    SRunner *sr;
+    int failed;
+    tcase_set_timeout(tc, 600);
+    tcase_add_test(tc, identity_bit_exact);
+    tcase_add_test(tc, block_invariance_ramped);
+    tcase_add_test(tc, block_invariance_wild_and_unknown_length);
+    tcase_add_test(tc, formula_against_naive);
+    tcase_add_test(tc, ramp_signal_gives_positions);
+    tcase_add_test(tc, constant_stays_constant);
+    tcase_add_test(tc, lengths_follow_the_map);
+    tcase_add_test(tc, keep_ends_keeps_poses);
+    tcase_add_test(tc, memory_is_bounded);
+    tcase_add_test(tc, extreme_compression_is_exact);
+    tcase_add_test(tc, misuse_gives_errors);
+    tcase_add_test(tc, backpressure_and_map_copy);
+    suite_add_tcase(s, tc);
+    sr = srunner_create(s);
+    srunner_run_all(sr, CK_NORMAL);
+    failed = srunner_ntests_failed(sr);
+    srunner_free(sr);
+    return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+}

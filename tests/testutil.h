@@ -1,0 +1,105 @@
+/*
+ * testutil.h - helpers shared by the Check suites: maps from text, a
+ * stream driver with chosen block sizes, a small deterministic RNG.
+ */
+#ifndef TESTUTIL_H
+#define TESTUTIL_H
+
+#include <check.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "reparam.h"
+
+/* xorshift64*: the same numbers on every machine */
+static inline uint64_t tu_rand(uint64_t *s)
+{
+    *s ^= *s >> 12;
+    *s ^= *s << 25;
+    *s ^= *s >> 27;
+    return *s * 2685821657736338717ULL;
+}
+
+static inline double tu_uniform(uint64_t *s)
+{
+    return (double)(tu_rand(s) >> 11) * (1.0 / 9007199254740992.0);
+}
+
+/* A map from velocity text; fails the test if it does not load. */
+static inline rp_map *tu_map(const char *text, rp_mode mode, double rate, long long frames)
+{
+    rp_map_config cfg;
+    rp_map *map;
+    int err;
+    rp_map_config_init(&cfg);
+    cfg.mode = mode;
+    cfg.rate = rate;
+    cfg.frames = frames;
+    map = rp_map_new(&cfg, &err);
+    ck_assert_msg(map != NULL, "rp_map_new: %s", rp_strerror(err));
+    if (text) {
+        int rc = rp_map_load_string(map, text, "test");
+        ck_assert_msg(rc == RP_OK, "load: %s", rp_map_error(map));
+    }
+    return map;
+}
+
+/* Block sizes: a fixed size, or 0 for random sizes in 1..max_random. */
+typedef struct tu_blocks {
+    size_t in, out;
+    size_t max_random;
+    uint64_t seed;
+} tu_blocks;
+
+static inline size_t tu_next_block(size_t fixed, size_t max_random, uint64_t *seed)
+{
+    if (fixed)
+        return fixed;
+    return 1 + (size_t)(tu_rand(seed) % max_random);
+}
+
+/* Run a whole signal through a stream in the given blocks. Returns the
+ * number of output frames (the buffer `out` holds cap frames). */
+static inline size_t tu_run(const rp_map *map, int ch, rp_kernel kernel, rp_sample type,
+                            const void *in, size_t n, void *out, size_t cap,
+                            tu_blocks b)
+{
+    int err, rc = RP_OK;
+    rp_stream *st = rp_stream_new(map, ch, kernel, type, &err);
+    size_t pos = 0, made_total = 0;
+    int guard = 0;
+    ck_assert_msg(st != NULL, "rp_stream_new: %s", rp_strerror(err));
+    while (rc != RP_END) {
+        size_t nin = tu_next_block(b.in, b.max_random, &b.seed);
+        size_t nout = tu_next_block(b.out, b.max_random, &b.seed);
+        size_t used = 0, made = 0;
+        if (nin > n - pos)
+            nin = n - pos;
+        if (nout > cap - made_total)
+            nout = cap - made_total;
+        if (type == RP_SAMPLE_FLOAT)
+            rc = rp_stream_process(st, (const float *)in + pos * (size_t)ch, nin, &used,
+                                   (float *)out + made_total * (size_t)ch, nout, &made,
+                                   pos + nin == n);
+        else
+            rc = rp_stream_process_double(st, (const double *)in + pos * (size_t)ch, nin,
+                                          &used, (double *)out + made_total * (size_t)ch,
+                                          nout, &made, pos + nin == n);
+        ck_assert_msg(rc >= 0, "process: %s", rp_strerror(rc));
+        ck_assert(used <= nin && made <= nout);
+        pos += used;
+        made_total += made;
+        if (used == 0 && made == 0 && rc != RP_END)
+            ck_assert_msg(++guard < 4, "no progress at in %zu out %zu", pos, made_total);
+        else
+            guard = 0;
+    }
+    ck_assert_uint_eq(pos, n);
+    rp_stream_free(st);
+    return made_total;
+}
+
+#endif
