@@ -66,8 +66,8 @@ deps:
 
 $(B)/tests/check_%: tests/check_%.c tests/testutil.h $(STATIC)
 	@mkdir -p $(dir $@)
-	$(CC) $(BASEFLAGS) -Isrc $(CHECK_FLAGS) $(CFLAGS) -DTEST_DATA='"tests/data"' \
-	    -DSHARED_DATA='"../shared/data"' $< -o $@ $(STATIC) $(CHECK_LIBS) $(LDFLAGS) $(LDLIBS)
+	$(CC) $(BASEFLAGS) -Isrc $(CHECK_FLAGS) $(CFLAGS) -DTEST_DATA='"tests/data"' $< -o $@ \
+	    $(STATIC) $(CHECK_LIBS) $(LDFLAGS) $(LDLIBS)
 
 $(B)/embed: tests/embed_example.sh README.md $(STATIC)
 	@mkdir -p $(B)
@@ -81,7 +81,7 @@ check: deps
 
 check-run: $(TEST_BIN) $(B)/embed
 	@fail=0; for t in $(TEST_BIN); do $(RUN) $$t || fail=1; done; \
-	$(RUN) $(B)/embed > $(B)/embed.out 2>&1 && tests/embed_example.sh verify $(B)/embed.out \
+	$(RUN) $(B)/embed > $(B)/embed.out 2>&1 && tests/embed_example.sh verify README.md $(B)/embed.out \
 	    || { echo "embed example: FAILED"; fail=1; }; \
 	exit $$fail
 
