@@ -16,7 +16,7 @@ INCLUDEDIR?= $(PREFIX)/include
 DESTDIR   ?=
 
 CC        ?= cc
-CFLAGS    ?= -O2 -g
+CFLAGS    ?= -O3 -g
 WARN       = -std=c99 -Wall -Wextra -pedantic -Werror
 # Contraction into FMA would make the same sum round differently in
 # different places; the stream's bit-exactness relies on one rounding.
@@ -27,7 +27,7 @@ B         ?= build
 LIB_SRC = src/error.c src/velocity.c src/curve.c src/map.c src/kernel.c \
           src/stream.c src/batch.c
 LIB_OBJ = $(LIB_SRC:src/%.c=$(B)/obj/%.o)
-LIB_HDR = include/reparam.h src/internal.h src/kernel.h
+LIB_HDR = include/reparam.h src/internal.h src/kernel.h src/sum.h
 
 STATIC  = $(B)/libreparam.a
 SHARED  = $(B)/libreparam.so.$(VERSION)

@@ -652,6 +652,38 @@ void rpi_map_eval(const rp_map *map, long long k, size_t *hint, double *p, doubl
     eval_at(map, (double)k, hint, p, h);
 }
 
+/* eval_at for the integers first .. first+count-1, each value the same as
+ * eval_at gives (the same expressions, the piece lookup hoisted): p stays a
+ * pure function of k, whatever runs it is computed in. */
+void rpi_map_eval_run(const rp_map *map, long long first, size_t count, size_t *hint,
+                      double *p, double *h)
+{
+    size_t i, j = *hint < map->n_pieces ? *hint : 0;
+    double lo_t = 0, hi_t = -1;
+    const rp_piece *pc = NULL;
+    long long keep_last = map->config.rescale == RP_RESCALE_KEEP_ENDS && map->length > 1
+                              ? map->length - 1 : -1;
+    for (i = 0; i < count; i++) {
+        double k = (double)(first + (long long)i);
+        double kk = map->c == 1.0 ? k : k * map->inv_c;
+        double t, d;
+        if (!(kk >= lo_t && kk < hi_t)) {
+            j = find_output(map, kk, j);
+            pc = &map->pieces[j];
+            lo_t = pc->t0;
+            hi_t = j + 1 < map->n_pieces ? map->pieces[j + 1].t0 : INFINITY;
+        }
+        t = (kk - pc->t0) * pc->scale;
+        /* on a flat piece rpi_seg_distance is va * t * 1.0: the same value */
+        d = t >= 0 && pc->m != 0.0 ? rpi_seg_distance(pc->va, pc->m, t) : pc->va * t;
+        p[i] = pc->a + d;
+        h[i] = (pc->va + pc->m * d) * pc->scale * map->inv_c;
+        if (first + (long long)i == keep_last)
+            p[i] = (double)(map->config.frames - 1);
+    }
+    *hint = j;
+}
+
 double rp_map_position(const rp_map *map, double k)
 {
     double p;
@@ -674,10 +706,15 @@ void rp_map_positions(const rp_map *map, long long first, size_t count,
                       double *p, double *h)
 {
     size_t i, hint = 0;
+    double hh[64];
     if (!map || !p)
         return;
-    for (i = 0; i < count; i++)
-        eval_at(map, (double)(first + (long long)i), &hint, &p[i], h ? &h[i] : NULL);
+    for (i = 0; i < count; i += 64) {
+        size_t n = count - i < 64 ? count - i : 64;
+        rpi_map_eval_run(map, first + (long long)i, n, &hint, p + i, hh);
+        if (h)
+            memcpy(h + i, hh, n * sizeof *hh);
+    }
 }
 
 double rp_map_tau(const rp_map *map, double s)

@@ -28,9 +28,10 @@
 
 #include "internal.h"
 #include "kernel.h"
+#include "sum.h"
 
 #define GATHER_W 16.0   /* widest kernel computed by gather               */
-#define POS_CHUNK 64    /* positions are computed this many at a time     */
+#define POS_CHUNK 256   /* positions are computed this many at a time     */
 
 typedef struct slot {
     double p, inv_w;
@@ -274,9 +275,7 @@ static void next_params(rp_stream *st)
     if (st->k_act < st->pc_k0 || st->k_act >= st->pc_k0 + (long long)st->pc_n) {
         st->pc_k0 = st->k_act;
         st->pc_n = POS_CHUNK;
-        for (j = 0; j < POS_CHUNK; j++)
-            rpi_map_eval(st->map, st->pc_k0 + (long long)j, &st->hint,
-                        &st->pc_p[j], &st->pc_h[j]);
+        rpi_map_eval_run(st->map, st->pc_k0, POS_CHUNK, &st->hint, st->pc_p, st->pc_h);
     }
     j = (size_t)(st->k_act - st->pc_k0);
     p = st->pc_p[j];
@@ -350,6 +349,167 @@ static void put(const rp_stream *st, void *out, size_t at, const double *acc, do
 
 /* ---- the output side ------------------------------------------------------ */
 
+/* The common case, in one tight loop: no output waits in the queue, the
+ * kernel is narrow enough to gather, and all of an output's taps are real
+ * frames in the window. It computes the canonical sum (the same weights,
+ * zeros left out, ascending) straight into the output, with the hot state
+ * in locals and the usual shapes (w = 1, one or two channels) spelled out.
+ * It stops at the first output that is not such a case and leaves it to
+ * produce(). */
+
+/* floor for the finite positions of a map, without a libm call (plain
+ * x86-64 has no rounding instruction, and this runs once per output). */
+static inline long long floor_ll(double p)
+{
+    long long i = (long long)p;
+    return (double)i > p ? i - 1 : i;
+}
+
+static inline long long ceil_ll(double x)
+{
+    long long i = (long long)x;
+    return (double)i < x ? i + 1 : i;
+}
+
+/* One output from n taps into o. CH is a constant where the caller knows
+ * the channel count (1 or 2), 0 otherwise; the small cases are spelled
+ * out, the rest goes through sum.h. */
+static inline void emit(void *o, const double *const *xs, const double *wt, int n,
+                        double ws, int is_float, int CH, int ch, double *scratch)
+{
+    double inv = 1.0 / ws;
+    if (is_float && CH > 0 && n == 2) {
+        float *f = o;
+        int c;
+        for (c = 0; c < CH; c++) {
+            double a = wt[0] * xs[0][c] + wt[1] * xs[1][c];
+            f[c] = (float)(inv == 1.0 ? a : a * inv);
+        }
+    } else if (is_float) {
+        rp_sum_float(o, xs, wt, n, inv, CH > 0 ? CH : ch, scratch);
+    } else {
+        rp_sum_double(o, xs, wt, n, inv, CH > 0 ? CH : ch, scratch);
+    }
+}
+
+/* The loop, written once; fast_run() calls it with constant LINEAR,
+ * IS_FLOAT and CH so that the compiler makes one lean copy per case. */
+static inline void fast_loop(rp_stream *st, void *out, size_t cap, size_t *made,
+                             const int LINEAR, const int IS_FLOAT, const int CH)
+{
+    const double *xs[RP_SUM_MAX_TAPS];
+    double wt[RP_SUM_MAX_TAPS];
+    const double *buf = st->buf;
+    const long long buf_first = st->buf_first;
+    long long last_in = st->n_recv - 1;   /* last frame present           */
+    const int chi = st->ch;
+    const size_t ch = (size_t)chi;
+    const size_t osize = IS_FLOAT ? sizeof(float) : sizeof(double);
+    const double support = st->support;
+    const long long m_bound = st->m_bound;
+    long long k = st->k_act, pc_k0 = st->pc_k0, pc_end = st->pc_k0 + (long long)st->pc_n;
+    size_t m = *made;
+    double last_h = -1.0, inv_w = 1.0;
+    long long r = 0;
+    if (st->N >= 0 && last_in > st->N - 1)
+        last_in = st->N - 1;               /* held frames go by frame()    */
+    if (k < pc_k0)
+        return;
+    while (m < cap && k < m_bound) {
+        double p, h, ws;
+        long long i0, i;
+        int n = 0;
+        if (k >= pc_end) {
+            st->pc_k0 = pc_k0 = k;
+            st->pc_n = POS_CHUNK;
+            pc_end = k + POS_CHUNK;
+            rpi_map_eval_run(st->map, k, POS_CHUNK, &st->hint, st->pc_p, st->pc_h);
+        }
+        p = st->pc_p[k - pc_k0];
+        h = st->pc_h[k - pc_k0];
+        i0 = floor_ll(p);
+        if (h <= 1.0) {
+            /* w = 1: the tent's two taps i0, i0+1 or Keys' four i0-1..i0+2;
+             * the weights are rp_tent / rp_keys at those points */
+            double f = p - (double)i0;
+            if (LINEAR) {
+                if (i0 < buf_first || i0 + 1 > last_in)
+                    break;
+                xs[0] = buf + (size_t)(i0 - buf_first) * ch;
+                wt[0] = rp_tent(-f);
+                n = 1;
+                ws = wt[0];
+                if (f != 0.0) {
+                    xs[1] = xs[0] + ch;
+                    wt[1] = rp_tent((double)(i0 + 1) - p);
+                    ws += wt[1];
+                    n = 2;
+                }
+            } else {
+                if (i0 - 1 < buf_first || i0 + 2 > last_in)
+                    break;
+                ws = -0.0;
+                for (i = i0 - 1; i <= i0 + 2; i++) {
+                    double kw = rp_keys((double)i - p);
+                    if (kw == 0.0)
+                        continue;
+                    xs[n] = buf + (size_t)(i - buf_first) * ch;
+                    wt[n++] = kw;
+                    ws += kw;
+                }
+            }
+        } else {
+            long long from, to;
+            if (h > GATHER_W)
+                break;
+            if (h != last_h) {
+                /* constant within flat pieces: divide and round once */
+                last_h = h;
+                inv_w = 1.0 / h;
+                r = ceil_ll(support * h);
+            }
+            from = i0 - r;
+            to = i0 + r + 1;
+            if (from < buf_first || to > last_in)
+                break;
+            ws = -0.0;
+            for (i = from; i <= to; i++) {
+                double kw = LINEAR ? rp_tent(((double)i - p) * inv_w)
+                                   : rp_keys(((double)i - p) * inv_w);
+                /* branch-free: a zero weight is written and not counted;
+                 * ws + 0.0 changes only a -0.0 start, which the first
+                 * nonzero weight replaces anyway (n == 0 is refused) */
+                xs[n] = buf + (size_t)(i - buf_first) * ch;
+                wt[n] = kw;
+                n += kw != 0.0;
+                ws += kw;
+            }
+        }
+        if (n == 0)
+            break; /* cannot happen for these kernels; produce() decides */
+        emit((char *)out + m * ch * osize, xs, wt, n, ws, IS_FLOAT, CH, chi, st->scratch);
+        m++;
+        k++;
+    }
+    st->k_out += (long long)(m - *made);
+    st->k_act = k;
+    *made = m;
+}
+
+static void fast_run(rp_stream *st, void *out, size_t cap, size_t *made)
+{
+    int lin = st->kernel == RP_KERNEL_LINEAR, fl = st->sample == RP_SAMPLE_FLOAT;
+    int c = st->ch <= 2 ? st->ch : 0;
+    st->nx_valid = 0;
+#define RP_FAST(L, F, C) \
+    if (lin == L && fl == F && c == C) { fast_loop(st, out, cap, made, L, F, C); return; }
+    RP_FAST(1, 1, 2) RP_FAST(1, 1, 1) RP_FAST(1, 1, 0)
+    RP_FAST(0, 1, 2) RP_FAST(0, 1, 1) RP_FAST(0, 1, 0)
+    RP_FAST(1, 0, 2) RP_FAST(1, 0, 1) RP_FAST(1, 0, 0)
+    RP_FAST(0, 0, 2) RP_FAST(0, 0, 1) RP_FAST(0, 0, 0)
+#undef RP_FAST
+}
+
 enum { NEED_INPUT = 1, OUT_FULL = 2, ALL_OUT = 3 };
 
 /* Produce what can be produced now: NEED_INPUT, OUT_FULL, ALL_OUT or a
@@ -373,6 +533,15 @@ static int produce(rp_stream *st, void *out, size_t cap, size_t *made)
             return ALL_OUT;
         if (st->k_act >= st->m_bound || st->n_recv == 0)
             return NEED_INPUT;
+        if (st->q_len == 0 && !st->nx_valid) {
+            fast_run(st, out, cap, made);
+            if (st->M >= 0 && st->k_out >= st->M)
+                return ALL_OUT;
+            if (*made == cap)
+                return OUT_FULL;
+            if (st->k_act >= st->m_bound)
+                continue;
+        }
         next_params(st);
         if (!taps_present(st, st->nx.lo))
             return RP_ERR_INTERNAL;
