@@ -1,6 +1,7 @@
 # reparam - top-level Makefile.
 #
-#   make                 the library (static and shared), in build/
+#   make                 the library (static and shared) and the CLI, in build/
+#   make demo            retime the bundled walk by the paper's Figure 3 curve
 #   make check           install missing dependencies (as root), run the tests
 #   make check-asan      the tests under AddressSanitizer + UBSan
 #   make check-valgrind  the tests under valgrind (errors and leaks fail)
@@ -13,6 +14,8 @@ SOVERSION  = 0
 PREFIX    ?= /usr/local
 LIBDIR    ?= $(PREFIX)/lib
 INCLUDEDIR?= $(PREFIX)/include
+BINDIR    ?= $(PREFIX)/bin
+MANDIR    ?= $(PREFIX)/share/man
 DESTDIR   ?=
 
 CC        ?= cc
@@ -36,15 +39,32 @@ SONAME  = libreparam.so.$(SOVERSION)
 TESTS   = velocity map kernel stream batch
 TEST_BIN= $(TESTS:%=$(B)/tests/check_%)
 
+CLI_SRC = src/cli/main.c src/cli/io.c src/cli/format.c src/cli/sample.c \
+          src/cli/sndfile_io.c src/cli/wavpipe.c src/cli/raw.c src/cli/text.c \
+          src/cli/outfile.c src/cli/report.c src/cli/progress.c
+CLI_OBJ = $(CLI_SRC:src/cli/%.c=$(B)/obj/cli/%.o)
+CLI     = $(B)/reparam
+SNDFILE_FLAGS = $(shell pkg-config --cflags sndfile 2>/dev/null)
+SNDFILE_LIBS  = $(shell pkg-config --libs sndfile 2>/dev/null)
+
 CHECK_FLAGS = $(shell pkg-config --cflags check 2>/dev/null)
 CHECK_LIBS  = $(shell pkg-config --libs check 2>/dev/null)
 
-.PHONY: all lib check check-run check-asan check-valgrind bench install \
+.PHONY: all lib cli demo demo-run check check-run check-asan check-valgrind bench install \
         uninstall clean deps embed-example
 
-all: lib
+all: lib cli
 
 lib: $(STATIC) $(SHARED)
+
+cli: $(CLI)
+
+$(B)/obj/cli/%.o: src/cli/%.c src/cli/cli.h src/cli/sample.h include/reparam.h
+	@mkdir -p $(dir $@)
+	$(CC) $(BASEFLAGS) $(SNDFILE_FLAGS) $(CFLAGS) -c $< -o $@
+
+$(CLI): $(CLI_OBJ) $(STATIC)
+	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $(CLI_OBJ) $(STATIC) $(SNDFILE_LIBS) $(LDLIBS)
 
 $(B)/obj/%.o: src/%.c $(LIB_HDR)
 	@mkdir -p $(dir $@)
@@ -61,8 +81,29 @@ $(SHARED): $(LIB_OBJ) src/libreparam.map
 
 # ---- tests -------------------------------------------------------------
 
+# sox is a test dependency: the CLI tests run real pipelines through it
 deps:
+	@tools/deps.sh sox
+
+# ---- demo -------------------------------------------------------------
+
+$(B)/mkwalk: examples/mkwalk.c
+	@mkdir -p $(B)
+	$(CC) $(BASEFLAGS) $(CFLAGS) $< -o $@ -lm
+
+demo:
 	@tools/deps.sh
+	@$(MAKE) --no-print-directory demo-run
+
+demo-run: $(CLI) $(B)/mkwalk
+	@mkdir -p $(B)/demo
+	@$(B)/mkwalk > $(B)/demo/walk.csv
+	@echo "== a walk cycle, 4 s at 120 Hz: $(B)/demo/walk.csv"
+	@echo "== the regions of examples/fig3.vel over it (the paper's Figure 3):"
+	$(CLI) --regions -v examples/fig3.vel --time-column time $(B)/demo/walk.csv
+	$(CLI) -v examples/fig3.vel --time-column time $(B)/demo/walk.csv $(B)/demo/walk-fig3.csv
+	@echo "== retimed: $(B)/demo/walk-fig3.csv ($$(($$(wc -l < $(B)/demo/walk.csv) - 1)) frames in," \
+	    "$$(($$(wc -l < $(B)/demo/walk-fig3.csv) - 1)) frames out)"
 
 $(B)/tests/check_%: tests/check_%.c tests/testutil.h $(STATIC)
 	@mkdir -p $(dir $@)
@@ -79,8 +120,13 @@ $(B)/embed: tests/embed_example.sh README.md $(STATIC)
 check: deps
 	@$(MAKE) --no-print-directory check-run
 
-check-run: $(TEST_BIN) $(B)/embed
+$(B)/maxrss: tests/cli/maxrss.c
+	@mkdir -p $(B)
+	$(CC) $(WARN) $(CFLAGS) $< -o $@
+
+check-run: $(TEST_BIN) $(B)/embed $(CLI) $(B)/mkwalk $(B)/maxrss
 	@fail=0; for t in $(TEST_BIN); do $(RUN) $$t || fail=1; done; \
+	RUN="$(RUN)" B="$(B)" tests/cli/run.sh || fail=1; \
 	$(RUN) $(B)/embed > $(B)/embed.out 2>&1 && tests/embed_example.sh verify README.md $(B)/embed.out \
 	    || { echo "embed example: FAILED"; fail=1; }; \
 	exit $$fail
@@ -118,8 +164,11 @@ $(B)/reparam.pc: reparam.pc.in
 	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@LIBDIR@|$(LIBDIR)|' \
 	    -e 's|@INCLUDEDIR@|$(INCLUDEDIR)|' -e 's|@VERSION@|$(VERSION)|' $< > $@
 
-install: lib $(B)/reparam.pc
-	install -d $(DESTDIR)$(LIBDIR)/pkgconfig $(DESTDIR)$(INCLUDEDIR)
+install: lib cli $(B)/reparam.pc
+	install -d $(DESTDIR)$(LIBDIR)/pkgconfig $(DESTDIR)$(INCLUDEDIR) $(DESTDIR)$(BINDIR) \
+	    $(DESTDIR)$(MANDIR)/man1
+	install -m 755 $(CLI) $(DESTDIR)$(BINDIR)/
+	install -m 644 doc/reparam.1 $(DESTDIR)$(MANDIR)/man1/
 	install -m 644 include/reparam.h $(DESTDIR)$(INCLUDEDIR)/
 	install -m 644 $(STATIC) $(DESTDIR)$(LIBDIR)/
 	install -m 755 $(SHARED) $(DESTDIR)$(LIBDIR)/
@@ -128,6 +177,7 @@ install: lib $(B)/reparam.pc
 	install -m 644 $(B)/reparam.pc $(DESTDIR)$(LIBDIR)/pkgconfig/
 
 uninstall:
+	rm -f $(DESTDIR)$(BINDIR)/reparam $(DESTDIR)$(MANDIR)/man1/reparam.1
 	rm -f $(DESTDIR)$(INCLUDEDIR)/reparam.h $(DESTDIR)$(LIBDIR)/libreparam.* \
 	      $(DESTDIR)$(LIBDIR)/pkgconfig/reparam.pc
 

@@ -1,0 +1,144 @@
+/*
+ * cli.h - what the parts of the `reparam` command share: the reader and
+ * writer interfaces that each format implements, the safe output file, and
+ * diagnostics.
+ *
+ * Data flows one way: a reader gives interleaved frames (float or double),
+ * the library's stream retimes them, a writer stores them. Readers and
+ * writers report failures through cli_error() and a -1 return; the caller
+ * decides the exit status.
+ */
+#ifndef RP_CLI_H
+#define RP_CLI_H
+
+#include <stdio.h>
+
+#include "reparam.h"
+
+#define CLI_MAX_CHANNELS 1024
+
+/* ---- diagnostics (stderr only: stdout may carry the signal) ---------- */
+
+/* "reparam: " + message + "\n" on stderr. */
+void cli_error(const char *fmt, ...)
+#ifdef __GNUC__
+    __attribute__((format(printf, 1, 2)))
+#endif
+    ;
+extern int cli_quiet;   /* --quiet: no notes (errors are still printed) */
+void cli_note(const char *fmt, ...)
+#ifdef __GNUC__
+    __attribute__((format(printf, 1, 2)))
+#endif
+    ;
+
+/* ---- formats -------------------------------------------------------- */
+
+typedef enum {
+    FMT_NONE = 0,
+    FMT_SNDFILE,   /* anything libsndfile reads or writes              */
+    FMT_TEXT,      /* delimited columns: .csv .tsv .txt                */
+    FMT_RAW,       /* headerless f32 / f64 / s16, native byte order    */
+    FMT_BVH        /* motion capture: a later issue                    */
+} fmt_kind;
+
+typedef enum { RAW_F32 = 1, RAW_F64, RAW_S16 } raw_type;
+
+/* What a user asked for by extension or -t: kind, and for libsndfile its
+ * major format, for text its delimiter, for raw its sample type. */
+typedef struct fmt_spec {
+    fmt_kind kind;
+    int sf_major;      /* SF_FORMAT_WAV ... (FMT_SNDFILE)           */
+    char delim;        /* ',' '\t' or ' ' (FMT_TEXT)                */
+    raw_type raw;      /* FMT_RAW                                   */
+} fmt_spec;
+
+/* Format of a name by extension ("x.wav"), or of a type name ("wav",
+ * "csv", "f32"). 0 when known, -1 (kind FMT_NONE) when not. */
+int fmt_from_name(const char *path, fmt_spec *spec);
+int fmt_from_type(const char *type, fmt_spec *spec);
+
+/* ---- readers -------------------------------------------------------- */
+
+typedef struct reader reader;
+struct reader {
+    const char *name;      /* for messages: the path, or "stdin"        */
+    int channels;
+    double rate;           /* 0 if the format has none (text, no time)  */
+    long long frames;      /* -1 if unknown (pipes)                     */
+    int use_double;        /* frames come as double                     */
+    int int_bits;          /* integer PCM values at this depth (16 ->   */
+                           /* -32768..32767), 0 for normalized floats   */
+    fmt_spec fmt;          /* what it is, for the default output format */
+    int sf_format;         /* libsndfile's full format, if FMT_SNDFILE  */
+    /* read up to n frames into buf: frames read, 0 at the end, -1 error */
+    long (*read)(reader *r, void *buf, long n);
+    void (*close)(reader *r);
+    void *impl;
+};
+
+/* Options that readers need. */
+typedef struct read_opts {
+    raw_type raw;          /* --raw, 0 if not given                     */
+    double rate;           /* --rate, 0 if not given                    */
+    int channels;          /* --channels, 0 if not given                */
+    const char *time_column; /* --time-column, NULL if not given        */
+} read_opts;
+
+/* Open INPUT ("-" for stdin). 0 or -1 after a message. */
+int reader_open(reader *r, const char *path, const read_opts *o);
+
+int sndfile_reader_open(reader *r, const char *path, int fd);
+int text_reader_open(reader *r, const char *path, const read_opts *o);
+int raw_reader_open(reader *r, const char *path, int fd, const read_opts *o);
+
+/* ---- writers -------------------------------------------------------- */
+
+typedef struct writer writer;
+struct writer {
+    const char *name;
+    long long clipped;     /* samples clipped to the integer range      */
+    int (*write)(writer *w, const void *buf, long n);   /* 0 or -1      */
+    int (*finish)(writer *w);                           /* 0 or -1      */
+    void (*discard)(writer *w);     /* free everything, write nothing more */
+    void *impl;
+};
+
+/* Open a writer of `spec` onto the open descriptor fd (already the
+ * temporary file, or stdout). `seekable` says whether fd can seek. */
+int writer_open(writer *w, const char *name, int fd, int seekable, const fmt_spec *spec,
+                const reader *in);
+
+int sndfile_writer_open(writer *w, const char *name, int fd, int major, const reader *in);
+int wavpipe_writer_open(writer *w, const char *name, int fd, const reader *in);
+int text_writer_open(writer *w, const char *name, int fd, const reader *in);
+int raw_writer_open(writer *w, const char *name, int fd, raw_type t, const reader *in);
+
+/* ---- the output file: temporary beside the target, renamed on success */
+
+typedef struct outfile {
+    const char *target;    /* the path the user gave, "-" for stdout    */
+    int fd;
+    int seekable;
+    int slot;              /* which temporary-file slot it holds        */
+} outfile;
+
+/* Open the output. Refuses the input as output. 0 or -1 after a message. */
+int outfile_open(outfile *o, const char *target, const char *input);
+/* Rename the temporary onto the target. 0 or -1 after a message. */
+int outfile_commit(outfile *o);
+/* Remove the temporary; the target stays as it was. */
+void outfile_discard(outfile *o);
+
+/* ---- reports -------------------------------------------------------- */
+
+int report_regions(FILE *f, const rp_map *map, rp_mode mode);
+int report_map(const char *path, const rp_map *map, long long frames);
+
+/* ---- progress ------------------------------------------------------- */
+
+void progress_start(int force, int quiet, long long total_frames);
+void progress_update(long long frames_done);
+void progress_end(void);
+
+#endif

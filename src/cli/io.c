@@ -1,0 +1,59 @@
+/*
+ * io.c - choose the reader for an input and the writer for an output.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include <string.h>
+
+#include <sndfile.h>
+
+#include "cli.h"
+
+int reader_open(reader *r, const char *path, const read_opts *o)
+{
+    fmt_spec spec;
+    int is_stdin = strcmp(path, "-") == 0;
+    memset(r, 0, sizeof *r);
+    r->name = is_stdin ? "stdin" : path;
+    if (o->raw)
+        return raw_reader_open(r, path, is_stdin ? 0 : -1, o);
+    if (is_stdin)
+        return sndfile_reader_open(r, path, 0);
+    fmt_from_name(path, &spec);
+    if (spec.kind == FMT_TEXT)
+        return text_reader_open(r, path, o);
+    if (spec.kind == FMT_RAW) {
+        cli_error("%s: raw input needs --raw %s with --rate and --channels", path,
+                  spec.raw == RAW_F32 ? "f32" : spec.raw == RAW_F64 ? "f64" : "s16");
+        return -1;
+    }
+    if (spec.kind == FMT_BVH) {
+        cli_error("%s: BVH is not available yet (it comes with the motion-capture issue); "
+                  "export the channels as CSV or WAV", path);
+        return -1;
+    }
+    /* libsndfile recognizes formats by their content */
+    return sndfile_reader_open(r, path, -1);
+}
+
+int writer_open(writer *w, const char *name, int fd, int seekable, const fmt_spec *spec,
+                const reader *in)
+{
+    memset(w, 0, sizeof *w);
+    w->name = name;
+    switch (spec->kind) {
+    case FMT_TEXT:
+        return text_writer_open(w, name, fd, in);
+    case FMT_RAW:
+        return raw_writer_open(w, name, fd, spec->raw, in);
+    case FMT_SNDFILE:
+        if (!seekable && spec->sf_major == SF_FORMAT_WAV)
+            return wavpipe_writer_open(w, name, fd, in);
+        return sndfile_writer_open(w, name, fd, spec->sf_major, in);
+    case FMT_BVH:
+        cli_error("%s: BVH is not available yet", name);
+        return -1;
+    default:
+        cli_error("%s: unknown output format", name);
+        return -1;
+    }
+}

@@ -1,0 +1,519 @@
+/*
+ * main.c - the `reparam` command: options, then one pass
+ * reader -> stream -> writer. Exit 0 when done, 1 for a failure while
+ * running (bad data, I/O), 2 for a usage error.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include <sndfile.h>
+
+#include "cli.h"
+
+#define EXIT_RUN 1
+#define EXIT_USAGE 2
+#define MAX_BLOCK (1 << 20)
+
+int cli_quiet;
+
+void cli_error(const char *fmt, ...)
+{
+    va_list ap;
+    fputs("reparam: ", stderr);
+    va_start(ap, fmt);
+    vfprintf(stderr, fmt, ap);
+    va_end(ap);
+    fputc('\n', stderr);
+}
+
+void cli_note(const char *fmt, ...)
+{
+    va_list ap;
+    if (cli_quiet)
+        return;
+    fputs("reparam: ", stderr);
+    va_start(ap, fmt);
+    vfprintf(stderr, fmt, ap);
+    va_end(ap);
+    fputc('\n', stderr);
+}
+
+static const char *usage_text =
+    "usage: reparam [options] -v VELOCITY INPUT OUTPUT\n"
+    "       reparam --regions -v VELOCITY INPUT\n"
+    "       reparam --map FILE -v VELOCITY INPUT [OUTPUT]\n";
+
+static const char *help_text =
+    "Retime a sampled signal by a velocity curve: v > 1 plays faster (fewer\n"
+    "frames), v < 1 is slow motion; the sample rate stays the same.\n"
+    "\n"
+    "  -v, --velocity FILE|NUMBER  velocity breakpoints (\"TIME VELOCITY\" lines), or\n"
+    "                              one constant velocity such as 0.5\n"
+    "  -m, --mode source|paper     curve over the source timeline (default), or the\n"
+    "                              paper's per-region rule\n"
+    "  -q, --quality linear|cubic  kernel: tent (the paper's) or Keys cubic (default)\n"
+    "      --curve linear          velocity linear between breakpoints (default)\n"
+    "      --length FRAMES         scale the map to this many output frames\n"
+    "      --duration SECONDS      scale the map to this duration\n"
+    "      --keep-ends             output's last frame on the input's last (poses)\n"
+    "      --block-size FRAMES     processing block, 1 to 1048576 (same bytes for any)\n"
+    "  -t, --type TYPE             output format when the name does not say: wav,\n"
+    "                              flac, aiff, au, caf, ogg, ..., csv, tsv, txt,\n"
+    "                              f32, f64, s16\n"
+    "      --raw f32|f64|s16       the input is headerless samples (with --rate and\n"
+    "                              --channels), native byte order\n"
+    "      --rate HZ               sample rate of raw or text input\n"
+    "      --channels N            channel count of raw input\n"
+    "      --time-column N|NAME    text: this column is time; it is regenerated and\n"
+    "                              gives the rate when --rate is absent\n"
+    "      --regions               print the region table for INPUT, write nothing\n"
+    "      --map FILE              also write the map: k,position,step per output frame\n"
+    "      --progress              show a progress bar even when stderr is no terminal\n"
+    "      --quiet                 no progress bar and no notes\n"
+    "  -h, --help                  this help\n"
+    "      --version               versions of reparam, libreparam and libsndfile\n"
+    "\n"
+    "INPUT and OUTPUT may be '-' for stdin and stdout (WAV streams to a pipe).\n"
+    "Formats: everything libsndfile reads and writes, by extension or content;\n"
+    ".csv .tsv .txt columns; raw with --raw. Output keeps the input's rate,\n"
+    "channels and sample format.\n"
+    "\n"
+    "Velocity file: one breakpoint a line, TIME VELOCITY, blanks or one comma\n"
+    "between; TIME in s (default), ms, f (frames) or % of the input; '#' comments;\n"
+    "two equal times make a step. Velocity in [1e-6, 1e6].\n"
+    "\n"
+    "Example:\n"
+    "  reparam -v examples/fig3.vel walk.csv walk-retimed.csv\n"
+    "  sox in.wav -t wav - | reparam -v 0.5 - - | sox -t wav - slow.flac\n"
+    "\n"
+    "Not available yet: --mode output, --curve smooth, -q sinc|sinc-best,\n"
+    "--unwrap, --rotations, --plugin, --list-plugins, BVH files.\n";
+
+typedef struct options {
+    const char *velocity, *input, *output, *type, *map_file;
+    rp_mode mode;
+    rp_kernel kernel;
+    long long length;
+    double duration;
+    int keep_ends, regions, progress;
+    long block;
+    read_opts ro;
+} options;
+
+static int usage_error(const char *fmt, ...)
+{
+    va_list ap;
+    fputs("reparam: ", stderr);
+    va_start(ap, fmt);
+    vfprintf(stderr, fmt, ap);
+    va_end(ap);
+    fprintf(stderr, "\n%sTry 'reparam --help'.\n", usage_text);
+    return EXIT_USAGE;
+}
+
+static int parse_whole(const char *s, long long lo, long long hi, long long *v)
+{
+    char *end;
+    errno = 0;
+    *v = strtoll(s, &end, 10);
+    return *s && !*end && errno == 0 && *v >= lo && *v <= hi;
+}
+
+static int parse_real(const char *s, double *v)
+{
+    char *end;
+    errno = 0;
+    *v = strtod(s, &end);
+    return *s && !*end && errno == 0 && isfinite(*v);
+}
+
+/* Options that belong to later issues. */
+static const char *later[] = { "--unwrap", "--rotations", "--plugin", "--list-plugins", NULL };
+
+/* Parse argv into o. 0, or an exit status (help and version: -1 for 0). */
+static int parse(int argc, char **argv, options *o)
+{
+    int i, npos = 0;
+    const char *pos[3] = { NULL, NULL, NULL };
+    memset(o, 0, sizeof *o);
+    o->mode = RP_MODE_SOURCE;
+    o->kernel = RP_KERNEL_CUBIC;
+    o->length = -1;
+    o->duration = -1;
+    o->block = 4096;
+    for (i = 1; i < argc; i++) {
+        const char *a = argv[i], *val = NULL, *eq;
+        char name[64];
+        int k, takes;
+        if (strcmp(a, "-") == 0 || a[0] != '-') {
+            if (npos == 3)
+                return usage_error("too many arguments: '%s'", a);
+            pos[npos++] = a;
+            continue;
+        }
+        if (strcmp(a, "--") == 0) {
+            for (i++; i < argc; i++) {
+                if (npos == 3)
+                    return usage_error("too many arguments: '%s'", argv[i]);
+                pos[npos++] = argv[i];
+            }
+            break;
+        }
+        /* --name=value and short aliases */
+        eq = a[1] == '-' ? strchr(a, '=') : NULL;
+        if (eq && (size_t)(eq - a) < sizeof name) {
+            memcpy(name, a, (size_t)(eq - a));
+            name[eq - a] = '\0';
+            val = eq + 1;
+        } else if (strlen(a) < sizeof name) {
+            strcpy(name, a);
+        } else {
+            return usage_error("unknown option '%.40s...'", a);
+        }
+        if (!strcmp(name, "-v")) strcpy(name, "--velocity");
+        else if (!strcmp(name, "-m")) strcpy(name, "--mode");
+        else if (!strcmp(name, "-q")) strcpy(name, "--quality");
+        else if (!strcmp(name, "-t")) strcpy(name, "--type");
+        else if (!strcmp(name, "-h")) strcpy(name, "--help");
+        for (k = 0; later[k]; k++)
+            if (!strcmp(name, later[k]))
+                return usage_error("%s is not available yet", name);
+        takes = !strcmp(name, "--velocity") || !strcmp(name, "--mode") ||
+                !strcmp(name, "--quality") || !strcmp(name, "--type") ||
+                !strcmp(name, "--curve") || !strcmp(name, "--length") ||
+                !strcmp(name, "--duration") || !strcmp(name, "--block-size") ||
+                !strcmp(name, "--raw") || !strcmp(name, "--rate") ||
+                !strcmp(name, "--channels") || !strcmp(name, "--time-column") ||
+                !strcmp(name, "--map");
+        if (takes && !val) {
+            if (i + 1 >= argc)
+                return usage_error("%s needs a value", name);
+            val = argv[++i];
+        } else if (!takes && val) {
+            return usage_error("%s takes no value", name);
+        }
+        if (!strcmp(name, "--help")) {
+            fputs(usage_text, stdout);
+            fputs("\n", stdout);
+            fputs(help_text, stdout);
+            return -1;
+        } else if (!strcmp(name, "--version")) {
+            char sfv[128];
+            sf_command(NULL, SFC_GET_LIB_VERSION, sfv, sizeof sfv);
+            printf("reparam %s (libreparam %s, %s)\n", RP_VERSION_STRING, rp_version(), sfv);
+            return -1;
+        } else if (!strcmp(name, "--velocity")) {
+            o->velocity = val;
+        } else if (!strcmp(name, "--mode")) {
+            if (!strcmp(val, "source"))
+                o->mode = RP_MODE_SOURCE;
+            else if (!strcmp(val, "paper"))
+                o->mode = RP_MODE_PAPER;
+            else if (!strcmp(val, "output"))
+                return usage_error("--mode output is not available yet");
+            else
+                return usage_error("--mode '%s': use source or paper", val);
+        } else if (!strcmp(name, "--quality")) {
+            int rc = rp_kernel_from_name(val, &o->kernel);
+            if (rc == RP_ERR_UNSUPPORTED)
+                return usage_error("--quality %s is not available yet", val);
+            if (rc != RP_OK)
+                return usage_error("--quality '%s': use linear or cubic", val);
+        } else if (!strcmp(name, "--curve")) {
+            if (!strcmp(val, "smooth"))
+                return usage_error("--curve smooth is not available yet");
+            if (strcmp(val, "linear"))
+                return usage_error("--curve '%s': use linear", val);
+        } else if (!strcmp(name, "--length")) {
+            if (!parse_whole(val, 0, (1LL << 50), &o->length))
+                return usage_error("--length '%s' is not a whole number of frames", val);
+        } else if (!strcmp(name, "--duration")) {
+            if (!parse_real(val, &o->duration) || o->duration < 0)
+                return usage_error("--duration '%s' is not a number of seconds >= 0", val);
+        } else if (!strcmp(name, "--keep-ends")) {
+            o->keep_ends = 1;
+        } else if (!strcmp(name, "--block-size")) {
+            long long b;
+            if (!parse_whole(val, 1, MAX_BLOCK, &b))
+                return usage_error("--block-size '%s' is not a whole number from 1 to %d",
+                                   val, MAX_BLOCK);
+            o->block = (long)b;
+        } else if (!strcmp(name, "--type")) {
+            fmt_spec s;
+            if (fmt_from_type(val, &s) < 0)
+                return usage_error("--type '%s': not a format reparam knows", val);
+            o->type = val;
+        } else if (!strcmp(name, "--raw")) {
+            fmt_spec s;
+            if (fmt_from_type(val, &s) < 0 || s.kind != FMT_RAW)
+                return usage_error("--raw '%s': use f32, f64 or s16", val);
+            o->ro.raw = s.raw;
+        } else if (!strcmp(name, "--rate")) {
+            if (!parse_real(val, &o->ro.rate) || o->ro.rate <= 0)
+                return usage_error("--rate '%s' is not a positive number of Hz", val);
+        } else if (!strcmp(name, "--channels")) {
+            long long c;
+            if (!parse_whole(val, 1, CLI_MAX_CHANNELS, &c))
+                return usage_error("--channels '%s' is not a whole number from 1 to %d", val,
+                                   CLI_MAX_CHANNELS);
+            o->ro.channels = (int)c;
+        } else if (!strcmp(name, "--time-column")) {
+            o->ro.time_column = val;
+        } else if (!strcmp(name, "--regions")) {
+            o->regions = 1;
+        } else if (!strcmp(name, "--map")) {
+            o->map_file = val;
+        } else if (!strcmp(name, "--progress")) {
+            o->progress = 1;
+        } else if (!strcmp(name, "--quiet")) {
+            cli_quiet = 1;
+        } else {
+            return usage_error("unknown option '%s'", a);
+        }
+    }
+    if (!o->velocity)
+        return usage_error("no velocity: give -v FILE or -v NUMBER");
+    o->input = pos[0];
+    o->output = pos[1];
+    if (!o->input)
+        return usage_error("no INPUT");
+    if (npos > 2)
+        return usage_error("too many arguments: '%s'", pos[2]);
+    if (o->regions && o->output)
+        return usage_error("--regions writes nothing: give INPUT only");
+    if (!o->regions && !o->output && !o->map_file)
+        return usage_error("no OUTPUT");
+    if (o->length >= 0 && o->duration >= 0)
+        return usage_error("--length and --duration both give the length: choose one");
+    if (o->ro.channels && !o->ro.raw)
+        return usage_error("--channels is for raw input (--raw)");
+    if (o->ro.raw && (o->ro.rate <= 0 || o->ro.channels <= 0))
+        return usage_error("--raw needs --rate and --channels");
+    return 0;
+}
+
+/* A velocity argument that is not a file but a number is a constant. */
+static int load_velocity(rp_map *map, const char *v)
+{
+    struct stat sb;
+    double x;
+    int rc;
+    if (stat(v, &sb) != 0 && parse_real(v, &x)) {
+        char text[64];
+        snprintf(text, sizeof text, "0f %.17g\n", x);
+        rc = rp_map_load_string(map, text, "-v");
+    } else {
+        rc = rp_map_load_file(map, v);
+    }
+    if (rc != RP_OK) {
+        const char *hint = rc == RP_ERR_NEEDS_RATE    ? " (give --rate or --time-column)"
+                           : rc == RP_ERR_NEEDS_LENGTH ? " (a pipe has no length: give a file)"
+                                                      : "";
+        cli_error("%s%s", rp_map_error(map), hint);
+        return -1;
+    }
+    return 0;
+}
+
+static rp_map *make_map(const options *o, const reader *in)
+{
+    rp_map_config cfg;
+    rp_map *map;
+    int err;
+    rp_map_config_init(&cfg);
+    cfg.mode = o->mode;
+    cfg.rate = in->rate;
+    cfg.frames = in->frames;
+    if (o->duration >= 0) {
+        if (in->rate <= 0) {
+            cli_error("%s: --duration needs the sample rate (give --rate)", in->name);
+            return NULL;
+        }
+        cfg.rescale = RP_RESCALE_LENGTH;
+        cfg.length = llround(o->duration * in->rate);
+    }
+    if (o->length >= 0) {
+        cfg.rescale = RP_RESCALE_LENGTH;
+        cfg.length = o->length;
+    }
+    if (o->keep_ends) {
+        cfg.rescale = RP_RESCALE_KEEP_ENDS;
+        if (o->length < 0 && o->duration < 0)
+            cfg.length = 0;
+    }
+    if (cfg.rescale != RP_RESCALE_NONE && cfg.frames < 0) {
+        cli_error("%s: %s needs the input length, and a pipe has none: give a file", in->name,
+                  o->keep_ends ? "--keep-ends" : o->length >= 0 ? "--length" : "--duration");
+        return NULL;
+    }
+    map = rp_map_new(&cfg, &err);
+    if (!map) {
+        cli_error("%s: %s", in->name, rp_strerror(err));
+        return NULL;
+    }
+    if (load_velocity(map, o->velocity) < 0) {
+        rp_map_free(map);
+        return NULL;
+    }
+    return map;
+}
+
+/* The output format: -t, else the name's extension, else (stdout) the
+ * input's kind. */
+static int output_format(const options *o, const reader *in, fmt_spec *spec)
+{
+    if (o->type)
+        return fmt_from_type(o->type, spec);
+    if (strcmp(o->output, "-") != 0)
+        return fmt_from_name(o->output, spec);
+    *spec = in->fmt;
+    return spec->kind == FMT_NONE ? -1 : 0;
+}
+
+/* The pass: read blocks, retime, write. 0 or -1 after a message. */
+static int run(const options *o, reader *in, const rp_map *map, writer *w,
+               long long *frames_in)
+{
+    size_t fsz = in->use_double ? sizeof(double) : sizeof(float);
+    size_t frame = fsz * (size_t)in->channels;
+    char *ibuf = malloc((size_t)o->block * frame), *obuf = malloc((size_t)o->block * frame);
+    rp_stream *st = NULL;
+    long have = 0, at = 0;
+    int eof = 0, rc = RP_OK, err, result = -1;
+    long long total = 0;
+    if (!ibuf || !obuf) {
+        cli_error("out of memory");
+        goto done;
+    }
+    st = rp_stream_new(map, in->channels, o->kernel,
+                       in->use_double ? RP_SAMPLE_DOUBLE : RP_SAMPLE_FLOAT, &err);
+    if (!st) {
+        cli_error("%s: %s", in->name, rp_strerror(err));
+        goto done;
+    }
+    progress_start(o->progress, cli_quiet, in->frames);
+    while (rc != RP_END) {
+        size_t used = 0, made = 0;
+        if (at == have && !eof) {
+            have = in->read(in, ibuf, o->block);
+            if (have < 0)
+                goto done;
+            at = 0;
+            total += have;
+            eof = have < o->block;
+            /* a pipe may give short reads before its end: read again */
+            if (eof && have > 0 && in->frames < 0) {
+                eof = 0;
+            }
+            if (have == 0)
+                eof = 1;
+            progress_update(total);
+        }
+        if (in->use_double)
+            rc = rp_stream_process_double(st, (double *)ibuf + (size_t)at * (size_t)in->channels,
+                                          (size_t)(have - at), &used, (double *)obuf,
+                                          (size_t)o->block, &made, eof);
+        else
+            rc = rp_stream_process(st, (float *)ibuf + (size_t)at * (size_t)in->channels,
+                                   (size_t)(have - at), &used, (float *)obuf,
+                                   (size_t)o->block, &made, eof);
+        if (rc < 0) {
+            if (rc == RP_ERR_LENGTH)
+                cli_error("%s: the input has %s frames than its header says", in->name,
+                          eof ? "fewer" : "more");
+            else
+                cli_error("%s: %s", in->name, rp_strerror(rc));
+            goto done;
+        }
+        at += (long)used;
+        if (made > 0 && w && w->write(w, obuf, (long)made) < 0)
+            goto done;
+    }
+    *frames_in = total;
+    result = 0;
+done:
+    progress_end();
+    rp_stream_free(st);
+    free(ibuf);
+    free(obuf);
+    return result;
+}
+
+int main(int argc, char **argv)
+{
+    options o;
+    reader in;
+    rp_map *map = NULL;
+    outfile out;
+    writer w;
+    fmt_spec spec;
+    long long frames_in = 0;
+    int rc = parse(argc, argv, &o), have_out = 0;
+    if (rc)
+        return rc < 0 ? 0 : rc;
+    if (reader_open(&in, o.input, &o.ro) < 0)
+        return EXIT_RUN;
+    map = make_map(&o, &in);
+    if (!map)
+        goto fail;
+    if (o.regions) {
+        rc = report_regions(stdout, map, o.mode);
+        if (fflush(stdout) != 0 || rc < 0) {
+            cli_error("stdout: %s", strerror(errno));
+            goto fail;
+        }
+        in.close(&in);
+        rp_map_free(map);
+        return 0;
+    }
+    if (o.output) {
+        if (output_format(&o, &in, &spec) < 0) {
+            cli_error("%s: cannot tell the output format from the name: give -t TYPE",
+                      o.output);
+            goto fail;
+        }
+        if (outfile_open(&out, o.output, o.input) < 0)
+            goto fail;
+        have_out = 1;
+        if (writer_open(&w, strcmp(o.output, "-") ? o.output : "stdout", out.fd,
+                        out.seekable, &spec, &in) < 0) {
+            outfile_discard(&out);
+            goto fail;
+        }
+    }
+    if (run(&o, &in, map, have_out ? &w : NULL, &frames_in) < 0) {
+        if (have_out) {
+            w.discard(&w);
+            outfile_discard(&out);
+        }
+        goto fail;
+    }
+    if (have_out) {
+        long long clipped = w.clipped;
+        if (w.finish(&w) < 0) {
+            outfile_discard(&out);
+            goto fail;
+        }
+        if (outfile_commit(&out) < 0)
+            goto fail;
+        if (clipped > 0)
+            cli_note("%s: %lld samples clipped to the format's range",
+                     strcmp(o.output, "-") ? o.output : "stdout", clipped);
+    }
+    if (o.map_file && report_map(o.map_file, map, frames_in) < 0)
+        goto fail;
+    in.close(&in);
+    rp_map_free(map);
+    return 0;
+fail:
+    if (in.close)
+        in.close(&in);
+    rp_map_free(map);
+    return EXIT_RUN;
+}

@@ -1,0 +1,157 @@
+/*
+ * outfile.c - safe output. The result goes to a temporary file beside the
+ * target and is renamed onto it only when everything has been written, so
+ * a failed or interrupted run leaves no partial output and an existing file
+ * as it was. SIGINT, SIGTERM and SIGHUP remove the temporary file before
+ * the program dies of the signal. Devices and pipes (stdout, /dev/null,
+ * /dev/full) are written directly: there is nothing to rename.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include <errno.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "cli.h"
+
+/* The temporary files of this process (the output and the --map file),
+ * for the signal handler. */
+#define SLOTS 2
+static char temp_path[SLOTS][4096];
+static volatile sig_atomic_t have_temp[SLOTS];
+
+static void on_signal(int sig)
+{
+    int i;
+    for (i = 0; i < SLOTS; i++)
+        if (have_temp[i])
+            unlink(temp_path[i]);
+    signal(sig, SIG_DFL);
+    raise(sig);
+}
+
+static void catch_signals(void)
+{
+    static const int sigs[] = { SIGINT, SIGTERM, SIGHUP };
+    struct sigaction sa;
+    size_t i;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    for (i = 0; i < sizeof sigs / sizeof sigs[0]; i++)
+        sigaction(sigs[i], &sa, NULL);
+}
+
+static int is_seekable(int fd)
+{
+    struct stat sb;
+    return fstat(fd, &sb) == 0 && S_ISREG(sb.st_mode) && lseek(fd, 0, SEEK_CUR) >= 0;
+}
+
+int outfile_open(outfile *o, const char *target, const char *input)
+{
+    struct stat st, si;
+    const char *slash;
+    size_t dirlen;
+    mode_t mode = 0666, mask;
+    o->target = target;
+    o->fd = -1;
+    for (o->slot = 0; o->slot < SLOTS && have_temp[o->slot];
+         o->slot++)
+        ;
+    if (o->slot == SLOTS) {
+        cli_error("%s: too many output files", target);
+        return -1;
+    }
+    if (strcmp(target, "-") == 0) {
+        o->fd = STDOUT_FILENO;
+        o->seekable = is_seekable(o->fd);
+        return 0;
+    }
+    if (stat(target, &st) == 0) {
+        if (input && strcmp(input, "-") != 0 && stat(input, &si) == 0 &&
+            st.st_dev == si.st_dev && st.st_ino == si.st_ino) {
+            cli_error("%s: the output is the input; write to another file", target);
+            return -1;
+        }
+        if (!S_ISREG(st.st_mode)) {
+            o->fd = open(target, O_WRONLY);
+            if (o->fd < 0) {
+                cli_error("%s: %s", target, strerror(errno));
+                return -1;
+            }
+            o->seekable = is_seekable(o->fd);
+            return 0;
+        }
+        mode = st.st_mode & 07777;
+    } else {
+        mask = umask(0);
+        umask(mask);
+        mode = 0666 & ~mask;
+    }
+    slash = strrchr(target, '/');
+    dirlen = slash ? (size_t)(slash - target) + 1 : 0;
+    if (strlen(target) + 24 > sizeof temp_path[0]) {
+        cli_error("%s: the path is too long", target);
+        return -1;
+    }
+    memcpy(temp_path[o->slot], target, dirlen);
+    snprintf(temp_path[o->slot] + dirlen, sizeof temp_path[0] - dirlen, ".%s.reparam-XXXXXX",
+             target + dirlen);
+    catch_signals();
+    o->fd = mkstemp(temp_path[o->slot]);
+    if (o->fd < 0) {
+        cli_error("%s: cannot create a file beside it: %s", target, strerror(errno));
+        temp_path[o->slot][0] = '\0';
+        return -1;
+    }
+    have_temp[o->slot] = 1;
+    fchmod(o->fd, mode);
+    o->seekable = 1;
+    return 0;
+}
+
+int outfile_commit(outfile *o)
+{
+    int rc = 0;
+    if (o->fd < 0)
+        return 0;
+    if (o->fd == STDOUT_FILENO) {
+        o->fd = -1;
+        return 0;
+    }
+    if (have_temp[o->slot] && fsync(o->fd) != 0) {
+        cli_error("%s: %s", o->target, strerror(errno));
+        rc = -1;
+    }
+    if (close(o->fd) != 0 && rc == 0) {
+        cli_error("%s: %s", o->target, strerror(errno));
+        rc = -1;
+    }
+    o->fd = -1;
+    if (have_temp[o->slot]) {
+        if (rc == 0 && rename(temp_path[o->slot], o->target) != 0) {
+            cli_error("%s: %s", o->target, strerror(errno));
+            rc = -1;
+        }
+        if (rc != 0)
+            unlink(temp_path[o->slot]);
+        have_temp[o->slot] = 0;
+    }
+    return rc;
+}
+
+void outfile_discard(outfile *o)
+{
+    if (o->fd >= 0 && o->fd != STDOUT_FILENO)
+        close(o->fd);
+    o->fd = -1;
+    if (o->slot < SLOTS && have_temp[o->slot]) {
+        unlink(temp_path[o->slot]);
+        have_temp[o->slot] = 0;
+    }
+}

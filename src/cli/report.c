@@ -1,0 +1,75 @@
+/*
+ * report.c - the region table (--regions) and the time map (--map).
+ */
+#define _POSIX_C_SOURCE 200809L
+#include <errno.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "cli.h"
+
+int report_regions(FILE *f, const rp_map *map, rp_mode mode)
+{
+    size_t i, n = rp_map_region_count(map);
+    rp_region r, t;
+    memset(&t, 0, sizeof t);
+    fprintf(f, "# %-6s %12s %12s %10s %12s %12s %10s %12s %12s\n", "region", "start", "end",
+            "n_in", "delta_c", "delta_n", "delta_r",
+            mode == RP_MODE_PAPER ? "n_out" : "n_out", "n_out_paper");
+    for (i = 0; i < n; i++) {
+        if (rp_map_region(map, i, &r) != RP_OK)
+            return -1;
+        fprintf(f, "  %-6zu %12.3f %12.3f %10lld %12.4f %12.4f %10.6f %12.4f %12.4f\n", i + 1,
+                r.start, r.end, r.frames_in, r.delta_c, r.delta_n, r.delta_r, r.out_frames,
+                r.out_paper);
+        if (i == 0)
+            t.start = r.start;
+        t.end = r.end;
+        t.frames_in += r.frames_in;
+        t.delta_c += r.delta_c;
+        t.delta_n += r.delta_n;
+        t.out_frames += r.out_frames;
+        t.out_paper += r.out_paper;
+    }
+    fprintf(f, "  %-6s %12.3f %12.3f %10lld %12.4f %12.4f %10.6f %12.4f %12.4f\n", "total",
+            t.start, t.end, t.frames_in, t.delta_c, t.delta_n,
+            t.delta_n > 0 ? t.delta_c / t.delta_n : 0.0, t.out_frames, t.out_paper);
+    return ferror(f) ? -1 : 0;
+}
+
+int report_map(const char *path, const rp_map *map, long long frames)
+{
+    outfile o;
+    FILE *f;
+    long long M = rp_map_output_length(map, frames), k;
+    double p[256], h[256];
+    int rc = 0;
+    if (outfile_open(&o, path, NULL) < 0)
+        return -1;
+    f = fdopen(dup(o.fd), "w");
+    if (!f) {
+        cli_error("%s: %s", path, strerror(errno));
+        outfile_discard(&o);
+        return -1;
+    }
+    fprintf(f, "k,position,step\n");
+    for (k = 0; k < M; k += 256) {
+        size_t i, n = M - k < 256 ? (size_t)(M - k) : 256;
+        rp_map_positions(map, k, n, p, h);
+        for (i = 0; i < n; i++)
+            fprintf(f, "%lld,%.17g,%.17g\n", k + (long long)i, p[i], h[i]);
+    }
+    if (fflush(f) != 0 || ferror(f)) {
+        cli_error("%s: %s", path, strerror(errno));
+        rc = -1;
+    }
+    if (fclose(f) != 0 && rc == 0) {
+        cli_error("%s: %s", path, strerror(errno));
+        rc = -1;
+    }
+    if (rc < 0) {
+        outfile_discard(&o);
+        return -1;
+    }
+    return outfile_commit(&o);
+}

@@ -1,0 +1,83 @@
+/*
+ * sample.c - see sample.h.
+ */
+#include <math.h>
+
+#include <sndfile.h>
+
+#include "sample.h"
+
+int sample_int_bits(int f)
+{
+    switch (f & SF_FORMAT_SUBMASK) {
+    case SF_FORMAT_PCM_S8:
+    case SF_FORMAT_PCM_U8:
+        return 8;
+    case SF_FORMAT_PCM_16:
+        return 16;
+    case SF_FORMAT_PCM_24:
+        return 24;
+    case SF_FORMAT_PCM_32:
+        return 32;
+    default:
+        return 0;
+    }
+}
+
+int sample_wants_double(int f)
+{
+    int sub = f & SF_FORMAT_SUBMASK;
+    return sub == SF_FORMAT_DOUBLE || sub == SF_FORMAT_PCM_32;
+}
+
+void sample_conv_init(sample_conv *c, const reader *in, int out_format)
+{
+    double in_full = in->int_bits ? ldexp(1.0, in->int_bits - 1) : 1.0, out_full;
+    c->in_double = in->use_double;
+    c->in_size = in->use_double ? sizeof(double) : sizeof(float);
+    c->channels = in->channels;
+    if (!out_format) {
+        c->out_double = in->use_double;
+        c->out_int_bits = 0;
+        c->factor = 1.0;
+        return;
+    }
+    c->out_int_bits = sample_int_bits(out_format);
+    c->out_double = in->use_double || sample_wants_double(out_format);
+    out_full = c->out_int_bits ? ldexp(1.0, c->out_int_bits - 1) : 1.0;
+    c->factor = out_full / in_full;
+}
+
+const void *sample_convert(const sample_conv *c, const void *buf, long n, void *tmp,
+                           long long *clipped)
+{
+    size_t i, count = (size_t)n * (size_t)c->channels;
+    double hi, lo;
+    long long clip = 0;
+    if (c->factor == 1.0 && !c->out_int_bits && c->out_double == c->in_double)
+        return buf;
+    hi = c->out_int_bits ? ldexp(1.0, c->out_int_bits - 1) - 1.0 : INFINITY;
+    lo = c->out_int_bits ? -ldexp(1.0, c->out_int_bits - 1) : -INFINITY;
+    for (i = 0; i < count; i++) {
+        double x = c->in_double ? ((const double *)buf)[i] : ((const float *)buf)[i];
+        x *= c->factor;
+        if (c->out_int_bits) {
+            /* round here: libsndfile's own rounding of unnormalized
+             * values differs between subtypes */
+            x = nearbyint(x);
+            if (x > hi) {
+                x = hi;
+                clip++;
+            } else if (x < lo) {
+                x = lo;
+                clip++;
+            }
+        }
+        if (c->out_double)
+            ((double *)tmp)[i] = x;
+        else
+            ((float *)tmp)[i] = (float)x;
+    }
+    *clipped += clip;
+    return tmp;
+}

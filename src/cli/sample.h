@@ -1,0 +1,37 @@
+/*
+ * sample.h - sample scales and conversions between a reader and a
+ * writer: integer PCM travels as its integer values, floats as they are;
+ * the writer rescales to its own depth and clips, counting what it clips.
+ */
+#ifndef RP_CLI_SAMPLE_H
+#define RP_CLI_SAMPLE_H
+
+#include <stddef.h>
+
+#include "cli.h"
+
+/* 8, 16, 24 or 32 for integer PCM subtypes of libsndfile, else 0. */
+int sample_int_bits(int sf_format);
+/* Whether float would lose precision: double and 32-bit PCM. */
+int sample_wants_double(int sf_format);
+
+typedef struct sample_conv {
+    int in_double;
+    size_t in_size;       /* bytes of one input sample                  */
+    int channels;
+    int out_double;
+    int out_int_bits;     /* clip to this integer range, 0 for none     */
+    double factor;        /* output value per input value               */
+} sample_conv;
+
+/* For a writer of libsndfile format `out_format` (0: the same scale and
+ * type as the reader, no clipping). */
+void sample_conv_init(sample_conv *c, const reader *in, int out_format);
+
+/* Convert n frames of buf for the writer: returns buf itself when nothing
+ * changes, else tmp (which holds n frames of doubles). Adds the samples
+ * clipped to *clipped. */
+const void *sample_convert(const sample_conv *c, const void *buf, long n, void *tmp,
+                           long long *clipped);
+
+#endif

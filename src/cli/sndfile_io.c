@@ -1,0 +1,228 @@
+/*
+ * sndfile_io.c - audio files through libsndfile: the reader (files and
+ * stdin) and the writer for seekable outputs.
+ *
+ * Integer PCM is read and written without libsndfile's normalization, as
+ * the integer values themselves (12345.0), because libsndfile normalizes
+ * reads by 1/0x8000 and writes by 0x7FFF: a 16-bit file would not come
+ * back bit for bit at v = 1. The writer rescales between bit depths and
+ * clips to the integer range itself, so that it can count what it clips.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <sndfile.h>
+
+#include "cli.h"
+#include "sample.h"
+
+typedef struct sf_reader {
+    SNDFILE *sf;
+} sf_reader;
+
+static long sf_read(reader *r, void *buf, long n)
+{
+    sf_reader *s = r->impl;
+    sf_count_t got = r->use_double ? sf_readf_double(s->sf, buf, n)
+                                   : sf_readf_float(s->sf, buf, n);
+    if (got < n && sf_error(s->sf) != SF_ERR_NO_ERROR) {
+        cli_error("%s: %s", r->name, sf_strerror(s->sf));
+        return -1;
+    }
+    return (long)got;
+}
+
+static void sf_rclose(reader *r)
+{
+    sf_reader *s = r->impl;
+    if (s) {
+        sf_close(s->sf);
+        free(s);
+    }
+    r->impl = NULL;
+}
+
+int sndfile_reader_open(reader *r, const char *path, int fd)
+{
+    SF_INFO info;
+    sf_reader *s;
+    memset(&info, 0, sizeof info);
+    s = calloc(1, sizeof *s);
+    if (!s) {
+        cli_error("out of memory");
+        return -1;
+    }
+    s->sf = fd >= 0 ? sf_open_fd(fd, SFM_READ, &info, 0) : sf_open(path, SFM_READ, &info);
+    if (!s->sf) {
+        /* libsndfile says "System error : ..." for a file it cannot open */
+        FILE *f = fd < 0 ? fopen(path, "rb") : NULL;
+        if (fd < 0 && !f)
+            cli_error("%s: %s", r->name, strerror(errno));
+        else
+            cli_error("%s: %s", r->name, sf_strerror(NULL));
+        if (f)
+            fclose(f);
+        free(s);
+        return -1;
+    }
+    if (info.channels < 1 || info.channels > CLI_MAX_CHANNELS) {
+        cli_error("%s: %d channels (reparam takes 1 to %d)", r->name, info.channels,
+                  CLI_MAX_CHANNELS);
+        sf_close(s->sf);
+        free(s);
+        return -1;
+    }
+    r->channels = info.channels;
+    r->rate = info.samplerate;
+    r->frames = fd >= 0 ? -1 : (long long)info.frames;
+    r->sf_format = info.format;
+    r->fmt.kind = FMT_SNDFILE;
+    r->fmt.sf_major = info.format & SF_FORMAT_TYPEMASK;
+    r->int_bits = sample_int_bits(info.format);
+    r->use_double = sample_wants_double(info.format);
+    if (r->int_bits) {
+        sf_command(s->sf, SFC_SET_NORM_FLOAT, NULL, SF_FALSE);
+        sf_command(s->sf, SFC_SET_NORM_DOUBLE, NULL, SF_FALSE);
+    }
+    r->read = sf_read;
+    r->close = sf_rclose;
+    r->impl = s;
+    return 0;
+}
+
+/* ---- writer --------------------------------------------------------- */
+
+typedef struct sf_writer {
+    SNDFILE *sf;
+    sample_conv conv;
+    int channels;
+    void *tmp;          /* a converted block */
+    long tmp_frames;
+} sf_writer;
+
+static int sf_write(writer *w, const void *buf, long n)
+{
+    sf_writer *s = w->impl;
+    sf_count_t put;
+    while (n > 0) {
+        long m = n < s->tmp_frames ? n : s->tmp_frames;
+        const void *src = sample_convert(&s->conv, buf, m, s->tmp, &w->clipped);
+        put = s->conv.out_double ? sf_writef_double(s->sf, src, m)
+                                 : sf_writef_float(s->sf, src, m);
+        if (put != m) {
+            cli_error("%s: %s", w->name, sf_strerror(s->sf));
+            return -1;
+        }
+        buf = (const char *)buf + (size_t)m * (size_t)s->channels * s->conv.in_size;
+        n -= m;
+    }
+    return 0;
+}
+
+static void sf_wfree(writer *w)
+{
+    sf_writer *s = w->impl;
+    if (s) {
+        if (s->sf)
+            sf_close(s->sf);
+        free(s->tmp);
+        free(s);
+    }
+    w->impl = NULL;
+}
+
+static int sf_finish(writer *w)
+{
+    sf_writer *s = w->impl;
+    int rc = 0;
+    sf_write_sync(s->sf);
+    if (sf_close(s->sf) != 0) {
+        cli_error("%s: %s", w->name, sf_strerror(NULL));
+        rc = -1;
+    }
+    s->sf = NULL;
+    sf_wfree(w);
+    return rc;
+}
+
+/* The subtype for `major`: the input's if the major takes it, else the
+ * nearest one it does take. */
+static int pick_subtype(int major, const reader *in, int channels, int rate)
+{
+    static const int prefer_float[] = { SF_FORMAT_FLOAT, SF_FORMAT_PCM_24, SF_FORMAT_PCM_16,
+                                        SF_FORMAT_VORBIS, SF_FORMAT_OPUS, 0 };
+    static const int prefer_int[] = { SF_FORMAT_PCM_16, SF_FORMAT_PCM_24, SF_FORMAT_FLOAT,
+                                      SF_FORMAT_VORBIS, SF_FORMAT_OPUS, 0 };
+    SF_INFO t;
+    const int *pref;
+    int i, sub = in->fmt.kind == FMT_SNDFILE ? (in->sf_format & SF_FORMAT_SUBMASK) : 0;
+    memset(&t, 0, sizeof t);
+    t.channels = channels;
+    t.samplerate = rate;
+    if (sub) {
+        t.format = major | sub;
+        if (sf_format_check(&t))
+            return t.format;
+    } else if (in->use_double) {
+        t.format = major | SF_FORMAT_DOUBLE;
+        if (sf_format_check(&t))
+            return t.format;
+    }
+    pref = in->int_bits && in->int_bits <= 16 ? prefer_int : prefer_float;
+    for (i = 0; pref[i]; i++) {
+        t.format = major | pref[i];
+        if (sf_format_check(&t))
+            return t.format;
+    }
+    return 0;
+}
+
+int sndfile_writer_open(writer *w, const char *name, int fd, int major, const reader *in)
+{
+    SF_INFO info;
+    sf_writer *s;
+    int rate = (int)lround(in->rate > 0 ? in->rate : 0);
+    memset(&info, 0, sizeof info);
+    if (rate <= 0) {
+        cli_error("%s: audio output needs a sample rate: give --rate", name);
+        return -1;
+    }
+    info.channels = in->channels;
+    info.samplerate = rate;
+    info.format = pick_subtype(major, in, in->channels, rate);
+    if (!info.format) {
+        cli_error("%s: this format cannot hold %d channels at %d Hz", name, in->channels,
+                  rate);
+        return -1;
+    }
+    s = calloc(1, sizeof *s);
+    if (!s) {
+        cli_error("out of memory");
+        return -1;
+    }
+    s->channels = in->channels;
+    sample_conv_init(&s->conv, in, info.format);
+    s->tmp_frames = 4096;
+    s->tmp = malloc((size_t)s->tmp_frames * (size_t)in->channels * sizeof(double));
+    s->sf = s->tmp ? sf_open_fd(fd, SFM_WRITE, &info, 0) : NULL;
+    if (!s->sf) {
+        cli_error("%s: %s", name, s->tmp ? sf_strerror(NULL) : "out of memory");
+        free(s->tmp);
+        free(s);
+        return -1;
+    }
+    if (s->conv.out_int_bits) {
+        sf_command(s->sf, SFC_SET_NORM_FLOAT, NULL, SF_FALSE);
+        sf_command(s->sf, SFC_SET_NORM_DOUBLE, NULL, SF_FALSE);
+    }
+    w->name = name;
+    w->write = sf_write;
+    w->finish = sf_finish;
+    w->discard = sf_wfree;
+    w->impl = s;
+    return 0;
+}

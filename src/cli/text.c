@@ -1,0 +1,546 @@
+/*
+ * text.c - delimited columns: .csv (comma), .tsv (tab), .txt (blanks).
+ * One frame a line; blank lines and lines starting with '#' are skipped; a
+ * first line with any non-numeric field is a header, copied to the output
+ * as it is. A time column (--time-column N|NAME) is regenerated for the
+ * output instead of resampled, and gives the rate when --rate is absent.
+ * Everything goes through the double path; each column is written back
+ * with as many decimals as it had in the input.
+ *
+ * The reader makes one pass over the file first: it counts the frames
+ * (% times and rescales need N), checks every line, and learns each
+ * column's decimals before the first output line is written. Memory stays
+ * one line, whatever the file's length.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "cli.h"
+
+#define MAX_COLS (CLI_MAX_CHANNELS + 1)
+
+typedef struct text_meta {
+    char delim;            /* ',' '\t', or ' ' for runs of blanks        */
+    char *header;          /* the header line without its end, or NULL   */
+    const char *eol;       /* "\n" or "\r\n", as the input had it        */
+    int cols;
+    int time_col;          /* 0-based, -1 for none                       */
+    int decimals[MAX_COLS];
+    int exponent[MAX_COLS];/* the column used exponents: write %.17g      */
+    double t0, dt;         /* the time column's start and step           */
+} text_meta;
+
+typedef struct text_reader {
+    FILE *f;
+    text_meta meta;
+    char *line;
+    size_t line_cap;
+    long lineno;
+    double *row;
+} text_reader;
+
+static int dec_of(const text_reader *t)
+{
+    return t->meta.decimals[t->meta.time_col];
+}
+
+/* Split line into at most MAX_COLS fields in place. */
+static int split(char *line, char delim, char **field)
+{
+    int n = 0;
+    char *s = line;
+    if (delim == ' ') {
+        for (;;) {
+            while (*s == ' ' || *s == '\t')
+                s++;
+            if (!*s)
+                return n;
+            if (n == MAX_COLS)
+                return n + 1;
+            field[n++] = s;
+            while (*s && *s != ' ' && *s != '\t')
+                s++;
+            if (*s)
+                *s++ = '\0';
+        }
+    }
+    for (;;) {
+        char *e = strchr(s, delim);
+        if (n == MAX_COLS)
+            return n + 1;
+        field[n++] = s;
+        if (!e)
+            return n;
+        *e = '\0';
+        s = e + 1;
+    }
+}
+
+/* A number filling the whole field (blanks around allowed); its decimals
+ * and whether it has an exponent. */
+static int number(const char *s, double *v, int *decimals, int *exponent)
+{
+    char *end;
+    const char *dot;
+    while (*s == ' ' || *s == '\t')
+        s++;
+    if (!*s)
+        return 0;
+    errno = 0;
+    *v = strtod(s, &end);
+    if (end == s || !isfinite(*v))
+        return 0;
+    while (*end == ' ' || *end == '\t')
+        end++;
+    if (*end)
+        return 0;
+    *decimals = 0;
+    *exponent = strpbrk(s, "eE") != NULL;
+    dot = strchr(s, '.');
+    if (dot)
+        while (isdigit((unsigned char)dot[1 + *decimals]))
+            (*decimals)++;
+    return 1;
+}
+
+/* Read one line into t->line without its end; 0 at EOF, -1 on error.
+ * Sets *crlf when it ended in \r\n. */
+static int next_line(text_reader *t, const char *name, int *crlf)
+{
+    ssize_t n = getline(&t->line, &t->line_cap, t->f);
+    if (n < 0) {
+        if (ferror(t->f)) {
+            cli_error("%s: %s", name, strerror(errno));
+            return -1;
+        }
+        return 0;
+    }
+    t->lineno++;
+    if (memchr(t->line, '\0', (size_t)n)) {
+        cli_error("%s:%ld: a NUL byte: this is not a text file", name, t->lineno);
+        return -1;
+    }
+    *crlf = 0;
+    if (n > 0 && t->line[n - 1] == '\n') {
+        t->line[--n] = '\0';
+        if (n > 0 && t->line[n - 1] == '\r') {
+            t->line[--n] = '\0';
+            *crlf = 1;
+        }
+    }
+    return 1;
+}
+
+static int skip(const char *line)
+{
+    while (*line == ' ' || *line == '\t')
+        line++;
+    return *line == '\0' || *line == '#';
+}
+
+/* Parse a data line into row (all columns); -1 after a message. */
+static int parse_row(text_reader *t, const char *name, double *row, int learn)
+{
+    char *field[MAX_COLS + 1];
+    int n = split(t->line, t->meta.delim, field), c;
+    if (n != t->meta.cols) {
+        cli_error("%s:%ld: %d columns, expected %d as on the first line", name, t->lineno,
+                  n > MAX_COLS ? MAX_COLS + 1 : n, t->meta.cols);
+        return -1;
+    }
+    for (c = 0; c < n; c++) {
+        int dec, ex;
+        if (!number(field[c], &row[c], &dec, &ex)) {
+            cli_error("%s:%ld: column %d: \"%.40s\" is not a number", name, t->lineno, c + 1,
+                      field[c]);
+            return -1;
+        }
+        if (learn) {
+            if (dec > t->meta.decimals[c])
+                t->meta.decimals[c] = dec;
+            t->meta.exponent[c] |= ex;
+        }
+    }
+    return 0;
+}
+
+static long text_read(reader *r, void *buf, long n)
+{
+    text_reader *t = r->impl;
+    double *out = buf;
+    long got = 0;
+    int crlf;
+    while (got < n) {
+        int rc = next_line(t, r->name, &crlf), c, k;
+        if (rc < 0)
+            return -1;
+        if (rc == 0)
+            break;
+        if (skip(t->line))
+            continue;
+        if (parse_row(t, r->name, t->row, 0) < 0)
+            return -1;
+        for (c = 0, k = 0; c < t->meta.cols; c++)
+            if (c != t->meta.time_col)
+                out[(size_t)got * (size_t)r->channels + (size_t)k++] = t->row[c];
+        got++;
+    }
+    return got;
+}
+
+static void text_rclose(reader *r)
+{
+    text_reader *t = r->impl;
+    if (t) {
+        if (t->f)
+            fclose(t->f);
+        free(t->meta.header);
+        free(t->line);
+        free(t->row);
+        free(t);
+    }
+    r->impl = NULL;
+}
+
+/* The column named by --time-column: a 1-based number or a header name. */
+static int find_time_column(const char *spec, const char *header, char delim, int cols,
+                            const char *name)
+{
+    char *end, *copy, *field[MAX_COLS + 1];
+    long n = strtol(spec, &end, 10);
+    int i, k;
+    if (*spec && !*end) {
+        if (n < 1 || n > cols) {
+            cli_error("%s: --time-column %ld: the file has %d columns", name, n, cols);
+            return -2;
+        }
+        return (int)n - 1;
+    }
+    if (!header) {
+        cli_error("%s: --time-column %s: the file has no header line to name it", name, spec);
+        return -2;
+    }
+    copy = strdup(header);
+    if (!copy) {
+        cli_error("out of memory");
+        return -2;
+    }
+    k = split(copy, delim, field);
+    for (i = 0; i < k && i < MAX_COLS; i++) {
+        char *f = field[i];
+        size_t len;
+        while (*f == ' ' || *f == '"')
+            f++;
+        len = strlen(f);
+        while (len > 0 && (f[len - 1] == ' ' || f[len - 1] == '"'))
+            len--;
+        if (len == strlen(spec) && strncmp(f, spec, len) == 0) {
+            free(copy);
+            return i;
+        }
+    }
+    free(copy);
+    cli_error("%s: --time-column %s: no such column in the header", name, spec);
+    return -2;
+}
+
+int text_reader_open(reader *r, const char *path, const read_opts *o)
+{
+    text_reader *t;
+    fmt_spec spec;
+    long long frames = 0;
+    long data_start = 0, first_line = 0;
+    double t_first = 0, t_prev = 0, t_last = 0;
+    int crlf = 0, first_crlf = -1, rc;
+    if (strcmp(path, "-") == 0) {
+        cli_error("stdin: text columns are read from files only (they need two passes)");
+        return -1;
+    }
+    fmt_from_name(path, &spec);
+    t = calloc(1, sizeof *t);
+    if (!t) {
+        cli_error("out of memory");
+        return -1;
+    }
+    r->impl = t;
+    r->close = text_rclose;
+    t->meta.delim = spec.delim ? spec.delim : ',';
+    t->meta.time_col = -1;
+    t->f = fopen(path, "rb");
+    if (!t->f) {
+        cli_error("%s: %s", r->name, strerror(errno));
+        text_rclose(r);
+        return -1;
+    }
+    /* pass 1: header, columns, decimals, frames, the time column */
+    for (;;) {
+        long here = ftell(t->f);
+        rc = next_line(t, r->name, &crlf);
+        if (rc <= 0)
+            break;
+        if (first_crlf < 0)
+            first_crlf = crlf;
+        if (skip(t->line))
+            continue;
+        if (t->meta.cols == 0) {
+            /* the first line that counts: a header if any field is not a number */
+            char *copy = strdup(t->line), *field[MAX_COLS + 1];
+            int n, c, is_header = 0;
+            if (!copy) {
+                cli_error("out of memory");
+                rc = -1;
+                break;
+            }
+            n = split(copy, t->meta.delim, field);
+            for (c = 0; c < n && c < MAX_COLS; c++) {
+                double v;
+                int d, e;
+                if (!number(field[c], &v, &d, &e))
+                    is_header = 1;
+            }
+            free(copy);
+            if (n > MAX_COLS) {
+                cli_error("%s:%ld: more than %d columns", r->name, t->lineno, MAX_COLS);
+                rc = -1;
+                break;
+            }
+            t->meta.cols = n;
+            if (is_header) {
+                if (t->meta.header) {
+                    cli_error("%s:%ld: a second header line", r->name, t->lineno);
+                    rc = -1;
+                    break;
+                }
+                t->meta.header = strdup(t->line);
+                t->meta.cols = 0; /* the data decides the count */
+                if (!t->meta.header) {
+                    cli_error("out of memory");
+                    rc = -1;
+                    break;
+                }
+                continue;
+            }
+            t->row = calloc((size_t)n, sizeof *t->row);
+            if (!t->row) {
+                cli_error("out of memory");
+                rc = -1;
+                break;
+            }
+            if (o->time_column) {
+                t->meta.time_col = find_time_column(o->time_column, t->meta.header,
+                                                    t->meta.delim, n, r->name);
+                if (t->meta.time_col < -1) {
+                    rc = -1;
+                    break;
+                }
+            }
+            data_start = here;
+            first_line = t->lineno - 1;
+        }
+        if (parse_row(t, r->name, t->row, 1) < 0) {
+            rc = -1;
+            break;
+        }
+        if (t->meta.time_col >= 0) {
+            double tv = t->row[t->meta.time_col];
+            if (frames == 0) {
+                t_first = tv;
+            } else if (!(tv > t_prev)) {
+                cli_error("%s:%ld: time column: %.*f does not follow %.*f", r->name,
+                          t->lineno, dec_of(t), tv, dec_of(t), t_prev);
+                rc = -1;
+                break;
+            } else if (frames >= 2) {
+                /* each time is rounded to its decimals (one unit u): it must
+                 * lie within 2u of the line through the times so far */
+                double dt = (t_prev - t_first) / (double)(frames - 1);
+                double u = t->meta.exponent[t->meta.time_col] ? 1e-9 * fabs(tv)
+                                                              : pow(10, -dec_of(t));
+                if (fabs(tv - (t_first + (double)frames * dt)) > 2 * u + 1e-9 * fabs(tv)) {
+                    cli_error("%s:%ld: time column: %.*f is off the uniform steps of %.*g",
+                              r->name, t->lineno, dec_of(t), tv, 6, dt);
+                    rc = -1;
+                    break;
+                }
+            }
+            t_prev = t_last = tv;
+        }
+        frames++;
+    }
+    if (rc < 0) {
+        text_rclose(r);
+        return -1;
+    }
+    if (t->meta.cols == 0) {
+        cli_error("%s: no data lines", r->name);
+        text_rclose(r);
+        return -1;
+    }
+    if (t->meta.time_col >= 0 && t->meta.cols == 1) {
+        cli_error("%s: the time column is the only column", r->name);
+        text_rclose(r);
+        return -1;
+    }
+    t->meta.eol = first_crlf == 1 ? "\r\n" : "\n";
+    t->meta.t0 = t_first;
+    if (t->meta.time_col >= 0 && frames > 1) {
+        int c = t->meta.time_col;
+        t->meta.dt = (t_last - t_first) / (double)(frames - 1);
+        /* times are rounded to their decimals: if a whole rate in Hz fits
+         * within that rounding, it is the rate (120 Hz, not 119.95) */
+        if (!t->meta.exponent[c]) {
+            double tol = pow(10, -t->meta.decimals[c]) / (double)(frames - 1);
+            double hz = floor(1.0 / t->meta.dt + 0.5);
+            if (hz >= 1 && fabs(1.0 / hz - t->meta.dt) <= tol)
+                t->meta.dt = 1.0 / hz;
+        }
+    }
+    r->channels = t->meta.cols - (t->meta.time_col >= 0);
+    r->frames = frames;
+    r->rate = o->rate > 0 ? o->rate : (t->meta.time_col >= 0 && frames > 1 ? 1.0 / t->meta.dt
+                                                                            : 0.0);
+    if (t->meta.time_col >= 0 && frames == 1 && o->rate > 0)
+        t->meta.dt = 1.0 / o->rate;
+    r->use_double = 1;
+    r->int_bits = 0;
+    r->fmt = spec;
+    r->read = text_read;
+    /* pass 2 starts at the first data line */
+    if (fseek(t->f, data_start, SEEK_SET) != 0) {
+        cli_error("%s: %s", r->name, strerror(errno));
+        text_rclose(r);
+        return -1;
+    }
+    t->lineno = first_line;
+    clearerr(t->f);
+    return 0;
+}
+
+/* ---- writer --------------------------------------------------------- */
+
+typedef struct text_writer {
+    FILE *f;
+    text_meta meta;        /* header and decimals from a text input     */
+    int from_text;
+    int channels;
+    int is_double;
+    double out_dt;
+    long long k;           /* output frames written                     */
+} text_writer;
+
+static int text_write(writer *w, const void *buf, long n)
+{
+    text_writer *t = w->impl;
+    long i;
+    char sep = t->meta.delim;
+    for (i = 0; i < n; i++) {
+        int c, k = 0;
+        for (c = 0; c < t->meta.cols; c++) {
+            double v;
+            int dec;
+            if (c)
+                fputc(sep, t->f);
+            if (c == t->meta.time_col) {
+                v = t->meta.t0 + (double)t->k * t->out_dt;
+            } else {
+                size_t at = (size_t)i * (size_t)t->channels + (size_t)k++;
+                v = t->is_double ? ((const double *)buf)[at] : ((const float *)buf)[at];
+            }
+            dec = t->meta.decimals[c];
+            if (!t->from_text)
+                fprintf(t->f, t->is_double ? "%.17g" : "%.9g", v);
+            else if (t->meta.exponent[c])
+                fprintf(t->f, "%.17g", v);
+            else
+                fprintf(t->f, "%.*f", dec, v == 0 ? 0.0 : v); /* no "-0.00" */
+        }
+        fputs(t->meta.eol, t->f);
+        t->k++;
+    }
+    if (ferror(t->f)) {
+        cli_error("%s: %s", w->name, strerror(errno));
+        return -1;
+    }
+    return 0;
+}
+
+static void text_wfree(writer *w)
+{
+    text_writer *t = w->impl;
+    if (t) {
+        if (t->f)
+            fclose(t->f);
+        free(t);
+    }
+    w->impl = NULL;
+}
+
+static int text_finish(writer *w)
+{
+    text_writer *t = w->impl;
+    int rc = 0;
+    if (fflush(t->f) != 0 || ferror(t->f)) {
+        cli_error("%s: %s", w->name, strerror(errno));
+        rc = -1;
+    }
+    if (fclose(t->f) != 0 && rc == 0) {
+        cli_error("%s: %s", w->name, strerror(errno));
+        rc = -1;
+    }
+    t->f = NULL;
+    text_wfree(w);
+    return rc;
+}
+
+int text_writer_open(writer *w, const char *name, int fd, const reader *in)
+{
+    text_writer *t = calloc(1, sizeof *t);
+    fmt_spec spec;
+    if (!t) {
+        cli_error("out of memory");
+        return -1;
+    }
+    t->channels = in->channels;
+    t->is_double = in->use_double;
+    fmt_from_name(name, &spec);
+    if (in->fmt.kind == FMT_TEXT) {
+        const text_reader *tr = in->impl;
+        t->meta = tr->meta;
+        t->meta.header = NULL;
+        t->from_text = 1;
+        if (spec.kind == FMT_TEXT && spec.delim != tr->meta.delim)
+            t->meta.delim = spec.delim;
+        t->out_dt = t->meta.dt;
+    } else {
+        t->meta.delim = spec.kind == FMT_TEXT ? spec.delim : ',';
+        t->meta.cols = in->channels;
+        t->meta.time_col = -1;
+        t->meta.eol = "\n";
+    }
+    if (t->meta.delim == ' ')
+        t->meta.delim = ' ';
+    t->f = fdopen(dup(fd), "w");
+    if (!t->f) {
+        cli_error("%s: %s", name, strerror(errno));
+        free(t);
+        return -1;
+    }
+    if (in->fmt.kind == FMT_TEXT) {
+        const text_reader *tr = in->impl;
+        if (tr->meta.header) {
+            fputs(tr->meta.header, t->f);
+            fputs(t->meta.eol, t->f);
+        }
+    }
+    w->name = name;
+    w->write = text_write;
+    w->finish = text_finish;
+    w->discard = text_wfree;
+    w->impl = t;
+    return 0;
+}

@@ -1,0 +1,183 @@
+/*
+ * wavpipe.c - WAV onto a pipe. libsndfile will not write WAV where it
+ * cannot seek back to fill in the lengths, so for stdout reparam writes the
+ * header itself, with the "unknown length" sizes that sox writes to a pipe
+ * (data size 0x7ffff000), which sox and libsndfile read to the end of the
+ * stream. Samples are little-endian, as WAV is.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include <errno.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include <sndfile.h>
+
+#include "cli.h"
+#include "sample.h"
+
+#define UNKNOWN_DATA 0x7ffff000u
+#define BLOCK 4096
+
+typedef struct wavpipe {
+    int fd;
+    sample_conv conv;
+    int channels;
+    int bytes;          /* per sample in the file                       */
+    int is_float;
+    void *tmp;          /* converted block (doubles)                    */
+    unsigned char *bytes_out;
+} wavpipe;
+
+static int put_all(wavpipe *p, const char *name, const void *buf, size_t n)
+{
+    const char *b = buf;
+    while (n > 0) {
+        ssize_t k = write(p->fd, b, n);
+        if (k < 0 && errno == EINTR)
+            continue;
+        if (k <= 0) {
+            cli_error("%s: %s", name, strerror(k < 0 ? errno : EIO));
+            return -1;
+        }
+        b += k;
+        n -= (size_t)k;
+    }
+    return 0;
+}
+
+static void le(unsigned char *b, uint64_t v, int n)
+{
+    int i;
+    for (i = 0; i < n; i++)
+        b[i] = (unsigned char)(v >> (8 * i));
+}
+
+static int wp_write(writer *w, const void *buf, long n)
+{
+    wavpipe *p = w->impl;
+    while (n > 0) {
+        long m = n < BLOCK ? n : BLOCK;
+        size_t i, count = (size_t)m * (size_t)p->channels;
+        const void *src = sample_convert(&p->conv, buf, m, p->tmp, &w->clipped);
+        unsigned char *o = p->bytes_out;
+        for (i = 0; i < count; i++, o += p->bytes) {
+            double x = p->conv.out_double ? ((const double *)src)[i]
+                                          : (double)((const float *)src)[i];
+            if (p->is_float && p->bytes == 8) {
+                uint64_t u;
+                memcpy(&u, &x, 8);
+                le(o, u, 8);
+            } else if (p->is_float) {
+                float f = (float)x;
+                uint32_t u;
+                memcpy(&u, &f, 4);
+                le(o, u, 4);
+            } else if (p->bytes == 1) {
+                o[0] = (unsigned char)((int)x + 128); /* WAV 8-bit is unsigned */
+            } else {
+                le(o, (uint64_t)(int64_t)x, p->bytes);
+            }
+        }
+        if (put_all(p, w->name, p->bytes_out, count * (size_t)p->bytes) < 0)
+            return -1;
+        buf = (const char *)buf + count * p->conv.in_size;
+        n -= m;
+    }
+    return 0;
+}
+
+static void wp_free(writer *w)
+{
+    wavpipe *p = w->impl;
+    if (p) {
+        free(p->tmp);
+        free(p->bytes_out);
+        free(p);
+    }
+    w->impl = NULL;
+}
+
+static int wp_finish(writer *w)
+{
+    wp_free(w);
+    return 0;
+}
+
+int wavpipe_writer_open(writer *w, const char *name, int fd, const reader *in)
+{
+    unsigned char h[58];
+    size_t hn;
+    wavpipe *p;
+    int sub = in->fmt.kind == FMT_SNDFILE ? in->sf_format & SF_FORMAT_SUBMASK : 0;
+    int format, rate = (int)(in->rate + 0.5);
+    if (rate <= 0) {
+        cli_error("%s: audio output needs a sample rate: give --rate", name);
+        return -1;
+    }
+    /* keep the input's sample format where WAV has it */
+    if (sub == SF_FORMAT_PCM_U8 || sub == SF_FORMAT_PCM_16 || sub == SF_FORMAT_PCM_24 ||
+        sub == SF_FORMAT_PCM_32 || sub == SF_FORMAT_FLOAT || sub == SF_FORMAT_DOUBLE)
+        format = SF_FORMAT_WAV | sub;
+    else if (sub == SF_FORMAT_PCM_S8)
+        format = SF_FORMAT_WAV | SF_FORMAT_PCM_U8;
+    else if (in->int_bits == 16 || (in->fmt.kind == FMT_RAW && in->fmt.raw == RAW_S16))
+        format = SF_FORMAT_WAV | SF_FORMAT_PCM_16;
+    else
+        format = SF_FORMAT_WAV | (in->use_double ? SF_FORMAT_DOUBLE : SF_FORMAT_FLOAT);
+    p = calloc(1, sizeof *p);
+    if (!p)
+        goto nomem;
+    p->fd = fd;
+    p->channels = in->channels;
+    sample_conv_init(&p->conv, in, format);
+    sub = format & SF_FORMAT_SUBMASK;
+    p->is_float = sub == SF_FORMAT_FLOAT || sub == SF_FORMAT_DOUBLE;
+    p->bytes = sub == SF_FORMAT_DOUBLE ? 8 : sub == SF_FORMAT_FLOAT ? 4
+             : sample_int_bits(format) / 8;
+    p->tmp = malloc((size_t)BLOCK * (size_t)in->channels * sizeof(double));
+    p->bytes_out = malloc((size_t)BLOCK * (size_t)in->channels * (size_t)p->bytes);
+    if (!p->tmp || !p->bytes_out)
+        goto nomem;
+    /* the header: RIFF, fmt (18 bytes for floats, with a fact chunk) */
+    memcpy(h, "RIFF", 4);
+    memcpy(h + 8, "WAVEfmt ", 8);
+    le(h + 16, p->is_float ? 18 : 16, 4);
+    le(h + 20, p->is_float ? 3 : 1, 2);
+    le(h + 22, (uint64_t)in->channels, 2);
+    le(h + 24, (uint64_t)rate, 4);
+    le(h + 28, (uint64_t)rate * (uint64_t)in->channels * (uint64_t)p->bytes, 4);
+    le(h + 32, (uint64_t)in->channels * (uint64_t)p->bytes, 2);
+    le(h + 34, (uint64_t)p->bytes * 8, 2);
+    hn = 36;
+    if (p->is_float) {
+        le(h + 36, 0, 2);
+        memcpy(h + 38, "fact", 4);
+        le(h + 42, 4, 4);
+        le(h + 46, UNKNOWN_DATA / (uint64_t)(in->channels * p->bytes), 4);
+        hn = 50;
+    }
+    memcpy(h + hn, "data", 4);
+    le(h + hn + 4, UNKNOWN_DATA, 4);
+    le(h + 4, UNKNOWN_DATA + hn + 8 - 8, 4);
+    hn += 8;
+    w->name = name;
+    w->write = wp_write;
+    w->finish = wp_finish;
+    w->discard = wp_free;
+    w->impl = p;
+    if (put_all(p, name, h, hn) < 0) {
+        wp_free(w);
+        return -1;
+    }
+    return 0;
+nomem:
+    if (p) {
+        free(p->tmp);
+        free(p->bytes_out);
+        free(p);
+    }
+    cli_error("out of memory");
+    return -1;
+}
