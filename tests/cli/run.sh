@@ -1,0 +1,286 @@
+#!/bin/sh
+# tests/cli/run.sh - the `reparam` command against the built binary:
+# options and exit codes, messages, block-size invariance, pipelines with
+# the real sox, text columns, safe output, install + pkg-config.
+#
+#   B=build RUN="" tests/cli/run.sh
+# RUN is a wrapper for reparam (valgrind under make check-valgrind); the
+# slow cases (a 20-minute stream, signals) run only without one.
+set -u
+B=${B:-build}
+RUN=${RUN:-}
+ROOT=$(pwd)
+BIN="$ROOT/$B/reparam"
+T=$(mktemp -d "${TMPDIR:-/tmp}/reparam-cli.XXXXXX")
+trap 'rm -rf "$T"' EXIT
+pass=0
+fail=0
+
+rp() { $RUN "$BIN" "$@"; }
+# sox warns about the float WAV headers libsndfile writes; the tests need no notes
+sox() { command sox -V1 "$@"; }
+soxi() { command soxi "$@" 2>/dev/null; }
+ok() { pass=$((pass + 1)); }
+bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
+
+# expect CODE 'stderr substring' -- args...: run reparam, check both
+expect() {
+    code=$1 msg=$2
+    shift 3
+    rp "$@" > "$T/out.txt" 2> "$T/err.txt"
+    got=$?
+    if [ "$got" -ne "$code" ]; then
+        bad "reparam $* -> exit $got, expected $code: $(head -c 300 "$T/err.txt")"
+    elif [ -n "$msg" ] && ! grep -qF -- "$msg" "$T/err.txt"; then
+        bad "reparam $* -> stderr lacks '$msg': $(head -c 300 "$T/err.txt")"
+    else
+        ok
+    fi
+}
+
+same() { # same FILE FILE what
+    if cmp -s "$1" "$2"; then ok; else bad "$3: $1 and $2 differ"; fi
+}
+
+no_temp() { # no temporary file left in a directory
+    if ls -a "$1" | grep -q 'reparam-'; then bad "$2: a temporary file was left"; else ok; fi
+}
+
+cd "$T" || exit 1
+cp "$ROOT/examples/fig3.vel" fig3.vel
+printf '0 1\n0.05 1\n0.1 2\n0.15 0.5\n0.2 1\n' > ramp.vel
+sox -n -r 48000 -c 3 -e float -b 32 in3.wav synth 0.3 sine 440 sine 1000 sine 97 gain -3
+sox -n -r 48000 -c 2 -b 16 in16.wav synth 0.3 sine 440 sine 660 gain -3 2>/dev/null
+"$ROOT/$B/mkwalk" > walk.csv
+
+# ---- help, version, usage -------------------------------------------------
+expect 0 "" -- --help
+for opt in --velocity --mode --quality --curve --length --duration --keep-ends \
+           --block-size --type --raw --rate --channels --time-column --regions --map \
+           --progress --quiet --help --version; do
+    grep -q -- "$opt" out.txt 2>/dev/null || bad "--help does not mention $opt"
+done
+rp --help > help.txt; grep -q "Example" help.txt && ok || bad "--help has no example"
+expect 0 "" -- --version
+grep -q "^reparam [0-9]" out.txt && ok || bad "--version: $(cat out.txt)"
+expect 2 "no velocity" --
+expect 2 "unknown option '--bogus'" -- --bogus -v 1 in16.wav o.wav
+expect 2 "no INPUT" -- -v 1
+expect 2 "no OUTPUT" -- -v 1 in16.wav
+expect 2 "too many arguments" -- -v 1 in16.wav o.wav extra
+expect 2 "--block-size '0' is not a whole number" -- --block-size 0 -v 1 in16.wav o.wav
+expect 2 "--block-size 'x7' is not a whole number" -- --block-size x7 -v 1 in16.wav o.wav
+expect 2 "--block-size needs a value" -- -v 1 in16.wav o.wav --block-size
+expect 2 "--mode 'fast'" -- -m fast -v 1 in16.wav o.wav
+expect 2 "--mode output is not available yet" -- -m output -v 1 in16.wav o.wav
+expect 2 "--quality sinc is not available yet" -- -q sinc -v 1 in16.wav o.wav
+expect 2 "--quality 'best'" -- -q best -v 1 in16.wav o.wav
+expect 2 "--curve smooth is not available yet" -- --curve smooth -v 1 in16.wav o.wav
+expect 2 "--plugin is not available yet" -- --plugin x.so -v 1 in16.wav o.wav
+expect 2 "--list-plugins is not available yet" -- --list-plugins
+expect 2 "--unwrap is not available yet" -- --unwrap 1-3 -v 1 in16.wav o.wav
+expect 2 "--rotations is not available yet" -- --rotations quat -v 1 in16.wav o.wav
+expect 2 "--length and --duration" -- --length 5 --duration 1 -v 1 in16.wav o.wav
+expect 2 "--raw needs --rate and --channels" -- --raw f32 -v 1 - o.wav
+expect 2 "--raw 'u8'" -- --raw u8 --rate 8000 --channels 1 -v 1 - o.wav
+expect 2 "--type 'mp9'" -- -t mp9 -v 1 in16.wav o
+expect 2 "--regions writes nothing" -- --regions -v 1 in16.wav o.wav
+
+# ---- failures while running: exit 1, file[:line]: message ------------------
+expect 1 "reparam: nope.wav: No such file or directory" -- -v 1 nope.wav o.wav
+expect 1 "reparam: nope.vel: " -- -v nope.vel in16.wav o.wav
+printf '0 1\n0.1 x\n' > bad.vel
+expect 1 "reparam: bad.vel:2: velocity 'x' is not a number" -- -v bad.vel in16.wav o.wav
+printf '0 1\n0.2 1\n0.1 1\n' > back.vel
+expect 1 "back.vel:3: time 0.1 is before the previous 0.2" -- -v back.vel in16.wav o.wav
+printf 'a,b,c\n1,2,3\n4,5,6\n7,8\n' > cols.csv
+expect 1 "reparam: cols.csv:4: 2 columns, expected 3" -- -v 0.5 cols.csv o.csv
+printf 'a,b\n1,2\n3,zz\n' > nan.csv
+expect 1 "nan.csv:3: column 2: \"zz\" is not a number" -- -v 0.5 nan.csv o.csv
+printf 'a,b\n1,2\n3,4\n' > norate.csv
+expect 1 "the sample rate is needed (give --rate or --time-column)" -- -v ramp.vel norate.csv o.csv
+expect 1 "no such column" -- --time-column nope -v 1 walk.csv o.csv
+printf 't,x\n0,1\n1,2\n2,3\n6,4\n' > jumpy.csv
+expect 1 "jumpy.csv:5: time column: 6 is off the uniform steps of 1" -- --time-column t -v 1 jumpy.csv o.csv
+expect 1 "BVH is not available yet" -- -v 1 "$ROOT/tests/data/mocap/cmu_131_01.bvh" o.csv
+expect 1 "cannot tell the output format" -- -v 1 in16.wav noext
+printf 'not audio at all\n' > junk.wav
+expect 1 "reparam: junk.wav: " -- -v 1 junk.wav o.wav
+head -c 10 in3.wav > trunc.wav
+expect 1 "reparam: trunc.wav: " -- -v 1 trunc.wav o.wav
+expect 1 "needs the input length, and a pipe has none" -- --keep-ends -v 1 - o.wav < in16.wav
+expect 1 "a pipe has no length" -- -v fig3.vel - o.wav < in16.wav
+
+# ---- identity and formats ----------------------------------------------------
+expect 0 "" -- -v 1 in16.wav id16.wav
+same in16.wav id16.wav "16-bit WAV at v = 1"
+expect 0 "" -- -v 1 in3.wav id3.wav
+sox in3.wav -t f32 a.f32; sox id3.wav -t f32 b.f32
+same a.f32 b.f32 "float WAV at v = 1"
+soxi -e id3.wav | grep -q "Floating" && ok || bad "float input did not stay float"
+soxi -b id16.wav | grep -q "^16$" && ok || bad "16-bit input did not stay 16-bit"
+expect 0 "" -- -v 0.5 in16.wav slow.flac
+[ "$(soxi -s slow.flac)" = 28800 ] && ok || bad "v = 0.5 flac has $(soxi -s slow.flac) frames, expected 28800"
+[ "$(soxi -r slow.flac)" = 48000 ] && ok || bad "rate not kept"
+expect 0 "" -- -v 2 in3.wav -t au fast
+[ "$(soxi -s fast)" = 7200 ] && ok || bad "v = 2 au has $(soxi -s fast) frames, expected 7200"
+sox in3.wav -t f32 - > in3.f32
+expect 0 "" -- --raw f32 --rate 48000 --channels 3 -v 1 in3.f32 out3.f32
+same in3.f32 out3.f32 "raw f32 at v = 1"
+rp --raw f32 --rate 48000 --channels 3 -v 0.5 in3.f32 -t f32 - > raw-pipe.f32
+expect 0 "" -- --raw f32 --rate 48000 --channels 3 -v 0.5 in3.f32 raw-file.f32
+same raw-pipe.f32 raw-file.f32 "raw to stdout and to a file"
+expect 0 "" -- --raw f32 --rate 48000 --channels 3 -v 1 in3.f32 back.wav
+sox back.wav -t f32 back.f32; same in3.f32 back.f32 "raw f32 to WAV"
+
+# ---- the same bytes for every block size -------------------------------------
+expect 0 "" -- -v ramp.vel in3.wav ref.wav
+for bs in 1 7 4096; do
+    expect 0 "" -- --block-size $bs -v ramp.vel in3.wav bs$bs.wav
+    same ref.wav bs$bs.wav "--block-size $bs"
+done
+expect 0 "" -- --block-size 1 -q linear -v ramp.vel walk.csv --time-column time w1.csv
+expect 0 "" -- -q linear -v ramp.vel walk.csv --time-column time w2.csv
+same w1.csv w2.csv "--block-size 1 on text"
+
+# ---- pipelines with sox: the same samples as file to file --------------------
+expect 0 "" -- -v ramp.vel in16.wav file16.wav
+sox in16.wav -t wav - | rp -v ramp.vel - - 2>/dev/null | sox -t wav - pipe16.wav
+sox file16.wav -t s16 f.s16; sox pipe16.wav -t s16 p.s16
+same f.s16 p.s16 "sox | reparam | sox, 16-bit"
+sox in3.wav -t wav - | rp -v ramp.vel - - | sox -t wav - pipe3.wav
+sox ref.wav -t f32 f.f32; sox pipe3.wav -t f32 p.f32
+same f.f32 p.f32 "sox | reparam | sox, float"
+sox in3.wav -t wav - | rp -v ramp.vel - piped-in.wav
+sox piped-in.wav -t f32 pi.f32; same f.f32 pi.f32 "stdin to a file"
+rp -v ramp.vel in3.wav - | sox -t wav - piped-out.wav
+sox piped-out.wav -t f32 po.f32; same f.f32 po.f32 "a file to stdout"
+
+# ---- text columns --------------------------------------------------------------
+expect 0 "" -- -v 1 --time-column time walk.csv same.csv
+same walk.csv same.csv "CSV at v = 1"
+expect 0 "" -- -v 0.5 --time-column time walk.csv half.csv
+n_in=$(($(wc -l < walk.csv) - 1)); n_out=$(($(wc -l < half.csv) - 1))
+[ "$n_out" -eq $((2 * n_in)) ] && ok || bad "v = 0.5 CSV: $n_out rows for $n_in"
+head -1 half.csv | grep -q '^time,hip,knee,ankle,pelvis_y$' && ok || bad "header not kept"
+# the time column is regenerated at 120 Hz with 4 decimals, not resampled
+awk -F, 'NR > 1 { t = (NR - 2) / 120; if ($1 != sprintf("%.4f", t)) { print NR": "$1; exit 1 } }' \
+    half.csv && ok || bad "time column not regenerated"
+awk -F, 'NR > 1 && $2 !~ /^-?[0-9]+\.[0-9][0-9][0-9]$/ { print; exit 1 }' half.csv \
+    && ok || bad "decimals not kept"
+# paper mode and --map on the walk
+expect 0 "" -- --regions -m paper -v fig3.vel --time-column time walk.csv
+grep -c '^  [1-9]' out.txt | grep -q '^7$' && ok || bad "--regions: $(cat out.txt)"
+head -1 out.txt | grep -q '^# region' && ok || bad "--regions header"
+grep -q '^  total' out.txt && ok || bad "--regions total line"
+expect 0 "" -- --map map.csv -v 1 in16.wav
+head -1 map.csv | grep -q '^k,position,step$' && ok || bad "--map header"
+[ "$(($(wc -l < map.csv) - 1))" -eq 14400 ] && ok || bad "--map rows"
+awk -F, 'NR > 1 && ($1 != $2 || $3 != 1) { exit 1 }' map.csv && ok || bad "--map at v = 1"
+expect 0 "" -- -v 0.5 --keep-ends --time-column time walk.csv ends.csv
+[ "$(tail -1 ends.csv | cut -d, -f2-)" = "$(tail -1 walk.csv | cut -d, -f2-)" ] && ok \
+    || bad "--keep-ends: last pose $(tail -1 ends.csv)"
+expect 0 "" -- --length 1000 -v fig3.vel --time-column time walk.csv l.csv
+[ "$(($(wc -l < l.csv) - 1))" -eq 1000 ] && ok || bad "--length 1000"
+expect 0 "" -- --duration 2.5 -v fig3.vel --time-column time walk.csv d.csv
+[ "$(($(wc -l < d.csv) - 1))" -eq 300 ] && ok || bad "--duration 2.5 at 120 Hz"
+
+# ---- clipping is reported, --quiet keeps quiet --------------------------------
+sox -n -r 8000 -c 1 -b 16 loud.wav synth 0.2 square 300 gain -n 2>/dev/null
+expect 0 "samples clipped" -- -v 0.7 loud.wav loud-out.wav
+expect 0 "" -- --quiet -v 0.7 loud.wav loud-out.wav
+[ -s err.txt ] && bad "--quiet printed: $(cat err.txt)" || ok
+
+# ---- safe output ------------------------------------------------------------------
+mkdir keep; cp in16.wav keep/out.wav; cp keep/out.wav keep/orig.wav
+expect 1 "bad.vel:2" -- -v bad.vel in3.wav keep/out.wav
+same keep/orig.wav keep/out.wav "a failed run kept the existing output"
+no_temp keep "a failed run"
+expect 1 "cols.csv:4" -- -v 1 cols.csv keep/cols.csv
+[ -e keep/cols.csv ] && bad "a failed text run left a partial output" || ok
+no_temp keep "a failed text run"
+cp in16.wav self.wav
+expect 1 "the output is the input" -- -v 0.5 self.wav self.wav
+same in16.wav self.wav "the input as output"
+expect 1 "reparam: /dev/full: No space left on device" -- -v 0.5 in3.wav -t wav /dev/full
+expect 1 "No space left on device" -- -v 0.5 --time-column time walk.csv -t csv /dev/full
+if [ -z "$RUN" ]; then
+    for sig in INT TERM; do
+        mkdir -p sig$sig; cp in16.wav sig$sig/out.wav
+        (sox in16.wav -t wav -; sleep 30) | "$BIN" -v 0.5 - sig$sig/out.wav 2>/dev/null &
+        pid=$!
+        sleep 1
+        # the last process of the pipeline is reparam; signal it alone
+        rpid=$(pgrep -n -f "reparam -v 0.5 - sig$sig/out.wav")
+        ls -a sig$sig | grep -q reparam- && ok || bad "no temporary file while running"
+        kill -$sig "$rpid"
+        wait $pid 2>/dev/null
+        pkill -f "sleep 30" 2>/dev/null
+        same in16.wav sig$sig/out.wav "SIG$sig kept the existing output"
+        no_temp sig$sig "SIG$sig"
+    done
+fi
+
+# ---- the README's pipeline recipes, each line as it is written there ----------
+mkdir recipes
+sox -n -r 48000 -c 2 -e float -b 32 recipes/in.wav synth 0.5 sine 440 sine 660 gain -3
+printf '0 1\n0.1 1\n0.2 2\n0.3 0.5\n0.5 1\n' > recipes/ramp.vel
+awk '/^<!-- recipes -->$/ { on = 1; next } /^<!-- \/recipes -->$/ { on = 0 }
+     on && !/^```/ && NF' "$ROOT/README.md" > recipes/lines
+[ -s recipes/lines ] && ok || bad "README has no recipes block"
+while IFS= read -r line; do
+    if (cd recipes && PATH="$ROOT/$B:$PATH" sh -ec "$line" > out.txt 2> err.txt); then ok
+    else bad "README recipe failed: $line: $(head -c 300 recipes/err.txt)"; fi
+done < recipes/lines
+
+# ---- a 20-minute stream through a pipe in bounded memory ------------------------
+if [ -z "$RUN" ]; then
+    # the bench's ramp in seconds (a pipe has no length for % times)
+    printf '0 1\n300 1\n480 2\n660 2\n840 0.5\n1020 0.5\n1200 1\n' > long.vel
+    rss=$(sox -n -r 48000 -c 2 -b 16 -t wav - synth 1200 sine 440 2>/dev/null |
+          "$ROOT/$B/maxrss" "$BIN" -v long.vel - - 2>&1 >/dev/null |
+          grep '^maxrss_kib' | cut -d' ' -f2)
+    echo "cli: peak RSS of a 20-minute 48 kHz stereo stream through a pipe: ${rss:-?} KiB"
+    if [ -n "$rss" ] && [ "$rss" -lt 16384 ]; then ok; else bad "peak RSS ${rss:-?} KiB >= 16 MiB"; fi
+fi
+
+# ---- make install into a DESTDIR, then build against it with pkg-config -----------
+if [ -z "$RUN" ]; then
+    D="$T/dest"
+    if make -s -C "$ROOT" install DESTDIR="$D" PREFIX=/usr/local B="$B" >install.log 2>&1; then
+        ok
+        for f in bin/reparam share/man/man1/reparam.1 include/reparam.h lib/libreparam.a \
+                 lib/libreparam.so lib/pkgconfig/reparam.pc; do
+            [ -e "$D/usr/local/$f" ] && ok || bad "make install did not install $f"
+        done
+        cat > use.c <<'EOF'
+#include <stdio.h>
+#include <reparam.h>
+int main(void)
+{
+    int err;
+    rp_map_config cfg;
+    rp_map *m;
+    rp_map_config_init(&cfg);
+    m = rp_map_new(&cfg, &err);
+    long long n;
+    if (!m)
+        return 1;
+    n = rp_map_output_length(m, 100);
+    rp_map_free(m);
+    printf("%s %lld\n", rp_version(), n);
+    return n == 100 ? 0 : 1;
+}
+EOF
+        flags=$(PKG_CONFIG_PATH="$D/usr/local/lib/pkgconfig" PKG_CONFIG_SYSROOT_DIR="$D" \
+                pkg-config --cflags --libs reparam)
+        if cc -std=c99 -Wall -Werror use.c -o use $flags -Wl,-rpath,"$D/usr/local/lib" &&
+           ./use > use.out && grep -q '^0\.1\.0 100$' use.out; then ok
+        else bad "a program built with pkg-config --cflags --libs reparam ($flags)"; fi
+    else
+        bad "make install DESTDIR: $(tail -3 install.log)"
+    fi
+fi
+
+echo "cli: $pass passed, $fail failed"
+[ "$fail" -eq 0 ]
