@@ -126,7 +126,7 @@ $(B)/maxrss: tests/cli/maxrss.c
 
 check-run: $(TEST_BIN) $(B)/embed $(CLI) $(B)/mkwalk $(B)/maxrss
 	@fail=0; for t in $(TEST_BIN); do $(RUN) $$t || fail=1; done; \
-	RUN="$(RUN)" B="$(B)" tests/cli/run.sh || fail=1; \
+	RUN="$(RUN)" B="$(B)" SANITIZED="$$SANITIZED" tests/cli/run.sh || fail=1; \
 	$(RUN) $(B)/embed > $(B)/embed.out 2>&1 && tests/embed_example.sh verify README.md $(B)/embed.out \
 	    || { echo "embed example: FAILED"; fail=1; }; \
 	exit $$fail
@@ -134,8 +134,8 @@ check-run: $(TEST_BIN) $(B)/embed $(CLI) $(B)/mkwalk $(B)/maxrss
 ASAN = -O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
 
 check-asan: deps
-	@$(MAKE) --no-print-directory B=build-asan CFLAGS="$(ASAN)" LDFLAGS="-fsanitize=address,undefined" \
-	    check-run
+	@SANITIZED=1 $(MAKE) --no-print-directory B=build-asan CFLAGS="$(ASAN)" \
+	    LDFLAGS="-fsanitize=address,undefined" check-run
 
 VALGRIND = valgrind -q --error-exitcode=99 --leak-check=full --show-leak-kinds=all \
            --errors-for-leak-kinds=all

@@ -215,6 +215,9 @@ int sndfile_writer_open(writer *w, const char *name, int fd, int major, const re
         free(s);
         return -1;
     }
+    /* the PEAK chunk holds the time of writing: without it the same input
+     * gives the same bytes on every run */
+    sf_command(s->sf, SFC_SET_ADD_PEAK_CHUNK, NULL, SF_FALSE);
     if (s->conv.out_int_bits) {
         sf_command(s->sf, SFC_SET_NORM_FLOAT, NULL, SF_FALSE);
         sf_command(s->sf, SFC_SET_NORM_DOUBLE, NULL, SF_FALSE);

@@ -5,7 +5,9 @@
 #
 #   B=build RUN="" tests/cli/run.sh
 # RUN is a wrapper for reparam (valgrind under make check-valgrind); the
-# slow cases (a 20-minute stream, signals) run only without one.
+# slow cases (a 20-minute stream, signals) run only without one. SANITIZED=1
+# (make check-asan) skips what measures or links an uninstrumented build:
+# the memory figure and the install test.
 set -u
 B=${B:-build}
 RUN=${RUN:-}
@@ -143,6 +145,10 @@ expect 0 "" -- --block-size 1 -q linear -v ramp.vel walk.csv --time-column time 
 expect 0 "" -- -q linear -v ramp.vel walk.csv --time-column time w2.csv
 same w1.csv w2.csv "--block-size 1 on text"
 
+sleep 1
+expect 0 "" -- -v ramp.vel in3.wav again.wav
+same ref.wav again.wav "a second run a second later (no timestamp in the file)"
+
 # ---- pipelines with sox: the same samples as file to file --------------------
 expect 0 "" -- -v ramp.vel in16.wav file16.wav
 sox in16.wav -t wav - | rp -v ramp.vel - - 2>/dev/null | sox -t wav - pipe16.wav
@@ -234,7 +240,7 @@ while IFS= read -r line; do
 done < recipes/lines
 
 # ---- a 20-minute stream through a pipe in bounded memory ------------------------
-if [ -z "$RUN" ]; then
+if [ -z "$RUN" ] && [ -z "${SANITIZED:-}" ]; then
     # the bench's ramp in seconds (a pipe has no length for % times)
     printf '0 1\n300 1\n480 2\n660 2\n840 0.5\n1020 0.5\n1200 1\n' > long.vel
     rss=$(sox -n -r 48000 -c 2 -b 16 -t wav - synth 1200 sine 440 2>/dev/null |
@@ -245,7 +251,7 @@ if [ -z "$RUN" ]; then
 fi
 
 # ---- make install into a DESTDIR, then build against it with pkg-config -----------
-if [ -z "$RUN" ]; then
+if [ -z "$RUN" ] && [ -z "${SANITIZED:-}" ]; then
     D="$T/dest"
     if make -s -C "$ROOT" install DESTDIR="$D" PREFIX=/usr/local B="$B" >install.log 2>&1; then
         ok
