@@ -36,13 +36,16 @@ STATIC  = $(B)/libreparam.a
 SHARED  = $(B)/libreparam.so.$(VERSION)
 SONAME  = libreparam.so.$(SOVERSION)
 
-TESTS   = velocity map kernel stream batch
+TESTS   = velocity map kernel stream batch plugin
 TEST_BIN= $(TESTS:%=$(B)/tests/check_%)
 
 CLI_SRC = src/cli/main.c src/cli/io.c src/cli/format.c src/cli/sample.c \
           src/cli/sndfile_io.c src/cli/wavpipe.c src/cli/raw.c src/cli/text.c \
-          src/cli/outfile.c src/cli/report.c src/cli/progress.c
-CLI_OBJ = $(CLI_SRC:src/cli/%.c=$(B)/obj/cli/%.o)
+          src/cli/outfile.c src/cli/report.c src/cli/progress.c src/cli/plugin_run.c
+CLI_OBJ = $(CLI_SRC:src/cli/%.c=$(B)/obj/cli/%.o) $(B)/obj/host.o
+PLUGINDIR ?= $(LIBDIR)/reparam/plugins
+PLUGIN  = $(B)/plugins/reparam.so
+HOST_EXAMPLE = $(B)/examples/host
 CLI     = $(B)/reparam
 SNDFILE_FLAGS = $(shell pkg-config --cflags sndfile 2>/dev/null)
 SNDFILE_LIBS  = $(shell pkg-config --libs sndfile 2>/dev/null)
@@ -50,21 +53,62 @@ SNDFILE_LIBS  = $(shell pkg-config --libs sndfile 2>/dev/null)
 CHECK_FLAGS = $(shell pkg-config --cflags check 2>/dev/null)
 CHECK_LIBS  = $(shell pkg-config --libs check 2>/dev/null)
 
-.PHONY: all lib cli demo demo-run check check-run check-asan check-valgrind bench install \
+.PHONY: all lib cli plugin demo demo-run check check-run check-asan check-valgrind bench install \
         uninstall clean deps embed-example
 
-all: lib cli
+all: lib cli plugin $(HOST_EXAMPLE)
 
 lib: $(STATIC) $(SHARED)
 
 cli: $(CLI)
 
-$(B)/obj/cli/%.o: src/cli/%.c src/cli/cli.h src/cli/sample.h include/reparam.h
+plugin: $(PLUGIN)
+
+$(B)/obj/cli/%.o: src/cli/%.c src/cli/cli.h src/cli/sample.h src/host.h include/reparam.h \
+                  include/reparam_plugin.h
 	@mkdir -p $(dir $@)
-	$(CC) $(BASEFLAGS) $(SNDFILE_FLAGS) $(CFLAGS) -c $< -o $@
+	$(CC) $(BASEFLAGS) -Isrc $(SNDFILE_FLAGS) $(CFLAGS) -c $< -o $@
+
+# the loader: part of the CLI (and of the plugin tests), not of libreparam
+$(B)/obj/host.o: src/host.c src/host.h include/reparam_plugin.h
+	@mkdir -p $(dir $@)
+	$(CC) $(BASEFLAGS) -fPIC -DRP_PLUGIN_DIR='"$(PLUGINDIR)"' $(CFLAGS) -c $< -o $@
 
 $(CLI): $(CLI_OBJ) $(STATIC)
-	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $(CLI_OBJ) $(STATIC) $(SNDFILE_LIBS) $(LDLIBS)
+	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $(CLI_OBJ) $(STATIC) $(SNDFILE_LIBS) -ldl $(LDLIBS)
+
+# The plugin carries its own copy of the library, hidden: the version
+# script leaves reparam_plugin_descriptor as its only exported symbol.
+$(PLUGIN): plugins/reparam.c plugins/reparam_plugin.map include/reparam_plugin.h $(LIB_OBJ)
+	@mkdir -p $(dir $@)
+	$(CC) $(BASEFLAGS) -fPIC -fvisibility=hidden $(CFLAGS) -shared \
+	    -Wl,--version-script=plugins/reparam_plugin.map -o $@ plugins/reparam.c \
+	    $(LIB_OBJ) $(LDFLAGS) $(LDLIBS)
+
+$(HOST_EXAMPLE): examples/host.c include/reparam_plugin.h
+	@mkdir -p $(dir $@)
+	$(CC) $(BASEFLAGS) $(SNDFILE_FLAGS) $(CFLAGS) $< -o $@ $(LDFLAGS) $(SNDFILE_LIBS) -ldl
+
+# deliberately broken plugins for the loader's checks
+$(B)/tests/bad_major.so: tests/bad_plugin.c include/reparam_plugin.h
+	@mkdir -p $(dir $@)
+	$(CC) $(BASEFLAGS) -fPIC -DBAD_MAJOR $(CFLAGS) -shared -o $@ $< $(LDFLAGS)
+
+$(B)/tests/bad_size.so: tests/bad_plugin.c include/reparam_plugin.h
+	@mkdir -p $(dir $@)
+	$(CC) $(BASEFLAGS) -fPIC -DBAD_SIZE $(CFLAGS) -shared -o $@ $< $(LDFLAGS)
+
+$(B)/tests/no_symbol.so: tests/bad_plugin.c
+	@mkdir -p $(dir $@)
+	$(CC) $(BASEFLAGS) -fPIC -DNO_SYMBOL $(CFLAGS) -shared -o $@ $< $(LDFLAGS)
+
+$(B)/tests/check_plugin: tests/check_plugin.c tests/testutil.h $(STATIC) $(B)/obj/host.o \
+                         $(PLUGIN) $(B)/tests/bad_major.so $(B)/tests/bad_size.so \
+                         $(B)/tests/no_symbol.so
+	@mkdir -p $(dir $@)
+	$(CC) $(BASEFLAGS) -Isrc $(CHECK_FLAGS) $(CFLAGS) -DTEST_DATA='"tests/data"' \
+	    -DPLUGIN_FILE='"$(PLUGIN)"' -DBAD_DIR='"$(B)/tests"' $< -o $@ $(B)/obj/host.o \
+	    $(STATIC) $(CHECK_LIBS) $(LDFLAGS) -ldl $(LDLIBS)
 
 $(B)/obj/%.o: src/%.c $(LIB_HDR)
 	@mkdir -p $(dir $@)
@@ -124,7 +168,7 @@ $(B)/maxrss: tests/cli/maxrss.c
 	@mkdir -p $(B)
 	$(CC) $(WARN) $(CFLAGS) $< -o $@
 
-check-run: $(TEST_BIN) $(B)/embed $(CLI) $(B)/mkwalk $(B)/maxrss
+check-run: $(TEST_BIN) $(B)/embed $(CLI) $(PLUGIN) $(HOST_EXAMPLE) $(B)/mkwalk $(B)/maxrss
 	@fail=0; for t in $(TEST_BIN); do $(RUN) $$t || fail=1; done; \
 	RUN="$(RUN)" B="$(B)" SANITIZED="$$SANITIZED" tests/cli/run.sh || fail=1; \
 	$(RUN) $(B)/embed > $(B)/embed.out 2>&1 && tests/embed_example.sh verify README.md $(B)/embed.out \
@@ -164,9 +208,11 @@ $(B)/reparam.pc: reparam.pc.in
 	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@LIBDIR@|$(LIBDIR)|' \
 	    -e 's|@INCLUDEDIR@|$(INCLUDEDIR)|' -e 's|@VERSION@|$(VERSION)|' $< > $@
 
-install: lib cli $(B)/reparam.pc
+install: lib cli plugin $(B)/reparam.pc
 	install -d $(DESTDIR)$(LIBDIR)/pkgconfig $(DESTDIR)$(INCLUDEDIR) $(DESTDIR)$(BINDIR) \
-	    $(DESTDIR)$(MANDIR)/man1
+	    $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(PLUGINDIR)
+	install -m 644 include/reparam_plugin.h $(DESTDIR)$(INCLUDEDIR)/
+	install -m 755 $(PLUGIN) $(DESTDIR)$(PLUGINDIR)/
 	install -m 755 $(CLI) $(DESTDIR)$(BINDIR)/
 	install -m 644 doc/reparam.1 $(DESTDIR)$(MANDIR)/man1/
 	install -m 644 include/reparam.h $(DESTDIR)$(INCLUDEDIR)/
@@ -178,7 +224,8 @@ install: lib cli $(B)/reparam.pc
 
 uninstall:
 	rm -f $(DESTDIR)$(BINDIR)/reparam $(DESTDIR)$(MANDIR)/man1/reparam.1
-	rm -f $(DESTDIR)$(INCLUDEDIR)/reparam.h $(DESTDIR)$(LIBDIR)/libreparam.* \
+	rm -f $(DESTDIR)$(INCLUDEDIR)/reparam.h $(DESTDIR)$(INCLUDEDIR)/reparam_plugin.h \
+	      $(DESTDIR)$(PLUGINDIR)/reparam.so $(DESTDIR)$(LIBDIR)/libreparam.* \
 	      $(DESTDIR)$(LIBDIR)/pkgconfig/reparam.pc
 
 clean:

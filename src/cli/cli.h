@@ -135,6 +135,34 @@ void outfile_discard(outfile *o);
 int report_regions(FILE *f, const rp_map *map, rp_mode mode);
 int report_map(const char *path, const rp_map *map, long long frames);
 
+/* ---- plugins (plugin_run.c) ---------------------------------------- */
+
+#define PLUGIN_MAX_PARAMS 64
+
+typedef struct plugin_args {
+    const char *spec;          /* --plugin FILE[:LABEL]                    */
+    const char *velocity;      /* -v, for a "velocity" or "speed" parameter */
+    int mode_set, kernel_set;
+    rp_mode mode;
+    rp_kernel kernel;
+    long long length;          /* -1 unless --length                       */
+    int keep_ends;
+    const char *params[PLUGIN_MAX_PARAMS]; /* --param ID=VALUE             */
+    int n_params;
+    long block;
+    int progress;
+} plugin_args;
+
+/* Run INPUT through the plugin into OUTPUT (safe output as the built-in
+ * path). 0 or -1 after a message. */
+int plugin_main(const plugin_args *a, reader *in, const char *input, const char *output,
+                const char *type);
+/* --list-plugins on stdout. 0 or -1. */
+int plugin_list(void);
+
+/* The output format for OUTPUT: -t, the extension, or the input's. */
+int output_format(const char *output, const char *type, const reader *in, fmt_spec *spec);
+
 /* ---- progress ------------------------------------------------------- */
 
 void progress_start(int force, int quiet, long long total_frames);

@@ -74,6 +74,12 @@ static const char *help_text =
     "                              gives the rate when --rate is absent\n"
     "      --regions               print the region table for INPUT, write nothing\n"
     "      --map FILE              also write the map: k,position,step per output frame\n"
+    "      --plugin FILE[:LABEL]   run a plugin of include/reparam_plugin.h instead\n"
+    "                              (-v, -m, -q, --length, --keep-ends set its\n"
+    "                              parameters of those names)\n"
+    "  -P, --param ID=VALUE        set a plugin parameter (repeatable)\n"
+    "      --list-plugins          the plugins on REPARAM_PLUGIN_PATH,\n"
+    "                              ~/.reparam/plugins and the install directory\n"
     "      --progress              show a progress bar even when stderr is no terminal\n"
     "      --quiet                 no progress bar and no notes\n"
     "  -h, --help                  this help\n"
@@ -93,7 +99,7 @@ static const char *help_text =
     "  sox in.wav -t wav - | reparam -v 0.5 - - | sox -t wav - slow.flac\n"
     "\n"
     "Not available yet: --mode output, --curve smooth, -q sinc|sinc-best,\n"
-    "--unwrap, --rotations, --plugin, --list-plugins, BVH files.\n";
+    "--unwrap, --rotations, BVH files.\n";
 
 typedef struct options {
     const char *velocity, *input, *output, *type, *map_file;
@@ -101,9 +107,10 @@ typedef struct options {
     rp_kernel kernel;
     long long length;
     double duration;
-    int keep_ends, regions, progress;
+    int keep_ends, regions, progress, list_plugins;
     long block;
     read_opts ro;
+    plugin_args plug;      /* --plugin and the values it is given       */
 } options;
 
 static int usage_error(const char *fmt, ...)
@@ -134,7 +141,7 @@ static int parse_real(const char *s, double *v)
 }
 
 /* Options that belong to later issues. */
-static const char *later[] = { "--unwrap", "--rotations", "--plugin", "--list-plugins", NULL };
+static const char *later[] = { "--unwrap", "--rotations", NULL };
 
 /* Parse argv into o. 0, or an exit status (help and version: -1 for 0). */
 static int parse(int argc, char **argv, options *o)
@@ -181,6 +188,7 @@ static int parse(int argc, char **argv, options *o)
         else if (!strcmp(name, "-q")) strcpy(name, "--quality");
         else if (!strcmp(name, "-t")) strcpy(name, "--type");
         else if (!strcmp(name, "-h")) strcpy(name, "--help");
+        else if (!strcmp(name, "-P")) strcpy(name, "--param");
         for (k = 0; later[k]; k++)
             if (!strcmp(name, later[k]))
                 return usage_error("%s is not available yet", name);
@@ -190,7 +198,8 @@ static int parse(int argc, char **argv, options *o)
                 !strcmp(name, "--duration") || !strcmp(name, "--block-size") ||
                 !strcmp(name, "--raw") || !strcmp(name, "--rate") ||
                 !strcmp(name, "--channels") || !strcmp(name, "--time-column") ||
-                !strcmp(name, "--map");
+                !strcmp(name, "--map") || !strcmp(name, "--plugin") ||
+                !strcmp(name, "--param");
         if (takes && !val) {
             if (i + 1 >= argc)
                 return usage_error("%s needs a value", name);
@@ -210,7 +219,18 @@ static int parse(int argc, char **argv, options *o)
             return -1;
         } else if (!strcmp(name, "--velocity")) {
             o->velocity = val;
+        } else if (!strcmp(name, "--plugin")) {
+            o->plug.spec = val;
+        } else if (!strcmp(name, "--param")) {
+            if (!strchr(val, '=') || val[0] == '=')
+                return usage_error("--param '%s': use ID=VALUE", val);
+            if (o->plug.n_params == PLUGIN_MAX_PARAMS)
+                return usage_error("more than %d --param options", PLUGIN_MAX_PARAMS);
+            o->plug.params[o->plug.n_params++] = val;
+        } else if (!strcmp(name, "--list-plugins")) {
+            o->list_plugins = 1;
         } else if (!strcmp(name, "--mode")) {
+            o->plug.mode_set = 1;
             if (!strcmp(val, "source"))
                 o->mode = RP_MODE_SOURCE;
             else if (!strcmp(val, "paper"))
@@ -221,6 +241,7 @@ static int parse(int argc, char **argv, options *o)
                 return usage_error("--mode '%s': use source or paper", val);
         } else if (!strcmp(name, "--quality")) {
             int rc = rp_kernel_from_name(val, &o->kernel);
+            o->plug.kernel_set = 1;
             if (rc == RP_ERR_UNSUPPORTED)
                 return usage_error("--quality %s is not available yet", val);
             if (rc != RP_OK)
@@ -277,8 +298,20 @@ static int parse(int argc, char **argv, options *o)
             return usage_error("unknown option '%s'", a);
         }
     }
-    if (!o->velocity)
+    if (o->list_plugins) {
+        if (npos > 0 || o->velocity)
+            return usage_error("--list-plugins takes no other arguments");
+        return 0;
+    }
+    if (!o->velocity && !o->plug.spec)
         return usage_error("no velocity: give -v FILE or -v NUMBER");
+    if (o->plug.n_params && !o->plug.spec)
+        return usage_error("--param is for --plugin");
+    if (o->plug.spec && (o->regions || o->map_file))
+        return usage_error("--%s needs the built-in map, not --plugin",
+                           o->regions ? "regions" : "map");
+    if (o->plug.spec && o->duration >= 0)
+        return usage_error("--duration is not a plugin parameter: use --length");
     o->input = pos[0];
     o->output = pos[1];
     if (!o->input)
@@ -366,12 +399,12 @@ static rp_map *make_map(const options *o, const reader *in)
 
 /* The output format: -t, else the name's extension, else (stdout) the
  * input's kind. */
-static int output_format(const options *o, const reader *in, fmt_spec *spec)
+int output_format(const char *output, const char *type, const reader *in, fmt_spec *spec)
 {
-    if (o->type)
-        return fmt_from_type(o->type, spec);
-    if (strcmp(o->output, "-") != 0)
-        return fmt_from_name(o->output, spec);
+    if (type)
+        return fmt_from_type(type, spec);
+    if (strcmp(output, "-") != 0)
+        return fmt_from_name(output, spec);
     *spec = in->fmt;
     return spec->kind == FMT_NONE ? -1 : 0;
 }
@@ -457,8 +490,20 @@ int main(int argc, char **argv)
     int rc = parse(argc, argv, &o), have_out = 0;
     if (rc)
         return rc < 0 ? 0 : rc;
+    if (o.list_plugins)
+        return plugin_list() < 0 ? EXIT_RUN : 0;
     if (reader_open(&in, o.input, &o.ro) < 0)
         return EXIT_RUN;
+    if (o.plug.spec) {
+        o.plug.velocity = o.velocity;
+        o.plug.length = o.length;
+        o.plug.keep_ends = o.keep_ends;
+        o.plug.mode = o.mode;
+        o.plug.kernel = o.kernel;
+        o.plug.block = o.block;
+        o.plug.progress = o.progress;
+        return plugin_main(&o.plug, &in, o.input, o.output, o.type) < 0 ? EXIT_RUN : 0;
+    }
     map = make_map(&o, &in);
     if (!map)
         goto fail;
@@ -473,7 +518,7 @@ int main(int argc, char **argv)
         return 0;
     }
     if (o.output) {
-        if (output_format(&o, &in, &spec) < 0) {
+        if (output_format(o.output, o.type, &in, &spec) < 0) {
             cli_error("%s: cannot tell the output format from the name: give -t TYPE",
                       o.output);
             goto fail;

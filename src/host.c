@@ -1,0 +1,274 @@
+/*
+ * host.c - see host.h.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include <dirent.h>
+#include <dlfcn.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "host.h"
+
+#ifndef RP_PLUGIN_DIR
+#define RP_PLUGIN_DIR "/usr/local/lib/reparam/plugins"
+#endif
+
+int rph_check(const rpp_descriptor *d, char *err, size_t n)
+{
+    /* struct_size and the version are the first fields in every version */
+    if (d->struct_size < RPP_DESCRIPTOR_SIZE_1_0) {
+        snprintf(err, n, "its descriptor is %u bytes; ABI %d.0 needs at least %u",
+                 (unsigned)d->struct_size, RPP_ABI_MAJOR, (unsigned)RPP_DESCRIPTOR_SIZE_1_0);
+        return -1;
+    }
+    if (d->abi_major != RPP_ABI_MAJOR) {
+        snprintf(err, n, "it was built for plugin ABI %u.%u; this host takes %d.x",
+                 (unsigned)d->abi_major, (unsigned)d->abi_minor, RPP_ABI_MAJOR);
+        return -1;
+    }
+    if (!d->label || !d->name || !d->create || !d->destroy || !d->set_param || !d->start ||
+        !d->process || !d->drain || !d->output_length || !d->reset || !d->stop ||
+        !d->error_detail || (d->param_count && !d->params)) {
+        snprintf(err, n, "descriptor '%s' lacks a field that ABI %d.0 requires",
+                 d->label ? d->label : "?", RPP_ABI_MAJOR);
+        return -1;
+    }
+    return 0;
+}
+
+/* The i-th directory of the search path into buf; 0 past the last. */
+static int search_dir(int i, char *buf, size_t n)
+{
+    const char *env = getenv("REPARAM_PLUGIN_PATH"), *home = getenv("HOME");
+    int k = 0;
+    if (env && *env) {
+        const char *s = env;
+        while (*s) {
+            const char *e = strchr(s, ':');
+            size_t len = e ? (size_t)(e - s) : strlen(s);
+            if (len > 0) {
+                if (k == i) {
+                    snprintf(buf, n, "%.*s", (int)len, s);
+                    return 1;
+                }
+                k++;
+            }
+            if (!e)
+                break;
+            s = e + 1;
+        }
+    }
+    if (home && *home) {
+        if (k == i) {
+            snprintf(buf, n, "%s/.reparam/plugins", home);
+            return 1;
+        }
+        k++;
+    }
+    if (k == i) {
+        snprintf(buf, n, "%s", RP_PLUGIN_DIR);
+        return 1;
+    }
+    return 0;
+}
+
+/* dir + "/" + name + suffix into dst; 0, or -1 if it does not fit. */
+static int join(char *dst, size_t n, const char *dir, const char *name, const char *suffix)
+{
+    size_t a = strlen(dir), b = strlen(name), c = strlen(suffix);
+    if (a + 1 + b + c + 1 > n)
+        return -1;
+    memcpy(dst, dir, a);
+    dst[a] = '/';
+    memcpy(dst + a + 1, name, b);
+    memcpy(dst + a + 1 + b, suffix, c + 1);
+    return 0;
+}
+
+static int exists(const char *p)
+{
+    struct stat sb;
+    return stat(p, &sb) == 0 && S_ISREG(sb.st_mode);
+}
+
+/* dlopen and the discovery function; NULL with err set. */
+static rpp_discovery_fn open_file(const char *path, void **handle, char *err, size_t n)
+{
+    void *sym;
+    rpp_discovery_fn fn;
+    *handle = dlopen(path, RTLD_NOW | RTLD_LOCAL);
+    if (!*handle) {
+        snprintf(err, n, "%s", dlerror());
+        return NULL;
+    }
+    sym = dlsym(*handle, RPP_DISCOVERY_SYMBOL);
+    if (!sym) {
+        snprintf(err, n, "%.400s: no function %s: not a reparam plugin", path,
+                 RPP_DISCOVERY_SYMBOL);
+        dlclose(*handle);
+        *handle = NULL;
+        return NULL;
+    }
+    /* POSIX: a data pointer from dlsym converts to a function pointer */
+    memcpy(&fn, &sym, sizeof fn);
+    return fn;
+}
+
+int rph_open(const char *spec, rph_plugin *p, char *err, size_t n)
+{
+    char file[4096], dir[4096];
+    const char *colon = strrchr(spec, ':'), *slash = strrchr(spec, '/'), *label = NULL;
+    rpp_discovery_fn fn;
+    uint32_t i;
+    size_t len;
+    memset(p, 0, sizeof *p);
+    if (colon && (!slash || colon > slash)) {
+        label = colon + 1;
+        len = (size_t)(colon - spec);
+    } else {
+        len = strlen(spec);
+    }
+    if (len == 0 || len >= sizeof file) {
+        snprintf(err, n, "'%s': no plugin file", spec);
+        return -1;
+    }
+    memcpy(file, spec, len);
+    file[len] = '\0';
+    if (strchr(file, '/')) {
+        snprintf(p->path, sizeof p->path, "%s", file);
+    } else {
+        int d, found = 0;
+        for (d = 0; !found && search_dir(d, dir, sizeof dir); d++) {
+            if (join(p->path, sizeof p->path, dir, file, "") == 0 && exists(p->path))
+                found = 1;
+            else if (!strstr(file, ".so"))
+                found = join(p->path, sizeof p->path, dir, file, ".so") == 0 && exists(p->path);
+        }
+        if (!found) {
+            snprintf(err, n, "%s: not found on REPARAM_PLUGIN_PATH, ~/.reparam/plugins or %s",
+                     file, RP_PLUGIN_DIR);
+            return -1;
+        }
+    }
+    if (!exists(p->path)) {
+        snprintf(err, n, "%s: no such plugin file", p->path);
+        return -1;
+    }
+    fn = open_file(p->path, &p->handle, err, n);
+    if (!fn)
+        return -1;
+    for (i = 0;; i++) {
+        const rpp_descriptor *d = fn(i);
+        char why[256];
+        if (!d)
+            break;
+        if (label && (d->struct_size < RPP_DESCRIPTOR_SIZE_1_0 ||
+                      d->abi_major != RPP_ABI_MAJOR)) {
+            /* a label cannot be read safely from a foreign struct */
+            rph_check(d, why, sizeof why);
+            snprintf(err, n, "%s: descriptor %u: %s", p->path, (unsigned)i, why);
+            rph_close(p);
+            return -1;
+        }
+        if (label && strcmp(d->label, label) != 0)
+            continue;
+        if (rph_check(d, why, sizeof why) < 0) {
+            snprintf(err, n, "%s: descriptor %u: %s", p->path, (unsigned)i, why);
+            rph_close(p);
+            return -1;
+        }
+        p->desc = d;
+        return 0;
+    }
+    if (label) {
+        char labels[512] = "";
+        for (i = 0; fn(i); i++) {
+            size_t used = strlen(labels);
+            snprintf(labels + used, sizeof labels - used, "%s%s", i ? ", " : "", fn(i)->label);
+        }
+        snprintf(err, n, "%s: no label '%s' (it has: %s)", p->path, label,
+                 *labels ? labels : "none");
+    } else {
+        snprintf(err, n, "%s: the plugin has no descriptors", p->path);
+    }
+    rph_close(p);
+    return -1;
+}
+
+void rph_close(rph_plugin *p)
+{
+    if (p->handle)
+        dlclose(p->handle);
+    p->handle = NULL;
+    p->desc = NULL;
+}
+
+int rph_param_index(const rpp_descriptor *d, const char *id)
+{
+    uint32_t i;
+    for (i = 0; i < d->param_count; i++)
+        if (strcmp(d->params[i].id, id) == 0)
+            return (int)i;
+    return -1;
+}
+
+static const char *type_name(uint32_t t)
+{
+    switch (t) {
+    case RPP_PARAM_NUMBER: return "number";
+    case RPP_PARAM_INTEGER: return "integer";
+    case RPP_PARAM_CHOICE: return "choice";
+    case RPP_PARAM_TEXT: return "text";
+    case RPP_PARAM_PATH: return "path";
+    default: return "?";
+    }
+}
+
+static void list_file(FILE *out, const char *path, int *count)
+{
+    void *h;
+    char err[512];
+    rpp_discovery_fn fn = open_file(path, &h, err, sizeof err);
+    uint32_t i, k;
+    if (!fn) {
+        fprintf(out, "# %s: %s\n", path, err);
+        return;
+    }
+    for (i = 0; fn(i); i++) {
+        const rpp_descriptor *d = fn(i);
+        if (rph_check(d, err, sizeof err) < 0) {
+            fprintf(out, "# %s: descriptor %u: %s\n", path, (unsigned)i, err);
+            continue;
+        }
+        fprintf(out, "%-12s %s  (%s)\n", d->label, d->name, path);
+        for (k = 0; k < d->param_count; k++) {
+            const rpp_param *q = &d->params[k];
+            fprintf(out, "    %-14s %-8s%s %s\n", q->id, type_name(q->type),
+                    q->flags & RPP_PARAM_REQUIRED ? " required" : "", q->help ? q->help : "");
+        }
+        (*count)++;
+    }
+    dlclose(h);
+}
+
+int rph_list(FILE *out)
+{
+    char dir[4096], path[8192];
+    int d, count = 0;
+    for (d = 0; search_dir(d, dir, sizeof dir); d++) {
+        DIR *dp = opendir(dir);
+        struct dirent *e;
+        if (!dp)
+            continue;
+        while ((e = readdir(dp)) != NULL) {
+            size_t len = strlen(e->d_name);
+            if (len < 4 || strcmp(e->d_name + len - 3, ".so") != 0)
+                continue;
+            if (join(path, sizeof path, dir, e->d_name, "") == 0 && exists(path))
+                list_file(out, path, &count);
+        }
+        closedir(dp);
+    }
+    return count;
+}
