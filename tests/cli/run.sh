@@ -78,8 +78,10 @@ expect 2 "--mode output is not available yet" -- -m output -v 1 in16.wav o.wav
 expect 2 "--quality sinc is not available yet" -- -q sinc -v 1 in16.wav o.wav
 expect 2 "--quality 'best'" -- -q best -v 1 in16.wav o.wav
 expect 2 "--curve smooth is not available yet" -- --curve smooth -v 1 in16.wav o.wav
-expect 2 "--plugin is not available yet" -- --plugin x.so -v 1 in16.wav o.wav
-expect 2 "--list-plugins is not available yet" -- --list-plugins
+expect 2 "--param is for --plugin" -- -P speed=2 -v 1 in16.wav o.wav
+expect 2 "--param 'speed': use ID=VALUE" -- --plugin x.so -P speed in16.wav o.wav
+expect 2 "--regions needs the built-in map" -- --plugin x.so --regions -v 1 in16.wav
+expect 2 "--list-plugins takes no other arguments" -- --list-plugins in16.wav
 expect 2 "--unwrap is not available yet" -- --unwrap 1-3 -v 1 in16.wav o.wav
 expect 2 "--rotations is not available yet" -- --rotations quat -v 1 in16.wav o.wav
 expect 2 "--length and --duration" -- --length 5 --duration 1 -v 1 in16.wav o.wav
@@ -227,6 +229,46 @@ if [ -z "$RUN" ]; then
     done
 fi
 
+# ---- plugins: the built-in path and plugins/reparam.so give the same bytes ---------
+PLUG="$ROOT/$B/plugins/reparam.so"
+exports=$(nm -D --defined-only "$PLUG" | awk '$2 ~ /^[A-Za-z]$/ { print $2, $3 }')
+[ "$exports" = "T reparam_plugin_descriptor" ] && ok || bad "nm -D of the plugin: $exports"
+for bs in 1 7 4096; do
+    expect 0 "" -- --plugin "$PLUG" --block-size $bs -v ramp.vel in3.wav plug$bs.wav
+    same ref.wav plug$bs.wav "--plugin, --block-size $bs"
+done
+expect 0 "" -- --plugin "$PLUG:speed" -v 0.5 in3.wav plug-speed.wav
+expect 0 "" -- -v 0.5 in3.wav builtin-speed.wav
+same builtin-speed.wav plug-speed.wav "--plugin FILE:speed"
+expect 0 "" -- --plugin "$PLUG" -P velocity_text="0f 1" -P quality=linear in16.wav plug16.wav
+same in16.wav plug16.wav "--plugin with --param at v = 1"
+expect 0 "" -- --plugin "$PLUG" -m paper -q linear --keep-ends -v fig3.vel in3.wav pk.wav
+expect 0 "" -- -m paper -q linear --keep-ends -v fig3.vel in3.wav bk.wav
+same bk.wav pk.wav "--plugin with -m -q --keep-ends"
+expect 1 "parameter mode: mode 'fast': use source or paper" -- --plugin "$PLUG" -P mode=fast \
+    -v ramp.vel in3.wav o.wav
+expect 1 "no parameter 'bogus'" -- --plugin "$PLUG" -P bogus=1 -v ramp.vel in3.wav o.wav
+expect 1 "speed is required" -- --plugin "$PLUG:speed" in3.wav o.wav
+expect 1 "no label 'nope' (it has: reparam, speed)" -- --plugin "$PLUG:nope" -v 1 in3.wav o.wav
+expect 1 "built for plugin ABI 0.9; this host takes 1.x" -- \
+    --plugin "$ROOT/$B/tests/bad_major.so" -v 1 in3.wav o.wav
+expect 1 "not found on REPARAM_PLUGIN_PATH" -- --plugin nowhere -v 1 in3.wav o.wav
+REPARAM_PLUGIN_PATH="/nonexistent:$ROOT/$B/plugins" rp --plugin reparam:speed -v 2 in3.wav sp2.wav \
+    && ok || bad "--plugin found by REPARAM_PLUGIN_PATH"
+REPARAM_PLUGIN_PATH="$ROOT/$B/plugins:$ROOT/$B/tests" rp --list-plugins > list.txt 2>&1
+grep -q "^reparam .*reparam.so" list.txt && grep -q "^speed " list.txt && ok || bad "--list-plugins: $(cat list.txt)"
+grep -q "bad_major.so: descriptor 0: it was built for plugin ABI 0.9" list.txt && ok \
+    || bad "--list-plugins does not name the broken plugin: $(cat list.txt)"
+# examples/host.c, the README's walk-through, over the same file
+$RUN "$ROOT/$B/examples/host" "$PLUG:speed" in3.wav host.wav speed=0.5 > host.txt \
+    && ok || bad "examples/host failed"
+sox host.wav -t f32 h.f32; sox builtin-speed.wav -t f32 b.f32
+same b.f32 h.f32 "examples/host and the built-in path"
+grep -q "host.wav: 14400 frames in, 28800 out" host.txt && ok || bad "host: $(cat host.txt)"
+$RUN "$ROOT/$B/examples/host" "$PLUG" in3.wav host2.wav velocity=ramp.vel quality=cubic \
+    > /dev/null && ok || bad "examples/host with a velocity file"
+sox host2.wav -t f32 h2.f32; same f.f32 h2.f32 "examples/host with ramp.vel"
+
 # ---- the README's pipeline recipes, each line as it is written there ----------
 mkdir recipes
 sox -n -r 48000 -c 2 -e float -b 32 recipes/in.wav synth 0.5 sine 440 sine 660 gain -3
@@ -256,7 +298,8 @@ if [ -z "$RUN" ] && [ -z "${SANITIZED:-}" ]; then
     if make -s -C "$ROOT" install DESTDIR="$D" PREFIX=/usr/local B="$B" >install.log 2>&1; then
         ok
         for f in bin/reparam share/man/man1/reparam.1 include/reparam.h lib/libreparam.a \
-                 lib/libreparam.so lib/pkgconfig/reparam.pc; do
+                 lib/libreparam.so lib/pkgconfig/reparam.pc include/reparam_plugin.h \
+                 lib/reparam/plugins/reparam.so; do
             [ -e "$D/usr/local/$f" ] && ok || bad "make install did not install $f"
         done
         cat > use.c <<'EOF'
