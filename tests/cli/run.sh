@@ -137,6 +137,12 @@ same raw-pipe.f32 raw-file.f32 "raw to stdout and to a file"
 expect 0 "" -- --raw f32 --rate 48000 --channels 3 -v 1 in3.f32 back.wav
 sox back.wav -t f32 back.f32; same in3.f32 back.f32 "raw f32 to WAV"
 
+sox -n -r 8000 -c 64 -e float -b 32 in64.wav synth 0.1 sine 300 gain -3
+expect 0 "" -- -v 1 in64.wav id64.wav
+sox in64.wav -t f32 a64.f32; sox id64.wav -t f32 b64.f32
+same a64.f32 b64.f32 "64 channels at v = 1"
+[ "$(soxi -c id64.wav)" = 64 ] && ok || bad "64 channels not kept"
+
 # ---- the same bytes for every block size -------------------------------------
 expect 0 "" -- -v ramp.vel in3.wav ref.wav
 for bs in 1 7 4096; do
@@ -193,6 +199,16 @@ expect 0 "" -- --length 1000 -v fig3.vel --time-column time walk.csv l.csv
 expect 0 "" -- --duration 2.5 -v fig3.vel --time-column time walk.csv d.csv
 [ "$(($(wc -l < d.csv) - 1))" -eq 300 ] && ok || bad "--duration 2.5 at 120 Hz"
 
+# ---- the progress bar: on with --progress for a long run, never otherwise ----------
+if [ -z "$RUN" ]; then
+    (sox in16.wav -t wav -; sleep 1) | rp --progress -v 0.5 - prog.wav 2> prog.err
+    grep -q 'reparam: \[\|reparam: [0-9]* frames' prog.err && ok || bad "--progress showed nothing"
+    (sox in16.wav -t wav -; sleep 1) | rp -v 0.5 - prog.wav 2> prog.err
+    [ -s prog.err ] && bad "a bar without a terminal: $(cat prog.err)" || ok
+    (sox in16.wav -t wav -; sleep 1) | rp --progress --quiet -v 0.5 - prog.wav 2> prog.err
+    [ -s prog.err ] && bad "--quiet showed a bar" || ok
+fi
+
 # ---- clipping is reported, --quiet keeps quiet --------------------------------
 sox -n -r 8000 -c 1 -b 16 loud.wav synth 0.2 square 300 gain -n 2>/dev/null
 expect 0 "samples clipped" -- -v 0.7 loud.wav loud-out.wav
@@ -213,17 +229,31 @@ same in16.wav self.wav "the input as output"
 expect 1 "reparam: /dev/full: No space left on device" -- -v 0.5 in3.wav -t wav /dev/full
 expect 1 "No space left on device" -- -v 0.5 --time-column time walk.csv -t csv /dev/full
 if [ -z "$RUN" ]; then
+    # a background job of a script starts with SIGINT ignored, and reparam
+    # keeps a signal that was ignored at startup ignored (as for nohup): the
+    # job is started with the default actions, as from a terminal
+    dfl='import os, signal, sys
+for s in (signal.SIGINT, signal.SIGTERM): signal.signal(s, signal.SIG_DFL)
+os.execv(sys.argv[1], sys.argv[1:])'
     for sig in INT TERM; do
+        # reparam reads a FIFO that the test holds open: it is mid-run, with
+        # its temporary file beside the output, when the signal comes
         mkdir -p sig$sig; cp in16.wav sig$sig/out.wav
-        (sox in16.wav -t wav -; sleep 30) | "$BIN" -v 0.5 - sig$sig/out.wav 2>/dev/null &
-        pid=$!
+        mkfifo sig$sig.fifo
+        python3 -c "$dfl" "$BIN" -v 0.5 - sig$sig/out.wav < sig$sig.fifo 2>/dev/null &
+        rpid=$!
+        exec 3> sig$sig.fifo
+        sox in16.wav -t wav - >&3
         sleep 1
-        # the last process of the pipeline is reparam; signal it alone
-        rpid=$(pgrep -n -f "reparam -v 0.5 - sig$sig/out.wav")
         ls -a sig$sig | grep -q reparam- && ok || bad "no temporary file while running"
-        kill -$sig "$rpid"
-        wait $pid 2>/dev/null
-        pkill -f "sleep 30" 2>/dev/null
+        kill -$sig $rpid
+        n=0
+        while kill -0 $rpid 2>/dev/null && [ $n -lt 50 ]; do sleep 0.1; n=$((n + 1)); done
+        kill -9 $rpid 2>/dev/null && bad "SIG$sig did not end reparam"
+        wait $rpid
+        st=$?
+        exec 3>&-
+        [ $st -gt 128 ] && ok || bad "SIG$sig: exit status $st, expected death by the signal"
         same in16.wav sig$sig/out.wav "SIG$sig kept the existing output"
         no_temp sig$sig "SIG$sig"
     done
