@@ -2,7 +2,7 @@
  * bench.c - throughput and memory of the stream's kernels against
  * libsamplerate, on the same generated inputs, in one run (SPEC 11).
  *
- *   bench [ramp.vel [audio|mocap]]
+ *   bench [ramp.vel [audio|mocap [ramp|v=2|v=0.5]]]
  *
  * Inputs: (a) 60 s of 48 kHz stereo float, a log sweep 20 Hz - 20 kHz plus
  * noise; (b) 10 min of 64 channels at 120 Hz, smooth mocap-like curves.
@@ -194,7 +194,8 @@ static double run_src(const input *in, const double *ratio, size_t n_ratio, int 
 int main(int argc, char **argv)
 {
     const char *ramp = argc > 1 ? argv[1] : "bench/ramp.vel";
-    const char *only = argc > 2 ? argv[2] : NULL; /* "audio" or "mocap" */
+    const char *only = argc > 2 ? argv[2] : NULL;  /* "audio" or "mocap" */
+    const char *only_s = argc > 3 ? argv[3] : NULL; /* "ramp", "v=2", "v=0.5" */
     input inputs[2];
     struct {
         const char *name, *text, *file;
@@ -225,6 +226,9 @@ int main(int argc, char **argv)
         if (only && strncmp(in->name, only, strlen(only)) != 0)
             continue;
         for (j = 0; j < 3; j++) {
+            if (only_s && strcmp(sched[j].name, only_s) != 0)
+                continue;
+            {
             rp_map *map = schedule(sched[j].text, sched[j].file, in);
             size_t M = (size_t)rp_map_output_length(map, (long long)in->frames);
             size_t cap = M + M / 8 + 64, n_ratio = cap / SRC_STEP + 1, r, made, mem = 0;
@@ -257,6 +261,7 @@ int main(int argc, char **argv)
             free(out);
             free(ratio);
             rp_map_free(map);
+            }
         }
     }
     getrusage(RUSAGE_SELF, &ru);

@@ -374,7 +374,15 @@ static inline long long ceil_ll(double x)
 /* One output from n taps into o. CH is a constant where the caller knows
  * the channel count (1 or 2), 0 otherwise; the small cases are spelled
  * out, the rest goes through sum.h. */
-static inline void emit(void *o, const double *const *xs, const double *wt, int n,
+/* fast_loop is written once and must be copied per case: tell GCC and
+ * Clang to inline it even where their size heuristics would not. */
+#if defined(__GNUC__)
+#define RP_SPECIALIZE inline __attribute__((always_inline))
+#else
+#define RP_SPECIALIZE inline
+#endif
+
+static RP_SPECIALIZE void emit(void *o, const double *const *xs, const double *wt, int n,
                         double ws, int is_float, int CH, int ch, double *scratch)
 {
     double inv = 1.0 / ws;
@@ -394,7 +402,7 @@ static inline void emit(void *o, const double *const *xs, const double *wt, int 
 
 /* The loop, written once; fast_run() calls it with constant LINEAR,
  * IS_FLOAT and CH so that the compiler makes one lean copy per case. */
-static inline void fast_loop(rp_stream *st, void *out, size_t cap, size_t *made,
+static RP_SPECIALIZE void fast_loop(rp_stream *st, void *out, size_t cap, size_t *made,
                              const int LINEAR, const int IS_FLOAT, const int CH)
 {
     const double *xs[RP_SUM_MAX_TAPS];
@@ -496,13 +504,126 @@ static inline void fast_loop(rp_stream *st, void *out, size_t cap, size_t *made,
     *made = m;
 }
 
+/* fast_loop for one or two channels (audio): no tap lists, the sums stay
+ * in registers. The same canonical sum: taps ascending, zero weights
+ * left out, from -0.0, times 1 / wsum. */
+static RP_SPECIALIZE void small_loop(rp_stream *st, void *out, size_t cap, size_t *made,
+                                     const int LINEAR, const int IS_FLOAT, const int CH)
+{
+    const double *buf = st->buf;
+    const long long buf_first = st->buf_first;
+    long long last_in = st->n_recv - 1;
+    const double support = st->support;
+    const long long m_bound = st->m_bound;
+    long long k = st->k_act, pc_k0 = st->pc_k0, pc_end = st->pc_k0 + (long long)st->pc_n;
+    size_t m = *made;
+    double last_h = -1.0, inv_w = 1.0;
+    long long r = 0;
+    if (st->N >= 0 && last_in > st->N - 1)
+        last_in = st->N - 1;
+    if (k < pc_k0)
+        return;
+    while (m < cap && k < m_bound) {
+        double p, h, ws, acc[2] = { -0.0, -0.0 }, inv;
+        long long i0, i, from, to;
+        int c;
+        if (k >= pc_end) {
+            st->pc_k0 = pc_k0 = k;
+            st->pc_n = POS_CHUNK;
+            pc_end = k + POS_CHUNK;
+            rpi_map_eval_run(st->map, k, POS_CHUNK, &st->hint, st->pc_p, st->pc_h);
+        }
+        p = st->pc_p[k - pc_k0];
+        h = st->pc_h[k - pc_k0];
+        i0 = floor_ll(p);
+        if (h <= 1.0 && LINEAR) {
+            /* the tent's two taps: w0 = K(-f) never 0 (f < 1); w1 is 0 when
+             * p sits on i0 (or so near that 1 - f rounds to 1) */
+            const double *a;
+            double f = p - (double)i0, w0, w1;
+            if (i0 < buf_first || i0 + 1 > last_in)
+                break;
+            a = buf + (size_t)(i0 - buf_first) * CH;
+            w0 = rp_tent(-f);
+            w1 = rp_tent((double)(i0 + 1) - p);
+            if (w1 != 0.0) {
+                ws = w0 + w1;
+                inv = 1.0 / ws;
+                for (c = 0; c < CH; c++)
+                    acc[c] = (w0 * a[c] + w1 * a[CH + c]) * inv;
+            } else {
+                inv = 1.0 / w0;
+                for (c = 0; c < CH; c++)
+                    acc[c] = w0 * a[c] * inv;
+            }
+        } else {
+            if (h <= 1.0) {
+                from = i0 - 1;
+                to = i0 + 2;
+                if (last_h != 1.0) {
+                    last_h = 1.0;
+                    inv_w = 1.0;
+                }
+            } else {
+                if (h > GATHER_W)
+                    break;
+                if (h != last_h) {
+                    last_h = h;
+                    inv_w = 1.0 / h;
+                    r = ceil_ll(support * h);
+                }
+                from = i0 - r;
+                to = i0 + r + 1;
+            }
+            if (from < buf_first || to > last_in)
+                break;
+            ws = -0.0;
+            for (i = from; i <= to; i++) {
+                double kw = LINEAR ? rp_tent(((double)i - p) * inv_w)
+                                   : rp_keys(((double)i - p) * inv_w);
+                const double *x = buf + (size_t)(i - buf_first) * CH;
+                if (kw == 0.0)
+                    continue;
+                ws += kw;
+                for (c = 0; c < CH; c++)
+                    acc[c] += kw * x[c];
+            }
+            if (ws == -0.0)
+                break; /* no weight: cannot happen; produce() decides */
+            inv = 1.0 / ws;
+            for (c = 0; c < CH; c++)
+                acc[c] *= inv;
+        }
+        if (IS_FLOAT) {
+            float *o = (float *)out + m * CH;
+            for (c = 0; c < CH; c++)
+                o[c] = (float)acc[c];
+        } else {
+            double *o = (double *)out + m * CH;
+            for (c = 0; c < CH; c++)
+                o[c] = acc[c];
+        }
+        m++;
+        k++;
+    }
+    st->k_out += (long long)(m - *made);
+    st->k_act = k;
+    *made = m;
+}
+
 static void fast_run(rp_stream *st, void *out, size_t cap, size_t *made)
 {
     int lin = st->kernel == RP_KERNEL_LINEAR, fl = st->sample == RP_SAMPLE_FLOAT;
     int c = st->ch <= 2 ? st->ch : 0;
     st->nx_valid = 0;
 #define RP_FAST(L, F, C) \
-    if (lin == L && fl == F && c == C) { fast_loop(st, out, cap, made, L, F, C); return; }
+    if (lin == L && fl == F && c == C) {                                               \
+        if (C)                                                                         \
+            small_loop(st, out, cap, made, L, F, C);                                  \
+        else                                                                           \
+            fast_loop(st, out, cap, made, L, F, C);                                   \
+        return;                                                                        \
+    }
     RP_FAST(1, 1, 2) RP_FAST(1, 1, 1) RP_FAST(1, 1, 0)
     RP_FAST(0, 1, 2) RP_FAST(0, 1, 1) RP_FAST(0, 1, 0)
     RP_FAST(1, 0, 2) RP_FAST(1, 0, 1) RP_FAST(1, 0, 0)

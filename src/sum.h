@@ -19,8 +19,14 @@
 
 /* x[j] points at tap j's frame, wt[j] its weight, n >= 1 taps. acc is
  * scratch of ch doubles, used when n > 4. */
+#if defined(__GNUC__)
+#define RP_SUM_INLINE inline __attribute__((always_inline))
+#else
+#define RP_SUM_INLINE inline
+#endif
+
 #define RP_DEFINE_SUM(NAME, OUT_T)                                                   \
-    static inline void NAME(OUT_T *restrict o, const double *const *x,               \
+    static RP_SUM_INLINE void NAME(OUT_T *restrict o, const double *const *x,               \
                             const double *wt, int n, double inv, int ch,             \
                             double *restrict acc)                                    \
     {                                                                                \

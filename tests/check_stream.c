@@ -77,9 +77,8 @@ START_TEST(identity_bit_exact)
 END_TEST
 
 /* Every way of cutting input and output gives the bytes of one call. */
-static void check_blocks(const char *text, long long frames_known, rp_kernel kern)
+static void check_blocks_ch(const char *text, long long frames_known, rp_kernel kern, int ch)
 {
-    const int ch = 5;
     const size_t n = 3000;
     const size_t sizes[] = { 1, 2, 7, 64, 4096, 0, 1u << 20 };
     const size_t ns = sizeof sizes / sizeof sizes[0];
@@ -103,6 +102,65 @@ static void check_blocks(const char *text, long long frames_known, rp_kernel ker
     free(y);
     rp_map_free(map);
 }
+
+/* 5 channels take the general paths; 1 and 2 have loops of their own */
+static void check_blocks(const char *text, long long frames_known, rp_kernel kern)
+{
+    check_blocks_ch(text, frames_known, kern, 5);
+    check_blocks_ch(text, frames_known, kern, 2);
+    check_blocks_ch(text, frames_known, kern, 1);
+}
+
+/* A channel's output does not depend on how many channels travel with it:
+ * the 1- and 2-channel loops, the general one and the slow paths give the
+ * same bytes for the same column. */
+static void check_columns(const char *text, rp_kernel kern, rp_sample type)
+{
+    const int ch = 5;
+    const size_t n = 2500, sz = type == RP_SAMPLE_FLOAT ? sizeof(float) : sizeof(double);
+    rp_map *map = tu_map(text, RP_MODE_SOURCE, 100, (long long)n);
+    size_t M = (size_t)rp_map_output_length(map, (long long)n), i, k;
+    float *xf = noise_f(n, ch, 7);
+    char *x = malloc(n * ch * sz), *y = malloc((M + 1) * ch * sz);
+    char *x1 = malloc(n * 2 * sz), *y1 = malloc((M + 1) * 2 * sz);
+    tu_blocks b = { 300, 41, 0, 0 };
+    int c, sub;
+    for (i = 0; i < n * ch; i++) {
+        if (type == RP_SAMPLE_FLOAT)
+            ((float *)x)[i] = xf[i];
+        else
+            ((double *)x)[i] = (double)xf[i] * 1.000000001;
+    }
+    ck_assert_uint_eq(tu_run(map, ch, kern, type, x, n, y, M + 1, b), M);
+    for (sub = 1; sub <= 2; sub++)
+        for (c = 0; c + sub <= ch; c += sub) {
+            for (i = 0; i < n; i++)
+                memcpy(x1 + (i * (size_t)sub) * sz, x + (i * ch + (size_t)c) * sz, sub * sz);
+            ck_assert_uint_eq(tu_run(map, sub, kern, type, x1, n, y1, M + 1, b), M);
+            for (k = 0; k < M; k++)
+                ck_assert_msg(memcmp(y1 + k * (size_t)sub * sz, y + (k * ch + (size_t)c) * sz,
+                                     (size_t)sub * sz) == 0,
+                              "frame %zu, channels %d..%d alone differ (kernel %d, type %d)",
+                              k, c, c + sub - 1, (int)kern, (int)type);
+        }
+    free(xf);
+    free(x);
+    free(y);
+    free(x1);
+    free(y1);
+    rp_map_free(map);
+}
+
+START_TEST(channel_counts_agree)
+{
+    int k, t;
+    for (k = 0; k < 2; k++)
+        for (t = 0; t < 2; t++) {
+            check_columns(RAMPED, k ? RP_KERNEL_CUBIC : RP_KERNEL_LINEAR, (rp_sample)t);
+            check_columns(WILD, k ? RP_KERNEL_CUBIC : RP_KERNEL_LINEAR, (rp_sample)t);
+        }
+}
+END_TEST
 
 START_TEST(block_invariance_ramped)
 {
@@ -143,9 +201,8 @@ static void naive(const rp_map *map, rp_kernel kern, const double *x, size_t n, 
     }
 }
 
-static void check_naive(const char *text, size_t n, rp_kernel kern, double tol)
+static void check_naive_ch(const char *text, size_t n, rp_kernel kern, double tol, int ch)
 {
-    const int ch = 3;
     rp_map *map = tu_map(text, RP_MODE_SOURCE, 100, (long long)n);
     size_t M = (size_t)rp_map_output_length(map, (long long)n), i;
     double *x = smooth_d(n, ch), *y = malloc((M + 1) * ch * sizeof *y),
@@ -160,6 +217,13 @@ static void check_naive(const char *text, size_t n, rp_kernel kern, double tol)
     free(y);
     free(r);
     rp_map_free(map);
+}
+
+static void check_naive(const char *text, size_t n, rp_kernel kern, double tol)
+{
+    check_naive_ch(text, n, kern, tol, 3);
+    check_naive_ch(text, n, kern, tol, 2);
+    check_naive_ch(text, n, kern, tol, 1);
 }
 
 START_TEST(formula_against_naive)
@@ -407,6 +471,7 @@ int main(void)
     tcase_set_timeout(tc, 600);
     tcase_add_test(tc, identity_bit_exact);
     tcase_add_test(tc, block_invariance_ramped);
+    tcase_add_test(tc, channel_counts_agree);
     tcase_add_test(tc, block_invariance_wild_and_unknown_length);
     tcase_add_test(tc, formula_against_naive);
     tcase_add_test(tc, ramp_signal_gives_positions);
