@@ -46,7 +46,9 @@ int writer_open(writer *w, const char *name, int fd, int seekable, const fmt_spe
     case FMT_RAW:
         return raw_writer_open(w, name, fd, spec->raw, in);
     case FMT_SNDFILE:
-        if (!seekable && spec->sf_major == SF_FORMAT_WAV)
+        /* WAVEX (what sox writes for 24-bit or many channels) streams as
+         * plain WAV, which every reader takes */
+        if (!seekable && (spec->sf_major == SF_FORMAT_WAV || spec->sf_major == SF_FORMAT_WAVEX))
             return wavpipe_writer_open(w, name, fd, in);
         return sndfile_writer_open(w, name, fd, spec->sf_major, in);
     case FMT_BVH:

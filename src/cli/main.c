@@ -11,6 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <sndfile.h>
 
@@ -322,6 +323,8 @@ static int parse(int argc, char **argv, options *o)
         return usage_error("--regions writes nothing: give INPUT only");
     if (!o->regions && !o->output && !o->map_file)
         return usage_error("no OUTPUT");
+    if (o->map_file && o->output && !strcmp(o->map_file, "-") && !strcmp(o->output, "-"))
+        return usage_error("--map - and OUTPUT - both go to stdout: choose one");
     if (o->length >= 0 && o->duration >= 0)
         return usage_error("--length and --duration both give the length: choose one");
     if (o->ro.channels && !o->ro.raw)
@@ -516,6 +519,10 @@ int main(int argc, char **argv)
         in.close(&in);
         rp_map_free(map);
         return 0;
+    }
+    if (o.output && !strcmp(o.output, "-") && isatty(STDOUT_FILENO)) {
+        cli_error("stdout is a terminal: redirect it, or give an OUTPUT file");
+        goto fail;
     }
     if (o.output) {
         if (output_format(o.output, o.type, &in, &spec) < 0) {

@@ -13,6 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "cli.h"
 #include "host.h"
@@ -224,6 +225,10 @@ int plugin_main(const plugin_args *a, reader *in, const char *input, const char 
     as_float.use_double = 0;
     if (output_format(output, type, in, &spec) < 0) {
         cli_error("%s: cannot tell the output format from the name: give -t TYPE", output);
+        goto done;
+    }
+    if (!strcmp(output, "-") && isatty(STDOUT_FILENO)) {
+        cli_error("stdout is a terminal: redirect it, or give an OUTPUT file");
         goto done;
     }
     if (outfile_open(&out, output, input) < 0)

@@ -89,6 +89,7 @@ expect 2 "--raw needs --rate and --channels" -- --raw f32 -v 1 - o.wav
 expect 2 "--raw 'u8'" -- --raw u8 --rate 8000 --channels 1 -v 1 - o.wav
 expect 2 "--type 'mp9'" -- -t mp9 -v 1 in16.wav o
 expect 2 "--regions writes nothing" -- --regions -v 1 in16.wav o.wav
+expect 2 "--map - and OUTPUT - both" -- --map - -v 1 in16.wav -
 
 # ---- failures while running: exit 1, file[:line]: message ------------------
 expect 1 "reparam: nope.wav: No such file or directory" -- -v 1 nope.wav o.wav
@@ -165,6 +166,17 @@ same f.s16 p.s16 "sox | reparam | sox, 16-bit"
 sox in3.wav -t wav - | rp -v ramp.vel - - | sox -t wav - pipe3.wav
 sox ref.wav -t f32 f.f32; sox pipe3.wav -t f32 p.f32
 same f.f32 p.f32 "sox | reparam | sox, float"
+for bits in 8 24 32; do
+    sox -n -r 8000 -c 2 -b $bits in$bits.wav synth 0.2 sine 300 gain -6
+    expect 0 "" -- -v 1 in$bits.wav id$bits.wav
+    sox in$bits.wav -t s32 a.s32; sox id$bits.wav -t s32 b.s32
+    same a.s32 b.s32 "$bits-bit at v = 1"
+    [ "$(soxi -b id$bits.wav)" = $bits ] && ok || bad "$bits-bit did not stay $bits-bit"
+    expect 0 "" -- -v ramp.vel in$bits.wav f$bits.wav
+    sox in$bits.wav -t wav - | rp -v ramp.vel - - | sox -t wav - p$bits.wav
+    sox f$bits.wav -t s32 a.s32; sox p$bits.wav -t s32 b.s32
+    same a.s32 b.s32 "sox | reparam | sox, $bits-bit"
+done
 sox in3.wav -t wav - | rp -v ramp.vel - piped-in.wav
 sox piped-in.wav -t f32 pi.f32; same f.f32 pi.f32 "stdin to a file"
 rp -v ramp.vel in3.wav - | sox -t wav - piped-out.wav
