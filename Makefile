@@ -6,6 +6,7 @@
 #   make check-asan      the tests under AddressSanitizer + UBSan
 #   make check-valgrind  the tests under valgrind (errors and leaks fail)
 #   make bench           throughput and memory against libsamplerate
+#   make fuzz            libFuzzer targets, FUZZ_SECONDS each (needs clang)
 #   make install         PREFIX (/usr/local) and DESTDIR honoured
 #   make clean
 
@@ -41,7 +42,8 @@ TEST_BIN= $(TESTS:%=$(B)/tests/check_%)
 
 CLI_SRC = src/cli/main.c src/cli/io.c src/cli/format.c src/cli/sample.c \
           src/cli/sndfile_io.c src/cli/wavpipe.c src/cli/raw.c src/cli/text.c \
-          src/cli/outfile.c src/cli/report.c src/cli/progress.c src/cli/plugin_run.c
+          src/cli/outfile.c src/cli/report.c src/cli/progress.c src/cli/plugin_run.c \
+          src/cli/diag.c
 CLI_OBJ = $(CLI_SRC:src/cli/%.c=$(B)/obj/cli/%.o) $(B)/obj/host.o
 PLUGINDIR ?= $(LIBDIR)/reparam/plugins
 PLUGIN  = $(B)/plugins/reparam.so
@@ -53,7 +55,7 @@ SNDFILE_LIBS  = $(shell pkg-config --libs sndfile 2>/dev/null)
 CHECK_FLAGS = $(shell pkg-config --cflags check 2>/dev/null)
 CHECK_LIBS  = $(shell pkg-config --libs check 2>/dev/null)
 
-.PHONY: all lib cli plugin demo demo-run check check-run check-asan check-valgrind bench install \
+.PHONY: fuzz all lib cli plugin demo demo-run check check-run check-asan check-valgrind bench install \
         uninstall clean deps embed-example
 
 all: lib cli plugin $(HOST_EXAMPLE)
@@ -189,6 +191,45 @@ check-valgrind: deps
 	@CK_FORK=no $(MAKE) --no-print-directory B=build-valgrind CFLAGS="-O1 -g" \
 	    RUN="$(VALGRIND)" check-run
 
+# ---- fuzzing (SPEC 9): libFuzzer targets for the parsers and the stream ---
+
+FUZZ_SECONDS ?= 30
+FUZZ_CC   ?= clang
+BF         = build-fuzz
+FUZZ_FLAGS = -std=c99 -g -O1 -ffp-contract=off -Iinclude -Isrc -Isrc/cli \
+             -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
+FUZZ_CLI   = src/cli/io.c src/cli/format.c src/cli/sample.c src/cli/sndfile_io.c \
+             src/cli/wavpipe.c src/cli/raw.c src/cli/text.c src/cli/diag.c
+
+$(BF)/fuzz_velocity: tests/fuzz/fuzz_velocity.c $(LIB_SRC) $(LIB_HDR)
+	@mkdir -p $(BF)
+	$(FUZZ_CC) $(FUZZ_FLAGS) $< $(LIB_SRC) -o $@ -lm
+
+$(BF)/fuzz_stream: tests/fuzz/fuzz_stream.c $(LIB_SRC) $(LIB_HDR)
+	@mkdir -p $(BF)
+	$(FUZZ_CC) $(FUZZ_FLAGS) $< $(LIB_SRC) -o $@ -lm
+
+$(BF)/fuzz_text: tests/fuzz/fuzz_text.c $(FUZZ_CLI) $(LIB_SRC) src/cli/cli.h
+	@mkdir -p $(BF)
+	$(FUZZ_CC) $(FUZZ_FLAGS) $(SNDFILE_FLAGS) $< $(FUZZ_CLI) $(LIB_SRC) -o $@ \
+	    $(SNDFILE_LIBS) -lm
+
+# Each target runs FUZZ_SECONDS from the seeds; new inputs stay in
+# build-fuzz/corpus-*. A crash stops make with the input saved in build-fuzz.
+fuzz: $(BF)/fuzz_velocity $(BF)/fuzz_stream $(BF)/fuzz_text
+	@mkdir -p $(BF)/corpus-velocity $(BF)/corpus-stream $(BF)/corpus-text
+	@cd $(BF) && for t in velocity:4096:"../tests/data/good ../tests/data/bad" \
+	        stream:512:../tests/fuzz/seeds/stream text:4096:../tests/fuzz/seeds/text; do \
+	    name=$${t%%:*}; rest=$${t#*:}; len=$${rest%%:*}; seeds=$${rest#*:}; \
+	    echo "== fuzz_$$name, $(FUZZ_SECONDS) s"; \
+	    ./fuzz_$$name -max_total_time=$(FUZZ_SECONDS) -max_len=$$len -print_final_stats=1 \
+	        $$( [ $$name = text ] && echo -close_fd_mask=2 ) corpus-$$name $$seeds \
+	        > fuzz_$$name.log 2>&1; st=$$?; \
+	    grep -E '^(Done|stat::(number_of_executed_units|new_units_added|peak_rss_mb))' \
+	        fuzz_$$name.log; \
+	    if [ $$st -ne 0 ]; then tail -40 fuzz_$$name.log; exit $$st; fi; \
+	done
+
 # ---- benchmark --------------------------------------------------------------
 
 $(B)/bench: bench/bench.c $(STATIC)
@@ -229,4 +270,4 @@ uninstall:
 	      $(DESTDIR)$(LIBDIR)/pkgconfig/reparam.pc
 
 clean:
-	rm -rf build build-asan build-valgrind
+	rm -rf build build-asan build-valgrind build-fuzz

@@ -21,30 +21,6 @@
 #define EXIT_USAGE 2
 #define MAX_BLOCK (1 << 20)
 
-int cli_quiet;
-
-void cli_error(const char *fmt, ...)
-{
-    va_list ap;
-    fputs("reparam: ", stderr);
-    va_start(ap, fmt);
-    vfprintf(stderr, fmt, ap);
-    va_end(ap);
-    fputc('\n', stderr);
-}
-
-void cli_note(const char *fmt, ...)
-{
-    va_list ap;
-    if (cli_quiet)
-        return;
-    fputs("reparam: ", stderr);
-    va_start(ap, fmt);
-    vfprintf(stderr, fmt, ap);
-    va_end(ap);
-    fputc('\n', stderr);
-}
-
 static const char *usage_text =
     "usage: reparam [options] -v VELOCITY INPUT OUTPUT\n"
     "       reparam --regions -v VELOCITY INPUT\n"

@@ -1,0 +1,59 @@
+/*
+ * fuzz_velocity.c - libFuzzer target: any bytes as a velocity file, in
+ * source and paper mode. A load either fails with a FILE:LINE message or
+ * gives a map whose queries are finite and monotone; no crash, no leak, no
+ * undefined behaviour (built with ASan and UBSan).
+ */
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "reparam.h"
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+    char *text = malloc(size + 1);
+    int mode;
+    if (!text)
+        return 0;
+    memcpy(text, data, size);
+    text[size] = '\0';
+    for (mode = 0; mode < 2; mode++) {
+        rp_map_config cfg;
+        rp_map *map;
+        int err, rc;
+        rp_map_config_init(&cfg);
+        cfg.mode = mode ? RP_MODE_PAPER : RP_MODE_SOURCE;
+        cfg.rate = 120;
+        cfg.frames = 1000;
+        map = rp_map_new(&cfg, &err);
+        if (!map)
+            abort();
+        rc = rp_map_load_string(map, text, "fuzz");
+        if (rc == RP_OK) {
+            double prev = -1, p[64], h[64];
+            long long M = rp_map_output_length(map, 1000), k;
+            size_t i, n = rp_map_region_count(map);
+            rp_region r;
+            if (M < 0)
+                abort();
+            rp_map_positions(map, 0, 64, p, h);
+            for (k = 0; k < 64; k++) {
+                if (!isfinite(p[k]) || !(p[k] >= prev) || !(h[k] > 0))
+                    abort();
+                prev = p[k];
+            }
+            for (i = 0; i < n; i++)
+                if (rp_map_region(map, i, &r) != RP_OK || !(r.end >= r.start))
+                    abort();
+        } else if (strncmp(rp_map_error(map), "fuzz:", 5) != 0) {
+            abort(); /* every failure names the place */
+        }
+        rp_map_free(map);
+    }
+    free(text);
+    return 0;
+}
