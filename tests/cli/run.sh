@@ -203,6 +203,12 @@ expect 0 "" -- --map map.csv -v 1 in16.wav
 head -1 map.csv | grep -q '^k,position,step$' && ok || bad "--map header"
 [ "$(($(wc -l < map.csv) - 1))" -eq 14400 ] && ok || bad "--map rows"
 awk -F, 'NR > 1 && ($1 != $2 || $3 != 1) { exit 1 }' map.csv && ok || bad "--map at v = 1"
+# --rate gives text without a time column its rate: 0.1 s is 10 frames at 100 Hz
+printf '0 1\n0.1 1\n0.1 0.5\n' > step.vel
+awk -F, 'NR > 1 { print $2 "," $3 }' walk.csv | head -40 > notime.csv
+expect 0 "" -- --rate 100 -v step.vel notime.csv step.csv
+[ "$(wc -l < step.csv)" -eq 70 ] && ok || bad "--rate 100 text: $(wc -l < step.csv) rows, expected 10 + 2 * 30"
+head -10 notime.csv > a.txt; head -10 step.csv > b.txt; same a.txt b.txt "text before the step"
 expect 0 "" -- -v 0.5 --keep-ends --time-column time walk.csv ends.csv
 [ "$(tail -1 ends.csv | cut -d, -f2-)" = "$(tail -1 walk.csv | cut -d, -f2-)" ] && ok \
     || bad "--keep-ends: last pose $(tail -1 ends.csv)"
