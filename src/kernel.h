@@ -32,6 +32,26 @@ static inline double rp_keys(double x)
     return 0.0;
 }
 
+/* Keys' four weights at w = 1 for p in [i0, i0 + 1), i0 >= 3: the values
+ * rp_keys((double)i - p) has for i = i0-1 .. i0+2, without its branches.
+ * For i0 >= 3 each i - p is exact (Sterbenz), so the outer two distances
+ * lie in [1, 2] and the inner two in [0, 1], where rp_keys takes these
+ * branches (at the ends 1 and 2 both branches give exactly 0). Returns 0
+ * when some weight is 0: the caller then takes the general loop, which
+ * leaves zeros out of the sum. */
+static inline int rp_keys4(double p, long long i0, double *w)
+{
+    double a0 = fabs((double)(i0 - 1) - p), a1 = fabs((double)i0 - p);
+    double a2 = fabs((double)(i0 + 1) - p), a3 = fabs((double)(i0 + 2) - p);
+    w[0] = ((-0.5 * a0 + 2.5) * a0 - 4.0) * a0 + 2.0;
+    w[1] = (1.5 * a1 - 2.5) * a1 * a1 + 1.0;
+    w[2] = (1.5 * a2 - 2.5) * a2 * a2 + 1.0;
+    w[3] = ((-0.5 * a3 + 2.5) * a3 - 4.0) * a3 + 2.0;
+    return (w[0] != 0.0) & (w[1] != 0.0) & (w[2] != 0.0) & (w[3] != 0.0);
+}
+
+#define RP_KEYS4_MAX_I0 4503599627370496LL /* 2^52: i0 and p stay exact */
+
 static inline double rp_kernel_eval(rp_kernel kernel, double x)
 {
     return kernel == RP_KERNEL_LINEAR ? rp_tent(x) : rp_keys(x);

@@ -457,13 +457,28 @@ static RP_SPECIALIZE void fast_loop(rp_stream *st, void *out, size_t cap, size_t
                 if (i0 - 1 < buf_first || i0 + 2 > last_in)
                     break;
                 ws = -0.0;
-                for (i = i0 - 1; i <= i0 + 2; i++) {
-                    double kw = rp_keys((double)i - p);
-                    if (kw == 0.0)
-                        continue;
-                    xs[n] = buf + (size_t)(i - buf_first) * ch;
-                    wt[n++] = kw;
-                    ws += kw;
+                if (p == (double)i0) {
+                    /* on a frame: K(0) = 1, K(+-1) = K(2) = 0 */
+                    xs[0] = buf + (size_t)(i0 - buf_first) * ch;
+                    wt[0] = 1.0;
+                    ws = 1.0;
+                    n = 1;
+                } else if (i0 >= 3 && i0 < RP_KEYS4_MAX_I0 && rp_keys4(p, i0, wt)) {
+                    xs[0] = buf + (size_t)(i0 - 1 - buf_first) * ch;
+                    xs[1] = xs[0] + ch;
+                    xs[2] = xs[1] + ch;
+                    xs[3] = xs[2] + ch;
+                    ws = ((wt[0] + wt[1]) + wt[2]) + wt[3];
+                    n = 4;
+                } else {
+                    for (i = i0 - 1; i <= i0 + 2; i++) {
+                        double kw = rp_keys((double)i - p);
+                        if (kw == 0.0)
+                            continue;
+                        xs[n] = buf + (size_t)(i - buf_first) * ch;
+                        wt[n++] = kw;
+                        ws += kw;
+                    }
                 }
             }
         } else {
@@ -524,7 +539,7 @@ static RP_SPECIALIZE void small_loop(rp_stream *st, void *out, size_t cap, size_
     if (k < pc_k0)
         return;
     while (m < cap && k < m_bound) {
-        double p, h, ws, acc[2] = { -0.0, -0.0 }, inv;
+        double p, h, ws, acc[2] = { -0.0, -0.0 }, inv, kw4[4];
         long long i0, i, from, to;
         int c;
         if (k >= pc_end) {
@@ -556,6 +571,22 @@ static RP_SPECIALIZE void small_loop(rp_stream *st, void *out, size_t cap, size_
                 for (c = 0; c < CH; c++)
                     acc[c] = w0 * a[c] * inv;
             }
+        } else if (!LINEAR && h <= 1.0 && p == (double)i0 && i0 - 1 >= buf_first &&
+                   i0 + 2 <= last_in) {
+            /* Keys at w = 1 on a frame: K(0) = 1, K(+-1) = K(2) = 0 */
+            const double *a = buf + (size_t)(i0 - buf_first) * CH;
+            for (c = 0; c < CH; c++)
+                acc[c] = 1.0 * a[c];
+        } else if (!LINEAR && h <= 1.0 && i0 >= 3 && i0 < RP_KEYS4_MAX_I0 &&
+                   i0 - 1 >= buf_first && i0 + 2 <= last_in && p != (double)i0 &&
+                   rp_keys4(p, i0, kw4)) {
+            /* Keys at w = 1 with four nonzero weights, in their order */
+            const double *a = buf + (size_t)(i0 - 1 - buf_first) * CH;
+            ws = ((kw4[0] + kw4[1]) + kw4[2]) + kw4[3];
+            inv = 1.0 / ws;
+            for (c = 0; c < CH; c++)
+                acc[c] = (((kw4[0] * a[c] + kw4[1] * a[CH + c]) + kw4[2] * a[2 * CH + c]) +
+                          kw4[3] * a[3 * CH + c]) * inv;
         } else {
             if (h <= 1.0) {
                 from = i0 - 1;
