@@ -400,6 +400,33 @@ static RP_SPECIALIZE void emit(void *o, const double *const *xs, const double *w
     }
 }
 
+/* The position of output k from the chunk of POS_CHUNK positions, refilled
+ * when k leaves it. */
+static RP_SPECIALIZE void chunk_position(rp_stream *st, long long k, long long *pc_k0,
+                                         long long *pc_end, double *p, double *h)
+{
+    if (k >= *pc_end) {
+        st->pc_k0 = *pc_k0 = k;
+        st->pc_n = POS_CHUNK;
+        *pc_end = k + POS_CHUNK;
+        rpi_map_eval_run(st->map, k, POS_CHUNK, &st->hint, st->pc_p, st->pc_h);
+    }
+    *p = st->pc_p[k - *pc_k0];
+    *h = st->pc_h[k - *pc_k0];
+}
+
+/* 1 / w and the candidate half-range for a widened kernel; h is constant
+ * within flat pieces, so divide and round only when it changes. */
+static RP_SPECIALIZE void widen(double h, double support, double *last_h, double *inv_w,
+                                long long *r)
+{
+    if (h != *last_h) {
+        *last_h = h;
+        *inv_w = 1.0 / h;
+        *r = ceil_ll(support * h);
+    }
+}
+
 /* The loop, written once; fast_run() calls it with constant LINEAR,
  * IS_FLOAT and CH so that the compiler makes one lean copy per case. */
 static RP_SPECIALIZE void fast_loop(rp_stream *st, void *out, size_t cap, size_t *made,
@@ -427,14 +454,7 @@ static RP_SPECIALIZE void fast_loop(rp_stream *st, void *out, size_t cap, size_t
         double p, h, ws;
         long long i0, i;
         int n = 0;
-        if (k >= pc_end) {
-            st->pc_k0 = pc_k0 = k;
-            st->pc_n = POS_CHUNK;
-            pc_end = k + POS_CHUNK;
-            rpi_map_eval_run(st->map, k, POS_CHUNK, &st->hint, st->pc_p, st->pc_h);
-        }
-        p = st->pc_p[k - pc_k0];
-        h = st->pc_h[k - pc_k0];
+        chunk_position(st, k, &pc_k0, &pc_end, &p, &h);
         i0 = floor_ll(p);
         if (h <= 1.0) {
             /* w = 1: the tent's two taps i0, i0+1 or Keys' four i0-1..i0+2;
@@ -485,12 +505,7 @@ static RP_SPECIALIZE void fast_loop(rp_stream *st, void *out, size_t cap, size_t
             long long from, to;
             if (h > GATHER_W)
                 break;
-            if (h != last_h) {
-                /* constant within flat pieces: divide and round once */
-                last_h = h;
-                inv_w = 1.0 / h;
-                r = ceil_ll(support * h);
-            }
+            widen(h, support, &last_h, &inv_w, &r);
             from = i0 - r;
             to = i0 + r + 1;
             if (from < buf_first || to > last_in)
@@ -542,14 +557,7 @@ static RP_SPECIALIZE void small_loop(rp_stream *st, void *out, size_t cap, size_
         double p, h, ws, acc[2] = { -0.0, -0.0 }, inv, kw4[4];
         long long i0, i, from, to;
         int c;
-        if (k >= pc_end) {
-            st->pc_k0 = pc_k0 = k;
-            st->pc_n = POS_CHUNK;
-            pc_end = k + POS_CHUNK;
-            rpi_map_eval_run(st->map, k, POS_CHUNK, &st->hint, st->pc_p, st->pc_h);
-        }
-        p = st->pc_p[k - pc_k0];
-        h = st->pc_h[k - pc_k0];
+        chunk_position(st, k, &pc_k0, &pc_end, &p, &h);
         i0 = floor_ll(p);
         if (h <= 1.0 && LINEAR) {
             /* the tent's two taps: w0 = K(-f) never 0 (f < 1); w1 is 0 when
@@ -598,11 +606,7 @@ static RP_SPECIALIZE void small_loop(rp_stream *st, void *out, size_t cap, size_
             } else {
                 if (h > GATHER_W)
                     break;
-                if (h != last_h) {
-                    last_h = h;
-                    inv_w = 1.0 / h;
-                    r = ceil_ll(support * h);
-                }
+                widen(h, support, &last_h, &inv_w, &r);
                 from = i0 - r;
                 to = i0 + r + 1;
             }

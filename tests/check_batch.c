@@ -212,8 +212,6 @@ int main(void)
 {
     Suite *s = suite_create("batch");
     TCase *tc = tcase_create("batch");
-    SRunner *sr;
-    int failed;
     tcase_set_timeout(tc, 120);
     tcase_add_test(tc, identity_is_bit_exact);
     tcase_add_test(tc, batch_equals_stream);
@@ -221,9 +219,5 @@ int main(void)
     tcase_add_test(tc, keep_ends_keeps_the_poses);
     tcase_add_test(tc, bad_arguments);
     suite_add_tcase(s, tc);
-    sr = srunner_create(s);
-    srunner_run_all(sr, CK_NORMAL);
-    failed = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return failed ? 1 : 0;
+    return tu_run_suite(s);
 }

@@ -59,15 +59,9 @@ int main(void)
 {
     Suite *s = suite_create("kernel");
     TCase *tc = tcase_create("kernel");
-    SRunner *sr;
-    int failed;
     tcase_add_test(tc, tent_and_keys_values);
     tcase_add_test(tc, partition_of_unity);
     tcase_add_test(tc, names_and_supports);
     suite_add_tcase(s, tc);
-    sr = srunner_create(s);
-    srunner_run_all(sr, CK_NORMAL);
-    failed = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+    return tu_run_suite(s);
 }

@@ -311,8 +311,6 @@ int main(void)
 {
     Suite *s = suite_create("map");
     TCase *tc = tcase_create("map");
-    SRunner *sr;
-    int failed;
     tcase_set_timeout(tc, 60);
     tcase_add_test(tc, lengths_constant_speeds);
     tcase_add_test(tc, lengths_ramps_steps_held_ends);
@@ -324,9 +322,5 @@ int main(void)
     tcase_add_test(tc, paper_regions_fig3);
     tcase_add_test(tc, regions_held_ends_and_unknown_length);
     suite_add_tcase(s, tc);
-    sr = srunner_create(s);
-    srunner_run_all(sr, CK_NORMAL);
-    failed = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+    return tu_run_suite(s);
 }

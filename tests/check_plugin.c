@@ -388,8 +388,6 @@ int main(void)
 {
     Suite *s = suite_create("plugin");
     TCase *tc = tcase_create("plugin");
-    SRunner *sr;
-    int failed;
     tcase_set_timeout(tc, 120);
     tcase_add_test(tc, discovery_every_index);
     tcase_add_test(tc, loader_refuses_broken_plugins);
@@ -398,9 +396,5 @@ int main(void)
     tcase_add_test(tc, misuse);
     tcase_add_test(tc, speed_lengths_and_bad_values);
     suite_add_tcase(s, tc);
-    sr = srunner_create(s);
-    srunner_run_all(sr, CK_NORMAL);
-    failed = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return failed ? 1 : 0;
+    return tu_run_suite(s);
 }

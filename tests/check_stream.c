@@ -466,8 +466,6 @@ int main(void)
 {
     Suite *s = suite_create("stream");
     TCase *tc = tcase_create("stream");
-    SRunner *sr;
-    int failed;
     tcase_set_timeout(tc, 600);
     tcase_add_test(tc, identity_bit_exact);
     tcase_add_test(tc, block_invariance_ramped);
@@ -483,9 +481,5 @@ int main(void)
     tcase_add_test(tc, misuse_gives_errors);
     tcase_add_test(tc, backpressure_and_map_copy);
     suite_add_tcase(s, tc);
-    sr = srunner_create(s);
-    srunner_run_all(sr, CK_NORMAL);
-    failed = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+    return tu_run_suite(s);
 }

@@ -247,8 +247,6 @@ int main(void)
 {
     Suite *s = suite_create("velocity");
     TCase *tc = tcase_create("grammar");
-    SRunner *sr;
-    int failed;
     tcase_add_test(tc, good_corpus_parses);
     tcase_add_test(tc, bad_corpus_fails_with_exact_message);
     tcase_add_test(tc, error_codes_by_kind);
@@ -257,9 +255,5 @@ int main(void)
     tcase_add_test(tc, set_points_checks_like_files);
     tcase_add_test(tc, comma_locale_does_not_matter);
     suite_add_tcase(s, tc);
-    sr = srunner_create(s);
-    srunner_run_all(sr, CK_NORMAL);
-    failed = srunner_ntests_failed(sr);
-    srunner_free(sr);
-    return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+    return tu_run_suite(s);
 }

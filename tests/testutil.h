@@ -102,4 +102,15 @@ static inline size_t tu_run(const rp_map *map, int ch, rp_kernel kernel, rp_samp
     return made_total;
 }
 
+/* Run a suite; the exit status of a test program. */
+static inline int tu_run_suite(Suite *s)
+{
+    SRunner *sr = srunner_create(s);
+    int failed;
+    srunner_run_all(sr, CK_NORMAL);
+    failed = srunner_ntests_failed(sr);
+    srunner_free(sr);
+    return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+}
+
 #endif

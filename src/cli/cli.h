@@ -130,6 +130,10 @@ int outfile_commit(outfile *o);
 /* Remove the temporary; the target stays as it was. */
 void outfile_discard(outfile *o);
 
+/* Finish the writer and rename the output into place (or remove it after
+ * a failure); notes the clipped samples. 0 or -1 after a message. */
+int output_finish(writer *w, outfile *o);
+
 /* ---- reports -------------------------------------------------------- */
 
 int report_regions(FILE *f, const rp_map *map, rp_mode mode);

@@ -59,3 +59,18 @@ int writer_open(writer *w, const char *name, int fd, int seekable, const fmt_spe
         return -1;
     }
 }
+
+int output_finish(writer *w, outfile *o)
+{
+    long long clipped = w->clipped;
+    const char *name = w->name;
+    if (w->finish(w) < 0) {
+        outfile_discard(o);
+        return -1;
+    }
+    if (outfile_commit(o) < 0)
+        return -1;
+    if (clipped > 0)
+        cli_note("%s: %lld samples clipped to the format's range", name, clipped);
+    return 0;
+}

@@ -522,18 +522,8 @@ int main(int argc, char **argv)
         }
         goto fail;
     }
-    if (have_out) {
-        long long clipped = w.clipped;
-        if (w.finish(&w) < 0) {
-            outfile_discard(&out);
-            goto fail;
-        }
-        if (outfile_commit(&out) < 0)
-            goto fail;
-        if (clipped > 0)
-            cli_note("%s: %lld samples clipped to the format's range",
-                     strcmp(o.output, "-") ? o.output : "stdout", clipped);
-    }
+    if (have_out && output_finish(&w, &out) < 0)
+        goto fail;
     if (o.map_file && report_map(o.map_file, map, frames_in) < 0)
         goto fail;
     in.close(&in);

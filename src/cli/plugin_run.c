@@ -243,18 +243,8 @@ int plugin_main(const plugin_args *a, reader *in, const char *input, const char 
         outfile_discard(&out);
         goto done;
     }
-    {
-        long long clipped = w.clipped;
-        if (w.finish(&w) < 0) {
-            outfile_discard(&out);
-            goto done;
-        }
-        if (outfile_commit(&out) < 0)
-            goto done;
-        if (clipped > 0)
-            cli_note("%s: %lld samples clipped to the format's range",
-                     strcmp(output, "-") ? output : "stdout", clipped);
-    }
+    if (output_finish(&w, &out) < 0)
+        goto done;
     result = 0;
 done:
     if (s.inst) {
