@@ -199,7 +199,7 @@ BF         = build-fuzz
 FUZZ_FLAGS = -std=c99 -g -O1 -ffp-contract=off -Iinclude -Isrc -Isrc/cli \
              -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
 FUZZ_CLI   = src/cli/io.c src/cli/format.c src/cli/sample.c src/cli/sndfile_io.c \
-             src/cli/wavpipe.c src/cli/raw.c src/cli/text.c src/cli/diag.c
+             src/cli/wavpipe.c src/cli/raw.c src/cli/text.c src/cli/diag.c src/cli/outfile.c
 
 $(BF)/fuzz_velocity: tests/fuzz/fuzz_velocity.c $(LIB_SRC) $(LIB_HDR)
 	@mkdir -p $(BF)
