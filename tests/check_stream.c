@@ -114,9 +114,8 @@ static void check_blocks(const char *text, long long frames_known, rp_kernel ker
 /* A channel's output does not depend on how many channels travel with it:
  * the 1- and 2-channel loops, the general one and the slow paths give the
  * same bytes for the same column. */
-static void check_columns(const char *text, rp_kernel kern, rp_sample type)
+static void check_columns(const char *text, rp_kernel kern, rp_sample type, int ch)
 {
-    const int ch = 5;
     const size_t n = 2500, sz = type == RP_SAMPLE_FLOAT ? sizeof(float) : sizeof(double);
     rp_map *map = tu_map(text, RP_MODE_SOURCE, 100, (long long)n);
     size_t M = (size_t)rp_map_output_length(map, (long long)n), i, k;
@@ -156,8 +155,10 @@ START_TEST(channel_counts_agree)
     int k, t;
     for (k = 0; k < 2; k++)
         for (t = 0; t < 2; t++) {
-            check_columns(RAMPED, k ? RP_KERNEL_CUBIC : RP_KERNEL_LINEAR, (rp_sample)t);
-            check_columns(WILD, k ? RP_KERNEL_CUBIC : RP_KERNEL_LINEAR, (rp_sample)t);
+            /* 5: the general loop's tail only; 13: its blocks of 8 and a tail */
+            check_columns(RAMPED, k ? RP_KERNEL_CUBIC : RP_KERNEL_LINEAR, (rp_sample)t, 5);
+            check_columns(WILD, k ? RP_KERNEL_CUBIC : RP_KERNEL_LINEAR, (rp_sample)t, 5);
+            check_columns(RAMPED, k ? RP_KERNEL_CUBIC : RP_KERNEL_LINEAR, (rp_sample)t, 13);
         }
 }
 END_TEST
