@@ -406,9 +406,15 @@ static int run(const options *o, reader *in, const rp_map *map, writer *w,
     st = rp_stream_new(map, in->channels, o->kernel,
                        in->use_double ? RP_SAMPLE_DOUBLE : RP_SAMPLE_FLOAT, &err);
     if (!st) {
-        cli_error("%s: %s", in->name, rp_strerror(err));
+        cli_error("%s: %s%s", in->name, rp_strerror(err),
+                  err == RP_ERR_NOMEM ? " (a steep change of speed at a high speed needs a "
+                                        "window of about 2 x speed frames)" : "");
         goto done;
     }
+    if (rp_stream_memory(st) > ((size_t)256 << 20))
+        cli_note("%s: this velocity curve needs %zu MiB of stream memory: where the speed "
+                 "changes, the kernel spans the speed in frames", in->name,
+                 rp_stream_memory(st) >> 20);
     progress_start(o->progress, cli_quiet, in->frames);
     while (rc != RP_END) {
         size_t used = 0, made = 0;

@@ -63,6 +63,11 @@ for opt in --velocity --mode --quality --curve --length --duration --keep-ends \
     grep -q -- "$opt" out.txt 2>/dev/null || bad "--help does not mention $opt"
 done
 rp --help > help.txt; grep -q "Example" help.txt && ok || bad "--help has no example"
+# the man page documents every option --help lists
+for opt in $(grep -o -- '--[a-z][a-z-]*' help.txt | sort -u); do
+    sed 's/\\-/-/g' "$ROOT/doc/reparam.1" | grep -q -- "$opt" || bad "doc/reparam.1 lacks $opt"
+done
+ok
 expect 0 "" -- --version
 grep -q "^reparam [0-9]" out.txt && ok || bad "--version: $(cat out.txt)"
 expect 2 "no velocity" --
@@ -226,6 +231,10 @@ if [ -z "$RUN" ]; then
     (sox in16.wav -t wav -; sleep 1) | rp --progress --quiet -v 0.5 - prog.wav 2> prog.err
     [ -s prog.err ] && bad "--quiet showed a bar" || ok
 fi
+
+# a steep drop from a very high speed needs a wide window: said, not silent
+printf '0f 1e5\n100f 1e5\n100f 1\n' > drop.vel
+expect 0 "MiB of stream memory" -- -q linear -v drop.vel in64.wav drop.wav
 
 # ---- clipping is reported, --quiet keeps quiet --------------------------------
 sox -n -r 8000 -c 1 -b 16 loud.wav synth 0.2 square 300 gain -n 2>/dev/null
