@@ -43,7 +43,7 @@ TEST_BIN= $(TESTS:%=$(B)/tests/check_%)
 CLI_SRC = src/cli/main.c src/cli/io.c src/cli/format.c src/cli/sample.c \
           src/cli/sndfile_io.c src/cli/wavpipe.c src/cli/raw.c src/cli/text.c \
           src/cli/outfile.c src/cli/report.c src/cli/progress.c src/cli/plugin_run.c \
-          src/cli/diag.c
+          src/cli/diag.c src/cli/stdin_sniff.c
 CLI_OBJ = $(CLI_SRC:src/cli/%.c=$(B)/obj/cli/%.o) $(B)/obj/host.o
 PLUGINDIR ?= $(LIBDIR)/reparam/plugins
 PLUGIN  = $(B)/plugins/reparam.so
@@ -199,7 +199,8 @@ BF         = build-fuzz
 FUZZ_FLAGS = -std=c99 -g -O1 -ffp-contract=off -Iinclude -Isrc -Isrc/cli \
              -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
 FUZZ_CLI   = src/cli/io.c src/cli/format.c src/cli/sample.c src/cli/sndfile_io.c \
-             src/cli/wavpipe.c src/cli/raw.c src/cli/text.c src/cli/diag.c src/cli/outfile.c
+             src/cli/wavpipe.c src/cli/raw.c src/cli/text.c src/cli/diag.c src/cli/outfile.c \
+             src/cli/stdin_sniff.c
 
 $(BF)/fuzz_velocity: tests/fuzz/fuzz_velocity.c $(LIB_SRC) $(LIB_HDR)
 	@mkdir -p $(BF)

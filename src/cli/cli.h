@@ -89,6 +89,8 @@ typedef struct read_opts {
 int reader_open(reader *r, const char *path, const read_opts *o);
 
 int sndfile_reader_open(reader *r, const char *path, int fd);
+/* stdin: audio through libsndfile, or text columns, by its first bytes */
+int stdin_reader_open(reader *r, const read_opts *o);
 int text_reader_open(reader *r, const char *path, const read_opts *o);
 int raw_reader_open(reader *r, const char *path, int fd, const read_opts *o);
 

@@ -17,7 +17,7 @@ int reader_open(reader *r, const char *path, const read_opts *o)
     if (o->raw)
         return raw_reader_open(r, path, is_stdin ? 0 : -1, o);
     if (is_stdin)
-        return sndfile_reader_open(r, path, 0);
+        return stdin_reader_open(r, o);
     fmt_from_name(path, &spec);
     if (spec.kind == FMT_TEXT)
         return text_reader_open(r, path, o);

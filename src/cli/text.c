@@ -257,10 +257,6 @@ int text_reader_open(reader *r, const char *path, const read_opts *o)
     long data_start = 0, first_line = 0;
     double t_first = 0, t_prev = 0, t_last = 0;
     int crlf = 0, first_crlf = -1, rc;
-    if (strcmp(path, "-") == 0) {
-        cli_error("stdin: text columns are read from files only (they need two passes)");
-        return -1;
-    }
     fmt_from_name(path, &spec);
     t = calloc(1, sizeof *t);
     if (!t) {

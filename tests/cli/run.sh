@@ -199,6 +199,14 @@ awk -F, 'NR > 1 { t = (NR - 2) / 120; if ($1 != sprintf("%.4f", t)) { print NR":
     half.csv && ok || bad "time column not regenerated"
 awk -F, 'NR > 1 && $2 !~ /^-?[0-9]+\.[0-9][0-9][0-9]$/ { print; exit 1 }' half.csv \
     && ok || bad "decimals not kept"
+# text on stdin: told from audio by its first bytes, spooled, the same result
+rp -v 0.5 --time-column time - stdin-half.csv < walk.csv && ok || bad "text on stdin"
+same half.csv stdin-half.csv "text on stdin and from a file"
+cat walk.csv | rp -v fig3.vel --time-column time - - > stdin-fig3.csv && ok || bad "text through a pipe"
+rp -v fig3.vel --time-column time walk.csv file-fig3.csv
+same file-fig3.csv stdin-fig3.csv "text through a pipe, % times included"
+ls /tmp | grep -q "reparam-stdin-" && bad "a spooled stdin was left in /tmp" || ok
+expect 1 "stdin: no input" -- -v 1 - o.wav < /dev/null
 # paper mode and --map on the walk
 expect 0 "" -- --regions -m paper -v fig3.vel --time-column time walk.csv
 grep -c '^  [1-9]' out.txt | grep -q '^7$' && ok || bad "--regions: $(cat out.txt)"

@@ -1,0 +1,155 @@
+/*
+ * stdin_sniff.c - what arrives on stdin: audio for libsndfile, or text
+ * columns. The first block is read and looked at:
+ *   - text (no control bytes but tab, CR and LF): the whole of stdin is
+ *     spooled to a temporary file, since the text reader makes two passes;
+ *     the file is removed as soon as it is open;
+ *   - anything else: a child process writes that block and then the rest
+ *     of stdin into a pipe, and libsndfile reads the pipe as it would have
+ *     read stdin, streaming in bounded memory.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include <errno.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "cli.h"
+
+#define HEAD 4096
+
+static ssize_t read_some(int fd, unsigned char *buf, size_t n)
+{
+    size_t got = 0;
+    while (got < n) {
+        ssize_t k = read(fd, buf + got, n - got);
+        if (k < 0 && errno == EINTR)
+            continue;
+        if (k < 0)
+            return -1;
+        if (k == 0)
+            break;
+        got += (size_t)k;
+    }
+    return (ssize_t)got;
+}
+
+static int write_all(int fd, const unsigned char *buf, size_t n)
+{
+    while (n > 0) {
+        ssize_t k = write(fd, buf, n);
+        if (k < 0 && errno == EINTR)
+            continue;
+        if (k <= 0)
+            return -1;
+        buf += k;
+        n -= (size_t)k;
+    }
+    return 0;
+}
+
+static int looks_like_text(const unsigned char *b, size_t n)
+{
+    size_t i;
+    if (n == 0)
+        return 0;
+    for (i = 0; i < n; i++)
+        if (b[i] < 0x20 && b[i] != '\t' && b[i] != '\n' && b[i] != '\r')
+            return 0;
+    return 1;
+}
+
+/* Copy head and then the rest of fd 0 to out; 0 or -1. */
+static int copy_rest(int out, const unsigned char *head, size_t n)
+{
+    unsigned char buf[65536];
+    ssize_t k;
+    if (write_all(out, head, n) < 0)
+        return -1;
+    while ((k = read_some(0, buf, sizeof buf)) > 0)
+        if (write_all(out, buf, (size_t)k) < 0)
+            return -1;
+    return k < 0 ? -1 : 0;
+}
+
+static int open_text(reader *r, const unsigned char *head, size_t n, const read_opts *o)
+{
+    char dir[4096], path[4200];
+    const char *tmp = getenv("TMPDIR");
+    const char *ext = memchr(head, ',', n) ? "csv" : memchr(head, '\t', n) ? "tsv" : "txt";
+    int fd, rc;
+    snprintf(dir, sizeof dir, "%s/reparam-stdin-XXXXXX", tmp && *tmp ? tmp : "/tmp");
+    if (!mkdtemp(dir)) {
+        cli_error("stdin: cannot make a temporary directory for the text: %s",
+                  strerror(errno));
+        return -1;
+    }
+    snprintf(path, sizeof path, "%s/stdin.%s", dir, ext);
+    fd = open(path, O_WRONLY | O_CREAT | O_EXCL, 0600);
+    if (fd < 0 || copy_rest(fd, head, n) < 0 || close(fd) != 0) {
+        cli_error("stdin: cannot spool the text: %s", strerror(errno));
+        if (fd >= 0)
+            unlink(path);
+        rmdir(dir);
+        return -1;
+    }
+    rc = text_reader_open(r, path, o);
+    /* open (or refused): the file is not needed by name any more */
+    unlink(path);
+    rmdir(dir);
+    return rc;
+}
+
+static int open_audio(reader *r, const unsigned char *head, size_t n)
+{
+    int p[2];
+    pid_t pid;
+    if (pipe(p) != 0) {
+        cli_error("stdin: %s", strerror(errno));
+        return -1;
+    }
+    pid = fork();
+    if (pid < 0) {
+        cli_error("stdin: %s", strerror(errno));
+        close(p[0]);
+        close(p[1]);
+        return -1;
+    }
+    if (pid == 0) {
+        /* the child feeds the pipe; if reparam stops reading, EPIPE ends it */
+        signal(SIGPIPE, SIG_DFL);
+        close(p[0]);
+        _exit(copy_rest(p[1], head, n) < 0 ? 1 : 0);
+    }
+    close(p[1]);
+    if (sndfile_reader_open(r, "-", p[0]) < 0) {
+        close(p[0]);
+        kill(pid, SIGTERM);
+        waitpid(pid, NULL, 0);
+        return -1;
+    }
+    /* libsndfile does not close a descriptor it was given: it stays open
+     * until exit, which is where the child is reaped too */
+    return 0;
+}
+
+int stdin_reader_open(reader *r, const read_opts *o)
+{
+    unsigned char head[HEAD];
+    ssize_t n = read_some(0, head, sizeof head);
+    if (n < 0) {
+        cli_error("stdin: %s", strerror(errno));
+        return -1;
+    }
+    if (n == 0) {
+        cli_error("stdin: no input");
+        return -1;
+    }
+    if (looks_like_text(head, (size_t)n))
+        return open_text(r, head, (size_t)n, o);
+    return open_audio(r, head, (size_t)n);
+}
