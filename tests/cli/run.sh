@@ -149,6 +149,14 @@ sox in64.wav -t f32 a64.f32; sox id64.wav -t f32 b64.f32
 same a64.f32 b64.f32 "64 channels at v = 1"
 [ "$(soxi -c id64.wav)" = 64 ] && ok || bad "64 channels not kept"
 
+for t in s16 f64; do
+    sox in16.wav -t $t - > in.$t
+    expect 0 "" -- --raw $t --rate 48000 --channels 2 -v 1 in.$t out.$t
+    same in.$t out.$t "raw $t at v = 1"
+    expect 0 "" -- --raw $t --rate 48000 --channels 2 -v 0.5 in.$t -t wav raw-$t.wav
+    [ "$(soxi -s raw-$t.wav)" = 28800 ] && ok || bad "raw $t at v = 0.5: $(soxi -s raw-$t.wav) frames"
+done
+
 # ---- the same bytes for every block size -------------------------------------
 expect 0 "" -- -v ramp.vel in3.wav ref.wav
 for bs in 1 7 4096; do
@@ -199,6 +207,16 @@ awk -F, 'NR > 1 { t = (NR - 2) / 120; if ($1 != sprintf("%.4f", t)) { print NR":
     half.csv && ok || bad "time column not regenerated"
 awk -F, 'NR > 1 && $2 !~ /^-?[0-9]+\.[0-9][0-9][0-9]$/ { print; exit 1 }' half.csv \
     && ok || bad "decimals not kept"
+# tab- and blank-separated columns keep their separators
+tr ',' '\t' < walk.csv > walk.tsv
+expect 0 "" -- -v 1 --time-column time walk.tsv same.tsv
+same walk.tsv same.tsv "TSV at v = 1"
+tr ',' ' ' < walk.csv > walk.txt
+expect 0 "" -- -v 1 --time-column 1 walk.txt same.txt
+same walk.txt same.txt "blank-separated text at v = 1"
+expect 0 "" -- -v 0.5 --time-column time walk.tsv half.tsv
+tr '\t' ',' < half.tsv > half-from-tsv.csv
+same half.csv half-from-tsv.csv "TSV and CSV give the same numbers"
 # text on stdin: told from audio by its first bytes, spooled, the same result
 rp -v 0.5 --time-column time - stdin-half.csv < walk.csv && ok || bad "text on stdin"
 same half.csv stdin-half.csv "text on stdin and from a file"
