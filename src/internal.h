@@ -71,7 +71,5 @@ rp_map *rpi_map_clone(const rp_map *map, int *error);
  * is updated). The one evaluation every caller shares. */
 void rpi_map_eval_run(const rp_map *map, long long first, size_t count, size_t *hint,
                       double *p, double *h);
-void rpi_map_eval(const rp_map *map, long long k, size_t *hint, double *p,
-                 double *h);
 
 #endif

@@ -647,11 +647,6 @@ static void eval_at(const rp_map *map, double k, size_t *hint, double *p, double
         *p = (double)(map->config.frames - 1);
 }
 
-void rpi_map_eval(const rp_map *map, long long k, size_t *hint, double *p, double *h)
-{
-    eval_at(map, (double)k, hint, p, h);
-}
-
 /* eval_at for the integers first .. first+count-1, each value the same as
  * eval_at gives (the same expressions, the piece lookup hoisted): p stays a
  * pure function of k, whatever runs it is computed in. */

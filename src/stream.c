@@ -371,33 +371,23 @@ static inline long long ceil_ll(double x)
     return (double)i < x ? i + 1 : i;
 }
 
-/* One output from n taps into o. CH is a constant where the caller knows
- * the channel count (1 or 2), 0 otherwise; the small cases are spelled
- * out, the rest goes through sum.h. */
-/* fast_loop is written once and must be copied per case: tell GCC and
- * Clang to inline it even where their size heuristics would not. */
+/* The loops are written once and must be copied per case: tell GCC and
+ * Clang to inline them even where their size heuristics would not. */
 #if defined(__GNUC__)
 #define RP_SPECIALIZE inline __attribute__((always_inline))
 #else
 #define RP_SPECIALIZE inline
 #endif
 
+/* One output from n taps into o, through sum.h. */
 static RP_SPECIALIZE void emit(void *o, const double *const *xs, const double *wt, int n,
-                        double ws, int is_float, int CH, int ch, double *scratch)
+                               double ws, int is_float, int ch, double *scratch)
 {
     double inv = 1.0 / ws;
-    if (is_float && CH > 0 && n == 2) {
-        float *f = o;
-        int c;
-        for (c = 0; c < CH; c++) {
-            double a = wt[0] * xs[0][c] + wt[1] * xs[1][c];
-            f[c] = (float)(inv == 1.0 ? a : a * inv);
-        }
-    } else if (is_float) {
-        rp_sum_float(o, xs, wt, n, inv, CH > 0 ? CH : ch, scratch);
-    } else {
-        rp_sum_double(o, xs, wt, n, inv, CH > 0 ? CH : ch, scratch);
-    }
+    if (is_float)
+        rp_sum_float(o, xs, wt, n, inv, ch, scratch);
+    else
+        rp_sum_double(o, xs, wt, n, inv, ch, scratch);
 }
 
 /* The position of output k from the chunk of POS_CHUNK positions, refilled
@@ -427,10 +417,11 @@ static RP_SPECIALIZE void widen(double h, double support, double *last_h, double
     }
 }
 
-/* The loop, written once; fast_run() calls it with constant LINEAR,
- * IS_FLOAT and CH so that the compiler makes one lean copy per case. */
+/* The loop for 3 channels and more, written once; fast_run() calls it with
+ * constant LINEAR and IS_FLOAT so that the compiler makes one lean copy per
+ * case (1 and 2 channels go to small_loop). */
 static RP_SPECIALIZE void fast_loop(rp_stream *st, void *out, size_t cap, size_t *made,
-                             const int LINEAR, const int IS_FLOAT, const int CH)
+                             const int LINEAR, const int IS_FLOAT)
 {
     const double *xs[RP_SUM_MAX_TAPS];
     double wt[RP_SUM_MAX_TAPS];
@@ -525,7 +516,7 @@ static RP_SPECIALIZE void fast_loop(rp_stream *st, void *out, size_t cap, size_t
         }
         if (n == 0)
             break; /* cannot happen for these kernels; produce() decides */
-        emit((char *)out + m * ch * osize, xs, wt, n, ws, IS_FLOAT, CH, chi, st->scratch);
+        emit((char *)out + m * ch * osize, xs, wt, n, ws, IS_FLOAT, chi, st->scratch);
         m++;
         k++;
     }
@@ -656,7 +647,7 @@ static void fast_run(rp_stream *st, void *out, size_t cap, size_t *made)
         if (C)                                                                         \
             small_loop(st, out, cap, made, L, F, C);                                  \
         else                                                                           \
-            fast_loop(st, out, cap, made, L, F, C);                                   \
+            fast_loop(st, out, cap, made, L, F);                                      \
         return;                                                                        \
     }
     RP_FAST(1, 1, 2) RP_FAST(1, 1, 1) RP_FAST(1, 1, 0)

@@ -5,8 +5,7 @@
  * The sum is the stream's canonical one (stream.c): taps in ascending
  * input order, zero weights already left out, accumulated in double from
  * -0.0, then multiplied by 1 / wsum. -0.0 + a == a for every a, so the
- * first product is the start value, and a multiply by 1/wsum == 1.0 is
- * exact, so it is left out: the bytes are those of the plain loop.
+ * first product is the start value: the bytes are those of the plain loop.
  * Loops run over channels with restrict pointers so the compiler can
  * vectorize them; the tap count is specialized where it is small.
  */
@@ -34,21 +33,13 @@
         const double *restrict a = x[0];                                             \
         double w0 = wt[0];                                                           \
         if (n == 1) {                                                                \
-            if (inv == 1.0)                                                          \
-                for (c = 0; c < ch; c++)                                             \
-                    o[c] = (OUT_T)(w0 * a[c]);                                       \
-            else                                                                     \
-                for (c = 0; c < ch; c++)                                             \
-                    o[c] = (OUT_T)(w0 * a[c] * inv);                                 \
+            for (c = 0; c < ch; c++)                                                 \
+                o[c] = (OUT_T)(w0 * a[c] * inv);                                     \
         } else if (n == 2) {                                                         \
             const double *restrict b = x[1];                                         \
             double w1 = wt[1];                                                       \
-            if (inv == 1.0)                                                          \
-                for (c = 0; c < ch; c++)                                             \
-                    o[c] = (OUT_T)(w0 * a[c] + w1 * b[c]);                           \
-            else                                                                     \
-                for (c = 0; c < ch; c++)                                             \
-                    o[c] = (OUT_T)((w0 * a[c] + w1 * b[c]) * inv);                   \
+            for (c = 0; c < ch; c++)                                                 \
+                o[c] = (OUT_T)((w0 * a[c] + w1 * b[c]) * inv);                       \
         } else if (n == 3) {                                                         \
             const double *restrict b = x[1], *restrict d = x[2];                     \
             double w1 = wt[1], w2 = wt[2];                                           \

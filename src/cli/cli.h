@@ -132,6 +132,10 @@ int outfile_commit(outfile *o);
 /* Remove the temporary; the target stays as it was. */
 void outfile_discard(outfile *o);
 
+/* Flush and close f, with a message naming `name` if either fails
+ * (a full disk shows here). 0 or -1. Closes f either way. */
+int cli_fclose(FILE *f, const char *name);
+
 /* Finish the writer and rename the output into place (or remove it after
  * a failure); notes the clipped samples. 0 or -1 after a message. */
 int output_finish(writer *w, outfile *o);

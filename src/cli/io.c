@@ -2,6 +2,8 @@
  * io.c - choose the reader for an input and the writer for an output.
  */
 #define _POSIX_C_SOURCE 200809L
+#include <errno.h>
+#include <stdio.h>
 #include <string.h>
 
 #include <sndfile.h>
@@ -58,6 +60,20 @@ int writer_open(writer *w, const char *name, int fd, int seekable, const fmt_spe
         cli_error("%s: unknown output format", name);
         return -1;
     }
+}
+
+int cli_fclose(FILE *f, const char *name)
+{
+    int rc = 0;
+    if (fflush(f) != 0 || ferror(f)) {
+        cli_error("%s: %s", name, strerror(errno));
+        rc = -1;
+    }
+    if (fclose(f) != 0 && rc == 0) {
+        cli_error("%s: %s", name, strerror(errno));
+        rc = -1;
+    }
+    return rc;
 }
 
 int output_finish(writer *w, outfile *o)

@@ -424,13 +424,7 @@ static int run(const options *o, reader *in, const rp_map *map, writer *w,
                 goto done;
             at = 0;
             total += have;
-            eof = have < o->block;
-            /* a pipe may give short reads before its end: read again */
-            if (eof && have > 0 && in->frames < 0) {
-                eof = 0;
-            }
-            if (have == 0)
-                eof = 1;
+            eof = have == 0;
             progress_update(total);
         }
         if (in->use_double)

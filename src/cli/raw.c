@@ -200,15 +200,7 @@ static void raw_wfree(writer *w)
 static int raw_finish(writer *w)
 {
     raw_writer *s = w->impl;
-    int rc = 0;
-    if (fflush(s->f) != 0 || ferror(s->f)) {
-        cli_error("%s: %s", w->name, strerror(errno));
-        rc = -1;
-    }
-    if (fclose(s->f) != 0 && rc == 0) {
-        cli_error("%s: %s", w->name, strerror(errno));
-        rc = -1;
-    }
+    int rc = cli_fclose(s->f, w->name);
     s->f = NULL;
     raw_wfree(w);
     return rc;
@@ -218,18 +210,16 @@ int raw_writer_open(writer *w, const char *name, int fd, raw_type t, const reade
 {
     raw_writer *s = calloc(1, sizeof *s);
     /* the conversion's target: s16 values, or plain floats of the type */
-    reader as = *in;
+    int out_bits = t == RAW_S16 ? 16 : 0;
     if (!s) {
         cli_error("out of memory");
         return -1;
     }
     s->type = t;
-    as.use_double = t == RAW_F64;
-    as.int_bits = t == RAW_S16 ? 16 : 0;
     sample_conv_init(&s->conv, in, 0);
     s->conv.out_double = t != RAW_F32;
-    s->conv.out_int_bits = as.int_bits;
-    s->conv.factor = (as.int_bits ? 32768.0 : 1.0) /
+    s->conv.out_int_bits = out_bits;
+    s->conv.factor = (out_bits ? 32768.0 : 1.0) /
                      (in->int_bits ? (double)(1LL << (in->int_bits - 1)) : 1.0);
     s->tmp = malloc((size_t)RAW_BLOCK * (size_t)in->channels * sizeof(double));
     s->s16 = t == RAW_S16 ? malloc((size_t)RAW_BLOCK * (size_t)in->channels * 2) : NULL;

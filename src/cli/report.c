@@ -59,14 +59,7 @@ int report_map(const char *path, const rp_map *map, long long frames)
         for (i = 0; i < n; i++)
             fprintf(f, "%lld,%.17g,%.17g\n", k + (long long)i, p[i], h[i]);
     }
-    if (fflush(f) != 0 || ferror(f)) {
-        cli_error("%s: %s", path, strerror(errno));
-        rc = -1;
-    }
-    if (fclose(f) != 0 && rc == 0) {
-        cli_error("%s: %s", path, strerror(errno));
-        rc = -1;
-    }
+    rc = cli_fclose(f, path);
     if (rc < 0) {
         outfile_discard(&o);
         return -1;

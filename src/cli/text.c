@@ -479,15 +479,7 @@ static void text_wfree(writer *w)
 static int text_finish(writer *w)
 {
     text_writer *t = w->impl;
-    int rc = 0;
-    if (fflush(t->f) != 0 || ferror(t->f)) {
-        cli_error("%s: %s", w->name, strerror(errno));
-        rc = -1;
-    }
-    if (fclose(t->f) != 0 && rc == 0) {
-        cli_error("%s: %s", w->name, strerror(errno));
-        rc = -1;
-    }
+    int rc = cli_fclose(t->f, w->name);
     t->f = NULL;
     text_wfree(w);
     return rc;
@@ -518,8 +510,6 @@ int text_writer_open(writer *w, const char *name, int fd, const reader *in)
         t->meta.time_col = -1;
         t->meta.eol = "\n";
     }
-    if (t->meta.delim == ' ')
-        t->meta.delim = ' ';
     t->f = fdopen(dup(fd), "w");
     if (!t->f) {
         cli_error("%s: %s", name, strerror(errno));
