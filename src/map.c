@@ -650,32 +650,89 @@ static void eval_at(const rp_map *map, double k, size_t *hint, double *p, double
 /* eval_at for the integers first .. first+count-1, each value the same as
  * eval_at gives (the same expressions, the piece lookup hoisted): p stays a
  * pure function of k, whatever runs it is computed in. */
+/* How many of the outputs first + i .. first + count - 1, from i on, fall
+ * before hi_t (in the same piece as output first + i). The scaled times
+ * grow with k, so a binary search on the exact test suffices. */
+static size_t run_length(const rp_map *map, long long first, size_t i, size_t count,
+                         double hi_t)
+{
+    size_t lo = i + 1, hi = count; /* output i is in the piece */
+    while (lo < hi) {
+        size_t mid = lo + (hi - lo) / 2;
+        double k = (double)(first + (long long)mid);
+        double kk = map->c == 1.0 ? k : k * map->inv_c;
+        if (kk < hi_t)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    return lo - i;
+}
+
+/* Outputs first .. first + n - 1 on one flat piece: p = a + va t, h fixed
+ * (on a flat piece m d is +-0 and va + m d is va). Written without calls
+ * or branches so that it vectorizes: this runs once per output. k is
+ * formed as (double)first + q, which equals (double)(first + q) below 2^53
+ * (the caller checks). */
+static void eval_flat(const rp_map *map, const rp_piece *pc, long long first, int n,
+                      double *p, double *h)
+{
+    const double kf = (double)first, a = pc->a, va = pc->va, t0 = pc->t0;
+    const double scale = pc->scale, inv_c = map->inv_c;
+    const double hv = pc->va * pc->scale * map->inv_c;
+    int q;
+    if (map->c == 1.0) {
+        for (q = 0; q < n; q++)
+            p[q] = a + va * (((kf + (double)q) - t0) * scale);
+    } else {
+        for (q = 0; q < n; q++)
+            p[q] = a + va * (((kf + (double)q) * inv_c - t0) * scale);
+    }
+    for (q = 0; q < n; q++)
+        h[q] = hv;
+}
+
+/* One output on any piece: the defining formulas. */
+static void eval_one(const rp_map *map, const rp_piece *pc, long long k_int, double *p,
+                     double *h)
+{
+    double k = (double)k_int;
+    double kk = map->c == 1.0 ? k : k * map->inv_c;
+    double t = (kk - pc->t0) * pc->scale;
+    /* on a flat piece rpi_seg_distance is va * t * 1.0: the same value */
+    double d = t >= 0 && pc->m != 0.0 ? rpi_seg_distance(pc->va, pc->m, t) : pc->va * t;
+    *p = pc->a + d;
+    *h = (pc->va + pc->m * d) * pc->scale * map->inv_c;
+}
+
+#define RUN_EXACT_K 9007199254740992LL /* 2^53: (double)first + q is exact below */
+
 void rpi_map_eval_run(const rp_map *map, long long first, size_t count, size_t *hint,
                       double *p, double *h)
 {
-    size_t i, j = *hint < map->n_pieces ? *hint : 0;
-    double lo_t = 0, hi_t = -1;
-    const rp_piece *pc = NULL;
+    size_t i = 0, j = *hint < map->n_pieces ? *hint : 0;
     long long keep_last = map->config.rescale == RP_RESCALE_KEEP_ENDS && map->length > 1
                               ? map->length - 1 : -1;
-    for (i = 0; i < count; i++) {
+    while (i < count) {
         double k = (double)(first + (long long)i);
         double kk = map->c == 1.0 ? k : k * map->inv_c;
-        double t, d;
-        if (!(kk >= lo_t && kk < hi_t)) {
-            j = find_output(map, kk, j);
-            pc = &map->pieces[j];
-            lo_t = pc->t0;
-            hi_t = j + 1 < map->n_pieces ? map->pieces[j + 1].t0 : INFINITY;
+        const rp_piece *pc;
+        double hi_t;
+        size_t n, q;
+        j = find_output(map, kk, j);
+        pc = &map->pieces[j];
+        hi_t = j + 1 < map->n_pieces ? map->pieces[j + 1].t0 : INFINITY;
+        n = run_length(map, first, i, count, hi_t);
+        if (pc->m == 0.0 && first + (long long)(i + n) < RUN_EXACT_K && n <= 65536) {
+            eval_flat(map, pc, first + (long long)i, (int)n, p + i, h + i);
+        } else {
+            for (q = i; q < i + n; q++)
+                eval_one(map, pc, first + (long long)q, p + q, h + q);
         }
-        t = (kk - pc->t0) * pc->scale;
-        /* on a flat piece rpi_seg_distance is va * t * 1.0: the same value */
-        d = t >= 0 && pc->m != 0.0 ? rpi_seg_distance(pc->va, pc->m, t) : pc->va * t;
-        p[i] = pc->a + d;
-        h[i] = (pc->va + pc->m * d) * pc->scale * map->inv_c;
-        if (first + (long long)i == keep_last)
-            p[i] = (double)(map->config.frames - 1);
+        i += n;
     }
+    if (keep_last >= first && keep_last - first < (long long)count)
+        p[keep_last - first] = (double)(map->config.frames - 1);
     *hint = j;
 }
 
