@@ -24,7 +24,9 @@ CFLAGS    ?= -O3 -g
 WARN       = -std=c99 -Wall -Wextra -pedantic -Werror
 # Contraction into FMA would make the same sum round differently in
 # different places; the stream's bit-exactness relies on one rounding.
-BASEFLAGS  = $(WARN) -ffp-contract=off -Iinclude
+# Nothing here reads the FP exception flags; saying so lets GCC turn the
+# kernels' selects and floor into vector code (values are unchanged).
+BASEFLAGS  = $(WARN) -ffp-contract=off -fno-trapping-math -Iinclude
 LDLIBS     = -lm
 B         ?= build
 

@@ -72,4 +72,9 @@ rp_map *rpi_map_clone(const rp_map *map, int *error);
 void rpi_map_eval_run(const rp_map *map, long long first, size_t count, size_t *hint,
                       double *p, double *h);
 
+/* Whether a stream takes the AVX2 copy of its fast loops (on by default
+ * where the CPU has AVX2). The tests turn it off to check that both copies
+ * give the same bytes. Returns the new setting. */
+int rpi_stream_use_simd(rp_stream *st, int on);
+
 #endif

@@ -30,6 +30,13 @@
 #include "kernel.h"
 #include "sum.h"
 
+/* x86-64 with GCC or Clang: the fast loops also get an AVX2 copy. */
+#if defined(__x86_64__) && defined(__GNUC__)
+#define RP_HAVE_AVX2 1
+#else
+#define RP_HAVE_AVX2 0
+#endif
+
 #define GATHER_W 16.0   /* widest kernel computed by gather               */
 #define POS_CHUNK 256   /* positions are computed this many at a time     */
 
@@ -81,6 +88,7 @@ struct rp_stream {
     slot nx;
 
     double *scratch;    /* ch accumulators for direct gathers             */
+    int simd;           /* take the AVX2 copy of the fast loops           */
 };
 
 /* ---- creation --------------------------------------------------------- */
@@ -165,6 +173,7 @@ rp_stream *rp_stream_new(const rp_map *map, int channels, rp_kernel kernel,
     }
     for (i = 0; i < st->q_cap; i++)
         st->q[i].acc = st->q_mem + i * (size_t)channels;
+    rpi_stream_use_simd(st, 1);
     reset_state(st);
     *error = RP_OK;
     return st;
@@ -525,6 +534,113 @@ static RP_SPECIALIZE void fast_loop(rp_stream *st, void *out, size_t cap, size_t
     *made = m;
 }
 
+/* ---- batches, for one and two channels ------------------------------------
+ *
+ * With one or two channels the per-output work is the weights, not the
+ * multiply-adds, so outputs go a batch at a time: first every weight of
+ * the batch in one loop across outputs (which vectorizes), then the sums.
+ * A batch holds outputs of one class, which fixes the candidate taps:
+ *   w = 1 (h <= 1):     tent i0, i0+1;         Keys i0-1 .. i0+2
+ *   1 < w <= 2:         tent i0-1 .. i0+2;     Keys i0-3 .. i0+4
+ * with i0 = floor(p). These contain every tap that can weigh anything: for
+ * w <= 2 the computed |i - p| of the next candidate out is at least 2 (or
+ * 4), and fl(1/w) >= 1/2, so its |x| rounds to at least 1 (or 2), where the
+ * kernel is 0. The sum is the canonical one: a zero weight's product is
+ * replaced by -0.0, the additive identity, which is the same as leaving the
+ * tap out. Wider kernels and outputs near the window's ends go one at a
+ * time. */
+
+#define RP_BATCH 64
+#define RP_BATCH_MAX_P 4503599627370496.0 /* 2^52: i0 + j stays exact */
+
+/* rp_tent and rp_keys as selects rather than branches, so that the loop
+ * across outputs vectorizes; the values are the same expressions. */
+static inline double tent_sel(double x)
+{
+    double ax = fabs(x), v = 1.0 - ax;
+    return ax < 1.0 ? v : 0.0;
+}
+
+static inline double keys_sel(double x)
+{
+    double ax = fabs(x);
+    double in = (1.5 * ax - 2.5) * ax * ax + 1.0;
+    double out = ((-0.5 * ax + 2.5) * ax - 4.0) * ax + 2.0;
+    return ax < 1.0 ? in : ax < 2.0 ? out : 0.0;
+}
+
+/* Outputs k .. k + n - 1 (positions P, steps H) of one class into out at
+ * frame m, for n as large as the class, the window and `avail` allow.
+ * Returns n; 0 when output k cannot go this way. */
+static RP_SPECIALIZE size_t batch_class(const double *P, const double *H, size_t avail,
+                                        const double *buf, long long buf_first,
+                                        long long last_in, void *out, size_t m,
+                                        const int LINEAR, const int WIDE, const int IS_FLOAT,
+                                        const int CH)
+{
+    /* candidates i0 + OFF .. i0 + OFF + T - 1 */
+    const int T = LINEAR ? (WIDE ? 4 : 2) : (WIDE ? 8 : 4);
+    const int OFF = LINEAR ? (WIDE ? -1 : 0) : (WIDE ? -3 : -1);
+    /* taps whose weight is never 0 (shown above the tent's cases: 1 - f,
+     * and f / w, (1 - f) / w below 1); the rest go through the select */
+    const unsigned SURE = LINEAR ? (WIDE ? 0x6u : 0x1u) : 0x0u;
+    double w[8][RP_BATCH], inv[RP_BATCH], base[RP_BATCH];
+    double plo = (double)(buf_first - OFF), phi = (double)(last_in - OFF - T + 2);
+    size_t n = 0, q;
+    int j, c;
+    if (phi > RP_BATCH_MAX_P)
+        phi = RP_BATCH_MAX_P;
+    /* floor(p) + OFF >= buf_first and floor(p) + OFF + T - 1 <= last_in */
+    while (n < avail && P[n] >= plo && P[n] < phi &&
+           (WIDE ? H[n] > 1.0 && H[n] <= 2.0 : H[n] <= 1.0))
+        n++;
+    if (n == 0)
+        return 0;
+    for (q = 0; q < n; q++) {
+        double p = P[q], i0 = floor(p), iw = WIDE ? 1.0 / H[q] : 1.0, ws = -0.0;
+        for (j = 0; j < T; j++) {
+            double d = (i0 + (double)(j + OFF)) - p;
+            double kw = LINEAR ? tent_sel(WIDE ? d * iw : d) : keys_sel(WIDE ? d * iw : d);
+            w[j][q] = kw;
+            ws += kw; /* a zero changes only a -0.0 start, which a later
+                       * nonzero weight replaces: the same as leaving it out */
+        }
+        inv[q] = 1.0 / ws;
+        base[q] = i0;
+    }
+    for (q = 0; q < n; q++) {
+        const double *a = buf + (size_t)((long long)base[q] + OFF - buf_first) * (size_t)CH;
+        for (c = 0; c < CH; c++) {
+            double s = -0.0;
+            for (j = 0; j < T; j++) {
+                double wj = w[j][q], pr = wj * a[j * CH + c];
+                s += ((SURE >> j) & 1u) || wj != 0.0 ? pr : -0.0;
+            }
+            s *= inv[q];
+            if (IS_FLOAT)
+                ((float *)out)[(m + q) * (size_t)CH + (size_t)c] = (float)s;
+            else
+                ((double *)out)[(m + q) * (size_t)CH + (size_t)c] = s;
+        }
+    }
+    return n;
+}
+
+/* The batch for output k, whose position is at P[0]: its class decides. */
+static RP_SPECIALIZE size_t batch_small(const double *P, const double *H, size_t avail,
+                                        const double *buf, long long buf_first,
+                                        long long last_in, void *out, size_t m,
+                                        const int LINEAR, const int IS_FLOAT, const int CH)
+{
+    if (H[0] <= 1.0)
+        return batch_class(P, H, avail, buf, buf_first, last_in, out, m, LINEAR, 0,
+                           IS_FLOAT, CH);
+    if (H[0] <= 2.0)
+        return batch_class(P, H, avail, buf, buf_first, last_in, out, m, LINEAR, 1,
+                           IS_FLOAT, CH);
+    return 0;
+}
+
 /* fast_loop for one or two channels (audio): no tap lists, the sums stay
  * in registers. The same canonical sum: taps ascending, zero weights
  * left out, from -0.0, times 1 / wsum. */
@@ -548,7 +664,24 @@ static RP_SPECIALIZE void small_loop(rp_stream *st, void *out, size_t cap, size_
         double p, h, ws, acc[2] = { -0.0, -0.0 }, inv, kw4[4];
         long long i0, i, from, to;
         int c;
+        size_t nb;
         chunk_position(st, k, &pc_k0, &pc_end, &p, &h);
+        {
+            size_t avail = (size_t)(pc_end - k);
+            if (avail > cap - m)
+                avail = cap - m;
+            if ((long long)avail > m_bound - k)
+                avail = (size_t)(m_bound - k);
+            if (avail > RP_BATCH)
+                avail = RP_BATCH;
+            nb = batch_small(st->pc_p + (k - pc_k0), st->pc_h + (k - pc_k0), avail, buf,
+                             buf_first, last_in, out, m, LINEAR, IS_FLOAT, CH);
+            if (nb > 0) {
+                m += nb;
+                k += (long long)nb;
+                continue;
+            }
+        }
         i0 = floor_ll(p);
         if (h <= 1.0 && LINEAR) {
             /* the tent's two taps: w0 = K(-f) never 0 (f < 1); w1 is 0 when
@@ -637,24 +770,62 @@ static RP_SPECIALIZE void small_loop(rp_stream *st, void *out, size_t cap, size_
     *made = m;
 }
 
+/* One copy of the fast loops per kernel, sample type and channel shape. */
+#define RP_FAST_RUN_BODY                                                                \
+    int lin = st->kernel == RP_KERNEL_LINEAR, fl = st->sample == RP_SAMPLE_FLOAT;       \
+    int c = st->ch <= 2 ? st->ch : 0;                                                   \
+    RP_FAST(1, 1, 2) RP_FAST(1, 1, 1) RP_FAST(1, 1, 0)                                  \
+    RP_FAST(0, 1, 2) RP_FAST(0, 1, 1) RP_FAST(0, 1, 0)                                  \
+    RP_FAST(1, 0, 2) RP_FAST(1, 0, 1) RP_FAST(1, 0, 0)                                  \
+    RP_FAST(0, 0, 2) RP_FAST(0, 0, 1) RP_FAST(0, 0, 0)
+#define RP_FAST(L, F, C)                                                                \
+    if (lin == L && fl == F && c == C) {                                                \
+        if (C)                                                                          \
+            small_loop(st, out, cap, made, L, F, C);                                   \
+        else                                                                            \
+            fast_loop(st, out, cap, made, L, F);                                       \
+        return;                                                                         \
+    }
+
+static void fast_run_generic(rp_stream *st, void *out, size_t cap, size_t *made)
+{
+    RP_FAST_RUN_BODY
+}
+
+#if RP_HAVE_AVX2
+/* The same loops compiled for AVX2, chosen at run time (rp_stream_new).
+ * Vector code does the same IEEE operations in the same order and no FMA
+ * (-ffp-contract=off), so both copies give the same bytes. */
+__attribute__((target("avx2"))) static void fast_run_avx2(rp_stream *st, void *out,
+                                                           size_t cap, size_t *made)
+{
+    RP_FAST_RUN_BODY
+}
+#endif
+#undef RP_FAST
+#undef RP_FAST_RUN_BODY
+
 static void fast_run(rp_stream *st, void *out, size_t cap, size_t *made)
 {
-    int lin = st->kernel == RP_KERNEL_LINEAR, fl = st->sample == RP_SAMPLE_FLOAT;
-    int c = st->ch <= 2 ? st->ch : 0;
     st->nx_valid = 0;
-#define RP_FAST(L, F, C) \
-    if (lin == L && fl == F && c == C) {                                               \
-        if (C)                                                                         \
-            small_loop(st, out, cap, made, L, F, C);                                  \
-        else                                                                           \
-            fast_loop(st, out, cap, made, L, F);                                      \
-        return;                                                                        \
+#if RP_HAVE_AVX2
+    if (st->simd) {
+        fast_run_avx2(st, out, cap, made);
+        return;
     }
-    RP_FAST(1, 1, 2) RP_FAST(1, 1, 1) RP_FAST(1, 1, 0)
-    RP_FAST(0, 1, 2) RP_FAST(0, 1, 1) RP_FAST(0, 1, 0)
-    RP_FAST(1, 0, 2) RP_FAST(1, 0, 1) RP_FAST(1, 0, 0)
-    RP_FAST(0, 0, 2) RP_FAST(0, 0, 1) RP_FAST(0, 0, 0)
-#undef RP_FAST
+#endif
+    fast_run_generic(st, out, cap, made);
+}
+
+int rpi_stream_use_simd(rp_stream *st, int on)
+{
+#if RP_HAVE_AVX2
+    st->simd = on && __builtin_cpu_supports("avx2");
+    return st->simd;
+#else
+    (void)on;
+    return st->simd = 0;
+#endif
 }
 
 enum { NEED_INPUT = 1, OUT_FULL = 2, ALL_OUT = 3 };
@@ -761,11 +932,30 @@ static void feed_slots(rp_stream *st)
 
 /* ---- the input side ---------------------------------------------------- */
 
+/* Float input into the double window: exact, and the widest loop of all
+ * when there are many channels, so it has an AVX2 copy too. */
+static void widen_generic(double *restrict dst, const float *restrict src, size_t n)
+{
+    size_t i;
+    for (i = 0; i < n; i++)
+        dst[i] = (double)src[i];
+}
+
+#if RP_HAVE_AVX2
+__attribute__((target("avx2"))) static void widen_avx2(double *restrict dst,
+                                                        const float *restrict src, size_t n)
+{
+    size_t i;
+    for (i = 0; i < n; i++)
+        dst[i] = (double)src[i];
+}
+#endif
+
 /* Take up to n frames of input into the window. Returns frames taken or
  * a negative error. */
 static long long take_input(rp_stream *st, const void *in, size_t n)
 {
-    long long keep_from, held, room, take, f;
+    long long keep_from, held, room, take;
     size_t c, ch = (size_t)st->ch;
     double *dst;
 
@@ -796,9 +986,12 @@ static long long take_input(rp_stream *st, const void *in, size_t n)
         return RP_ERR_LENGTH;
     dst = st->buf + (size_t)held * ch;
     if (st->sample == RP_SAMPLE_FLOAT) {
-        const float *src = in;
-        for (f = 0; f < take * (long long)ch; f++)
-            dst[f] = (double)src[f];
+#if RP_HAVE_AVX2
+        if (st->simd)
+            widen_avx2(dst, in, (size_t)take * ch);
+        else
+#endif
+            widen_generic(dst, in, (size_t)take * ch);
     } else {
         memcpy(dst, in, (size_t)take * ch * sizeof(double));
     }

@@ -3,6 +3,7 @@
  * invariance, the formula against a naive evaluation, ramps and constants,
  * lengths, memory, and misuse.
  */
+#include "internal.h"
 #include "kernel.h"
 #include "testutil.h"
 
@@ -160,6 +161,124 @@ START_TEST(channel_counts_agree)
             check_columns(WILD, k ? RP_KERNEL_CUBIC : RP_KERNEL_LINEAR, (rp_sample)t, 5);
             check_columns(RAMPED, k ? RP_KERNEL_CUBIC : RP_KERNEL_LINEAR, (rp_sample)t, 13);
         }
+}
+END_TEST
+
+/* A whole signal through one stream, its fast loops' AVX2 copy on or off,
+ * in uneven blocks. Returns the frames made. */
+static size_t run_copy(const rp_map *map, int ch, rp_kernel kern, rp_sample type,
+                       const void *x, size_t n, void *y, size_t cap, int simd)
+{
+    const size_t sz = type == RP_SAMPLE_FLOAT ? sizeof(float) : sizeof(double);
+    int err, rc = RP_OK;
+    rp_stream *st = rp_stream_new(map, ch, kern, type, &err);
+    size_t pos = 0, made_total = 0;
+    ck_assert_ptr_nonnull(st);
+    rpi_stream_use_simd(st, simd);
+    while (rc != RP_END) {
+        size_t nin = n - pos < 300 ? n - pos : 300, used = 0, made = 0;
+        size_t nout = cap - made_total < 97 ? cap - made_total : 97;
+        const char *in = (const char *)x + pos * (size_t)ch * sz;
+        char *out = (char *)y + made_total * (size_t)ch * sz;
+        rc = type == RP_SAMPLE_FLOAT
+                 ? rp_stream_process(st, (const float *)in, nin, &used, (float *)out, nout,
+                                     &made, pos + nin == n)
+                 : rp_stream_process_double(st, (const double *)in, nin, &used,
+                                            (double *)out, nout, &made, pos + nin == n);
+        ck_assert_int_ge(rc, 0);
+        pos += used;
+        made_total += made;
+    }
+    rp_stream_free(st);
+    return made_total;
+}
+
+/* The AVX2 copy of the fast loops (where the CPU has it) gives the bytes of
+ * the plain one: constant speeds on and between frames, both batch classes
+ * (w = 1 and 1 < w <= 2), wider kernels and steps, with signed zeros, an
+ * infinity and subnormals in the signal. */
+START_TEST(simd_copy_agrees)
+{
+    const char *maps[] = { RAMPED, WILD, "0 2\n", "0 0.5\n", "0 1.7\n", "0 0.37\n",
+                           "0 1\n1000f 2\n2000f 0.5\n" };
+    const int chans[] = { 1, 2, 3, 8 };
+    const size_t n = 2600;
+    size_t mi, ci, i;
+    int k, t;
+    for (mi = 0; mi < sizeof maps / sizeof maps[0]; mi++)
+        for (ci = 0; ci < sizeof chans / sizeof chans[0]; ci++)
+            for (k = 0; k < 2; k++)
+                for (t = 0; t < 2; t++) {
+                    int ch = chans[ci];
+                    rp_sample type = (rp_sample)t;
+                    size_t sz = type == RP_SAMPLE_FLOAT ? sizeof(float) : sizeof(double);
+                    rp_kernel kern = k ? RP_KERNEL_CUBIC : RP_KERNEL_LINEAR;
+                    rp_map *map = tu_map(maps[mi], RP_MODE_SOURCE, 100, (long long)n);
+                    size_t M = (size_t)rp_map_output_length(map, (long long)n);
+                    float *xf = noise_f(n, ch, 5 + mi);
+                    char *x = malloc(n * ch * sz), *y0 = malloc((M + 1) * ch * sz),
+                         *y1 = malloc((M + 1) * ch * sz);
+                    for (i = 0; i < 40 * (size_t)ch; i++)
+                        xf[500 * ch + i] = (i % 3) ? -0.0f : 0.0f;
+                    xf[1200 * ch] = INFINITY;
+                    xf[1700 * ch + ch - 1] = 1e-40f;
+                    for (i = 0; i < n * ch; i++) {
+                        if (type == RP_SAMPLE_FLOAT)
+                            ((float *)x)[i] = xf[i];
+                        else
+                            ((double *)x)[i] = (double)xf[i];
+                    }
+                    ck_assert_uint_eq(run_copy(map, ch, kern, type, x, n, y0, M + 1, 0), M);
+                    ck_assert_uint_eq(run_copy(map, ch, kern, type, x, n, y1, M + 1, 1), M);
+                    ck_assert_msg(memcmp(y0, y1, M * ch * sz) == 0,
+                                  "map %zu, %d channels, kernel %d, type %d: the copies differ",
+                                  mi, ch, k, t);
+                    free(xf);
+                    free(x);
+                    free(y0);
+                    free(y1);
+                    rp_map_free(map);
+                }
+}
+END_TEST
+
+/* An infinity reaches only the outputs whose kernel weighs its frame: a
+ * zero weight leaves the tap out, it does not multiply it (0 * Inf would be
+ * NaN). Checked against the weights worked out here for every output. */
+START_TEST(infinity_stays_in_its_taps)
+{
+    const char *maps[] = { "0 0.5\n", "0 2\n", "0 1.5\n", RAMPED };
+    const size_t n = 2600, bad = 1201;
+    size_t mi;
+    int k, ch;
+    for (mi = 0; mi < sizeof maps / sizeof maps[0]; mi++)
+        for (k = 0; k < 2; k++)
+            for (ch = 1; ch <= 3; ch++) {
+                rp_kernel kern = k ? RP_KERNEL_CUBIC : RP_KERNEL_LINEAR;
+                double S = k ? 2.0 : 1.0;
+                rp_map *map = tu_map(maps[mi], RP_MODE_SOURCE, 100, (long long)n);
+                size_t M = (size_t)rp_map_output_length(map, (long long)n), q, touched = 0;
+                float *x = noise_f(n, ch, 3), *y = malloc((M + 1) * ch * sizeof *y);
+                int c;
+                for (c = 0; c < ch; c++)
+                    x[bad * ch + c] = INFINITY;
+                ck_assert_uint_eq(run_copy(map, ch, kern, RP_SAMPLE_FLOAT, x, n, y, M + 1, 1), M);
+                for (q = 0; q < M; q++) {
+                    double p = rp_map_position(map, (double)q), h = rp_map_step(map, (double)q);
+                    double w = h > 1 ? h : 1, iw = w == 1.0 ? 1.0 : 1.0 / w;
+                    int hits = fabs((double)bad - p) < S * w + 1 &&
+                               rp_kernel_eval(kern, ((double)bad - p) * iw) != 0.0;
+                    touched += hits;
+                    for (c = 0; c < ch; c++)
+                        ck_assert_msg(isfinite(y[q * ch + c]) == !hits,
+                                      "map %zu kernel %d: output %zu at p = %.17g %s the "
+                                      "infinity", mi, k, q, p, hits ? "lost" : "caught");
+                }
+                ck_assert_uint_gt(touched, 0);
+                free(x);
+                free(y);
+                rp_map_free(map);
+            }
 }
 END_TEST
 
@@ -471,6 +590,8 @@ int main(void)
     tcase_add_test(tc, identity_bit_exact);
     tcase_add_test(tc, block_invariance_ramped);
     tcase_add_test(tc, channel_counts_agree);
+    tcase_add_test(tc, simd_copy_agrees);
+    tcase_add_test(tc, infinity_stays_in_its_taps);
     tcase_add_test(tc, block_invariance_wild_and_unknown_length);
     tcase_add_test(tc, formula_against_naive);
     tcase_add_test(tc, ramp_signal_gives_positions);
