@@ -553,20 +553,34 @@ static RP_SPECIALIZE void fast_loop(rp_stream *st, void *out, size_t cap, size_t
 #define RP_BATCH 64
 #define RP_BATCH_MAX_P 4503599627370496.0 /* 2^52: i0 + j stays exact */
 
-/* rp_tent and rp_keys as selects rather than branches, so that the loop
- * across outputs vectorizes; the values are the same expressions. */
-static inline double tent_sel(double x)
+/* The weight of candidate j of a batch class at ax = |x|: rp_tent or
+ * rp_keys there, as selects rather than branches so that the loop across
+ * outputs vectorizes, and only the pieces the candidate can reach. With
+ * i0 = floor(p), f = p - i0 and fl(1/w) in [1/2, 1], the computed |i - p|
+ * of candidate j lies in a known interval, which rounding keeps:
+ *   tent  w = 1:  f, 1 - f                       (below 1: 1 - ax)
+ *   tent  wide:   1 + f, f, 1 - f, 2 - f        (the middle two: 1 - ax)
+ *   Keys  w = 1:  1 + f, f, 1 - f, 2 - f        (outer [1, 2], inner [0, 1])
+ *   Keys  wide:   3 + f .. 4 - f                (the middle two below 1)
+ * and where an interval touches 1 or 2 both neighbouring pieces give 0
+ * there, so the piece taken is rp_keys's value. */
+static RP_SPECIALIZE double tap_weight(double ax, const int LINEAR, const int WIDE,
+                                       const int j)
 {
-    double ax = fabs(x), v = 1.0 - ax;
-    return ax < 1.0 ? v : 0.0;
-}
-
-static inline double keys_sel(double x)
-{
-    double ax = fabs(x);
-    double in = (1.5 * ax - 2.5) * ax * ax + 1.0;
-    double out = ((-0.5 * ax + 2.5) * ax - 4.0) * ax + 2.0;
-    return ax < 1.0 ? in : ax < 2.0 ? out : 0.0;
+    double in, out;
+    if (LINEAR) {
+        int sure = WIDE ? (j == 1 || j == 2) : j == 0;
+        return sure || ax < 1.0 ? 1.0 - ax : 0.0;
+    }
+    in = (1.5 * ax - 2.5) * ax * ax + 1.0;
+    out = ((-0.5 * ax + 2.5) * ax - 4.0) * ax + 2.0;
+    if (!WIDE)
+        return j == 1 || j == 2 ? in : out;
+    if (j == 3 || j == 4)
+        return in;
+    if (j == 2 || j == 5)
+        return ax < 1.0 ? in : out;
+    return ax < 2.0 ? out : 0.0;
 }
 
 /* Outputs k .. k + n - 1 (positions P, steps H) of one class into out at
@@ -581,46 +595,72 @@ static RP_SPECIALIZE size_t batch_class(const double *P, const double *H, size_t
     /* candidates i0 + OFF .. i0 + OFF + T - 1 */
     const int T = LINEAR ? (WIDE ? 4 : 2) : (WIDE ? 8 : 4);
     const int OFF = LINEAR ? (WIDE ? -1 : 0) : (WIDE ? -3 : -1);
-    /* taps whose weight is never 0 (shown above the tent's cases: 1 - f,
-     * and f / w, (1 - f) / w below 1); the rest go through the select */
-    const unsigned SURE = LINEAR ? (WIDE ? 0x6u : 0x1u) : 0x0u;
-    double w[8][RP_BATCH], inv[RP_BATCH], base[RP_BATCH];
+    double w[8][RP_BATCH], inv[RP_BATCH], base[RP_BATCH], full[RP_BATCH];
     double plo = (double)(buf_first - OFF), phi = (double)(last_in - OFF - T + 2);
     size_t n = 0, q;
     int j, c;
     if (phi > RP_BATCH_MAX_P)
         phi = RP_BATCH_MAX_P;
-    /* floor(p) + OFF >= buf_first and floor(p) + OFF + T - 1 <= last_in */
-    while (n < avail && P[n] >= plo && P[n] < phi &&
-           (WIDE ? H[n] > 1.0 && H[n] <= 2.0 : H[n] <= 1.0))
-        n++;
+    /* floor(p) + OFF >= buf_first and floor(p) + OFF + T - 1 <= last_in;
+     * counted branch-free first, as the whole batch usually qualifies */
+    for (q = 0; q < avail; q++)
+        n += (P[q] >= plo) & (P[q] < phi) & (WIDE ? (H[q] > 1.0) & (H[q] <= 2.0) : H[q] <= 1.0);
+    if (n != avail) {
+        n = 0;
+        while (n < avail && P[n] >= plo && P[n] < phi &&
+               (WIDE ? H[n] > 1.0 && H[n] <= 2.0 : H[n] <= 1.0))
+            n++;
+    }
     if (n == 0)
         return 0;
     for (q = 0; q < n; q++) {
-        double p = P[q], i0 = floor(p), iw = WIDE ? 1.0 / H[q] : 1.0, ws = -0.0;
+        double p = P[q], i0 = floor(p), iw = WIDE ? 1.0 / H[q] : 1.0, ws = -0.0, all = 1.0;
         for (j = 0; j < T; j++) {
             double d = (i0 + (double)(j + OFF)) - p;
-            double kw = LINEAR ? tent_sel(WIDE ? d * iw : d) : keys_sel(WIDE ? d * iw : d);
+            double kw = tap_weight(fabs(WIDE ? d * iw : d), LINEAR, WIDE, j);
             w[j][q] = kw;
             ws += kw; /* a zero changes only a -0.0 start, which a later
                        * nonzero weight replaces: the same as leaving it out */
+            all = kw != 0.0 ? all : 0.0;
         }
         inv[q] = 1.0 / ws;
         base[q] = i0;
+        if (!LINEAR)
+            full[q] = all;
     }
     for (q = 0; q < n; q++) {
         const double *a = buf + (size_t)((long long)base[q] + OFF - buf_first) * (size_t)CH;
-        for (c = 0; c < CH; c++) {
-            double s = -0.0;
+        double s[2] = { -0.0, -0.0 };
+        if (LINEAR) {
+            /* the tent's sure taps need no select; the others take it */
             for (j = 0; j < T; j++) {
-                double wj = w[j][q], pr = wj * a[j * CH + c];
-                s += ((SURE >> j) & 1u) || wj != 0.0 ? pr : -0.0;
+                double wj = w[j][q];
+                int sure = WIDE ? (j == 1 || j == 2) : j == 0;
+                for (c = 0; c < CH; c++) {
+                    double pr = wj * a[j * CH + c];
+                    s[c] += sure || wj != 0.0 ? pr : -0.0;
+                }
             }
-            s *= inv[q];
+        } else if (full[q] != 0.0) {
+            /* no zero weight: the plain sum */
+            for (j = 0; j < T; j++)
+                for (c = 0; c < CH; c++)
+                    s[c] += w[j][q] * a[j * CH + c];
+        } else {
+            for (j = 0; j < T; j++) {
+                double wj = w[j][q];
+                for (c = 0; c < CH; c++) {
+                    double pr = wj * a[j * CH + c];
+                    s[c] += wj != 0.0 ? pr : -0.0;
+                }
+            }
+        }
+        for (c = 0; c < CH; c++) {
+            double v = s[c] * inv[q];
             if (IS_FLOAT)
-                ((float *)out)[(m + q) * (size_t)CH + (size_t)c] = (float)s;
+                ((float *)out)[(m + q) * (size_t)CH + (size_t)c] = (float)v;
             else
-                ((double *)out)[(m + q) * (size_t)CH + (size_t)c] = s;
+                ((double *)out)[(m + q) * (size_t)CH + (size_t)c] = v;
         }
     }
     return n;
