@@ -33,7 +33,7 @@ B         ?= build
 LIB_SRC = src/error.c src/velocity.c src/curve.c src/map.c src/kernel.c \
           src/stream.c src/batch.c
 LIB_OBJ = $(LIB_SRC:src/%.c=$(B)/obj/%.o)
-LIB_HDR = include/reparam.h src/internal.h src/kernel.h src/sum.h
+LIB_HDR = include/reparam.h src/internal.h src/kernel.h src/sum.h src/expm1.h
 
 STATIC  = $(B)/libreparam.a
 SHARED  = $(B)/libreparam.so.$(VERSION)

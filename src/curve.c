@@ -13,13 +13,15 @@
  */
 #include <math.h>
 
+#include "expm1.h"
 #include "internal.h"
 
 /* E(y) = expm1(y)/y, 1 at y = 0. Below 1e-300 in magnitude the ratio is 1
- * to double precision and the division could underflow. */
+ * to double precision and the division could underflow. The exponential
+ * is expm1.h's, so that map.c's vector loop gives these same values. */
 static double ratio_expm1(double y)
 {
-    return fabs(y) < 1e-300 ? 1.0 : expm1(y) / y;
+    return fabs(y) < 1e-300 ? 1.0 : rpi_expm1(y) / y;
 }
 
 static double ratio_log1p(double x)

@@ -44,6 +44,22 @@ double rpi_seg_time(double va, double m, double d);
  * Its output starts at t0 (before the rescale). In paper mode a piece is
  * traversed with the source-mode density stretched to the paper's span:
  * local source-rule time = (output offset) * scale. */
+/* x86-64 with GCC or Clang: the hot loops also get an AVX2 copy, picked at
+ * run time with __builtin_cpu_supports. RPI_INLINE forces the loop bodies
+ * into each copy. */
+#if defined(__x86_64__) && defined(__GNUC__)
+#define RPI_HAVE_AVX2 1
+#define RPI_AVX2 __attribute__((target("avx2")))
+#else
+#define RPI_HAVE_AVX2 0
+#define RPI_AVX2
+#endif
+#if defined(__GNUC__)
+#define RPI_INLINE inline __attribute__((always_inline))
+#else
+#define RPI_INLINE inline
+#endif
+
 typedef struct rp_piece {
     double a, b;
     double va, m;

@@ -20,6 +20,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "expm1.h"
 #include "internal.h"
 
 #define V_MIN 1e-6
@@ -674,8 +675,8 @@ static size_t run_length(const rp_map *map, long long first, size_t i, size_t co
  * or branches so that it vectorizes: this runs once per output. k is
  * formed as (double)first + q, which equals (double)(first + q) below 2^53
  * (the caller checks). */
-static void eval_flat(const rp_map *map, const rp_piece *pc, long long first, int n,
-                      double *p, double *h)
+static RPI_INLINE void flat_loop(const rp_map *map, const rp_piece *pc, long long first,
+                                 int n, double *p, double *h)
 {
     const double kf = (double)first, a = pc->a, va = pc->va, t0 = pc->t0;
     const double scale = pc->scale, inv_c = map->inv_c;
@@ -690,6 +691,80 @@ static void eval_flat(const rp_map *map, const rp_piece *pc, long long first, in
     }
     for (q = 0; q < n; q++)
         h[q] = hv;
+}
+
+/* Outputs first .. first + n - 1 on a ramp, t >= 0 and |m t| within
+ * RPI_EXPM1_MAX throughout (the caller checks both ends; t and m t are
+ * monotone): rpi_seg_distance and the step, inlined into a loop without
+ * calls, which vectorizes. The same operations as eval_one. */
+static RPI_INLINE void ramp_loop(const rp_map *map, const rp_piece *pc, long long first,
+                                 int n, double *p, double *h)
+{
+    const double kf = (double)first, a = pc->a, va = pc->va, m = pc->m, t0 = pc->t0;
+    const double scale = pc->scale, inv_c = map->inv_c, c = map->c;
+    int q;
+    for (q = 0; q < n; q++) {
+        double k = kf + (double)q;
+        double kk = c == 1.0 ? k : k * inv_c;
+        double t = (kk - t0) * scale, y = m * t;
+        double e = fabs(y) < 1e-300 ? 1.0 : rpi_expm1_core(y) / y;
+        double d = va * t * e;
+        p[q] = a + d;
+        h[q] = (va + m * d) * scale * inv_c;
+    }
+}
+
+/* Each loop once plain and once for AVX2 (the same operations, so the same
+ * values), chosen per call. */
+static void eval_flat(const rp_map *map, const rp_piece *pc, long long first, int n,
+                      double *p, double *h);
+static void eval_ramp(const rp_map *map, const rp_piece *pc, long long first, int n,
+                      double *p, double *h);
+#if RPI_HAVE_AVX2
+RPI_AVX2 static void flat_avx2(const rp_map *map, const rp_piece *pc, long long first,
+                               int n, double *p, double *h)
+{
+    flat_loop(map, pc, first, n, p, h);
+}
+
+RPI_AVX2 static void ramp_avx2(const rp_map *map, const rp_piece *pc, long long first,
+                               int n, double *p, double *h)
+{
+    ramp_loop(map, pc, first, n, p, h);
+}
+#endif
+
+static void eval_flat(const rp_map *map, const rp_piece *pc, long long first, int n,
+                      double *p, double *h)
+{
+#if RPI_HAVE_AVX2
+    if (__builtin_cpu_supports("avx2")) {
+        flat_avx2(map, pc, first, n, p, h);
+        return;
+    }
+#endif
+    flat_loop(map, pc, first, n, p, h);
+}
+
+static void eval_ramp(const rp_map *map, const rp_piece *pc, long long first, int n,
+                      double *p, double *h)
+{
+#if RPI_HAVE_AVX2
+    if (__builtin_cpu_supports("avx2")) {
+        ramp_avx2(map, pc, first, n, p, h);
+        return;
+    }
+#endif
+    ramp_loop(map, pc, first, n, p, h);
+}
+
+/* Whether eval_ramp may take outputs first .. last of piece pc. */
+static int ramp_fits(const rp_map *map, const rp_piece *pc, long long first, long long last)
+{
+    double k0 = (double)first, k1 = (double)last;
+    double t0 = ((map->c == 1.0 ? k0 : k0 * map->inv_c) - pc->t0) * pc->scale;
+    double t1 = ((map->c == 1.0 ? k1 : k1 * map->inv_c) - pc->t0) * pc->scale;
+    return t0 >= 0 && fabs(pc->m * t0) <= RPI_EXPM1_MAX && fabs(pc->m * t1) <= RPI_EXPM1_MAX;
 }
 
 /* One output on any piece: the defining formulas. */
@@ -725,6 +800,9 @@ void rpi_map_eval_run(const rp_map *map, long long first, size_t count, size_t *
         n = run_length(map, first, i, count, hi_t);
         if (pc->m == 0.0 && first + (long long)(i + n) < RUN_EXACT_K && n <= 65536) {
             eval_flat(map, pc, first + (long long)i, (int)n, p + i, h + i);
+        } else if (first + (long long)(i + n) < RUN_EXACT_K && n <= 65536 &&
+                   ramp_fits(map, pc, first + (long long)i, first + (long long)(i + n) - 1)) {
+            eval_ramp(map, pc, first + (long long)i, (int)n, p + i, h + i);
         } else {
             for (q = i; q < i + n; q++)
                 eval_one(map, pc, first + (long long)q, p + q, h + q);

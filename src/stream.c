@@ -30,13 +30,6 @@
 #include "kernel.h"
 #include "sum.h"
 
-/* x86-64 with GCC or Clang: the fast loops also get an AVX2 copy. */
-#if defined(__x86_64__) && defined(__GNUC__)
-#define RP_HAVE_AVX2 1
-#else
-#define RP_HAVE_AVX2 0
-#endif
-
 #define GATHER_W 16.0   /* widest kernel computed by gather               */
 #define POS_CHUNK 256   /* positions are computed this many at a time     */
 
@@ -832,11 +825,11 @@ static void fast_run_generic(rp_stream *st, void *out, size_t cap, size_t *made)
     RP_FAST_RUN_BODY
 }
 
-#if RP_HAVE_AVX2
+#if RPI_HAVE_AVX2
 /* The same loops compiled for AVX2, chosen at run time (rp_stream_new).
  * Vector code does the same IEEE operations in the same order and no FMA
  * (-ffp-contract=off), so both copies give the same bytes. */
-__attribute__((target("avx2"))) static void fast_run_avx2(rp_stream *st, void *out,
+RPI_AVX2 static void fast_run_avx2(rp_stream *st, void *out,
                                                            size_t cap, size_t *made)
 {
     RP_FAST_RUN_BODY
@@ -848,7 +841,7 @@ __attribute__((target("avx2"))) static void fast_run_avx2(rp_stream *st, void *o
 static void fast_run(rp_stream *st, void *out, size_t cap, size_t *made)
 {
     st->nx_valid = 0;
-#if RP_HAVE_AVX2
+#if RPI_HAVE_AVX2
     if (st->simd) {
         fast_run_avx2(st, out, cap, made);
         return;
@@ -859,7 +852,7 @@ static void fast_run(rp_stream *st, void *out, size_t cap, size_t *made)
 
 int rpi_stream_use_simd(rp_stream *st, int on)
 {
-#if RP_HAVE_AVX2
+#if RPI_HAVE_AVX2
     st->simd = on && __builtin_cpu_supports("avx2");
     return st->simd;
 #else
@@ -981,8 +974,8 @@ static void widen_generic(double *restrict dst, const float *restrict src, size_
         dst[i] = (double)src[i];
 }
 
-#if RP_HAVE_AVX2
-__attribute__((target("avx2"))) static void widen_avx2(double *restrict dst,
+#if RPI_HAVE_AVX2
+RPI_AVX2 static void widen_avx2(double *restrict dst,
                                                         const float *restrict src, size_t n)
 {
     size_t i;
@@ -1026,7 +1019,7 @@ static long long take_input(rp_stream *st, const void *in, size_t n)
         return RP_ERR_LENGTH;
     dst = st->buf + (size_t)held * ch;
     if (st->sample == RP_SAMPLE_FLOAT) {
-#if RP_HAVE_AVX2
+#if RPI_HAVE_AVX2
         if (st->simd)
             widen_avx2(dst, in, (size_t)take * ch);
         else

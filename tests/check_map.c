@@ -3,6 +3,7 @@
  * positions against the analytic inverse, the paper's regions for a curve
  * shaped like its Figure 3, the rescales.
  */
+#include "expm1.h"
 #include "testutil.h"
 
 static rp_map *map_cfg(const char *text, rp_mode mode, long long frames,
@@ -175,6 +176,23 @@ START_TEST(positions_match_analytic_inverse)
         ck_assert_double_eq_tol(rp_map_tau(map, p), (double)k, 1e-9 * (1 + (double)k) );
     }
     ck_assert_msg(worst < 1e-9, "worst error %g frames", worst);
+    /* the run evaluation the stream uses (a vector loop on ramps) too */
+    {
+        static double p[4096], h[4096];
+        long long k0;
+        worst = 0;
+        for (k0 = 0; k0 < 900000; k0 += 99991) {
+            size_t i;
+            rp_map_positions(map, k0, 4096, p, h);
+            for (i = 0; i < 4096; i++) {
+                double e = fabs(p[i] - (double)ref_position(0.5L, 3.0L, 1e6L,
+                                                            (long double)(k0 + (long long)i)));
+                if (e > worst)
+                    worst = e;
+            }
+        }
+        ck_assert_msg(worst < 1e-9, "runs: worst error %g frames", worst);
+    }
     /* far out, near 1e10: within a few ulps of p, no error growing with k */
     for (k = 9999999000LL; k < 10000000000LL + 1000; k += 37) {
         double p = rp_map_position(map, (double)k);
@@ -184,6 +202,36 @@ START_TEST(positions_match_analytic_inverse)
                       fabsl((long double)p - r), ulp);
     }
     rp_map_free(map);
+}
+END_TEST
+
+/* expm1.h's exponential against long double expm1l: within 2.5 ulps over
+ * the reduction's ranges, tiny arguments, and out to its limit. */
+START_TEST(expm1_is_accurate)
+{
+    uint64_t seed = 12345;
+    double worst = 0, at = 0;
+    int i;
+    for (i = 0; i < 400000; i++) {
+        double u = 2 * tu_uniform(&seed) - 1, y, got, ulp;
+        long double want;
+        switch (i % 4) {
+        case 0: y = 0.8 * u; break;                           /* n = -1, 0, 1 */
+        case 1: y = 40 * u; break;
+        case 2: y = ldexp(u, -(int)(tu_rand(&seed) % 80)); break; /* tiny */
+        default: y = RPI_EXPM1_MAX * u; break;
+        }
+        got = rpi_expm1(y);
+        want = expm1l((long double)y);
+        ulp = nextafter(fabs((double)want), INFINITY) - fabs((double)want);
+        if ((double)(fabsl((long double)got - want) / ulp) > worst) {
+            worst = (double)(fabsl((long double)got - want) / ulp);
+            at = y;
+        }
+    }
+    ck_assert_msg(worst <= 2.5, "worst %.2f ulp at y = %.17g", worst, at);
+    ck_assert(rpi_expm1(0.0) == 0.0);
+    ck_assert(rpi_expm1(1000.0) == expm1(1000.0)); /* beyond the limit: libm's */
 }
 END_TEST
 
@@ -313,6 +361,7 @@ int main(void)
     TCase *tc = tcase_create("map");
     tcase_set_timeout(tc, 60);
     tcase_add_test(tc, lengths_constant_speeds);
+    tcase_add_test(tc, expm1_is_accurate);
     tcase_add_test(tc, lengths_ramps_steps_held_ends);
     tcase_add_test(tc, rescale_length_and_keep_ends);
     tcase_add_test(tc, config_errors);
