@@ -82,6 +82,7 @@ struct rp_stream {
 
     double *scratch;    /* ch accumulators for direct gathers             */
     int simd;           /* take the AVX2 copy of the fast loops           */
+    long long direct_head; /* frames of a block that go through the window */
 };
 
 /* ---- creation --------------------------------------------------------- */
@@ -152,6 +153,11 @@ rp_stream *rp_stream_new(const rp_map *map, int channels, rp_kernel kernel,
              2.0 * reach + (double)st->margin;
     st->buf_cap = 2 * (long long)ceil(window) + (channels < 64 ? 4096 / channels + 256 : 256);
     st->q_cap = (size_t)(4 * st->r1 + 16);
+    /* wide enough that the outputs after the head have all their taps in
+     * the block, and no wider than the window can take */
+    st->direct_head = 2 * (long long)ceil(S * fmin(fmax(st->map->h_max, 1.0), GATHER_W)) + 8;
+    if (st->direct_head > st->buf_cap / 2)
+        st->direct_head = st->buf_cap / 2;
 
     st->buf = malloc((size_t)st->buf_cap * (size_t)channels * sizeof(double));
     st->x0 = malloc((size_t)channels * sizeof(double));
@@ -381,15 +387,38 @@ static inline long long ceil_ll(double x)
 #define RP_SPECIALIZE inline
 #endif
 
-/* One output from n taps into o, through sum.h. */
-static RP_SPECIALIZE void emit(void *o, const double *const *xs, const double *wt, int n,
-                               double ws, int is_float, int ch, double *scratch)
+/* One output from n taps into o, through sum.h; the taps are doubles in the
+ * window, or floats when read straight from a float stream's input. */
+static RP_SPECIALIZE void emit(void *o, const void *const *xs, const double *wt, int n,
+                               double ws, const int IS_FLOAT, const int SRC_FLOAT, int ch,
+                               double *scratch)
 {
     double inv = 1.0 / ws;
-    if (is_float)
+    if (IS_FLOAT && SRC_FLOAT)
+        rp_sum_float_f(o, xs, wt, n, inv, ch, scratch);
+    else if (IS_FLOAT)
         rp_sum_float(o, xs, wt, n, inv, ch, scratch);
     else
         rp_sum_double(o, xs, wt, n, inv, ch, scratch);
+}
+
+/* Where the fast loops read frames: the window (doubles), or a float
+ * stream's input block itself (see direct()). Frames first .. last are
+ * there, base pointing at `first`; outputs below m_bound exist. */
+typedef struct src_view {
+    const char *base;
+    long long first, last;
+    long long m_bound;
+} src_view;
+
+static src_view window_view(const rp_stream *st)
+{
+    src_view v;
+    v.base = (const char *)st->buf;
+    v.first = st->buf_first;
+    v.last = st->n_recv - 1;
+    v.m_bound = st->m_bound;
+    return v;
 }
 
 /* The position of output k from the chunk of POS_CHUNK positions, refilled
@@ -423,18 +452,20 @@ static RP_SPECIALIZE void widen(double h, double support, double *last_h, double
  * constant LINEAR and IS_FLOAT so that the compiler makes one lean copy per
  * case (1 and 2 channels go to small_loop). */
 static RP_SPECIALIZE void fast_loop(rp_stream *st, void *out, size_t cap, size_t *made,
-                             const int LINEAR, const int IS_FLOAT)
+                                    const src_view *v, const int LINEAR, const int IS_FLOAT,
+                                    const int SRC_FLOAT)
 {
-    const double *xs[RP_SUM_MAX_TAPS];
+    const void *xs[RP_SUM_MAX_TAPS];
     double wt[RP_SUM_MAX_TAPS];
-    const double *buf = st->buf;
-    const long long buf_first = st->buf_first;
-    long long last_in = st->n_recv - 1;   /* last frame present           */
+    const char *buf = v->base;
+    const long long buf_first = v->first;
+    long long last_in = v->last;          /* last frame present           */
     const int chi = st->ch;
     const size_t ch = (size_t)chi;
     const size_t osize = IS_FLOAT ? sizeof(float) : sizeof(double);
+    const size_t fsize = ch * (SRC_FLOAT ? sizeof(float) : sizeof(double));
     const double support = st->support;
-    const long long m_bound = st->m_bound;
+    const long long m_bound = v->m_bound;
     long long k = st->k_act, pc_k0 = st->pc_k0, pc_end = st->pc_k0 + (long long)st->pc_n;
     size_t m = *made;
     double last_h = -1.0, inv_w = 1.0;
@@ -456,12 +487,12 @@ static RP_SPECIALIZE void fast_loop(rp_stream *st, void *out, size_t cap, size_t
             if (LINEAR) {
                 if (i0 < buf_first || i0 + 1 > last_in)
                     break;
-                xs[0] = buf + (size_t)(i0 - buf_first) * ch;
+                xs[0] = buf + (size_t)(i0 - buf_first) * fsize;
                 wt[0] = rp_tent(-f);
                 n = 1;
                 ws = wt[0];
                 if (f != 0.0) {
-                    xs[1] = xs[0] + ch;
+                    xs[1] = (const char *)xs[0] + fsize;
                     wt[1] = rp_tent((double)(i0 + 1) - p);
                     ws += wt[1];
                     n = 2;
@@ -472,15 +503,15 @@ static RP_SPECIALIZE void fast_loop(rp_stream *st, void *out, size_t cap, size_t
                 ws = -0.0;
                 if (p == (double)i0) {
                     /* on a frame: K(0) = 1, K(+-1) = K(2) = 0 */
-                    xs[0] = buf + (size_t)(i0 - buf_first) * ch;
+                    xs[0] = buf + (size_t)(i0 - buf_first) * fsize;
                     wt[0] = 1.0;
                     ws = 1.0;
                     n = 1;
                 } else if (i0 >= 3 && i0 < RP_KEYS4_MAX_I0 && rp_keys4(p, i0, wt)) {
-                    xs[0] = buf + (size_t)(i0 - 1 - buf_first) * ch;
-                    xs[1] = xs[0] + ch;
-                    xs[2] = xs[1] + ch;
-                    xs[3] = xs[2] + ch;
+                    xs[0] = buf + (size_t)(i0 - 1 - buf_first) * fsize;
+                    xs[1] = (const char *)xs[0] + fsize;
+                    xs[2] = (const char *)xs[1] + fsize;
+                    xs[3] = (const char *)xs[2] + fsize;
                     ws = ((wt[0] + wt[1]) + wt[2]) + wt[3];
                     n = 4;
                 } else {
@@ -488,7 +519,7 @@ static RP_SPECIALIZE void fast_loop(rp_stream *st, void *out, size_t cap, size_t
                         double kw = rp_keys((double)i - p);
                         if (kw == 0.0)
                             continue;
-                        xs[n] = buf + (size_t)(i - buf_first) * ch;
+                        xs[n] = buf + (size_t)(i - buf_first) * fsize;
                         wt[n++] = kw;
                         ws += kw;
                     }
@@ -510,7 +541,7 @@ static RP_SPECIALIZE void fast_loop(rp_stream *st, void *out, size_t cap, size_t
                 /* branch-free: a zero weight is written and not counted;
                  * ws + 0.0 changes only a -0.0 start, which the first
                  * nonzero weight replaces anyway (n == 0 is refused) */
-                xs[n] = buf + (size_t)(i - buf_first) * ch;
+                xs[n] = buf + (size_t)(i - buf_first) * fsize;
                 wt[n] = kw;
                 n += kw != 0.0;
                 ws += kw;
@@ -518,7 +549,7 @@ static RP_SPECIALIZE void fast_loop(rp_stream *st, void *out, size_t cap, size_t
         }
         if (n == 0)
             break; /* cannot happen for these kernels; produce() decides */
-        emit((char *)out + m * ch * osize, xs, wt, n, ws, IS_FLOAT, chi, st->scratch);
+        emit((char *)out + m * ch * osize, xs, wt, n, ws, IS_FLOAT, SRC_FLOAT, chi, st->scratch);
         m++;
         k++;
     }
@@ -813,10 +844,12 @@ static RP_SPECIALIZE void small_loop(rp_stream *st, void *out, size_t cap, size_
     RP_FAST(0, 0, 2) RP_FAST(0, 0, 1) RP_FAST(0, 0, 0)
 #define RP_FAST(L, F, C)                                                                \
     if (lin == L && fl == F && c == C) {                                                \
-        if (C)                                                                          \
+        if (C) {                                                                        \
             small_loop(st, out, cap, made, L, F, C);                                   \
-        else                                                                            \
-            fast_loop(st, out, cap, made, L, F);                                       \
+        } else {                                                                        \
+            src_view v = window_view(st);                                               \
+            fast_loop(st, out, cap, made, &v, L, F, 0);                                \
+        }                                                                               \
         return;                                                                         \
     }
 
@@ -1039,6 +1072,131 @@ static long long take_input(rp_stream *st, const void *in, size_t n)
     return take;
 }
 
+/* ---- direct reading ------------------------------------------------------
+ *
+ * With many channels, copying a float block into the double window cost
+ * about as much as the sums. So when a float stream with 3 channels or more
+ * gets a long block, only its head goes through the window (for the outputs
+ * that straddle the old window and the block); the outputs whose frames all
+ * lie in the block are computed from the block itself (the same sums:
+ * float to double is exact); and then only the tail that later outputs can
+ * reach back to is copied into the window. Every frame an output uses is
+ * consumed by the same call. */
+
+#define DIRECT_MIN 1024 /* blocks shorter than this just go through the window */
+
+static int direct_ok(const rp_stream *st, size_t frames)
+{
+    return st->sample == RP_SAMPLE_FLOAT && st->ch >= 3 && !st->ended && st->q_len == 0 &&
+           frames >= DIRECT_MIN + (size_t)st->direct_head &&
+           (st->N < 0 || st->n_recv + (long long)frames <= st->N);
+}
+
+static void direct_generic(rp_stream *st, void *out, size_t cap, size_t *made,
+                           const src_view *v)
+{
+    if (st->kernel == RP_KERNEL_LINEAR)
+        fast_loop(st, out, cap, made, v, 1, 1, 1);
+    else
+        fast_loop(st, out, cap, made, v, 0, 1, 1);
+}
+
+#if RPI_HAVE_AVX2
+RPI_AVX2 static void direct_avx2(rp_stream *st, void *out, size_t cap, size_t *made,
+                                 const src_view *v)
+{
+    if (st->kernel == RP_KERNEL_LINEAR)
+        fast_loop(st, out, cap, made, v, 1, 1, 1);
+    else
+        fast_loop(st, out, cap, made, v, 0, 1, 1);
+}
+#endif
+
+/* The window after a direct run: cut to start at `keep` (the oldest frame a
+ * later output can reach), then the block blk (whose frame 0 is g0) copied
+ * in from where the window ends (or from keep, skipping frames nothing
+ * needs) up to g_end or the window's capacity. Returns the frame where the
+ * copy stopped: the new n_recv. */
+static long long window_keep(rp_stream *st, const float *blk, long long g0, long long g_end,
+                             long long keep)
+{
+    size_t ch = (size_t)st->ch;
+    long long from, n;
+    if (keep < st->buf_first)
+        keep = st->buf_first;
+    if (keep > g_end - 1)
+        keep = g_end - 1; /* keep the last frame at least */
+    if (keep < st->n_recv) {
+        /* part of the window stays: move it to the front */
+        memmove(st->buf, st->buf + (size_t)(keep - st->buf_first) * ch,
+                (size_t)(st->n_recv - keep) * ch * sizeof(double));
+    }
+    st->buf_first = keep;
+    from = st->n_recv > keep ? st->n_recv : keep;
+    if (g_end > keep + st->buf_cap)
+        g_end = keep + st->buf_cap;
+    n = g_end - from;
+    if (n > 0) {
+        double *dst = st->buf + (size_t)(from - keep) * ch;
+        const float *src = blk + (size_t)(from - g0) * ch;
+#if RPI_HAVE_AVX2
+        if (st->simd)
+            widen_avx2(dst, src, (size_t)n * ch);
+        else
+#endif
+            widen_generic(dst, src, (size_t)n * ch);
+    }
+    return g_end;
+}
+
+static int direct(rp_stream *st, const float *blk, size_t frames, size_t *used, void *out,
+                  size_t cap, size_t *made)
+{
+    size_t ch = (size_t)st->ch, c;
+    long long g0, g_end, keep, got;
+    src_view v;
+    int r;
+    /* the head through the window, and what it completes */
+    got = take_input(st, blk, (size_t)st->direct_head);
+    if (got < 0)
+        return (int)got;
+    *used += (size_t)got;
+    feed_slots(st);
+    r = produce(st, out, cap, made);
+    if (r != NEED_INPUT || st->q_len > 0 || *made == cap || got != st->direct_head)
+        return r < 0 ? r : RP_OK;
+    /* the rest of the block in place */
+    g0 = st->n_recv - got;
+    v.base = (const char *)blk;
+    v.first = g0;
+    v.last = g0 + (long long)frames - 1;
+    v.m_bound = st->M >= 0 ? st->M : rp_map_output_length(st->map, g0 + (long long)frames);
+    st->nx_valid = 0;
+#if RPI_HAVE_AVX2
+    if (st->simd)
+        direct_avx2(st, out, cap, made, &v);
+    else
+#endif
+        direct_generic(st, out, cap, made, &v);
+    /* consume the block, keeping what later outputs can reach back to */
+    if (st->k_act < v.m_bound || st->N < 0) {
+        next_params(st);
+        keep = st->nx.lo - st->margin;
+    } else {
+        keep = g0 + (long long)frames;
+    }
+    g_end = window_keep(st, blk, g0, g0 + (long long)frames, keep);
+    if (g_end > st->n_recv) {
+        for (c = 0; c < ch; c++)
+            st->xlast[c] = (double)blk[(size_t)(g_end - 1 - g0) * ch + c];
+        *used += (size_t)(g_end - st->n_recv);
+        st->n_recv = g_end;
+        if (st->M < 0)
+            st->m_bound = rp_map_output_length(st->map, st->n_recv);
+    }
+    return RP_OK;
+}
+
 static int finish_input(rp_stream *st)
 {
     if (st->N >= 0 && st->n_recv != st->N)
@@ -1100,6 +1258,13 @@ static int process(rp_stream *st, rp_sample type, const void *in, size_t in_fram
         if (r == OUT_FULL)
             return RP_OK;
         /* NEED_INPUT */
+        if (*used < in_frames && direct_ok(st, in_frames - *used)) {
+            int rc = direct(st, (const float *)in + *used * ch, in_frames - *used, used, out,
+                            out_cap, made);
+            if (rc < 0)
+                return st->error = rc;
+            continue;
+        }
         if (*used < in_frames) {
             long long got = take_input(st, (const char *)in + *used * ch *
                                        (type == RP_SAMPLE_FLOAT ? sizeof(float) : sizeof(double)),
