@@ -7,7 +7,7 @@
  * -0.0, then multiplied by 1 / wsum. -0.0 + a == a for every a, so the
  * first product is the start value: the bytes are those of the plain loop.
  * Loops run over channels with restrict pointers so the compiler can
- * vectorize them; the tap count is specialized where it is small.
+ * vectorize them; the tap count is specialized up to 8.
  */
 #ifndef RP_SUM_H
 #define RP_SUM_H
@@ -17,52 +17,66 @@
 #define RP_SUM_MAX_TAPS 72   /* 2 * ceil(2 * 16) + 2 for cubic at w = 16 */
 
 /* x[j] points at tap j's frame (of IN_T samples), wt[j] its weight, n >= 1
- * taps. acc is scratch of ch doubles, used when n > 4. */
+ * taps. acc is scratch of ch doubles, used when n > 8. */
 #if defined(__GNUC__)
 #define RP_SUM_INLINE inline __attribute__((always_inline))
 #else
 #define RP_SUM_INLINE inline
 #endif
 
-#define RP_DEFINE_SUM(NAME, OUT_T, IN_T)                                             \
-    static RP_SUM_INLINE void NAME(OUT_T *restrict o, const void *const *x,                 \
-                            const double *wt, int n, double inv, int ch,             \
-                            double *restrict acc)                                    \
-    {                                                                                \
-        int c, j;                                                                    \
-        const IN_T *restrict a = (const IN_T *)x[0];                                             \
-        double w0 = wt[0];                                                           \
-        if (n == 1) {                                                                \
-            for (c = 0; c < ch; c++)                                                 \
-                o[c] = (OUT_T)(w0 * a[c] * inv);                                     \
-        } else if (n == 2) {                                                         \
-            const IN_T *restrict b = (const IN_T *)x[1];                                         \
-            double w1 = wt[1];                                                       \
-            for (c = 0; c < ch; c++)                                                 \
-                o[c] = (OUT_T)((w0 * a[c] + w1 * b[c]) * inv);                       \
-        } else if (n == 3) {                                                         \
-            const IN_T *restrict b = (const IN_T *)x[1], *restrict d = (const IN_T *)x[2];                     \
-            double w1 = wt[1], w2 = wt[2];                                           \
-            for (c = 0; c < ch; c++)                                                 \
-                o[c] = (OUT_T)((w0 * a[c] + w1 * b[c] + w2 * d[c]) * inv);           \
-        } else if (n == 4) {                                                         \
-            const IN_T *restrict b = (const IN_T *)x[1], *restrict d = (const IN_T *)x[2], \
-                               *restrict e = (const IN_T *)x[3]; \
-            double w1 = wt[1], w2 = wt[2], w3 = wt[3];                               \
-            for (c = 0; c < ch; c++)                                                 \
-                o[c] = (OUT_T)((w0 * a[c] + w1 * b[c] + w2 * d[c] + w3 * e[c]) * inv); \
-        } else {                                                                     \
-            for (c = 0; c < ch; c++)                                                 \
-                acc[c] = w0 * a[c];                                                  \
-            for (j = 1; j < n; j++) {                                                \
-                const IN_T *restrict b = (const IN_T *)x[j];                                     \
-                double w = wt[j];                                                    \
-                for (c = 0; c < ch; c++)                                             \
-                    acc[c] += w * b[c];                                              \
-            }                                                                        \
-            for (c = 0; c < ch; c++)                                                 \
-                o[c] = (OUT_T)(acc[c] * inv);                                        \
-        }                                                                            \
+/* Tap j's frame as IN_T samples. */
+#define RP_TAP(IN_T, j) ((const IN_T *)x[j])
+
+/* The sum over taps 0 .. n-1 of channel c, ascending: spelled out so that
+ * the whole sum stays in registers (n <= 8 covers Keys up to w = 2). */
+#define RP_S1(c) (w[0] * t0[c])
+#define RP_S2(c) (RP_S1(c) + w[1] * t1[c])
+#define RP_S3(c) (RP_S2(c) + w[2] * t2[c])
+#define RP_S4(c) (RP_S3(c) + w[3] * t3[c])
+#define RP_S5(c) (RP_S4(c) + w[4] * t4[c])
+#define RP_S6(c) (RP_S5(c) + w[5] * t5[c])
+#define RP_S7(c) (RP_S6(c) + w[6] * t6[c])
+#define RP_S8(c) (RP_S7(c) + w[7] * t7[c])
+
+#define RP_DEFINE_SUM(NAME, OUT_T, IN_T)                                                 \
+    static RP_SUM_INLINE void NAME(OUT_T *restrict o, const void *const *x,               \
+                                   const double *wt, int n, double inv, int ch,           \
+                                   double *restrict acc)                                  \
+    {                                                                                     \
+        int c, j;                                                                         \
+        double w[8];                                                                      \
+        const IN_T *restrict t0 = RP_TAP(IN_T, 0);                                         \
+        const IN_T *restrict t1 = n > 1 ? RP_TAP(IN_T, 1) : t0;                            \
+        const IN_T *restrict t2 = n > 2 ? RP_TAP(IN_T, 2) : t0;                            \
+        const IN_T *restrict t3 = n > 3 ? RP_TAP(IN_T, 3) : t0;                            \
+        const IN_T *restrict t4 = n > 4 ? RP_TAP(IN_T, 4) : t0;                            \
+        const IN_T *restrict t5 = n > 5 ? RP_TAP(IN_T, 5) : t0;                            \
+        const IN_T *restrict t6 = n > 6 ? RP_TAP(IN_T, 6) : t0;                            \
+        const IN_T *restrict t7 = n > 7 ? RP_TAP(IN_T, 7) : t0;                            \
+        for (j = 0; j < 8; j++)                                                           \
+            w[j] = j < n ? wt[j] : 0.0;                                                   \
+        switch (n) {                                                                      \
+        case 1: for (c = 0; c < ch; c++) o[c] = (OUT_T)(RP_S1(c) * inv); return;          \
+        case 2: for (c = 0; c < ch; c++) o[c] = (OUT_T)(RP_S2(c) * inv); return;          \
+        case 3: for (c = 0; c < ch; c++) o[c] = (OUT_T)(RP_S3(c) * inv); return;          \
+        case 4: for (c = 0; c < ch; c++) o[c] = (OUT_T)(RP_S4(c) * inv); return;          \
+        case 5: for (c = 0; c < ch; c++) o[c] = (OUT_T)(RP_S5(c) * inv); return;          \
+        case 6: for (c = 0; c < ch; c++) o[c] = (OUT_T)(RP_S6(c) * inv); return;          \
+        case 7: for (c = 0; c < ch; c++) o[c] = (OUT_T)(RP_S7(c) * inv); return;          \
+        case 8: for (c = 0; c < ch; c++) o[c] = (OUT_T)(RP_S8(c) * inv); return;          \
+        default: break;                                                                   \
+        }                                                                                 \
+        /* wider kernels: eight taps at a time through acc */                             \
+        for (c = 0; c < ch; c++)                                                          \
+            acc[c] = RP_S8(c);                                                            \
+        for (j = 8; j < n; j++) {                                                         \
+            const IN_T *restrict b = RP_TAP(IN_T, j);                                      \
+            double wj = wt[j];                                                            \
+            for (c = 0; c < ch; c++)                                                      \
+                acc[c] += wj * b[c];                                                      \
+        }                                                                                 \
+        for (c = 0; c < ch; c++)                                                          \
+            o[c] = (OUT_T)(acc[c] * inv);                                                 \
     }
 
 RP_DEFINE_SUM(rp_sum_float, float, double)   /* from the window            */
