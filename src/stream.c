@@ -607,6 +607,97 @@ static RP_SPECIALIZE double tap_weight(double ax, const int LINEAR, const int WI
     return ax < 2.0 ? out : 0.0;
 }
 
+/* A batch's weights: w[j][q] for candidate j of output q, 1 / their sum,
+ * floor(p), whether none is 0, and whether all outputs have output 0's
+ * weights (integer speeds: every output has the same fraction p - floor(p)
+ * and h, and each i - p is computed exactly as (i - i0) - f). */
+typedef struct batch_w {
+    double w[8][RP_BATCH];
+    double inv[RP_BATCH], base[RP_BATCH], full[RP_BATCH];
+    int same;
+} batch_w;
+
+static RP_SPECIALIZE void weights_body(const double *P, const double *H, size_t n,
+                                       batch_w *b, const int LINEAR, const int WIDE)
+{
+    const int T = LINEAR ? (WIDE ? 4 : 2) : (WIDE ? 8 : 4);
+    const int OFF = LINEAR ? (WIDE ? -1 : 0) : (WIDE ? -3 : -1);
+    double iwv[RP_BATCH];
+    size_t q, same = 0;
+    int j;
+    if (WIDE) {
+        /* 1 / w once for a batch of one speed: a division per output cost
+         * as much as the rest of the weights */
+        for (q = 0; q < n; q++)
+            same += H[q] == H[0];
+        if (same == n) {
+            double iw0 = 1.0 / H[0];
+            for (q = 0; q < n; q++)
+                iwv[q] = iw0;
+        } else {
+            for (q = 0; q < n; q++)
+                iwv[q] = 1.0 / H[q];
+        }
+    }
+    for (q = 0; q < n; q++) {
+        double p = P[q], i0 = floor(p), iw = WIDE ? iwv[q] : 1.0, ws = -0.0, all = 1.0;
+        for (j = 0; j < T; j++) {
+            double d = (i0 + (double)(j + OFF)) - p;
+            double kw = tap_weight(fabs(WIDE ? d * iw : d), LINEAR, WIDE, j);
+            b->w[j][q] = kw;
+            ws += kw; /* a zero changes only a -0.0 start, which a later
+                       * nonzero weight replaces: the same as leaving it out */
+            all = kw != 0.0 ? all : 0.0;
+        }
+        b->inv[q] = 1.0 / ws;
+        b->base[q] = i0;
+        b->full[q] = all;
+    }
+    same = 0;
+    for (j = 0; j < T; j++)
+        for (q = 0; q < n; q++)
+            same += b->w[j][q] == b->w[j][0];
+    for (q = 0; q < n; q++)
+        same += b->inv[q] == b->inv[0];
+    b->same = same == n * (size_t)(T + 1);
+}
+
+/* One function per Keys class, plain and for AVX2: out of line, so that
+ * GCC vectorizes each on its own rather than inside the big loops. */
+#define RP_WEIGHTS(NAME, L, W)                                                          \
+    static void NAME(const double *P, const double *H, size_t n, batch_w *b)            \
+    {                                                                                   \
+        weights_body(P, H, n, b, L, W);                                                 \
+    }
+RP_WEIGHTS(weights_k1, 0, 0)
+RP_WEIGHTS(weights_k2, 0, 1)
+#undef RP_WEIGHTS
+#if RPI_HAVE_AVX2
+#define RP_WEIGHTS(NAME, L, W)                                                          \
+    RPI_AVX2 static void NAME(const double *P, const double *H, size_t n, batch_w *b)   \
+    {                                                                                   \
+        weights_body(P, H, n, b, L, W);                                                 \
+    }
+RP_WEIGHTS(weights_k1_avx2, 0, 0)
+RP_WEIGHTS(weights_k2_avx2, 0, 1)
+#undef RP_WEIGHTS
+#endif
+
+/* Keys' weights for a batch (the tent's are computed inline). */
+static RP_SPECIALIZE void batch_weights(const double *P, const double *H, size_t n,
+                                        batch_w *b, const int WIDE, const int SIMD)
+{
+#if RPI_HAVE_AVX2
+    if (SIMD) {
+        (WIDE ? weights_k2_avx2 : weights_k1_avx2)(P, H, n, b);
+        return;
+    }
+#else
+    (void)SIMD;
+#endif
+    (WIDE ? weights_k2 : weights_k1)(P, H, n, b);
+}
+
 /* Outputs k .. k + n - 1 (positions P, steps H) of one class into out at
  * frame m, for n as large as the class, the window and `avail` allow.
  * Returns n; 0 when output k cannot go this way. */
@@ -614,12 +705,12 @@ static RP_SPECIALIZE size_t batch_class(const double *P, const double *H, size_t
                                         const double *buf, long long buf_first,
                                         long long last_in, void *out, size_t m,
                                         const int LINEAR, const int WIDE, const int IS_FLOAT,
-                                        const int CH)
+                                        const int CH, const int SIMD)
 {
     /* candidates i0 + OFF .. i0 + OFF + T - 1 */
     const int T = LINEAR ? (WIDE ? 4 : 2) : (WIDE ? 8 : 4);
     const int OFF = LINEAR ? (WIDE ? -1 : 0) : (WIDE ? -3 : -1);
-    double w[8][RP_BATCH], inv[RP_BATCH], base[RP_BATCH], full[RP_BATCH];
+    batch_w b;
     double plo = (double)(buf_first - OFF), phi = (double)(last_in - OFF - T + 2);
     size_t n = 0, q;
     int j, c;
@@ -637,42 +728,85 @@ static RP_SPECIALIZE size_t batch_class(const double *P, const double *H, size_t
     }
     if (n == 0)
         return 0;
-    for (q = 0; q < n; q++) {
-        double p = P[q], i0 = floor(p), iw = WIDE ? 1.0 / H[q] : 1.0, ws = -0.0, all = 1.0;
-        for (j = 0; j < T; j++) {
-            double d = (i0 + (double)(j + OFF)) - p;
-            double kw = tap_weight(fabs(WIDE ? d * iw : d), LINEAR, WIDE, j);
-            w[j][q] = kw;
-            ws += kw; /* a zero changes only a -0.0 start, which a later
-                       * nonzero weight replaces: the same as leaving it out */
-            all = kw != 0.0 ? all : 0.0;
-        }
-        inv[q] = 1.0 / ws;
-        base[q] = i0;
-        if (!LINEAR)
-            full[q] = all;
-    }
-    for (q = 0; q < n; q++) {
-        const double *a = buf + (size_t)((long long)base[q] + OFF - buf_first) * (size_t)CH;
-        double s[2] = { -0.0, -0.0 };
-        if (LINEAR) {
-            /* the tent's sure taps need no select; the others take it */
+    if (LINEAR) {
+        /* the tent: weights inline (measured faster for its 2 or 4
+         * candidates than the call), its sure taps without the select */
+        for (q = 0; q < n; q++) {
+            double p = P[q], i0 = floor(p), iw = WIDE ? 1.0 / H[q] : 1.0, ws = -0.0;
             for (j = 0; j < T; j++) {
-                double wj = w[j][q];
+                double d = (i0 + (double)(j + OFF)) - p;
+                double kw = tap_weight(fabs(WIDE ? d * iw : d), 1, WIDE, j);
+                b.w[j][q] = kw;
+                ws += kw;
+            }
+            b.inv[q] = 1.0 / ws;
+            b.base[q] = i0;
+        }
+        for (q = 0; q < n; q++) {
+            const double *a =
+                buf + (size_t)((long long)b.base[q] + OFF - buf_first) * (size_t)CH;
+            double s[2] = { -0.0, -0.0 };
+            for (j = 0; j < T; j++) {
+                double wj = b.w[j][q];
                 int sure = WIDE ? (j == 1 || j == 2) : j == 0;
                 for (c = 0; c < CH; c++) {
                     double pr = wj * a[j * CH + c];
                     s[c] += sure || wj != 0.0 ? pr : -0.0;
                 }
             }
-        } else if (full[q] != 0.0) {
+            for (c = 0; c < CH; c++) {
+                double v = s[c] * b.inv[q];
+                if (IS_FLOAT)
+                    ((float *)out)[(m + q) * (size_t)CH + (size_t)c] = (float)v;
+                else
+                    ((double *)out)[(m + q) * (size_t)CH + (size_t)c] = v;
+            }
+        }
+        return n;
+    }
+    batch_weights(P, H, n, &b, WIDE, SIMD);
+    if (b.same) {
+        /* one set of weights: only its nonzero taps, kept in registers */
+        double wk[8], inv = b.inv[0];
+        int off[8], nk = 0, u;
+        for (j = 0; j < T; j++)
+            if (b.w[j][0] != 0.0) {
+                wk[nk] = b.w[j][0];
+                off[nk++] = j * CH;
+            }
+        for (q = 0; q < n; q++) {
+            const double *a =
+                buf + (size_t)((long long)b.base[q] + OFF - buf_first) * (size_t)CH;
+            double s[2];
+            for (c = 0; c < CH; c++)
+                s[c] = wk[0] * a[off[0] + c];
+            for (u = 1; u < nk; u++) {
+                const double *t = a + off[u];
+                double wu = wk[u];
+                for (c = 0; c < CH; c++)
+                    s[c] += wu * t[c];
+            }
+            for (c = 0; c < CH; c++) {
+                double v = s[c] * inv;
+                if (IS_FLOAT)
+                    ((float *)out)[(m + q) * (size_t)CH + (size_t)c] = (float)v;
+                else
+                    ((double *)out)[(m + q) * (size_t)CH + (size_t)c] = v;
+            }
+        }
+        return n;
+    }
+    for (q = 0; q < n; q++) {
+        const double *a = buf + (size_t)((long long)b.base[q] + OFF - buf_first) * (size_t)CH;
+        double s[2] = { -0.0, -0.0 };
+        if (b.full[q] != 0.0) {
             /* no zero weight: the plain sum */
             for (j = 0; j < T; j++)
                 for (c = 0; c < CH; c++)
-                    s[c] += w[j][q] * a[j * CH + c];
+                    s[c] += b.w[j][q] * a[j * CH + c];
         } else {
             for (j = 0; j < T; j++) {
-                double wj = w[j][q];
+                double wj = b.w[j][q];
                 for (c = 0; c < CH; c++) {
                     double pr = wj * a[j * CH + c];
                     s[c] += wj != 0.0 ? pr : -0.0;
@@ -680,7 +814,7 @@ static RP_SPECIALIZE size_t batch_class(const double *P, const double *H, size_t
             }
         }
         for (c = 0; c < CH; c++) {
-            double v = s[c] * inv[q];
+            double v = s[c] * b.inv[q];
             if (IS_FLOAT)
                 ((float *)out)[(m + q) * (size_t)CH + (size_t)c] = (float)v;
             else
@@ -694,14 +828,15 @@ static RP_SPECIALIZE size_t batch_class(const double *P, const double *H, size_t
 static RP_SPECIALIZE size_t batch_small(const double *P, const double *H, size_t avail,
                                         const double *buf, long long buf_first,
                                         long long last_in, void *out, size_t m,
-                                        const int LINEAR, const int IS_FLOAT, const int CH)
+                                        const int LINEAR, const int IS_FLOAT, const int CH,
+                                        const int SIMD)
 {
     if (H[0] <= 1.0)
         return batch_class(P, H, avail, buf, buf_first, last_in, out, m, LINEAR, 0,
-                           IS_FLOAT, CH);
+                           IS_FLOAT, CH, SIMD);
     if (H[0] <= 2.0)
         return batch_class(P, H, avail, buf, buf_first, last_in, out, m, LINEAR, 1,
-                           IS_FLOAT, CH);
+                           IS_FLOAT, CH, SIMD);
     return 0;
 }
 
@@ -709,7 +844,8 @@ static RP_SPECIALIZE size_t batch_small(const double *P, const double *H, size_t
  * in registers. The same canonical sum: taps ascending, zero weights
  * left out, from -0.0, times 1 / wsum. */
 static RP_SPECIALIZE void small_loop(rp_stream *st, void *out, size_t cap, size_t *made,
-                                     const int LINEAR, const int IS_FLOAT, const int CH)
+                                     const int LINEAR, const int IS_FLOAT, const int CH,
+                                     const int SIMD)
 {
     const double *buf = st->buf;
     const long long buf_first = st->buf_first;
@@ -739,7 +875,7 @@ static RP_SPECIALIZE void small_loop(rp_stream *st, void *out, size_t cap, size_
             if (avail > RP_BATCH)
                 avail = RP_BATCH;
             nb = batch_small(st->pc_p + (k - pc_k0), st->pc_h + (k - pc_k0), avail, buf,
-                             buf_first, last_in, out, m, LINEAR, IS_FLOAT, CH);
+                             buf_first, last_in, out, m, LINEAR, IS_FLOAT, CH, SIMD);
             if (nb > 0) {
                 m += nb;
                 k += (long long)nb;
@@ -845,7 +981,7 @@ static RP_SPECIALIZE void small_loop(rp_stream *st, void *out, size_t cap, size_
 #define RP_FAST(L, F, C)                                                                \
     if (lin == L && fl == F && c == C) {                                                \
         if (C) {                                                                        \
-            small_loop(st, out, cap, made, L, F, C);                                   \
+            small_loop(st, out, cap, made, L, F, C, RP_SIMD);                          \
         } else {                                                                        \
             src_view v = window_view(st);                                               \
             fast_loop(st, out, cap, made, &v, L, F, 0);                                \
@@ -853,20 +989,23 @@ static RP_SPECIALIZE void small_loop(rp_stream *st, void *out, size_t cap, size_
         return;                                                                         \
     }
 
+#define RP_SIMD 0
 static void fast_run_generic(rp_stream *st, void *out, size_t cap, size_t *made)
 {
     RP_FAST_RUN_BODY
 }
+#undef RP_SIMD
 
 #if RPI_HAVE_AVX2
 /* The same loops compiled for AVX2, chosen at run time (rp_stream_new).
  * Vector code does the same IEEE operations in the same order and no FMA
  * (-ffp-contract=off), so both copies give the same bytes. */
-RPI_AVX2 static void fast_run_avx2(rp_stream *st, void *out,
-                                                           size_t cap, size_t *made)
+#define RP_SIMD 1
+RPI_AVX2 static void fast_run_avx2(rp_stream *st, void *out, size_t cap, size_t *made)
 {
     RP_FAST_RUN_BODY
 }
+#undef RP_SIMD
 #endif
 #undef RP_FAST
 #undef RP_FAST_RUN_BODY
