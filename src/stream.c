@@ -608,13 +608,10 @@ static RP_SPECIALIZE double tap_weight(double ax, const int LINEAR, const int WI
 }
 
 /* A batch's weights: w[j][q] for candidate j of output q, 1 / their sum,
- * floor(p), whether none is 0, and whether all outputs have output 0's
- * weights (integer speeds: every output has the same fraction p - floor(p)
- * and h, and each i - p is computed exactly as (i - i0) - f). */
+ * floor(p), and whether none is 0. */
 typedef struct batch_w {
     double w[8][RP_BATCH];
     double inv[RP_BATCH], base[RP_BATCH], full[RP_BATCH];
-    int same;
 } batch_w;
 
 static RP_SPECIALIZE void weights_body(const double *P, const double *H, size_t n,
@@ -653,49 +650,81 @@ static RP_SPECIALIZE void weights_body(const double *P, const double *H, size_t 
         b->base[q] = i0;
         b->full[q] = all;
     }
-    same = 0;
-    for (j = 0; j < T; j++)
-        for (q = 0; q < n; q++)
-            same += b->w[j][q] == b->w[j][0];
-    for (q = 0; q < n; q++)
-        same += b->inv[q] == b->inv[0];
-    b->same = same == n * (size_t)(T + 1);
 }
 
-/* One function per Keys class, plain and for AVX2: out of line, so that
- * GCC vectorizes each on its own rather than inside the big loops. */
+/* One function per kernel and class, plain and for AVX2: out of line, so
+ * that GCC vectorizes each on its own (inlined into the big loops, it did
+ * not, depending on what else they held). */
 #define RP_WEIGHTS(NAME, L, W)                                                          \
-    static void NAME(const double *P, const double *H, size_t n, batch_w *b)            \
+    RPI_NOINLINE static void NAME(const double *P, const double *H, size_t n, batch_w *b) \
     {                                                                                   \
         weights_body(P, H, n, b, L, W);                                                 \
     }
+RP_WEIGHTS(weights_t1, 1, 0)
+RP_WEIGHTS(weights_t2, 1, 1)
 RP_WEIGHTS(weights_k1, 0, 0)
 RP_WEIGHTS(weights_k2, 0, 1)
 #undef RP_WEIGHTS
 #if RPI_HAVE_AVX2
 #define RP_WEIGHTS(NAME, L, W)                                                          \
-    RPI_AVX2 static void NAME(const double *P, const double *H, size_t n, batch_w *b)   \
+    RPI_AVX2 RPI_NOINLINE static void NAME(const double *P, const double *H, size_t n,  \
+                                           batch_w *b)                                  \
     {                                                                                   \
         weights_body(P, H, n, b, L, W);                                                 \
     }
+RP_WEIGHTS(weights_t1_avx2, 1, 0)
+RP_WEIGHTS(weights_t2_avx2, 1, 1)
 RP_WEIGHTS(weights_k1_avx2, 0, 0)
 RP_WEIGHTS(weights_k2_avx2, 0, 1)
 #undef RP_WEIGHTS
 #endif
 
-/* Keys' weights for a batch (the tent's are computed inline). */
+/* Whether every output of a batch has output 0's fraction p - floor(p) and
+ * step h, as at integer speeds. Then they all have output 0's weights: each
+ * i - p is computed exactly as (i - i0) - f, i0 + j being an exact integer.
+ * Out of line for the same reason as the weights. */
+static RPI_INLINE int same_body(const double *P, const double *H, size_t n)
+{
+    double f0 = P[0] - floor(P[0]);
+    size_t q, same = 0;
+    for (q = 0; q < n; q++)
+        same += (P[q] - floor(P[q]) == f0) & (H[q] == H[0]);
+    return same == n;
+}
+
+RPI_NOINLINE static int same_fraction(const double *P, const double *H, size_t n)
+{
+    return same_body(P, H, n);
+}
+
+#if RPI_HAVE_AVX2
+RPI_AVX2 RPI_NOINLINE static int same_fraction_avx2(const double *P, const double *H,
+                                                    size_t n)
+{
+    return same_body(P, H, n);
+}
+#endif
+
+/* A batch's weights, through the function for its kernel and class. */
 static RP_SPECIALIZE void batch_weights(const double *P, const double *H, size_t n,
-                                        batch_w *b, const int WIDE, const int SIMD)
+                                        batch_w *b, const int LINEAR, const int WIDE,
+                                        const int SIMD)
 {
 #if RPI_HAVE_AVX2
     if (SIMD) {
-        (WIDE ? weights_k2_avx2 : weights_k1_avx2)(P, H, n, b);
+        if (LINEAR)
+            (WIDE ? weights_t2_avx2 : weights_t1_avx2)(P, H, n, b);
+        else
+            (WIDE ? weights_k2_avx2 : weights_k1_avx2)(P, H, n, b);
         return;
     }
 #else
     (void)SIMD;
 #endif
-    (WIDE ? weights_k2 : weights_k1)(P, H, n, b);
+    if (LINEAR)
+        (WIDE ? weights_t2 : weights_t1)(P, H, n, b);
+    else
+        (WIDE ? weights_k2 : weights_k1)(P, H, n, b);
 }
 
 /* Outputs k .. k + n - 1 (positions P, steps H) of one class into out at
@@ -728,9 +757,49 @@ static RP_SPECIALIZE size_t batch_class(const double *P, const double *H, size_t
     }
     if (n == 0)
         return 0;
+    if (WIDE && (
+#if RPI_HAVE_AVX2
+        SIMD ? same_fraction_avx2(P, H, n) :
+#endif
+        same_fraction(P, H, n))) {
+        /* one set of weights: computed once, only its nonzero taps summed,
+         * with the weights in registers */
+        double wk[8], ws = -0.0, inv, iw = WIDE ? 1.0 / H[0] : 1.0, i00 = floor(P[0]);
+        int off[8], nk = 0, u;
+        for (j = 0; j < T; j++) {
+            double d = (i00 + (double)(j + OFF)) - P[0];
+            double kw = tap_weight(fabs(WIDE ? d * iw : d), LINEAR, WIDE, j);
+            ws += kw;
+            if (kw != 0.0) {
+                wk[nk] = kw;
+                off[nk++] = j * CH;
+            }
+        }
+        inv = 1.0 / ws;
+        for (q = 0; q < n; q++) {
+            const double *a = buf + (size_t)((long long)floor(P[q]) + OFF - buf_first) * (size_t)CH;
+            double s[2];
+            for (c = 0; c < CH; c++)
+                s[c] = wk[0] * a[off[0] + c];
+            for (u = 1; u < nk; u++) {
+                const double *t = a + off[u];
+                double wu = wk[u];
+                for (c = 0; c < CH; c++)
+                    s[c] += wu * t[c];
+            }
+            for (c = 0; c < CH; c++) {
+                double v = s[c] * inv;
+                if (IS_FLOAT)
+                    ((float *)out)[(m + q) * (size_t)CH + (size_t)c] = (float)v;
+                else
+                    ((double *)out)[(m + q) * (size_t)CH + (size_t)c] = v;
+            }
+        }
+        return n;
+    }
     if (LINEAR) {
-        /* the tent: weights inline (measured faster for its 2 or 4
-         * candidates than the call), its sure taps without the select */
+        /* the tent: weights inline (measured faster than the call for its
+         * 2 or 4 candidates), its sure taps without the select */
         for (q = 0; q < n; q++) {
             double p = P[q], i0 = floor(p), iw = WIDE ? 1.0 / H[q] : 1.0, ws = -0.0;
             for (j = 0; j < T; j++) {
@@ -764,38 +833,7 @@ static RP_SPECIALIZE size_t batch_class(const double *P, const double *H, size_t
         }
         return n;
     }
-    batch_weights(P, H, n, &b, WIDE, SIMD);
-    if (b.same) {
-        /* one set of weights: only its nonzero taps, kept in registers */
-        double wk[8], inv = b.inv[0];
-        int off[8], nk = 0, u;
-        for (j = 0; j < T; j++)
-            if (b.w[j][0] != 0.0) {
-                wk[nk] = b.w[j][0];
-                off[nk++] = j * CH;
-            }
-        for (q = 0; q < n; q++) {
-            const double *a =
-                buf + (size_t)((long long)b.base[q] + OFF - buf_first) * (size_t)CH;
-            double s[2];
-            for (c = 0; c < CH; c++)
-                s[c] = wk[0] * a[off[0] + c];
-            for (u = 1; u < nk; u++) {
-                const double *t = a + off[u];
-                double wu = wk[u];
-                for (c = 0; c < CH; c++)
-                    s[c] += wu * t[c];
-            }
-            for (c = 0; c < CH; c++) {
-                double v = s[c] * inv;
-                if (IS_FLOAT)
-                    ((float *)out)[(m + q) * (size_t)CH + (size_t)c] = (float)v;
-                else
-                    ((double *)out)[(m + q) * (size_t)CH + (size_t)c] = v;
-            }
-        }
-        return n;
-    }
+    batch_weights(P, H, n, &b, 0, WIDE, SIMD);
     for (q = 0; q < n; q++) {
         const double *a = buf + (size_t)((long long)b.base[q] + OFF - buf_first) * (size_t)CH;
         double s[2] = { -0.0, -0.0 };
