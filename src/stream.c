@@ -457,6 +457,11 @@ static RP_SPECIALIZE void fast_loop(rp_stream *st, void *out, size_t cap, size_t
 {
     const void *xs[RP_SUM_MAX_TAPS];
     double wt[RP_SUM_MAX_TAPS];
+    /* the last wide output's taps (which candidates, their weights), for
+     * the next one with the same fraction and step (constant speeds) */
+    double c_wt[RP_SUM_MAX_TAPS], c_f = -1.0, c_h = -1.0, c_ws = 1.0;
+    unsigned long long c_kept = 0;
+    int c_n = 0;
     const char *buf = v->base;
     const long long buf_first = v->first;
     long long last_in = v->last;          /* last frame present           */
@@ -529,12 +534,30 @@ static RP_SPECIALIZE void fast_loop(rp_stream *st, void *out, size_t cap, size_t
             long long from, to;
             if (h > GATHER_W)
                 break;
+            double f = p - (double)i0;
             widen(h, support, &last_h, &inv_w, &r);
             from = i0 - r;
             to = i0 + r + 1;
             if (from < buf_first || to > last_in)
                 break;
+            if (f == c_f && h == c_h && p >= 0.0 && to - from < 64) {
+                /* the last wide output's fraction and step, so its weights
+                 * (i - p is computed exactly as (i - i0) - f, and f = p - i0
+                 * is exact for p >= 0): only the frames move */
+                const char *x = buf + (size_t)(from - buf_first) * fsize;
+                unsigned long long kept = c_kept;
+                int u = 0;
+                for (; kept; kept >>= 1, x += fsize)
+                    if (kept & 1u)
+                        xs[u++] = x;
+                emit((char *)out + m * ch * osize, xs, c_wt, c_n, c_ws, IS_FLOAT, SRC_FLOAT,
+                     chi, st->scratch);
+                m++;
+                k++;
+                continue;
+            }
             ws = -0.0;
+            c_kept = 0;
             for (i = from; i <= to; i++) {
                 double kw = LINEAR ? rp_tent(((double)i - p) * inv_w)
                                    : rp_keys(((double)i - p) * inv_w);
@@ -542,10 +565,22 @@ static RP_SPECIALIZE void fast_loop(rp_stream *st, void *out, size_t cap, size_t
                  * ws + 0.0 changes only a -0.0 start, which the first
                  * nonzero weight replaces anyway (n == 0 is refused) */
                 xs[n] = buf + (size_t)(i - buf_first) * fsize;
-                wt[n] = kw;
+                c_wt[n] = kw;
+                c_kept |= (unsigned long long)(kw != 0.0) << ((i - from) & 63);
                 n += kw != 0.0;
                 ws += kw;
             }
+            if (n == 0)
+                break; /* cannot happen for these kernels; produce() decides */
+            c_f = f;
+            c_h = h;
+            c_n = n;
+            c_ws = ws;
+            emit((char *)out + m * ch * osize, xs, c_wt, n, ws, IS_FLOAT, SRC_FLOAT, chi,
+                 st->scratch);
+            m++;
+            k++;
+            continue;
         }
         if (n == 0)
             break; /* cannot happen for these kernels; produce() decides */
