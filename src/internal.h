@@ -50,9 +50,11 @@ double rpi_seg_time(double va, double m, double d);
 #if defined(__x86_64__) && defined(__GNUC__)
 #define RPI_HAVE_AVX2 1
 #define RPI_AVX2 __attribute__((target("avx2")))
+#define RPI_AVX512 __attribute__((target("avx512f")))
 #else
 #define RPI_HAVE_AVX2 0
 #define RPI_AVX2
+#define RPI_AVX512
 #endif
 #if defined(__GNUC__)
 #define RPI_INLINE inline __attribute__((always_inline))
@@ -90,9 +92,11 @@ rp_map *rpi_map_clone(const rp_map *map, int *error);
 void rpi_map_eval_run(const rp_map *map, long long first, size_t count, size_t *hint,
                       double *p, double *h);
 
-/* Whether a stream takes the AVX2 copy of its fast loops (on by default
- * where the CPU has AVX2). The tests turn it off to check that both copies
- * give the same bytes. Returns the new setting. */
-int rpi_stream_use_simd(rp_stream *st, int on);
+/* Which copy of its fast loops a stream takes: the plain one, AVX2, or
+ * (for 3 channels and more) AVX-512; by default the best the CPU has. All
+ * give the same bytes; the tests compare them. Asks for `level` and takes
+ * the best the CPU has up to it; returns the level taken. */
+enum { RPI_SIMD_NONE = 0, RPI_SIMD_AVX2 = 1, RPI_SIMD_AVX512 = 2 };
+int rpi_stream_use_simd(rp_stream *st, int level);
 
 #endif

@@ -164,8 +164,10 @@ START_TEST(channel_counts_agree)
 }
 END_TEST
 
-/* A whole signal through one stream, its fast loops' AVX2 copy on or off,
- * in uneven blocks. Returns the frames made. */
+/* A whole signal through one stream, its fast loops' copy chosen by
+ * `simd` (an RPI_SIMD_* level), in uneven blocks; long ones, so that
+ * float streams with many channels also read them in place. Returns the
+ * frames made. */
 static size_t run_copy(const rp_map *map, int ch, rp_kernel kern, rp_sample type,
                        const void *x, size_t n, void *y, size_t cap, int simd)
 {
@@ -176,8 +178,8 @@ static size_t run_copy(const rp_map *map, int ch, rp_kernel kern, rp_sample type
     ck_assert_ptr_nonnull(st);
     rpi_stream_use_simd(st, simd);
     while (rc != RP_END) {
-        size_t nin = n - pos < 300 ? n - pos : 300, used = 0, made = 0;
-        size_t nout = cap - made_total < 97 ? cap - made_total : 97;
+        size_t nin = n - pos < 1300 ? n - pos : 1300, used = 0, made = 0;
+        size_t nout = cap - made_total < 997 ? cap - made_total : 997;
         const char *in = (const char *)x + pos * (size_t)ch * sz;
         char *out = (char *)y + made_total * (size_t)ch * sz;
         rc = type == RP_SAMPLE_FLOAT
@@ -193,8 +195,8 @@ static size_t run_copy(const rp_map *map, int ch, rp_kernel kern, rp_sample type
     return made_total;
 }
 
-/* The AVX2 copy of the fast loops (where the CPU has it) gives the bytes of
- * the plain one: constant speeds on and between frames, both batch classes
+/* The AVX2 and AVX-512 copies of the fast loops (where the CPU has them)
+ * give the bytes of the plain one: constant speeds on and between frames, both batch classes
  * (w = 1 and 1 < w <= 2), wider kernels and steps, with signed zeros, an
  * infinity and subnormals in the signal. */
 START_TEST(simd_copy_agrees)
@@ -204,7 +206,7 @@ START_TEST(simd_copy_agrees)
     const int chans[] = { 1, 2, 3, 8 };
     const size_t n = 2600;
     size_t mi, ci, i;
-    int k, t;
+    int k, t, level;
     for (mi = 0; mi < sizeof maps / sizeof maps[0]; mi++)
         for (ci = 0; ci < sizeof chans / sizeof chans[0]; ci++)
             for (k = 0; k < 2; k++)
@@ -228,11 +230,15 @@ START_TEST(simd_copy_agrees)
                         else
                             ((double *)x)[i] = (double)xf[i];
                     }
-                    ck_assert_uint_eq(run_copy(map, ch, kern, type, x, n, y0, M + 1, 0), M);
-                    ck_assert_uint_eq(run_copy(map, ch, kern, type, x, n, y1, M + 1, 1), M);
-                    ck_assert_msg(memcmp(y0, y1, M * ch * sz) == 0,
-                                  "map %zu, %d channels, kernel %d, type %d: the copies differ",
-                                  mi, ch, k, t);
+                    ck_assert_uint_eq(run_copy(map, ch, kern, type, x, n, y0, M + 1,
+                                               RPI_SIMD_NONE), M);
+                    for (level = RPI_SIMD_AVX2; level <= RPI_SIMD_AVX512; level++) {
+                        ck_assert_uint_eq(run_copy(map, ch, kern, type, x, n, y1, M + 1,
+                                                   level), M);
+                        ck_assert_msg(memcmp(y0, y1, M * ch * sz) == 0,
+                                      "map %zu, %d channels, kernel %d, type %d: copy %d "
+                                      "differs", mi, ch, k, t, level);
+                    }
                     free(xf);
                     free(x);
                     free(y0);
@@ -262,7 +268,8 @@ START_TEST(infinity_stays_in_its_taps)
                 int c;
                 for (c = 0; c < ch; c++)
                     x[bad * ch + c] = INFINITY;
-                ck_assert_uint_eq(run_copy(map, ch, kern, RP_SAMPLE_FLOAT, x, n, y, M + 1, 1), M);
+                ck_assert_uint_eq(run_copy(map, ch, kern, RP_SAMPLE_FLOAT, x, n, y, M + 1,
+                                           RPI_SIMD_AVX512), M);
                 for (q = 0; q < M; q++) {
                     double p = rp_map_position(map, (double)q), h = rp_map_step(map, (double)q);
                     double w = h > 1 ? h : 1, iw = w == 1.0 ? 1.0 : 1.0 / w;
