@@ -8,7 +8,8 @@
  * noise; (b) 10 min of 64 channels at 120 Hz, smooth mocap-like curves.
  * Schedules: the ramp file, constant v = 2, constant v = 0.5.
  * Each engine runs the whole input in 4096-frame blocks, best of REPEAT
- * runs; the figure is input samples (frames x channels) per second.
+ * interleaved runs timed in thread CPU time; the figure is input samples
+ * (frames x channels) per second.
  * libsamplerate's SRC_LINEAR gets its ratio (1 / h at the current output
  * frame, from our exact map, precomputed outside the timing) updated every
  * 16 output frames, as a varispeed host would drive it.
@@ -26,7 +27,7 @@
 #include "reparam.h"
 
 #define TWO_PI 6.283185307179586
-#define REPEAT 3
+#define REPEAT 7
 #define BLOCK 4096
 #define SRC_STEP 16
 
@@ -41,7 +42,10 @@ typedef struct input {
 static double now(void)
 {
     struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
+    /* the thread's CPU time: on a shared (virtual) machine the wall clock
+     * of the same loop varied 1.5x from run to run; every engine is timed
+     * the same way */
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
@@ -216,7 +220,7 @@ int main(int argc, char **argv)
 
     inputs[0] = make_audio();
     inputs[1] = make_mocap();
-    printf("reparam %s bench: M input samples/s (frames x channels / s), best of %d,\n"
+    printf("reparam %s bench: M input samples/s (frames x channels / CPU s), best of %d,\n"
            "blocks of %d frames; SRC_LINEAR ratio updated every %d output frames\n\n",
            rp_version(), REPEAT, BLOCK, SRC_STEP);
     printf("%-26s %-6s %10s %10s %10s %8s %8s %9s\n", "input", "sched", "linear", "cubic",
