@@ -389,17 +389,23 @@ static inline long long ceil_ll(double x)
 
 /* One output from n taps into o, through sum.h; the taps are doubles in the
  * window, or floats when read straight from a float stream's input. */
-static RP_SPECIALIZE void emit(void *o, const void *const *xs, const double *wt, int n,
-                               double ws, const int IS_FLOAT, const int SRC_FLOAT, int ch,
-                               double *scratch)
+static RP_SPECIALIZE void emit_inv(void *o, const void *const *xs, const double *wt, int n,
+                                   double inv, const int IS_FLOAT, const int SRC_FLOAT, int ch,
+                                   double *scratch)
 {
-    double inv = 1.0 / ws;
     if (IS_FLOAT && SRC_FLOAT)
         rp_sum_float_f(o, xs, wt, n, inv, ch, scratch);
     else if (IS_FLOAT)
         rp_sum_float(o, xs, wt, n, inv, ch, scratch);
     else
         rp_sum_double(o, xs, wt, n, inv, ch, scratch);
+}
+
+static RP_SPECIALIZE void emit(void *o, const void *const *xs, const double *wt, int n,
+                               double ws, const int IS_FLOAT, const int SRC_FLOAT, int ch,
+                               double *scratch)
+{
+    emit_inv(o, xs, wt, n, 1.0 / ws, IS_FLOAT, SRC_FLOAT, ch, scratch);
 }
 
 /* Where the fast loops read frames: the window (doubles), or a float
@@ -446,151 +452,6 @@ static RP_SPECIALIZE void widen(double h, double support, double *last_h, double
         *inv_w = 1.0 / h;
         *r = ceil_ll(support * h);
     }
-}
-
-/* The loop for 3 channels and more, written once; fast_run() calls it with
- * constant LINEAR and IS_FLOAT so that the compiler makes one lean copy per
- * case (1 and 2 channels go to small_loop). */
-static RP_SPECIALIZE void fast_loop(rp_stream *st, void *out, size_t cap, size_t *made,
-                                    const src_view *v, const int LINEAR, const int IS_FLOAT,
-                                    const int SRC_FLOAT)
-{
-    const void *xs[RP_SUM_MAX_TAPS];
-    double wt[RP_SUM_MAX_TAPS];
-    /* the last wide output's taps (which candidates, their weights), for
-     * the next one with the same fraction and step (constant speeds) */
-    double c_wt[RP_SUM_MAX_TAPS], c_f = -1.0, c_h = -1.0, c_ws = 1.0;
-    unsigned long long c_kept = 0;
-    int c_n = 0;
-    const char *buf = v->base;
-    const long long buf_first = v->first;
-    long long last_in = v->last;          /* last frame present           */
-    const int chi = st->ch;
-    const size_t ch = (size_t)chi;
-    const size_t osize = IS_FLOAT ? sizeof(float) : sizeof(double);
-    const size_t fsize = ch * (SRC_FLOAT ? sizeof(float) : sizeof(double));
-    const double support = st->support;
-    const long long m_bound = v->m_bound;
-    long long k = st->k_act, pc_k0 = st->pc_k0, pc_end = st->pc_k0 + (long long)st->pc_n;
-    size_t m = *made;
-    double last_h = -1.0, inv_w = 1.0;
-    long long r = 0;
-    if (st->N >= 0 && last_in > st->N - 1)
-        last_in = st->N - 1;               /* held frames go by frame()    */
-    if (k < pc_k0)
-        return;
-    while (m < cap && k < m_bound) {
-        double p, h, ws;
-        long long i0, i;
-        int n = 0;
-        chunk_position(st, k, &pc_k0, &pc_end, &p, &h);
-        i0 = floor_ll(p);
-        if (h <= 1.0) {
-            /* w = 1: the tent's two taps i0, i0+1 or Keys' four i0-1..i0+2;
-             * the weights are rp_tent / rp_keys at those points */
-            double f = p - (double)i0;
-            if (LINEAR) {
-                if (i0 < buf_first || i0 + 1 > last_in)
-                    break;
-                xs[0] = buf + (size_t)(i0 - buf_first) * fsize;
-                wt[0] = rp_tent(-f);
-                n = 1;
-                ws = wt[0];
-                if (f != 0.0) {
-                    xs[1] = (const char *)xs[0] + fsize;
-                    wt[1] = rp_tent((double)(i0 + 1) - p);
-                    ws += wt[1];
-                    n = 2;
-                }
-            } else {
-                if (i0 - 1 < buf_first || i0 + 2 > last_in)
-                    break;
-                ws = -0.0;
-                if (p == (double)i0) {
-                    /* on a frame: K(0) = 1, K(+-1) = K(2) = 0 */
-                    xs[0] = buf + (size_t)(i0 - buf_first) * fsize;
-                    wt[0] = 1.0;
-                    ws = 1.0;
-                    n = 1;
-                } else if (i0 >= 3 && i0 < RP_KEYS4_MAX_I0 && rp_keys4(p, i0, wt)) {
-                    xs[0] = buf + (size_t)(i0 - 1 - buf_first) * fsize;
-                    xs[1] = (const char *)xs[0] + fsize;
-                    xs[2] = (const char *)xs[1] + fsize;
-                    xs[3] = (const char *)xs[2] + fsize;
-                    ws = ((wt[0] + wt[1]) + wt[2]) + wt[3];
-                    n = 4;
-                } else {
-                    for (i = i0 - 1; i <= i0 + 2; i++) {
-                        double kw = rp_keys((double)i - p);
-                        if (kw == 0.0)
-                            continue;
-                        xs[n] = buf + (size_t)(i - buf_first) * fsize;
-                        wt[n++] = kw;
-                        ws += kw;
-                    }
-                }
-            }
-        } else {
-            long long from, to;
-            if (h > GATHER_W)
-                break;
-            double f = p - (double)i0;
-            widen(h, support, &last_h, &inv_w, &r);
-            from = i0 - r;
-            to = i0 + r + 1;
-            if (from < buf_first || to > last_in)
-                break;
-            if (f == c_f && h == c_h && p >= 0.0 && to - from < 64) {
-                /* the last wide output's fraction and step, so its weights
-                 * (i - p is computed exactly as (i - i0) - f, and f = p - i0
-                 * is exact for p >= 0): only the frames move */
-                const char *x = buf + (size_t)(from - buf_first) * fsize;
-                unsigned long long kept = c_kept;
-                int u = 0;
-                for (; kept; kept >>= 1, x += fsize)
-                    if (kept & 1u)
-                        xs[u++] = x;
-                emit((char *)out + m * ch * osize, xs, c_wt, c_n, c_ws, IS_FLOAT, SRC_FLOAT,
-                     chi, st->scratch);
-                m++;
-                k++;
-                continue;
-            }
-            ws = -0.0;
-            c_kept = 0;
-            for (i = from; i <= to; i++) {
-                double kw = LINEAR ? rp_tent(((double)i - p) * inv_w)
-                                   : rp_keys(((double)i - p) * inv_w);
-                /* branch-free: a zero weight is written and not counted;
-                 * ws + 0.0 changes only a -0.0 start, which the first
-                 * nonzero weight replaces anyway (n == 0 is refused) */
-                xs[n] = buf + (size_t)(i - buf_first) * fsize;
-                c_wt[n] = kw;
-                c_kept |= (unsigned long long)(kw != 0.0) << ((i - from) & 63);
-                n += kw != 0.0;
-                ws += kw;
-            }
-            if (n == 0)
-                break; /* cannot happen for these kernels; produce() decides */
-            c_f = f;
-            c_h = h;
-            c_n = n;
-            c_ws = ws;
-            emit((char *)out + m * ch * osize, xs, c_wt, n, ws, IS_FLOAT, SRC_FLOAT, chi,
-                 st->scratch);
-            m++;
-            k++;
-            continue;
-        }
-        if (n == 0)
-            break; /* cannot happen for these kernels; produce() decides */
-        emit((char *)out + m * ch * osize, xs, wt, n, ws, IS_FLOAT, SRC_FLOAT, chi, st->scratch);
-        m++;
-        k++;
-    }
-    st->k_out += (long long)(m - *made);
-    st->k_act = k;
-    *made = m;
 }
 
 /* ---- batches, for one and two channels ------------------------------------
@@ -913,6 +774,251 @@ static RP_SPECIALIZE size_t batch_small(const double *P, const double *H, size_t
     return 0;
 }
 
+/* A batch of the wide class (1 < h <= 2) for 3 channels and more: the
+ * weights of up to RP_BATCH outputs in one vectorized loop (the per-output
+ * loop below evaluates 2 more candidates each, one at a time), then each
+ * output's nonzero taps summed across channels. The same canonical sum.
+ * Returns the outputs made, 0 when output k cannot go this way. */
+static RP_SPECIALIZE size_t batch_many(rp_stream *st, const src_view *v, void *out, size_t m,
+                                       size_t cap, long long k, long long pc_k0,
+                                       long long pc_end, const int LINEAR, const int IS_FLOAT,
+                                       const int SRC_FLOAT, const int SIMD)
+{
+    const int T = LINEAR ? 4 : 8, OFF = LINEAR ? -1 : -3;
+    const size_t ch = (size_t)st->ch;
+    const size_t osize = IS_FLOAT ? sizeof(float) : sizeof(double);
+    const size_t fsize = ch * (SRC_FLOAT ? sizeof(float) : sizeof(double));
+    const double *P = st->pc_p + (k - pc_k0), *H = st->pc_h + (k - pc_k0);
+    long long last = v->last;
+    double plo, phi;
+    const void *xs[8];
+    double wt[8];
+    batch_w b;
+    size_t avail = (size_t)(pc_end - k), n = 0, q;
+    int j;
+    if (st->N >= 0 && last > st->N - 1)
+        last = st->N - 1;
+    if (avail > cap - m)
+        avail = cap - m;
+    if ((long long)avail > v->m_bound - k)
+        avail = (size_t)(v->m_bound - k);
+    if (avail > RP_BATCH)
+        avail = RP_BATCH;
+    plo = (double)(v->first - OFF);
+    phi = (double)(last - OFF - T + 2);
+    if (phi > RP_BATCH_MAX_P)
+        phi = RP_BATCH_MAX_P;
+    for (q = 0; q < avail; q++)
+        n += (P[q] >= plo) & (P[q] < phi) & (H[q] > 1.0) & (H[q] <= 2.0);
+    if (n != avail) {
+        n = 0;
+        while (n < avail && P[n] >= plo && P[n] < phi && H[n] > 1.0 && H[n] <= 2.0)
+            n++;
+    }
+    if (n == 0)
+        return 0;
+    if (
+#if RPI_HAVE_AVX2
+        SIMD ? same_fraction_avx2(P, H, n) :
+#endif
+        same_fraction(P, H, n)) {
+        /* one set of weights for the batch (see same_body); Keys measured
+         * faster through the caller's cache of the last output's taps */
+        double ws = -0.0, iw = 1.0 / H[0], i00 = floor(P[0]), inv;
+        size_t off[8];
+        int nk = 0, u;
+        if (!LINEAR)
+            return 0;
+        for (j = 0; j < T; j++) {
+            double d = (i00 + (double)(j + OFF)) - P[0];
+            double kw = tap_weight(fabs(d * iw), LINEAR, 1, j);
+            ws += kw;
+            if (kw != 0.0) {
+                wt[nk] = kw;
+                off[nk++] = (size_t)j * fsize;
+            }
+        }
+        inv = 1.0 / ws;
+        for (q = 0; q < n; q++) {
+            const char *a =
+                v->base + (size_t)((long long)floor(P[q]) + OFF - v->first) * fsize;
+            for (u = 0; u < nk; u++)
+                xs[u] = a + off[u];
+            emit_inv((char *)out + (m + q) * ch * osize, xs, wt, nk, inv, IS_FLOAT, SRC_FLOAT,
+                     st->ch, st->scratch);
+        }
+        return n;
+    }
+    batch_weights(P, H, n, &b, LINEAR, 1, SIMD);
+    for (q = 0; q < n; q++) {
+        const char *a = v->base + (size_t)((long long)b.base[q] + OFF - v->first) * fsize;
+        int nz = 0;
+        for (j = 0; j < T; j++) {
+            double w = b.w[j][q];
+            xs[nz] = a + (size_t)j * fsize;
+            wt[nz] = w;
+            nz += w != 0.0;
+        }
+        emit_inv((char *)out + (m + q) * ch * osize, xs, wt, nz, b.inv[q], IS_FLOAT, SRC_FLOAT,
+                 st->ch, st->scratch);
+    }
+    return n;
+}
+
+/* The loop for 3 channels and more, written once; fast_run() calls it with
+ * constant LINEAR and IS_FLOAT so that the compiler makes one lean copy per
+ * case (1 and 2 channels go to small_loop). */
+static RP_SPECIALIZE void fast_loop(rp_stream *st, void *out, size_t cap, size_t *made,
+                                    const src_view *v, const int LINEAR, const int IS_FLOAT,
+                                    const int SRC_FLOAT, const int SIMD)
+{
+    const void *xs[RP_SUM_MAX_TAPS];
+    double wt[RP_SUM_MAX_TAPS];
+    /* the last wide output's taps (which candidates, their weights), for
+     * the next one with the same fraction and step (constant speeds) */
+    double c_wt[RP_SUM_MAX_TAPS], c_f = -1.0, c_h = -1.0, c_ws = 1.0;
+    unsigned long long c_kept = 0;
+    int c_n = 0;
+    const char *buf = v->base;
+    const long long buf_first = v->first;
+    long long last_in = v->last;          /* last frame present           */
+    const int chi = st->ch;
+    const size_t ch = (size_t)chi;
+    const size_t osize = IS_FLOAT ? sizeof(float) : sizeof(double);
+    const size_t fsize = ch * (SRC_FLOAT ? sizeof(float) : sizeof(double));
+    const double support = st->support;
+    const long long m_bound = v->m_bound;
+    long long k = st->k_act, pc_k0 = st->pc_k0, pc_end = st->pc_k0 + (long long)st->pc_n;
+    size_t m = *made;
+    double last_h = -1.0, inv_w = 1.0;
+    long long r = 0;
+    if (st->N >= 0 && last_in > st->N - 1)
+        last_in = st->N - 1;               /* held frames go by frame()    */
+    if (k < pc_k0)
+        return;
+    while (m < cap && k < m_bound) {
+        double p, h, ws;
+        long long i0, i;
+        int n = 0;
+        chunk_position(st, k, &pc_k0, &pc_end, &p, &h);
+        i0 = floor_ll(p);
+        if (h <= 1.0) {
+            /* w = 1: the tent's two taps i0, i0+1 or Keys' four i0-1..i0+2;
+             * the weights are rp_tent / rp_keys at those points */
+            double f = p - (double)i0;
+            if (LINEAR) {
+                if (i0 < buf_first || i0 + 1 > last_in)
+                    break;
+                xs[0] = buf + (size_t)(i0 - buf_first) * fsize;
+                wt[0] = rp_tent(-f);
+                n = 1;
+                ws = wt[0];
+                if (f != 0.0) {
+                    xs[1] = (const char *)xs[0] + fsize;
+                    wt[1] = rp_tent((double)(i0 + 1) - p);
+                    ws += wt[1];
+                    n = 2;
+                }
+            } else {
+                if (i0 - 1 < buf_first || i0 + 2 > last_in)
+                    break;
+                ws = -0.0;
+                if (p == (double)i0) {
+                    /* on a frame: K(0) = 1, K(+-1) = K(2) = 0 */
+                    xs[0] = buf + (size_t)(i0 - buf_first) * fsize;
+                    wt[0] = 1.0;
+                    ws = 1.0;
+                    n = 1;
+                } else if (i0 >= 3 && i0 < RP_KEYS4_MAX_I0 && rp_keys4(p, i0, wt)) {
+                    xs[0] = buf + (size_t)(i0 - 1 - buf_first) * fsize;
+                    xs[1] = (const char *)xs[0] + fsize;
+                    xs[2] = (const char *)xs[1] + fsize;
+                    xs[3] = (const char *)xs[2] + fsize;
+                    ws = ((wt[0] + wt[1]) + wt[2]) + wt[3];
+                    n = 4;
+                } else {
+                    for (i = i0 - 1; i <= i0 + 2; i++) {
+                        double kw = rp_keys((double)i - p);
+                        if (kw == 0.0)
+                            continue;
+                        xs[n] = buf + (size_t)(i - buf_first) * fsize;
+                        wt[n++] = kw;
+                        ws += kw;
+                    }
+                }
+            }
+        } else {
+            long long from, to;
+            if (h > GATHER_W)
+                break;
+            double f = p - (double)i0;
+            widen(h, support, &last_h, &inv_w, &r);
+            from = i0 - r;
+            to = i0 + r + 1;
+            if (from < buf_first || to > last_in)
+                break;
+            if (h <= 2.0 && !(f == c_f && h == c_h)) {
+                size_t nb = batch_many(st, v, out, m, cap, k, pc_k0, pc_end, LINEAR, IS_FLOAT,
+                                       SRC_FLOAT, SIMD);
+                if (nb > 0) {
+                    m += nb;
+                    k += (long long)nb;
+                    continue;
+                }
+            }
+            if (f == c_f && h == c_h && p >= 0.0 && to - from < 64) {
+                /* the last wide output's fraction and step, so its weights
+                 * (i - p is computed exactly as (i - i0) - f, and f = p - i0
+                 * is exact for p >= 0): only the frames move */
+                const char *x = buf + (size_t)(from - buf_first) * fsize;
+                unsigned long long kept = c_kept;
+                int u = 0;
+                for (; kept; kept >>= 1, x += fsize)
+                    if (kept & 1u)
+                        xs[u++] = x;
+                emit((char *)out + m * ch * osize, xs, c_wt, c_n, c_ws, IS_FLOAT, SRC_FLOAT,
+                     chi, st->scratch);
+                m++;
+                k++;
+                continue;
+            }
+            ws = -0.0;
+            c_kept = 0;
+            for (i = from; i <= to; i++) {
+                double kw = LINEAR ? rp_tent(((double)i - p) * inv_w)
+                                   : rp_keys(((double)i - p) * inv_w);
+                /* branch-free: a zero weight is written and not counted;
+                 * ws + 0.0 changes only a -0.0 start, which the first
+                 * nonzero weight replaces anyway (n == 0 is refused) */
+                xs[n] = buf + (size_t)(i - buf_first) * fsize;
+                c_wt[n] = kw;
+                c_kept |= (unsigned long long)(kw != 0.0) << ((i - from) & 63);
+                n += kw != 0.0;
+                ws += kw;
+            }
+            if (n == 0)
+                break; /* cannot happen for these kernels; produce() decides */
+            c_f = f;
+            c_h = h;
+            c_n = n;
+            c_ws = ws;
+            emit((char *)out + m * ch * osize, xs, c_wt, n, ws, IS_FLOAT, SRC_FLOAT, chi,
+                 st->scratch);
+            m++;
+            k++;
+            continue;
+        }
+        if (n == 0)
+            break; /* cannot happen for these kernels; produce() decides */
+        emit((char *)out + m * ch * osize, xs, wt, n, ws, IS_FLOAT, SRC_FLOAT, chi, st->scratch);
+        m++;
+        k++;
+    }
+    st->k_out += (long long)(m - *made);
+    st->k_act = k;
+    *made = m;
+}
+
 /* fast_loop for one or two channels (audio): no tap lists, the sums stay
  * in registers. The same canonical sum: taps ascending, zero weights
  * left out, from -0.0, times 1 / wsum. */
@@ -1057,7 +1163,7 @@ static RP_SPECIALIZE void small_loop(rp_stream *st, void *out, size_t cap, size_
             small_loop(st, out, cap, made, L, F, C, RP_SIMD);                          \
         } else {                                                                        \
             src_view v = window_view(st);                                               \
-            fast_loop(st, out, cap, made, &v, L, F, 0);                                \
+            fast_loop(st, out, cap, made, &v, L, F, 0, RP_SIMD);                       \
         }                                                                               \
         return;                                                                         \
     }
@@ -1089,13 +1195,13 @@ RPI_AVX512 static void fast_many_avx512(rp_stream *st, void *out, size_t cap, si
     src_view v = window_view(st);
     int lin = st->kernel == RP_KERNEL_LINEAR, fl = st->sample == RP_SAMPLE_FLOAT;
     if (lin && fl)
-        fast_loop(st, out, cap, made, &v, 1, 1, 0);
+        fast_loop(st, out, cap, made, &v, 1, 1, 0, 1);
     else if (fl)
-        fast_loop(st, out, cap, made, &v, 0, 1, 0);
+        fast_loop(st, out, cap, made, &v, 0, 1, 0, 1);
     else if (lin)
-        fast_loop(st, out, cap, made, &v, 1, 0, 0);
+        fast_loop(st, out, cap, made, &v, 1, 0, 0, 1);
     else
-        fast_loop(st, out, cap, made, &v, 0, 0, 0);
+        fast_loop(st, out, cap, made, &v, 0, 0, 0, 1);
 }
 #endif
 #undef RP_FAST
@@ -1332,9 +1438,9 @@ static void direct_generic(rp_stream *st, void *out, size_t cap, size_t *made,
                            const src_view *v)
 {
     if (st->kernel == RP_KERNEL_LINEAR)
-        fast_loop(st, out, cap, made, v, 1, 1, 1);
+        fast_loop(st, out, cap, made, v, 1, 1, 1, 0);
     else
-        fast_loop(st, out, cap, made, v, 0, 1, 1);
+        fast_loop(st, out, cap, made, v, 0, 1, 1, 0);
 }
 
 #if RPI_HAVE_AVX2
@@ -1342,18 +1448,18 @@ RPI_AVX2 static void direct_avx2(rp_stream *st, void *out, size_t cap, size_t *m
                                  const src_view *v)
 {
     if (st->kernel == RP_KERNEL_LINEAR)
-        fast_loop(st, out, cap, made, v, 1, 1, 1);
+        fast_loop(st, out, cap, made, v, 1, 1, 1, 1);
     else
-        fast_loop(st, out, cap, made, v, 0, 1, 1);
+        fast_loop(st, out, cap, made, v, 0, 1, 1, 1);
 }
 
 RPI_AVX512 static void direct_avx512(rp_stream *st, void *out, size_t cap, size_t *made,
                                      const src_view *v)
 {
     if (st->kernel == RP_KERNEL_LINEAR)
-        fast_loop(st, out, cap, made, v, 1, 1, 1);
+        fast_loop(st, out, cap, made, v, 1, 1, 1, 1);
     else
-        fast_loop(st, out, cap, made, v, 0, 1, 1);
+        fast_loop(st, out, cap, made, v, 0, 1, 1, 1);
 }
 #endif
 
