@@ -471,6 +471,11 @@ static RP_SPECIALIZE void widen(double h, double support, double *last_h, double
  * time. */
 
 #define RP_BATCH 64
+/* sample idx of the frames at byte pointer a: float input read in place,
+ * or the double window (SRC_FLOAT in scope) */
+#define RP_SAMPLE(a, idx)                                                               \
+    (SRC_FLOAT ? (double)((const float *)(const void *)(a))[idx]                        \
+               : ((const double *)(const void *)(a))[idx])
 #define RP_BATCH_MAX_P 4503599627370496.0 /* 2^52: i0 + j stays exact */
 
 /* The weight of candidate j of a batch class at ax = |x|: rp_tent or
@@ -627,11 +632,13 @@ static RP_SPECIALIZE void batch_weights(const double *P, const double *H, size_t
  * frame m, for n as large as the class, the window and `avail` allow.
  * Returns n; 0 when output k cannot go this way. */
 static RP_SPECIALIZE size_t batch_class(const double *P, const double *H, size_t avail,
-                                        const double *buf, long long buf_first,
+                                        const void *src, long long buf_first,
                                         long long last_in, void *out, size_t m,
                                         const int LINEAR, const int WIDE, const int IS_FLOAT,
-                                        const int CH, const int SIMD)
+                                        const int CH, const int SIMD, const int SRC_FLOAT)
 {
+    const char *buf = (const char *)src;
+    const size_t fsize = (size_t)CH * (SRC_FLOAT ? sizeof(float) : sizeof(double));
     /* candidates i0 + OFF .. i0 + OFF + T - 1 */
     const int T = LINEAR ? (WIDE ? 4 : 2) : (WIDE ? 8 : 4);
     const int OFF = LINEAR ? (WIDE ? -1 : 0) : (WIDE ? -3 : -1);
@@ -673,15 +680,14 @@ static RP_SPECIALIZE size_t batch_class(const double *P, const double *H, size_t
         }
         inv = 1.0 / ws;
         for (q = 0; q < n; q++) {
-            const double *a = buf + (size_t)((long long)floor(P[q]) + OFF - buf_first) * (size_t)CH;
+            const char *a = buf + (size_t)((long long)floor(P[q]) + OFF - buf_first) * fsize;
             double s[2];
             for (c = 0; c < CH; c++)
-                s[c] = wk[0] * a[off[0] + c];
+                s[c] = wk[0] * RP_SAMPLE(a, off[0] + c);
             for (u = 1; u < nk; u++) {
-                const double *t = a + off[u];
                 double wu = wk[u];
                 for (c = 0; c < CH; c++)
-                    s[c] += wu * t[c];
+                    s[c] += wu * RP_SAMPLE(a, off[u] + c);
             }
             for (c = 0; c < CH; c++) {
                 double v = s[c] * inv;
@@ -708,14 +714,13 @@ static RP_SPECIALIZE size_t batch_class(const double *P, const double *H, size_t
             b.base[q] = i0;
         }
         for (q = 0; q < n; q++) {
-            const double *a =
-                buf + (size_t)((long long)b.base[q] + OFF - buf_first) * (size_t)CH;
+            const char *a = buf + (size_t)((long long)b.base[q] + OFF - buf_first) * fsize;
             double s[2] = { -0.0, -0.0 };
             for (j = 0; j < T; j++) {
                 double wj = b.w[j][q];
                 int sure = WIDE ? (j == 1 || j == 2) : j == 0;
                 for (c = 0; c < CH; c++) {
-                    double pr = wj * a[j * CH + c];
+                    double pr = wj * RP_SAMPLE(a, j * CH + c);
                     s[c] += sure || wj != 0.0 ? pr : -0.0;
                 }
             }
@@ -731,18 +736,18 @@ static RP_SPECIALIZE size_t batch_class(const double *P, const double *H, size_t
     }
     batch_weights(P, H, n, &b, 0, WIDE, SIMD);
     for (q = 0; q < n; q++) {
-        const double *a = buf + (size_t)((long long)b.base[q] + OFF - buf_first) * (size_t)CH;
+        const char *a = buf + (size_t)((long long)b.base[q] + OFF - buf_first) * fsize;
         double s[2] = { -0.0, -0.0 };
         if (b.full[q] != 0.0) {
             /* no zero weight: the plain sum */
             for (j = 0; j < T; j++)
                 for (c = 0; c < CH; c++)
-                    s[c] += b.w[j][q] * a[j * CH + c];
+                    s[c] += b.w[j][q] * RP_SAMPLE(a, j * CH + c);
         } else {
             for (j = 0; j < T; j++) {
                 double wj = b.w[j][q];
                 for (c = 0; c < CH; c++) {
-                    double pr = wj * a[j * CH + c];
+                    double pr = wj * RP_SAMPLE(a, j * CH + c);
                     s[c] += wj != 0.0 ? pr : -0.0;
                 }
             }
@@ -760,18 +765,57 @@ static RP_SPECIALIZE size_t batch_class(const double *P, const double *H, size_t
 
 /* The batch for output k, whose position is at P[0]: its class decides. */
 static RP_SPECIALIZE size_t batch_small(const double *P, const double *H, size_t avail,
-                                        const double *buf, long long buf_first,
+                                        const void *src, long long buf_first,
                                         long long last_in, void *out, size_t m,
                                         const int LINEAR, const int IS_FLOAT, const int CH,
-                                        const int SIMD)
+                                        const int SIMD, const int SRC_FLOAT)
 {
     if (H[0] <= 1.0)
-        return batch_class(P, H, avail, buf, buf_first, last_in, out, m, LINEAR, 0,
-                           IS_FLOAT, CH, SIMD);
+        return batch_class(P, H, avail, src, buf_first, last_in, out, m, LINEAR, 0,
+                           IS_FLOAT, CH, SIMD, SRC_FLOAT);
     if (H[0] <= 2.0)
-        return batch_class(P, H, avail, buf, buf_first, last_in, out, m, LINEAR, 1,
-                           IS_FLOAT, CH, SIMD);
+        return batch_class(P, H, avail, src, buf_first, last_in, out, m, LINEAR, 1,
+                           IS_FLOAT, CH, SIMD, SRC_FLOAT);
     return 0;
+}
+
+/* Outputs from a float stream's input block itself, for one or two
+ * channels (see direct()): batch after batch while they can go that way. */
+static RP_SPECIALIZE void small_direct(rp_stream *st, void *out, size_t cap, size_t *made,
+                                       const src_view *v, const int LINEAR, const int CH,
+                                       const int SIMD)
+{
+    long long k = st->k_act, pc_k0 = st->pc_k0, pc_end = st->pc_k0 + (long long)st->pc_n;
+    long long last = v->last;
+    size_t m = *made;
+    if (st->N >= 0 && last > st->N - 1)
+        last = st->N - 1;
+    if (k < pc_k0)
+        return;
+    while (m < cap && k < v->m_bound) {
+        double p, h;
+        size_t avail, nb;
+        chunk_position(st, k, &pc_k0, &pc_end, &p, &h);
+        avail = (size_t)(pc_end - k);
+        if (avail > cap - m)
+            avail = cap - m;
+        if ((long long)avail > v->m_bound - k)
+            avail = (size_t)(v->m_bound - k);
+        if (avail > RP_BATCH)
+            avail = RP_BATCH;
+        /* only w = 1 batches: wider ones and Keys measured faster from the
+         * double window (their taps are read more than once) */
+        nb = st->pc_h[k - pc_k0] > 1.0 ? 0
+             : batch_class(st->pc_p + (k - pc_k0), st->pc_h + (k - pc_k0), avail, v->base,
+                           v->first, last, out, m, LINEAR, 0, 1, CH, SIMD, 1);
+        if (nb == 0)
+            break;
+        m += nb;
+        k += (long long)nb;
+    }
+    st->k_out += (long long)(m - *made);
+    st->k_act = k;
+    *made = m;
 }
 
 /* A batch of the wide class (1 < h <= 2) for 3 channels and more: the
@@ -1054,7 +1098,7 @@ static RP_SPECIALIZE void small_loop(rp_stream *st, void *out, size_t cap, size_
             if (avail > RP_BATCH)
                 avail = RP_BATCH;
             nb = batch_small(st->pc_p + (k - pc_k0), st->pc_h + (k - pc_k0), avail, buf,
-                             buf_first, last_in, out, m, LINEAR, IS_FLOAT, CH, SIMD);
+                             buf_first, last_in, out, m, LINEAR, IS_FLOAT, CH, SIMD, 0);
             if (nb > 0) {
                 m += nb;
                 k += (long long)nb;
@@ -1416,41 +1460,58 @@ static long long take_input(rp_stream *st, const void *in, size_t n)
 
 /* ---- direct reading ------------------------------------------------------
  *
- * With many channels, copying a float block into the double window cost
- * about as much as the sums. So when a float stream with 3 channels or more
- * gets a long block, only its head goes through the window (for the outputs
- * that straddle the old window and the block); the outputs whose frames all
- * lie in the block are computed from the block itself (the same sums:
- * float to double is exact); and then only the tail that later outputs can
- * reach back to is copied into the window. Every frame an output uses is
- * consumed by the same call. */
+ * Copying a float block into the double window cost about as much as the
+ * sums with many channels, and with one or two it is where the input is
+ * first read from memory, in a pass of its own. So when a float stream gets
+ * a long block, only its head goes through the window (for the outputs that
+ * straddle the old window and the block); the outputs whose frames all lie
+ * in the block are computed from the block itself (the same sums: float to
+ * double is exact); and then only the tail that later outputs can reach
+ * back to is copied into the window. Every frame an output uses is consumed
+ * by the same call. With one or two channels only the tent at w = 1 reads
+ * in place: wider kernels and Keys read each frame several times and
+ * measured faster from the double window. */
 
 #define DIRECT_MIN 1024 /* blocks shorter than this just go through the window */
 
-static int direct_ok(const rp_stream *st, size_t frames)
+static int direct_ok(rp_stream *st, size_t frames)
 {
-    return st->sample == RP_SAMPLE_FLOAT && st->ch >= 3 && !st->ended && st->q_len == 0 &&
-           frames >= DIRECT_MIN + (size_t)st->direct_head &&
-           (st->N < 0 || st->n_recv + (long long)frames <= st->N);
+    if (st->sample != RP_SAMPLE_FLOAT || st->ended || st->q_len > 0 ||
+        frames < DIRECT_MIN + (size_t)st->direct_head ||
+        (st->N >= 0 && st->n_recv + (long long)frames > st->N))
+        return 0;
+    if (st->ch > 2)
+        return 1;
+    /* one or two channels: the tent at w = 1 only (small_direct) */
+    if (st->kernel != RP_KERNEL_LINEAR || (st->M >= 0 && st->k_act >= st->M))
+        return 0;
+    next_params(st);
+    return st->nx.inv_w == 1.0;
 }
+
+/* The in-place loops for the stream's kernel and channel shape. */
+#define RP_DIRECT_BODY(SIMD)                                                            \
+    int lin = st->kernel == RP_KERNEL_LINEAR;                                           \
+    if (st->ch == 2)                                                                    \
+        small_direct(st, out, cap, made, v, 1, 2, SIMD);                                \
+    else if (st->ch == 1)                                                               \
+        small_direct(st, out, cap, made, v, 1, 1, SIMD);                                \
+    else if (lin)                                                                       \
+        fast_loop(st, out, cap, made, v, 1, 1, 1, SIMD);                                \
+    else                                                                                \
+        fast_loop(st, out, cap, made, v, 0, 1, 1, SIMD);
 
 static void direct_generic(rp_stream *st, void *out, size_t cap, size_t *made,
                            const src_view *v)
 {
-    if (st->kernel == RP_KERNEL_LINEAR)
-        fast_loop(st, out, cap, made, v, 1, 1, 1, 0);
-    else
-        fast_loop(st, out, cap, made, v, 0, 1, 1, 0);
+    RP_DIRECT_BODY(0)
 }
 
 #if RPI_HAVE_AVX2
 RPI_AVX2 static void direct_avx2(rp_stream *st, void *out, size_t cap, size_t *made,
                                  const src_view *v)
 {
-    if (st->kernel == RP_KERNEL_LINEAR)
-        fast_loop(st, out, cap, made, v, 1, 1, 1, 1);
-    else
-        fast_loop(st, out, cap, made, v, 0, 1, 1, 1);
+    RP_DIRECT_BODY(1)
 }
 
 RPI_AVX512 static void direct_avx512(rp_stream *st, void *out, size_t cap, size_t *made,
@@ -1524,7 +1585,7 @@ static int direct(rp_stream *st, const float *blk, size_t frames, size_t *used, 
     v.m_bound = st->M >= 0 ? st->M : rp_map_output_length(st->map, g0 + (long long)frames);
     st->nx_valid = 0;
 #if RPI_HAVE_AVX2
-    if (st->simd == RPI_SIMD_AVX512)
+    if (st->simd == RPI_SIMD_AVX512 && st->ch > 2)
         direct_avx512(st, out, cap, made, &v);
     else if (st->simd)
         direct_avx2(st, out, cap, made, &v);
