@@ -58,9 +58,11 @@ double rpi_seg_time(double va, double m, double d);
 #endif
 #if defined(__GNUC__)
 #define RPI_INLINE inline __attribute__((always_inline))
+#define RPI_INLINE_ATTR __attribute__((always_inline))
 #define RPI_NOINLINE __attribute__((noinline))
 #else
 #define RPI_INLINE inline
+#define RPI_INLINE_ATTR
 #define RPI_NOINLINE
 #endif
 

@@ -391,8 +391,30 @@ static inline long long ceil_ll(double x)
  * window, or floats when read straight from a float stream's input. */
 static RP_SPECIALIZE void emit_inv(void *o, const void *const *xs, const double *wt, int n,
                                    double inv, const int IS_FLOAT, const int SRC_FLOAT, int ch,
-                                   double *scratch)
+                                   double *scratch, const int LEVEL)
 {
+#if RPI_HAVE_AVX2
+    if (LEVEL == RPI_SIMD_AVX512) {
+        if (IS_FLOAT && SRC_FLOAT)
+            rp_sum_float_f_avx512(o, xs, wt, n, inv, ch, scratch);
+        else if (IS_FLOAT)
+            rp_sum_float_avx512(o, xs, wt, n, inv, ch, scratch);
+        else
+            rp_sum_double_avx512(o, xs, wt, n, inv, ch, scratch);
+        return;
+    }
+    if (LEVEL == RPI_SIMD_AVX2) {
+        if (IS_FLOAT && SRC_FLOAT)
+            rp_sum_float_f_avx2(o, xs, wt, n, inv, ch, scratch);
+        else if (IS_FLOAT)
+            rp_sum_float_avx2(o, xs, wt, n, inv, ch, scratch);
+        else
+            rp_sum_double_avx2(o, xs, wt, n, inv, ch, scratch);
+        return;
+    }
+#else
+    (void)LEVEL;
+#endif
     if (IS_FLOAT && SRC_FLOAT)
         rp_sum_float_f(o, xs, wt, n, inv, ch, scratch);
     else if (IS_FLOAT)
@@ -403,9 +425,9 @@ static RP_SPECIALIZE void emit_inv(void *o, const void *const *xs, const double 
 
 static RP_SPECIALIZE void emit(void *o, const void *const *xs, const double *wt, int n,
                                double ws, const int IS_FLOAT, const int SRC_FLOAT, int ch,
-                               double *scratch)
+                               double *scratch, const int LEVEL)
 {
-    emit_inv(o, xs, wt, n, 1.0 / ws, IS_FLOAT, SRC_FLOAT, ch, scratch);
+    emit_inv(o, xs, wt, n, 1.0 / ws, IS_FLOAT, SRC_FLOAT, ch, scratch, LEVEL);
 }
 
 /* Where the fast loops read frames: the window (doubles), or a float
@@ -889,7 +911,7 @@ static RP_SPECIALIZE size_t batch_many(rp_stream *st, const src_view *v, void *o
             for (u = 0; u < nk; u++)
                 xs[u] = a + off[u];
             emit_inv((char *)out + (m + q) * ch * osize, xs, wt, nk, inv, IS_FLOAT, SRC_FLOAT,
-                     st->ch, st->scratch);
+                     st->ch, st->scratch, SIMD);
         }
         return n;
     }
@@ -904,7 +926,7 @@ static RP_SPECIALIZE size_t batch_many(rp_stream *st, const src_view *v, void *o
             nz += w != 0.0;
         }
         emit_inv((char *)out + (m + q) * ch * osize, xs, wt, nz, b.inv[q], IS_FLOAT, SRC_FLOAT,
-                 st->ch, st->scratch);
+                 st->ch, st->scratch, SIMD);
     }
     return n;
 }
@@ -1021,7 +1043,7 @@ static RP_SPECIALIZE void fast_loop(rp_stream *st, void *out, size_t cap, size_t
                     if (kept & 1u)
                         xs[u++] = x;
                 emit((char *)out + m * ch * osize, xs, c_wt, c_n, c_ws, IS_FLOAT, SRC_FLOAT,
-                     chi, st->scratch);
+                     chi, st->scratch, SIMD);
                 m++;
                 k++;
                 continue;
@@ -1047,14 +1069,24 @@ static RP_SPECIALIZE void fast_loop(rp_stream *st, void *out, size_t cap, size_t
             c_n = n;
             c_ws = ws;
             emit((char *)out + m * ch * osize, xs, c_wt, n, ws, IS_FLOAT, SRC_FLOAT, chi,
-                 st->scratch);
+                 st->scratch, SIMD);
             m++;
             k++;
             continue;
         }
         if (n == 0)
             break; /* cannot happen for these kernels; produce() decides */
-        emit((char *)out + m * ch * osize, xs, wt, n, ws, IS_FLOAT, SRC_FLOAT, chi, st->scratch);
+        {
+            /* w = 1: at most 4 taps, summed inline */
+            void *o = (char *)out + m * ch * osize;
+            double inv = 1.0 / ws;
+            if (IS_FLOAT && SRC_FLOAT)
+                rp_sum4_float_f(o, xs, wt, n, inv, chi);
+            else if (IS_FLOAT)
+                rp_sum4_float(o, xs, wt, n, inv, chi);
+            else
+                rp_sum4_double(o, xs, wt, n, inv, chi);
+        }
         m++;
         k++;
     }
@@ -1239,13 +1271,13 @@ RPI_AVX512 static void fast_many_avx512(rp_stream *st, void *out, size_t cap, si
     src_view v = window_view(st);
     int lin = st->kernel == RP_KERNEL_LINEAR, fl = st->sample == RP_SAMPLE_FLOAT;
     if (lin && fl)
-        fast_loop(st, out, cap, made, &v, 1, 1, 0, 1);
+        fast_loop(st, out, cap, made, &v, 1, 1, 0, 2);
     else if (fl)
-        fast_loop(st, out, cap, made, &v, 0, 1, 0, 1);
+        fast_loop(st, out, cap, made, &v, 0, 1, 0, 2);
     else if (lin)
-        fast_loop(st, out, cap, made, &v, 1, 0, 0, 1);
+        fast_loop(st, out, cap, made, &v, 1, 0, 0, 2);
     else
-        fast_loop(st, out, cap, made, &v, 0, 0, 0, 1);
+        fast_loop(st, out, cap, made, &v, 0, 0, 0, 2);
 }
 #endif
 #undef RP_FAST
@@ -1518,9 +1550,9 @@ RPI_AVX512 static void direct_avx512(rp_stream *st, void *out, size_t cap, size_
                                      const src_view *v)
 {
     if (st->kernel == RP_KERNEL_LINEAR)
-        fast_loop(st, out, cap, made, v, 1, 1, 1, 1);
+        fast_loop(st, out, cap, made, v, 1, 1, 1, 2);
     else
-        fast_loop(st, out, cap, made, v, 0, 1, 1, 1);
+        fast_loop(st, out, cap, made, v, 0, 1, 1, 2);
 }
 #endif
 

@@ -17,12 +17,12 @@
 #define RP_SUM_MAX_TAPS 72   /* 2 * ceil(2 * 16) + 2 for cubic at w = 16 */
 
 /* x[j] points at tap j's frame (of IN_T samples), wt[j] its weight, n >= 1
- * taps. acc is scratch of ch doubles, used when n > 8. */
-#if defined(__GNUC__)
-#define RP_SUM_INLINE inline __attribute__((always_inline))
-#else
-#define RP_SUM_INLINE inline
-#endif
+ * taps. acc is scratch of ch doubles, used when n > 8. The functions are
+ * out of line (ATTR carries noinline and the target): inlined at every
+ * call site of every copy of the fast loops they made the library 20
+ * times larger, for a call per output that costs nothing next to a sum
+ * over 3 channels or more. */
+#include "internal.h"
 
 /* Tap j's frame as IN_T samples. */
 #define RP_TAP(IN_T, j) ((const IN_T *)x[j])
@@ -38,8 +38,8 @@
 #define RP_S7(c) (RP_S6(c) + w[6] * t6[c])
 #define RP_S8(c) (RP_S7(c) + w[7] * t7[c])
 
-#define RP_DEFINE_SUM(NAME, OUT_T, IN_T)                                                 \
-    static RP_SUM_INLINE void NAME(OUT_T *restrict o, const void *const *x,               \
+#define RP_DEFINE_SUM(NAME, OUT_T, IN_T, ATTR)                                           \
+    ATTR RPI_NOINLINE static void NAME(OUT_T *restrict o, const void *const *x,           \
                                    const double *wt, int n, double inv, int ch,           \
                                    double *restrict acc)                                  \
     {                                                                                     \
@@ -79,8 +79,48 @@
             o[c] = (OUT_T)(acc[c] * inv);                                                 \
     }
 
-RP_DEFINE_SUM(rp_sum_float, float, double)   /* from the window            */
-RP_DEFINE_SUM(rp_sum_double, double, double)
-RP_DEFINE_SUM(rp_sum_float_f, float, float)  /* straight from float input   */
+/* The same sum for at most 4 taps (interpolation at w = 1), inlined: there
+ * the call and the dispatch on n cost as much as the sum itself. */
+#define RP_DEFINE_SUM4(NAME, OUT_T, IN_T)                                                \
+    static inline RPI_INLINE_ATTR void NAME(OUT_T *restrict o, const void *const *x,    \
+                                            const double *wt, int n, double inv, int ch)  \
+    {                                                                                     \
+        int c;                                                                            \
+        double w[4];                                                                      \
+        const IN_T *restrict t0 = RP_TAP(IN_T, 0);                                         \
+        const IN_T *restrict t1 = n > 1 ? RP_TAP(IN_T, 1) : t0;                            \
+        const IN_T *restrict t2 = n > 2 ? RP_TAP(IN_T, 2) : t0;                            \
+        const IN_T *restrict t3 = n > 3 ? RP_TAP(IN_T, 3) : t0;                            \
+        w[0] = wt[0];                                                                     \
+        w[1] = n > 1 ? wt[1] : 0.0;                                                       \
+        w[2] = n > 2 ? wt[2] : 0.0;                                                       \
+        w[3] = n > 3 ? wt[3] : 0.0;                                                       \
+        if (n == 1)                                                                       \
+            for (c = 0; c < ch; c++) o[c] = (OUT_T)(RP_S1(c) * inv);                      \
+        else if (n == 2)                                                                  \
+            for (c = 0; c < ch; c++) o[c] = (OUT_T)(RP_S2(c) * inv);                      \
+        else if (n == 3)                                                                  \
+            for (c = 0; c < ch; c++) o[c] = (OUT_T)(RP_S3(c) * inv);                      \
+        else                                                                              \
+            for (c = 0; c < ch; c++) o[c] = (OUT_T)(RP_S4(c) * inv);                      \
+    }
+
+RP_DEFINE_SUM4(rp_sum4_float, float, double)
+RP_DEFINE_SUM4(rp_sum4_double, double, double)
+RP_DEFINE_SUM4(rp_sum4_float_f, float, float)
+
+/* float or double out, from the double window or straight from float
+ * input; plain, AVX2 and AVX-512 copies */
+RP_DEFINE_SUM(rp_sum_float, float, double, )
+RP_DEFINE_SUM(rp_sum_double, double, double, )
+RP_DEFINE_SUM(rp_sum_float_f, float, float, )
+#if RPI_HAVE_AVX2
+RP_DEFINE_SUM(rp_sum_float_avx2, float, double, RPI_AVX2)
+RP_DEFINE_SUM(rp_sum_double_avx2, double, double, RPI_AVX2)
+RP_DEFINE_SUM(rp_sum_float_f_avx2, float, float, RPI_AVX2)
+RP_DEFINE_SUM(rp_sum_float_avx512, float, double, RPI_AVX512)
+RP_DEFINE_SUM(rp_sum_double_avx512, double, double, RPI_AVX512)
+RP_DEFINE_SUM(rp_sum_float_f_avx512, float, float, RPI_AVX512)
+#endif
 
 #endif
