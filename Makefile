@@ -198,24 +198,27 @@ check-valgrind: deps
 FUZZ_SECONDS ?= 30
 FUZZ_CC   ?= clang
 BF         = build-fuzz
-FUZZ_FLAGS = -std=c99 -g -O1 -ffp-contract=off -Iinclude -Isrc -Isrc/cli \
-             -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
+FUZZ_SAN   = -fsanitize=address,undefined -fno-sanitize-recover=all
+FUZZ_FLAGS = -std=c99 -g -O1 -ffp-contract=off -fno-trapping-math -Iinclude -Isrc -Isrc/cli
 FUZZ_CLI   = src/cli/io.c src/cli/format.c src/cli/sample.c src/cli/sndfile_io.c \
              src/cli/wavpipe.c src/cli/raw.c src/cli/text.c src/cli/diag.c src/cli/outfile.c \
              src/cli/stdin_sniff.c
+# the library once for all three targets (stream.c alone takes ~30 s here)
+FUZZ_LIB   = $(LIB_SRC:src/%.c=$(BF)/obj/%.o)
 
-$(BF)/fuzz_velocity: tests/fuzz/fuzz_velocity.c $(LIB_SRC) $(LIB_HDR)
-	@mkdir -p $(BF)
-	$(FUZZ_CC) $(FUZZ_FLAGS) $< $(LIB_SRC) -o $@ -lm
+$(BF)/obj/%.o: src/%.c $(LIB_HDR)
+	@mkdir -p $(dir $@)
+	$(FUZZ_CC) $(FUZZ_FLAGS) $(FUZZ_SAN) -fsanitize=fuzzer-no-link -c $< -o $@
 
-$(BF)/fuzz_stream: tests/fuzz/fuzz_stream.c $(LIB_SRC) $(LIB_HDR)
-	@mkdir -p $(BF)
-	$(FUZZ_CC) $(FUZZ_FLAGS) $< $(LIB_SRC) -o $@ -lm
+$(BF)/fuzz_velocity: tests/fuzz/fuzz_velocity.c $(FUZZ_LIB)
+	$(FUZZ_CC) $(FUZZ_FLAGS) $(FUZZ_SAN) -fsanitize=fuzzer $< $(FUZZ_LIB) -o $@ -lm
 
-$(BF)/fuzz_text: tests/fuzz/fuzz_text.c $(FUZZ_CLI) $(LIB_SRC) src/cli/cli.h
-	@mkdir -p $(BF)
-	$(FUZZ_CC) $(FUZZ_FLAGS) $(SNDFILE_FLAGS) $< $(FUZZ_CLI) $(LIB_SRC) -o $@ \
-	    $(SNDFILE_LIBS) -lm
+$(BF)/fuzz_stream: tests/fuzz/fuzz_stream.c $(FUZZ_LIB)
+	$(FUZZ_CC) $(FUZZ_FLAGS) $(FUZZ_SAN) -fsanitize=fuzzer $< $(FUZZ_LIB) -o $@ -lm
+
+$(BF)/fuzz_text: tests/fuzz/fuzz_text.c $(FUZZ_CLI) $(FUZZ_LIB) src/cli/cli.h
+	$(FUZZ_CC) $(FUZZ_FLAGS) $(FUZZ_SAN) -fsanitize=fuzzer $(SNDFILE_FLAGS) $< $(FUZZ_CLI) \
+	    $(FUZZ_LIB) -o $@ $(SNDFILE_LIBS) -lm
 
 # Each target runs FUZZ_SECONDS from the seeds; new inputs stay in
 # build-fuzz/corpus-*. A crash stops make with the input saved in build-fuzz.
