@@ -31,9 +31,10 @@ LDLIBS     = -lm
 B         ?= build
 
 LIB_SRC = src/error.c src/velocity.c src/curve.c src/map.c src/kernel.c \
-          src/stream.c src/batch.c
+          src/stream.c src/fast.c src/batch.c
 LIB_OBJ = $(LIB_SRC:src/%.c=$(B)/obj/%.o)
-LIB_HDR = include/reparam.h src/internal.h src/kernel.h src/sum.h src/expm1.h
+LIB_HDR = include/reparam.h src/internal.h src/kernel.h src/sum.h src/expm1.h \
+          src/stream_impl.h
 
 STATIC  = $(B)/libreparam.a
 SHARED  = $(B)/libreparam.so.$(VERSION)

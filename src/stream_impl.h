@@ -1,0 +1,87 @@
+/*
+ * stream_impl.h - the stream's state, shared by stream.c (the state
+ * machine, the slow paths, the input side) and fast.c (the fast loops).
+ * Private to the library.
+ */
+#ifndef RP_STREAM_IMPL_H
+#define RP_STREAM_IMPL_H
+
+#include <stddef.h>
+
+#include "internal.h"
+
+#define GATHER_W 16.0   /* widest kernel computed by gather               */
+#define POS_CHUNK 256   /* positions are computed this many at a time     */
+
+typedef struct slot {
+    double p, inv_w;
+    long long lo, hi;   /* candidate taps, inclusive                      */
+    long long next;     /* next tap to add                                */
+    double wsum;
+    double *acc;        /* one accumulator per channel                    */
+    int done;
+} slot;
+
+struct rp_stream {
+    rp_map *map;
+    int ch;
+    rp_kernel kernel;
+    rp_sample sample;
+    double support;     /* kernel half-width in units of w               */
+    long long r1;       /* candidate half-range at w = 1                  */
+
+    /* input window: frames [buf_first, n_recv) at buf */
+    double *buf;
+    long long buf_cap;
+    long long buf_first;
+    long long n_recv;
+    double *x0, *xlast; /* the first and the last frame, for the edges    */
+    long long margin;   /* how far later outputs may reach back           */
+
+    long long N;        /* input length, -1 until known                   */
+    long long M;        /* output length, -1 until known                  */
+    long long m_bound;  /* outputs below this are known to exist          */
+    int ended;
+    int error;
+
+    /* outputs */
+    long long k_act;    /* next output to compute or give a slot          */
+    long long k_out;    /* frames produced                                */
+    slot *q;
+    size_t q_cap, q_head, q_len;
+    double *q_mem;
+
+    /* positions of outputs [pc_k0, pc_k0 + pc_n) */
+    long long pc_k0;
+    size_t pc_n, hint;
+    double pc_p[POS_CHUNK], pc_h[POS_CHUNK];
+
+    /* the next output's parameters, for k_act */
+    int nx_valid;
+    slot nx;
+
+    double *scratch;    /* ch accumulators for direct gathers             */
+    int simd;           /* which copy of the fast loops: RPI_SIMD_*       */
+    long long direct_head; /* frames of a block that go through the window */
+};
+
+/* Where the fast loops read frames: the window (doubles), or a float
+ * stream's input block itself (see direct()). Frames first .. last are
+ * there, base pointing at `first`; outputs below m_bound exist. */
+typedef struct src_view {
+    const char *base;
+    long long first, last;
+    long long m_bound;
+} src_view;
+
+/* Compute what the fast loops can from the window, from output k_act on
+ * (fast.c); stops at the first output they cannot take. */
+void rpi_fast_run(rp_stream *st, void *out, size_t cap, size_t *made);
+
+/* The same from a float block read in place (stream.c's direct()). */
+void rpi_fast_direct(rp_stream *st, void *out, size_t cap, size_t *made, const src_view *v);
+
+/* n float samples into the double window, exactly. */
+void rpi_widen(const rp_stream *st, double *dst, const float *src, size_t n);
+
+#endif
