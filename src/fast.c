@@ -307,6 +307,20 @@ static RP_SPECIALIZE void batch_weights(const double *P, const double *H, size_t
         (WIDE ? weights_k2 : weights_k1)(P, H, n, b);
 }
 
+/* A batch output's sums times 1 / the sum of its weights, into frame f. */
+static RP_SPECIALIZE void put_frame(void *out, size_t f, const double *s, double inv,
+                                    const int IS_FLOAT, const int CH)
+{
+    int c;
+    for (c = 0; c < CH; c++) {
+        double v = s[c] * inv;
+        if (IS_FLOAT)
+            ((float *)out)[f * (size_t)CH + (size_t)c] = (float)v;
+        else
+            ((double *)out)[f * (size_t)CH + (size_t)c] = v;
+    }
+}
+
 /* Outputs k .. k + n - 1 (positions P, steps H) of one class into out at
  * frame m, for n as large as the class, the window and `avail` allow.
  * Returns n; 0 when output k cannot go this way. */
@@ -368,13 +382,7 @@ static RP_SPECIALIZE size_t batch_class(const double *P, const double *H, size_t
                 for (c = 0; c < CH; c++)
                     s[c] += wu * RP_SAMPLE(a, off[u] + c);
             }
-            for (c = 0; c < CH; c++) {
-                double v = s[c] * inv;
-                if (IS_FLOAT)
-                    ((float *)out)[(m + q) * (size_t)CH + (size_t)c] = (float)v;
-                else
-                    ((double *)out)[(m + q) * (size_t)CH + (size_t)c] = v;
-            }
+            put_frame(out, m + q, s, inv, IS_FLOAT, CH);
         }
         return n;
     }
@@ -403,13 +411,7 @@ static RP_SPECIALIZE size_t batch_class(const double *P, const double *H, size_t
                     s[c] += sure || wj != 0.0 ? pr : -0.0;
                 }
             }
-            for (c = 0; c < CH; c++) {
-                double v = s[c] * b.inv[q];
-                if (IS_FLOAT)
-                    ((float *)out)[(m + q) * (size_t)CH + (size_t)c] = (float)v;
-                else
-                    ((double *)out)[(m + q) * (size_t)CH + (size_t)c] = v;
-            }
+            put_frame(out, m + q, s, b.inv[q], IS_FLOAT, CH);
         }
         return n;
     }
@@ -431,13 +433,7 @@ static RP_SPECIALIZE size_t batch_class(const double *P, const double *H, size_t
                 }
             }
         }
-        for (c = 0; c < CH; c++) {
-            double v = s[c] * b.inv[q];
-            if (IS_FLOAT)
-                ((float *)out)[(m + q) * (size_t)CH + (size_t)c] = (float)v;
-            else
-                ((double *)out)[(m + q) * (size_t)CH + (size_t)c] = v;
-        }
+        put_frame(out, m + q, s, b.inv[q], IS_FLOAT, CH);
     }
     return n;
 }
