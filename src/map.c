@@ -630,13 +630,68 @@ static size_t find_output(const rp_map *map, double kk, size_t hint)
     return lo;
 }
 
+/* Ramps: the exponential of output k from that of its anchor.
+ *
+ * On a ramp, p(k) needs expm1(y) with y = m t(k), once per output. Where y
+ * moves slowly (by at most ANCHOR_STEP across ANCHOR outputs; any ramp of
+ * audio or motion), it is built from the anchor A, k rounded down to a
+ * multiple of ANCHOR, when A lies on the same piece:
+ *     expm1(y) = expm1(yA) + (expm1(yA) + 1) expm1(y - yA),
+ * with expm1(y - yA) by its Taylor series to the 6th power (the first term
+ * left out is below 1e-18 relative for |y - yA| <= ANCHOR_STEP). yA and y
+ * have the same sign, so the two terms do not cancel: about 3 ulps. Every
+ * output of an anchor's run shares expm1(yA), so the vector loop computes
+ * it once for them. p(k) stays a function of k alone: rp_map_position,
+ * the runs and the stream all take this same formula. */
+#define ANCHOR 32
+#define ANCHOR_STEP 0.004
+
+static RPI_INLINE int ramp_anchored(const rp_map *map, const rp_piece *pc)
+{
+    return fabs(pc->m * pc->scale * map->inv_c) * ANCHOR <= ANCHOR_STEP;
+}
+
+/* The anchor of output k and its t (negative: not on this piece). */
+static RPI_INLINE double anchor_t(const rp_map *map, const rp_piece *pc, double k,
+                                  double *a_k)
+{
+    double A = floor(k * (1.0 / ANCHOR)) * ANCHOR;
+    *a_k = A;
+    return ((map->c == 1.0 ? A : A * map->inv_c) - pc->t0) * pc->scale;
+}
+
+/* expm1(y) from the anchor's eA = expm1(yA). */
+static RPI_INLINE double expm1_from(double eA, double yA, double y)
+{
+    double u = y - yA;
+    double q = 1.0 / 720.0;
+    q = 1.0 / 120.0 + u * q;
+    q = 1.0 / 24.0 + u * q;
+    q = 1.0 / 6.0 + u * q;
+    q = 0.5 + u * q;
+    return eA + (eA + 1.0) * (u + u * u * q);
+}
+
+/* The distance d(t) of output k on ramp pc (t >= 0, m != 0). */
+static double ramp_distance(const rp_map *map, const rp_piece *pc, double k, double t)
+{
+    double y = pc->m * t, A, tA;
+    if (fabs(y) <= RPI_EXPM1_MAX && ramp_anchored(map, pc) &&
+        (tA = anchor_t(map, pc, k, &A)) >= 0) {
+        double yA = pc->m * tA, ex = expm1_from(rpi_expm1_core(yA), yA, y);
+        double e = fabs(y) < 1e-300 ? 1.0 : ex / y;
+        return pc->va * t * e;
+    }
+    return rpi_seg_distance(pc->va, pc->m, t);
+}
+
 static void eval_at(const rp_map *map, double k, size_t *hint, double *p, double *h)
 {
     double kk = map->c == 1.0 ? k : k * map->inv_c;
     size_t j = find_output(map, kk, hint ? *hint : 0);
     const rp_piece *pc = &map->pieces[j];
     double t = (kk - pc->t0) * pc->scale;
-    double d = t >= 0 ? rpi_seg_distance(pc->va, pc->m, t) : pc->va * t;
+    double d = t >= 0 && pc->m != 0.0 ? ramp_distance(map, pc, k, t) : pc->va * t;
     if (hint)
         *hint = j;
     *p = pc->a + d;
@@ -702,15 +757,37 @@ static RPI_INLINE void ramp_loop(const rp_map *map, const rp_piece *pc, long lon
 {
     const double kf = (double)first, a = pc->a, va = pc->va, m = pc->m, t0 = pc->t0;
     const double scale = pc->scale, inv_c = map->inv_c, c = map->c;
-    int q;
-    for (q = 0; q < n; q++) {
-        double k = kf + (double)q;
-        double kk = c == 1.0 ? k : k * inv_c;
-        double t = (kk - t0) * scale, y = m * t;
-        double e = fabs(y) < 1e-300 ? 1.0 : rpi_expm1_core(y) / y;
-        double d = va * t * e;
-        p[q] = a + d;
-        h[q] = (va + m * d) * scale * inv_c;
+    const int anchored = ramp_anchored(map, pc);
+    int q = 0;
+    while (q < n) {
+        /* the outputs up to the next anchor share this one's eA */
+        double A, tA = anchor_t(map, pc, kf + (double)q, &A), yA = m * tA, eA;
+        int end = (int)(A + ANCHOR - kf), r;
+        if (end > n)
+            end = n;
+        if (anchored && tA >= 0) {
+            eA = rpi_expm1_core(yA);
+            for (r = q; r < end; r++) {
+                double k = kf + (double)r;
+                double kk = c == 1.0 ? k : k * inv_c;
+                double t = (kk - t0) * scale, y = m * t;
+                double e = fabs(y) < 1e-300 ? 1.0 : expm1_from(eA, yA, y) / y;
+                double d = va * t * e;
+                p[r] = a + d;
+                h[r] = (va + m * d) * scale * inv_c;
+            }
+        } else {
+            for (r = q; r < end; r++) {
+                double k = kf + (double)r;
+                double kk = c == 1.0 ? k : k * inv_c;
+                double t = (kk - t0) * scale, y = m * t;
+                double e = fabs(y) < 1e-300 ? 1.0 : rpi_expm1_core(y) / y;
+                double d = va * t * e;
+                p[r] = a + d;
+                h[r] = (va + m * d) * scale * inv_c;
+            }
+        }
+        q = end;
     }
 }
 
@@ -774,8 +851,8 @@ static void eval_one(const rp_map *map, const rp_piece *pc, long long k_int, dou
     double k = (double)k_int;
     double kk = map->c == 1.0 ? k : k * map->inv_c;
     double t = (kk - pc->t0) * pc->scale;
-    /* on a flat piece rpi_seg_distance is va * t * 1.0: the same value */
-    double d = t >= 0 && pc->m != 0.0 ? rpi_seg_distance(pc->va, pc->m, t) : pc->va * t;
+    /* on a flat piece the distance is va * t * 1.0: the same value */
+    double d = t >= 0 && pc->m != 0.0 ? ramp_distance(map, pc, k, t) : pc->va * t;
     *p = pc->a + d;
     *h = (pc->va + pc->m * d) * pc->scale * map->inv_c;
 }

@@ -250,6 +250,22 @@ START_TEST(positions_batch_equals_single)
         ck_assert_double_eq_tol(h[i], rp_map_velocity(map, p[i]), 1e-12);
     }
     rp_map_free(map);
+    /* gentle ramps take the anchored exponential (map.c): runs that start
+     * between anchors, and single positions, give the same values */
+    map = map_cfg("0f 1\n100000f 2\n200000f 0.7", RP_MODE_SOURCE, -1, RP_RESCALE_NONE, 0);
+    {
+        const long long starts[] = { 0, 17, 31, 32, 50001, 99990, 140007 };
+        size_t si;
+        for (si = 0; si < sizeof starts / sizeof starts[0]; si++) {
+            rp_map_positions(map, starts[si], 300, p, h);
+            for (i = 0; i < 300; i++) {
+                double k = (double)(starts[si] + (long long)i);
+                ck_assert_msg(p[i] == rp_map_position(map, k), "k = %.0f", k);
+                ck_assert(h[i] == rp_map_step(map, k));
+            }
+        }
+    }
+    rp_map_free(map);
 }
 END_TEST
 
