@@ -156,6 +156,18 @@ static RP_SPECIALIZE void widen(double h, double support, double *last_h, double
     (SRC_FLOAT ? (double)((const float *)(const void *)(a))[idx]                        \
                : ((const double *)(const void *)(a))[idx])
 #define RP_BATCH_MAX_P 4503599627370496.0 /* 2^52: i0 + j stays exact */
+/* Reading a caller's block in place, the loads waited on memory (half the
+ * time, where the widening copy into the window had streamed it): ask for
+ * the input 2 KiB ahead of the frames being summed. */
+#if defined(__GNUC__)
+#define RP_PREFETCH_AHEAD(a)                                                            \
+    do {                                                                                \
+        if (SRC_FLOAT)                                                                  \
+            __builtin_prefetch((const void *)((uintptr_t)(a) + 2048));                  \
+    } while (0)
+#else
+#define RP_PREFETCH_AHEAD(a) ((void)0)
+#endif
 
 /* The weight of candidate j of a batch class at ax = |x|: rp_tent or
  * rp_keys there, as selects rather than branches so that the loop across
@@ -403,6 +415,7 @@ static RP_SPECIALIZE size_t batch_class(const double *P, const double *H, size_t
         for (q = 0; q < n; q++) {
             const char *a = buf + (size_t)((long long)b.base[q] + OFF - buf_first) * fsize;
             double s[2] = { -0.0, -0.0 };
+            RP_PREFETCH_AHEAD(a);
             for (j = 0; j < T; j++) {
                 double wj = b.w[j][q];
                 int sure = WIDE ? (j == 1 || j == 2) : j == 0;
@@ -493,6 +506,23 @@ static RP_SPECIALIZE void small_direct(rp_stream *st, void *out, size_t cap, siz
     *made = m;
 }
 
+/* Ask for `bytes` of a caller's block from `a` on, a cache line at a
+ * time: read in place, wide frames otherwise arrive one miss after another
+ * (the window's widening copy had streamed them). */
+static RP_SPECIALIZE void prefetch_frames(uintptr_t a, size_t bytes, const int SRC_FLOAT)
+{
+#if defined(__GNUC__)
+    size_t o;
+    if (SRC_FLOAT)
+        for (o = 0; o < bytes; o += 64)
+            __builtin_prefetch((const void *)(a + o)); /* may lie past the block */
+#else
+    (void)a;
+    (void)bytes;
+    (void)SRC_FLOAT;
+#endif
+}
+
 /* A batch of the wide class (1 < h <= 2) for 3 channels and more: the
  * weights of up to RP_BATCH outputs in one vectorized loop (the per-output
  * loop below evaluates 2 more candidates each, one at a time), then each
@@ -561,6 +591,7 @@ static RP_SPECIALIZE size_t batch_many(rp_stream *st, const src_view *v, void *o
         for (q = 0; q < n; q++) {
             const char *a =
                 v->base + (size_t)((long long)floor(P[q]) + OFF - v->first) * fsize;
+            prefetch_frames((uintptr_t)a + 8 * fsize, 2 * fsize, SRC_FLOAT);
             for (u = 0; u < nk; u++)
                 xs[u] = a + off[u];
             emit_inv((char *)out + (m + q) * ch * osize, xs, wt, nk, inv, IS_FLOAT, SRC_FLOAT,
@@ -572,6 +603,7 @@ static RP_SPECIALIZE size_t batch_many(rp_stream *st, const src_view *v, void *o
     for (q = 0; q < n; q++) {
         const char *a = v->base + (size_t)((long long)b.base[q] + OFF - v->first) * fsize;
         int nz = 0;
+        prefetch_frames((uintptr_t)a + 8 * fsize, 2 * fsize, SRC_FLOAT);
         for (j = 0; j < T; j++) {
             double w = b.w[j][q];
             xs[nz] = a + (size_t)j * fsize;
@@ -621,6 +653,8 @@ static RP_SPECIALIZE void fast_loop(rp_stream *st, void *out, size_t cap, size_t
         int n = 0;
         chunk_position(st, k, &pc_k0, &pc_end, &p, &h);
         i0 = floor_ll(p);
+        prefetch_frames((uintptr_t)buf + (uintptr_t)((i0 - buf_first) * (long long)fsize) +
+                            8 * fsize, 2 * fsize, SRC_FLOAT);
         if (h <= 1.0) {
             /* w = 1: the tent's two taps i0, i0+1 or Keys' four i0-1..i0+2;
              * the weights are rp_tent / rp_keys at those points */
