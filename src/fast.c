@@ -1011,8 +1011,15 @@ static void widen_generic(double *restrict dst, const float *restrict src, size_
 #if RPI_HAVE_AVX2
 RPI_AVX2 static void widen_avx2(double *restrict dst, const float *restrict src, size_t n)
 {
-    size_t i;
-    for (i = 0; i < n; i++)
+    size_t i, j;
+    for (i = 0; i + 16 <= n; i += 16) {
+#if defined(__GNUC__)
+        __builtin_prefetch((const void *)((uintptr_t)(src + i) + 4096));
+#endif
+        for (j = 0; j < 16; j++)
+            dst[i + j] = (double)src[i + j];
+    }
+    for (; i < n; i++)
         dst[i] = (double)src[i];
 }
 #endif
