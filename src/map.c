@@ -792,11 +792,7 @@ static RPI_INLINE void ramp_loop(const rp_map *map, const rp_piece *pc, long lon
 }
 
 /* Each loop once plain and once for AVX2 (the same operations, so the same
- * values), chosen per call. */
-static void eval_flat(const rp_map *map, const rp_piece *pc, long long first, int n,
-                      double *p, double *h);
-static void eval_ramp(const rp_map *map, const rp_piece *pc, long long first, int n,
-                      double *p, double *h);
+ * values), chosen per call: flat pieces, or ramps (`ramp`). */
 #if RPI_HAVE_AVX2
 RPI_AVX2 static void flat_avx2(const rp_map *map, const rp_piece *pc, long long first,
                                int n, double *p, double *h)
@@ -811,31 +807,22 @@ RPI_AVX2 static void ramp_avx2(const rp_map *map, const rp_piece *pc, long long 
 }
 #endif
 
-static void eval_flat(const rp_map *map, const rp_piece *pc, long long first, int n,
-                      double *p, double *h)
+static void eval_piece(const rp_map *map, const rp_piece *pc, long long first, int n,
+                       double *p, double *h, int ramp)
 {
 #if RPI_HAVE_AVX2
     if (__builtin_cpu_supports("avx2")) {
-        flat_avx2(map, pc, first, n, p, h);
+        (ramp ? ramp_avx2 : flat_avx2)(map, pc, first, n, p, h);
         return;
     }
 #endif
-    flat_loop(map, pc, first, n, p, h);
+    if (ramp)
+        ramp_loop(map, pc, first, n, p, h);
+    else
+        flat_loop(map, pc, first, n, p, h);
 }
 
-static void eval_ramp(const rp_map *map, const rp_piece *pc, long long first, int n,
-                      double *p, double *h)
-{
-#if RPI_HAVE_AVX2
-    if (__builtin_cpu_supports("avx2")) {
-        ramp_avx2(map, pc, first, n, p, h);
-        return;
-    }
-#endif
-    ramp_loop(map, pc, first, n, p, h);
-}
-
-/* Whether eval_ramp may take outputs first .. last of piece pc. */
+/* Whether the ramp loop may take outputs first .. last of piece pc. */
 static int ramp_fits(const rp_map *map, const rp_piece *pc, long long first, long long last)
 {
     double k0 = (double)first, k1 = (double)last;
@@ -876,10 +863,10 @@ void rpi_map_eval_run(const rp_map *map, long long first, size_t count, size_t *
         hi_t = j + 1 < map->n_pieces ? map->pieces[j + 1].t0 : INFINITY;
         n = run_length(map, first, i, count, hi_t);
         if (pc->m == 0.0 && first + (long long)(i + n) < RUN_EXACT_K && n <= 65536) {
-            eval_flat(map, pc, first + (long long)i, (int)n, p + i, h + i);
+            eval_piece(map, pc, first + (long long)i, (int)n, p + i, h + i, 0);
         } else if (first + (long long)(i + n) < RUN_EXACT_K && n <= 65536 &&
                    ramp_fits(map, pc, first + (long long)i, first + (long long)(i + n) - 1)) {
-            eval_ramp(map, pc, first + (long long)i, (int)n, p + i, h + i);
+            eval_piece(map, pc, first + (long long)i, (int)n, p + i, h + i, 1);
         } else {
             for (q = i; q < i + n; q++)
                 eval_one(map, pc, first + (long long)q, p + q, h + q);
