@@ -55,39 +55,33 @@ static inline long long ceil_ll(double x)
 
 /* One output from n taps into o, through sum.h; the taps are doubles in the
  * window, or floats when read straight from a float stream's input. */
+/* The sum for the sample types, from the copy of instruction set SFX. */
+#define RP_SUM_FOR(SFX)                                                                 \
+    do {                                                                                \
+        if (IS_FLOAT && SRC_FLOAT)                                                      \
+            rp_sum_float_f##SFX(o, xs, wt, n, inv, ch, scratch);                        \
+        else if (IS_FLOAT)                                                              \
+            rp_sum_float##SFX(o, xs, wt, n, inv, ch, scratch);                          \
+        else                                                                            \
+            rp_sum_double##SFX(o, xs, wt, n, inv, ch, scratch);                         \
+        return;                                                                         \
+    } while (0)
+
 static RP_SPECIALIZE void emit_inv(void *o, const void *const *xs, const double *wt, int n,
                                    double inv, const int IS_FLOAT, const int SRC_FLOAT, int ch,
                                    double *scratch, const int LEVEL)
 {
 #if RPI_HAVE_AVX2
-    if (LEVEL == RPI_SIMD_AVX512) {
-        if (IS_FLOAT && SRC_FLOAT)
-            rp_sum_float_f_avx512(o, xs, wt, n, inv, ch, scratch);
-        else if (IS_FLOAT)
-            rp_sum_float_avx512(o, xs, wt, n, inv, ch, scratch);
-        else
-            rp_sum_double_avx512(o, xs, wt, n, inv, ch, scratch);
-        return;
-    }
-    if (LEVEL == RPI_SIMD_AVX2) {
-        if (IS_FLOAT && SRC_FLOAT)
-            rp_sum_float_f_avx2(o, xs, wt, n, inv, ch, scratch);
-        else if (IS_FLOAT)
-            rp_sum_float_avx2(o, xs, wt, n, inv, ch, scratch);
-        else
-            rp_sum_double_avx2(o, xs, wt, n, inv, ch, scratch);
-        return;
-    }
+    if (LEVEL == RPI_SIMD_AVX512)
+        RP_SUM_FOR(_avx512);
+    if (LEVEL == RPI_SIMD_AVX2)
+        RP_SUM_FOR(_avx2);
 #else
     (void)LEVEL;
 #endif
-    if (IS_FLOAT && SRC_FLOAT)
-        rp_sum_float_f(o, xs, wt, n, inv, ch, scratch);
-    else if (IS_FLOAT)
-        rp_sum_float(o, xs, wt, n, inv, ch, scratch);
-    else
-        rp_sum_double(o, xs, wt, n, inv, ch, scratch);
+    RP_SUM_FOR();
 }
+#undef RP_SUM_FOR
 
 static RP_SPECIALIZE void emit(void *o, const void *const *xs, const double *wt, int n,
                                double ws, const int IS_FLOAT, const int SRC_FLOAT, int ch,
@@ -123,8 +117,8 @@ static RP_SPECIALIZE void chunk_position(rp_stream *st, long long k, long long *
 
 /* 1 / w and the candidate half-range for a widened kernel; h is constant
  * within flat pieces, so divide and round only when it changes. */
-static RP_SPECIALIZE void widen(double h, double support, double *last_h, double *inv_w,
-                                long long *r)
+static RP_SPECIALIZE void kernel_reach(double h, double support, double *last_h,
+                                       double *inv_w, long long *r)
 {
     if (h != *last_h) {
         *last_h = h;
@@ -252,7 +246,6 @@ static RP_SPECIALIZE void weights_body(const double *P, const double *H, size_t 
     {                                                                                   \
         weights_body(P, H, n, b, L, W);                                                 \
     }
-RP_WEIGHTS(weights_t1, 1, 0)
 RP_WEIGHTS(weights_t2, 1, 1)
 RP_WEIGHTS(weights_k1, 0, 0)
 RP_WEIGHTS(weights_k2, 0, 1)
@@ -264,7 +257,6 @@ RP_WEIGHTS(weights_k2, 0, 1)
     {                                                                                   \
         weights_body(P, H, n, b, L, W);                                                 \
     }
-RP_WEIGHTS(weights_t1_avx2, 1, 0)
 RP_WEIGHTS(weights_t2_avx2, 1, 1)
 RP_WEIGHTS(weights_k1_avx2, 0, 0)
 RP_WEIGHTS(weights_k2_avx2, 0, 1)
@@ -274,30 +266,36 @@ RP_WEIGHTS(weights_k2_avx2, 0, 1)
 /* Whether every output of a batch has output 0's fraction p - floor(p) and
  * step h, as at integer speeds. Then they all have output 0's weights: each
  * i - p is computed exactly as (i - i0) - f, i0 + j being an exact integer.
- * Out of line for the same reason as the weights. */
-static RPI_INLINE int same_body(const double *P, const double *H, size_t n)
+ * base[q] gets floor(p) for the sums. Out of line for the same reason as
+ * the weights. */
+static RPI_INLINE int same_body(const double *P, const double *H, size_t n, double *base)
 {
     double f0 = P[0] - floor(P[0]);
     size_t q, same = 0;
-    for (q = 0; q < n; q++)
-        same += (P[q] - floor(P[q]) == f0) & (H[q] == H[0]);
+    for (q = 0; q < n; q++) {
+        double i0 = floor(P[q]);
+        base[q] = i0;
+        same += (P[q] - i0 == f0) & (H[q] == H[0]);
+    }
     return same == n;
 }
 
-RPI_NOINLINE static int same_fraction(const double *P, const double *H, size_t n)
+RPI_NOINLINE static int same_fraction(const double *P, const double *H, size_t n,
+                                      double *base)
 {
-    return same_body(P, H, n);
+    return same_body(P, H, n, base);
 }
 
 #if RPI_HAVE_AVX2
 RPI_AVX2 RPI_NOINLINE static int same_fraction_avx2(const double *P, const double *H,
-                                                    size_t n)
+                                                    size_t n, double *base)
 {
-    return same_body(P, H, n);
+    return same_body(P, H, n, base);
 }
 #endif
 
-/* A batch's weights, through the function for its kernel and class. */
+/* A batch's weights, through the function for its kernel and class. The
+ * tent at w = 1 has none: batch_class computes its 2 candidates inline. */
 static RP_SPECIALIZE void batch_weights(const double *P, const double *H, size_t n,
                                         batch_w *b, const int LINEAR, const int WIDE,
                                         const int SIMD)
@@ -305,7 +303,7 @@ static RP_SPECIALIZE void batch_weights(const double *P, const double *H, size_t
 #if RPI_HAVE_AVX2
     if (SIMD) {
         if (LINEAR)
-            (WIDE ? weights_t2_avx2 : weights_t1_avx2)(P, H, n, b);
+            weights_t2_avx2(P, H, n, b);
         else
             (WIDE ? weights_k2_avx2 : weights_k1_avx2)(P, H, n, b);
         return;
@@ -314,7 +312,7 @@ static RP_SPECIALIZE void batch_weights(const double *P, const double *H, size_t
     (void)SIMD;
 #endif
     if (LINEAR)
-        (WIDE ? weights_t2 : weights_t1)(P, H, n, b);
+        weights_t2(P, H, n, b);
     else
         (WIDE ? weights_k2 : weights_k1)(P, H, n, b);
 }
@@ -367,16 +365,16 @@ static RP_SPECIALIZE size_t batch_class(const double *P, const double *H, size_t
         return 0;
     if (WIDE && (
 #if RPI_HAVE_AVX2
-        SIMD ? same_fraction_avx2(P, H, n) :
+        SIMD ? same_fraction_avx2(P, H, n, b.base) :
 #endif
-        same_fraction(P, H, n))) {
+        same_fraction(P, H, n, b.base))) {
         /* one set of weights: computed once, only its nonzero taps summed,
          * with the weights in registers */
-        double wk[8], ws = -0.0, inv, iw = WIDE ? 1.0 / H[0] : 1.0, i00 = floor(P[0]);
+        double wk[8], ws = -0.0, inv, iw = 1.0 / H[0], i00 = b.base[0];
         int off[8], nk = 0, u;
         for (j = 0; j < T; j++) {
             double d = (i00 + (double)(j + OFF)) - P[0];
-            double kw = tap_weight(fabs(WIDE ? d * iw : d), LINEAR, WIDE, j);
+            double kw = tap_weight(fabs(d * iw), LINEAR, 1, j);
             ws += kw;
             if (kw != 0.0) {
                 wk[nk] = kw;
@@ -385,7 +383,7 @@ static RP_SPECIALIZE size_t batch_class(const double *P, const double *H, size_t
         }
         inv = 1.0 / ws;
         for (q = 0; q < n; q++) {
-            const char *a = buf + (size_t)((long long)floor(P[q]) + OFF - buf_first) * fsize;
+            const char *a = buf + (size_t)((long long)b.base[q] + OFF - buf_first) * fsize;
             double s[2];
             for (c = 0; c < CH; c++)
                 s[c] = wk[0] * RP_SAMPLE(a, off[0] + c);
@@ -568,12 +566,12 @@ static RP_SPECIALIZE size_t batch_many(rp_stream *st, const src_view *v, void *o
         return 0;
     if (
 #if RPI_HAVE_AVX2
-        SIMD ? same_fraction_avx2(P, H, n) :
+        SIMD ? same_fraction_avx2(P, H, n, b.base) :
 #endif
-        same_fraction(P, H, n)) {
+        same_fraction(P, H, n, b.base)) {
         /* one set of weights for the batch (see same_body); Keys measured
          * faster through the caller's cache of the last output's taps */
-        double ws = -0.0, iw = 1.0 / H[0], i00 = floor(P[0]), inv;
+        double ws = -0.0, iw = 1.0 / H[0], i00 = b.base[0], inv;
         size_t off[8];
         int nk = 0, u;
         if (!LINEAR)
@@ -589,8 +587,7 @@ static RP_SPECIALIZE size_t batch_many(rp_stream *st, const src_view *v, void *o
         }
         inv = 1.0 / ws;
         for (q = 0; q < n; q++) {
-            const char *a =
-                v->base + (size_t)((long long)floor(P[q]) + OFF - v->first) * fsize;
+            const char *a = v->base + (size_t)((long long)b.base[q] + OFF - v->first) * fsize;
             prefetch_frames((uintptr_t)a + 8 * fsize, 2 * fsize, SRC_FLOAT);
             for (u = 0; u < nk; u++)
                 xs[u] = a + off[u];
@@ -705,7 +702,7 @@ static RP_SPECIALIZE void fast_loop(rp_stream *st, void *out, size_t cap, size_t
             if (h > GATHER_W)
                 break;
             double f = p - (double)i0;
-            widen(h, support, &last_h, &inv_w, &r);
+            kernel_reach(h, support, &last_h, &inv_w, &r);
             from = i0 - r;
             to = i0 + r + 1;
             if (from < buf_first || to > last_in)
@@ -872,7 +869,7 @@ static RP_SPECIALIZE void small_loop(rp_stream *st, void *out, size_t cap, size_
             } else {
                 if (h > GATHER_W)
                     break;
-                widen(h, support, &last_h, &inv_w, &r);
+                kernel_reach(h, support, &last_h, &inv_w, &r);
                 from = i0 - r;
                 to = i0 + r + 1;
             }
