@@ -107,27 +107,60 @@ struct writer {
 };
 
 /* Open a writer of `spec` onto the open descriptor fd (already the
- * temporary file, or stdout). `seekable` says whether fd can seek. */
+ * temporary file, or stdout). `seekable` says whether fd can seek;
+ * `frames` is the output length when known, else -1 (a WAV that it would
+ * take past 4 GiB is written as RF64). */
 int writer_open(writer *w, const char *name, int fd, int seekable, const fmt_spec *spec,
-                const reader *in);
+                const reader *in, long long frames);
 
-int sndfile_writer_open(writer *w, const char *name, int fd, int major, const reader *in);
-int wavpipe_writer_open(writer *w, const char *name, int fd, const reader *in);
+int sndfile_writer_open(writer *w, const char *name, int fd, int major, const reader *in,
+                        long long frames);
+int wavpipe_writer_open(writer *w, const char *name, int fd, const reader *in,
+                        long long frames);
+/* The bytes per sample of a libsndfile PCM or float subtype, 0 for others. */
+int sample_bytes(int sf_format);
+/* Whether `bytes` of sample data overflow a RIFF WAV's 32-bit sizes. */
+int wav_too_big(long long bytes);
 int text_writer_open(writer *w, const char *name, int fd, const reader *in);
 int raw_writer_open(writer *w, const char *name, int fd, raw_type t, const reader *in);
+
+/* ---- which file a name is (paths.c) ---------------------------------- */
+
+/* One file a run reads or writes, named for messages ("input", "output",
+ * "velocity file", "--map file"). "-" is stdin or stdout. */
+typedef struct file_use {
+    const char *path;
+    const char *what;
+    int writes;
+} file_use;
+#define FILE_USES_MAX 8
+
+/* Refuse a run where a file written is a file read, or is written twice:
+ * the same inode, or the same new directory entry, however spelled.
+ * 0, or -1 after a message. */
+int files_distinct(const file_use *uses, int n);
+/* Follow the symlinks of path to the name the data lands under (the path
+ * itself when it is no link). 0, or -1 after a message. */
+int path_resolve(const char *path, char *out, size_t size);
 
 /* ---- the output file: temporary beside the target, renamed on success */
 
 typedef struct outfile {
     const char *target;    /* the path the user gave, "-" for stdout    */
+    char real[4096];       /* where it lands: the target of its links   */
     int fd;
     int seekable;
     int slot;              /* which temporary-file slot it holds        */
 } outfile;
 
-/* Open the output. Refuses the input as output. 0 or -1 after a message. */
-int outfile_open(outfile *o, const char *target, const char *input);
-/* Rename the temporary onto the target. 0 or -1 after a message. */
+/* Open the output: a temporary file beside the link-resolved target, or
+ * the device itself. 0 or -1 after a message. */
+int outfile_open(outfile *o, const char *target);
+/* Sync and close every output, then rename each temporary onto its
+ * target; a failure in any of them removes all temporaries and leaves
+ * every target as it was. NULL entries are skipped. 0 or -1 after a
+ * message. */
+int outfile_commit_all(outfile *const *o, int n);
 int outfile_commit(outfile *o);
 /* Remove the temporary; the target stays as it was. */
 void outfile_discard(outfile *o);
@@ -136,14 +169,16 @@ void outfile_discard(outfile *o);
  * (a full disk shows here). 0 or -1. Closes f either way. */
 int cli_fclose(FILE *f, const char *name);
 
-/* Finish the writer and rename the output into place (or remove it after
- * a failure); notes the clipped samples. 0 or -1 after a message. */
-int output_finish(writer *w, outfile *o);
+/* Finish the writer, then commit its output together with the others in
+ * `also` (the --map file), or discard them all after a failure; notes the
+ * clipped samples. 0 or -1 after a message. */
+int output_finish(writer *w, outfile *o, outfile *const *also, int n_also);
 
 /* ---- reports -------------------------------------------------------- */
 
 int report_regions(FILE *f, const rp_map *map, rp_mode mode);
-int report_map(const char *path, const rp_map *map, long long frames);
+/* Write the map's rows into the open output o (not committed). 0 or -1. */
+int report_map(outfile *o, const rp_map *map, long long frames);
 
 /* ---- plugins (plugin_run.c) ---------------------------------------- */
 
@@ -165,8 +200,7 @@ typedef struct plugin_args {
 
 /* Run INPUT through the plugin into OUTPUT (safe output as the built-in
  * path). 0 or -1 after a message. */
-int plugin_main(const plugin_args *a, reader *in, const char *input, const char *output,
-                const char *type);
+int plugin_main(const plugin_args *a, reader *in, const char *output, const char *type);
 /* --list-plugins on stdout. 0 or -1. */
 int plugin_list(void);
 

@@ -38,7 +38,7 @@ int reader_open(reader *r, const char *path, const read_opts *o)
 }
 
 int writer_open(writer *w, const char *name, int fd, int seekable, const fmt_spec *spec,
-                const reader *in)
+                const reader *in, long long frames)
 {
     memset(w, 0, sizeof *w);
     w->name = name;
@@ -51,8 +51,8 @@ int writer_open(writer *w, const char *name, int fd, int seekable, const fmt_spe
         /* WAVEX (what sox writes for 24-bit or many channels) streams as
          * plain WAV, which every reader takes */
         if (!seekable && (spec->sf_major == SF_FORMAT_WAV || spec->sf_major == SF_FORMAT_WAVEX))
-            return wavpipe_writer_open(w, name, fd, in);
-        return sndfile_writer_open(w, name, fd, spec->sf_major, in);
+            return wavpipe_writer_open(w, name, fd, in, frames);
+        return sndfile_writer_open(w, name, fd, spec->sf_major, in, frames);
     case FMT_BVH:
         cli_error("%s: BVH is not available yet", name);
         return -1;
@@ -76,15 +76,22 @@ int cli_fclose(FILE *f, const char *name)
     return rc;
 }
 
-int output_finish(writer *w, outfile *o)
+int output_finish(writer *w, outfile *o, outfile *const *also, int n_also)
 {
+    outfile *all[1 + FILE_USES_MAX];
     long long clipped = w->clipped;
     const char *name = w->name;
+    int i, n = 0;
+    all[n++] = o;
+    for (i = 0; i < n_also && n < (int)(sizeof all / sizeof all[0]); i++)
+        all[n++] = also[i];
     if (w->finish(w) < 0) {
-        outfile_discard(o);
+        for (i = 0; i < n; i++)
+            if (all[i])
+                outfile_discard(all[i]);
         return -1;
     }
-    if (outfile_commit(o) < 0)
+    if (outfile_commit_all(all, n) < 0)
         return -1;
     if (clipped > 0)
         cli_note("%s: %lld samples clipped to the format's range", name, clipped);

@@ -457,20 +457,39 @@ done:
     return result;
 }
 
+/* Every file the run reads and writes, checked before anything is opened:
+ * no file written may be one read or another written. */
+static int check_files(const options *o)
+{
+    file_use u[FILE_USES_MAX];
+    int n = 0;
+    u[n].path = o->input, u[n].what = "input", u[n++].writes = 0;
+    if (o->velocity)
+        u[n].path = o->velocity, u[n].what = "velocity file", u[n++].writes = 0;
+    if (o->output)
+        u[n].path = o->output, u[n].what = "output", u[n++].writes = 1;
+    if (o->map_file)
+        u[n].path = o->map_file, u[n].what = "--map file", u[n++].writes = 1;
+    return files_distinct(u, n);
+}
+
 int main(int argc, char **argv)
 {
     options o;
     reader in;
     rp_map *map = NULL;
-    outfile out;
+    outfile out, mapout;
+    outfile *also[1];
     writer w;
     fmt_spec spec;
     long long frames_in = 0;
-    int rc = parse(argc, argv, &o), have_out = 0;
+    int rc = parse(argc, argv, &o), have_out = 0, have_map = 0, have_writer = 0;
     if (rc)
         return rc < 0 ? 0 : rc;
     if (o.list_plugins)
         return plugin_list() < 0 ? EXIT_RUN : 0;
+    if (!o.regions && check_files(&o) < 0)
+        return EXIT_RUN;
     if (reader_open(&in, o.input, &o.ro) < 0)
         return EXIT_RUN;
     if (o.plug.spec) {
@@ -481,7 +500,7 @@ int main(int argc, char **argv)
         o.plug.kernel = o.kernel;
         o.plug.block = o.block;
         o.plug.progress = o.progress;
-        return plugin_main(&o.plug, &in, o.input, o.output, o.type) < 0 ? EXIT_RUN : 0;
+        return plugin_main(&o.plug, &in, o.output, o.type) < 0 ? EXIT_RUN : 0;
     }
     map = make_map(&o, &in);
     if (!map)
@@ -500,36 +519,47 @@ int main(int argc, char **argv)
         cli_error("stdout is a terminal: redirect it, or give an OUTPUT file");
         goto fail;
     }
+    if (o.output && output_format(o.output, o.type, &in, &spec) < 0) {
+        cli_error("%s: cannot tell the output format from the name: give -t TYPE", o.output);
+        goto fail;
+    }
+    /* every output is opened before the first sample, so that one that
+     * cannot be written fails the run before anything is replaced */
     if (o.output) {
-        if (output_format(o.output, o.type, &in, &spec) < 0) {
-            cli_error("%s: cannot tell the output format from the name: give -t TYPE",
-                      o.output);
-            goto fail;
-        }
-        if (outfile_open(&out, o.output, o.input) < 0)
+        if (outfile_open(&out, o.output) < 0)
             goto fail;
         have_out = 1;
-        if (writer_open(&w, strcmp(o.output, "-") ? o.output : "stdout", out.fd,
-                        out.seekable, &spec, &in) < 0) {
-            outfile_discard(&out);
+    }
+    if (o.map_file) {
+        if (outfile_open(&mapout, o.map_file) < 0)
             goto fail;
-        }
+        have_map = 1;
     }
-    if (run(&o, &in, map, have_out ? &w : NULL, &frames_in) < 0) {
-        if (have_out) {
-            w.discard(&w);
-            outfile_discard(&out);
-        }
-        goto fail;
+    if (o.output) {
+        if (writer_open(&w, strcmp(o.output, "-") ? o.output : "stdout", out.fd, out.seekable,
+                        &spec, &in, rp_map_output_length(map, in.frames)) < 0)
+            goto fail;
+        have_writer = 1;
     }
-    if (have_out && output_finish(&w, &out) < 0)
+    if (run(&o, &in, map, have_writer ? &w : NULL, &frames_in) < 0)
         goto fail;
-    if (o.map_file && report_map(o.map_file, map, frames_in) < 0)
+    if (have_map && report_map(&mapout, map, frames_in) < 0)
         goto fail;
+    also[0] = have_map ? &mapout : NULL;
+    have_writer = 0;
+    if (have_out ? output_finish(&w, &out, also, 1) < 0 : outfile_commit(&mapout) < 0)
+        goto done;
     in.close(&in);
     rp_map_free(map);
     return 0;
 fail:
+    if (have_writer)
+        w.discard(&w);
+    if (have_out)
+        outfile_discard(&out);
+    if (have_map)
+        outfile_discard(&mapout);
+done:
     if (in.close)
         in.close(&in);
     rp_map_free(map);

@@ -4,7 +4,10 @@
  * a failed or interrupted run leaves no partial output and an existing file
  * as it was. SIGINT, SIGTERM and SIGHUP remove the temporary file before
  * the program dies of the signal. Devices and pipes (stdout, /dev/null,
- * /dev/full) are written directly: there is nothing to rename.
+ * /dev/full) are written directly: there is nothing to rename. A symlink
+ * is written through to its target. A run's outputs (the signal, the
+ * --map file) are committed together: all are synced before any is
+ * renamed, and a failure in one leaves every target as it was.
  */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
@@ -18,9 +21,9 @@
 
 #include "cli.h"
 
-/* The temporary files of this process (the output and the --map file),
- * for the signal handler. */
-#define SLOTS 2
+/* The temporary files of this process (the output, the --map file), for
+ * the signal handler. */
+#define SLOTS 4
 static char temp_path[SLOTS][4096];
 static volatile sig_atomic_t have_temp[SLOTS];
 
@@ -57,34 +60,39 @@ static int is_seekable(int fd)
     return fstat(fd, &sb) == 0 && S_ISREG(sb.st_mode) && lseek(fd, 0, SEEK_CUR) >= 0;
 }
 
-int outfile_open(outfile *o, const char *target, const char *input)
+int outfile_open(outfile *o, const char *target)
 {
-    struct stat st, si;
+    struct stat st;
     const char *slash;
     size_t dirlen;
     mode_t mode = 0666, mask;
     o->target = target;
     o->fd = -1;
-    for (o->slot = 0; o->slot < SLOTS && have_temp[o->slot];
-         o->slot++)
+    o->real[0] = '\0';
+    for (o->slot = 0; o->slot < SLOTS && have_temp[o->slot]; o->slot++)
         ;
     if (o->slot == SLOTS) {
         cli_error("%s: too many output files", target);
         return -1;
     }
     if (strcmp(target, "-") == 0) {
+        o->slot = SLOTS;   /* nothing to rename: no slot */
         o->fd = STDOUT_FILENO;
         o->seekable = is_seekable(o->fd);
         return 0;
     }
-    if (stat(target, &st) == 0) {
-        if (input && strcmp(input, "-") != 0 && stat(input, &si) == 0 &&
-            st.st_dev == si.st_dev && st.st_ino == si.st_ino) {
-            cli_error("%s: the output is the input; write to another file", target);
+    /* a symlink is written through: the temporary goes beside its target
+     * and is renamed onto it, and the link stays */
+    if (path_resolve(target, o->real, sizeof o->real) < 0)
+        return -1;
+    if (stat(o->real, &st) == 0) {
+        if (S_ISDIR(st.st_mode)) {
+            cli_error("%s: is a directory", target);
             return -1;
         }
         if (!S_ISREG(st.st_mode)) {
-            o->fd = open(target, O_WRONLY);
+            o->slot = SLOTS;
+            o->fd = open(o->real, O_WRONLY);
             if (o->fd < 0) {
                 cli_error("%s: %s", target, strerror(errno));
                 return -1;
@@ -98,15 +106,15 @@ int outfile_open(outfile *o, const char *target, const char *input)
         umask(mask);
         mode = 0666 & ~mask;
     }
-    slash = strrchr(target, '/');
-    dirlen = slash ? (size_t)(slash - target) + 1 : 0;
-    if (strlen(target) + 24 > sizeof temp_path[0]) {
+    slash = strrchr(o->real, '/');
+    dirlen = slash ? (size_t)(slash - o->real) + 1 : 0;
+    if (strlen(o->real) + 24 > sizeof temp_path[0]) {
         cli_error("%s: the path is too long", target);
         return -1;
     }
-    memcpy(temp_path[o->slot], target, dirlen);
+    memcpy(temp_path[o->slot], o->real, dirlen);
     snprintf(temp_path[o->slot] + dirlen, sizeof temp_path[0] - dirlen, ".%s.reparam-XXXXXX",
-             target + dirlen);
+             o->real + dirlen);
     catch_signals();
     o->fd = mkstemp(temp_path[o->slot]);
     if (o->fd < 0) {
@@ -120,16 +128,15 @@ int outfile_open(outfile *o, const char *target, const char *input)
     return 0;
 }
 
-int outfile_commit(outfile *o)
+/* Sync and close one output's descriptor. 0 or -1 after a message. */
+static int settle(outfile *o)
 {
     int rc = 0;
-    if (o->fd < 0)
-        return 0;
-    if (o->fd == STDOUT_FILENO) {
+    if (o->fd < 0 || o->fd == STDOUT_FILENO) {
         o->fd = -1;
         return 0;
     }
-    if (have_temp[o->slot] && fsync(o->fd) != 0) {
+    if (o->slot < SLOTS && have_temp[o->slot] && fsync(o->fd) != 0) {
         cli_error("%s: %s", o->target, strerror(errno));
         rc = -1;
     }
@@ -138,16 +145,34 @@ int outfile_commit(outfile *o)
         rc = -1;
     }
     o->fd = -1;
-    if (have_temp[o->slot]) {
-        if (rc == 0 && rename(temp_path[o->slot], o->target) != 0) {
-            cli_error("%s: %s", o->target, strerror(errno));
+    return rc;
+}
+
+int outfile_commit_all(outfile *const *o, int n)
+{
+    int i, rc = 0;
+    /* everything is on disk before the first rename: a full disk or an
+     * I/O error in any output keeps every target as it was */
+    for (i = 0; i < n; i++)
+        if (o[i] && settle(o[i]) < 0)
+            rc = -1;
+    for (i = 0; i < n; i++) {
+        if (!o[i] || o[i]->slot >= SLOTS || !have_temp[o[i]->slot])
+            continue;
+        if (rc == 0 && rename(temp_path[o[i]->slot], o[i]->real) != 0) {
+            cli_error("%s: %s", o[i]->target, strerror(errno));
             rc = -1;
         }
         if (rc != 0)
-            unlink(temp_path[o->slot]);
-        have_temp[o->slot] = 0;
+            unlink(temp_path[o[i]->slot]);
+        have_temp[o[i]->slot] = 0;
     }
     return rc;
+}
+
+int outfile_commit(outfile *o)
+{
+    return outfile_commit_all(&o, 1);
 }
 
 void outfile_discard(outfile *o)

@@ -174,8 +174,7 @@ done:
     return result;
 }
 
-int plugin_main(const plugin_args *a, reader *in, const char *input, const char *output,
-                const char *type)
+int plugin_main(const plugin_args *a, reader *in, const char *output, const char *type)
 {
     session s;
     char err[1024];
@@ -231,10 +230,10 @@ int plugin_main(const plugin_args *a, reader *in, const char *input, const char 
         cli_error("stdout is a terminal: redirect it, or give an OUTPUT file");
         goto done;
     }
-    if (outfile_open(&out, output, input) < 0)
+    if (outfile_open(&out, output) < 0)
         goto done;
     if (writer_open(&w, strcmp(output, "-") ? output : "stdout", out.fd, out.seekable, &spec,
-                    &as_float) < 0) {
+                    &as_float, fo.frames) < 0) {
         outfile_discard(&out);
         goto done;
     }
@@ -243,7 +242,7 @@ int plugin_main(const plugin_args *a, reader *in, const char *input, const char 
         outfile_discard(&out);
         goto done;
     }
-    if (output_finish(&w, &out) < 0)
+    if (output_finish(&w, &out, NULL, 0) < 0)
         goto done;
     result = 0;
 done:

@@ -37,19 +37,17 @@ int report_regions(FILE *f, const rp_map *map, rp_mode mode)
     return ferror(f) ? -1 : 0;
 }
 
-int report_map(const char *path, const rp_map *map, long long frames)
+int report_map(outfile *o, const rp_map *map, long long frames)
 {
-    outfile o;
     FILE *f;
     long long M = rp_map_output_length(map, frames), k;
     double p[256], h[256];
-    int rc = 0;
-    if (outfile_open(&o, path, NULL) < 0)
-        return -1;
-    f = fdopen(dup(o.fd), "w");
+    int fd = dup(o->fd);
+    f = fd >= 0 ? fdopen(fd, "w") : NULL;
     if (!f) {
-        cli_error("%s: %s", path, strerror(errno));
-        outfile_discard(&o);
+        cli_error("%s: %s", o->target, strerror(errno));
+        if (fd >= 0)
+            close(fd);
         return -1;
     }
     fprintf(f, "k,position,step\n");
@@ -59,10 +57,5 @@ int report_map(const char *path, const rp_map *map, long long frames)
         for (i = 0; i < n; i++)
             fprintf(f, "%lld,%.17g,%.17g\n", k + (long long)i, p[i], h[i]);
     }
-    rc = cli_fclose(f, path);
-    if (rc < 0) {
-        outfile_discard(&o);
-        return -1;
-    }
-    return outfile_commit(&o);
+    return cli_fclose(f, o->target);
 }

@@ -24,6 +24,25 @@ int sample_int_bits(int f)
     }
 }
 
+int sample_bytes(int f)
+{
+    switch (f & SF_FORMAT_SUBMASK) {
+    case SF_FORMAT_DOUBLE:
+        return 8;
+    case SF_FORMAT_FLOAT:
+        return 4;
+    default:
+        return sample_int_bits(f) / 8;
+    }
+}
+
+/* A RIFF chunk size is 32 bits: the data chunk, and the whole file less
+ * 8 bytes, must stay below 2^32. 4 KiB is room for any header we write. */
+int wav_too_big(long long bytes)
+{
+    return bytes > 0xFFFFFFFFLL - 4096;
+}
+
 int sample_wants_double(int f)
 {
     int sub = f & SF_FORMAT_SUBMASK;

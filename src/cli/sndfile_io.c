@@ -102,12 +102,23 @@ typedef struct sf_writer {
     int channels;
     void *tmp;          /* a converted block */
     long tmp_frames;
+    long long room;     /* frames a plain WAV header can still count, or -1 */
 } sf_writer;
 
 static int sf_write(writer *w, const void *buf, long n)
 {
     sf_writer *s = w->impl;
     sf_count_t put;
+    /* a plain WAV's sizes would wrap past 4 GiB: stop rather than write a
+     * header that lies (only a plugin's wrong length hint gets here) */
+    if (s->room >= 0) {
+        if (n > s->room) {
+            cli_error("%s: the output passes 4 GiB, more than the announced length that "
+                      "chose plain WAV over RF64", w->name);
+            return -1;
+        }
+        s->room -= n;
+    }
     while (n > 0) {
         long m = n < s->tmp_frames ? n : s->tmp_frames;
         const void *src = sample_convert(&s->conv, buf, m, s->tmp, &w->clipped);
@@ -181,11 +192,43 @@ static int pick_subtype(int major, const reader *in, int channels, int rate)
     return 0;
 }
 
-int sndfile_writer_open(writer *w, const char *name, int fd, int major, const reader *in)
+/* WAV holds at most 4 GiB. Where the output would not fit, or its length
+ * is not known yet (a pipe as the input), it is written as RF64, the EBU's
+ * 64-bit WAV; an RF64 of unknown length that ends small is turned back
+ * into plain WAV by libsndfile on close. 1 when RF64 was chosen. */
+static int wav_or_rf64(SF_INFO *info, const char *name, long long frames)
+{
+    int major = info->format & SF_FORMAT_TYPEMASK, sub = info->format & SF_FORMAT_SUBMASK;
+    SF_INFO t = *info;
+    long long bytes;
+    if (major != SF_FORMAT_WAV && major != SF_FORMAT_WAVEX)
+        return 0;
+    t.format = SF_FORMAT_RF64 | sub;
+    if (!sf_format_check(&t))
+        return 0;
+    if (frames < 0) {
+        info->format = t.format;
+        return 2;
+    }
+    bytes = (long long)sample_bytes(info->format) * info->channels;
+    if (bytes > 0 && frames > (0x7FFFFFFFFFFFFFFFLL / bytes))
+        bytes = 0x7FFFFFFFFFFFFFFFLL;
+    else
+        bytes *= frames;
+    if (!wav_too_big(bytes))
+        return 0;
+    info->format = t.format;
+    cli_note("%s: %.1f GiB of samples do not fit in WAV (4 GiB at most): writing RF64", name,
+             (double)bytes / (1 << 30));
+    return 1;
+}
+
+int sndfile_writer_open(writer *w, const char *name, int fd, int major, const reader *in,
+                        long long frames)
 {
     SF_INFO info;
     sf_writer *s;
-    int rate = (int)lround(in->rate > 0 ? in->rate : 0);
+    int rf64, rate = (int)lround(in->rate > 0 ? in->rate : 0);
     memset(&info, 0, sizeof info);
     if (rate <= 0) {
         cli_error("%s: audio output needs a sample rate: give --rate", name);
@@ -199,12 +242,18 @@ int sndfile_writer_open(writer *w, const char *name, int fd, int major, const re
                   rate);
         return -1;
     }
+    rf64 = wav_or_rf64(&info, name, frames);
     s = calloc(1, sizeof *s);
     if (!s) {
         cli_error("out of memory");
         return -1;
     }
     s->channels = in->channels;
+    s->room = -1;
+    if (!rf64 && sample_bytes(info.format) > 0 &&
+        ((info.format & SF_FORMAT_TYPEMASK) == SF_FORMAT_WAV ||
+         (info.format & SF_FORMAT_TYPEMASK) == SF_FORMAT_WAVEX))
+        s->room = (0xFFFFFFFFLL - 4096) / (sample_bytes(info.format) * in->channels);
     sample_conv_init(&s->conv, in, info.format);
     s->tmp_frames = 4096;
     s->tmp = malloc((size_t)s->tmp_frames * (size_t)in->channels * sizeof(double));
@@ -218,6 +267,8 @@ int sndfile_writer_open(writer *w, const char *name, int fd, int major, const re
     /* the PEAK chunk holds the time of writing: without it the same input
      * gives the same bytes on every run */
     sf_command(s->sf, SFC_SET_ADD_PEAK_CHUNK, NULL, SF_FALSE);
+    if (rf64 == 2)
+        sf_command(s->sf, SFC_RF64_AUTO_DOWNGRADE, NULL, SF_TRUE);
     if (s->conv.out_int_bits) {
         sf_command(s->sf, SFC_SET_NORM_FLOAT, NULL, SF_FALSE);
         sf_command(s->sf, SFC_SET_NORM_DOUBLE, NULL, SF_FALSE);

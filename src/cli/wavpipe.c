@@ -3,7 +3,9 @@
  * cannot seek back to fill in the lengths, so for stdout reparam writes the
  * header itself, with the "unknown length" sizes that sox writes to a pipe
  * (data size 0x7ffff000), which sox and libsndfile read to the end of the
- * stream. Samples are little-endian, as WAV is.
+ * stream. Where the length is known and passes what WAV's 32-bit sizes
+ * hold, the header is RF64's instead (a ds64 chunk with the 64-bit sizes),
+ * with a note. Samples are little-endian, as WAV is.
  */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
@@ -105,10 +107,13 @@ static int wp_finish(writer *w)
     return 0;
 }
 
-int wavpipe_writer_open(writer *w, const char *name, int fd, const reader *in)
+int wavpipe_writer_open(writer *w, const char *name, int fd, const reader *in,
+                        long long frames)
 {
-    unsigned char h[58];
-    size_t hn;
+    unsigned char h[128];
+    size_t hn, ds = 0;
+    uint64_t data = UNKNOWN_DATA;
+    int rf64 = 0;
     wavpipe *p;
     int sub = in->fmt.kind == FMT_SNDFILE ? in->sf_format & SF_FORMAT_SUBMASK : 0;
     int format, rate = (int)(in->rate + 0.5);
@@ -140,28 +145,54 @@ int wavpipe_writer_open(writer *w, const char *name, int fd, const reader *in)
     p->bytes_out = malloc((size_t)BLOCK * (size_t)in->channels * (size_t)p->bytes);
     if (!p->tmp || !p->bytes_out)
         goto nomem;
-    /* the header: RIFF, fmt (18 bytes for floats, with a fact chunk) */
-    memcpy(h, "RIFF", 4);
-    memcpy(h + 8, "WAVEfmt ", 8);
-    le(h + 16, p->is_float ? 18 : 16, 4);
-    le(h + 20, p->is_float ? 3 : 1, 2);
-    le(h + 22, (uint64_t)in->channels, 2);
-    le(h + 24, (uint64_t)rate, 4);
-    le(h + 28, (uint64_t)rate * (uint64_t)in->channels * (uint64_t)p->bytes, 4);
-    le(h + 32, (uint64_t)in->channels * (uint64_t)p->bytes, 2);
-    le(h + 34, (uint64_t)p->bytes * 8, 2);
-    hn = 36;
+    if (frames >= 0) {
+        uint64_t fb = (uint64_t)in->channels * (uint64_t)p->bytes;
+        rf64 = (uint64_t)frames > (uint64_t)0x7FFFFFFFFFFFFFFFLL / fb ||
+               wav_too_big((long long)((uint64_t)frames * fb));
+        if (rf64) {
+            data = (uint64_t)frames * fb;
+            cli_note("%s: %.1f GiB of samples do not fit in WAV (4 GiB at most): writing RF64",
+                     name, (double)data / (1 << 30));
+        }
+    }
+    /* the header: RIFF (or RF64 with its ds64 chunk), fmt (18 bytes for
+     * floats, with a fact chunk) */
+    memcpy(h, rf64 ? "RF64" : "RIFF", 4);
+    memcpy(h + 8, "WAVE", 4);
+    hn = 12;
+    if (rf64) {
+        memcpy(h + 12, "ds64", 4);
+        le(h + 16, 28, 4);
+        ds = 20;   /* riff size, data size and sample count: filled below */
+        le(h + 44, 0, 4);   /* no table of other big chunks */
+        hn = 48;
+    }
+    memcpy(h + hn, "fmt ", 4);
+    le(h + hn + 4, p->is_float ? 18 : 16, 4);
+    le(h + hn + 8, p->is_float ? 3 : 1, 2);
+    le(h + hn + 10, (uint64_t)in->channels, 2);
+    le(h + hn + 12, (uint64_t)rate, 4);
+    le(h + hn + 16, (uint64_t)rate * (uint64_t)in->channels * (uint64_t)p->bytes, 4);
+    le(h + hn + 20, (uint64_t)in->channels * (uint64_t)p->bytes, 2);
+    le(h + hn + 22, (uint64_t)p->bytes * 8, 2);
+    hn += 24;
     if (p->is_float) {
-        le(h + 36, 0, 2);
-        memcpy(h + 38, "fact", 4);
-        le(h + 42, 4, 4);
-        le(h + 46, UNKNOWN_DATA / (uint64_t)(in->channels * p->bytes), 4);
-        hn = 50;
+        le(h + hn, 0, 2);
+        memcpy(h + hn + 2, "fact", 4);
+        le(h + hn + 6, 4, 4);
+        le(h + hn + 10, rf64 ? 0xFFFFFFFFu : UNKNOWN_DATA / (uint64_t)(in->channels * p->bytes),
+           4);
+        hn += 14;
     }
     memcpy(h + hn, "data", 4);
-    le(h + hn + 4, UNKNOWN_DATA, 4);
-    le(h + 4, UNKNOWN_DATA + hn + 8 - 8, 4);
+    le(h + hn + 4, rf64 ? 0xFFFFFFFFu : data, 4);
     hn += 8;
+    le(h + 4, rf64 ? 0xFFFFFFFFu : data + hn - 8, 4);
+    if (rf64) {
+        le(h + ds, data + hn - 8, 8);
+        le(h + ds + 8, data, 8);
+        le(h + ds + 16, (uint64_t)frames, 8);
+    }
     w->name = name;
     w->write = wp_write;
     w->finish = wp_finish;

@@ -281,6 +281,66 @@ expect 1 "the output is the input" -- -v 0.5 self.wav self.wav
 same in16.wav self.wav "the input as output"
 expect 1 "reparam: /dev/full: No space left on device" -- -v 0.5 in3.wav -t wav /dev/full
 expect 1 "No space left on device" -- -v 0.5 --time-column time walk.csv -t csv /dev/full
+# ---- every file a run writes differs from every file it reads and writes ------
+mkdir dist; cp in16.wav dist/a.wav; cp ramp.vel dist/r.vel; cp in16.wav dist/keep.wav
+expect 1 "a.wav: the --map file is the input" -- --map dist/a.wav -v 1 dist/a.wav dist/o.wav
+same in16.wav dist/a.wav "--map onto the input"
+[ -e dist/o.wav ] && bad "--map onto the input wrote the output" || ok
+expect 1 "o.wav: the --map file is the output" -- --map dist/o.wav -v 1 dist/a.wav dist/o.wav
+[ -e dist/o.wav ] && bad "--map onto the output wrote something" || ok
+expect 1 "r.vel: the output is the velocity file" -- -t wav -v dist/r.vel dist/a.wav dist/r.vel
+same ramp.vel dist/r.vel "the output onto the velocity file"
+expect 1 "the --map file is the velocity file" -- --map dist/r.vel -v dist/r.vel dist/a.wav
+same ramp.vel dist/r.vel "--map onto the velocity file"
+expect 1 "the output is the input" -- -v 0.5 dist/a.wav dist/../dist/./a.wav
+ln dist/a.wav dist/hard.wav
+expect 1 "hard.wav: the output is the input" -- -v 0.5 dist/a.wav dist/hard.wav
+expect 1 "the output is the input (stdin)" -- -v 0.5 - dist/a.wav < dist/a.wav
+same in16.wav dist/a.wav "outputs onto the input by other names"
+# a --map that cannot be written fails the run before the output is touched
+cp in16.wav dist/keep.orig
+expect 1 "nodir/m.csv: cannot create a file beside it" -- --map dist/nodir/m.csv -v 0.5 \
+    dist/a.wav dist/keep.wav
+same dist/keep.orig dist/keep.wav "a --map in a missing directory kept the output"
+expect 1 "/dev/full: No space left on device" -- --map /dev/full -v 0.5 dist/a.wav dist/keep.wav
+same dist/keep.orig dist/keep.wav "a --map onto a full device kept the output"
+no_temp dist "a failed --map"
+expect 0 "" -- --map dist/m.csv -v 0.5 dist/a.wav dist/both.wav
+[ -s dist/m.csv ] && [ "$(soxi -s dist/both.wav)" = 28800 ] && ok || bad "--map with an output"
+# a symlink as the output is written through to its target
+mkdir dist/sub; cp in16.wav dist/sub/t.wav; chmod 640 dist/sub/t.wav
+ln -s sub/t.wav dist/rel.wav; ln -s rel.wav dist/chain.wav; ln -s "$T/dist/sub/t.wav" dist/abs.wav
+for l in rel chain abs; do
+    expect 0 "" -- -v 2 dist/a.wav dist/$l.wav
+    [ -L dist/$l.wav ] && ok || bad "the symlink $l.wav was replaced by a file"
+    [ "$(soxi -s dist/sub/t.wav)" = 7200 ] && ok || bad "the target of $l.wav was not written"
+    cp in16.wav dist/sub/t.wav
+done
+expect 0 "" -- -v 2 dist/a.wav dist/rel.wav
+[ "$(stat -c %a dist/sub/t.wav)" = 640 ] && ok || bad "the link's target lost its mode"
+no_temp dist/sub "a write through a link"
+ln -s sub/new.wav dist/dangling.wav
+expect 0 "" -- -v 2 dist/a.wav dist/dangling.wav
+[ -L dist/dangling.wav ] && [ "$(soxi -s dist/sub/new.wav)" = 7200 ] && ok \
+    || bad "a dangling link as the output"
+expect 1 "rel.wav: the output is the input" -- -v 2 dist/sub/t.wav dist/rel.wav
+ln -s loop1.wav dist/loop2.wav; ln -s loop2.wav dist/loop1.wav
+expect 1 "loop1.wav: Too many levels of symbolic links" -- -v 2 dist/a.wav dist/loop1.wav
+# WAV past 4 GiB: RF64, with a note; a WAV that fits stays RIFF
+sox -n -r 8000 -c 1 -b 16 dist/short.wav synth 0.1 sine 300 2>/dev/null
+hdr=$(rp -q linear --length 2200000000 -v 1 dist/short.wav -t wav - 2>dist/rf64.err | head -c 4)
+[ "$hdr" = RF64 ] && ok || bad "a 4.4 GB WAV to a pipe starts with '$hdr', not RF64"
+grep -q "do not fit in WAV (4 GiB at most): writing RF64" dist/rf64.err && ok \
+    || bad "no RF64 note on a pipe: $(cat dist/rf64.err)"
+[ "$(head -c 4 id16.wav)" = RIFF ] && ok || bad "a small WAV is not RIFF"
+if [ -z "$RUN" ] && [ -z "${SANITIZED:-}" ]; then
+    # the real thing: 4.4 GB on disk, read back whole (about 25 s here)
+    expect 0 "writing RF64" -- -q linear --length 2200000000 -v 1 dist/short.wav dist/big.wav
+    [ "$(head -c 4 dist/big.wav)" = RF64 ] && [ "$(soxi -s dist/big.wav)" = 2200000000 ] && ok \
+        || bad "a 4.4 GB WAV file: $(head -c 4 dist/big.wav), $(soxi -s dist/big.wav) frames"
+    rm -f dist/big.wav
+fi
+
 if [ -z "$RUN" ]; then
     # a background job of a script starts with SIGINT ignored, and reparam
     # keeps a signal that was ignored at startup ignored (as for nohup): the
