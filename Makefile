@@ -10,7 +10,7 @@
 #   make install         PREFIX (/usr/local) and DESTDIR honoured
 #   make clean
 
-VERSION    = 0.1.0
+VERSION    = 0.2.0
 SOVERSION  = 0
 PREFIX    ?= /usr/local
 LIBDIR    ?= $(PREFIX)/lib
@@ -30,17 +30,26 @@ BASEFLAGS  = $(WARN) -ffp-contract=off -fno-trapping-math -Iinclude
 LDLIBS     = -lm
 B         ?= build
 
-LIB_SRC = src/error.c src/velocity.c src/curve.c src/map.c src/kernel.c \
-          src/stream.c src/fast.c src/batch.c
+LIB_SRC = src/error.c src/velocity.c src/curve.c src/map.c src/kernel.c src/kernel_sinc.c \
+          src/stream.c src/fast.c src/fast_sinc.c src/fast_sinc_plain.c src/fast_sinc_avx2.c \
+          src/fast_sinc_avx512.c src/batch.c
 LIB_OBJ = $(LIB_SRC:src/%.c=$(B)/obj/%.o)
 LIB_HDR = include/reparam.h src/internal.h src/kernel.h src/sum.h src/expm1.h \
-          src/stream_impl.h
+          src/stream_impl.h src/fast_sinc_core.h
+
+# One core compiled per instruction set (doc/DESIGN.md, "Fast paths"): the
+# files of the AVX2 and AVX-512 copies get their -m flags here, on x86-64.
+ifeq ($(shell uname -m),x86_64)
+ISA_avx2   = -mavx2
+ISA_avx512 = -mavx512f
+endif
+isa_flags = $(if $(findstring _avx512.,$(1)),$(ISA_avx512),$(if $(findstring _avx2.,$(1)),$(ISA_avx2)))
 
 STATIC  = $(B)/libreparam.a
 SHARED  = $(B)/libreparam.so.$(VERSION)
 SONAME  = libreparam.so.$(SOVERSION)
 
-TESTS   = velocity map kernel stream batch plugin
+TESTS   = velocity map kernel stream batch quality plugin
 TEST_BIN= $(TESTS:%=$(B)/tests/check_%)
 
 CLI_SRC = src/cli/main.c src/cli/io.c src/cli/format.c src/cli/sample.c \
@@ -117,7 +126,7 @@ $(B)/tests/check_plugin: tests/check_plugin.c tests/testutil.h $(STATIC) $(B)/ob
 
 $(B)/obj/%.o: src/%.c $(LIB_HDR)
 	@mkdir -p $(dir $@)
-	$(CC) $(BASEFLAGS) -fPIC $(CFLAGS) -c $< -o $@
+	$(CC) $(BASEFLAGS) -fPIC $(CFLAGS) $(call isa_flags,$<) -c $< -o $@
 
 $(STATIC): $(LIB_OBJ)
 	@rm -f $@
@@ -209,7 +218,7 @@ FUZZ_LIB   = $(LIB_SRC:src/%.c=$(BF)/obj/%.o)
 
 $(BF)/obj/%.o: src/%.c $(LIB_HDR)
 	@mkdir -p $(dir $@)
-	$(FUZZ_CC) $(FUZZ_FLAGS) $(FUZZ_SAN) -fsanitize=fuzzer-no-link -c $< -o $@
+	$(FUZZ_CC) $(FUZZ_FLAGS) $(FUZZ_SAN) -fsanitize=fuzzer-no-link $(call isa_flags,$<) -c $< -o $@
 
 $(BF)/fuzz_velocity: tests/fuzz/fuzz_velocity.c $(FUZZ_LIB)
 	$(FUZZ_CC) $(FUZZ_FLAGS) $(FUZZ_SAN) -fsanitize=fuzzer $< $(FUZZ_LIB) -o $@ -lm

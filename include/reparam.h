@@ -31,9 +31,9 @@ extern "C" {
 #endif
 
 #define RP_VERSION_MAJOR 0
-#define RP_VERSION_MINOR 1
+#define RP_VERSION_MINOR 2
 #define RP_VERSION_PATCH 0
-#define RP_VERSION_STRING "0.1.0"
+#define RP_VERSION_STRING "0.2.0"
 
 /* The library's version as a string, e.g. "0.1.0" (may differ from the
  * header's RP_VERSION_STRING when linked against another build). */
@@ -171,15 +171,22 @@ int rp_map_region(const rp_map *map, size_t index, rp_region *region);
 typedef enum {
     RP_KERNEL_LINEAR = 0,     /* tent, width max(1, h): the paper's method   */
     RP_KERNEL_CUBIC = 1,      /* Keys a = -0.5, width max(1, h)              */
-    RP_KERNEL_SINC = 2,       /* windowed sinc (not built yet)               */
-    RP_KERNEL_SINC_BEST = 3   /* longer windowed sinc (not built yet)        */
+    RP_KERNEL_SINC = 2,       /* Kaiser-windowed sinc, 160 taps at w = 1:    */
+                              /* passband 0.9, for audio                     */
+    RP_KERNEL_SINC_BEST = 3,  /* 384 taps, passband 0.95, mastering grade    */
+    RP_KERNEL_DEFAULT = 4     /* rp_kernel_default(the map's rate)           */
 } rp_kernel;
 
-/* "linear", "cubic", "sinc", "sinc-best"; NULL for an unknown value. */
+/* "linear", "cubic", "sinc", "sinc-best"; NULL for an unknown value (and
+ * for RP_KERNEL_DEFAULT, which stands for one of them). */
 const char *rp_kernel_name(rp_kernel kernel);
-/* By name: RP_OK, RP_ERR_UNSUPPORTED (known, not built yet; *kernel is
- * set), RP_ERR_ARG (unknown name or NULL). */
+/* By name: RP_OK, or RP_ERR_ARG (unknown name or NULL). */
 int rp_kernel_from_name(const char *name, rp_kernel *kernel);
+/* The default kernel for a signal of `rate` Hz: RP_KERNEL_SINC at 8000 Hz
+ * and above (audio), RP_KERNEL_CUBIC below or when the rate is unknown (0:
+ * motion capture, sensors). rp_stream_new and rp_retime take
+ * RP_KERNEL_DEFAULT to mean this for their map's rate. */
+rp_kernel rp_kernel_default(double rate);
 
 typedef enum {
     RP_SAMPLE_FLOAT = 0,
@@ -191,7 +198,8 @@ typedef struct rp_stream rp_stream;
 /* A stream over a copy of `map` (the map may be freed or reloaded after).
  * channels in 1 .. RP_MAX_CHANNELS. Errors: RP_ERR_ARG, RP_ERR_NOMEM,
  * RP_ERR_UNSUPPORTED (a kernel not built yet). All memory is allocated
- * here; rp_stream_process never allocates. */
+ * here (the sinc kernels' tables too: about 160 KiB and 790 KiB, built in
+ * a few milliseconds); rp_stream_process never allocates. */
 #define RP_MAX_CHANNELS 65536
 rp_stream *rp_stream_new(const rp_map *map, int channels, rp_kernel kernel,
                          rp_sample sample, int *error);

@@ -23,7 +23,8 @@ enum { P_VELOCITY, P_VELOCITY_TEXT, P_MODE, P_QUALITY, P_LENGTH, P_KEEP_ENDS };
 enum { S_SPEED, S_QUALITY };
 
 static const char *const modes[] = { "source", "paper", NULL };
-static const char *const qualities[] = { "linear", "cubic", NULL };
+/* in the order of rp_kernel, then "auto" for RP_KERNEL_DEFAULT */
+static const char *const qualities[] = { "linear", "cubic", "sinc", "sinc-best", "auto", NULL };
 
 static const rpp_param reparam_params[] = {
     { sizeof(rpp_param), RPP_PARAM_PATH, 0, "velocity", "Velocity file",
@@ -34,7 +35,8 @@ static const rpp_param reparam_params[] = {
       "source: curve over the source timeline; paper: the paper's region rule", 0, 0, 0,
       "source", modes },
     { sizeof(rpp_param), RPP_PARAM_CHOICE, 0, "quality", "Kernel",
-      "linear (tent) or cubic (Keys)", 0, 0, 0, "cubic", qualities },
+      "linear (tent), cubic (Keys), sinc, sinc-best; auto: sinc at 8 kHz and above, cubic "
+      "below", 0, 0, 0, "auto", qualities },
     { sizeof(rpp_param), RPP_PARAM_INTEGER, 0, "length", "Output length",
       "scale the map to this many output frames; -1 for none", -1, 9007199254740992.0, -1,
       NULL, NULL },
@@ -47,7 +49,8 @@ static const rpp_param speed_params[] = {
       "playback speed: 2 is twice as fast, 0.5 is 2x slow motion", 1e-6, 1e6, 1, NULL,
       NULL },
     { sizeof(rpp_param), RPP_PARAM_CHOICE, 0, "quality", "Kernel",
-      "linear (tent) or cubic (Keys)", 0, 0, 0, "cubic", qualities },
+      "linear (tent), cubic (Keys), sinc, sinc-best; auto: sinc at 8 kHz and above, cubic "
+      "below", 0, 0, 0, "auto", qualities },
 };
 
 struct rpp_instance {
@@ -85,7 +88,7 @@ static rpp_instance *create(const rpp_descriptor *d, int *error)
     }
     in->kind = d == &descriptors[KIND_SPEED] ? KIND_SPEED : KIND_REPARAM;
     in->mode = RP_MODE_SOURCE;
-    in->kernel = RP_KERNEL_CUBIC;
+    in->kernel = RP_KERNEL_DEFAULT;
     in->length = -1;
     in->speed = 1.0;
     if (error)
@@ -171,8 +174,9 @@ static int set_param(rpp_instance *in, uint32_t index, double number, const char
         if (!text)
             return fail(in, RPP_ERR_ARG, "quality needs a text value", NULL);
         if (choice(qualities, text) < 0)
-            return fail(in, RPP_ERR_PARAM, "quality '%.200s': use linear or cubic", text);
-        in->kernel = choice(qualities, text) == 0 ? RP_KERNEL_LINEAR : RP_KERNEL_CUBIC;
+            return fail(in, RPP_ERR_PARAM,
+                        "quality '%.200s': use linear, cubic, sinc, sinc-best or auto", text);
+        in->kernel = (rp_kernel)choice(qualities, text);
         return RPP_OK;
     case P_LENGTH:
         if (!(number >= -1 && number <= 9007199254740992.0) || number != (long long)number)

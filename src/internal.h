@@ -100,5 +100,8 @@ void rpi_map_eval_run(const rp_map *map, long long first, size_t count, size_t *
  * the best the CPU has up to it; returns the level taken. */
 enum { RPI_SIMD_NONE = 0, RPI_SIMD_AVX2 = 1, RPI_SIMD_AVX512 = 2 };
 int rpi_stream_use_simd(rp_stream *st, int level);
+/* Tests: with on = 1 every output takes the generic path (the reference
+ * the fast loops are compared with, byte for byte). */
+void rpi_stream_generic_only(rp_stream *st, int on);
 
 #endif

@@ -1,51 +1,87 @@
 /*
- * kernel.c - the kernels' names and supports. The functions themselves are
- * inline in kernel.h; the windowed-sinc kernels will add their tables here.
+ * kernel.c - the table of kernel descriptors, and the short kernels' own
+ * (the tent and Keys, whose functions are inline in kernel.h). The sinc
+ * family lives in kernel_sinc.c. A new kernel is one new file with its
+ * descriptor, and one line here.
  */
+#include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "kernel.h"
 
-static const struct {
-    rp_kernel id;
-    const char *name;
-    double support; /* 0: not built yet */
-} kernels[] = {
-    { RP_KERNEL_LINEAR, "linear", 1.0 },
-    { RP_KERNEL_CUBIC, "cubic", 2.0 },
-    { RP_KERNEL_SINC, "sinc", 0.0 },
-    { RP_KERNEL_SINC_BEST, "sinc-best", 0.0 },
+static double tent_weight(const kernel *k, double x)
+{
+    (void)k;
+    return rp_tent(x);
+}
+
+static double keys_weight(const kernel *k, double x)
+{
+    (void)k;
+    return rp_keys(x);
+}
+
+static const kernel_desc kernel_tent = {
+    RP_KERNEL_LINEAR, "linear", 1.0, 1, NULL, tent_weight, rpi_fast_run, 1
+};
+static const kernel_desc kernel_keys = {
+    RP_KERNEL_CUBIC, "cubic", 2.0, 1, NULL, keys_weight, rpi_fast_run, 1
+};
+
+static const kernel_desc *const kernels[] = {
+    &kernel_tent, &kernel_keys, &rpi_kernel_sinc, &rpi_kernel_sinc_best,
 };
 
 #define N_KERNELS (sizeof kernels / sizeof kernels[0])
 
-double rpi_kernel_support(rp_kernel kernel)
+const kernel_desc *rpi_kernel_find(rp_kernel id)
 {
     size_t i;
     for (i = 0; i < N_KERNELS; i++)
-        if (kernels[i].id == kernel)
-            return kernels[i].support;
-    return 0.0;
-}
-
-const char *rp_kernel_name(rp_kernel kernel)
-{
-    size_t i;
-    for (i = 0; i < N_KERNELS; i++)
-        if (kernels[i].id == kernel)
-            return kernels[i].name;
+        if (kernels[i]->id == id)
+            return kernels[i];
     return NULL;
 }
 
-int rp_kernel_from_name(const char *name, rp_kernel *kernel)
+int rpi_kernel_init(kernel *k, const kernel_desc *d)
+{
+    memset(k, 0, sizeof *k);
+    k->d = d;
+    return d->init ? d->init(k) : RP_OK;
+}
+
+void rpi_kernel_fini(kernel *k)
+{
+    free(k->table);
+    k->table = NULL;
+}
+
+long long rpi_kernel_max_taps(const kernel_desc *d, double w)
+{
+    return 2 * (long long)ceil(d->support * (w > 1.0 ? w : 1.0)) + 2;
+}
+
+rp_kernel rp_kernel_default(double rate)
+{
+    return rate >= 8000.0 ? RP_KERNEL_SINC : RP_KERNEL_CUBIC;
+}
+
+const char *rp_kernel_name(rp_kernel id)
+{
+    const kernel_desc *d = rpi_kernel_find(id);
+    return d ? d->name : NULL;
+}
+
+int rp_kernel_from_name(const char *name, rp_kernel *id)
 {
     size_t i;
-    if (!name || !kernel)
+    if (!name || !id)
         return RP_ERR_ARG;
     for (i = 0; i < N_KERNELS; i++)
-        if (strcmp(kernels[i].name, name) == 0) {
-            *kernel = kernels[i].id;
-            return kernels[i].support > 0 ? RP_OK : RP_ERR_UNSUPPORTED;
+        if (strcmp(kernels[i]->name, name) == 0) {
+            *id = kernels[i]->id;
+            return RP_OK;
         }
     return RP_ERR_ARG;
 }

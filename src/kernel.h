@@ -1,16 +1,77 @@
 /*
- * kernel.h - the resampling kernels, as inline functions for the stream's
- * inner loops. K(x) is evaluated at x = (i - p) / w with w = max(1, h):
- * the kernel widens where the signal is compressed (SPEC 4).
+ * kernel.h - the resampling kernels (doc/DESIGN.md, "Kernels").
+ *
+ * A kernel is a descriptor: its name, its support S (half-width in units
+ * of w), how its gathered sum is ordered (lanes), a scalar weight K(x), and
+ * the tables it builds for one stream. K is evaluated at x = (i - p) / w
+ * with w = max(1, h): the kernel widens where the signal is compressed.
+ * The stream's generic path uses only the descriptor and is the reference
+ * every kernel runs on; the fast loops are specializations of it that give
+ * the same bytes (tested). The tent and Keys are also inline functions
+ * here, for the fast loops of fast.c.
  */
 #ifndef RP_KERNEL_H
 #define RP_KERNEL_H
 
 #include <math.h>
+#include <stddef.h>
 #include "reparam.h"
 
-/* Half-width of a kernel's support in units of w; 0 if not built. */
-double rpi_kernel_support(rp_kernel kernel);
+typedef struct kernel kernel;
+
+typedef struct kernel_desc {
+    rp_kernel id;
+    const char *name;
+    double support;     /* half-width of K's support in units of w, > 0     */
+    /* The gathered sum of one output runs in `lanes` partial sums, tap i
+     * into lane i mod lanes, combined pairwise at the end: 1 for the short
+     * kernels (one sum, taps ascending), 4 for the sinc kernels (their long
+     * sums vectorize). A power of 2. */
+    int lanes;
+    /* Build the tables of one instance; RP_OK or RP_ERR_NOMEM. NULL when
+     * the kernel has none. */
+    int (*init)(kernel *k);
+    /* K(x); 0 outside (-support, support). */
+    double (*weight)(const kernel *k, double x);
+    /* The fast loops: compute what they can from output k_act on, giving
+     * the generic path's bytes, and stop at the first output they cannot
+     * take (the stream then computes it the generic way). */
+    void (*fast)(rp_stream *st, void *out, size_t cap, size_t *made);
+    /* Whether fast.c's loops that read a float block in place apply. */
+    int direct;
+} kernel_desc;
+
+/* One stream's kernel: the descriptor and what init built. */
+struct kernel {
+    const kernel_desc *d;
+    /* kernel_sinc.c: K as a cubic in t on each of `sub` sub-intervals of
+     * the 2S unit intervals of x + S, coefficient c of sub-interval s of
+     * unit u at table[(s * 4 + c) * units + u] (units contiguous, so that
+     * the taps of one output at w = 1 read them in a row) */
+    double *table;
+    size_t units;       /* 2S                                               */
+    int sub;            /* sub-intervals per unit, a power of 2             */
+    int sub_shift;      /* log2(sub)                                        */
+    double half;        /* S                                                */
+    double scale;       /* sub, as a double: (x + S) * scale indexes        */
+    double limit;       /* units * sub: the end of the table                */
+};
+
+/* The descriptor of a kernel id, NULL if unknown. */
+const kernel_desc *rpi_kernel_find(rp_kernel id);
+/* Build k for descriptor d; RP_OK or RP_ERR_NOMEM. rpi_kernel_fini frees what
+ * rpi_kernel_init built (and accepts a kernel that was never built). */
+int rpi_kernel_init(kernel *k, const kernel_desc *d);
+void rpi_kernel_fini(kernel *k);
+/* The most candidate taps an output at width w can have: the frames
+ * i0 - ceil(S w) .. i0 + ceil(S w) + 1 around i0 = floor(p). */
+long long rpi_kernel_max_taps(const kernel_desc *d, double w);
+
+/* The sinc family (kernel_sinc.c), and the fast loops of each family:
+ * fast.c for the tent and Keys, fast_sinc_*.c for the sinc kernels. */
+extern const kernel_desc rpi_kernel_sinc, rpi_kernel_sinc_best;
+void rpi_fast_run(rp_stream *st, void *out, size_t cap, size_t *made);
+void rpi_sinc_run(rp_stream *st, void *out, size_t cap, size_t *made);
 
 /* The tent: linear interpolation at w = 1, the paper's method. */
 static inline double rp_tent(double x)
@@ -52,9 +113,15 @@ static inline int rp_keys4(double p, long long i0, double *w)
 
 #define RP_KEYS4_MAX_I0 4503599627370496LL /* 2^52: i0 and p stay exact */
 
-static inline double rp_kernel_eval(rp_kernel kernel, double x)
+/* K(x) of a stream's kernel: the short kernels inline, others through the
+ * descriptor. */
+static inline double kernel_weight(const kernel *k, double x)
 {
-    return kernel == RP_KERNEL_LINEAR ? rp_tent(x) : rp_keys(x);
+    if (k->d->id == RP_KERNEL_LINEAR)
+        return rp_tent(x);
+    if (k->d->id == RP_KERNEL_CUBIC)
+        return rp_keys(x);
+    return k->d->weight(k, x);
 }
 
 #endif

@@ -54,26 +54,43 @@ static void reset_state(rp_stream *st)
     st->nx_valid = 0;
 }
 
+/* REPARAM_SIMD=plain|avx2|avx512 caps the copy of the fast loops (the
+ * tests run each the CPU has); unset or anything else: the best there is.
+ * Read at each rp_stream_new, kept nowhere else. */
+static int simd_wanted(void)
+{
+    const char *e = getenv("REPARAM_SIMD");
+    if (e && !strcmp(e, "plain"))
+        return RPI_SIMD_NONE;
+    if (e && !strcmp(e, "avx2"))
+        return RPI_SIMD_AVX2;
+    return RPI_SIMD_AVX512;
+}
+
+void rpi_stream_generic_only(rp_stream *st, int on)
+{
+    st->no_fast = on;
+}
+
 rp_stream *rp_stream_new(const rp_map *map, int channels, rp_kernel kernel,
                          rp_sample sample, int *error)
 {
     rp_stream *st;
+    const kernel_desc *kd;
     int dummy, rc;
     double S, reach, window;
     size_t i;
     if (!error)
         error = &dummy;
+    if (map && kernel == RP_KERNEL_DEFAULT)
+        kernel = rp_kernel_default(map->config.rate);
+    kd = rpi_kernel_find(kernel);
     if (!map || channels < 1 || channels > RP_MAX_CHANNELS ||
-        (sample != RP_SAMPLE_FLOAT && sample != RP_SAMPLE_DOUBLE) ||
-        !rp_kernel_name(kernel)) {
+        (sample != RP_SAMPLE_FLOAT && sample != RP_SAMPLE_DOUBLE) || !kd) {
         *error = RP_ERR_ARG;
         return NULL;
     }
-    S = rpi_kernel_support(kernel);
-    if (S <= 0) {
-        *error = RP_ERR_UNSUPPORTED;
-        return NULL;
-    }
+    S = kd->support;
     st = calloc(1, sizeof *st);
     if (!st) {
         *error = RP_ERR_NOMEM;
@@ -82,6 +99,12 @@ rp_stream *rp_stream_new(const rp_map *map, int channels, rp_kernel kernel,
     st->map = rpi_map_clone(map, &rc);
     if (!st->map) {
         free(st);
+        *error = rc;
+        return NULL;
+    }
+    rc = rpi_kernel_init(&st->kern, kd);
+    if (rc != RP_OK) {
+        rp_stream_free(st);
         *error = rc;
         return NULL;
     }
@@ -111,16 +134,20 @@ rp_stream *rp_stream_new(const rp_map *map, int channels, rp_kernel kernel,
     st->x0 = malloc((size_t)channels * sizeof(double));
     st->xlast = malloc((size_t)channels * sizeof(double));
     st->scratch = malloc((size_t)channels * sizeof(double));
+    st->lane_acc = malloc((size_t)kd->lanes * (size_t)channels * sizeof(double));
+    if (kd->lanes > 1)
+        st->wbuf = malloc((size_t)rpi_kernel_max_taps(kd, GATHER_W) * sizeof(double));
     st->q = calloc(st->q_cap, sizeof *st->q);
     st->q_mem = malloc(st->q_cap * (size_t)channels * sizeof(double));
-    if (!st->buf || !st->x0 || !st->xlast || !st->scratch || !st->q || !st->q_mem) {
+    if (!st->buf || !st->x0 || !st->xlast || !st->scratch || !st->lane_acc || !st->q ||
+        !st->q_mem || (kd->lanes > 1 && !st->wbuf)) {
         rp_stream_free(st);
         *error = RP_ERR_NOMEM;
         return NULL;
     }
     for (i = 0; i < st->q_cap; i++)
         st->q[i].acc = st->q_mem + i * (size_t)channels;
-    rpi_stream_use_simd(st, RPI_SIMD_AVX512);
+    rpi_stream_use_simd(st, simd_wanted());
     reset_state(st);
     *error = RP_OK;
     return st;
@@ -131,6 +158,9 @@ void rp_stream_free(rp_stream *st)
     if (!st)
         return;
     rp_map_free(st->map);
+    rpi_kernel_fini(&st->kern);
+    free(st->lane_acc);
+    free(st->wbuf);
     free(st->buf);
     free(st->x0);
     free(st->xlast);
@@ -162,7 +192,10 @@ size_t rp_stream_memory(const rp_stream *st)
 {
     if (!st)
         return 0;
-    return sizeof *st + ((size_t)st->buf_cap + 3) * (size_t)st->ch * sizeof(double) +
+    return sizeof *st + ((size_t)st->buf_cap + 3 + (size_t)st->kern.d->lanes) *
+                            (size_t)st->ch * sizeof(double) +
+           (st->wbuf ? (size_t)rpi_kernel_max_taps(st->kern.d, GATHER_W) * sizeof(double) : 0) +
+           st->kern.units * (size_t)st->kern.sub * 4 * sizeof(double) +
            st->q_cap * (sizeof(slot) + (size_t)st->ch * sizeof(double)) +
            st->map->n_pieces * sizeof(rp_piece) + st->map->n_regions * sizeof(rp_region);
 }
@@ -185,7 +218,7 @@ static void add_taps(const rp_stream *st, slot *s, long long from, long long to)
     long long i;
     int c, ch = st->ch;
     for (i = from; i <= to; i++) {
-        double wt = rp_kernel_eval(st->kernel, ((double)i - s->p) * s->inv_w);
+        double wt = kernel_weight(&st->kern, ((double)i - s->p) * s->inv_w);
         const double *x;
         if (wt == 0.0)
             continue;
@@ -247,6 +280,45 @@ static void next_params(rp_stream *st)
     st->nx_valid = 1;
 }
 
+/* The gathered sum of a kernel with lanes (doc/DESIGN.md, "The canonical
+ * sum"): tap i into lane i mod L, each lane ascending, zero weights left
+ * out, the lanes combined pairwise. The sinc loops compute exactly this. */
+static void gather_lanes(const rp_stream *st, const slot *s, double *acc, double *wsum)
+{
+    const int L = st->kern.d->lanes, ch = st->ch;
+    double *la = st->lane_acc, ws[8];
+    long long i;
+    int c, l, step;
+    for (l = 0; l < L; l++)
+        ws[l] = -0.0;
+    for (c = 0; c < L * ch; c++)
+        la[c] = -0.0;
+    for (i = s->lo; i <= s->hi; i++) {
+        double wt = kernel_weight(&st->kern, ((double)i - s->p) * s->inv_w);
+        const double *x;
+        double *a;
+        if (wt == 0.0)
+            continue;
+        l = (int)((unsigned long long)i & (unsigned long long)(L - 1));
+        x = frame(st, i);
+        a = la + (size_t)l * (size_t)ch;
+        ws[l] += wt;
+        for (c = 0; c < ch; c++)
+            a[c] += wt * x[c];
+    }
+    /* pairwise: (l0 + l1) + (l2 + l3), and so on for wider L */
+    for (step = 1; step < L; step *= 2)
+        for (l = 0; l + step < L; l += 2 * step) {
+            ws[l] += ws[l + step];
+            for (c = 0; c < ch; c++)
+                la[(size_t)l * (size_t)ch + (size_t)c] +=
+                    la[(size_t)(l + step) * (size_t)ch + (size_t)c];
+        }
+    for (c = 0; c < ch; c++)
+        acc[c] = la[c];
+    *wsum = ws[0];
+}
+
 /* The gathered sum of output `s` (all its frames present) into acc/wsum.
  * At w = 1 only 2 (tent) or 4 (Keys) candidates can weigh anything; the
  * loop is the same sum over fewer candidates. */
@@ -255,6 +327,10 @@ static void gather(const rp_stream *st, const slot *s, double *acc, double *wsum
     long long i, from = s->lo, to = s->hi;
     int c, ch = st->ch;
     double ws = -0.0;
+    if (st->kern.d->lanes > 1) {
+        gather_lanes(st, s, acc, wsum);
+        return;
+    }
     if (s->inv_w == 1.0) {
         long long i0 = (long long)floor(s->p);
         from = st->kernel == RP_KERNEL_LINEAR ? i0 : i0 - 1;
@@ -327,7 +403,8 @@ static int produce(rp_stream *st, void *out, size_t cap, size_t *made)
         if (st->k_act >= st->m_bound || st->n_recv == 0)
             return NEED_INPUT;
         if (st->q_len == 0 && !st->nx_valid) {
-            rpi_fast_run(st, out, cap, made);
+            if (!st->no_fast)
+                st->kern.d->fast(st, out, cap, made);
             if (st->M >= 0 && st->k_out >= st->M)
                 return ALL_OUT;
             if (*made == cap)
@@ -478,6 +555,8 @@ static int direct_ok(rp_stream *st, size_t frames)
     if (st->sample != RP_SAMPLE_FLOAT || st->ended || st->q_len > 0 ||
         frames < DIRECT_MIN + (size_t)st->direct_head ||
         (st->N >= 0 && st->n_recv + (long long)frames > st->N))
+        return 0;
+    if (!st->kern.d->direct || st->no_fast)
         return 0;
     if (st->ch > 2)
         return 1;

@@ -9,6 +9,7 @@
 #include <stddef.h>
 
 #include "internal.h"
+#include "kernel.h"
 
 #define GATHER_W 16.0   /* widest kernel computed by gather               */
 #define POS_CHUNK 256   /* positions are computed this many at a time     */
@@ -27,6 +28,7 @@ struct rp_stream {
     int ch;
     rp_kernel kernel;
     rp_sample sample;
+    kernel kern;        /* the kernel's descriptor and tables             */
     double support;     /* kernel half-width in units of w               */
     long long r1;       /* candidate half-range at w = 1                  */
 
@@ -61,7 +63,10 @@ struct rp_stream {
     slot nx;
 
     double *scratch;    /* ch accumulators for direct gathers             */
+    double *lane_acc;   /* lanes x ch partial sums (kernels with lanes)   */
+    double *wbuf;       /* one output's weights (the sinc loops)          */
     int simd;           /* which copy of the fast loops: RPI_SIMD_*       */
+    int no_fast;        /* tests: every output by the generic path        */
     long long direct_head; /* frames of a block that go through the window */
 };
 
@@ -73,10 +78,6 @@ typedef struct src_view {
     long long first, last;
     long long m_bound;
 } src_view;
-
-/* Compute what the fast loops can from the window, from output k_act on
- * (fast.c); stops at the first output they cannot take. */
-void rpi_fast_run(rp_stream *st, void *out, size_t cap, size_t *made);
 
 /* The same from a float block read in place (stream.c's direct()). */
 void rpi_fast_direct(rp_stream *st, void *out, size_t cap, size_t *made, const src_view *v);

@@ -68,6 +68,14 @@ START_TEST(identity_is_bit_exact)
     double *out = malloc(c.frames * 96 * sizeof *out);
     size_t made = 0;
     int k;
+    /* at 120 Hz the default kernel is cubic: the identity too */
+    ck_assert_int_eq(rp_kernel_default(120), RP_KERNEL_CUBIC);
+    ck_assert_int_eq(rp_kernel_default(0), RP_KERNEL_CUBIC);
+    ck_assert_int_eq(rp_kernel_default(8000), RP_KERNEL_SINC);
+    ck_assert_int_eq(rp_kernel_default(48000), RP_KERNEL_SINC);
+    ck_assert_int_eq(rp_retime_double(map, 96, RP_KERNEL_DEFAULT, c.x, c.frames, out,
+                                      c.frames, &made), RP_OK);
+    ck_assert(memcmp(out, c.x, c.frames * 96 * sizeof *out) == 0);
     for (k = RP_KERNEL_LINEAR; k <= RP_KERNEL_CUBIC; k++) {
         ck_assert_int_eq(rp_retime_double(map, 96, k, c.x, c.frames, out, c.frames, &made),
                          RP_OK);
@@ -198,8 +206,7 @@ START_TEST(bad_arguments)
                      RP_ERR_ARG);
     ck_assert_int_eq(rp_retime(open, 2, RP_KERNEL_LINEAR, in, 8, out, 32, NULL), RP_ERR_ARG);
     ck_assert_int_eq(rp_retime(open, 0, RP_KERNEL_LINEAR, in, 8, out, 32, &made), RP_ERR_ARG);
-    ck_assert_int_eq(rp_retime(open, 2, RP_KERNEL_SINC, in, 8, out, 32, &made),
-                     RP_ERR_UNSUPPORTED);
+    ck_assert_int_eq(rp_retime(open, 2, (rp_kernel)77, in, 8, out, 32, &made), RP_ERR_ARG);
     /* an empty input gives an empty output */
     ck_assert_int_eq(rp_retime(open, 2, RP_KERNEL_LINEAR, NULL, 0, NULL, 0, &made), RP_OK);
     ck_assert_uint_eq(made, 0);

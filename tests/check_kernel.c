@@ -1,6 +1,7 @@
 /*
  * check_kernel.c - the kernels' shapes: interpolating zeros, partition of
- * unity at w = 1 (so normalization changes nothing there), names.
+ * unity at w = 1 (so normalization changes nothing there), the sinc
+ * kernels' tables against the analytic Kaiser sinc, names.
  */
 #include "kernel.h"
 #include "testutil.h"
@@ -40,18 +41,89 @@ START_TEST(names_and_supports)
     rp_kernel k;
     ck_assert_str_eq(rp_kernel_name(RP_KERNEL_LINEAR), "linear");
     ck_assert_str_eq(rp_kernel_name(RP_KERNEL_CUBIC), "cubic");
+    ck_assert_str_eq(rp_kernel_name(RP_KERNEL_SINC), "sinc");
+    ck_assert_str_eq(rp_kernel_name(RP_KERNEL_SINC_BEST), "sinc-best");
     ck_assert(rp_kernel_name((rp_kernel)99) == NULL);
     ck_assert_int_eq(rp_kernel_from_name("cubic", &k), RP_OK);
     ck_assert_int_eq(k, RP_KERNEL_CUBIC);
-    ck_assert_int_eq(rp_kernel_from_name("sinc", &k), RP_ERR_UNSUPPORTED);
-    ck_assert_int_eq(k, RP_KERNEL_SINC);
+    ck_assert_int_eq(rp_kernel_from_name("sinc-best", &k), RP_OK);
+    ck_assert_int_eq(k, RP_KERNEL_SINC_BEST);
     ck_assert_int_eq(rp_kernel_from_name("nearest", &k), RP_ERR_ARG);
-    ck_assert(rpi_kernel_support(RP_KERNEL_LINEAR) == 1.0);
-    ck_assert(rpi_kernel_support(RP_KERNEL_CUBIC) == 2.0);
-    ck_assert(rpi_kernel_support(RP_KERNEL_SINC) == 0.0);
+    ck_assert(rpi_kernel_find(RP_KERNEL_LINEAR)->support == 1.0);
+    ck_assert(rpi_kernel_find(RP_KERNEL_CUBIC)->support == 2.0);
+    ck_assert(rpi_kernel_find(RP_KERNEL_SINC)->support == 80.0);
+    ck_assert(rpi_kernel_find(RP_KERNEL_SINC_BEST)->support == 192.0);
+    ck_assert(rpi_kernel_find((rp_kernel)99) == NULL);
+    ck_assert_int_eq(rpi_kernel_max_taps(rpi_kernel_find(RP_KERNEL_CUBIC), 1.0), 6);
+    ck_assert_int_eq(rpi_kernel_max_taps(rpi_kernel_find(RP_KERNEL_SINC), 2.5), 402);
     ck_assert_str_eq(rp_strerror(RP_ERR_UNSUPPORTED), "not available yet");
     ck_assert_str_eq(rp_strerror(12345), "unknown error");
     ck_assert_str_eq(rp_version(), RP_VERSION_STRING);
+}
+END_TEST
+
+/* The Kaiser-windowed sinc, computed here independently in long double. */
+static long double kaiser_sinc_ref(long double x, long double S, long double beta,
+                                   long double fc)
+{
+    long double r = x / S, z, q, term = 1, i0 = 1, i0b = 1, y = 2 * fc * x;
+    int k;
+    if (fabsl(x) >= S)
+        return 0;
+    z = beta * sqrtl(1 - r * r);
+    for (q = z * z / 4, k = 1; k < 300; k++) {
+        term *= q / ((long double)k * k);
+        i0 += term;
+    }
+    for (q = beta * beta / 4, term = 1, k = 1; k < 300; k++) {
+        term *= q / ((long double)k * k);
+        i0b += term;
+    }
+    return 2 * fc * (y == 0 ? 1 : sinl(3.14159265358979323846264338L * y) /
+                                      (3.14159265358979323846264338L * y)) * i0 / i0b;
+}
+
+/* Every weight the table gives is the analytic kernel within -160 dB of
+ * its peak (the cubic pieces' error), the pieces join where they meet,
+ * the kernel is even, and it is 0 outside its support. */
+START_TEST(sinc_tables_match_kaiser)
+{
+    static const struct {
+        rp_kernel id;
+        double beta, fc;
+    } designs[] = { { RP_KERNEL_SINC, 12.5, 0.475 }, { RP_KERNEL_SINC_BEST, 14.8, 0.4875 } };
+    size_t d;
+    for (d = 0; d < 2; d++) {
+        kernel kn;
+        uint64_t seed = 7;
+        double S, peak, worst = 0, x;
+        int n;
+        ck_assert_int_eq(rpi_kernel_init(&kn, rpi_kernel_find(designs[d].id)), RP_OK);
+        S = kn.d->support;
+        peak = (double)kaiser_sinc_ref(0, S, designs[d].beta, designs[d].fc);
+        ck_assert_double_eq_tol(kernel_weight(&kn, 0.0), peak, 1e-15);
+        for (n = 0; n < 200000; n++) {
+            double e;
+            x = (2 * tu_uniform(&seed) - 1) * S;
+            e = fabs(kernel_weight(&kn, x) -
+                     (double)kaiser_sinc_ref(x, S, designs[d].beta, designs[d].fc));
+            worst = e > worst ? e : worst;
+            ck_assert_double_eq_tol(kernel_weight(&kn, x), kernel_weight(&kn, -x), 1e-14 * peak);
+        }
+        printf("kernel: %s table within %.1f dB of the Kaiser sinc's peak\n", kn.d->name,
+               20 * log10(worst / peak));
+        ck_assert_msg(worst <= 1e-8 * peak, "%s: worst table error %.3g of the peak",
+                      kn.d->name, worst / peak);
+        /* either side of a sub-interval's boundary */
+        for (x = -S + 1.5 / kn.scale; x < S; x += 37.0 / kn.scale) {
+            double b = floor((x + S) * kn.scale) / kn.scale - S;
+            ck_assert_double_eq_tol(kernel_weight(&kn, nextafter(b, -INFINITY)),
+                                    kernel_weight(&kn, b), 1e-15 * peak);
+        }
+        ck_assert(kernel_weight(&kn, S) == 0.0 && kernel_weight(&kn, -S - 1e-9) == 0.0);
+        ck_assert(kernel_weight(&kn, 1e300) == 0.0 && kernel_weight(&kn, NAN) == 0.0);
+        rpi_kernel_fini(&kn);
+    }
 }
 END_TEST
 
@@ -62,6 +134,7 @@ int main(void)
     tcase_add_test(tc, tent_and_keys_values);
     tcase_add_test(tc, partition_of_unity);
     tcase_add_test(tc, names_and_supports);
+    tcase_add_test(tc, sinc_tables_match_kaiser);
     suite_add_tcase(s, tc);
     return tu_run_suite(s);
 }

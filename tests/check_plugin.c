@@ -377,8 +377,9 @@ START_TEST(speed_lengths_and_bad_values)
     ck_assert_str_eq(d->error_detail(in), "speed 0 is outside [1e-6, 1e6]");
     ck_assert_int_eq(param(d, in, "speed", 2e6, NULL), RPP_ERR_PARAM);
     ck_assert_int_eq(param(d, in, "speed", NAN, NULL), RPP_ERR_PARAM);
-    ck_assert_int_eq(param(d, in, "quality", 0, "sinc"), RPP_ERR_PARAM);
-    ck_assert_str_eq(d->error_detail(in), "quality 'sinc': use linear or cubic");
+    ck_assert_int_eq(param(d, in, "quality", 0, "sinc-fast"), RPP_ERR_PARAM);
+    ck_assert_str_eq(d->error_detail(in),
+                     "quality 'sinc-fast': use linear, cubic, sinc, sinc-best or auto");
     d->destroy(in);
     rph_close(&plug);
 }

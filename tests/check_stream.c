@@ -14,6 +14,20 @@ static const char *RAMPED = "0f 1\n400f 1\n800f 2\n1200f 2\n1600f 0.5\n2000f 0.5
 static const char *WILD = "0f 1\n300f 1\n300f 40\n900f 40\n1000f 0.3\n1300f 0.3\n1300f 25\n"
                           "2000f 25\n2000f 0.05\n2040f 0.05\n2100f 3\n";
 
+/* K(x) of a kernel, for the tests' own sums: an instance built per call
+ * site (the sinc kernels build tables). */
+static double kern_w(const kernel *kn, double x)
+{
+    return kernel_weight(kn, x);
+}
+
+static kernel kern_make(rp_kernel id)
+{
+    kernel kn;
+    ck_assert_int_eq(rpi_kernel_init(&kn, rpi_kernel_find(id)), RP_OK);
+    return kn;
+}
+
 static float *noise_f(size_t n, int ch, uint64_t seed)
 {
     float *x = malloc(n * (size_t)ch * sizeof *x);
@@ -154,12 +168,12 @@ static void check_columns(const char *text, rp_kernel kern, rp_sample type, int 
 START_TEST(channel_counts_agree)
 {
     int k, t;
-    for (k = 0; k < 2; k++)
+    for (k = RP_KERNEL_LINEAR; k <= RP_KERNEL_SINC_BEST; k++)
         for (t = 0; t < 2; t++) {
             /* 5: the general loop's tail only; 13: its blocks of 8 and a tail */
-            check_columns(RAMPED, k ? RP_KERNEL_CUBIC : RP_KERNEL_LINEAR, (rp_sample)t, 5);
-            check_columns(WILD, k ? RP_KERNEL_CUBIC : RP_KERNEL_LINEAR, (rp_sample)t, 5);
-            check_columns(RAMPED, k ? RP_KERNEL_CUBIC : RP_KERNEL_LINEAR, (rp_sample)t, 13);
+            check_columns(RAMPED, (rp_kernel)k, (rp_sample)t, 5);
+            check_columns(WILD, (rp_kernel)k, (rp_sample)t, 5);
+            check_columns(RAMPED, (rp_kernel)k, (rp_sample)t, 13);
         }
 }
 END_TEST
@@ -176,7 +190,10 @@ static size_t run_copy(const rp_map *map, int ch, rp_kernel kern, rp_sample type
     rp_stream *st = rp_stream_new(map, ch, kern, type, &err);
     size_t pos = 0, made_total = 0;
     ck_assert_ptr_nonnull(st);
-    rpi_stream_use_simd(st, simd);
+    if (simd < 0)
+        rpi_stream_generic_only(st, 1);
+    else
+        rpi_stream_use_simd(st, simd);
     while (rc != RP_END) {
         size_t nin = n - pos < 1300 ? n - pos : 1300, used = 0, made = 0;
         size_t nout = cap - made_total < 997 ? cap - made_total : 997;
@@ -195,10 +212,12 @@ static size_t run_copy(const rp_map *map, int ch, rp_kernel kern, rp_sample type
     return made_total;
 }
 
-/* The AVX2 and AVX-512 copies of the fast loops (where the CPU has them)
- * give the bytes of the plain one: constant speeds on and between frames, both batch classes
- * (w = 1 and 1 < w <= 2), wider kernels and steps, with signed zeros, an
- * infinity and subnormals in the signal. */
+/* The plain, AVX2 and AVX-512 copies of the fast loops (where the CPU has
+ * them) give the bytes of the generic path, the reference (doc/DESIGN.md):
+ * constant speeds on and between frames, both batch classes (w = 1 and
+ * 1 < w <= 2), wider kernels and steps, with signed zeros, an infinity and
+ * subnormals in the signal; every kernel. */
+#define GENERIC (-1)
 START_TEST(simd_copy_agrees)
 {
     const char *maps[] = { RAMPED, WILD, "0 2\n", "0 0.5\n", "0 1.7\n", "0 0.37\n",
@@ -209,12 +228,12 @@ START_TEST(simd_copy_agrees)
     int k, t, level;
     for (mi = 0; mi < sizeof maps / sizeof maps[0]; mi++)
         for (ci = 0; ci < sizeof chans / sizeof chans[0]; ci++)
-            for (k = 0; k < 2; k++)
+            for (k = RP_KERNEL_LINEAR; k <= RP_KERNEL_SINC_BEST; k++)
                 for (t = 0; t < 2; t++) {
                     int ch = chans[ci];
                     rp_sample type = (rp_sample)t;
                     size_t sz = type == RP_SAMPLE_FLOAT ? sizeof(float) : sizeof(double);
-                    rp_kernel kern = k ? RP_KERNEL_CUBIC : RP_KERNEL_LINEAR;
+                    rp_kernel kern = (rp_kernel)k;
                     rp_map *map = tu_map(maps[mi], RP_MODE_SOURCE, 100, (long long)n);
                     size_t M = (size_t)rp_map_output_length(map, (long long)n);
                     float *xf = noise_f(n, ch, 5 + mi);
@@ -231,8 +250,8 @@ START_TEST(simd_copy_agrees)
                             ((double *)x)[i] = (double)xf[i];
                     }
                     ck_assert_uint_eq(run_copy(map, ch, kern, type, x, n, y0, M + 1,
-                                               RPI_SIMD_NONE), M);
-                    for (level = RPI_SIMD_AVX2; level <= RPI_SIMD_AVX512; level++) {
+                                               GENERIC), M);
+                    for (level = RPI_SIMD_NONE; level <= RPI_SIMD_AVX512; level++) {
                         ck_assert_uint_eq(run_copy(map, ch, kern, type, x, n, y1, M + 1,
                                                    level), M);
                         ck_assert_msg(memcmp(y0, y1, M * ch * sz) == 0,
@@ -258,10 +277,11 @@ START_TEST(infinity_stays_in_its_taps)
     size_t mi;
     int k, ch;
     for (mi = 0; mi < sizeof maps / sizeof maps[0]; mi++)
-        for (k = 0; k < 2; k++)
+        for (k = RP_KERNEL_LINEAR; k <= RP_KERNEL_SINC_BEST; k++)
             for (ch = 1; ch <= 3; ch++) {
-                rp_kernel kern = k ? RP_KERNEL_CUBIC : RP_KERNEL_LINEAR;
-                double S = k ? 2.0 : 1.0;
+                rp_kernel kern = (rp_kernel)k;
+                kernel kn = kern_make(kern);
+                double S = kn.d->support;
                 rp_map *map = tu_map(maps[mi], RP_MODE_SOURCE, 100, (long long)n);
                 size_t M = (size_t)rp_map_output_length(map, (long long)n), q, touched = 0;
                 float *x = noise_f(n, ch, 3), *y = malloc((M + 1) * ch * sizeof *y);
@@ -274,7 +294,7 @@ START_TEST(infinity_stays_in_its_taps)
                     double p = rp_map_position(map, (double)q), h = rp_map_step(map, (double)q);
                     double w = h > 1 ? h : 1, iw = w == 1.0 ? 1.0 : 1.0 / w;
                     int hits = fabs((double)bad - p) < S * w + 1 &&
-                               rp_kernel_eval(kern, ((double)bad - p) * iw) != 0.0;
+                               kern_w(&kn, ((double)bad - p) * iw) != 0.0;
                     touched += hits;
                     for (c = 0; c < ch; c++)
                         ck_assert_msg(isfinite(y[q * ch + c]) == !hits,
@@ -282,6 +302,7 @@ START_TEST(infinity_stays_in_its_taps)
                                       "infinity", mi, k, q, p, hits ? "lost" : "caught");
                 }
                 ck_assert_uint_gt(touched, 0);
+                rpi_kernel_fini(&kn);
                 free(x);
                 free(y);
                 rp_map_free(map);
@@ -304,11 +325,20 @@ START_TEST(block_invariance_wild_and_unknown_length)
 }
 END_TEST
 
+START_TEST(block_invariance_sinc)
+{
+    check_blocks(RAMPED, 3000, RP_KERNEL_SINC);
+    check_blocks(WILD, -1, RP_KERNEL_SINC);
+    check_blocks(RAMPED, 3000, RP_KERNEL_SINC_BEST);
+}
+END_TEST
+
 /* y[k] by the formula, naively: all taps, ends held, in long double. */
 static void naive(const rp_map *map, rp_kernel kern, const double *x, size_t n, int ch,
                   double *y, size_t M)
 {
-    double S = kern == RP_KERNEL_LINEAR ? 1 : 2;
+    kernel kn = kern_make(kern);
+    double S = kn.d->support;
     size_t k;
     for (k = 0; k < M; k++) {
         double p = rp_map_position(map, (double)k), h = rp_map_step(map, (double)k);
@@ -318,7 +348,7 @@ static void naive(const rp_map *map, rp_kernel kern, const double *x, size_t n, 
         int c;
         for (i = lo; i <= hi; i++) {
             long long ii = i < 0 ? 0 : (i >= (long long)n ? (long long)n - 1 : i);
-            double wt = rp_kernel_eval(kern, ((double)i - p) / w);
+            double wt = kern_w(&kn, ((double)i - p) / w);
             ws += wt;
             for (c = 0; c < ch; c++)
                 acc[c] += (long double)wt * x[(size_t)ii * (size_t)ch + (size_t)c];
@@ -326,6 +356,7 @@ static void naive(const rp_map *map, rp_kernel kern, const double *x, size_t n, 
         for (c = 0; c < ch; c++)
             y[k * (size_t)ch + (size_t)c] = (double)(acc[c] / ws);
     }
+    rpi_kernel_fini(&kn);
 }
 
 static void check_naive_ch(const char *text, size_t n, rp_kernel kern, double tol, int ch)
@@ -363,6 +394,13 @@ START_TEST(formula_against_naive)
         check_naive("0 100", 20000, kern, 1e-12);          /* scatter, constant */
         check_naive("0 7\n1000f 300\n", 40000, kern, 1e-12);  /* scatter on a ramp */
         check_naive("0 0.01\n", 50, kern, 1e-12);          /* deep slow motion */
+    }
+    /* the sinc kernels: the sums in lanes, the table, the scatter path */
+    for (k = RP_KERNEL_SINC; k <= RP_KERNEL_SINC_BEST; k++) {
+        check_naive(RAMPED, 3000, (rp_kernel)k, 1e-12);
+        check_naive(WILD, 3000, (rp_kernel)k, 1e-12);
+        check_naive("0 30", 20000, (rp_kernel)k, 1e-12);
+        check_naive("0 0.01\n", 50, (rp_kernel)k, 1e-12);
     }
 }
 END_TEST
@@ -528,8 +566,6 @@ START_TEST(misuse_gives_errors)
     ck_assert_int_eq(err, RP_ERR_ARG);
     ck_assert(rp_stream_new(map, 0, RP_KERNEL_LINEAR, RP_SAMPLE_FLOAT, &err) == NULL);
     ck_assert_int_eq(err, RP_ERR_ARG);
-    ck_assert(rp_stream_new(map, 2, RP_KERNEL_SINC, RP_SAMPLE_FLOAT, &err) == NULL);
-    ck_assert_int_eq(err, RP_ERR_UNSUPPORTED);
     ck_assert(rp_stream_new(map, 2, (rp_kernel)77, RP_SAMPLE_FLOAT, &err) == NULL);
     ck_assert_int_eq(err, RP_ERR_ARG);
     ck_assert_int_eq(rp_stream_process(NULL, in, 1, &used, out, 1, &made, 0), RP_ERR_ARG);
@@ -600,6 +636,7 @@ int main(void)
     tcase_add_test(tc, simd_copy_agrees);
     tcase_add_test(tc, infinity_stays_in_its_taps);
     tcase_add_test(tc, block_invariance_wild_and_unknown_length);
+    tcase_add_test(tc, block_invariance_sinc);
     tcase_add_test(tc, formula_against_naive);
     tcase_add_test(tc, ramp_signal_gives_positions);
     tcase_add_test(tc, constant_stays_constant);

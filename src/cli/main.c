@@ -34,7 +34,9 @@ static const char *help_text =
     "                              one constant velocity such as 0.5\n"
     "  -m, --mode source|paper     curve over the source timeline (default), or the\n"
     "                              paper's per-region rule\n"
-    "  -q, --quality linear|cubic  kernel: tent (the paper's) or Keys cubic (default)\n"
+    "  -q, --quality KERNEL        linear (the paper's tent), cubic (Keys), sinc\n"
+    "                              (audio) or sinc-best (mastering); default: sinc\n"
+    "                              at 8 kHz and above, cubic below (motion capture)\n"
     "      --curve linear          velocity linear between breakpoints (default)\n"
     "      --length FRAMES         scale the map to this many output frames\n"
     "      --duration SECONDS      scale the map to this duration\n"
@@ -75,8 +77,8 @@ static const char *help_text =
     "  reparam -v examples/fig3.vel walk.csv walk-retimed.csv\n"
     "  sox in.wav -t wav - | reparam -v 0.5 - - | sox -t wav - slow.flac\n"
     "\n"
-    "Not available yet: --mode output, --curve smooth, -q sinc|sinc-best,\n"
-    "--unwrap, --rotations, BVH files.\n";
+    "Not available yet: --mode output, --curve smooth, --unwrap, --rotations,\n"
+    "BVH files.\n";
 
 typedef struct options {
     const char *velocity, *input, *output, *type, *map_file;
@@ -127,7 +129,7 @@ static int parse(int argc, char **argv, options *o)
     const char *pos[3] = { NULL, NULL, NULL };
     memset(o, 0, sizeof *o);
     o->mode = RP_MODE_SOURCE;
-    o->kernel = RP_KERNEL_CUBIC;
+    o->kernel = RP_KERNEL_DEFAULT;   /* by the input's rate (rp_kernel_default) */
     o->length = -1;
     o->duration = -1;
     o->block = 4096;
@@ -217,12 +219,9 @@ static int parse(int argc, char **argv, options *o)
             else
                 return usage_error("--mode '%s': use source or paper", val);
         } else if (!strcmp(name, "--quality")) {
-            int rc = rp_kernel_from_name(val, &o->kernel);
             o->plug.kernel_set = 1;
-            if (rc == RP_ERR_UNSUPPORTED)
-                return usage_error("--quality %s is not available yet", val);
-            if (rc != RP_OK)
-                return usage_error("--quality '%s': use linear or cubic", val);
+            if (rp_kernel_from_name(val, &o->kernel) != RP_OK)
+                return usage_error("--quality '%s': use linear, cubic, sinc or sinc-best", val);
         } else if (!strcmp(name, "--curve")) {
             if (!strcmp(val, "smooth"))
                 return usage_error("--curve smooth is not available yet");

@@ -80,8 +80,6 @@ expect 2 "--block-size 'x7' is not a whole number" -- --block-size x7 -v 1 in16.
 expect 2 "--block-size needs a value" -- -v 1 in16.wav o.wav --block-size
 expect 2 "--mode 'fast'" -- -m fast -v 1 in16.wav o.wav
 expect 2 "--mode output is not available yet" -- -m output -v 1 in16.wav o.wav
-expect 2 "--quality sinc is not available yet" -- -q sinc -v 1 in16.wav o.wav
-expect 2 "--quality 'best'" -- -q best -v 1 in16.wav o.wav
 expect 2 "--curve smooth is not available yet" -- --curve smooth -v 1 in16.wav o.wav
 expect 2 "--param is for --plugin" -- -P speed=2 -v 1 in16.wav o.wav
 expect 2 "--param 'speed': use ID=VALUE" -- --plugin x.so -P speed in16.wav o.wav
@@ -122,9 +120,9 @@ expect 1 "needs the input length, and a pipe has none" -- --keep-ends -v 1 - o.w
 expect 1 "a pipe has no length" -- -v fig3.vel - o.wav < in16.wav
 
 # ---- identity and formats ----------------------------------------------------
-expect 0 "" -- -v 1 in16.wav id16.wav
+expect 0 "" -- -q cubic -v 1 in16.wav id16.wav
 same in16.wav id16.wav "16-bit WAV at v = 1"
-expect 0 "" -- -v 1 in3.wav id3.wav
+expect 0 "" -- -q cubic -v 1 in3.wav id3.wav
 sox in3.wav -t f32 a.f32; sox id3.wav -t f32 b.f32
 same a.f32 b.f32 "float WAV at v = 1"
 soxi -e id3.wav | grep -q "Floating" && ok || bad "float input did not stay float"
@@ -135,27 +133,40 @@ expect 0 "" -- -v 0.5 in16.wav slow.flac
 expect 0 "" -- -v 2 in3.wav -t au fast
 [ "$(soxi -s fast)" = 7200 ] && ok || bad "v = 2 au has $(soxi -s fast) frames, expected 7200"
 sox in3.wav -t f32 - > in3.f32
-expect 0 "" -- --raw f32 --rate 48000 --channels 3 -v 1 in3.f32 out3.f32
+expect 0 "" -- -q cubic --raw f32 --rate 48000 --channels 3 -v 1 in3.f32 out3.f32
 same in3.f32 out3.f32 "raw f32 at v = 1"
 rp --raw f32 --rate 48000 --channels 3 -v 0.5 in3.f32 -t f32 - > raw-pipe.f32
 expect 0 "" -- --raw f32 --rate 48000 --channels 3 -v 0.5 in3.f32 raw-file.f32
 same raw-pipe.f32 raw-file.f32 "raw to stdout and to a file"
-expect 0 "" -- --raw f32 --rate 48000 --channels 3 -v 1 in3.f32 back.wav
+expect 0 "" -- -q linear --raw f32 --rate 48000 --channels 3 -v 1 in3.f32 back.wav
 sox back.wav -t f32 back.f32; same in3.f32 back.f32 "raw f32 to WAV"
 
 sox -n -r 8000 -c 64 -e float -b 32 in64.wav synth 0.1 sine 300 gain -3
-expect 0 "" -- -v 1 in64.wav id64.wav
+expect 0 "" -- -q cubic -v 1 in64.wav id64.wav
 sox in64.wav -t f32 a64.f32; sox id64.wav -t f32 b64.f32
 same a64.f32 b64.f32 "64 channels at v = 1"
 [ "$(soxi -c id64.wav)" = 64 ] && ok || bad "64 channels not kept"
 
 for t in s16 f64; do
     sox in16.wav -t $t - > in.$t
-    expect 0 "" -- --raw $t --rate 48000 --channels 2 -v 1 in.$t out.$t
+    expect 0 "" -- -q cubic --raw $t --rate 48000 --channels 2 -v 1 in.$t out.$t
     same in.$t out.$t "raw $t at v = 1"
     expect 0 "" -- --raw $t --rate 48000 --channels 2 -v 0.5 in.$t -t wav raw-$t.wav
     [ "$(soxi -s raw-$t.wav)" = 28800 ] && ok || bad "raw $t at v = 0.5: $(soxi -s raw-$t.wav) frames"
 done
+
+# ---- the default kernel: sinc for audio (8 kHz and above), cubic below ---------
+expect 0 "" -- -v 0.7 in3.wav def.wav
+expect 0 "" -- -q sinc -v 0.7 in3.wav sinc.wav
+same def.wav sinc.wav "the default kernel at 48 kHz is sinc"
+expect 0 "" -- -q cubic -v 0.7 in3.wav cub.wav
+cmp -s def.wav cub.wav && bad "the default at 48 kHz gave cubic's bytes" || ok
+expect 0 "" -- -q sinc-best -v 0.7 in3.wav best.wav
+[ "$(soxi -s best.wav)" = "$(soxi -s sinc.wav)" ] && ok || bad "sinc-best: $(soxi -s best.wav) frames"
+expect 0 "" -- -v 0.7 --time-column time walk.csv def.csv
+expect 0 "" -- -q cubic -v 0.7 --time-column time walk.csv cub.csv
+same def.csv cub.csv "the default kernel at 120 Hz is cubic"
+expect 2 "--quality 'best': use linear, cubic, sinc or sinc-best" -- -q best -v 1 in16.wav o.wav
 
 # ---- the same bytes for every block size -------------------------------------
 expect 0 "" -- -v ramp.vel in3.wav ref.wav
@@ -181,7 +192,7 @@ sox ref.wav -t f32 f.f32; sox pipe3.wav -t f32 p.f32
 same f.f32 p.f32 "sox | reparam | sox, float"
 for bits in 8 24 32; do
     sox -n -r 8000 -c 2 -b $bits in$bits.wav synth 0.2 sine 300 gain -6
-    expect 0 "" -- -v 1 in$bits.wav id$bits.wav
+    expect 0 "" -- -q linear -v 1 in$bits.wav id$bits.wav
     sox in$bits.wav -t s32 a.s32; sox id$bits.wav -t s32 b.s32
     same a.s32 b.s32 "$bits-bit at v = 1"
     [ "$(soxi -b id$bits.wav)" = $bits ] && ok || bad "$bits-bit did not stay $bits-bit"
@@ -380,6 +391,9 @@ for bs in 1 7 4096; do
     expect 0 "" -- --plugin "$PLUG" --block-size $bs -v ramp.vel in3.wav plug$bs.wav
     same ref.wav plug$bs.wav "--plugin, --block-size $bs"
 done
+expect 0 "" -- --plugin "$PLUG" -q sinc-best -v ramp.vel in3.wav plug-best.wav
+expect 0 "" -- -q sinc-best -v ramp.vel in3.wav builtin-best.wav
+same builtin-best.wav plug-best.wav "--plugin -q sinc-best"
 expect 0 "" -- --plugin "$PLUG:speed" -v 0.5 in3.wav plug-speed.wav
 expect 0 "" -- -v 0.5 in3.wav builtin-speed.wav
 same builtin-speed.wav plug-speed.wav "--plugin FILE:speed"
@@ -408,7 +422,7 @@ $RUN "$ROOT/$B/examples/host" "$PLUG:speed" in3.wav host.wav speed=0.5 > host.tx
 sox host.wav -t f32 h.f32; sox builtin-speed.wav -t f32 b.f32
 same b.f32 h.f32 "examples/host and the built-in path"
 grep -q "host.wav: 14400 frames in, 28800 out" host.txt && ok || bad "host: $(cat host.txt)"
-$RUN "$ROOT/$B/examples/host" "$PLUG" in3.wav host2.wav velocity=ramp.vel quality=cubic \
+$RUN "$ROOT/$B/examples/host" "$PLUG" in3.wav host2.wav velocity=ramp.vel quality=sinc \
     > /dev/null && ok || bad "examples/host with a velocity file"
 sox host2.wav -t f32 h2.f32; same f.f32 h2.f32 "examples/host with ramp.vel"
 
@@ -467,7 +481,7 @@ EOF
         flags=$(PKG_CONFIG_PATH="$D/usr/local/lib/pkgconfig" PKG_CONFIG_SYSROOT_DIR="$D" \
                 pkg-config --cflags --libs reparam)
         if cc -std=c99 -Wall -Werror use.c -o use $flags -Wl,-rpath,"$D/usr/local/lib" &&
-           ./use > use.out && grep -q '^0\.1\.0 100$' use.out; then ok
+           ./use > use.out && grep -q '^0\.2\.0 100$' use.out; then ok
         else bad "a program built with pkg-config --cflags --libs reparam ($flags)"; fi
     else
         bad "make install DESTDIR: $(tail -3 install.log)"

@@ -1,0 +1,132 @@
+/*
+ * kernel_sinc.c - the Kaiser-windowed sinc kernels `sinc` and `sinc-best`
+ * (doc/DESIGN.md, "The sinc kernels").
+ *
+ *   K(x) = 2 fc sinc(2 fc x) I0(beta sqrt(1 - (x/S)^2)) / I0(beta),  |x| < S
+ *
+ * in units of the kernel's x = (i - p) / w: the stopband starts at 0.5
+ * cycles per unit, the output's Nyquist (the input's at w = 1), so nothing
+ * folds back. The cutoff fc sits in the middle of the transition band
+ * between the passband edge (0.45 / 0.475: 0.9 / 0.95 of Nyquist) and 0.5;
+ * S and beta were chosen with a double-precision model of the stream's sum
+ * (the figures are in doc/DESIGN.md) and are checked by the quality tests.
+ *
+ * K is not evaluated per tap: each stream builds a table of cubics, one per
+ * sub-interval of width 1/sub, through K at t = 0, 1/3, 2/3 and 1 of it
+ * (exact at the ends, so the pieces join). Their error (about 0.04 /
+ * sub^4 of K's peak) stays below -160 dB: 32 sub-intervals for sinc, 64 for
+ * sinc-best (the kernel tests measure it). The weight is then
+ * one Horner step from four table entries:
+ *   pos = (x + S) * sub,  j = floor(pos),  t = pos - j,
+ *   K = c0 + t (c1 + t (c2 + t c3))  of sub-interval j mod sub of unit j / sub.
+ * That is the weight function every path uses; the fast loops compute the
+ * same expression (fast_sinc_core.h).
+ */
+#include <math.h>
+#include <stdlib.h>
+
+#include "kernel.h"
+
+#define PI 3.14159265358979323846
+
+typedef struct sinc_design {
+    int half;           /* S: half-width in units                         */
+    double beta;        /* Kaiser's shape                                 */
+    double cutoff;      /* fc, cycles per unit                            */
+    int sub_shift;      /* log2 of the sub-intervals per unit              */
+} sinc_design;
+
+static const sinc_design design_sinc = { 80, 12.5, 0.475, 5 };
+static const sinc_design design_best = { 192, 14.8, 0.4875, 6 };
+
+/* I0, the modified Bessel function of order 0, by its power series: every
+ * term positive, so no cancellation; 60 terms reach 1e-17 for z <= 30. */
+static double bessel_i0(double z)
+{
+    double q = 0.25 * z * z, term = 1.0, sum = 1.0;
+    int k;
+    for (k = 1; k < 200 && term > 1e-17 * sum; k++) {
+        term *= q / ((double)k * (double)k);
+        sum += term;
+    }
+    return sum;
+}
+
+static double kaiser_sinc(const sinc_design *d, double x, double i0_beta)
+{
+    double r = x / d->half, y = 2.0 * d->cutoff * x, s;
+    double win = 1.0 - r * r;
+    if (win <= 0.0)
+        win = 0.0;
+    win = bessel_i0(d->beta * sqrt(win)) / i0_beta;
+    s = y == 0.0 ? 1.0 : sin(PI * y) / (PI * y);
+    return 2.0 * d->cutoff * s * win;
+}
+
+static int sinc_build(kernel *k, const sinc_design *d)
+{
+    size_t units = 2 * (size_t)d->half, sub = (size_t)1 << d->sub_shift, u, s;
+    double i0_beta = bessel_i0(d->beta), h = 1.0 / (double)sub;
+    if (k->d->support != (double)d->half)
+        return RP_ERR_INTERNAL; /* the descriptor and the design disagree */
+    k->table = malloc(units * sub * 4 * sizeof(double));
+    if (!k->table)
+        return RP_ERR_NOMEM;
+    k->units = units;
+    k->sub = (int)sub;
+    k->sub_shift = d->sub_shift;
+    k->half = d->half;
+    k->scale = (double)sub;
+    k->limit = (double)(units * sub);
+    for (u = 0; u < units; u++)
+        for (s = 0; s < sub; s++) {
+            /* K at t = 0, 1/3, 2/3, 1 of [x0, x0 + h); K is even, and the
+             * ends are computed as the same x as the neighbours' */
+            double x0 = -(double)d->half + (double)u + (double)s * h;
+            double y0 = kaiser_sinc(d, x0, i0_beta);
+            double y1 = kaiser_sinc(d, x0 + h / 3.0, i0_beta);
+            double y2 = kaiser_sinc(d, x0 + 2.0 * h / 3.0, i0_beta);
+            double y3 = kaiser_sinc(d, -(double)d->half + (double)u + (double)(s + 1) * h,
+                                    i0_beta);
+            /* Newton's forward differences in v = 3t, then powers of t */
+            long double d1 = (long double)y1 - y0, d2 = (long double)y2 - 2.0L * y1 + y0;
+            long double d3 = (long double)y3 - 3.0L * y2 + 3.0L * y1 - y0;
+            double *c = k->table + (s * 4) * units + u;
+            c[0] = y0;
+            c[units] = (double)(3.0L * (d1 - d2 / 2.0L + d3 / 3.0L));
+            c[2 * units] = (double)(9.0L * (d2 / 2.0L - d3 / 2.0L));
+            c[3 * units] = (double)(27.0L * (d3 / 6.0L));
+        }
+    return RP_OK;
+}
+
+static int init_sinc(kernel *k)
+{
+    return sinc_build(k, &design_sinc);
+}
+
+static int init_best(kernel *k)
+{
+    return sinc_build(k, &design_best);
+}
+
+/* The weight function of both: see the top of this file. */
+static double sinc_weight(const kernel *k, double x)
+{
+    double pos = (x + k->half) * k->scale, t;
+    long long j;
+    const double *c;
+    if (!(pos >= 0.0) || pos >= k->limit)
+        return 0.0;
+    j = (long long)pos;
+    t = pos - (double)j;
+    c = k->table + ((size_t)(j & (k->sub - 1)) * 4) * k->units + (size_t)(j >> k->sub_shift);
+    return c[0] + t * (c[k->units] + t * (c[2 * k->units] + t * c[3 * k->units]));
+}
+
+const kernel_desc rpi_kernel_sinc = {
+    RP_KERNEL_SINC, "sinc", 80.0, 4, init_sinc, sinc_weight, rpi_sinc_run, 0
+};
+const kernel_desc rpi_kernel_sinc_best = {
+    RP_KERNEL_SINC_BEST, "sinc-best", 192.0, 4, init_best, sinc_weight, rpi_sinc_run, 0
+};
