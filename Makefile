@@ -5,7 +5,7 @@
 #   make check           install missing dependencies (as root), run the tests
 #   make check-asan      the tests under AddressSanitizer + UBSan
 #   make check-valgrind  the tests under valgrind (errors and leaks fail)
-#   make bench           throughput and memory against libsamplerate
+#   make bench           throughput, memory, quality against libsamplerate, soxr
 #   make fuzz            libFuzzer targets, FUZZ_SECONDS each (needs clang)
 #   make install         PREFIX (/usr/local) and DESTDIR honoured
 #   make clean
@@ -203,7 +203,7 @@ check-valgrind: deps
 	@CK_FORK=no $(MAKE) --no-print-directory B=build-valgrind CFLAGS="-O1 -g" \
 	    RUN="$(VALGRIND)" check-run
 
-# ---- fuzzing (SPEC 9): libFuzzer targets for the parsers and the stream ---
+# ---- fuzzing (README, "Tests"): libFuzzer targets for the parsers and the stream ---
 
 FUZZ_SECONDS ?= 30
 FUZZ_CC   ?= clang
@@ -253,10 +253,16 @@ $(B)/bench: bench/bench.c $(STATIC)
 	$(CC) $(BASEFLAGS) -O3 -g $(shell pkg-config --cflags samplerate 2>/dev/null) $< -o $@ \
 	    $(STATIC) $(shell pkg-config --libs samplerate 2>/dev/null) $(LDLIBS)
 
+$(B)/bench-sinc: bench/sinc.c $(STATIC)
+	@mkdir -p $(B)
+	$(CC) $(BASEFLAGS) -O3 -g $(shell pkg-config --cflags samplerate soxr 2>/dev/null) $< -o $@ \
+	    $(STATIC) $(shell pkg-config --libs samplerate soxr 2>/dev/null) $(LDLIBS)
+
 bench:
-	@tools/deps.sh libsamplerate0-dev
-	@$(MAKE) --no-print-directory $(B)/bench
+	@tools/deps.sh libsamplerate0-dev libsoxr-dev
+	@$(MAKE) --no-print-directory $(B)/bench $(B)/bench-sinc
 	$(B)/bench bench/ramp.vel
+	$(B)/bench-sinc bench/ramp.vel $(B)/bench-sinc.csv
 
 # ---- install ------------------------------------------------------------
 

@@ -1,6 +1,6 @@
 /*
  * bench.c - throughput and memory of the stream's kernels against
- * libsamplerate, on the same generated inputs, in one run (SPEC 11).
+ * libsamplerate, on the same generated inputs, in one run (README, "Performance").
  *
  *   bench [ramp.vel [audio|mocap [ramp|v=2|v=0.5]]]
  *

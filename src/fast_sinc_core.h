@@ -6,7 +6,7 @@
  *
  * It computes the generic path's bytes: the weights by kernel_sinc.c's
  * expression, the sum in the lanes of stream.c's gather_lanes (tap i into
- * lane i mod 4, each lane ascending, combined (l0 + l1) + (l2 + l3)). The
+ * lane i mod 16, each lane ascending, combined pairwise). The
  * copies differ only in the instructions the compiler picks for the same
  * IEEE operations (no FMA: -ffp-contract=off), so they give the same
  * bytes; the tests compare them with the generic path.
@@ -15,8 +15,11 @@
  * - w = 1 and p far enough from 0 (see phase_exact): every tap shares the
  *   sub-interval and t, so the weights are a Horner step over contiguous
  *   table rows, which vectorizes;
- * - the sums run four lanes at once (across taps for one and two
- *   channels, across channels for more).
+ * - the sums run 16 lanes at once (across taps for one and two channels,
+ *   across channels for more);
+ * - where an output has the fraction p - floor(p) and the width of the
+ *   one before (constant speeds), its weights are the same (see
+ *   phase_exact) and are not computed again.
  * It stops at the first output it cannot take: one whose taps reach past
  * the window or the signal's ends, a scatter-class output (w > GATHER_W),
  * or one with a zero weight inside its taps.
@@ -26,7 +29,7 @@
 #include "kernel.h"
 #include "stream_impl.h"
 
-#define LANES 4
+#define LANES 16   /* the sinc descriptors' lanes (kernel_sinc.c) */
 
 /* At w = 1 the weight of tap i is computed from pos = ((i - p) + S) * sub.
  * For 2S + 2 <= p < 2^52 each step is exact (i - p and (i - p) + S are
@@ -67,18 +70,24 @@ static inline int weights(const kernel *k, double p, double inv_w, long long i0,
         *n = (long long)U;
         return !zero;
     }
-    for (j = 0; j <= hi - lo; j++) {
-        double pos = (((double)(lo + j) - p) * inv_w + k->half) * k->scale, t;
-        long long m;
-        const double *c;
-        if (!(pos >= 0.0) || pos >= k->limit) {
-            wt[j] = 0.0;
-            continue;
+    {
+        /* branch-free, 32-bit indices (the table has < 2^31 entries), so
+         * that the loop vectorizes with gathers; the same expression as
+         * kernel_sinc.c's weight function, and 0 outside the table */
+        const double *c0 = k->table, *c1 = c0 + U, *c2 = c1 + U, *c3 = c2 + U;
+        const double half = k->half, scale = k->scale, limit = k->limit;
+        const int mask = k->sub - 1, shift = k->sub_shift, u4 = (int)(4 * U);
+        const double base = (double)lo;
+        long long len = hi - lo + 1;
+        for (j = 0; j < len; j++) {
+            double pos = (((base + (double)j) - p) * inv_w + half) * scale;
+            int ok = pos >= 0.0 && pos < limit;
+            double pc = ok ? pos : 0.0, t, w;
+            int m = (int)pc, at = (m & mask) * u4 + (m >> shift);
+            t = pc - (double)m;
+            w = c0[at] + t * (c1[at] + t * (c2[at] + t * c3[at]));
+            wt[j] = ok ? w : 0.0;
         }
-        m = (long long)pos;
-        t = pos - (double)m;
-        c = k->table + ((size_t)(m & (k->sub - 1)) * 4) * U + (size_t)(m >> k->sub_shift);
-        wt[j] = c[0] + t * (c[U] + t * (c[2 * U] + t * c[3 * U]));
     }
     for (a = 0; a <= hi - lo && wt[a] == 0.0; a++)
         ;
@@ -96,64 +105,59 @@ static inline int weights(const kernel *k, double p, double inv_w, long long i0,
     return !zero;
 }
 
-/* One channel: four lanes across taps. */
-static inline void sum1(const double *restrict x, const double *restrict wt, long long first,
-                        long long n, double *acc, double *ws)
+/* Combine a lane array pairwise: (l0 + l1) + (l2 + l3) ..., as
+ * stream.c's gather_lanes; `stride` apart, lanes of one channel. */
+static inline double combine(double *a, size_t stride)
 {
-    double a[LANES] = { -0.0, -0.0, -0.0, -0.0 }, s[LANES] = { -0.0, -0.0, -0.0, -0.0 };
-    long long j = 0;
-    for (; j < n && ((first + j) & (LANES - 1)); j++) {
-        int l = (int)((first + j) & (LANES - 1));
-        a[l] += wt[j] * x[j];
-        s[l] += wt[j];
-    }
-    for (; j + LANES <= n; j += LANES) {
-        int l;
-        for (l = 0; l < LANES; l++) {
-            a[l] += wt[j + l] * x[j + l];
-            s[l] += wt[j + l];
-        }
-    }
-    for (; j < n; j++) {
-        int l = (int)((first + j) & (LANES - 1));
-        a[l] += wt[j] * x[j];
-        s[l] += wt[j];
-    }
-    *acc = (a[0] + a[1]) + (a[2] + a[3]);
-    *ws = (s[0] + s[1]) + (s[2] + s[3]);
+    size_t step, l;
+    for (step = 1; step < LANES; step *= 2)
+        for (l = 0; l + step < LANES; l += 2 * step)
+            a[l * stride] += a[(l + step) * stride];
+    return a[0];
 }
 
-/* Two channels, interleaved: four lanes of two channels across taps. */
-static inline void sum2(const double *restrict x, const double *restrict wt, long long first,
-                        long long n, double *acc, double *ws)
+/* One or two channels: the frames' samples are a flat row x[0 .. n*ch),
+ * and sample m of it belongs to tap m / ch, lane (first + m / ch) mod
+ * LANES. With the weights repeated per channel (wd), LANES * ch
+ * accumulators over the row are the lanes of every channel, in order. */
+static RPI_INLINE void sum_row(const double *restrict x, const double *restrict wt,
+                           double *restrict wd, long long first, long long n, size_t ch,
+                           double *acc, double *ws)
 {
-    double a[LANES][2], s[LANES] = { -0.0, -0.0, -0.0, -0.0 };
-    long long j = 0;
-    int l;
-    for (l = 0; l < LANES; l++)
-        a[l][0] = a[l][1] = -0.0;
-    for (; j < n && ((first + j) & (LANES - 1)); j++) {
-        l = (int)((first + j) & (LANES - 1));
-        a[l][0] += wt[j] * x[2 * j];
-        a[l][1] += wt[j] * x[2 * j + 1];
+    double a[LANES * 2], s[LANES];
+    long long j, j0;
+    size_t q, c, m, len = (size_t)n * ch, m0;
+    for (q = 0; q < LANES * ch; q++)
+        a[q] = -0.0;
+    for (q = 0; q < LANES; q++)
+        s[q] = -0.0;
+    /* taps before the first whole group of LANES go one by one */
+    j0 = (LANES - (first & (LANES - 1))) & (LANES - 1);
+    if (j0 > n)
+        j0 = n;
+    for (j = 0; j < j0; j++) {
+        size_t l = (size_t)((first + j) & (LANES - 1));
+        for (c = 0; c < ch; c++)
+            a[l * ch + c] += wt[j] * x[(size_t)j * ch + c];
         s[l] += wt[j];
     }
-    for (; j + LANES <= n; j += LANES) {
-        for (l = 0; l < LANES; l++) {
-            a[l][0] += wt[j + l] * x[2 * (j + l)];
-            a[l][1] += wt[j + l] * x[2 * (j + l) + 1];
-            s[l] += wt[j + l];
-        }
-    }
-    for (; j < n; j++) {
-        l = (int)((first + j) & (LANES - 1));
-        a[l][0] += wt[j] * x[2 * j];
-        a[l][1] += wt[j] * x[2 * j + 1];
-        s[l] += wt[j];
-    }
-    acc[0] = (a[0][0] + a[1][0]) + (a[2][0] + a[3][0]);
-    acc[1] = (a[0][1] + a[1][1]) + (a[2][1] + a[3][1]);
-    *ws = (s[0] + s[1]) + (s[2] + s[3]);
+    for (j = j0; j + LANES <= n; j += LANES)
+        for (q = 0; q < LANES; q++)
+            s[q] += wt[j + q];
+    for (j = j0; j < n; j++)
+        for (c = 0; c < ch; c++)
+            wd[(size_t)j * ch + c] = wt[j];
+    m0 = (size_t)j0 * ch;
+    for (m = m0; m + LANES * ch <= len; m += LANES * ch)
+        for (q = 0; q < LANES * ch; q++)
+            a[q] += wd[m + q] * x[m + q];
+    for (q = 0; m < len; m++, q++)
+        a[q] += wd[m] * x[m];   /* the tail: less than one group */
+    for (j = j0 + ((n - j0) / LANES) * LANES; j < n; j++)
+        s[(size_t)((first + j) & (LANES - 1))] += wt[j];
+    for (c = 0; c < ch; c++)
+        acc[c] = combine(a + c, ch);
+    *ws = combine(s, 1);
 }
 
 /* Three channels and more: the lanes' accumulators side by side, each tap
@@ -162,22 +166,24 @@ static inline void sum_many(const double *restrict x, const double *restrict wt,
                             long long first, long long n, size_t ch, double *restrict la,
                             double *acc, double *ws)
 {
-    double s[LANES] = { -0.0, -0.0, -0.0, -0.0 };
+    double s[LANES];
     long long j;
     size_t c;
+    for (c = 0; c < LANES; c++)
+        s[c] = -0.0;
     for (c = 0; c < LANES * ch; c++)
         la[c] = -0.0;
     for (j = 0; j < n; j++) {
-        int l = (int)((first + j) & (LANES - 1));
-        double w = wt[j], *restrict a = la + (size_t)l * ch;
+        size_t l = (size_t)((first + j) & (LANES - 1));
+        double w = wt[j], *restrict a = la + l * ch;
         const double *restrict xf = x + (size_t)j * ch;
         s[l] += w;
         for (c = 0; c < ch; c++)
             a[c] += w * xf[c];
     }
     for (c = 0; c < ch; c++)
-        acc[c] = (la[c] + la[ch + c]) + (la[2 * ch + c] + la[3 * ch + c]);
-    *ws = (s[0] + s[1]) + (s[2] + s[3]);
+        acc[c] = combine(la + c, ch);
+    *ws = combine(s, 1);
 }
 
 void FAST_SINC_NAME(rp_stream *st, void *out, size_t cap, size_t *made)
@@ -187,8 +193,12 @@ void FAST_SINC_NAME(rp_stream *st, void *out, size_t cap, size_t *made)
     long long k = st->k_act;
     size_t m = *made, c;
     double *acc = st->scratch;
+    /* the last weights computed, while valid for reuse */
+    int have = 0;
+    double last_f = 0, last_inv_w = 0, reuse_from = 0;
+    long long first_off = 0, last_n = 0;
     while (m < cap && k < st->m_bound) {
-        double p, h, w, inv_w, ws, inv;
+        double p, h, w, inv_w, ws, inv, f;
         long long i0, r, lo, hi, first, n;
         const double *x;
         if (k < st->pc_k0 || k >= st->pc_k0 + (long long)st->pc_n) {
@@ -209,13 +219,31 @@ void FAST_SINC_NAME(rp_stream *st, void *out, size_t cap, size_t *made)
         hi = i0 + r + 1;
         if (lo < 0 || lo < st->buf_first || hi >= st->n_recv || (st->N >= 0 && hi > st->N - 1))
             break;
-        if (!weights(kn, p, inv_w, i0, lo, hi, st->wbuf, &first, &n))
-            break;
+        f = p - (double)i0;
+        if (have && f == last_f && inv_w == last_inv_w && (double)i0 >= reuse_from) {
+            first = i0 + first_off;
+            n = last_n;
+        } else {
+            if (!weights(kn, p, inv_w, i0, lo, hi, st->wbuf, &first, &n)) {
+                have = 0;
+                break;
+            }
+            /* the taps' distances i - p, hence their weights, depend on f
+             * and the width alone where they are exact: p >= r + 2 */
+            have = (double)i0 >= (double)r + 2.0 && i0 < 4503599627370496LL;
+            last_f = f;
+            last_inv_w = inv_w;
+            first_off = first - i0;
+            last_n = n;
+            reuse_from = (double)r + 2.0;
+        }
         x = st->buf + (size_t)(first - st->buf_first) * ch;
+        /* the channel count as a constant, so that the row's loops are
+         * whole vectors */
         if (ch == 1)
-            sum1(x, st->wbuf, first, n, acc, &ws);
+            sum_row(x, st->wbuf, st->wbuf + st->wbuf_taps, first, n, 1, acc, &ws);
         else if (ch == 2)
-            sum2(x, st->wbuf, first, n, acc, &ws);
+            sum_row(x, st->wbuf, st->wbuf + st->wbuf_taps, first, n, 2, acc, &ws);
         else
             sum_many(x, st->wbuf, first, n, ch, st->lane_acc, acc, &ws);
         inv = 1.0 / ws;

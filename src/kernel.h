@@ -19,14 +19,16 @@
 
 typedef struct kernel kernel;
 
+#define KERNEL_MAX_LANES 16
+
 typedef struct kernel_desc {
     rp_kernel id;
     const char *name;
     double support;     /* half-width of K's support in units of w, > 0     */
     /* The gathered sum of one output runs in `lanes` partial sums, tap i
      * into lane i mod lanes, combined pairwise at the end: 1 for the short
-     * kernels (one sum, taps ascending), 4 for the sinc kernels (their long
-     * sums vectorize). A power of 2. */
+     * kernels (one sum, taps ascending), 16 for the sinc kernels (their
+     * long sums vectorize). A power of 2, at most KERNEL_MAX_LANES. */
     int lanes;
     /* Build the tables of one instance; RP_OK or RP_ERR_NOMEM. NULL when
      * the kernel has none. */

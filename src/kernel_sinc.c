@@ -39,39 +39,56 @@ typedef struct sinc_design {
 static const sinc_design design_sinc = { 80, 12.5, 0.475, 5 };
 static const sinc_design design_best = { 192, 14.8, 0.4875, 6 };
 
+#define I0_TERMS 64
+
 /* I0, the modified Bessel function of order 0, by its power series: every
- * term positive, so no cancellation; 60 terms reach 1e-17 for z <= 30. */
-static double bessel_i0(double z)
+ * term positive, so no cancellation; 64 terms reach 1e-17 for z <= 30.
+ * inv_k2[k] = 1 / k^2, so that the loop has no division. */
+static double bessel_i0(double z, const double *inv_k2)
 {
     double q = 0.25 * z * z, term = 1.0, sum = 1.0;
     int k;
-    for (k = 1; k < 200 && term > 1e-17 * sum; k++) {
-        term *= q / ((double)k * (double)k);
+    for (k = 1; k < I0_TERMS && term > 1e-17 * sum; k++) {
+        term *= q * inv_k2[k];
         sum += term;
     }
     return sum;
 }
 
-static double kaiser_sinc(const sinc_design *d, double x, double i0_beta)
+static double kaiser_sinc(const sinc_design *d, double x, double i0_beta, const double *inv_k2)
 {
     double r = x / d->half, y = 2.0 * d->cutoff * x, s;
     double win = 1.0 - r * r;
     if (win <= 0.0)
         win = 0.0;
-    win = bessel_i0(d->beta * sqrt(win)) / i0_beta;
+    win = bessel_i0(d->beta * sqrt(win), inv_k2) / i0_beta;
     s = y == 0.0 ? 1.0 : sin(PI * y) / (PI * y);
     return 2.0 * d->cutoff * s * win;
 }
 
 static int sinc_build(kernel *k, const sinc_design *d)
 {
-    size_t units = 2 * (size_t)d->half, sub = (size_t)1 << d->sub_shift, u, s;
-    double i0_beta = bessel_i0(d->beta), h = 1.0 / (double)sub;
+    size_t units = 2 * (size_t)d->half, sub = (size_t)1 << d->sub_shift, u, s, g;
+    /* K on the grid of thirds of the sub-intervals, x_g = -S + g / (3 sub):
+     * the cubics' nodes, shared by neighbouring pieces; K is even, so half
+     * of it is computed and mirrored (which makes the table even too) */
+    size_t G = units * sub * 3;
+    double inv_k2[I0_TERMS], i0_beta, *y;
     if (k->d->support != (double)d->half)
         return RP_ERR_INTERNAL; /* the descriptor and the design disagree */
+    for (g = 1; g < I0_TERMS; g++)
+        inv_k2[g] = 1.0 / ((double)g * (double)g);
+    inv_k2[0] = 0.0;
+    i0_beta = bessel_i0(d->beta, inv_k2);
+    y = malloc((G + 1) * sizeof *y);
     k->table = malloc(units * sub * 4 * sizeof(double));
-    if (!k->table)
+    if (!y || !k->table) {
+        free(y);
         return RP_ERR_NOMEM;
+    }
+    for (g = 0; g <= G / 2; g++)
+        y[g] = y[G - g] = kaiser_sinc(d, -(double)d->half + (double)g / (double)(3 * sub),
+                                      i0_beta, inv_k2);
     k->units = units;
     k->sub = (int)sub;
     k->sub_shift = d->sub_shift;
@@ -80,23 +97,18 @@ static int sinc_build(kernel *k, const sinc_design *d)
     k->limit = (double)(units * sub);
     for (u = 0; u < units; u++)
         for (s = 0; s < sub; s++) {
-            /* K at t = 0, 1/3, 2/3, 1 of [x0, x0 + h); K is even, and the
-             * ends are computed as the same x as the neighbours' */
-            double x0 = -(double)d->half + (double)u + (double)s * h;
-            double y0 = kaiser_sinc(d, x0, i0_beta);
-            double y1 = kaiser_sinc(d, x0 + h / 3.0, i0_beta);
-            double y2 = kaiser_sinc(d, x0 + 2.0 * h / 3.0, i0_beta);
-            double y3 = kaiser_sinc(d, -(double)d->half + (double)u + (double)(s + 1) * h,
-                                    i0_beta);
+            const double *v = y + 3 * (u * sub + s);
             /* Newton's forward differences in v = 3t, then powers of t */
-            long double d1 = (long double)y1 - y0, d2 = (long double)y2 - 2.0L * y1 + y0;
-            long double d3 = (long double)y3 - 3.0L * y2 + 3.0L * y1 - y0;
+            long double d1 = (long double)v[1] - v[0];
+            long double d2 = (long double)v[2] - 2.0L * v[1] + v[0];
+            long double d3 = (long double)v[3] - 3.0L * v[2] + 3.0L * v[1] - v[0];
             double *c = k->table + (s * 4) * units + u;
-            c[0] = y0;
+            c[0] = v[0];
             c[units] = (double)(3.0L * (d1 - d2 / 2.0L + d3 / 3.0L));
             c[2 * units] = (double)(9.0L * (d2 / 2.0L - d3 / 2.0L));
             c[3 * units] = (double)(27.0L * (d3 / 6.0L));
         }
+    free(y);
     return RP_OK;
 }
 
@@ -125,8 +137,8 @@ static double sinc_weight(const kernel *k, double x)
 }
 
 const kernel_desc rpi_kernel_sinc = {
-    RP_KERNEL_SINC, "sinc", 80.0, 4, init_sinc, sinc_weight, rpi_sinc_run, 0
+    RP_KERNEL_SINC, "sinc", 80.0, 16, init_sinc, sinc_weight, rpi_sinc_run, 0
 };
 const kernel_desc rpi_kernel_sinc_best = {
-    RP_KERNEL_SINC_BEST, "sinc-best", 192.0, 4, init_best, sinc_weight, rpi_sinc_run, 0
+    RP_KERNEL_SINC_BEST, "sinc-best", 192.0, 16, init_best, sinc_weight, rpi_sinc_run, 0
 };

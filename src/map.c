@@ -1,5 +1,5 @@
 /*
- * map.c - the time map (SPEC 2): breakpoints -> pieces -> tau, p, h, the
+ * map.c - the time map (doc/DESIGN.md, "The time map"): breakpoints -> pieces -> tau, p, h, the
  * length rule, the rescales and the region table.
  *
  * Source mode: tau(s) = integral_0^s du / v(u), in closed form on every

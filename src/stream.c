@@ -1,5 +1,5 @@
 /*
- * stream.c - the streaming resampler (SPEC 4 and 6).
+ * stream.c - the streaming resampler (doc/DESIGN.md, "The stream").
  *
  * Output frame k is the normalized weighted sum
  *     y[k] = sum_i K((i - p) / w) x[i]  /  sum_i K((i - p) / w)
@@ -135,8 +135,10 @@ rp_stream *rp_stream_new(const rp_map *map, int channels, rp_kernel kernel,
     st->xlast = malloc((size_t)channels * sizeof(double));
     st->scratch = malloc((size_t)channels * sizeof(double));
     st->lane_acc = malloc((size_t)kd->lanes * (size_t)channels * sizeof(double));
-    if (kd->lanes > 1)
-        st->wbuf = malloc((size_t)rpi_kernel_max_taps(kd, GATHER_W) * sizeof(double));
+    if (kd->lanes > 1) {
+        st->wbuf_taps = (size_t)rpi_kernel_max_taps(kd, GATHER_W);
+        st->wbuf = malloc(3 * st->wbuf_taps * sizeof(double));
+    }
     st->q = calloc(st->q_cap, sizeof *st->q);
     st->q_mem = malloc(st->q_cap * (size_t)channels * sizeof(double));
     if (!st->buf || !st->x0 || !st->xlast || !st->scratch || !st->lane_acc || !st->q ||
@@ -194,7 +196,7 @@ size_t rp_stream_memory(const rp_stream *st)
         return 0;
     return sizeof *st + ((size_t)st->buf_cap + 3 + (size_t)st->kern.d->lanes) *
                             (size_t)st->ch * sizeof(double) +
-           (st->wbuf ? (size_t)rpi_kernel_max_taps(st->kern.d, GATHER_W) * sizeof(double) : 0) +
+           3 * st->wbuf_taps * sizeof(double) +
            st->kern.units * (size_t)st->kern.sub * 4 * sizeof(double) +
            st->q_cap * (sizeof(slot) + (size_t)st->ch * sizeof(double)) +
            st->map->n_pieces * sizeof(rp_piece) + st->map->n_regions * sizeof(rp_region);
@@ -286,7 +288,7 @@ static void next_params(rp_stream *st)
 static void gather_lanes(const rp_stream *st, const slot *s, double *acc, double *wsum)
 {
     const int L = st->kern.d->lanes, ch = st->ch;
-    double *la = st->lane_acc, ws[8];
+    double *la = st->lane_acc, ws[KERNEL_MAX_LANES];
     long long i;
     int c, l, step;
     for (l = 0; l < L; l++)

@@ -64,7 +64,9 @@ struct rp_stream {
 
     double *scratch;    /* ch accumulators for direct gathers             */
     double *lane_acc;   /* lanes x ch partial sums (kernels with lanes)   */
-    double *wbuf;       /* one output's weights (the sinc loops)          */
+    double *wbuf;       /* one output's weights, then the same repeated   */
+                        /* per channel (the sinc loops: 3 x wbuf_taps)    */
+    size_t wbuf_taps;
     int simd;           /* which copy of the fast loops: RPI_SIMD_*       */
     int no_fast;        /* tests: every output by the generic path        */
     long long direct_head; /* frames of a block that go through the window */

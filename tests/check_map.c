@@ -1,5 +1,5 @@
 /*
- * check_map.c - the time map (SPEC 2): lengths worked out by hand,
+ * check_map.c - the time map (doc/DESIGN.md): lengths worked out by hand,
  * positions against the analytic inverse, the paper's regions for a curve
  * shaped like its Figure 3, the rescales.
  */

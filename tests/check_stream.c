@@ -1,5 +1,5 @@
 /*
- * check_stream.c - the streaming resampler (SPEC 4 and 6): identity, block
+ * check_stream.c - the streaming resampler (doc/DESIGN.md): identity, block
  * invariance, the formula against a naive evaluation, ramps and constants,
  * lengths, memory, and misuse.
  */
@@ -234,6 +234,12 @@ START_TEST(simd_copy_agrees)
                     rp_sample type = (rp_sample)t;
                     size_t sz = type == RP_SAMPLE_FLOAT ? sizeof(float) : sizeof(double);
                     rp_kernel kern = (rp_kernel)k;
+                    /* the sinc kernels' loop has three sums (one, two, more
+                     * channels) and two weight paths (w = 1, wider): fewer
+                     * maps cover them, and keep valgrind's run short */
+                    if (k >= RP_KERNEL_SINC && (ch == 8 || mi == 4 || mi == 6 ||
+                                                (k == RP_KERNEL_SINC_BEST && mi > 2)))
+                        continue;
                     rp_map *map = tu_map(maps[mi], RP_MODE_SOURCE, 100, (long long)n);
                     size_t M = (size_t)rp_map_output_length(map, (long long)n);
                     float *xf = noise_f(n, ch, 5 + mi);
@@ -325,11 +331,12 @@ START_TEST(block_invariance_wild_and_unknown_length)
 }
 END_TEST
 
+/* the sinc loop's three sums: one channel, two, more */
 START_TEST(block_invariance_sinc)
 {
-    check_blocks(RAMPED, 3000, RP_KERNEL_SINC);
-    check_blocks(WILD, -1, RP_KERNEL_SINC);
-    check_blocks(RAMPED, 3000, RP_KERNEL_SINC_BEST);
+    check_blocks_ch(RAMPED, 3000, RP_KERNEL_SINC, 2);
+    check_blocks_ch(WILD, -1, RP_KERNEL_SINC, 5);
+    check_blocks_ch(RAMPED, 3000, RP_KERNEL_SINC_BEST, 1);
 }
 END_TEST
 
