@@ -27,6 +27,9 @@ WARN       = -std=c99 -Wall -Wextra -pedantic -Werror
 # Nothing here reads the FP exception flags; saying so lets GCC turn the
 # kernels' selects and floor into vector code (values are unchanged).
 BASEFLAGS  = $(WARN) -ffp-contract=off -fno-trapping-math -Iinclude
+# every object also writes the headers it included (obj/x.d): a changed
+# header rebuilds what uses it (the list below is only the first build's)
+DEPFLAGS   = -MMD -MP
 LDLIBS     = -lm
 B         ?= build
 
@@ -81,7 +84,7 @@ plugin: $(PLUGIN)
 $(B)/obj/cli/%.o: src/cli/%.c src/cli/cli.h src/cli/sample.h src/host.h include/reparam.h \
                   include/reparam_plugin.h
 	@mkdir -p $(dir $@)
-	$(CC) $(BASEFLAGS) -Isrc $(SNDFILE_FLAGS) $(CFLAGS) -c $< -o $@
+	$(CC) $(BASEFLAGS) $(DEPFLAGS) -Isrc $(SNDFILE_FLAGS) $(CFLAGS) -c $< -o $@
 
 # the loader: part of the CLI (and of the plugin tests), not of libreparam
 $(B)/obj/host.o: src/host.c src/host.h include/reparam_plugin.h
@@ -126,7 +129,7 @@ $(B)/tests/check_plugin: tests/check_plugin.c tests/testutil.h $(STATIC) $(B)/ob
 
 $(B)/obj/%.o: src/%.c $(LIB_HDR)
 	@mkdir -p $(dir $@)
-	$(CC) $(BASEFLAGS) -fPIC $(CFLAGS) $(call isa_flags,$<) -c $< -o $@
+	$(CC) $(BASEFLAGS) $(DEPFLAGS) -fPIC $(CFLAGS) $(call isa_flags,$<) -c $< -o $@
 
 $(STATIC): $(LIB_OBJ)
 	@rm -f $@
@@ -293,3 +296,5 @@ uninstall:
 
 clean:
 	rm -rf build build-asan build-valgrind build-fuzz
+
+-include $(wildcard $(B)/obj/*.d $(B)/obj/cli/*.d)

@@ -71,22 +71,28 @@ static inline int weights(const kernel *k, double p, double inv_w, long long i0,
         return !zero;
     }
     {
-        /* branch-free, 32-bit indices (the table has < 2^31 entries), so
-         * that the loop vectorizes with gathers; the same expression as
+        /* branch-free with 32-bit indices (the table has < 2^31 entries),
+         * so that the loop vectorizes; the same expression as
          * kernel_sinc.c's weight function, and 0 outside the table */
         const double *c0 = k->table, *c1 = c0 + U, *c2 = c1 + U, *c3 = c2 + U;
         const double half = k->half, scale = k->scale, limit = k->limit;
         const int mask = k->sub - 1, shift = k->sub_shift, u4 = (int)(4 * U);
         const double base = (double)lo;
-        long long len = hi - lo + 1;
-        for (j = 0; j < len; j++) {
-            double pos = (((base + (double)j) - p) * inv_w + half) * scale;
-            int ok = pos >= 0.0 && pos < limit;
-            double pc = ok ? pos : 0.0, t, w;
-            int m = (int)pc, at = (m & mask) * u4 + (m >> shift);
-            t = pc - (double)m;
+        const int len = (int)(hi - lo + 1);   /* taps of one output: < 2^31 */
+        int q;
+        for (q = 0; q < len; q++) {
+            double pos = (((base + (double)q) - p) * inv_w + half) * scale;
+            int ok = (pos >= 0.0) & (pos < limit);
+            /* pc >= 0: floor is the truncation the weight function takes
+             * (and, unlike it, lets GCC vectorize the loop) */
+            double pc = ok ? pos : 0.0, fl = floor(pc), t = pc - fl, w;
+            int m = (int)fl, at = (m & mask) * u4 + (m >> shift);
             w = c0[at] + t * (c1[at] + t * (c2[at] + t * c3[at]));
-            wt[j] = ok ? w : 0.0;
+            /* outside the table the weight is a zero (of either sign: a
+             * zero weight is left out of the sum however it is signed);
+             * a product, not a select, so that the loads stay
+             * unconditional */
+            wt[q] = w * (ok ? 1.0 : 0.0);
         }
     }
     for (a = 0; a <= hi - lo && wt[a] == 0.0; a++)
