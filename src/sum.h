@@ -110,17 +110,9 @@ RP_DEFINE_SUM4(rp_sum4_double, double, double)
 RP_DEFINE_SUM4(rp_sum4_float_f, float, float)
 
 /* float or double out, from the double window or straight from float
- * input; plain, AVX2 and AVX-512 copies */
+ * input; each copy of fast_core.h has its own (compiled with its flags) */
 RP_DEFINE_SUM(rp_sum_float, float, double, )
 RP_DEFINE_SUM(rp_sum_double, double, double, )
 RP_DEFINE_SUM(rp_sum_float_f, float, float, )
-#if RPI_HAVE_AVX2
-RP_DEFINE_SUM(rp_sum_float_avx2, float, double, RPI_AVX2)
-RP_DEFINE_SUM(rp_sum_double_avx2, double, double, RPI_AVX2)
-RP_DEFINE_SUM(rp_sum_float_f_avx2, float, float, RPI_AVX2)
-RP_DEFINE_SUM(rp_sum_float_avx512, float, double, RPI_AVX512)
-RP_DEFINE_SUM(rp_sum_double_avx512, double, double, RPI_AVX512)
-RP_DEFINE_SUM(rp_sum_float_f_avx512, float, float, RPI_AVX512)
-#endif
 
 #endif
