@@ -33,7 +33,8 @@ DEPFLAGS   = -MMD -MP
 LDLIBS     = -lm
 B         ?= build
 
-LIB_SRC = src/error.c src/velocity.c src/curve.c src/map.c src/kernel.c src/kernel_sinc.c \
+LIB_SRC = src/error.c src/velocity.c src/curve.c src/map.c src/map_eval.c src/kernel.c \
+          src/kernel_sinc.c \
           src/stream.c src/fast.c src/fast_plain.c src/fast_avx2.c src/fast_avx512.c \
           src/fast_sinc.c src/fast_sinc_plain.c src/fast_sinc_avx2.c src/fast_sinc_avx512.c \
           src/batch.c

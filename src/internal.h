@@ -86,6 +86,10 @@ struct rp_map {
     char error[512];
 };
 
+/* Output position before the rescale for source position s: the pieces'
+ * closed forms (map.c; the evaluation uses it too). */
+double rpi_map_tau0(const rp_piece *pcs, size_t n, double s);
+
 /* A deep copy, for streams that must not see later loads. */
 rp_map *rpi_map_clone(const rp_map *map, int *error);
 

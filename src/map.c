@@ -1,13 +1,14 @@
 /*
- * map.c - the time map (doc/DESIGN.md, "The time map"): breakpoints -> pieces -> tau, p, h, the
- * length rule, the rescales and the region table.
+ * map.c - building the time map (doc/DESIGN.md, "The time map"):
+ * breakpoints -> pieces, the length rule, the rescales and the region
+ * table, and the map object. Its evaluation (tau, p, h) is map_eval.c.
  *
  * Source mode: tau(s) = integral_0^s du / v(u), in closed form on every
  * piece (curve.c). Paper mode: piece i (the paper's region r_i) spans
  * Delta_c * Delta_r = L_i^2 / Delta_n output frames instead of
  * integral 1/v, and inside it positions keep the source-mode density
  * stretched to that span. Both are one list of pieces, each with its own
- * output start t0 and stretch `scale`, so the evaluation below serves both
+ * output start t0 and stretch `scale`, so the one evaluation serves both
  * (and will serve the smooth curve and output mode, which differ only in
  * how pieces are made).
  *
@@ -20,7 +21,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "expm1.h"
 #include "internal.h"
 
 #define V_MIN 1e-6
@@ -250,7 +250,7 @@ static int make_pieces(const rp_map_config *cfg, const double *t,
 }
 
 /* Output position before the rescale for source position s. */
-static double tau0(const rp_piece *pcs, size_t n, double s)
+double rpi_map_tau0(const rp_piece *pcs, size_t n, double s)
 {
     size_t lo = 0, hi = n;
     const rp_piece *pc;
@@ -301,12 +301,12 @@ static int rescale(const rp_map_config *cfg, built *b, char *err,
         return RP_OK;
     }
     if (cfg->rescale == RP_RESCALE_KEEP_ENDS) {
-        double last = tau0(b->pieces, b->n_pieces, (double)(N - 1));
+        double last = rpi_map_tau0(b->pieces, b->n_pieces, (double)(N - 1));
         M = cfg->length > 0 ? cfg->length : (long long)floor(last + 0.5) + 1;
         if (last > 0 && M > 1)
             b->c = (double)(M - 1) / last;
     } else if (cfg->rescale == RP_RESCALE_LENGTH) {
-        double T = tau0(b->pieces, b->n_pieces, (double)N);
+        double T = rpi_map_tau0(b->pieces, b->n_pieces, (double)N);
         M = cfg->length;
         if (M <= 0) {
             return set_error(err, err_size, RP_ERR_ARG, name, 0,
@@ -314,7 +314,7 @@ static int rescale(const rp_map_config *cfg, built *b, char *err,
         }
         b->c = (double)M / T;
     } else {
-        double T = tau0(b->pieces, b->n_pieces, (double)N);
+        double T = rpi_map_tau0(b->pieces, b->n_pieces, (double)N);
         if (!(T < 4.0e15)) {
             return set_error(err, err_size, RP_ERR_VALUE, name, 0,
                              "the output would be longer than 4e15 frames");
@@ -602,373 +602,4 @@ const char *rp_map_error(const rp_map *map)
 const rp_map_config *rp_map_get_config(const rp_map *map)
 {
     return map ? &map->config : NULL;
-}
-
-/* ---- evaluation ----------------------------------------------------- */
-
-static size_t find_output(const rp_map *map, double kk, size_t hint)
-{
-    const rp_piece *pcs = map->pieces;
-    size_t n = map->n_pieces, lo, hi;
-    if (hint >= n)
-        hint = 0;
-    /* the common case: the same piece as last time, or the next one */
-    if (pcs[hint].t0 <= kk && (hint + 1 == n || kk < pcs[hint + 1].t0))
-        return hint;
-    if (hint + 1 < n && pcs[hint + 1].t0 <= kk &&
-        (hint + 2 == n || kk < pcs[hint + 2].t0))
-        return hint + 1;
-    lo = 0;
-    hi = n;
-    while (hi - lo > 1) {
-        size_t mid = (lo + hi) / 2;
-        if (pcs[mid].t0 <= kk)
-            lo = mid;
-        else
-            hi = mid;
-    }
-    return lo;
-}
-
-/* Ramps: the exponential of output k from that of its anchor.
- *
- * On a ramp, p(k) needs expm1(y) with y = m t(k), once per output. Where y
- * moves slowly (by at most ANCHOR_STEP across ANCHOR outputs; any ramp of
- * audio or motion), it is built from the anchor A, k rounded down to a
- * multiple of ANCHOR, when A lies on the same piece:
- *     expm1(y) = expm1(yA) + (expm1(yA) + 1) expm1(y - yA),
- * with expm1(y - yA) by its Taylor series to the 6th power (the first term
- * left out is below 1e-18 relative for |y - yA| <= ANCHOR_STEP). yA and y
- * have the same sign, so the two terms do not cancel: about 3 ulps. Every
- * output of an anchor's run shares expm1(yA), so the vector loop computes
- * it once for them. p(k) stays a function of k alone: rp_map_position,
- * the runs and the stream all take this same formula. */
-#define ANCHOR 32
-#define ANCHOR_STEP 0.004
-
-static RPI_INLINE int ramp_anchored(const rp_map *map, const rp_piece *pc)
-{
-    return fabs(pc->m * pc->scale * map->inv_c) * ANCHOR <= ANCHOR_STEP;
-}
-
-/* The anchor of output k and its t (negative: not on this piece). */
-static RPI_INLINE double anchor_t(const rp_map *map, const rp_piece *pc, double k,
-                                  double *a_k)
-{
-    double A = floor(k * (1.0 / ANCHOR)) * ANCHOR;
-    *a_k = A;
-    return ((map->c == 1.0 ? A : A * map->inv_c) - pc->t0) * pc->scale;
-}
-
-/* expm1(y) from the anchor's eA = expm1(yA). */
-static RPI_INLINE double expm1_from(double eA, double yA, double y)
-{
-    double u = y - yA;
-    double q = 1.0 / 720.0;
-    q = 1.0 / 120.0 + u * q;
-    q = 1.0 / 24.0 + u * q;
-    q = 1.0 / 6.0 + u * q;
-    q = 0.5 + u * q;
-    return eA + (eA + 1.0) * (u + u * u * q);
-}
-
-/* The distance d(t) of output k on ramp pc (t >= 0, m != 0). */
-static double ramp_distance(const rp_map *map, const rp_piece *pc, double k, double t)
-{
-    double y = pc->m * t, A, tA;
-    if (fabs(y) <= RPI_EXPM1_MAX && ramp_anchored(map, pc) &&
-        (tA = anchor_t(map, pc, k, &A)) >= 0) {
-        double yA = pc->m * tA, ex = expm1_from(rpi_expm1_core(yA), yA, y);
-        double e = fabs(y) < 1e-300 ? 1.0 : ex / y;
-        return pc->va * t * e;
-    }
-    return rpi_seg_distance(pc->va, pc->m, t);
-}
-
-static void eval_at(const rp_map *map, double k, size_t *hint, double *p, double *h)
-{
-    double kk = map->c == 1.0 ? k : k * map->inv_c;
-    size_t j = find_output(map, kk, hint ? *hint : 0);
-    const rp_piece *pc = &map->pieces[j];
-    double t = (kk - pc->t0) * pc->scale;
-    double d = t >= 0 && pc->m != 0.0 ? ramp_distance(map, pc, k, t) : pc->va * t;
-    if (hint)
-        *hint = j;
-    *p = pc->a + d;
-    if (h)
-        *h = (pc->va + pc->m * d) * pc->scale * map->inv_c;
-    /* keep-ends: the last output frame is the last input frame, exactly */
-    if (map->config.rescale == RP_RESCALE_KEEP_ENDS && map->length > 1 &&
-        k == (double)(map->length - 1))
-        *p = (double)(map->config.frames - 1);
-}
-
-/* eval_at for the integers first .. first+count-1, each value the same as
- * eval_at gives (the same expressions, the piece lookup hoisted): p stays a
- * pure function of k, whatever runs it is computed in. */
-/* How many of the outputs first + i .. first + count - 1, from i on, fall
- * before hi_t (in the same piece as output first + i). The scaled times
- * grow with k, so a binary search on the exact test suffices. */
-static size_t run_length(const rp_map *map, long long first, size_t i, size_t count,
-                         double hi_t)
-{
-    size_t lo = i + 1, hi = count; /* output i is in the piece */
-    while (lo < hi) {
-        size_t mid = lo + (hi - lo) / 2;
-        double k = (double)(first + (long long)mid);
-        double kk = map->c == 1.0 ? k : k * map->inv_c;
-        if (kk < hi_t)
-            lo = mid + 1;
-        else
-            hi = mid;
-    }
-    return lo - i;
-}
-
-/* Outputs first .. first + n - 1 on one flat piece: p = a + va t, h fixed
- * (on a flat piece m d is +-0 and va + m d is va). Written without calls
- * or branches so that it vectorizes: this runs once per output. k is
- * formed as (double)first + q, which equals (double)(first + q) below 2^53
- * (the caller checks). */
-static RPI_INLINE void flat_loop(const rp_map *map, const rp_piece *pc, long long first,
-                                 int n, double *p, double *h)
-{
-    const double kf = (double)first, a = pc->a, va = pc->va, t0 = pc->t0;
-    const double scale = pc->scale, inv_c = map->inv_c;
-    const double hv = pc->va * pc->scale * map->inv_c;
-    int q;
-    if (map->c == 1.0) {
-        for (q = 0; q < n; q++)
-            p[q] = a + va * (((kf + (double)q) - t0) * scale);
-    } else {
-        for (q = 0; q < n; q++)
-            p[q] = a + va * (((kf + (double)q) * inv_c - t0) * scale);
-    }
-    for (q = 0; q < n; q++)
-        h[q] = hv;
-}
-
-/* Outputs first .. first + n - 1 on a ramp, t >= 0 and |m t| within
- * RPI_EXPM1_MAX throughout (the caller checks both ends; t and m t are
- * monotone): rpi_seg_distance and the step, inlined into a loop without
- * calls, which vectorizes. The same operations as eval_one. */
-static RPI_INLINE void ramp_loop(const rp_map *map, const rp_piece *pc, long long first,
-                                 int n, double *p, double *h)
-{
-    const double kf = (double)first, a = pc->a, va = pc->va, m = pc->m, t0 = pc->t0;
-    const double scale = pc->scale, inv_c = map->inv_c, c = map->c;
-    const int anchored = ramp_anchored(map, pc);
-    int q = 0;
-    while (q < n) {
-        /* the outputs up to the next anchor share this one's eA */
-        double A, tA = anchor_t(map, pc, kf + (double)q, &A), yA = m * tA, eA;
-        int end = (int)(A + ANCHOR - kf), r;
-        if (end > n)
-            end = n;
-        if (anchored && tA >= 0) {
-            eA = rpi_expm1_core(yA);
-            for (r = q; r < end; r++) {
-                double k = kf + (double)r;
-                double kk = c == 1.0 ? k : k * inv_c;
-                double t = (kk - t0) * scale, y = m * t;
-                double e = fabs(y) < 1e-300 ? 1.0 : expm1_from(eA, yA, y) / y;
-                double d = va * t * e;
-                p[r] = a + d;
-                h[r] = (va + m * d) * scale * inv_c;
-            }
-        } else {
-            for (r = q; r < end; r++) {
-                double k = kf + (double)r;
-                double kk = c == 1.0 ? k : k * inv_c;
-                double t = (kk - t0) * scale, y = m * t;
-                double e = fabs(y) < 1e-300 ? 1.0 : rpi_expm1_core(y) / y;
-                double d = va * t * e;
-                p[r] = a + d;
-                h[r] = (va + m * d) * scale * inv_c;
-            }
-        }
-        q = end;
-    }
-}
-
-/* Each loop once plain and once for AVX2 (the same operations, so the same
- * values), chosen per call: flat pieces, or ramps (`ramp`). */
-#if RPI_HAVE_AVX2
-RPI_AVX2 static void flat_avx2(const rp_map *map, const rp_piece *pc, long long first,
-                               int n, double *p, double *h)
-{
-    flat_loop(map, pc, first, n, p, h);
-}
-
-RPI_AVX2 static void ramp_avx2(const rp_map *map, const rp_piece *pc, long long first,
-                               int n, double *p, double *h)
-{
-    ramp_loop(map, pc, first, n, p, h);
-}
-#endif
-
-static void eval_piece(const rp_map *map, const rp_piece *pc, long long first, int n,
-                       double *p, double *h, int ramp)
-{
-#if RPI_HAVE_AVX2
-    if (__builtin_cpu_supports("avx2")) {
-        (ramp ? ramp_avx2 : flat_avx2)(map, pc, first, n, p, h);
-        return;
-    }
-#endif
-    if (ramp)
-        ramp_loop(map, pc, first, n, p, h);
-    else
-        flat_loop(map, pc, first, n, p, h);
-}
-
-/* Whether the ramp loop may take outputs first .. last of piece pc. */
-static int ramp_fits(const rp_map *map, const rp_piece *pc, long long first, long long last)
-{
-    double k0 = (double)first, k1 = (double)last;
-    double t0 = ((map->c == 1.0 ? k0 : k0 * map->inv_c) - pc->t0) * pc->scale;
-    double t1 = ((map->c == 1.0 ? k1 : k1 * map->inv_c) - pc->t0) * pc->scale;
-    return t0 >= 0 && fabs(pc->m * t0) <= RPI_EXPM1_MAX && fabs(pc->m * t1) <= RPI_EXPM1_MAX;
-}
-
-/* One output on any piece: the defining formulas. */
-static void eval_one(const rp_map *map, const rp_piece *pc, long long k_int, double *p,
-                     double *h)
-{
-    double k = (double)k_int;
-    double kk = map->c == 1.0 ? k : k * map->inv_c;
-    double t = (kk - pc->t0) * pc->scale;
-    /* on a flat piece the distance is va * t * 1.0: the same value */
-    double d = t >= 0 && pc->m != 0.0 ? ramp_distance(map, pc, k, t) : pc->va * t;
-    *p = pc->a + d;
-    *h = (pc->va + pc->m * d) * pc->scale * map->inv_c;
-}
-
-#define RUN_EXACT_K 9007199254740992LL /* 2^53: (double)first + q is exact below */
-
-void rpi_map_eval_run(const rp_map *map, long long first, size_t count, size_t *hint,
-                      double *p, double *h)
-{
-    size_t i = 0, j = *hint < map->n_pieces ? *hint : 0;
-    long long keep_last = map->config.rescale == RP_RESCALE_KEEP_ENDS && map->length > 1
-                              ? map->length - 1 : -1;
-    while (i < count) {
-        double k = (double)(first + (long long)i);
-        double kk = map->c == 1.0 ? k : k * map->inv_c;
-        const rp_piece *pc;
-        double hi_t;
-        size_t n, q;
-        j = find_output(map, kk, j);
-        pc = &map->pieces[j];
-        hi_t = j + 1 < map->n_pieces ? map->pieces[j + 1].t0 : INFINITY;
-        n = run_length(map, first, i, count, hi_t);
-        if (pc->m == 0.0 && first + (long long)(i + n) < RUN_EXACT_K && n <= 65536) {
-            eval_piece(map, pc, first + (long long)i, (int)n, p + i, h + i, 0);
-        } else if (first + (long long)(i + n) < RUN_EXACT_K && n <= 65536 &&
-                   ramp_fits(map, pc, first + (long long)i, first + (long long)(i + n) - 1)) {
-            eval_piece(map, pc, first + (long long)i, (int)n, p + i, h + i, 1);
-        } else {
-            for (q = i; q < i + n; q++)
-                eval_one(map, pc, first + (long long)q, p + q, h + q);
-        }
-        i += n;
-    }
-    if (keep_last >= first && keep_last - first < (long long)count)
-        p[keep_last - first] = (double)(map->config.frames - 1);
-    *hint = j;
-}
-
-double rp_map_position(const rp_map *map, double k)
-{
-    double p;
-    if (!map)
-        return NAN;
-    eval_at(map, k, NULL, &p, NULL);
-    return p;
-}
-
-double rp_map_step(const rp_map *map, double k)
-{
-    double p, h;
-    if (!map)
-        return NAN;
-    eval_at(map, k, NULL, &p, &h);
-    return h;
-}
-
-void rp_map_positions(const rp_map *map, long long first, size_t count,
-                      double *p, double *h)
-{
-    size_t i, hint = 0;
-    double hh[64];
-    if (!map || !p)
-        return;
-    for (i = 0; i < count; i += 64) {
-        size_t n = count - i < 64 ? count - i : 64;
-        rpi_map_eval_run(map, first + (long long)i, n, &hint, p + i, hh);
-        if (h)
-            memcpy(h + i, hh, n * sizeof *hh);
-    }
-}
-
-double rp_map_tau(const rp_map *map, double s)
-{
-    if (!map)
-        return NAN;
-    return tau0(map->pieces, map->n_pieces, s) * map->c;
-}
-
-double rp_map_velocity(const rp_map *map, double s)
-{
-    size_t lo = 0, hi;
-    const rp_piece *pc;
-    if (!map)
-        return NAN;
-    hi = map->n_pieces;
-    while (hi - lo > 1) {
-        size_t mid = (lo + hi) / 2;
-        if (map->pieces[mid].a <= s)
-            lo = mid;
-        else
-            hi = mid;
-    }
-    pc = &map->pieces[lo];
-    if (s < pc->a)
-        return pc->va;
-    return pc->va + pc->m * (s - pc->a);
-}
-
-long long rp_map_output_length(const rp_map *map, long long frames)
-{
-    double T;
-    if (!map || frames < 0)
-        return -1;
-    if (frames == 0)
-        return 0;
-    if (frames == map->config.frames && map->length >= 0)
-        return map->length;
-    if (map->config.rescale == RP_RESCALE_KEEP_ENDS) {
-        T = tau0(map->pieces, map->n_pieces, (double)(frames - 1)) * map->c;
-        return (long long)floor(T + 0.5) + 1;
-    }
-    T = tau0(map->pieces, map->n_pieces, (double)frames) * map->c;
-    return (long long)floor(T + 0.5);
-}
-
-double rp_map_scale(const rp_map *map)
-{
-    return map ? map->c : NAN;
-}
-
-size_t rp_map_region_count(const rp_map *map)
-{
-    return map ? map->n_regions : 0;
-}
-
-int rp_map_region(const rp_map *map, size_t index, rp_region *region)
-{
-    if (!map || !region || index >= map->n_regions)
-        return RP_ERR_ARG;
-    *region = map->regions[index];
-    return RP_OK;
 }
