@@ -33,14 +33,16 @@ DEPFLAGS   = -MMD -MP
 LDLIBS     = -lm
 B         ?= build
 
-LIB_SRC = src/error.c src/velocity.c src/curve.c src/map.c src/map_eval.c src/kernel.c \
+LIB_SRC = src/error.c src/velocity.c src/curve.c src/map.c src/map_eval.c src/map_loops_plain.c \
+          src/map_loops_avx2.c src/kernel.c \
           src/kernel_sinc.c \
           src/stream.c src/fast.c src/fast_plain.c src/fast_avx2.c src/fast_avx512.c \
           src/fast_sinc.c src/fast_sinc_plain.c src/fast_sinc_avx2.c src/fast_sinc_avx512.c \
           src/batch.c
 LIB_OBJ = $(LIB_SRC:src/%.c=$(B)/obj/%.o)
 LIB_HDR = include/reparam.h src/internal.h src/kernel.h src/sum.h src/expm1.h \
-          src/stream_impl.h src/fast_core.h src/fast_sinc_core.h
+          src/stream_impl.h src/fast_core.h src/fast_sinc_core.h src/map_ramp.h \
+          src/map_loops_core.h
 
 # One core compiled per instruction set (doc/DESIGN.md, "Fast paths"): the
 # files of the AVX2 and AVX-512 copies get their -m flags here, on x86-64.

@@ -2,8 +2,12 @@
  * fast.c - which copy of the tent and Keys loops a stream runs: the table
  * of copies, one per instruction set (fast_plain.c, fast_avx2.c,
  * fast_avx512.c, each the core fast_core.h compiled with its flags), and
- * the choice of a stream's copy. All copies give the same bytes.
+ * the choice of a stream's (and a map's) copy. All copies give the same
+ * bytes.
  */
+#include <stdlib.h>
+#include <string.h>
+
 #include "internal.h"
 #include "kernel.h"
 #include "stream_impl.h"
@@ -62,15 +66,38 @@ void rpi_widen(const rp_stream *st, double *dst, const float *src, size_t n)
     copy_for(st)->widen(dst, src, n);
 }
 
-int rpi_stream_use_simd(rp_stream *st, int level)
+int rpi_simd_best(int level)
 {
 #if RPI_HAVE_AVX2
     if (level >= RPI_SIMD_AVX512 && __builtin_cpu_supports("avx512f"))
-        return st->simd = RPI_SIMD_AVX512;
+        return RPI_SIMD_AVX512;
     if (level >= RPI_SIMD_AVX2 && __builtin_cpu_supports("avx2"))
-        return st->simd = RPI_SIMD_AVX2;
+        return RPI_SIMD_AVX2;
 #else
     (void)level;
 #endif
-    return st->simd = RPI_SIMD_NONE;
+    return RPI_SIMD_NONE;
+}
+
+/* REPARAM_SIMD=plain|avx2|avx512 caps the copy of the loops (the tests run
+ * each the CPU has); unset or anything else: the best there is. Read at
+ * each rp_stream_new and rp_map_new, kept nowhere else. */
+int rpi_simd_wanted(void)
+{
+    const char *e = getenv("REPARAM_SIMD");
+    if (e && !strcmp(e, "plain"))
+        return RPI_SIMD_NONE;
+    if (e && !strcmp(e, "avx2"))
+        return RPI_SIMD_AVX2;
+    return RPI_SIMD_AVX512;
+}
+
+int rpi_stream_use_simd(rp_stream *st, int level)
+{
+    return st->simd = rpi_simd_best(level);
+}
+
+int rpi_map_use_simd(rp_map *map, int level)
+{
+    return map->simd = rpi_simd_best(level);
 }

@@ -83,6 +83,7 @@ struct rp_map {
     long long length;      /* M for config.frames, -1 if unknown         */
     double h_max;          /* largest step h anywhere on [0, N)          */
     double h_change;       /* largest h where h changes (ramps, steps)   */
+    int simd;              /* the copy of the loops it runs: RPI_SIMD_*  */
     char error[512];
 };
 
@@ -98,12 +99,25 @@ rp_map *rpi_map_clone(const rp_map *map, int *error);
 void rpi_map_eval_run(const rp_map *map, long long first, size_t count, size_t *hint,
                       double *p, double *h);
 
-/* Which copy of its fast loops a stream takes: the plain one, AVX2, or
- * (for 3 channels and more) AVX-512; by default the best the CPU has. All
- * give the same bytes; the tests compare them. Asks for `level` and takes
- * the best the CPU has up to it; returns the level taken. */
+/* Which copy of its loops a stream or a map takes: the plain one, AVX2, or
+ * (for 3 channels and more) AVX-512; by default the best the CPU has, at
+ * most what REPARAM_SIMD allows. All give the same bytes; the tests
+ * compare them. The use_simd calls ask for `level` and take the best the
+ * CPU has up to it; they return the level taken. */
 enum { RPI_SIMD_NONE = 0, RPI_SIMD_AVX2 = 1, RPI_SIMD_AVX512 = 2 };
+int rpi_simd_best(int level);     /* the best the CPU has, up to level      */
+int rpi_simd_wanted(void);        /* REPARAM_SIMD: plain, avx2, avx512      */
 int rpi_stream_use_simd(rp_stream *st, int level);
+int rpi_map_use_simd(rp_map *map, int level);
+
+/* map_loops_core.h: outputs first .. first + n - 1 on one flat piece, or
+ * on a ramp, per copy */
+typedef void rpi_map_loop(const rp_map *map, const rp_piece *pc, long long first, int n,
+                          double *p, double *h);
+rpi_map_loop rpi_map_flat_plain, rpi_map_ramp_plain;
+#if RPI_HAVE_AVX2
+rpi_map_loop rpi_map_flat_avx2, rpi_map_ramp_avx2;
+#endif
 /* Tests: with on = 1 every output takes the generic path (the reference
  * the fast loops are compared with, byte for byte). */
 void rpi_stream_generic_only(rp_stream *st, int on);

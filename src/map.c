@@ -431,6 +431,7 @@ rp_map *rp_map_new(const rp_map_config *config, int *error)
     }
     map->config = *config;
     map->config.struct_size = sizeof map->config;
+    rpi_map_use_simd(map, rpi_simd_wanted());
     memset(&one, 0, sizeof one);
     one.unit = RP_UNIT_FRAMES;
     one.velocity = 1.0;

@@ -13,6 +13,7 @@
 
 #include "expm1.h"
 #include "internal.h"
+#include "map_ramp.h"
 
 /* ---- evaluation ----------------------------------------------------- */
 
@@ -38,48 +39,6 @@ static size_t find_output(const rp_map *map, double kk, size_t hint)
             hi = mid;
     }
     return lo;
-}
-
-/* Ramps: the exponential of output k from that of its anchor.
- *
- * On a ramp, p(k) needs expm1(y) with y = m t(k), once per output. Where y
- * moves slowly (by at most ANCHOR_STEP across ANCHOR outputs; any ramp of
- * audio or motion), it is built from the anchor A, k rounded down to a
- * multiple of ANCHOR, when A lies on the same piece:
- *     expm1(y) = expm1(yA) + (expm1(yA) + 1) expm1(y - yA),
- * with expm1(y - yA) by its Taylor series to the 6th power (the first term
- * left out is below 1e-18 relative for |y - yA| <= ANCHOR_STEP). yA and y
- * have the same sign, so the two terms do not cancel: about 3 ulps. Every
- * output of an anchor's run shares expm1(yA), so the vector loop computes
- * it once for them. p(k) stays a function of k alone: rp_map_position,
- * the runs and the stream all take this same formula. */
-#define ANCHOR 32
-#define ANCHOR_STEP 0.004
-
-static RPI_INLINE int ramp_anchored(const rp_map *map, const rp_piece *pc)
-{
-    return fabs(pc->m * pc->scale * map->inv_c) * ANCHOR <= ANCHOR_STEP;
-}
-
-/* The anchor of output k and its t (negative: not on this piece). */
-static RPI_INLINE double anchor_t(const rp_map *map, const rp_piece *pc, double k,
-                                  double *a_k)
-{
-    double A = floor(k * (1.0 / ANCHOR)) * ANCHOR;
-    *a_k = A;
-    return ((map->c == 1.0 ? A : A * map->inv_c) - pc->t0) * pc->scale;
-}
-
-/* expm1(y) from the anchor's eA = expm1(yA). */
-static RPI_INLINE double expm1_from(double eA, double yA, double y)
-{
-    double u = y - yA;
-    double q = 1.0 / 720.0;
-    q = 1.0 / 120.0 + u * q;
-    q = 1.0 / 24.0 + u * q;
-    q = 1.0 / 6.0 + u * q;
-    q = 0.5 + u * q;
-    return eA + (eA + 1.0) * (u + u * u * q);
 }
 
 /* The distance d(t) of output k on ramp pc (t >= 0, m != 0). */
@@ -135,101 +94,18 @@ static size_t run_length(const rp_map *map, long long first, size_t i, size_t co
     return lo - i;
 }
 
-/* Outputs first .. first + n - 1 on one flat piece: p = a + va t, h fixed
- * (on a flat piece m d is +-0 and va + m d is va). Written without calls
- * or branches so that it vectorizes: this runs once per output. k is
- * formed as (double)first + q, which equals (double)(first + q) below 2^53
- * (the caller checks). */
-static RPI_INLINE void flat_loop(const rp_map *map, const rp_piece *pc, long long first,
-                                 int n, double *p, double *h)
-{
-    const double kf = (double)first, a = pc->a, va = pc->va, t0 = pc->t0;
-    const double scale = pc->scale, inv_c = map->inv_c;
-    const double hv = pc->va * pc->scale * map->inv_c;
-    int q;
-    if (map->c == 1.0) {
-        for (q = 0; q < n; q++)
-            p[q] = a + va * (((kf + (double)q) - t0) * scale);
-    } else {
-        for (q = 0; q < n; q++)
-            p[q] = a + va * (((kf + (double)q) * inv_c - t0) * scale);
-    }
-    for (q = 0; q < n; q++)
-        h[q] = hv;
-}
-
-/* Outputs first .. first + n - 1 on a ramp, t >= 0 and |m t| within
- * RPI_EXPM1_MAX throughout (the caller checks both ends; t and m t are
- * monotone): rpi_seg_distance and the step, inlined into a loop without
- * calls, which vectorizes. The same operations as eval_one. */
-static RPI_INLINE void ramp_loop(const rp_map *map, const rp_piece *pc, long long first,
-                                 int n, double *p, double *h)
-{
-    const double kf = (double)first, a = pc->a, va = pc->va, m = pc->m, t0 = pc->t0;
-    const double scale = pc->scale, inv_c = map->inv_c, c = map->c;
-    const int anchored = ramp_anchored(map, pc);
-    int q = 0;
-    while (q < n) {
-        /* the outputs up to the next anchor share this one's eA */
-        double A, tA = anchor_t(map, pc, kf + (double)q, &A), yA = m * tA, eA;
-        int end = (int)(A + ANCHOR - kf), r;
-        if (end > n)
-            end = n;
-        if (anchored && tA >= 0) {
-            eA = rpi_expm1_core(yA);
-            for (r = q; r < end; r++) {
-                double k = kf + (double)r;
-                double kk = c == 1.0 ? k : k * inv_c;
-                double t = (kk - t0) * scale, y = m * t;
-                double e = fabs(y) < 1e-300 ? 1.0 : expm1_from(eA, yA, y) / y;
-                double d = va * t * e;
-                p[r] = a + d;
-                h[r] = (va + m * d) * scale * inv_c;
-            }
-        } else {
-            for (r = q; r < end; r++) {
-                double k = kf + (double)r;
-                double kk = c == 1.0 ? k : k * inv_c;
-                double t = (kk - t0) * scale, y = m * t;
-                double e = fabs(y) < 1e-300 ? 1.0 : rpi_expm1_core(y) / y;
-                double d = va * t * e;
-                p[r] = a + d;
-                h[r] = (va + m * d) * scale * inv_c;
-            }
-        }
-        q = end;
-    }
-}
-
-/* Each loop once plain and once for AVX2 (the same operations, so the same
- * values), chosen per call: flat pieces, or ramps (`ramp`). */
-#if RPI_HAVE_AVX2
-RPI_AVX2 static void flat_avx2(const rp_map *map, const rp_piece *pc, long long first,
-                               int n, double *p, double *h)
-{
-    flat_loop(map, pc, first, n, p, h);
-}
-
-RPI_AVX2 static void ramp_avx2(const rp_map *map, const rp_piece *pc, long long first,
-                               int n, double *p, double *h)
-{
-    ramp_loop(map, pc, first, n, p, h);
-}
-#endif
-
+/* One piece's run through the copy of the map's loops for the map's
+ * instruction set (map_loops_core.h); all give the same values. */
 static void eval_piece(const rp_map *map, const rp_piece *pc, long long first, int n,
                        double *p, double *h, int ramp)
 {
 #if RPI_HAVE_AVX2
-    if (__builtin_cpu_supports("avx2")) {
-        (ramp ? ramp_avx2 : flat_avx2)(map, pc, first, n, p, h);
+    if (map->simd >= RPI_SIMD_AVX2) {
+        (ramp ? rpi_map_ramp_avx2 : rpi_map_flat_avx2)(map, pc, first, n, p, h);
         return;
     }
 #endif
-    if (ramp)
-        ramp_loop(map, pc, first, n, p, h);
-    else
-        flat_loop(map, pc, first, n, p, h);
+    (ramp ? rpi_map_ramp_plain : rpi_map_flat_plain)(map, pc, first, n, p, h);
 }
 
 /* Whether the ramp loop may take outputs first .. last of piece pc. */

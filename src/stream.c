@@ -54,19 +54,6 @@ static void reset_state(rp_stream *st)
     st->nx_valid = 0;
 }
 
-/* REPARAM_SIMD=plain|avx2|avx512 caps the copy of the fast loops (the
- * tests run each the CPU has); unset or anything else: the best there is.
- * Read at each rp_stream_new, kept nowhere else. */
-static int simd_wanted(void)
-{
-    const char *e = getenv("REPARAM_SIMD");
-    if (e && !strcmp(e, "plain"))
-        return RPI_SIMD_NONE;
-    if (e && !strcmp(e, "avx2"))
-        return RPI_SIMD_AVX2;
-    return RPI_SIMD_AVX512;
-}
-
 void rpi_stream_generic_only(rp_stream *st, int on)
 {
     st->no_fast = on;
@@ -149,7 +136,7 @@ rp_stream *rp_stream_new(const rp_map *map, int channels, rp_kernel kernel,
     }
     for (i = 0; i < st->q_cap; i++)
         st->q[i].acc = st->q_mem + i * (size_t)channels;
-    rpi_stream_use_simd(st, simd_wanted());
+    rpi_stream_use_simd(st, rpi_simd_wanted());
     reset_state(st);
     *error = RP_OK;
     return st;

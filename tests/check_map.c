@@ -4,6 +4,7 @@
  * shaped like its Figure 3, the rescales.
  */
 #include "expm1.h"
+#include "internal.h"
 #include "testutil.h"
 
 static rp_map *map_cfg(const char *text, rp_mode mode, long long frames,
@@ -269,6 +270,32 @@ START_TEST(positions_batch_equals_single)
 }
 END_TEST
 
+/* Every copy of the map's loops (map_loops_core.h: plain, and AVX2 where
+ * the CPU has it) gives the same positions and steps, bit for bit: flat
+ * pieces, anchored ramps, steep ramps, a rescale. */
+START_TEST(loop_copies_agree)
+{
+    static const char *maps[] = { "0f 1\n100f 2\n200f 2\n300f 0.5\n400f 0.5\n500f 1",
+                                  "0f 1\n100000f 2\n200000f 0.7", "0f 0.01\n50f 40\n90f 3" };
+    double p0[4000], h0[4000], p1[4000], h1[4000];
+    size_t mi;
+    int level;
+    for (mi = 0; mi < sizeof maps / sizeof maps[0]; mi++) {
+        rp_map *map = map_cfg(maps[mi], RP_MODE_SOURCE, 150000, mi == 2 ? RP_RESCALE_LENGTH
+                                                                        : RP_RESCALE_NONE, 7777);
+        ck_assert_int_eq(rpi_map_use_simd(map, RPI_SIMD_NONE), RPI_SIMD_NONE);
+        rp_map_positions(map, 13, 4000, p0, h0);
+        for (level = RPI_SIMD_AVX2; level <= RPI_SIMD_AVX512; level++) {
+            rpi_map_use_simd(map, level);
+            rp_map_positions(map, 13, 4000, p1, h1);
+            ck_assert_msg(memcmp(p0, p1, sizeof p0) == 0 && memcmp(h0, h1, sizeof h0) == 0,
+                          "map %zu: copy %d differs", mi, level);
+        }
+        rp_map_free(map);
+    }
+}
+END_TEST
+
 START_TEST(identity_is_exact)
 {
     /* several breakpoints that all say 1 still give p(k) = k exactly */
@@ -383,6 +410,7 @@ int main(void)
     tcase_add_test(tc, config_errors);
     tcase_add_test(tc, positions_match_analytic_inverse);
     tcase_add_test(tc, positions_batch_equals_single);
+    tcase_add_test(tc, loop_copies_agree);
     tcase_add_test(tc, identity_is_exact);
     tcase_add_test(tc, paper_regions_fig3);
     tcase_add_test(tc, regions_held_ends_and_unknown_length);

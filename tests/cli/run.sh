@@ -178,6 +178,14 @@ expect 0 "" -- --block-size 1 -q linear -v ramp.vel walk.csv --time-column time 
 expect 0 "" -- -q linear -v ramp.vel walk.csv --time-column time w2.csv
 same w1.csv w2.csv "--block-size 1 on text"
 
+# every copy of the loops (REPARAM_SIMD caps the instruction set) gives the same bytes
+for isa in plain avx2 avx512; do
+    REPARAM_SIMD=$isa rp -v ramp.vel in3.wav simd-$isa.wav 2>/dev/null && ok || bad "REPARAM_SIMD=$isa"
+    same ref.wav simd-$isa.wav "REPARAM_SIMD=$isa"
+    REPARAM_SIMD=$isa rp -q cubic -v ramp.vel in64.wav simd64-$isa.wav 2>/dev/null
+    rp -q cubic -v ramp.vel in64.wav simd64.wav 2>/dev/null
+    same simd64.wav simd64-$isa.wav "REPARAM_SIMD=$isa, 64 channels"
+done
 sleep 1
 expect 0 "" -- -v ramp.vel in3.wav again.wav
 same ref.wav again.wav "a second run a second later (no timestamp in the file)"
