@@ -93,7 +93,7 @@ $(B)/obj/cli/%.o: src/cli/%.c src/cli/cli.h src/cli/sample.h src/host.h include/
 # the loader: part of the CLI (and of the plugin tests), not of libreparam
 $(B)/obj/host.o: src/host.c src/host.h include/reparam_plugin.h
 	@mkdir -p $(dir $@)
-	$(CC) $(BASEFLAGS) -fPIC -DRP_PLUGIN_DIR='"$(PLUGINDIR)"' $(CFLAGS) -c $< -o $@
+	$(CC) $(BASEFLAGS) -fPIC -DRPI_PLUGIN_DIR='"$(PLUGINDIR)"' $(CFLAGS) -c $< -o $@
 
 $(CLI): $(CLI_OBJ) $(STATIC)
 	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $(CLI_OBJ) $(STATIC) $(SNDFILE_LIBS) -ldl $(LDLIBS)

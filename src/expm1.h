@@ -13,8 +13,8 @@
  * it against libm). Valid for |y| <= RPI_EXPM1_MAX; rpi_expm1 hands larger
  * arguments to libm.
  */
-#ifndef RP_EXPM1_H
-#define RP_EXPM1_H
+#ifndef RPI_EXPM1_H
+#define RPI_EXPM1_H
 
 #include <math.h>
 #include <stdint.h>

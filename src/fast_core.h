@@ -7,7 +7,7 @@
  *
  * Each computes the stream's canonical sum (stream.c): taps ascending,
  * zero weights left out, from -0.0, times 1 / the sum of the weights.
- *   batches (1-2 channels): the weights of up to RP_BATCH outputs of one
+ *   batches (1-2 channels): the weights of up to RPI_BATCH outputs of one
  *            class in one loop across outputs, then the sums;
  *   fast_loop (3+ channels): one output at a time, summed across channels
  *            (sum.h), with batches for the wide class and a cache of the
@@ -60,34 +60,34 @@ static inline long long ceil_ll(double x)
 /* The loops are written once and must be copied per case: tell GCC and
  * Clang to inline them even where their size heuristics would not. */
 #if defined(__GNUC__)
-#define RP_SPECIALIZE inline __attribute__((always_inline))
+#define RPI_SPECIALIZE inline __attribute__((always_inline))
 #else
-#define RP_SPECIALIZE inline
+#define RPI_SPECIALIZE inline
 #endif
 
 /* One output from n taps into o, through sum.h; the taps are doubles in the
  * window, or floats when read straight from a float stream's input. */
 /* The sum for the sample types, from the copy of instruction set SFX. */
-#define RP_SUM_FOR()                                                                    \
+#define RPI_SUM_FOR()                                                                    \
     do {                                                                                \
         if (IS_FLOAT && SRC_FLOAT)                                                      \
-            rp_sum_float_f(o, xs, wt, n, inv, ch, scratch);                             \
+            rpi_sum_float_f(o, xs, wt, n, inv, ch, scratch);                             \
         else if (IS_FLOAT)                                                              \
-            rp_sum_float(o, xs, wt, n, inv, ch, scratch);                               \
+            rpi_sum_float(o, xs, wt, n, inv, ch, scratch);                               \
         else                                                                            \
-            rp_sum_double(o, xs, wt, n, inv, ch, scratch);                              \
+            rpi_sum_double(o, xs, wt, n, inv, ch, scratch);                              \
         return;                                                                         \
     } while (0)
 
-static RP_SPECIALIZE void emit_inv(void *o, const void *const *xs, const double *wt, int n,
+static RPI_SPECIALIZE void emit_inv(void *o, const void *const *xs, const double *wt, int n,
                                    double inv, const int IS_FLOAT, const int SRC_FLOAT, int ch,
                                    double *scratch)
 {
-    RP_SUM_FOR();
+    RPI_SUM_FOR();
 }
-#undef RP_SUM_FOR
+#undef RPI_SUM_FOR
 
-static RP_SPECIALIZE void emit(void *o, const void *const *xs, const double *wt, int n,
+static RPI_SPECIALIZE void emit(void *o, const void *const *xs, const double *wt, int n,
                                double ws, const int IS_FLOAT, const int SRC_FLOAT, int ch,
                                double *scratch)
 {
@@ -106,7 +106,7 @@ static src_view window_view(const rp_stream *st)
 
 /* The position of output k from the chunk of POS_CHUNK positions, refilled
  * when k leaves it. */
-static RP_SPECIALIZE void chunk_position(rp_stream *st, long long k, long long *pc_k0,
+static RPI_SPECIALIZE void chunk_position(rp_stream *st, long long k, long long *pc_k0,
                                          long long *pc_end, double *p, double *h)
 {
     if (k >= *pc_end) {
@@ -121,7 +121,7 @@ static RP_SPECIALIZE void chunk_position(rp_stream *st, long long k, long long *
 
 /* 1 / w and the candidate half-range for a widened kernel; h is constant
  * within flat pieces, so divide and round only when it changes. */
-static RP_SPECIALIZE void kernel_reach(double h, double support, double *last_h,
+static RPI_SPECIALIZE void kernel_reach(double h, double support, double *last_h,
                                        double *inv_w, long long *r)
 {
     if (h != *last_h) {
@@ -147,28 +147,28 @@ static RP_SPECIALIZE void kernel_reach(double h, double support, double *last_h,
  * tap out. Wider kernels and outputs near the window's ends go one at a
  * time. */
 
-#define RP_BATCH 64
+#define RPI_BATCH 64
 /* sample idx of the frames at byte pointer a: float input read in place,
  * or the double window (SRC_FLOAT in scope) */
-#define RP_SAMPLE(a, idx)                                                               \
+#define RPI_SAMPLE(a, idx)                                                               \
     (SRC_FLOAT ? (double)((const float *)(const void *)(a))[idx]                        \
                : ((const double *)(const void *)(a))[idx])
-#define RP_BATCH_MAX_P 4503599627370496.0 /* 2^52: i0 + j stays exact */
+#define RPI_BATCH_MAX_P 4503599627370496.0 /* 2^52: i0 + j stays exact */
 /* Reading a caller's block in place, the loads waited on memory (half the
  * time, where the widening copy into the window had streamed it): ask for
  * the input 2 KiB ahead of the frames being summed. */
 #if defined(__GNUC__)
-#define RP_PREFETCH_AHEAD(a)                                                            \
+#define RPI_PREFETCH_AHEAD(a)                                                            \
     do {                                                                                \
         if (SRC_FLOAT)                                                                  \
             __builtin_prefetch((const void *)((uintptr_t)(a) + 2048));                  \
     } while (0)
 #else
-#define RP_PREFETCH_AHEAD(a) ((void)0)
+#define RPI_PREFETCH_AHEAD(a) ((void)0)
 #endif
 
-/* The weight of candidate j of a batch class at ax = |x|: rp_tent or
- * rp_keys there, as selects rather than branches so that the loop across
+/* The weight of candidate j of a batch class at ax = |x|: rpi_tent or
+ * rpi_keys there, as selects rather than branches so that the loop across
  * outputs vectorizes, and only the pieces the candidate can reach. With
  * i0 = floor(p), f = p - i0 and fl(1/w) in [1/2, 1], the computed |i - p|
  * of candidate j lies in a known interval, which rounding keeps:
@@ -177,8 +177,8 @@ static RP_SPECIALIZE void kernel_reach(double h, double support, double *last_h,
  *   Keys  w = 1:  1 + f, f, 1 - f, 2 - f        (outer [1, 2], inner [0, 1])
  *   Keys  wide:   3 + f .. 4 - f                (the middle two below 1)
  * and where an interval touches 1 or 2 both neighbouring pieces give 0
- * there, so the piece taken is rp_keys's value. */
-static RP_SPECIALIZE double tap_weight(double ax, const int LINEAR, const int WIDE,
+ * there, so the piece taken is rpi_keys's value. */
+static RPI_SPECIALIZE double tap_weight(double ax, const int LINEAR, const int WIDE,
                                        const int j)
 {
     double in, out;
@@ -200,16 +200,16 @@ static RP_SPECIALIZE double tap_weight(double ax, const int LINEAR, const int WI
 /* A batch's weights: w[j][q] for candidate j of output q, 1 / their sum,
  * floor(p), and whether none is 0. */
 typedef struct batch_w {
-    double w[8][RP_BATCH];
-    double inv[RP_BATCH], base[RP_BATCH], full[RP_BATCH];
+    double w[8][RPI_BATCH];
+    double inv[RPI_BATCH], base[RPI_BATCH], full[RPI_BATCH];
 } batch_w;
 
-static RP_SPECIALIZE void weights_body(const double *P, const double *H, size_t n,
+static RPI_SPECIALIZE void weights_body(const double *P, const double *H, size_t n,
                                        batch_w *b, const int LINEAR, const int WIDE)
 {
     const int T = LINEAR ? (WIDE ? 4 : 2) : (WIDE ? 8 : 4);
     const int OFF = LINEAR ? (WIDE ? -1 : 0) : (WIDE ? -3 : -1);
-    double iwv[RP_BATCH];
+    double iwv[RPI_BATCH];
     size_t q, same = 0;
     int j;
     if (WIDE) {
@@ -245,15 +245,15 @@ static RP_SPECIALIZE void weights_body(const double *P, const double *H, size_t 
 /* One function per kernel and class: out of line, so that GCC vectorizes
  * each on its own (inlined into the big loops, it did not, depending on
  * what else they held). */
-#define RP_WEIGHTS(NAME, L, W)                                                          \
+#define RPI_WEIGHTS(NAME, L, W)                                                          \
     RPI_NOINLINE static void NAME(const double *P, const double *H, size_t n, batch_w *b) \
     {                                                                                   \
         weights_body(P, H, n, b, L, W);                                                 \
     }
-RP_WEIGHTS(weights_t2, 1, 1)
-RP_WEIGHTS(weights_k1, 0, 0)
-RP_WEIGHTS(weights_k2, 0, 1)
-#undef RP_WEIGHTS
+RPI_WEIGHTS(weights_t2, 1, 1)
+RPI_WEIGHTS(weights_k1, 0, 0)
+RPI_WEIGHTS(weights_k2, 0, 1)
+#undef RPI_WEIGHTS
 
 /* Whether every output of a batch has output 0's fraction p - floor(p) and
  * step h, as at integer speeds. Then they all have output 0's weights: each
@@ -280,7 +280,7 @@ RPI_NOINLINE static int same_fraction(const double *P, const double *H, size_t n
 
 /* A batch's weights, through the function for its kernel and class. The
  * tent at w = 1 has none: batch_class computes its 2 candidates inline. */
-static RP_SPECIALIZE void batch_weights(const double *P, const double *H, size_t n,
+static RPI_SPECIALIZE void batch_weights(const double *P, const double *H, size_t n,
                                         batch_w *b, const int LINEAR, const int WIDE)
 {
     if (LINEAR)
@@ -290,7 +290,7 @@ static RP_SPECIALIZE void batch_weights(const double *P, const double *H, size_t
 }
 
 /* A batch output's sums times 1 / the sum of its weights, into frame f. */
-static RP_SPECIALIZE void put_frame(void *out, size_t f, const double *s, double inv,
+static RPI_SPECIALIZE void put_frame(void *out, size_t f, const double *s, double inv,
                                     const int IS_FLOAT, const int CH)
 {
     int c;
@@ -306,7 +306,7 @@ static RP_SPECIALIZE void put_frame(void *out, size_t f, const double *s, double
 /* Outputs k .. k + n - 1 (positions P, steps H) of one class into out at
  * frame m, for n as large as the class, the window and `avail` allow.
  * Returns n; 0 when output k cannot go this way. */
-static RP_SPECIALIZE size_t batch_class(const double *P, const double *H, size_t avail,
+static RPI_SPECIALIZE size_t batch_class(const double *P, const double *H, size_t avail,
                                         const void *src, long long buf_first,
                                         long long last_in, void *out, size_t m,
                                         const int LINEAR, const int WIDE, const int IS_FLOAT,
@@ -321,8 +321,8 @@ static RP_SPECIALIZE size_t batch_class(const double *P, const double *H, size_t
     double plo = (double)(buf_first - OFF), phi = (double)(last_in - OFF - T + 2);
     size_t n = 0, q;
     int j, c;
-    if (phi > RP_BATCH_MAX_P)
-        phi = RP_BATCH_MAX_P;
+    if (phi > RPI_BATCH_MAX_P)
+        phi = RPI_BATCH_MAX_P;
     /* floor(p) + OFF >= buf_first and floor(p) + OFF + T - 1 <= last_in;
      * counted branch-free first, as the whole batch usually qualifies */
     for (q = 0; q < avail; q++)
@@ -355,11 +355,11 @@ static RP_SPECIALIZE size_t batch_class(const double *P, const double *H, size_t
             const char *a = buf + (size_t)((long long)b.base[q] + OFF - buf_first) * fsize;
             double s[2];
             for (c = 0; c < CH; c++)
-                s[c] = wk[0] * RP_SAMPLE(a, off[0] + c);
+                s[c] = wk[0] * RPI_SAMPLE(a, off[0] + c);
             for (u = 1; u < nk; u++) {
                 double wu = wk[u];
                 for (c = 0; c < CH; c++)
-                    s[c] += wu * RP_SAMPLE(a, off[u] + c);
+                    s[c] += wu * RPI_SAMPLE(a, off[u] + c);
             }
             put_frame(out, m + q, s, inv, IS_FLOAT, CH);
         }
@@ -382,12 +382,12 @@ static RP_SPECIALIZE size_t batch_class(const double *P, const double *H, size_t
         for (q = 0; q < n; q++) {
             const char *a = buf + (size_t)((long long)b.base[q] + OFF - buf_first) * fsize;
             double s[2] = { -0.0, -0.0 };
-            RP_PREFETCH_AHEAD(a);
+            RPI_PREFETCH_AHEAD(a);
             for (j = 0; j < T; j++) {
                 double wj = b.w[j][q];
                 int sure = WIDE ? (j == 1 || j == 2) : j == 0;
                 for (c = 0; c < CH; c++) {
-                    double pr = wj * RP_SAMPLE(a, j * CH + c);
+                    double pr = wj * RPI_SAMPLE(a, j * CH + c);
                     s[c] += sure || wj != 0.0 ? pr : -0.0;
                 }
             }
@@ -403,12 +403,12 @@ static RP_SPECIALIZE size_t batch_class(const double *P, const double *H, size_t
             /* no zero weight: the plain sum */
             for (j = 0; j < T; j++)
                 for (c = 0; c < CH; c++)
-                    s[c] += b.w[j][q] * RP_SAMPLE(a, j * CH + c);
+                    s[c] += b.w[j][q] * RPI_SAMPLE(a, j * CH + c);
         } else {
             for (j = 0; j < T; j++) {
                 double wj = b.w[j][q];
                 for (c = 0; c < CH; c++) {
-                    double pr = wj * RP_SAMPLE(a, j * CH + c);
+                    double pr = wj * RPI_SAMPLE(a, j * CH + c);
                     s[c] += wj != 0.0 ? pr : -0.0;
                 }
             }
@@ -419,7 +419,7 @@ static RP_SPECIALIZE size_t batch_class(const double *P, const double *H, size_t
 }
 
 /* The batch for output k, whose position is at P[0]: its class decides. */
-static RP_SPECIALIZE size_t batch_small(const double *P, const double *H, size_t avail,
+static RPI_SPECIALIZE size_t batch_small(const double *P, const double *H, size_t avail,
                                         const void *src, long long buf_first,
                                         long long last_in, void *out, size_t m,
                                         const int LINEAR, const int IS_FLOAT, const int CH,
@@ -436,7 +436,7 @@ static RP_SPECIALIZE size_t batch_small(const double *P, const double *H, size_t
 
 /* Outputs from a float stream's input block itself, for one or two
  * channels (see direct()): batch after batch while they can go that way. */
-static RP_SPECIALIZE void small_direct(rp_stream *st, void *out, size_t cap, size_t *made,
+static RPI_SPECIALIZE void small_direct(rp_stream *st, void *out, size_t cap, size_t *made,
                                        const src_view *v, const int LINEAR, const int CH)
 {
     long long k = st->k_act, pc_k0 = st->pc_k0, pc_end = st->pc_k0 + (long long)st->pc_n;
@@ -455,8 +455,8 @@ static RP_SPECIALIZE void small_direct(rp_stream *st, void *out, size_t cap, siz
             avail = cap - m;
         if ((long long)avail > v->m_bound - k)
             avail = (size_t)(v->m_bound - k);
-        if (avail > RP_BATCH)
-            avail = RP_BATCH;
+        if (avail > RPI_BATCH)
+            avail = RPI_BATCH;
         /* only w = 1 batches: wider ones and Keys measured faster from the
          * double window (their taps are read more than once) */
         nb = st->pc_h[k - pc_k0] > 1.0 ? 0
@@ -475,7 +475,7 @@ static RP_SPECIALIZE void small_direct(rp_stream *st, void *out, size_t cap, siz
 /* Ask for `bytes` of a caller's block from `a` on, a cache line at a
  * time: read in place, wide frames otherwise arrive one miss after another
  * (the window's widening copy had streamed them). */
-static RP_SPECIALIZE void prefetch_frames(uintptr_t a, size_t bytes, const int SRC_FLOAT)
+static RPI_SPECIALIZE void prefetch_frames(uintptr_t a, size_t bytes, const int SRC_FLOAT)
 {
 #if defined(__GNUC__)
     size_t o;
@@ -490,11 +490,11 @@ static RP_SPECIALIZE void prefetch_frames(uintptr_t a, size_t bytes, const int S
 }
 
 /* A batch of the wide class (1 < h <= 2) for 3 channels and more: the
- * weights of up to RP_BATCH outputs in one vectorized loop (the per-output
+ * weights of up to RPI_BATCH outputs in one vectorized loop (the per-output
  * loop below evaluates 2 more candidates each, one at a time), then each
  * output's nonzero taps summed across channels. The same canonical sum.
  * Returns the outputs made, 0 when output k cannot go this way. */
-static RP_SPECIALIZE size_t batch_many(rp_stream *st, const src_view *v, void *out, size_t m,
+static RPI_SPECIALIZE size_t batch_many(rp_stream *st, const src_view *v, void *out, size_t m,
                                        size_t cap, long long k, long long pc_k0,
                                        long long pc_end, const int LINEAR, const int IS_FLOAT,
                                        const int SRC_FLOAT)
@@ -517,12 +517,12 @@ static RP_SPECIALIZE size_t batch_many(rp_stream *st, const src_view *v, void *o
         avail = cap - m;
     if ((long long)avail > v->m_bound - k)
         avail = (size_t)(v->m_bound - k);
-    if (avail > RP_BATCH)
-        avail = RP_BATCH;
+    if (avail > RPI_BATCH)
+        avail = RPI_BATCH;
     plo = (double)(v->first - OFF);
     phi = (double)(last - OFF - T + 2);
-    if (phi > RP_BATCH_MAX_P)
-        phi = RP_BATCH_MAX_P;
+    if (phi > RPI_BATCH_MAX_P)
+        phi = RPI_BATCH_MAX_P;
     for (q = 0; q < avail; q++)
         n += (P[q] >= plo) & (P[q] < phi) & (H[q] > 1.0) & (H[q] <= 2.0);
     if (n != avail) {
@@ -581,15 +581,15 @@ static RP_SPECIALIZE size_t batch_many(rp_stream *st, const src_view *v, void *o
 /* The loop for 3 channels and more, written once; fast_run() calls it with
  * constant LINEAR and IS_FLOAT so that the compiler makes one lean copy per
  * case (1 and 2 channels go to small_loop). */
-static RP_SPECIALIZE void fast_loop(rp_stream *st, void *out, size_t cap, size_t *made,
+static RPI_SPECIALIZE void fast_loop(rp_stream *st, void *out, size_t cap, size_t *made,
                                     const src_view *v, const int LINEAR, const int IS_FLOAT,
                                     const int SRC_FLOAT)
 {
-    const void *xs[RP_SUM_MAX_TAPS];
-    double wt[RP_SUM_MAX_TAPS];
+    const void *xs[RPI_SUM_MAX_TAPS];
+    double wt[RPI_SUM_MAX_TAPS];
     /* the last wide output's taps (which candidates, their weights), for
      * the next one with the same fraction and step (constant speeds) */
-    double c_wt[RP_SUM_MAX_TAPS], c_f = -1.0, c_h = -1.0, c_ws = 1.0;
+    double c_wt[RPI_SUM_MAX_TAPS], c_f = -1.0, c_h = -1.0, c_ws = 1.0;
     unsigned long long c_kept = 0;
     int c_n = 0;
     const char *buf = v->base;
@@ -619,18 +619,18 @@ static RP_SPECIALIZE void fast_loop(rp_stream *st, void *out, size_t cap, size_t
                             8 * fsize, 2 * fsize, SRC_FLOAT);
         if (h <= 1.0) {
             /* w = 1: the tent's two taps i0, i0+1 or Keys' four i0-1..i0+2;
-             * the weights are rp_tent / rp_keys at those points */
+             * the weights are rpi_tent / rpi_keys at those points */
             double f = p - (double)i0;
             if (LINEAR) {
                 if (i0 < buf_first || i0 + 1 > last_in)
                     break;
                 xs[0] = buf + (size_t)(i0 - buf_first) * fsize;
-                wt[0] = rp_tent(-f);
+                wt[0] = rpi_tent(-f);
                 n = 1;
                 ws = wt[0];
                 if (f != 0.0) {
                     xs[1] = (const char *)xs[0] + fsize;
-                    wt[1] = rp_tent((double)(i0 + 1) - p);
+                    wt[1] = rpi_tent((double)(i0 + 1) - p);
                     ws += wt[1];
                     n = 2;
                 }
@@ -644,7 +644,7 @@ static RP_SPECIALIZE void fast_loop(rp_stream *st, void *out, size_t cap, size_t
                     wt[0] = 1.0;
                     ws = 1.0;
                     n = 1;
-                } else if (i0 >= 3 && i0 < RP_KEYS4_MAX_I0 && rp_keys4(p, i0, wt)) {
+                } else if (i0 >= 3 && i0 < RPI_KEYS4_MAX_I0 && rpi_keys4(p, i0, wt)) {
                     xs[0] = buf + (size_t)(i0 - 1 - buf_first) * fsize;
                     xs[1] = (const char *)xs[0] + fsize;
                     xs[2] = (const char *)xs[1] + fsize;
@@ -653,7 +653,7 @@ static RP_SPECIALIZE void fast_loop(rp_stream *st, void *out, size_t cap, size_t
                     n = 4;
                 } else {
                     for (i = i0 - 1; i <= i0 + 2; i++) {
-                        double kw = rp_keys((double)i - p);
+                        double kw = rpi_keys((double)i - p);
                         if (kw == 0.0)
                             continue;
                         xs[n] = buf + (size_t)(i - buf_first) * fsize;
@@ -700,8 +700,8 @@ static RP_SPECIALIZE void fast_loop(rp_stream *st, void *out, size_t cap, size_t
             ws = -0.0;
             c_kept = 0;
             for (i = from; i <= to; i++) {
-                double kw = LINEAR ? rp_tent(((double)i - p) * inv_w)
-                                   : rp_keys(((double)i - p) * inv_w);
+                double kw = LINEAR ? rpi_tent(((double)i - p) * inv_w)
+                                   : rpi_keys(((double)i - p) * inv_w);
                 /* branch-free: a zero weight is written and not counted;
                  * ws + 0.0 changes only a -0.0 start, which the first
                  * nonzero weight replaces anyway (n == 0 is refused) */
@@ -730,11 +730,11 @@ static RP_SPECIALIZE void fast_loop(rp_stream *st, void *out, size_t cap, size_t
             void *o = (char *)out + m * ch * osize;
             double inv = 1.0 / ws;
             if (IS_FLOAT && SRC_FLOAT)
-                rp_sum4_float_f(o, xs, wt, n, inv, chi);
+                rpi_sum4_float_f(o, xs, wt, n, inv, chi);
             else if (IS_FLOAT)
-                rp_sum4_float(o, xs, wt, n, inv, chi);
+                rpi_sum4_float(o, xs, wt, n, inv, chi);
             else
-                rp_sum4_double(o, xs, wt, n, inv, chi);
+                rpi_sum4_double(o, xs, wt, n, inv, chi);
         }
         m++;
         k++;
@@ -747,7 +747,7 @@ static RP_SPECIALIZE void fast_loop(rp_stream *st, void *out, size_t cap, size_t
 /* fast_loop for one or two channels (audio): no tap lists, the sums stay
  * in registers. The same canonical sum: taps ascending, zero weights
  * left out, from -0.0, times 1 / wsum. */
-static RP_SPECIALIZE void small_loop(rp_stream *st, void *out, size_t cap, size_t *made,
+static RPI_SPECIALIZE void small_loop(rp_stream *st, void *out, size_t cap, size_t *made,
                                      const int LINEAR, const int IS_FLOAT, const int CH)
 {
     const double *buf = st->buf;
@@ -775,8 +775,8 @@ static RP_SPECIALIZE void small_loop(rp_stream *st, void *out, size_t cap, size_
                 avail = cap - m;
             if ((long long)avail > m_bound - k)
                 avail = (size_t)(m_bound - k);
-            if (avail > RP_BATCH)
-                avail = RP_BATCH;
+            if (avail > RPI_BATCH)
+                avail = RPI_BATCH;
             nb = batch_small(st->pc_p + (k - pc_k0), st->pc_h + (k - pc_k0), avail, buf,
                              buf_first, last_in, out, m, LINEAR, IS_FLOAT, CH, 0);
             if (nb > 0) {
@@ -794,8 +794,8 @@ static RP_SPECIALIZE void small_loop(rp_stream *st, void *out, size_t cap, size_
             if (i0 < buf_first || i0 + 1 > last_in)
                 break;
             a = buf + (size_t)(i0 - buf_first) * CH;
-            w0 = rp_tent(-f);
-            w1 = rp_tent((double)(i0 + 1) - p);
+            w0 = rpi_tent(-f);
+            w1 = rpi_tent((double)(i0 + 1) - p);
             if (w1 != 0.0) {
                 ws = w0 + w1;
                 inv = 1.0 / ws;
@@ -812,9 +812,9 @@ static RP_SPECIALIZE void small_loop(rp_stream *st, void *out, size_t cap, size_
             const double *a = buf + (size_t)(i0 - buf_first) * CH;
             for (c = 0; c < CH; c++)
                 acc[c] = 1.0 * a[c];
-        } else if (!LINEAR && h <= 1.0 && i0 >= 3 && i0 < RP_KEYS4_MAX_I0 &&
+        } else if (!LINEAR && h <= 1.0 && i0 >= 3 && i0 < RPI_KEYS4_MAX_I0 &&
                    i0 - 1 >= buf_first && i0 + 2 <= last_in && p != (double)i0 &&
-                   rp_keys4(p, i0, kw4)) {
+                   rpi_keys4(p, i0, kw4)) {
             /* Keys at w = 1 with four nonzero weights, in their order */
             const double *a = buf + (size_t)(i0 - 1 - buf_first) * CH;
             ws = ((kw4[0] + kw4[1]) + kw4[2]) + kw4[3];
@@ -841,8 +841,8 @@ static RP_SPECIALIZE void small_loop(rp_stream *st, void *out, size_t cap, size_
                 break;
             ws = -0.0;
             for (i = from; i <= to; i++) {
-                double kw = LINEAR ? rp_tent(((double)i - p) * inv_w)
-                                   : rp_keys(((double)i - p) * inv_w);
+                double kw = LINEAR ? rpi_tent(((double)i - p) * inv_w)
+                                   : rpi_keys(((double)i - p) * inv_w);
                 const double *x = buf + (size_t)(i - buf_first) * CH;
                 if (kw == 0.0)
                     continue;

@@ -10,8 +10,8 @@
 
 #include "host.h"
 
-#ifndef RP_PLUGIN_DIR
-#define RP_PLUGIN_DIR "/usr/local/lib/reparam/plugins"
+#ifndef RPI_PLUGIN_DIR
+#define RPI_PLUGIN_DIR "/usr/local/lib/reparam/plugins"
 #endif
 
 int rph_check(const rpp_descriptor *d, char *err, size_t n)
@@ -67,7 +67,7 @@ static int search_dir(int i, char *buf, size_t n)
         k++;
     }
     if (k == i) {
-        snprintf(buf, n, "%s", RP_PLUGIN_DIR);
+        snprintf(buf, n, "%s", RPI_PLUGIN_DIR);
         return 1;
     }
     return 0;
@@ -147,7 +147,7 @@ int rph_open(const char *spec, rph_plugin *p, char *err, size_t n)
         }
         if (!found) {
             snprintf(err, n, "%s: not found on REPARAM_PLUGIN_PATH, ~/.reparam/plugins or %s",
-                     file, RP_PLUGIN_DIR);
+                     file, RPI_PLUGIN_DIR);
             return -1;
         }
     }

@@ -4,12 +4,12 @@
  * descriptor's ABI version and struct size before reading anything else.
  *
  * Search path: REPARAM_PLUGIN_PATH (directories separated by ':'), then
- * $HOME/.reparam/plugins, then the install directory (RP_PLUGIN_DIR, set
+ * $HOME/.reparam/plugins, then the install directory (RPI_PLUGIN_DIR, set
  * by the Makefile to PREFIX/lib/reparam/plugins). A name with a '/' is used
  * as it is.
  */
-#ifndef RP_HOST_H
-#define RP_HOST_H
+#ifndef RPI_HOST_H
+#define RPI_HOST_H
 
 #include <stdio.h>
 

@@ -1,32 +1,32 @@
 /*
  * internal.h - what the library's modules share and hosts never see.
  */
-#ifndef RP_INTERNAL_H
-#define RP_INTERNAL_H
+#ifndef RPI_INTERNAL_H
+#define RPI_INTERNAL_H
 
 #include <stddef.h>
 #include "reparam.h"
 
 /* ---- velocity.c: the velocity-file grammar -------------------------- */
 
-typedef enum { RP_UNIT_SECONDS, RP_UNIT_MS, RP_UNIT_FRAMES, RP_UNIT_PERCENT } rp_unit;
+typedef enum { RPI_UNIT_SECONDS, RPI_UNIT_MS, RPI_UNIT_FRAMES, RPI_UNIT_PERCENT } rpi_unit;
 
 /* One breakpoint as written, before units are resolved. The texts are kept
  * so that messages quote what the user wrote. */
-typedef struct rp_point {
+typedef struct rpi_point {
     double time;           /* in `unit`                                  */
-    rp_unit unit;
+    rpi_unit unit;
     double velocity;
     long line;             /* 1-based; for arrays, the point's index + 1 */
     char time_text[32];
     char velocity_text[32];
-} rp_point;
+} rpi_point;
 
 /* Parse a whole velocity text of `len` bytes. On success *points (malloc'd,
  * caller frees) and *count; on failure a message "NAME:LINE: ..." in err.
  * Returns RP_OK, RP_ERR_SYNTAX or RP_ERR_NOMEM. */
 int rpi_velocity_parse(const char *text, size_t len, const char *name,
-                      rp_point **points, size_t *count, char *err,
+                      rpi_point **points, size_t *count, char *err,
                       size_t err_size);
 
 /* ---- curve.c: integrals of a linear velocity segment ---------------- */
@@ -66,16 +66,16 @@ double rpi_seg_time(double va, double m, double d);
 #define RPI_NOINLINE
 #endif
 
-typedef struct rp_piece {
+typedef struct rpi_piece {
     double a, b;
     double va, m;
     double t0;
     double scale;
-} rp_piece;
+} rpi_piece;
 
 struct rp_map {
     rp_map_config config;
-    rp_piece *pieces;      /* evaluation pieces, flat neighbours merged  */
+    rpi_piece *pieces;      /* evaluation pieces, flat neighbours merged  */
     size_t n_pieces;
     rp_region *regions;
     size_t n_regions;
@@ -89,7 +89,7 @@ struct rp_map {
 
 /* Output position before the rescale for source position s: the pieces'
  * closed forms (map.c; the evaluation uses it too). */
-double rpi_map_tau0(const rp_piece *pcs, size_t n, double s);
+double rpi_map_tau0(const rpi_piece *pcs, size_t n, double s);
 
 /* A deep copy, for streams that must not see later loads. */
 rp_map *rpi_map_clone(const rp_map *map, int *error);
@@ -112,7 +112,7 @@ int rpi_map_use_simd(rp_map *map, int level);
 
 /* map_loops_core.h: outputs first .. first + n - 1 on one flat piece, or
  * on a ramp, per copy */
-typedef void rpi_map_loop(const rp_map *map, const rp_piece *pc, long long first, int n,
+typedef void rpi_map_loop(const rp_map *map, const rpi_piece *pc, long long first, int n,
                           double *p, double *h);
 rpi_map_loop rpi_map_flat_plain, rpi_map_ramp_plain;
 #if RPI_HAVE_AVX2

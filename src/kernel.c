@@ -13,13 +13,13 @@
 static double tent_weight(const kernel *k, double x)
 {
     (void)k;
-    return rp_tent(x);
+    return rpi_tent(x);
 }
 
 static double keys_weight(const kernel *k, double x)
 {
     (void)k;
-    return rp_keys(x);
+    return rpi_keys(x);
 }
 
 static const kernel_desc kernel_tent = {

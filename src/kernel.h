@@ -10,8 +10,8 @@
  * the same bytes (tested). The tent and Keys are also inline functions
  * here, for the fast loops of fast.c.
  */
-#ifndef RP_KERNEL_H
-#define RP_KERNEL_H
+#ifndef RPI_KERNEL_H
+#define RPI_KERNEL_H
 
 #include <math.h>
 #include <stddef.h>
@@ -76,7 +76,7 @@ void rpi_fast_run(rp_stream *st, void *out, size_t cap, size_t *made);
 void rpi_sinc_run(rp_stream *st, void *out, size_t cap, size_t *made);
 
 /* The tent: linear interpolation at w = 1, the paper's method. */
-static inline double rp_tent(double x)
+static inline double rpi_tent(double x)
 {
     double ax = fabs(x);
     return ax < 1.0 ? 1.0 - ax : 0.0;
@@ -85,7 +85,7 @@ static inline double rp_tent(double x)
 /* Keys' cubic convolution kernel with a = -0.5 (Catmull-Rom at w = 1):
  * K(0) = 1 and K(+-1) = K(+-2) = 0 exactly, so integer positions give the
  * input sample itself. */
-static inline double rp_keys(double x)
+static inline double rpi_keys(double x)
 {
     double ax = fabs(x);
     if (ax < 1.0)
@@ -96,13 +96,13 @@ static inline double rp_keys(double x)
 }
 
 /* Keys' four weights at w = 1 for p in [i0, i0 + 1), i0 >= 3: the values
- * rp_keys((double)i - p) has for i = i0-1 .. i0+2, without its branches.
+ * rpi_keys((double)i - p) has for i = i0-1 .. i0+2, without its branches.
  * For i0 >= 3 each i - p is exact (Sterbenz), so the outer two distances
- * lie in [1, 2] and the inner two in [0, 1], where rp_keys takes these
+ * lie in [1, 2] and the inner two in [0, 1], where rpi_keys takes these
  * branches (at the ends 1 and 2 both branches give exactly 0). Returns 0
  * when some weight is 0: the caller then takes the general loop, which
  * leaves zeros out of the sum. */
-static inline int rp_keys4(double p, long long i0, double *w)
+static inline int rpi_keys4(double p, long long i0, double *w)
 {
     double a0 = fabs((double)(i0 - 1) - p), a1 = fabs((double)i0 - p);
     double a2 = fabs((double)(i0 + 1) - p), a3 = fabs((double)(i0 + 2) - p);
@@ -113,16 +113,16 @@ static inline int rp_keys4(double p, long long i0, double *w)
     return (w[0] != 0.0) & (w[1] != 0.0) & (w[2] != 0.0) & (w[3] != 0.0);
 }
 
-#define RP_KEYS4_MAX_I0 4503599627370496LL /* 2^52: i0 and p stay exact */
+#define RPI_KEYS4_MAX_I0 4503599627370496LL /* 2^52: i0 and p stay exact */
 
 /* K(x) of a stream's kernel: the short kernels inline, others through the
  * descriptor. */
 static inline double kernel_weight(const kernel *k, double x)
 {
     if (k->d->id == RP_KERNEL_LINEAR)
-        return rp_tent(x);
+        return rpi_tent(x);
     if (k->d->id == RP_KERNEL_CUBIC)
-        return rp_keys(x);
+        return rpi_keys(x);
     return k->d->weight(k, x);
 }
 

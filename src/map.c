@@ -44,7 +44,7 @@ void rp_map_config_init(rp_map_config *config)
 /* ---- building ------------------------------------------------------- */
 
 typedef struct built {
-    rp_piece *pieces;
+    rpi_piece *pieces;
     size_t n_pieces;
     rp_region *regions;
     size_t n_regions;
@@ -111,28 +111,28 @@ static int set_error(char *err, size_t size, int code, const char *name,
 }
 
 /* Resolve units and check values and order. t[], v[] get frames and v. */
-static int resolve(const rp_map_config *cfg, const rp_point *pts, size_t n,
+static int resolve(const rp_map_config *cfg, const rpi_point *pts, size_t n,
                    const char *name, double *t, double *v, char *err,
                    size_t err_size)
 {
     size_t j;
     char msg[256];
     for (j = 0; j < n; j++) {
-        const rp_point *pt = &pts[j];
+        const rpi_point *pt = &pts[j];
         switch (pt->unit) {
-        case RP_UNIT_SECONDS:
-        case RP_UNIT_MS:
+        case RPI_UNIT_SECONDS:
+        case RPI_UNIT_MS:
             if (!(cfg->rate > 0)) {
                 snprintf(msg, sizeof msg, "time %s is in %s: the sample rate is needed",
-                         pt->time_text, pt->unit == RP_UNIT_MS ? "ms" : "seconds");
+                         pt->time_text, pt->unit == RPI_UNIT_MS ? "ms" : "seconds");
                 return set_error(err, err_size, RP_ERR_NEEDS_RATE, name, pt->line, msg);
             }
-            t[j] = pt->time * cfg->rate / (pt->unit == RP_UNIT_MS ? 1000.0 : 1.0);
+            t[j] = pt->time * cfg->rate / (pt->unit == RPI_UNIT_MS ? 1000.0 : 1.0);
             break;
-        case RP_UNIT_FRAMES:
+        case RPI_UNIT_FRAMES:
             t[j] = pt->time;
             break;
-        case RP_UNIT_PERCENT:
+        case RPI_UNIT_PERCENT:
             if (cfg->frames < 0) {
                 snprintf(msg, sizeof msg,
                          "time %s is a percentage: the input length is needed",
@@ -199,7 +199,7 @@ static int make_pieces(const rp_map_config *cfg, const double *t,
         return RP_ERR_NOMEM;
     }
     for (j = 0; j < nc; j++) {
-        rp_piece *pc = &b->pieces[j];
+        rpi_piece *pc = &b->pieces[j];
         double a = cut[j], e = j + 1 < nc ? cut[j + 1] : INFINITY;
         double va = v_after(t, v, n, a);
         double vb = isfinite(e) ? v_before(t, v, n, e) : va;
@@ -250,10 +250,10 @@ static int make_pieces(const rp_map_config *cfg, const double *t,
 }
 
 /* Output position before the rescale for source position s. */
-double rpi_map_tau0(const rp_piece *pcs, size_t n, double s)
+double rpi_map_tau0(const rpi_piece *pcs, size_t n, double s)
 {
     size_t lo = 0, hi = n;
-    const rp_piece *pc;
+    const rpi_piece *pc;
     while (hi - lo > 1) {
         size_t mid = (lo + hi) / 2;
         if (pcs[mid].a <= s)
@@ -274,9 +274,9 @@ static void merge_flat(built *b)
 {
     size_t j, n = 0;
     for (j = 0; j < b->n_pieces; j++) {
-        rp_piece *pc = &b->pieces[j];
+        rpi_piece *pc = &b->pieces[j];
         if (n > 0) {
-            rp_piece *prev = &b->pieces[n - 1];
+            rpi_piece *prev = &b->pieces[n - 1];
             if (prev->m == 0.0 && pc->m == 0.0 && prev->va == pc->va &&
                 prev->scale == 1.0 && pc->scale == 1.0) {
                 prev->b = pc->b;
@@ -337,7 +337,7 @@ static void finish(const rp_map_config *cfg, built *b)
     for (j = 0; j < b->n_regions; j++)
         b->regions[j].out_frames *= b->c;
     for (j = 0; j < b->n_pieces; j++) {
-        const rp_piece *pc = &b->pieces[j];
+        const rpi_piece *pc = &b->pieces[j];
         double hs = pc->va * pc->scale * b->inv_c;
         double he = isfinite(pc->b) ? (pc->va + pc->m * (pc->b - pc->a)) * pc->scale * b->inv_c : hs;
         double hm = hs > he ? hs : he;
@@ -351,7 +351,7 @@ static void finish(const rp_map_config *cfg, built *b)
         b->h_max = b->pieces[0].va * b->inv_c;
 }
 
-static int build(rp_map *map, const rp_point *pts, size_t n, const char *name)
+static int build(rp_map *map, const rpi_point *pts, size_t n, const char *name)
 {
     built b;
     double *t = malloc(n * sizeof *t), *v = malloc(n * sizeof *v);
@@ -400,7 +400,7 @@ static int build(rp_map *map, const rp_point *pts, size_t n, const char *name)
 rp_map *rp_map_new(const rp_map_config *config, int *error)
 {
     rp_map *map;
-    rp_point one;
+    rpi_point one;
     int rc;
     int dummy;
     if (!error)
@@ -433,7 +433,7 @@ rp_map *rp_map_new(const rp_map_config *config, int *error)
     map->config.struct_size = sizeof map->config;
     rpi_map_use_simd(map, rpi_simd_wanted());
     memset(&one, 0, sizeof one);
-    one.unit = RP_UNIT_FRAMES;
+    one.unit = RPI_UNIT_FRAMES;
     one.velocity = 1.0;
     one.line = 0;
     strcpy(one.time_text, "0f");
@@ -482,7 +482,7 @@ rp_map *rpi_map_clone(const rp_map *map, int *error)
 
 int rp_map_load_string(rp_map *map, const char *text, const char *name)
 {
-    rp_point *pts;
+    rpi_point *pts;
     size_t n;
     int rc;
     if (!map)
@@ -507,7 +507,7 @@ int rp_map_load_file(rp_map *map, const char *path)
     FILE *f;
     char *text = NULL;
     size_t len = 0, cap = 0;
-    rp_point *pts;
+    rpi_point *pts;
     size_t n;
     int rc;
     if (!map)
@@ -561,7 +561,7 @@ int rp_map_load_file(rp_map *map, const char *path)
 int rp_map_set_points(rp_map *map, const double *times, const double *velocity,
                       size_t n)
 {
-    rp_point *pts;
+    rpi_point *pts;
     size_t j;
     int rc;
     if (!map)
@@ -578,7 +578,7 @@ int rp_map_set_points(rp_map *map, const double *times, const double *velocity,
     }
     for (j = 0; j < n; j++) {
         pts[j].time = times[j];
-        pts[j].unit = RP_UNIT_FRAMES;
+        pts[j].unit = RPI_UNIT_FRAMES;
         pts[j].velocity = velocity[j];
         pts[j].line = (long)j + 1;
         snprintf(pts[j].time_text, sizeof pts[j].time_text, "%.17g", times[j]);

@@ -19,7 +19,7 @@
 
 static size_t find_output(const rp_map *map, double kk, size_t hint)
 {
-    const rp_piece *pcs = map->pieces;
+    const rpi_piece *pcs = map->pieces;
     size_t n = map->n_pieces, lo, hi;
     if (hint >= n)
         hint = 0;
@@ -42,7 +42,7 @@ static size_t find_output(const rp_map *map, double kk, size_t hint)
 }
 
 /* The distance d(t) of output k on ramp pc (t >= 0, m != 0). */
-static double ramp_distance(const rp_map *map, const rp_piece *pc, double k, double t)
+static double ramp_distance(const rp_map *map, const rpi_piece *pc, double k, double t)
 {
     double y = pc->m * t, A, tA;
     if (fabs(y) <= RPI_EXPM1_MAX && ramp_anchored(map, pc) &&
@@ -58,7 +58,7 @@ static void eval_at(const rp_map *map, double k, size_t *hint, double *p, double
 {
     double kk = map->c == 1.0 ? k : k * map->inv_c;
     size_t j = find_output(map, kk, hint ? *hint : 0);
-    const rp_piece *pc = &map->pieces[j];
+    const rpi_piece *pc = &map->pieces[j];
     double t = (kk - pc->t0) * pc->scale;
     double d = t >= 0 && pc->m != 0.0 ? ramp_distance(map, pc, k, t) : pc->va * t;
     if (hint)
@@ -96,7 +96,7 @@ static size_t run_length(const rp_map *map, long long first, size_t i, size_t co
 
 /* One piece's run through the copy of the map's loops for the map's
  * instruction set (map_loops_core.h); all give the same values. */
-static void eval_piece(const rp_map *map, const rp_piece *pc, long long first, int n,
+static void eval_piece(const rp_map *map, const rpi_piece *pc, long long first, int n,
                        double *p, double *h, int ramp)
 {
 #if RPI_HAVE_AVX2
@@ -109,7 +109,7 @@ static void eval_piece(const rp_map *map, const rp_piece *pc, long long first, i
 }
 
 /* Whether the ramp loop may take outputs first .. last of piece pc. */
-static int ramp_fits(const rp_map *map, const rp_piece *pc, long long first, long long last)
+static int ramp_fits(const rp_map *map, const rpi_piece *pc, long long first, long long last)
 {
     double k0 = (double)first, k1 = (double)last;
     double t0 = ((map->c == 1.0 ? k0 : k0 * map->inv_c) - pc->t0) * pc->scale;
@@ -118,7 +118,7 @@ static int ramp_fits(const rp_map *map, const rp_piece *pc, long long first, lon
 }
 
 /* One output on any piece: the defining formulas. */
-static void eval_one(const rp_map *map, const rp_piece *pc, long long k_int, double *p,
+static void eval_one(const rp_map *map, const rpi_piece *pc, long long k_int, double *p,
                      double *h)
 {
     double k = (double)k_int;
@@ -141,7 +141,7 @@ void rpi_map_eval_run(const rp_map *map, long long first, size_t count, size_t *
     while (i < count) {
         double k = (double)(first + (long long)i);
         double kk = map->c == 1.0 ? k : k * map->inv_c;
-        const rp_piece *pc;
+        const rpi_piece *pc;
         double hi_t;
         size_t n, q;
         j = find_output(map, kk, j);
@@ -207,7 +207,7 @@ double rp_map_tau(const rp_map *map, double s)
 double rp_map_velocity(const rp_map *map, double s)
 {
     size_t lo = 0, hi;
-    const rp_piece *pc;
+    const rpi_piece *pc;
     if (!map)
         return NAN;
     hi = map->n_pieces;

@@ -19,7 +19,7 @@
  * or branches so that it vectorizes: this runs once per output. k is
  * formed as (double)first + q, which equals (double)(first + q) below 2^53
  * (the caller checks). */
-void MAP_NAME(flat)(const rp_map *map, const rp_piece *pc, long long first,
+void MAP_NAME(flat)(const rp_map *map, const rpi_piece *pc, long long first,
                                  int n, double *p, double *h)
 {
     const double kf = (double)first, a = pc->a, va = pc->va, t0 = pc->t0;
@@ -41,7 +41,7 @@ void MAP_NAME(flat)(const rp_map *map, const rp_piece *pc, long long first,
  * RPI_EXPM1_MAX throughout (the caller checks both ends; t and m t are
  * monotone): rpi_seg_distance and the step, inlined into a loop without
  * calls, which vectorizes. The same operations as eval_one. */
-void MAP_NAME(ramp)(const rp_map *map, const rp_piece *pc, long long first,
+void MAP_NAME(ramp)(const rp_map *map, const rpi_piece *pc, long long first,
                                  int n, double *p, double *h)
 {
     const double kf = (double)first, a = pc->a, va = pc->va, m = pc->m, t0 = pc->t0;

@@ -3,8 +3,8 @@
  * single-point evaluation (map_eval.c) and the loops (map_loops_core.h),
  * so that both compute p(k) by the same formula.
  */
-#ifndef RP_MAP_RAMP_H
-#define RP_MAP_RAMP_H
+#ifndef RPI_MAP_RAMP_H
+#define RPI_MAP_RAMP_H
 
 #include <math.h>
 
@@ -26,13 +26,13 @@
 #define ANCHOR 32
 #define ANCHOR_STEP 0.004
 
-static RPI_INLINE int ramp_anchored(const rp_map *map, const rp_piece *pc)
+static RPI_INLINE int ramp_anchored(const rp_map *map, const rpi_piece *pc)
 {
     return fabs(pc->m * pc->scale * map->inv_c) * ANCHOR <= ANCHOR_STEP;
 }
 
 /* The anchor of output k and its t (negative: not on this piece). */
-static RPI_INLINE double anchor_t(const rp_map *map, const rp_piece *pc, double k,
+static RPI_INLINE double anchor_t(const rp_map *map, const rpi_piece *pc, double k,
                                   double *a_k)
 {
     double A = floor(k * (1.0 / ANCHOR)) * ANCHOR;

@@ -186,7 +186,7 @@ size_t rp_stream_memory(const rp_stream *st)
            3 * st->wbuf_taps * sizeof(double) +
            st->kern.units * (size_t)st->kern.sub * 4 * sizeof(double) +
            st->q_cap * (sizeof(slot) + (size_t)st->ch * sizeof(double)) +
-           st->map->n_pieces * sizeof(rp_piece) + st->map->n_regions * sizeof(rp_region);
+           st->map->n_pieces * sizeof(rpi_piece) + st->map->n_regions * sizeof(rp_region);
 }
 
 /* ---- frames and taps ---------------------------------------------------- */
@@ -329,7 +329,7 @@ static void gather(const rp_stream *st, const slot *s, double *acc, double *wsum
         acc[c] = -0.0;
     if (st->kernel == RP_KERNEL_LINEAR) {
         for (i = from; i <= to; i++) {
-            double wt = rp_tent(((double)i - s->p) * s->inv_w);
+            double wt = rpi_tent(((double)i - s->p) * s->inv_w);
             const double *x;
             if (wt == 0.0)
                 continue;
@@ -340,7 +340,7 @@ static void gather(const rp_stream *st, const slot *s, double *acc, double *wsum
         }
     } else {
         for (i = from; i <= to; i++) {
-            double wt = rp_keys(((double)i - s->p) * s->inv_w);
+            double wt = rpi_keys(((double)i - s->p) * s->inv_w);
             const double *x;
             if (wt == 0.0)
                 continue;

@@ -3,8 +3,8 @@
  * machine, the slow paths, the input side) and fast.c (the fast loops).
  * Private to the library.
  */
-#ifndef RP_STREAM_IMPL_H
-#define RP_STREAM_IMPL_H
+#ifndef RPI_STREAM_IMPL_H
+#define RPI_STREAM_IMPL_H
 
 #include <stddef.h>
 

@@ -10,7 +10,7 @@
  *
  * Only the syntax is checked here; units are resolved, and ranges and the
  * order of times checked, where the map knows the rate and the length
- * (map.c), with the line numbers and texts kept in rp_point.
+ * (map.c), with the line numbers and texts kept in rpi_point.
  */
 #include <locale.h>
 #include <math.h>
@@ -110,7 +110,7 @@ static int to_double(const char *s, size_t len, double *out)
     return 0;
 }
 
-static int parse_time(parser *ps, const char *s, size_t len, rp_point *pt)
+static int parse_time(parser *ps, const char *s, size_t len, rpi_point *pt)
 {
     char q[40], u[40];
     size_t n = scan_number(s, len);
@@ -120,13 +120,13 @@ static int parse_time(parser *ps, const char *s, size_t len, rp_point *pt)
     if (n == 0)
         return fail(ps, "time '%s' is not a number", q, NULL);
     if (ulen == 0 || (ulen == 1 && unit[0] == 's'))
-        pt->unit = RP_UNIT_SECONDS;
+        pt->unit = RPI_UNIT_SECONDS;
     else if (ulen == 2 && unit[0] == 'm' && unit[1] == 's')
-        pt->unit = RP_UNIT_MS;
+        pt->unit = RPI_UNIT_MS;
     else if (ulen == 1 && unit[0] == 'f')
-        pt->unit = RP_UNIT_FRAMES;
+        pt->unit = RPI_UNIT_FRAMES;
     else if (ulen == 1 && unit[0] == '%')
-        pt->unit = RP_UNIT_PERCENT;
+        pt->unit = RPI_UNIT_PERCENT;
     else {
         quote(u, sizeof u, unit, ulen);
         return fail(ps, "time '%s' has an unknown unit '%s' (use s, ms, f or %%)",
@@ -140,7 +140,7 @@ static int parse_time(parser *ps, const char *s, size_t len, rp_point *pt)
     return RP_OK;
 }
 
-static int parse_velocity(parser *ps, const char *s, size_t len, rp_point *pt)
+static int parse_velocity(parser *ps, const char *s, size_t len, rpi_point *pt)
 {
     char q[40];
     size_t n = scan_number(s, len);
@@ -156,7 +156,7 @@ static int parse_velocity(parser *ps, const char *s, size_t len, rp_point *pt)
 }
 
 /* One line without its line end. *has_point says whether it held one. */
-static int parse_line(parser *ps, const char *s, size_t len, rp_point *pt,
+static int parse_line(parser *ps, const char *s, size_t len, rpi_point *pt,
                       int *has_point)
 {
     size_t i = 0, start, tlen, vstart, vlen;
@@ -219,11 +219,11 @@ static int parse_line(parser *ps, const char *s, size_t len, rp_point *pt,
 }
 
 int rpi_velocity_parse(const char *text, size_t len, const char *name,
-                      rp_point **points, size_t *count, char *err,
+                      rpi_point **points, size_t *count, char *err,
                       size_t err_size)
 {
     parser ps;
-    rp_point *pts = NULL, pt;
+    rpi_point *pts = NULL, pt;
     size_t n = 0, cap = 0, pos = 0;
     int rc = RP_OK;
 
@@ -251,7 +251,7 @@ int rpi_velocity_parse(const char *text, size_t len, const char *name,
         if (has_point) {
             if (n == cap) {
                 size_t ncap = cap ? cap * 2 : 16;
-                rp_point *np = realloc(pts, ncap * sizeof *np);
+                rpi_point *np = realloc(pts, ncap * sizeof *np);
                 if (!np) {
                     snprintf(err, err_size, "%s: out of memory", name);
                     rc = RP_ERR_NOMEM;

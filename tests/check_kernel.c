@@ -8,14 +8,14 @@
 
 START_TEST(tent_and_keys_values)
 {
-    ck_assert(rp_tent(0) == 1.0 && rp_tent(1) == 0.0 && rp_tent(-1) == 0.0);
-    ck_assert(rp_tent(0.25) == 0.75 && rp_tent(-0.25) == 0.75 && rp_tent(3) == 0.0);
-    ck_assert(rp_keys(0) == 1.0);
-    ck_assert(rp_keys(1) == 0.0 && rp_keys(-1) == 0.0);
-    ck_assert(rp_keys(2) == 0.0 && rp_keys(-2) == 0.0 && rp_keys(2.5) == 0.0);
+    ck_assert(rpi_tent(0) == 1.0 && rpi_tent(1) == 0.0 && rpi_tent(-1) == 0.0);
+    ck_assert(rpi_tent(0.25) == 0.75 && rpi_tent(-0.25) == 0.75 && rpi_tent(3) == 0.0);
+    ck_assert(rpi_keys(0) == 1.0);
+    ck_assert(rpi_keys(1) == 0.0 && rpi_keys(-1) == 0.0);
+    ck_assert(rpi_keys(2) == 0.0 && rpi_keys(-2) == 0.0 && rpi_keys(2.5) == 0.0);
     /* Catmull-Rom at 1/2: 0.5625 inside, -0.0625 outside */
-    ck_assert(rp_keys(0.5) == 0.5625 && rp_keys(1.5) == -0.0625);
-    ck_assert(rp_keys(-1.5) == -0.0625);
+    ck_assert(rpi_keys(0.5) == 0.5625 && rpi_keys(1.5) == -0.0625);
+    ck_assert(rpi_keys(-1.5) == -0.0625);
 }
 END_TEST
 
@@ -27,8 +27,8 @@ START_TEST(partition_of_unity)
         double f = tu_uniform(&seed), st = 0, sk = 0;
         int i;
         for (i = -3; i <= 3; i++) {
-            st += rp_tent((double)i - f);
-            sk += rp_keys((double)i - f);
+            st += rpi_tent((double)i - f);
+            sk += rpi_keys((double)i - f);
         }
         ck_assert_double_eq_tol(st, 1.0, 1e-15);
         ck_assert_double_eq_tol(sk, 1.0, 1e-14);

@@ -61,12 +61,12 @@ static char **corpus(const char *dir, size_t *count)
     return names;
 }
 
-static const char *unit_name(rp_unit u)
+static const char *unit_name(rpi_unit u)
 {
     switch (u) {
-    case RP_UNIT_SECONDS: return "s";
-    case RP_UNIT_MS: return "ms";
-    case RP_UNIT_FRAMES: return "f";
+    case RPI_UNIT_SECONDS: return "s";
+    case RPI_UNIT_MS: return "ms";
+    case RPI_UNIT_FRAMES: return "f";
     default: return "%";
     }
 }
@@ -79,7 +79,7 @@ START_TEST(good_corpus_parses)
     for (i = 0; i < n; i++) {
         char path[512], expect_path[512], err[512], line[256];
         size_t len, count, j;
-        rp_point *pts;
+        rpi_point *pts;
         char *text;
         FILE *ex;
         rp_map *map;

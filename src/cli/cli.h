@@ -8,8 +8,8 @@
  * writers report failures through cli_error() and a -1 return; the caller
  * decides the exit status.
  */
-#ifndef RP_CLI_H
-#define RP_CLI_H
+#ifndef RPI_CLI_H
+#define RPI_CLI_H
 
 #include <stdio.h>
 

@@ -3,8 +3,8 @@
  * writer: integer PCM travels as its integer values, floats as they are;
  * the writer rescales to its own depth and clips, counting what it clips.
  */
-#ifndef RP_CLI_SAMPLE_H
-#define RP_CLI_SAMPLE_H
+#ifndef RPI_CLI_SAMPLE_H
+#define RPI_CLI_SAMPLE_H
 
 #include <stddef.h>
 
