@@ -41,7 +41,7 @@ LIB_SRC = src/error.c src/velocity.c src/curve.c src/map.c src/map_eval.c src/ma
           src/batch.c
 LIB_OBJ = $(LIB_SRC:src/%.c=$(B)/obj/%.o)
 LIB_HDR = include/reparam.h src/internal.h src/kernel.h src/sum.h src/expm1.h \
-          src/stream_impl.h src/fast_core.h src/fast_sinc_core.h src/map_ramp.h \
+          src/stream_impl.h src/fast_core.h src/fast_common.h src/fast_batch.h src/fast_sinc_core.h src/map_ramp.h \
           src/map_loops_core.h
 
 # One core compiled per instruction set (doc/DESIGN.md, "Fast paths"): the
