@@ -20,9 +20,12 @@
  * Outputs leave in order; a slot queue holds those that are complete but
  * wait behind an earlier one.
  *
- * This file holds the state machine: creation, the window, the slow paths
- * (any output, one tap at a time, and the scatter slots), the input side and
- * process(). The fast loops that compute almost every output are in fast.c.
+ * This file holds the state machine: creation, the window, the slot queue,
+ * the input side and process(); it is the one place the stream's counters
+ * move. The generic path's sums (the reference) are in stream_sum.c, the
+ * fast loops that compute almost every output in fast_core.h (the tent
+ * and Keys) and fast_sinc_core.h, behind the kernel's descriptor. Kernels
+ * with lanes sum in lanes (doc/DESIGN.md, "The canonical sum").
  * All memory is allocated in rp_stream_new; process never allocates.
  */
 #include <math.h>
@@ -191,41 +194,6 @@ size_t rp_stream_memory(const rp_stream *st)
 
 /* ---- frames and taps ---------------------------------------------------- */
 
-/* Frame i, with the ends held. Only called for frames that are there. */
-static inline const double *frame(const rp_stream *st, long long i)
-{
-    if (i <= 0)
-        return st->x0;
-    if (st->N >= 0 && i >= st->N - 1)
-        return st->xlast;
-    return st->buf + (size_t)(i - st->buf_first) * (size_t)st->ch;
-}
-
-/* Add taps [from, to] of output s into its accumulators, ascending. */
-static void add_taps(const rp_stream *st, slot *s, long long from, long long to)
-{
-    long long i;
-    int c, ch = st->ch;
-    for (i = from; i <= to; i++) {
-        double wt = kernel_weight(&st->kern, ((double)i - s->p) * s->inv_w);
-        const double *x;
-        if (wt == 0.0)
-            continue;
-        x = frame(st, i);
-        s->wsum += wt;
-        for (c = 0; c < ch; c++)
-            s->acc[c] += wt * x[c];
-    }
-}
-
-static void slot_clear(const rp_stream *st, slot *s)
-{
-    int c;
-    s->wsum = -0.0;
-    for (c = 0; c < st->ch; c++)
-        s->acc[c] = -0.0;
-}
-
 /* The last frame index an output may need: its last tap, clamped at the
  * end when the length is known. */
 static inline long long need_upto(const rp_stream *st, long long hi)
@@ -269,105 +237,6 @@ static void next_params(rp_stream *st)
     st->nx_valid = 1;
 }
 
-/* The gathered sum of a kernel with lanes (doc/DESIGN.md, "The canonical
- * sum"): tap i into lane i mod L, each lane ascending, zero weights left
- * out, the lanes combined pairwise. The sinc loops compute exactly this. */
-static void gather_lanes(const rp_stream *st, const slot *s, double *acc, double *wsum)
-{
-    const int L = st->kern.d->lanes, ch = st->ch;
-    double *la = st->lane_acc, ws[KERNEL_MAX_LANES];
-    long long i;
-    int c, l, step;
-    for (l = 0; l < L; l++)
-        ws[l] = -0.0;
-    for (c = 0; c < L * ch; c++)
-        la[c] = -0.0;
-    for (i = s->lo; i <= s->hi; i++) {
-        double wt = kernel_weight(&st->kern, ((double)i - s->p) * s->inv_w);
-        const double *x;
-        double *a;
-        if (wt == 0.0)
-            continue;
-        l = (int)((unsigned long long)i & (unsigned long long)(L - 1));
-        x = frame(st, i);
-        a = la + (size_t)l * (size_t)ch;
-        ws[l] += wt;
-        for (c = 0; c < ch; c++)
-            a[c] += wt * x[c];
-    }
-    /* pairwise: (l0 + l1) + (l2 + l3), and so on for wider L */
-    for (step = 1; step < L; step *= 2)
-        for (l = 0; l + step < L; l += 2 * step) {
-            ws[l] += ws[l + step];
-            for (c = 0; c < ch; c++)
-                la[(size_t)l * (size_t)ch + (size_t)c] +=
-                    la[(size_t)(l + step) * (size_t)ch + (size_t)c];
-        }
-    for (c = 0; c < ch; c++)
-        acc[c] = la[c];
-    *wsum = ws[0];
-}
-
-/* The gathered sum of output `s` (all its frames present) into acc/wsum.
- * At w = 1 only 2 (tent) or 4 (Keys) candidates can weigh anything; the
- * loop is the same sum over fewer candidates. */
-static void gather(const rp_stream *st, const slot *s, double *acc, double *wsum)
-{
-    long long i, from = s->lo, to = s->hi;
-    int c, ch = st->ch;
-    double ws = -0.0;
-    if (st->kern.d->lanes > 1) {
-        gather_lanes(st, s, acc, wsum);
-        return;
-    }
-    if (s->inv_w == 1.0) {
-        long long i0 = (long long)floor(s->p);
-        from = st->kernel == RP_KERNEL_LINEAR ? i0 : i0 - 1;
-        to = st->kernel == RP_KERNEL_LINEAR ? i0 + 1 : i0 + 2;
-    }
-    for (c = 0; c < ch; c++)
-        acc[c] = -0.0;
-    if (st->kernel == RP_KERNEL_LINEAR) {
-        for (i = from; i <= to; i++) {
-            double wt = rpi_tent(((double)i - s->p) * s->inv_w);
-            const double *x;
-            if (wt == 0.0)
-                continue;
-            x = frame(st, i);
-            ws += wt;
-            for (c = 0; c < ch; c++)
-                acc[c] += wt * x[c];
-        }
-    } else {
-        for (i = from; i <= to; i++) {
-            double wt = rpi_keys(((double)i - s->p) * s->inv_w);
-            const double *x;
-            if (wt == 0.0)
-                continue;
-            x = frame(st, i);
-            ws += wt;
-            for (c = 0; c < ch; c++)
-                acc[c] += wt * x[c];
-        }
-    }
-    *wsum = ws;
-}
-
-static void put(const rp_stream *st, void *out, size_t at, const double *acc, double wsum)
-{
-    double inv = 1.0 / wsum;
-    int c, ch = st->ch;
-    if (st->sample == RP_SAMPLE_FLOAT) {
-        float *o = (float *)out + at * (size_t)ch;
-        for (c = 0; c < ch; c++)
-            o[c] = (float)(acc[c] * inv);
-    } else {
-        double *o = (double *)out + at * (size_t)ch;
-        for (c = 0; c < ch; c++)
-            o[c] = acc[c] * inv;
-    }
-}
-
 enum { NEED_INPUT = 1, OUT_FULL = 2, ALL_OUT = 3 };
 
 /* Produce what can be produced now: NEED_INPUT, OUT_FULL, ALL_OUT or a
@@ -381,7 +250,7 @@ static int produce(rp_stream *st, void *out, size_t cap, size_t *made)
             if (*made == cap)
                 return OUT_FULL;
             s = &st->q[st->q_head];
-            put(st, out, *made, s->acc, s->wsum);
+            rpi_put(st, out, *made, s->acc, s->wsum);
             (*made)++;
             st->k_out++;
             st->q_head = (st->q_head + 1) % st->q_cap;
@@ -412,8 +281,8 @@ static int produce(rp_stream *st, void *out, size_t cap, size_t *made)
                 double wsum;
                 if (*made == cap)
                     return OUT_FULL;
-                gather(st, &st->nx, st->scratch, &wsum);
-                put(st, out, *made, st->scratch, wsum);
+                rpi_gather(st, &st->nx, st->scratch, &wsum);
+                rpi_put(st, out, *made, st->scratch, wsum);
                 (*made)++;
                 st->k_out++;
             } else {
@@ -422,7 +291,7 @@ static int produce(rp_stream *st, void *out, size_t cap, size_t *made)
                 s = &st->q[(st->q_head + st->q_len) % st->q_cap];
                 st->q_len++;
                 s->p = st->nx.p;
-                gather(st, &st->nx, s->acc, &s->wsum);
+                rpi_gather(st, &st->nx, s->acc, &s->wsum);
                 s->done = 1;
             }
         } else {
@@ -438,11 +307,11 @@ static int produce(rp_stream *st, void *out, size_t cap, size_t *made)
             s->inv_w = st->nx.inv_w;
             s->lo = st->nx.lo;
             s->hi = st->nx.hi;
-            slot_clear(st, s);
+            rpi_slot_clear(st, s);
             upto = st->ended ? s->hi : (s->hi < st->n_recv - 1 ? s->hi : st->n_recv - 1);
             if (need_upto(st, s->hi) < st->n_recv)
                 upto = s->hi; /* the rest is the held last frame */
-            add_taps(st, s, s->lo, upto);
+            rpi_add_taps(st, s, s->lo, upto);
             s->next = upto + 1;
             s->done = s->next > s->hi;
         }
@@ -464,7 +333,7 @@ static void feed_slots(rp_stream *st)
         if (st->ended || need_upto(st, s->hi) < st->n_recv)
             upto = s->hi;
         if (upto >= s->next) {
-            add_taps(st, s, s->next, upto);
+            rpi_add_taps(st, s, s->next, upto);
             s->next = upto + 1;
         }
         s->done = s->next > s->hi;

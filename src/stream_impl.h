@@ -81,6 +81,15 @@ typedef struct src_view {
     long long m_bound;
 } src_view;
 
+/* The generic path's sums (stream_sum.c): the reference. */
+/* Taps [from, to] of slot s into its accumulators, ascending. */
+void rpi_add_taps(const rp_stream *st, slot *s, long long from, long long to);
+void rpi_slot_clear(const rp_stream *st, slot *s);
+/* The gathered sum of an output whose frames are all present. */
+void rpi_gather(const rp_stream *st, const slot *s, double *acc, double *wsum);
+/* acc * (1 / wsum) as output frame `at`. */
+void rpi_put(const rp_stream *st, void *out, size_t at, const double *acc, double wsum);
+
 /* The same from a float block read in place (stream.c's direct()). */
 void rpi_fast_direct(rp_stream *st, void *out, size_t cap, size_t *made, const src_view *v);
 

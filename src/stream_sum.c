@@ -1,0 +1,146 @@
+/*
+ * stream_sum.c - the generic path's sums: the reference every fast loop is
+ * compared with (doc/DESIGN.md, "The canonical sum"). Each output is one
+ * weighted sum of input frames in one fixed order, with the weights from
+ * the kernel's descriptor alone: gathered (all frames present), or added
+ * tap by tap into a scatter slot as frames arrive.
+ */
+#include <math.h>
+
+#include "kernel.h"
+#include "stream_impl.h"
+
+/* Frame i, with the ends held. Only called for frames that are there. */
+static inline const double *frame(const rp_stream *st, long long i)
+{
+    if (i <= 0)
+        return st->x0;
+    if (st->N >= 0 && i >= st->N - 1)
+        return st->xlast;
+    return st->buf + (size_t)(i - st->buf_first) * (size_t)st->ch;
+}
+
+/* Add taps [from, to] of output s into its accumulators, ascending. */
+void rpi_add_taps(const rp_stream *st, slot *s, long long from, long long to)
+{
+    long long i;
+    int c, ch = st->ch;
+    for (i = from; i <= to; i++) {
+        double wt = kernel_weight(&st->kern, ((double)i - s->p) * s->inv_w);
+        const double *x;
+        if (wt == 0.0)
+            continue;
+        x = frame(st, i);
+        s->wsum += wt;
+        for (c = 0; c < ch; c++)
+            s->acc[c] += wt * x[c];
+    }
+}
+
+void rpi_slot_clear(const rp_stream *st, slot *s)
+{
+    int c;
+    s->wsum = -0.0;
+    for (c = 0; c < st->ch; c++)
+        s->acc[c] = -0.0;
+}
+
+/* The gathered sum of a kernel with lanes (doc/DESIGN.md, "The canonical
+ * sum"): tap i into lane i mod L, each lane ascending, zero weights left
+ * out, the lanes combined pairwise. The sinc loops compute exactly this. */
+static void gather_lanes(const rp_stream *st, const slot *s, double *acc, double *wsum)
+{
+    const int L = st->kern.d->lanes, ch = st->ch;
+    double *la = st->lane_acc, ws[KERNEL_MAX_LANES];
+    long long i;
+    int c, l, step;
+    for (l = 0; l < L; l++)
+        ws[l] = -0.0;
+    for (c = 0; c < L * ch; c++)
+        la[c] = -0.0;
+    for (i = s->lo; i <= s->hi; i++) {
+        double wt = kernel_weight(&st->kern, ((double)i - s->p) * s->inv_w);
+        const double *x;
+        double *a;
+        if (wt == 0.0)
+            continue;
+        l = (int)((unsigned long long)i & (unsigned long long)(L - 1));
+        x = frame(st, i);
+        a = la + (size_t)l * (size_t)ch;
+        ws[l] += wt;
+        for (c = 0; c < ch; c++)
+            a[c] += wt * x[c];
+    }
+    /* pairwise: (l0 + l1) + (l2 + l3), and so on for wider L */
+    for (step = 1; step < L; step *= 2)
+        for (l = 0; l + step < L; l += 2 * step) {
+            ws[l] += ws[l + step];
+            for (c = 0; c < ch; c++)
+                la[(size_t)l * (size_t)ch + (size_t)c] +=
+                    la[(size_t)(l + step) * (size_t)ch + (size_t)c];
+        }
+    for (c = 0; c < ch; c++)
+        acc[c] = la[c];
+    *wsum = ws[0];
+}
+
+/* The gathered sum of output `s` (all its frames present) into acc/wsum.
+ * At w = 1 only 2 (tent) or 4 (Keys) candidates can weigh anything; the
+ * loop is the same sum over fewer candidates. */
+void rpi_gather(const rp_stream *st, const slot *s, double *acc, double *wsum)
+{
+    long long i, from = s->lo, to = s->hi;
+    int c, ch = st->ch;
+    double ws = -0.0;
+    if (st->kern.d->lanes > 1) {
+        gather_lanes(st, s, acc, wsum);
+        return;
+    }
+    if (s->inv_w == 1.0) {
+        long long i0 = (long long)floor(s->p);
+        from = st->kernel == RP_KERNEL_LINEAR ? i0 : i0 - 1;
+        to = st->kernel == RP_KERNEL_LINEAR ? i0 + 1 : i0 + 2;
+    }
+    for (c = 0; c < ch; c++)
+        acc[c] = -0.0;
+    if (st->kernel == RP_KERNEL_LINEAR) {
+        for (i = from; i <= to; i++) {
+            double wt = rpi_tent(((double)i - s->p) * s->inv_w);
+            const double *x;
+            if (wt == 0.0)
+                continue;
+            x = frame(st, i);
+            ws += wt;
+            for (c = 0; c < ch; c++)
+                acc[c] += wt * x[c];
+        }
+    } else {
+        for (i = from; i <= to; i++) {
+            double wt = rpi_keys(((double)i - s->p) * s->inv_w);
+            const double *x;
+            if (wt == 0.0)
+                continue;
+            x = frame(st, i);
+            ws += wt;
+            for (c = 0; c < ch; c++)
+                acc[c] += wt * x[c];
+        }
+    }
+    *wsum = ws;
+}
+
+void rpi_put(const rp_stream *st, void *out, size_t at, const double *acc, double wsum)
+{
+    double inv = 1.0 / wsum;
+    int c, ch = st->ch;
+    if (st->sample == RP_SAMPLE_FLOAT) {
+        float *o = (float *)out + at * (size_t)ch;
+        for (c = 0; c < ch; c++)
+            o[c] = (float)(acc[c] * inv);
+    } else {
+        double *o = (double *)out + at * (size_t)ch;
+        for (c = 0; c < ch; c++)
+            o[c] = acc[c] * inv;
+    }
+}
+
