@@ -207,8 +207,8 @@ VALGRIND = valgrind -q --error-exitcode=99 --leak-check=full --show-leak-kinds=a
 
 check-valgrind: deps
 	@command -v valgrind >/dev/null || { echo "valgrind is missing: apt-get install valgrind"; exit 1; }
-	@CK_FORK=no $(MAKE) --no-print-directory B=build-valgrind CFLAGS="-O1 -g" \
-	    RUN="$(VALGRIND)" check-run
+	@CK_FORK=no REPARAM_TEST_LIGHT=1 $(MAKE) --no-print-directory B=build-valgrind \
+	    CFLAGS="-O1 -g" RUN="$(VALGRIND)" check-run
 
 # ---- fuzzing (README, "Tests"): libFuzzer targets for the parsers and the stream ---
 

@@ -102,7 +102,7 @@ START_TEST(sinc_tables_match_kaiser)
         S = kn.d->support;
         peak = (double)kaiser_sinc_ref(0, S, designs[d].beta, designs[d].fc);
         ck_assert_double_eq_tol(kernel_weight(&kn, 0.0), peak, 1e-15);
-        for (n = 0; n < 200000; n++) {
+        for (n = 0; n < (tu_light() ? 20000 : 200000); n++) {
             double e;
             x = (2 * tu_uniform(&seed) - 1) * S;
             e = fabs(kernel_weight(&kn, x) -

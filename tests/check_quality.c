@@ -10,6 +10,7 @@
  * of a tone at 0.7 of the input Nyquist <= -140 / -120 dBFS; v = 0.5 at
  * 997 Hz >= 140 / 120 dB; passband-edge tones (0.95 / 0.9 of the output
  * Nyquist) >= 135 / 100 dB; cubic >= 90 dB at 997 Hz where h <= 1.
+ * The tones last 4 s (2.5 s under valgrind: tu_light()).
  */
 #include "testutil.h"
 
@@ -60,7 +61,7 @@ static figure measure(const char *vel, double seconds, double hz, rp_kernel kern
 static void snr_at_least(const char *what, const char *vel, double hz, rp_kernel kern,
                          double want)
 {
-    figure f = measure(vel, 4.0, hz, kern);
+    figure f = measure(vel, tu_light() ? 2.5 : 4.0, hz, kern);
     printf("quality: %-9s %-22s %7.0f Hz  SNR %6.1f dB (>= %.0f)\n", rp_kernel_name(kern),
            what, hz, f.snr, want);
     ck_assert_msg(f.snr >= want, "%s, %s at %.0f Hz: SNR %.1f dB < %.0f dB",
@@ -106,7 +107,7 @@ START_TEST(fold_back)
     } cases[] = { { RP_KERNEL_SINC_BEST, -140 }, { RP_KERNEL_SINC, -120 } };
     size_t i;
     for (i = 0; i < sizeof cases / sizeof cases[0]; i++) {
-        figure f = measure("0 2", 4.0, 0.7 * RATE / 2, cases[i].k);
+        figure f = measure("0 2", tu_light() ? 2.5 : 4.0, 0.7 * RATE / 2, cases[i].k);
         printf("quality: %-9s fold-back at v = 2      %7.0f Hz  %6.1f dBFS (<= %.0f)\n",
                rp_kernel_name(cases[i].k), 0.7 * RATE / 2, f.level, cases[i].limit);
         ck_assert_msg(f.level <= cases[i].limit, "%s: fold-back %.1f dBFS > %.0f",
@@ -120,7 +121,7 @@ END_TEST
 START_TEST(constant_stays_constant)
 {
     static const char *vels[] = { "0 1", "0 0.37", "0 2", "0 5.5", "0 40", NULL };
-    size_t n = 20000, k, M;
+    size_t n = tu_light() ? 6000 : 20000, k, M;
     float *x = malloc(n * sizeof *x), *y;
     int kern, v;
     for (k = 0; k < n; k++)

@@ -172,6 +172,8 @@ START_TEST(channel_counts_agree)
         for (t = 0; t < 2; t++) {
             /* 5: the general loop's tail only; 13: its blocks of 8 and a tail */
             check_columns(RAMPED, (rp_kernel)k, (rp_sample)t, 5);
+            if (tu_light() && k >= RP_KERNEL_SINC)
+                continue; /* valgrind: the sinc kernels' loops once */
             check_columns(WILD, (rp_kernel)k, (rp_sample)t, 5);
             check_columns(RAMPED, (rp_kernel)k, (rp_sample)t, 13);
         }
@@ -238,7 +240,8 @@ START_TEST(simd_copy_agrees)
                      * channels) and two weight paths (w = 1, wider): fewer
                      * maps cover them, and keep valgrind's run short */
                     if (k >= RP_KERNEL_SINC && (ch == 8 || mi == 4 || mi == 6 ||
-                                                (k == RP_KERNEL_SINC_BEST && mi > 2)))
+                                                (k == RP_KERNEL_SINC_BEST && mi > 2) ||
+                                                (tu_light() && (mi == 1 || mi > 3))))
                         continue;
                     rp_map *map = tu_map(maps[mi], RP_MODE_SOURCE, 100, (long long)n);
                     size_t M = (size_t)rp_map_output_length(map, (long long)n);
@@ -335,6 +338,8 @@ END_TEST
 START_TEST(block_invariance_sinc)
 {
     check_blocks_ch(RAMPED, 3000, RP_KERNEL_SINC, 2);
+    if (tu_light())
+        return; /* valgrind: one is enough for memory errors */
     check_blocks_ch(WILD, -1, RP_KERNEL_SINC, 5);
     check_blocks_ch(RAMPED, 3000, RP_KERNEL_SINC_BEST, 1);
 }
@@ -405,9 +410,11 @@ START_TEST(formula_against_naive)
     /* the sinc kernels: the sums in lanes, the table, the scatter path */
     for (k = RP_KERNEL_SINC; k <= RP_KERNEL_SINC_BEST; k++) {
         check_naive(RAMPED, 3000, (rp_kernel)k, 1e-12);
+        check_naive("0 0.01\n", 50, (rp_kernel)k, 1e-12);
+        if (tu_light())
+            continue; /* valgrind: the naive sums of wide kernels take minutes */
         check_naive(WILD, 3000, (rp_kernel)k, 1e-12);
         check_naive("0 30", 20000, (rp_kernel)k, 1e-12);
-        check_naive("0 0.01\n", 50, (rp_kernel)k, 1e-12);
     }
 }
 END_TEST

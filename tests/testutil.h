@@ -28,6 +28,14 @@ static inline double tu_uniform(uint64_t *s)
     return (double)(tu_rand(s) >> 11) * (1.0 / 9007199254740992.0);
 }
 
+/* Whether the suites run under valgrind (make check-valgrind sets
+ * REPARAM_TEST_LIGHT): the long signals of the measuring tests are cut
+ * short there, the code paths they take stay the same. */
+static inline int tu_light(void)
+{
+    return getenv("REPARAM_TEST_LIGHT") != NULL;
+}
+
 /* A map from velocity text; fails the test if it does not load. */
 static inline rp_map *tu_map(const char *text, rp_mode mode, double rate, long long frames)
 {
