@@ -13,15 +13,17 @@
 #include "stream_impl.h"
 
 typedef struct fast_copy {
-    void (*run)(rp_stream *st, void *out, size_t cap, size_t *made);
-    void (*direct)(rp_stream *st, void *out, size_t cap, size_t *made, const src_view *v);
+    void (*run)(const rp_stream *st, pos_chunk *pos, void *out, size_t cap, size_t *made);
+    void (*direct)(const rp_stream *st, pos_chunk *pos, void *out, size_t cap, size_t *made,
+                   const src_view *v);
     void (*widen)(double *restrict dst, const float *restrict src, size_t n);
 } fast_copy;
 
 #define FAST_DECLARE(ISA)                                                               \
-    void rpi_fast_run_##ISA(rp_stream *st, void *out, size_t cap, size_t *made);        \
-    void rpi_fast_direct_##ISA(rp_stream *st, void *out, size_t cap, size_t *made,      \
-                               const src_view *v);                                      \
+    void rpi_fast_run_##ISA(const rp_stream *st, pos_chunk *pos, void *out, size_t cap,  \
+                            size_t *made);                                              \
+    void rpi_fast_direct_##ISA(const rp_stream *st, pos_chunk *pos, void *out,         \
+                               size_t cap, size_t *made, const src_view *v);            \
     void rpi_fast_widen_##ISA(double *restrict dst, const float *restrict src, size_t n);
 FAST_DECLARE(plain)
 #if RPI_HAVE_AVX2
@@ -49,16 +51,15 @@ static const fast_copy *copy_for(const rp_stream *st)
     return &copies[level];
 }
 
-void rpi_fast_run(rp_stream *st, void *out, size_t cap, size_t *made)
+void rpi_fast_run(const rp_stream *st, pos_chunk *pos, void *out, size_t cap, size_t *made)
 {
-    st->nx_valid = 0;
-    copy_for(st)->run(st, out, cap, made);
+    copy_for(st)->run(st, pos, out, cap, made);
 }
 
-void rpi_fast_direct(rp_stream *st, void *out, size_t cap, size_t *made, const src_view *v)
+void rpi_fast_direct(const rp_stream *st, pos_chunk *pos, void *out, size_t cap,
+                     size_t *made, const src_view *v)
 {
-    st->nx_valid = 0;
-    copy_for(st)->direct(st, out, cap, made, v);
+    copy_for(st)->direct(st, pos, out, cap, made, v);
 }
 
 void rpi_widen(const rp_stream *st, double *dst, const float *src, size_t n)

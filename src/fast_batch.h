@@ -310,10 +310,10 @@ static RPI_SPECIALIZE size_t batch_small(const double *P, const double *H, size_
 
 /* Outputs from a float stream's input block itself, for one or two
  * channels (see direct()): batch after batch while they can go that way. */
-static RPI_SPECIALIZE void small_direct(rp_stream *st, void *out, size_t cap, size_t *made,
+static RPI_SPECIALIZE void small_direct(const rp_stream *st, pos_chunk *pos, void *out, size_t cap, size_t *made,
                                        const src_view *v, const int LINEAR, const int CH)
 {
-    long long k = st->k_act, pc_k0 = st->pc_k0, pc_end = st->pc_k0 + (long long)st->pc_n;
+    long long k = st->k_act, pc_k0 = pos->k0, pc_end = pos->k0 + (long long)pos->n;
     long long last = v->last;
     size_t m = *made;
     if (st->N >= 0 && last > st->N - 1)
@@ -323,7 +323,7 @@ static RPI_SPECIALIZE void small_direct(rp_stream *st, void *out, size_t cap, si
     while (m < cap && k < v->m_bound) {
         double p, h;
         size_t avail, nb;
-        chunk_position(st, k, &pc_k0, &pc_end, &p, &h);
+        chunk_position(st, pos, k, &pc_k0, &pc_end, &p, &h);
         avail = (size_t)(pc_end - k);
         if (avail > cap - m)
             avail = cap - m;
@@ -333,16 +333,14 @@ static RPI_SPECIALIZE void small_direct(rp_stream *st, void *out, size_t cap, si
             avail = RPI_BATCH;
         /* only w = 1 batches: wider ones and Keys measured faster from the
          * double window (their taps are read more than once) */
-        nb = st->pc_h[k - pc_k0] > 1.0 ? 0
-             : batch_class(st->pc_p + (k - pc_k0), st->pc_h + (k - pc_k0), avail, v->base,
+        nb = pos->h[k - pc_k0] > 1.0 ? 0
+             : batch_class(pos->p + (k - pc_k0), pos->h + (k - pc_k0), avail, v->base,
                            v->first, last, out, m, LINEAR, 0, 1, CH, 1);
         if (nb == 0)
             break;
         m += nb;
         k += (long long)nb;
     }
-    st->k_out += (long long)(m - *made);
-    st->k_act = k;
     *made = m;
 }
 
@@ -368,7 +366,8 @@ static RPI_SPECIALIZE void prefetch_frames(uintptr_t a, size_t bytes, const int 
  * loop below evaluates 2 more candidates each, one at a time), then each
  * output's nonzero taps summed across channels. The same canonical sum.
  * Returns the outputs made, 0 when output k cannot go this way. */
-static RPI_SPECIALIZE size_t batch_many(rp_stream *st, const src_view *v, void *out, size_t m,
+static RPI_SPECIALIZE size_t batch_many(const rp_stream *st, pos_chunk *pos,
+                                       const src_view *v, void *out, size_t m,
                                        size_t cap, long long k, long long pc_k0,
                                        long long pc_end, const int LINEAR, const int IS_FLOAT,
                                        const int SRC_FLOAT)
@@ -377,7 +376,7 @@ static RPI_SPECIALIZE size_t batch_many(rp_stream *st, const src_view *v, void *
     const size_t ch = (size_t)st->ch;
     const size_t osize = IS_FLOAT ? sizeof(float) : sizeof(double);
     const size_t fsize = ch * (SRC_FLOAT ? sizeof(float) : sizeof(double));
-    const double *P = st->pc_p + (k - pc_k0), *H = st->pc_h + (k - pc_k0);
+    const double *P = pos->p + (k - pc_k0), *H = pos->h + (k - pc_k0);
     long long last = v->last;
     double plo, phi;
     const void *xs[8];

@@ -69,17 +69,18 @@ static src_view window_view(const rp_stream *st)
 
 /* The position of output k from the chunk of POS_CHUNK positions, refilled
  * when k leaves it. */
-static RPI_SPECIALIZE void chunk_position(rp_stream *st, long long k, long long *pc_k0,
-                                         long long *pc_end, double *p, double *h)
+static RPI_SPECIALIZE void chunk_position(const rp_stream *st, pos_chunk *pos, long long k,
+                                          long long *pc_k0, long long *pc_end, double *p,
+                                          double *h)
 {
     if (k >= *pc_end) {
-        st->pc_k0 = *pc_k0 = k;
-        st->pc_n = POS_CHUNK;
+        pos->k0 = *pc_k0 = k;
+        pos->n = POS_CHUNK;
         *pc_end = k + POS_CHUNK;
-        rpi_map_eval_run(st->map, k, POS_CHUNK, &st->hint, st->pc_p, st->pc_h);
+        rpi_map_eval_run(st->map, k, POS_CHUNK, &pos->hint, pos->p, pos->h);
     }
-    *p = st->pc_p[k - *pc_k0];
-    *h = st->pc_h[k - *pc_k0];
+    *p = pos->p[k - *pc_k0];
+    *h = pos->h[k - *pc_k0];
 }
 
 /* 1 / w and the candidate half-range for a widened kernel; h is constant

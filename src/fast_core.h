@@ -48,7 +48,7 @@
 /* The loop for 3 channels and more, written once; the entry points call
  * it with constant LINEAR and IS_FLOAT so that the compiler makes one lean
  * copy per case (1 and 2 channels go to small_loop). */
-static RPI_SPECIALIZE void fast_loop(rp_stream *st, void *out, size_t cap, size_t *made,
+static RPI_SPECIALIZE void fast_loop(const rp_stream *st, pos_chunk *pos, void *out, size_t cap, size_t *made,
                                     const src_view *v, const int LINEAR, const int IS_FLOAT,
                                     const int SRC_FLOAT)
 {
@@ -68,7 +68,7 @@ static RPI_SPECIALIZE void fast_loop(rp_stream *st, void *out, size_t cap, size_
     const size_t fsize = ch * (SRC_FLOAT ? sizeof(float) : sizeof(double));
     const double support = st->support;
     const long long m_bound = v->m_bound;
-    long long k = st->k_act, pc_k0 = st->pc_k0, pc_end = st->pc_k0 + (long long)st->pc_n;
+    long long k = st->k_act, pc_k0 = pos->k0, pc_end = pos->k0 + (long long)pos->n;
     size_t m = *made;
     double last_h = -1.0, inv_w = 1.0;
     long long r = 0;
@@ -80,7 +80,7 @@ static RPI_SPECIALIZE void fast_loop(rp_stream *st, void *out, size_t cap, size_
         double p, h, ws;
         long long i0, i;
         int n = 0;
-        chunk_position(st, k, &pc_k0, &pc_end, &p, &h);
+        chunk_position(st, pos, k, &pc_k0, &pc_end, &p, &h);
         i0 = floor_ll(p);
         prefetch_frames((uintptr_t)buf + (uintptr_t)((i0 - buf_first) * (long long)fsize) +
                             8 * fsize, 2 * fsize, SRC_FLOAT);
@@ -140,7 +140,7 @@ static RPI_SPECIALIZE void fast_loop(rp_stream *st, void *out, size_t cap, size_
             if (from < buf_first || to > last_in)
                 break;
             if (h <= 2.0 && !(f == c_f && h == c_h)) {
-                size_t nb = batch_many(st, v, out, m, cap, k, pc_k0, pc_end, LINEAR, IS_FLOAT,
+                size_t nb = batch_many(st, pos, v, out, m, cap, k, pc_k0, pc_end, LINEAR, IS_FLOAT,
                                        SRC_FLOAT);
                 if (nb > 0) {
                     m += nb;
@@ -206,15 +206,13 @@ static RPI_SPECIALIZE void fast_loop(rp_stream *st, void *out, size_t cap, size_
         m++;
         k++;
     }
-    st->k_out += (long long)(m - *made);
-    st->k_act = k;
     *made = m;
 }
 
 /* fast_loop for one or two channels (audio): no tap lists, the sums stay
  * in registers. The same canonical sum: taps ascending, zero weights
  * left out, from -0.0, times 1 / wsum. */
-static RPI_SPECIALIZE void small_loop(rp_stream *st, void *out, size_t cap, size_t *made,
+static RPI_SPECIALIZE void small_loop(const rp_stream *st, pos_chunk *pos, void *out, size_t cap, size_t *made,
                                      const int LINEAR, const int IS_FLOAT, const int CH)
 {
     const double *buf = st->buf;
@@ -222,7 +220,7 @@ static RPI_SPECIALIZE void small_loop(rp_stream *st, void *out, size_t cap, size
     long long last_in = st->n_recv - 1;
     const double support = st->support;
     const long long m_bound = st->m_bound;
-    long long k = st->k_act, pc_k0 = st->pc_k0, pc_end = st->pc_k0 + (long long)st->pc_n;
+    long long k = st->k_act, pc_k0 = pos->k0, pc_end = pos->k0 + (long long)pos->n;
     size_t m = *made;
     double last_h = -1.0, inv_w = 1.0;
     long long r = 0;
@@ -235,7 +233,7 @@ static RPI_SPECIALIZE void small_loop(rp_stream *st, void *out, size_t cap, size
         long long i0, i, from, to;
         int c;
         size_t nb;
-        chunk_position(st, k, &pc_k0, &pc_end, &p, &h);
+        chunk_position(st, pos, k, &pc_k0, &pc_end, &p, &h);
         {
             size_t avail = (size_t)(pc_end - k);
             if (avail > cap - m)
@@ -244,7 +242,7 @@ static RPI_SPECIALIZE void small_loop(rp_stream *st, void *out, size_t cap, size
                 avail = (size_t)(m_bound - k);
             if (avail > RPI_BATCH)
                 avail = RPI_BATCH;
-            nb = batch_small(st->pc_p + (k - pc_k0), st->pc_h + (k - pc_k0), avail, buf,
+            nb = batch_small(pos->p + (k - pc_k0), pos->h + (k - pc_k0), avail, buf,
                              buf_first, last_in, out, m, LINEAR, IS_FLOAT, CH, 0);
             if (nb > 0) {
                 m += nb;
@@ -335,75 +333,75 @@ static RPI_SPECIALIZE void small_loop(rp_stream *st, void *out, size_t cap, size
         m++;
         k++;
     }
-    st->k_out += (long long)(m - *made);
-    st->k_act = k;
     *made = m;
 }
 
 
 /* ---- this copy's entry points (fast.c's table) -------------------------- */
 
-void FAST_NAME(run)(rp_stream *st, void *out, size_t cap, size_t *made);
-void FAST_NAME(direct)(rp_stream *st, void *out, size_t cap, size_t *made, const src_view *v);
+void FAST_NAME(run)(const rp_stream *st, pos_chunk *pos, void *out, size_t cap, size_t *made);
+void FAST_NAME(direct)(const rp_stream *st, pos_chunk *pos, void *out, size_t cap,
+                       size_t *made, const src_view *v);
 void FAST_NAME(widen)(double *restrict dst, const float *restrict src, size_t n);
 
 /* One copy of the loops per kernel, sample type and channel shape. */
-void FAST_NAME(run)(rp_stream *st, void *out, size_t cap, size_t *made)
+void FAST_NAME(run)(const rp_stream *st, pos_chunk *pos, void *out, size_t cap, size_t *made)
 {
     int lin = st->kernel == RP_KERNEL_LINEAR, fl = st->sample == RP_SAMPLE_FLOAT;
     src_view v;
 #ifndef FAST_MANY_ONLY
     if (st->ch == 2) {
         if (lin && fl)
-            small_loop(st, out, cap, made, 1, 1, 2);
+            small_loop(st, pos, out, cap, made, 1, 1, 2);
         else if (lin)
-            small_loop(st, out, cap, made, 1, 0, 2);
+            small_loop(st, pos, out, cap, made, 1, 0, 2);
         else if (fl)
-            small_loop(st, out, cap, made, 0, 1, 2);
+            small_loop(st, pos, out, cap, made, 0, 1, 2);
         else
-            small_loop(st, out, cap, made, 0, 0, 2);
+            small_loop(st, pos, out, cap, made, 0, 0, 2);
         return;
     }
     if (st->ch == 1) {
         if (lin && fl)
-            small_loop(st, out, cap, made, 1, 1, 1);
+            small_loop(st, pos, out, cap, made, 1, 1, 1);
         else if (lin)
-            small_loop(st, out, cap, made, 1, 0, 1);
+            small_loop(st, pos, out, cap, made, 1, 0, 1);
         else if (fl)
-            small_loop(st, out, cap, made, 0, 1, 1);
+            small_loop(st, pos, out, cap, made, 0, 1, 1);
         else
-            small_loop(st, out, cap, made, 0, 0, 1);
+            small_loop(st, pos, out, cap, made, 0, 0, 1);
         return;
     }
 #endif
     v = window_view(st);
     if (lin && fl)
-        fast_loop(st, out, cap, made, &v, 1, 1, 0);
+        fast_loop(st, pos, out, cap, made, &v, 1, 1, 0);
     else if (fl)
-        fast_loop(st, out, cap, made, &v, 0, 1, 0);
+        fast_loop(st, pos, out, cap, made, &v, 0, 1, 0);
     else if (lin)
-        fast_loop(st, out, cap, made, &v, 1, 0, 0);
+        fast_loop(st, pos, out, cap, made, &v, 1, 0, 0);
     else
-        fast_loop(st, out, cap, made, &v, 0, 0, 0);
+        fast_loop(st, pos, out, cap, made, &v, 0, 0, 0);
 }
 
 /* The in-place loops for the stream's kernel and channel shape. */
-void FAST_NAME(direct)(rp_stream *st, void *out, size_t cap, size_t *made, const src_view *v)
+void FAST_NAME(direct)(const rp_stream *st, pos_chunk *pos, void *out, size_t cap,
+                       size_t *made, const src_view *v)
 {
 #ifndef FAST_MANY_ONLY
     if (st->ch == 2) {
-        small_direct(st, out, cap, made, v, 1, 2);
+        small_direct(st, pos, out, cap, made, v, 1, 2);
         return;
     }
     if (st->ch == 1) {
-        small_direct(st, out, cap, made, v, 1, 1);
+        small_direct(st, pos, out, cap, made, v, 1, 1);
         return;
     }
 #endif
     if (st->kernel == RP_KERNEL_LINEAR)
-        fast_loop(st, out, cap, made, v, 1, 1, 1);
+        fast_loop(st, pos, out, cap, made, v, 1, 1, 1);
     else
-        fast_loop(st, out, cap, made, v, 0, 1, 1);
+        fast_loop(st, pos, out, cap, made, v, 0, 1, 1);
 }
 
 /* Float input into the double window: exact, and the widest loop of all

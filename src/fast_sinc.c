@@ -7,13 +7,16 @@
 #include "kernel.h"
 #include "stream_impl.h"
 
-void rpi_sinc_run_plain(rp_stream *st, void *out, size_t cap, size_t *made);
+void rpi_sinc_run_plain(const rp_stream *st, pos_chunk *pos, void *out, size_t cap,
+                        size_t *made);
 #if RPI_HAVE_AVX2
-void rpi_sinc_run_avx2(rp_stream *st, void *out, size_t cap, size_t *made);
-void rpi_sinc_run_avx512(rp_stream *st, void *out, size_t cap, size_t *made);
+void rpi_sinc_run_avx2(const rp_stream *st, pos_chunk *pos, void *out, size_t cap,
+                       size_t *made);
+void rpi_sinc_run_avx512(const rp_stream *st, pos_chunk *pos, void *out, size_t cap,
+                         size_t *made);
 #endif
 
-typedef void (*sinc_loop)(rp_stream *, void *, size_t, size_t *);
+typedef void (*sinc_loop)(const rp_stream *, pos_chunk *, void *, size_t, size_t *);
 
 static const sinc_loop loops[] = {
     rpi_sinc_run_plain,
@@ -23,10 +26,10 @@ static const sinc_loop loops[] = {
 #endif
 };
 
-void rpi_sinc_run(rp_stream *st, void *out, size_t cap, size_t *made)
+void rpi_sinc_run(const rp_stream *st, pos_chunk *pos, void *out, size_t cap, size_t *made)
 {
     size_t level = (size_t)st->simd;
     if (level >= sizeof loops / sizeof loops[0])
         level = 0;
-    loops[level](st, out, cap, made);
+    loops[level](st, pos, out, cap, made);
 }

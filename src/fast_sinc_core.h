@@ -192,7 +192,8 @@ static inline void sum_many(const double *restrict x, const double *restrict wt,
     *ws = combine(s, 1);
 }
 
-void FAST_SINC_NAME(rp_stream *st, void *out, size_t cap, size_t *made)
+void FAST_SINC_NAME(const rp_stream *st, pos_chunk *pos, void *out, size_t cap, size_t *made);
+void FAST_SINC_NAME(const rp_stream *st, pos_chunk *pos, void *out, size_t cap, size_t *made)
 {
     const kernel *kn = &st->kern;
     const size_t ch = (size_t)st->ch;
@@ -207,13 +208,10 @@ void FAST_SINC_NAME(rp_stream *st, void *out, size_t cap, size_t *made)
         double p, h, w, inv_w, ws, inv, f;
         long long i0, r, lo, hi, first, n;
         const double *x;
-        if (k < st->pc_k0 || k >= st->pc_k0 + (long long)st->pc_n) {
-            st->pc_k0 = k;
-            st->pc_n = POS_CHUNK;
-            rpi_map_eval_run(st->map, k, POS_CHUNK, &st->hint, st->pc_p, st->pc_h);
-        }
-        p = st->pc_p[k - st->pc_k0];
-        h = st->pc_h[k - st->pc_k0];
+        if (k < pos->k0 || k >= pos->k0 + (long long)pos->n)
+            pos_fill(st->map, pos, k);
+        p = pos->p[k - pos->k0];
+        h = pos->h[k - pos->k0];
         /* as stream.c's next_params */
         w = h > 1.0 ? h : 1.0;
         inv_w = w == 1.0 ? 1.0 : 1.0 / w;
@@ -265,7 +263,5 @@ void FAST_SINC_NAME(rp_stream *st, void *out, size_t cap, size_t *made)
         m++;
         k++;
     }
-    st->k_out += (long long)(m - *made);
-    st->k_act = k;
     *made = m;
 }

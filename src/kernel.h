@@ -18,6 +18,7 @@
 #include "reparam.h"
 
 typedef struct kernel kernel;
+struct pos_chunk;   /* the stream's positions cache (stream_impl.h) */
 
 #define KERNEL_MAX_LANES 16
 
@@ -37,8 +38,10 @@ typedef struct kernel_desc {
     double (*weight)(const kernel *k, double x);
     /* The fast loops: compute what they can from output k_act on, giving
      * the generic path's bytes, and stop at the first output they cannot
-     * take (the stream then computes it the generic way). */
-    void (*fast)(rp_stream *st, void *out, size_t cap, size_t *made);
+     * take (the stream then computes it the generic way). They read the
+     * stream and move none of its counters (stream_impl.h). */
+    void (*fast)(const rp_stream *st, struct pos_chunk *pos, void *out, size_t cap,
+                 size_t *made);
     /* Whether fast.c's loops that read a float block in place apply. */
     int direct;
 } kernel_desc;
@@ -72,8 +75,10 @@ long long rpi_kernel_max_taps(const kernel_desc *d, double w);
 /* The sinc family (kernel_sinc.c), and the fast loops of each family:
  * fast.c for the tent and Keys, fast_sinc_*.c for the sinc kernels. */
 extern const kernel_desc rpi_kernel_sinc, rpi_kernel_sinc_best;
-void rpi_fast_run(rp_stream *st, void *out, size_t cap, size_t *made);
-void rpi_sinc_run(rp_stream *st, void *out, size_t cap, size_t *made);
+void rpi_fast_run(const rp_stream *st, struct pos_chunk *pos, void *out, size_t cap,
+                  size_t *made);
+void rpi_sinc_run(const rp_stream *st, struct pos_chunk *pos, void *out, size_t cap,
+                  size_t *made);
 
 /* The tent: linear interpolation at w = 1, the paper's method. */
 static inline double rpi_tent(double x)

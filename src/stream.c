@@ -51,9 +51,9 @@ static void reset_state(rp_stream *st)
     st->k_out = 0;
     st->q_head = 0;
     st->q_len = 0;
-    st->pc_k0 = 0;
-    st->pc_n = 0;
-    st->hint = 0;
+    st->pos.k0 = 0;
+    st->pos.n = 0;
+    st->pos.hint = 0;
     st->nx_valid = 0;
 }
 
@@ -218,14 +218,11 @@ static void next_params(rp_stream *st)
     long long i0, r;
     if (st->nx_valid)
         return;
-    if (st->k_act < st->pc_k0 || st->k_act >= st->pc_k0 + (long long)st->pc_n) {
-        st->pc_k0 = st->k_act;
-        st->pc_n = POS_CHUNK;
-        rpi_map_eval_run(st->map, st->pc_k0, POS_CHUNK, &st->hint, st->pc_p, st->pc_h);
-    }
-    j = (size_t)(st->k_act - st->pc_k0);
-    p = st->pc_p[j];
-    h = st->pc_h[j];
+    if (st->k_act < st->pos.k0 || st->k_act >= st->pos.k0 + (long long)st->pos.n)
+        pos_fill(st->map, &st->pos, st->k_act);
+    j = (size_t)(st->k_act - st->pos.k0);
+    p = st->pos.p[j];
+    h = st->pos.h[j];
     w = h > 1.0 ? h : 1.0;
     i0 = (long long)floor(p);
     r = w == 1.0 ? st->r1 : (long long)ceil(st->support * w);
@@ -238,6 +235,13 @@ static void next_params(rp_stream *st)
 }
 
 enum { NEED_INPUT = 1, OUT_FULL = 2, ALL_OUT = 3 };
+
+/* The fast loops made n outputs from k_act on: the counters follow. */
+static void advance(rp_stream *st, size_t n)
+{
+    st->k_act += (long long)n;
+    st->k_out += (long long)n;
+}
 
 /* Produce what can be produced now: NEED_INPUT, OUT_FULL, ALL_OUT or a
  * negative error. */
@@ -261,8 +265,12 @@ static int produce(rp_stream *st, void *out, size_t cap, size_t *made)
         if (st->k_act >= st->m_bound || st->n_recv == 0)
             return NEED_INPUT;
         if (st->q_len == 0 && !st->nx_valid) {
-            if (!st->no_fast)
-                st->kern.d->fast(st, out, cap, made);
+            if (!st->no_fast) {
+                size_t before = *made;
+                st->nx_valid = 0;
+                st->kern.d->fast(st, &st->pos, out, cap, made);
+                advance(st, *made - before);
+            }
             if (st->M >= 0 && st->k_out >= st->M)
                 return ALL_OUT;
             if (*made == cap)
@@ -480,7 +488,11 @@ static int direct(rp_stream *st, const float *blk, size_t frames, size_t *used, 
     v.last = g0 + (long long)frames - 1;
     v.m_bound = st->M >= 0 ? st->M : rp_map_output_length(st->map, g0 + (long long)frames);
     st->nx_valid = 0;
-    rpi_fast_direct(st, out, cap, made, &v);
+    {
+        size_t before = *made;
+        rpi_fast_direct(st, &st->pos, out, cap, made, &v);
+        advance(st, *made - before);
+    }
     /* consume the block, keeping what later outputs can reach back to */
     if (st->k_act < v.m_bound || st->N < 0) {
         next_params(st);

@@ -14,6 +14,22 @@
 #define GATHER_W 16.0   /* widest kernel computed by gather               */
 #define POS_CHUNK 256   /* positions are computed this many at a time     */
 
+/* The positions of outputs [k0, k0 + n), computed POS_CHUNK at a time
+ * from the map (every path fills it the same way: p(k) is a function of k
+ * alone). A cache, not a counter: the fast loops refill it. */
+typedef struct pos_chunk {
+    long long k0;
+    size_t n, hint;     /* hint: the map's piece of the last run           */
+    double p[POS_CHUNK], h[POS_CHUNK];
+} pos_chunk;
+
+static inline void pos_fill(const rp_map *map, pos_chunk *pc, long long k)
+{
+    pc->k0 = k;
+    pc->n = POS_CHUNK;
+    rpi_map_eval_run(map, k, POS_CHUNK, &pc->hint, pc->p, pc->h);
+}
+
 typedef struct slot {
     double p, inv_w;
     long long lo, hi;   /* candidate taps, inclusive                      */
@@ -53,10 +69,7 @@ struct rp_stream {
     size_t q_cap, q_head, q_len;
     double *q_mem;
 
-    /* positions of outputs [pc_k0, pc_k0 + pc_n) */
-    long long pc_k0;
-    size_t pc_n, hint;
-    double pc_p[POS_CHUNK], pc_h[POS_CHUNK];
+    pos_chunk pos;      /* positions of the outputs around k_act          */
 
     /* the next output's parameters, for k_act */
     int nx_valid;
@@ -90,10 +103,15 @@ void rpi_gather(const rp_stream *st, const slot *s, double *acc, double *wsum);
 /* acc * (1 / wsum) as output frame `at`. */
 void rpi_put(const rp_stream *st, void *out, size_t at, const double *acc, double wsum);
 
-/* The same from a float block read in place (stream.c's direct()). */
-void rpi_fast_direct(rp_stream *st, void *out, size_t cap, size_t *made, const src_view *v);
+/* The same from a float block read in place (stream.c's direct()). The
+ * fast loops read the stream (const) and the positions cache, write
+ * outputs k_act, k_act + 1, ... from out + *made on and advance *made;
+ * stream.c moves the stream's counters by what they made. */
+void rpi_fast_direct(const rp_stream *st, pos_chunk *pos, void *out, size_t cap,
+                     size_t *made, const src_view *v);
 
 /* n float samples into the double window, exactly. */
 void rpi_widen(const rp_stream *st, double *dst, const float *src, size_t n);
+
 
 #endif
