@@ -62,7 +62,7 @@ TEST_BIN= $(TESTS:%=$(B)/tests/check_%)
 CLI_SRC = src/cli/main.c src/cli/io.c src/cli/format.c src/cli/sample.c \
           src/cli/sndfile_io.c src/cli/wavpipe.c src/cli/raw.c src/cli/text.c \
           src/cli/outfile.c src/cli/report.c src/cli/progress.c src/cli/plugin_run.c \
-          src/cli/diag.c src/cli/stdin_sniff.c src/cli/paths.c
+          src/cli/diag.c src/cli/stdin_sniff.c src/cli/paths.c src/cli/pump.c
 CLI_OBJ = $(CLI_SRC:src/cli/%.c=$(B)/obj/cli/%.o) $(B)/obj/host.o
 PLUGINDIR ?= $(LIBDIR)/reparam/plugins
 PLUGIN  = $(B)/plugins/reparam.so
@@ -118,6 +118,12 @@ $(B)/tests/bad_major.so: tests/bad_plugin.c include/reparam_plugin.h
 $(B)/tests/bad_size.so: tests/bad_plugin.c include/reparam_plugin.h
 	@mkdir -p $(dir $@)
 	$(CC) $(BASEFLAGS) -fPIC -DBAD_SIZE $(CFLAGS) -shared -o $@ $< $(LDFLAGS)
+
+$(B)/tests/stall.so $(B)/tests/bad_status.so $(B)/tests/no_detail.so: tests/bad_plugin.c \
+                                                                 include/reparam_plugin.h
+	@mkdir -p $(dir $@)
+	$(CC) $(BASEFLAGS) -fPIC -D$(if $(findstring stall,$@),STALL,$(if $(findstring status,$@),BAD_STATUS,NO_DETAIL)) \
+	    $(CFLAGS) -shared -o $@ $< $(LDFLAGS)
 
 $(B)/tests/no_symbol.so: tests/bad_plugin.c
 	@mkdir -p $(dir $@)
@@ -189,7 +195,8 @@ $(B)/maxrss: tests/cli/maxrss.c
 	@mkdir -p $(B)
 	$(CC) $(WARN) $(CFLAGS) $< -o $@
 
-check-run: $(TEST_BIN) $(B)/embed $(CLI) $(PLUGIN) $(HOST_EXAMPLE) $(B)/mkwalk $(B)/maxrss
+check-run: $(TEST_BIN) $(B)/embed $(CLI) $(PLUGIN) $(HOST_EXAMPLE) $(B)/mkwalk $(B)/maxrss \
+           $(B)/tests/stall.so $(B)/tests/bad_status.so $(B)/tests/no_detail.so
 	@fail=0; for t in $(TEST_BIN); do $(RUN) $$t || fail=1; done; \
 	RUN="$(RUN)" B="$(B)" SANITIZED="$$SANITIZED" tests/cli/run.sh || fail=1; \
 	$(RUN) $(B)/embed > $(B)/embed.out 2>&1 && tests/embed_example.sh verify README.md $(B)/embed.out \

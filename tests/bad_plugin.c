@@ -4,12 +4,99 @@
  *   BAD_SIZE   a descriptor shorter than the version 1.0 struct
  *   NO_SYMBOL  no discovery function at all
  * Their functions are never called: the loader stops at the checks.
+ * And plugins the host must stop while they run:
+ *   STALL      process() returns OK but takes and gives nothing
+ *   BAD_STATUS process() returns 7, a status the ABI does not have
+ *   NO_DETAIL  process() fails with an empty detail text
  */
 #include <string.h>
 
 #include "reparam_plugin.h"
 
-#ifdef NO_SYMBOL
+#if defined(STALL) || defined(BAD_STATUS) || defined(NO_DETAIL)
+struct rpp_instance {
+    int started;
+};
+static rpp_instance the_one;
+static rpp_instance *create(const rpp_descriptor *d, int *error)
+{
+    (void)d;
+    if (error)
+        *error = RPP_OK;
+    return &the_one;
+}
+static void destroy(rpp_instance *in)
+{
+    (void)in;
+}
+static int set_param(rpp_instance *in, uint32_t i, double x, const char *t)
+{
+    (void)in, (void)i, (void)x, (void)t;
+    return RPP_ERR_ARG;
+}
+static int start(rpp_instance *in, const rpp_format *fi, rpp_format *fo)
+{
+    uint32_t size = fo->struct_size;
+    *fo = *fi;
+    fo->struct_size = size;
+    in->started = 1;
+    return RPP_OK;
+}
+static int process(rpp_instance *in, rpp_process *b)
+{
+    (void)in;
+    b->in_used = 0;
+    b->out_made = 0;
+#if defined(STALL)
+    return RPP_OK;
+#elif defined(BAD_STATUS)
+    return 7;
+#else
+    return RPP_ERR_PROCESS;
+#endif
+}
+static int drain(rpp_instance *in, float *out, uint64_t cap, uint64_t *made)
+{
+    (void)in, (void)out, (void)cap;
+    *made = 0;
+    return RPP_END;
+}
+static int64_t output_length(const rpp_instance *in, int64_t frames)
+{
+    (void)in;
+    return frames;
+}
+static int reset(rpp_instance *in)
+{
+    (void)in;
+    return RPP_OK;
+}
+static int stop(rpp_instance *in)
+{
+    in->started = 0;
+    return RPP_OK;
+}
+static const char *detail(const rpp_instance *in)
+{
+    (void)in;
+    return "";
+}
+static const void *extension(const rpp_descriptor *d, const char *id)
+{
+    (void)d, (void)id;
+    return NULL;
+}
+static const rpp_descriptor running = {
+    sizeof(rpp_descriptor), RPP_ABI_MAJOR, RPP_ABI_MINOR, "bad", "A plugin that misbehaves",
+    "tests", "0", 0, 0, NULL, create, destroy, set_param, start, process, drain,
+    output_length, reset, stop, detail, extension
+};
+const rpp_descriptor *reparam_plugin_descriptor(uint32_t index);
+const rpp_descriptor *reparam_plugin_descriptor(uint32_t index)
+{
+    return index == 0 ? &running : NULL;
+}
+#elif defined(NO_SYMBOL)
 int not_a_plugin(void);
 int not_a_plugin(void)
 {

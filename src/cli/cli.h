@@ -174,6 +174,27 @@ int cli_fclose(FILE *f, const char *name);
  * clipped samples. 0 or -1 after a message. */
 int output_finish(writer *w, outfile *o, outfile *const *also, int n_also);
 
+/* ---- the pass (pump.c) ---------------------------------------------- */
+
+/* What turns input frames into output frames: the library's stream, or a
+ * plugin. process() works as rp_stream_process on interleaved frames of
+ * its own sample types: 0 to go on, 1 when the output is complete, -1
+ * after a message. */
+typedef struct processor {
+    int (*process)(void *self, const void *in, size_t in_frames, size_t *used, void *out,
+                   size_t out_cap, size_t *made, int end_of_input);
+    void *self;
+    int in_double;     /* its input is double (else float); a reader of   */
+                       /* doubles is narrowed to float for it if not      */
+    int out_double;    /* its output is double                            */
+} processor;
+
+/* Read `in` in blocks of `block` frames through p into w (NULL: count
+ * only), with the progress bar; *frames_in gets the input's length. 0, or
+ * -1 after a message. */
+int pump(reader *in, const processor *p, writer *w, long block, int progress,
+         long long *frames_in);
+
 /* ---- reports -------------------------------------------------------- */
 
 int report_regions(FILE *f, const rp_map *map, rp_mode mode);

@@ -387,73 +387,58 @@ int output_format(const char *output, const char *type, const reader *in, fmt_sp
     return spec->kind == FMT_NONE ? -1 : 0;
 }
 
-/* The pass: read blocks, retime, write. 0 or -1 after a message. */
+/* The library's stream as the pump's processor. */
+typedef struct stream_proc {
+    rp_stream *st;
+    const char *name;
+    int use_double;
+} stream_proc;
+
+static int stream_process(void *self, const void *in, size_t n, size_t *used, void *out,
+                          size_t cap, size_t *made, int eof)
+{
+    stream_proc *sp = self;
+    int rc = sp->use_double
+                 ? rp_stream_process_double(sp->st, in, n, used, out, cap, made, eof)
+                 : rp_stream_process(sp->st, in, n, used, out, cap, made, eof);
+    if (rc < 0) {
+        if (rc == RP_ERR_LENGTH)
+            cli_error("%s: the input has %s frames than its header says", sp->name,
+                      eof ? "fewer" : "more");
+        else
+            cli_error("%s: %s", sp->name, rp_strerror(rc));
+        return -1;
+    }
+    return rc == RP_END;
+}
+
+/* The pass through the library's stream. 0 or -1 after a message. */
 static int run(const options *o, reader *in, const rp_map *map, writer *w,
                long long *frames_in)
 {
-    size_t fsz = in->use_double ? sizeof(double) : sizeof(float);
-    size_t frame = fsz * (size_t)in->channels;
-    char *ibuf = malloc((size_t)o->block * frame), *obuf = malloc((size_t)o->block * frame);
-    rp_stream *st = NULL;
-    long have = 0, at = 0;
-    int eof = 0, rc = RP_OK, err, result = -1;
-    long long total = 0;
-    if (!ibuf || !obuf) {
-        cli_error("out of memory");
-        goto done;
-    }
-    st = rp_stream_new(map, in->channels, o->kernel,
-                       in->use_double ? RP_SAMPLE_DOUBLE : RP_SAMPLE_FLOAT, &err);
-    if (!st) {
+    stream_proc sp;
+    processor p;
+    int err, rc;
+    sp.name = in->name;
+    sp.use_double = in->use_double;
+    sp.st = rp_stream_new(map, in->channels, o->kernel,
+                          in->use_double ? RP_SAMPLE_DOUBLE : RP_SAMPLE_FLOAT, &err);
+    if (!sp.st) {
         cli_error("%s: %s%s", in->name, rp_strerror(err),
                   err == RP_ERR_NOMEM ? " (a steep change of speed at a high speed needs a "
                                         "window of about 2 x speed frames)" : "");
-        goto done;
+        return -1;
     }
-    if (rp_stream_memory(st) > ((size_t)256 << 20))
+    if (rp_stream_memory(sp.st) > ((size_t)256 << 20))
         cli_note("%s: this velocity curve needs %zu MiB of stream memory: where the speed "
                  "changes, the kernel spans the speed in frames", in->name,
-                 rp_stream_memory(st) >> 20);
-    progress_start(o->progress, cli_quiet, in->frames);
-    while (rc != RP_END) {
-        size_t used = 0, made = 0;
-        if (at == have && !eof) {
-            have = in->read(in, ibuf, o->block);
-            if (have < 0)
-                goto done;
-            at = 0;
-            total += have;
-            eof = have == 0;
-            progress_update(total);
-        }
-        if (in->use_double)
-            rc = rp_stream_process_double(st, (double *)ibuf + (size_t)at * (size_t)in->channels,
-                                          (size_t)(have - at), &used, (double *)obuf,
-                                          (size_t)o->block, &made, eof);
-        else
-            rc = rp_stream_process(st, (float *)ibuf + (size_t)at * (size_t)in->channels,
-                                   (size_t)(have - at), &used, (float *)obuf,
-                                   (size_t)o->block, &made, eof);
-        if (rc < 0) {
-            if (rc == RP_ERR_LENGTH)
-                cli_error("%s: the input has %s frames than its header says", in->name,
-                          eof ? "fewer" : "more");
-            else
-                cli_error("%s: %s", in->name, rp_strerror(rc));
-            goto done;
-        }
-        at += (long)used;
-        if (made > 0 && w && w->write(w, obuf, (long)made) < 0)
-            goto done;
-    }
-    *frames_in = total;
-    result = 0;
-done:
-    progress_end();
-    rp_stream_free(st);
-    free(ibuf);
-    free(obuf);
-    return result;
+                 rp_stream_memory(sp.st) >> 20);
+    p.process = stream_process;
+    p.self = &sp;
+    p.in_double = p.out_double = in->use_double;
+    rc = pump(in, &p, w, o->block, o->progress, frames_in);
+    rp_stream_free(sp.st);
+    return rc;
 }
 
 /* Every file the run reads and writes, checked before anything is opened:

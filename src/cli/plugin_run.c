@@ -23,7 +23,11 @@ typedef struct session {
     const rpp_descriptor *d;
     rpp_instance *inst;
     const char *spec;
+    const char *input_name;    /* for messages */
+    int stalls;                /* process() calls in a row without progress */
 } session;
+
+#define STALL_LIMIT 3
 
 static int param_fail(const session *s, const char *id, int rc)
 {
@@ -114,64 +118,63 @@ static int set_params(session *s, const plugin_args *a)
     return 0;
 }
 
-/* The pass, as run() in main.c, through the plugin's process(). */
+/* The plugin's process() as the pump's processor, trusting none of its
+ * counts. */
+static int plugin_process(void *self, const void *in, size_t n, size_t *used, void *out,
+                          size_t cap, size_t *made, int eof)
+{
+    session *s = self;
+    rpp_process b;
+    int rc;
+    memset(&b, 0, sizeof b);
+    b.struct_size = sizeof b;
+    b.in = in;
+    b.in_frames = (uint64_t)n;
+    b.out = out;
+    b.out_capacity = (uint64_t)cap;
+    b.end_of_input = eof;
+    rc = s->d->process(s->inst, &b);
+    if (rc < 0) {
+        const char *detail = s->d->error_detail(s->inst);
+        if (detail && *detail)
+            cli_error("%s: %s: %s", s->spec, s->input_name, detail);
+        else
+            cli_error("%s: %s: process() failed with status %d and no detail", s->spec,
+                      s->input_name, rc);
+        return -1;
+    }
+    if (rc != RPP_OK && rc != RPP_END) {
+        cli_error("%s: process() returned status %d, which the plugin ABI does not have",
+                  s->spec, rc);
+        return -1;
+    }
+    if (b.in_used > b.in_frames || b.out_made > b.out_capacity) {
+        cli_error("%s: process() reports more than it was given", s->spec);
+        return -1;
+    }
+    /* the pump calls with input or at the end of input: a call that takes
+     * nothing and makes nothing would be made again forever */
+    s->stalls = rc == RPP_OK && b.in_used == 0 && b.out_made == 0 ? s->stalls + 1 : 0;
+    if (s->stalls >= STALL_LIMIT) {
+        cli_error("%s: process() made no progress (it took no input and gave no output "
+                  "%d times in a row)", s->spec, STALL_LIMIT);
+        return -1;
+    }
+    *used = (size_t)b.in_used;
+    *made = (size_t)b.out_made;
+    return rc == RPP_END;
+}
+
+/* The pass through the plugin: floats in and out (the ABI is float). */
 static int pass(session *s, const plugin_args *a, reader *in, writer *w)
 {
-    size_t ch = (size_t)in->channels;
-    float *ibuf = malloc((size_t)a->block * ch * sizeof(float));
-    float *obuf = malloc((size_t)a->block * ch * sizeof(float));
-    double *dbuf = in->use_double ? malloc((size_t)a->block * ch * sizeof(double)) : NULL;
-    long have = 0, at = 0;
-    long long total = 0;
-    int eof = 0, rc = RPP_OK, result = -1;
-    if (!ibuf || !obuf || (in->use_double && !dbuf)) {
-        cli_error("out of memory");
-        goto done;
-    }
-    progress_start(a->progress, cli_quiet, in->frames);
-    while (rc != RPP_END) {
-        rpp_process b;
-        if (at == have && !eof) {
-            have = in->read(in, in->use_double ? (void *)dbuf : (void *)ibuf, a->block);
-            if (have < 0)
-                goto done;
-            if (in->use_double) {
-                size_t i;
-                for (i = 0; i < (size_t)have * ch; i++)
-                    ibuf[i] = (float)dbuf[i]; /* the ABI is float */
-            }
-            at = 0;
-            total += have;
-            eof = have == 0;
-            progress_update(total);
-        }
-        memset(&b, 0, sizeof b);
-        b.struct_size = sizeof b;
-        b.in = ibuf + (size_t)at * ch;
-        b.in_frames = (uint64_t)(have - at);
-        b.out = obuf;
-        b.out_capacity = (uint64_t)a->block;
-        b.end_of_input = eof;
-        rc = s->d->process(s->inst, &b);
-        if (rc < 0) {
-            cli_error("%s: %s: %s", s->spec, in->name, s->d->error_detail(s->inst));
-            goto done;
-        }
-        if (b.in_used > b.in_frames || b.out_made > b.out_capacity) {
-            cli_error("%s: process() reports more than it was given", s->spec);
-            goto done;
-        }
-        at += (long)b.in_used;
-        if (b.out_made > 0 && w->write(w, obuf, (long)b.out_made) < 0)
-            goto done;
-    }
-    result = 0;
-done:
-    progress_end();
-    free(ibuf);
-    free(obuf);
-    free(dbuf);
-    return result;
+    processor p;
+    p.process = plugin_process;
+    p.self = s;
+    p.in_double = p.out_double = 0;
+    s->input_name = in->name;
+    s->stalls = 0;
+    return pump(in, &p, w, a->block, a->progress, NULL);
 }
 
 int plugin_main(const plugin_args *a, reader *in, const char *output, const char *type)

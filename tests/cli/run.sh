@@ -418,6 +418,13 @@ expect 1 "no label 'nope' (it has: reparam, speed)" -- --plugin "$PLUG:nope" -v 
 expect 1 "built for plugin ABI 0.9; this host takes 1.x" -- \
     --plugin "$ROOT/$B/tests/bad_major.so" -v 1 in3.wav o.wav
 expect 1 "not found on REPARAM_PLUGIN_PATH" -- --plugin nowhere -v 1 in3.wav o.wav
+# the host trusts nothing a plugin returns while it runs
+expect 1 "process() made no progress" -- --plugin "$ROOT/$B/tests/stall.so" in3.wav o.wav
+expect 1 "returned status 7, which the plugin ABI does not have" -- \
+    --plugin "$ROOT/$B/tests/bad_status.so" in3.wav o.wav
+expect 1 "process() failed with status -6 and no detail" -- \
+    --plugin "$ROOT/$B/tests/no_detail.so" in3.wav o.wav
+[ -e o.wav ] && bad "a plugin that failed left o.wav" || ok
 REPARAM_PLUGIN_PATH="/nonexistent:$ROOT/$B/plugins" rp --plugin reparam:speed -v 2 in3.wav sp2.wav \
     && ok || bad "--plugin found by REPARAM_PLUGIN_PATH"
 REPARAM_PLUGIN_PATH="$ROOT/$B/plugins:$ROOT/$B/tests" rp --list-plugins > list.txt 2>&1
