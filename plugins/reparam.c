@@ -228,9 +228,8 @@ static rp_map *build_map(rpp_instance *in, double rate, long long frames, int *c
         *code = fail(in, RPP_ERR_PARAM, "speed is required", NULL);
         return NULL;
     } else if (in->kind == KIND_SPEED) {
-        char text[64];
-        snprintf(text, sizeof text, "0f %.17g\n", in->speed);
-        rc = rp_map_load_string(map, text, "speed");
+        double t0 = 0.0;
+        rc = rp_map_set_points(map, &t0, &in->speed, 1);
     } else if (in->velocity && in->velocity_text) {
         rp_map_free(map);
         *code = fail(in, RPP_ERR_PARAM, "set velocity or velocity_text, not both", NULL);

@@ -558,6 +558,19 @@ int rp_map_load_file(rp_map *map, const char *path)
     return rc;
 }
 
+/* x in the fewest digits that read back as x (1e-07, not
+ * 9.9999999999999995e-08), for messages that quote the point. */
+static void shortest(char *buf, size_t size, double x)
+{
+    int digits;
+    for (digits = 6; digits < 17; digits++) {
+        snprintf(buf, size, "%.*g", digits, x);
+        if (strtod(buf, NULL) == x)
+            return;
+    }
+    snprintf(buf, size, "%.17g", x);
+}
+
 int rp_map_set_points(rp_map *map, const double *times, const double *velocity,
                       size_t n)
 {
@@ -581,8 +594,8 @@ int rp_map_set_points(rp_map *map, const double *times, const double *velocity,
         pts[j].unit = RPI_UNIT_FRAMES;
         pts[j].velocity = velocity[j];
         pts[j].line = (long)j + 1;
-        snprintf(pts[j].time_text, sizeof pts[j].time_text, "%.17g", times[j]);
-        snprintf(pts[j].velocity_text, sizeof pts[j].velocity_text, "%.17g", velocity[j]);
+        shortest(pts[j].time_text, sizeof pts[j].time_text, times[j]);
+        shortest(pts[j].velocity_text, sizeof pts[j].velocity_text, velocity[j]);
         if (!isfinite(times[j]) || !isfinite(velocity[j])) {
             char msg[96];
             snprintf(msg, sizeof msg, "point %lu is not finite", (unsigned long)j + 1);

@@ -309,16 +309,21 @@ static int parse(int argc, char **argv, options *o)
     return 0;
 }
 
-/* A velocity argument that is not a file but a number is a constant. */
+/* A velocity argument that is not a file but a number is a constant: one
+ * breakpoint at frame 0, through rp_map_set_points (the velocity's range
+ * checked here, so that the message names -v and the value as given). */
 static int load_velocity(rp_map *map, const char *v)
 {
     struct stat sb;
     double x;
     int rc;
     if (stat(v, &sb) != 0 && parse_real(v, &x)) {
-        char text[64];
-        snprintf(text, sizeof text, "0f %.17g\n", x);
-        rc = rp_map_load_string(map, text, "-v");
+        double t0 = 0.0;
+        if (!(x >= 1e-6 && x <= 1e6)) {
+            cli_error("-v %s: a velocity must be in [1e-6, 1e6]", v);
+            return -1;
+        }
+        rc = rp_map_set_points(map, &t0, &x, 1);
     } else {
         rc = rp_map_load_file(map, v);
     }

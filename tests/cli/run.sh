@@ -97,6 +97,8 @@ expect 2 "--map - and OUTPUT - both" -- --map - -v 1 in16.wav -
 # ---- failures while running: exit 1, file[:line]: message ------------------
 expect 1 "reparam: nope.wav: No such file or directory" -- -v 1 nope.wav o.wav
 expect 1 "reparam: nope.vel: " -- -v nope.vel in16.wav o.wav
+expect 1 "reparam: -v 1e-7: a velocity must be in [1e-6, 1e6]" -- -v 1e-7 in16.wav o.wav
+expect 1 "reparam: -v 2e6: a velocity must be in [1e-6, 1e6]" -- -v 2e6 in16.wav o.wav
 printf '0 1\n0.1 x\n' > bad.vel
 expect 1 "reparam: bad.vel:2: velocity 'x' is not a number" -- -v bad.vel in16.wav o.wav
 printf '0 1\n0.2 1\n0.1 1\n' > back.vel
