@@ -60,6 +60,20 @@ int fmt_from_type(const char *type, fmt_spec *spec);
 
 /* ---- readers -------------------------------------------------------- */
 
+/* What a text reader saw (text.c), for the writers: typed metadata on the
+ * reader, so that no writer reaches into a reader's own state. */
+#define TEXT_MAX_COLS (CLI_MAX_CHANNELS + 1)
+typedef struct text_meta {
+    char delim;            /* ',' '\t', or ' ' for runs of blanks        */
+    char *header;          /* the header line without its end, or NULL   */
+    const char *eol;       /* "\n" or "\r\n", as the input had it        */
+    int cols;
+    int time_col;          /* 0-based, -1 for none                       */
+    int decimals[TEXT_MAX_COLS];
+    int exponent[TEXT_MAX_COLS]; /* the column used exponents: %.17g     */
+    double t0, dt;         /* the time column's start and step           */
+} text_meta;
+
 typedef struct reader reader;
 struct reader {
     const char *name;      /* for messages: the path, or "stdin"        */
@@ -71,6 +85,8 @@ struct reader {
                            /* -32768..32767), 0 for normalized floats   */
     fmt_spec fmt;          /* what it is, for the default output format */
     int sf_format;         /* libsndfile's full format, if FMT_SNDFILE  */
+    const text_meta *text; /* what a text input had (header, time        */
+                           /* column, decimals), else NULL               */
     /* read up to n frames into buf: frames read, 0 at the end, -1 error */
     long (*read)(reader *r, void *buf, long n);
     void (*close)(reader *r);

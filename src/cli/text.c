@@ -2,7 +2,7 @@
  * text.c - delimited columns: .csv (comma), .tsv (tab), .txt (blanks).
  * One frame a line; blank lines and lines starting with '#' are skipped; a
  * first line with any non-numeric field is a header, copied to the output
- * as it is. A time column (--time-column N|NAME) is regenerated for the
+ * (its fields joined by the output's delimiter where that differs). A time column (--time-column N|NAME) is regenerated for the
  * output instead of resampled, and gives the rate when --rate is absent.
  * Everything goes through the double path; each column is written back
  * with as many decimals as it had in the input.
@@ -22,18 +22,7 @@
 
 #include "cli.h"
 
-#define MAX_COLS (CLI_MAX_CHANNELS + 1)
-
-typedef struct text_meta {
-    char delim;            /* ',' '\t', or ' ' for runs of blanks        */
-    char *header;          /* the header line without its end, or NULL   */
-    const char *eol;       /* "\n" or "\r\n", as the input had it        */
-    int cols;
-    int time_col;          /* 0-based, -1 for none                       */
-    int decimals[MAX_COLS];
-    int exponent[MAX_COLS];/* the column used exponents: write %.17g      */
-    double t0, dt;         /* the time column's start and step           */
-} text_meta;
+#define MAX_COLS TEXT_MAX_COLS
 
 typedef struct text_reader {
     FILE *f;
@@ -264,6 +253,7 @@ int text_reader_open(reader *r, const char *path, const read_opts *o)
         return -1;
     }
     r->impl = t;
+    r->text = &t->meta;
     r->close = text_rclose;
     t->meta.delim = spec.delim ? spec.delim : ',';
     t->meta.time_col = -1;
@@ -485,6 +475,31 @@ static int text_finish(writer *w)
     return rc;
 }
 
+/* The input's header, its fields joined by the output's delimiter (a
+ * header of a .tsv written as .csv gets commas, as its rows do). */
+static int put_header(text_writer *t, const text_meta *in)
+{
+    char *copy, *field[MAX_COLS + 1];
+    int n, i;
+    if (t->meta.delim == in->delim) {
+        fputs(in->header, t->f);
+        fputs(t->meta.eol, t->f);
+        return 0;
+    }
+    copy = strdup(in->header);
+    if (!copy)
+        return -1;
+    n = split(copy, in->delim, field);
+    for (i = 0; i < n && i < MAX_COLS; i++) {
+        if (i)
+            fputc(t->meta.delim, t->f);
+        fputs(field[i], t->f);
+    }
+    fputs(t->meta.eol, t->f);
+    free(copy);
+    return 0;
+}
+
 int text_writer_open(writer *w, const char *name, int fd, const reader *in)
 {
     text_writer *t = calloc(1, sizeof *t);
@@ -496,12 +511,11 @@ int text_writer_open(writer *w, const char *name, int fd, const reader *in)
     t->channels = in->channels;
     t->is_double = in->use_double;
     fmt_from_name(name, &spec);
-    if (in->fmt.kind == FMT_TEXT) {
-        const text_reader *tr = in->impl;
-        t->meta = tr->meta;
+    if (in->text) {
+        t->meta = *in->text;
         t->meta.header = NULL;
         t->from_text = 1;
-        if (spec.kind == FMT_TEXT && spec.delim != tr->meta.delim)
+        if (spec.kind == FMT_TEXT && spec.delim != in->text->delim)
             t->meta.delim = spec.delim;
         t->out_dt = t->meta.dt;
     } else {
@@ -516,12 +530,10 @@ int text_writer_open(writer *w, const char *name, int fd, const reader *in)
         free(t);
         return -1;
     }
-    if (in->fmt.kind == FMT_TEXT) {
-        const text_reader *tr = in->impl;
-        if (tr->meta.header) {
-            fputs(tr->meta.header, t->f);
-            fputs(t->meta.eol, t->f);
-        }
+    if (in->text && in->text->header && put_header(t, in->text) < 0) {
+        cli_error("out of memory");
+        text_wfree(w);
+        return -1;
     }
     w->name = name;
     w->write = text_write;

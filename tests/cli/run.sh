@@ -236,6 +236,11 @@ tr ',' ' ' < walk.csv > walk.txt
 expect 0 "" -- -v 1 --time-column 1 walk.txt same.txt
 same walk.txt same.txt "blank-separated text at v = 1"
 expect 0 "" -- -v 0.5 --time-column time walk.tsv half.tsv
+# header and rows both take the output's delimiter
+expect 0 "" -- -v 1 --time-column time walk.tsv tsv2.csv
+same walk.csv tsv2.csv "TSV in, CSV out: header and rows with commas"
+expect 0 "" -- -v 1 --time-column 1 walk.txt txt2.tsv
+same walk.tsv txt2.tsv "blank-separated in, TSV out"
 tr '\t' ',' < half.tsv > half-from-tsv.csv
 same half.csv half-from-tsv.csv "TSV and CSV give the same numbers"
 # text on stdin: told from audio by its first bytes, spooled, the same result
