@@ -49,6 +49,7 @@ typedef enum { RAW_F32 = 1, RAW_F64, RAW_S16 } raw_type;
 typedef struct fmt_spec {
     fmt_kind kind;
     int sf_major;      /* SF_FORMAT_WAV ... (FMT_SNDFILE)           */
+    int sf_sub;        /* the codec the name means (.opus), or 0    */
     char delim;        /* ',' '\t' or ' ' (FMT_TEXT)                */
     raw_type raw;      /* FMT_RAW                                   */
 } fmt_spec;
@@ -129,8 +130,8 @@ struct writer {
 int writer_open(writer *w, const char *name, int fd, int seekable, const fmt_spec *spec,
                 const reader *in, long long frames);
 
-int sndfile_writer_open(writer *w, const char *name, int fd, int major, const reader *in,
-                        long long frames);
+int sndfile_writer_open(writer *w, const char *name, int fd, int major, int sub,
+                        const reader *in, long long frames);
 int wavpipe_writer_open(writer *w, const char *name, int fd, const reader *in,
                         long long frames);
 /* The bytes per sample of a libsndfile PCM or float subtype, 0 for others. */

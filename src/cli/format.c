@@ -12,12 +12,17 @@
 
 #include "cli.h"
 
+/* Names libsndfile's table lacks or spells otherwise (its Ogg is "oga"),
+ * and the codec a name means inside a container: .ogg and .oga are Ogg
+ * Vorbis, .opus is Ogg Opus. */
 static const struct {
     const char *name;
-    int major;
+    int major, sub;
 } aliases[] = {
-    { "aif", SF_FORMAT_AIFF }, { "aifc", SF_FORMAT_AIFF }, { "snd", SF_FORMAT_AU },
-    { "oga", SF_FORMAT_OGG },  { "opus", SF_FORMAT_OGG },  { "wave", SF_FORMAT_WAV },
+    { "aif", SF_FORMAT_AIFF, 0 },          { "aifc", SF_FORMAT_AIFF, 0 },
+    { "snd", SF_FORMAT_AU, 0 },            { "wave", SF_FORMAT_WAV, 0 },
+    { "ogg", SF_FORMAT_OGG, SF_FORMAT_VORBIS }, { "oga", SF_FORMAT_OGG, SF_FORMAT_VORBIS },
+    { "opus", SF_FORMAT_OGG, SF_FORMAT_OPUS },
 };
 
 int fmt_from_type(const char *type, fmt_spec *spec)
@@ -46,6 +51,7 @@ int fmt_from_type(const char *type, fmt_spec *spec)
         if (!strcasecmp(type, aliases[i].name)) {
             spec->kind = FMT_SNDFILE;
             spec->sf_major = aliases[i].major;
+            spec->sf_sub = aliases[i].sub;
             return 0;
         }
     sf_command(NULL, SFC_GET_FORMAT_MAJOR_COUNT, &count, sizeof count);

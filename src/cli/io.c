@@ -52,7 +52,7 @@ int writer_open(writer *w, const char *name, int fd, int seekable, const fmt_spe
          * plain WAV, which every reader takes */
         if (!seekable && (spec->sf_major == SF_FORMAT_WAV || spec->sf_major == SF_FORMAT_WAVEX))
             return wavpipe_writer_open(w, name, fd, in, frames);
-        return sndfile_writer_open(w, name, fd, spec->sf_major, in, frames);
+        return sndfile_writer_open(w, name, fd, spec->sf_major, spec->sf_sub, in, frames);
     case FMT_BVH:
         cli_error("%s: BVH is not available yet", name);
         return -1;

@@ -160,9 +160,9 @@ static int sf_finish(writer *w)
     return rc;
 }
 
-/* The subtype for `major`: the input's if the major takes it, else the
- * nearest one it does take. */
-static int pick_subtype(int major, const reader *in, int channels, int rate)
+/* The subtype for `major`: the one the name asked for (.opus), else the
+ * input's if the major takes it, else the nearest one it does take. */
+static int pick_subtype(int major, int want, const reader *in, int channels, int rate)
 {
     static const int prefer_float[] = { SF_FORMAT_FLOAT, SF_FORMAT_PCM_24, SF_FORMAT_PCM_16,
                                         SF_FORMAT_VORBIS, SF_FORMAT_OPUS, 0 };
@@ -174,6 +174,10 @@ static int pick_subtype(int major, const reader *in, int channels, int rate)
     memset(&t, 0, sizeof t);
     t.channels = channels;
     t.samplerate = rate;
+    if (want) {
+        t.format = major | want;
+        return sf_format_check(&t) ? t.format : 0;
+    }
     if (sub) {
         t.format = major | sub;
         if (sf_format_check(&t))
@@ -223,8 +227,8 @@ static int wav_or_rf64(SF_INFO *info, const char *name, long long frames)
     return 1;
 }
 
-int sndfile_writer_open(writer *w, const char *name, int fd, int major, const reader *in,
-                        long long frames)
+int sndfile_writer_open(writer *w, const char *name, int fd, int major, int sub,
+                        const reader *in, long long frames)
 {
     SF_INFO info;
     sf_writer *s;
@@ -236,10 +240,10 @@ int sndfile_writer_open(writer *w, const char *name, int fd, int major, const re
     }
     info.channels = in->channels;
     info.samplerate = rate;
-    info.format = pick_subtype(major, in, in->channels, rate);
+    info.format = pick_subtype(major, sub, in, in->channels, rate);
     if (!info.format) {
-        cli_error("%s: this format cannot hold %d channels at %d Hz", name, in->channels,
-                  rate);
+        cli_error("%s: this format cannot hold %d channels at %d Hz%s", name, in->channels,
+                  rate, sub == SF_FORMAT_OPUS ? " (Opus takes 8, 12, 16, 24 or 48 kHz)" : "");
         return -1;
     }
     rf64 = wav_or_rf64(&info, name, frames);

@@ -157,6 +157,16 @@ for t in s16 f64; do
     [ "$(soxi -s raw-$t.wav)" = 28800 ] && ok || bad "raw $t at v = 0.5: $(soxi -s raw-$t.wav) frames"
 done
 
+# ---- every audio format --help names writes and reads back as itself -------------
+for f in wav:RIFF flac:fLaC aiff:FORM au:.snd caf:caff ogg:vorbis oga:vorbis opus:OpusHead; do
+    e=${f%%:*} magic=${f#*:}
+    expect 0 "" -- -v 0.8 in16.wav fmt.$e
+    head -c 200 fmt.$e | grep -a -q -F "$magic" && ok || bad ".$e was not written as $magic"
+    expect 0 "" -- -v 0.8 in16.wav -t $e fmt-t
+    head -c 200 fmt-t | grep -a -q -F "$magic" && ok || bad "-t $e was not written as $magic"
+    expect 0 "" -- --regions -v 1 fmt.$e
+done
+
 # ---- the default kernel: sinc for audio (8 kHz and above), cubic below ---------
 expect 0 "" -- -v 0.7 in3.wav def.wav
 expect 0 "" -- -q sinc -v 0.7 in3.wav sinc.wav
