@@ -26,6 +26,7 @@
 #define V_MIN 1e-6
 #define V_MAX 1e6
 #define T_MAX 9007199254740992.0 /* 2^53 frames: beyond, frames are not exact */
+#define VELOCITY_MAX_BYTES ((size_t)64 << 20)
 
 void rp_map_config_init(rp_map_config *config)
 {
@@ -536,9 +537,24 @@ int rp_map_load_file(rp_map *map, const char *path)
             cap = ncap;
         }
         got = fread(text + len, 1, cap - len, f);
+        /* a velocity file is text: a NUL byte ends the reading (the parser
+         * names its line), so that /dev/zero, a device of random bytes or
+         * a WAV given by mistake are refused at once, not read whole */
+        if (got > 0 && memchr(text + len, '\0', got)) {
+            len += got;
+            break;
+        }
         len += got;
         if (got == 0)
             break;
+        if (len > VELOCITY_MAX_BYTES) {
+            free(text);
+            fclose(f);
+            set_error(map->error, sizeof map->error, RP_ERR_SYNTAX, path, 0,
+                      "larger than 64 MiB: not a velocity file (a million breakpoints take "
+                      "about 20 MB)");
+            return RP_ERR_SYNTAX;
+        }
     }
     if (ferror(f)) {
         int e = errno;

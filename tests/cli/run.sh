@@ -98,6 +98,15 @@ expect 2 "--map - and OUTPUT - both" -- --map - -v 1 in16.wav -
 expect 1 "reparam: nope.wav: No such file or directory" -- -v 1 nope.wav o.wav
 expect 1 "reparam: nope.vel: " -- -v nope.vel in16.wav o.wav
 expect 1 "reparam: -v 1e-7: a velocity must be in [1e-6, 1e6]" -- -v 1e-7 in16.wav o.wav
+# a velocity file is text: refused at the first NUL byte, not read whole
+expect 1 "reparam: /dev/zero:1: NUL byte in the text" -- -v /dev/zero in16.wav o.wav
+expect 1 "NUL byte in the text" -- -v /dev/urandom in16.wav o.wav
+expect 1 "in16.wav:1: NUL byte in the text" -- -v in16.wav in3.wav o.wav
+if [ -z "$RUN" ]; then
+    yes '0 1' | head -c 70000000 > big.vel
+    expect 1 "big.vel: larger than 64 MiB: not a velocity file" -- -v big.vel in16.wav o.wav
+    rm -f big.vel
+fi
 expect 1 "reparam: -v 2e6: a velocity must be in [1e-6, 1e6]" -- -v 2e6 in16.wav o.wav
 printf '0 1\n0.1 x\n' > bad.vel
 expect 1 "reparam: bad.vel:2: velocity 'x' is not a number" -- -v bad.vel in16.wav o.wav
