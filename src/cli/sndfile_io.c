@@ -78,7 +78,10 @@ int sndfile_reader_open(reader *r, const char *path, int fd)
     }
     r->channels = info.channels;
     r->rate = info.samplerate;
-    r->frames = fd >= 0 ? -1 : (long long)info.frames;
+    /* a pipe has no length; libsndfile says SF_COUNT_MAX for a file whose
+     * length it cannot tell (a truncated Ogg): unknown, not a length */
+    r->frames = fd >= 0 || info.frames < 0 || info.frames >= SF_COUNT_MAX
+                    ? -1 : (long long)info.frames;
     r->sf_format = info.format;
     r->fmt.kind = FMT_SNDFILE;
     r->fmt.sf_major = info.format & SF_FORMAT_TYPEMASK;

@@ -125,6 +125,11 @@ expect 1 "BVH is not available yet" -- -v 1 "$ROOT/tests/data/mocap/cmu_131_01.b
 expect 1 "cannot tell the output format" -- -v 1 in16.wav noext
 printf 'not audio at all\n' > junk.wav
 expect 1 "reparam: junk.wav: " -- -v 1 junk.wav o.wav
+# a truncated Ogg: libsndfile cannot tell its length, which is unknown, not huge
+sox -n -r 48000 -c 2 noise.ogg synth 5 whitenoise 2>/dev/null
+head -c 50000 noise.ogg > trunc.ogg
+expect 0 "" -- -v 0.5 trunc.ogg trunc-out.wav
+[ "$(soxi -s trunc-out.wav)" -gt 0 ] 2>/dev/null && ok || bad "a truncated Ogg gave no frames"
 head -c 10 in3.wav > trunc.wav
 expect 1 "reparam: trunc.wav: " -- -v 1 trunc.wav o.wav
 expect 1 "needs the input length, and a pipe has none" -- --keep-ends -v 1 - o.wav < in16.wav
