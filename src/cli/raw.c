@@ -26,6 +26,7 @@ typedef struct raw_reader {
     size_t frame_bytes;
     int16_t *s16;        /* a block of s16 before conversion */
     long s16_frames;
+    long long pos;       /* frames read so far, for messages  */
 } raw_reader;
 
 /* Whole frames of bytes into dst; a stream that ends inside a frame is
@@ -50,8 +51,14 @@ static long raw_read(reader *r, void *buf, long n)
 {
     raw_reader *s = r->impl;
     long done = 0;
-    if (s->type != RAW_S16)
-        return read_frames(r, s, buf, n);
+    if (s->type != RAW_S16) {
+        long got = read_frames(r, s, buf, n);
+        if (got > 0 && sample_check_finite(r, buf, got, s->pos) < 0)
+            return -1;
+        if (got > 0)
+            s->pos += got;
+        return got;
+    }
     while (done < n) {
         long m = n - done < s->s16_frames ? n - done : s->s16_frames;
         long got = read_frames(r, s, s->s16, m);

@@ -100,3 +100,17 @@ const void *sample_convert(const sample_conv *c, const void *buf, long n, void *
     *clipped += clip;
     return tmp;
 }
+
+int sample_check_finite(const reader *r, const void *buf, long n, long long first_frame)
+{
+    size_t i, count = (size_t)n * (size_t)r->channels;
+    for (i = 0; i < count; i++) {
+        double x = r->use_double ? ((const double *)buf)[i] : (double)((const float *)buf)[i];
+        if (!isfinite(x)) {
+            cli_error("%s: frame %lld (from 0), channel %d: %s is not a sample", r->name, first_frame + (long long)(i / (size_t)r->channels),
+                      (int)(i % (size_t)r->channels) + 1, isnan(x) ? "NaN" : "an infinity");
+            return -1;
+        }
+    }
+    return 0;
+}

@@ -34,4 +34,9 @@ void sample_conv_init(sample_conv *c, const reader *in, int out_format);
 const void *sample_convert(const sample_conv *c, const void *buf, long n, void *tmp,
                            long long *clipped);
 
+/* Refuse a block with a NaN or an infinity, naming the frame (first_frame
+ * is the block's first) and the channel, 1-based. 0, or -1 after a
+ * message. */
+int sample_check_finite(const reader *r, const void *buf, long n, long long first_frame);
+
 #endif

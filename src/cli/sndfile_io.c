@@ -22,6 +22,8 @@
 
 typedef struct sf_reader {
     SNDFILE *sf;
+    long long pos;      /* frames read so far                            */
+    int is_float;       /* float or double samples: NaN and Inf possible */
 } sf_reader;
 
 static long sf_read(reader *r, void *buf, long n)
@@ -33,6 +35,9 @@ static long sf_read(reader *r, void *buf, long n)
         cli_error("%s: %s", r->name, sf_strerror(s->sf));
         return -1;
     }
+    if (s->is_float && sample_check_finite(r, buf, (long)got, s->pos) < 0)
+        return -1;
+    s->pos += got;
     return (long)got;
 }
 
@@ -87,6 +92,8 @@ int sndfile_reader_open(reader *r, const char *path, int fd)
     r->fmt.sf_major = info.format & SF_FORMAT_TYPEMASK;
     r->int_bits = sample_int_bits(info.format);
     r->use_double = sample_wants_double(info.format);
+    s->is_float = (info.format & SF_FORMAT_SUBMASK) == SF_FORMAT_FLOAT ||
+                  (info.format & SF_FORMAT_SUBMASK) == SF_FORMAT_DOUBLE;
     if (r->int_bits) {
         sf_command(s->sf, SFC_SET_NORM_FLOAT, NULL, SF_FALSE);
         sf_command(s->sf, SFC_SET_NORM_DOUBLE, NULL, SF_FALSE);

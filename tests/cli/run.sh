@@ -100,7 +100,7 @@ expect 1 "reparam: nope.vel: " -- -v nope.vel in16.wav o.wav
 expect 1 "reparam: -v 1e-7: a velocity must be in [1e-6, 1e6]" -- -v 1e-7 in16.wav o.wav
 # a velocity file is text: refused at the first NUL byte, not read whole
 expect 1 "reparam: /dev/zero:1: NUL byte in the text" -- -v /dev/zero in16.wav o.wav
-expect 1 "NUL byte in the text" -- -v /dev/urandom in16.wav o.wav
+expect 1 "reparam: /dev/urandom:1: " -- -v /dev/urandom in16.wav o.wav
 expect 1 "in16.wav:1: NUL byte in the text" -- -v in16.wav in3.wav o.wav
 if [ -z "$RUN" ]; then
     yes '0 1' | head -c 70000000 > big.vel
@@ -125,6 +125,26 @@ expect 1 "BVH is not available yet" -- -v 1 "$ROOT/tests/data/mocap/cmu_131_01.b
 expect 1 "cannot tell the output format" -- -v 1 in16.wav noext
 printf 'not audio at all\n' > junk.wav
 expect 1 "reparam: junk.wav: " -- -v 1 junk.wav o.wav
+# NaN and infinities are refused in every input, with the frame and the channel
+python3 - <<'PY'
+import struct
+d = [0.1] * 200; d[77] = float('nan'); d[150] = float('inf')
+data = struct.pack('<200f', *d)
+open('nan.f32', 'wb').write(data)
+fmt = struct.pack('<HHIIHH', 3, 2, 100, 800, 8, 32)
+open('nan.wav', 'wb').write(b'RIFF' + struct.pack('<I', 36 + len(data)) + b'WAVEfmt ' +
+                            struct.pack('<I', 16) + fmt + b'data' + struct.pack('<I', len(data)) + data)
+d[77] = 0.1
+open('inf.f32', 'wb').write(struct.pack('<200f', *d))
+PY
+expect 1 "nan.wav: frame 38 (from 0), channel 2: NaN is not a sample" -- -v 1 nan.wav o.wav
+expect 1 "stdin: frame 38 (from 0), channel 2: NaN is not a sample" -- -v 1 - o.wav < nan.wav
+expect 1 "nan.f32: frame 38 (from 0), channel 2: NaN is not a sample" -- \
+    --raw f32 --rate 100 --channels 2 -v 1 nan.f32 o.f32
+expect 1 "inf.f32: frame 75 (from 0), channel 1: an infinity is not a sample" -- \
+    --raw f32 --rate 100 --channels 2 -v 1 inf.f32 -t s16 o.s16
+[ -e o.wav ] || [ -e o.f32 ] || [ -e o.s16 ] && bad "a refused input left an output" || ok
+
 # a truncated Ogg: libsndfile cannot tell its length, which is unknown, not huge
 sox -n -r 48000 -c 2 noise.ogg synth 5 whitenoise 2>/dev/null
 head -c 50000 noise.ogg > trunc.ogg
