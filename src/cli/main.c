@@ -495,6 +495,12 @@ int main(int argc, char **argv)
     if (!map)
         goto fail;
     if (o.regions) {
+        /* the last region ends at the input's end: unknown on a pipe */
+        if (in.frames < 0) {
+            cli_error("%s: --regions needs the input's length, and a pipe has none: give "
+                      "a file", in.name);
+            goto fail;
+        }
         rc = report_regions(stdout, map, o.mode);
         if (fflush(stdout) != 0 || rc < 0) {
             cli_error("stdout: %s", strerror(errno));

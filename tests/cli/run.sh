@@ -154,6 +154,10 @@ head -c 10 in3.wav > trunc.wav
 expect 1 "reparam: trunc.wav: " -- -v 1 trunc.wav o.wav
 expect 1 "needs the input length, and a pipe has none" -- --keep-ends -v 1 - o.wav < in16.wav
 expect 1 "a pipe has no length" -- -v fig3.vel - o.wav < in16.wav
+sox in16.wav -t wav - | rp --regions -v 0.5 - > regions-pipe.txt 2> regions-pipe.err
+[ $? -eq 1 ] && grep -q "stdin: --regions needs the input's length, and a pipe has none" \
+    regions-pipe.err && ok || bad "--regions on a pipe: $(cat regions-pipe.err)"
+grep -q -E 'inf|nan' regions-pipe.txt && bad "--regions on a pipe printed non-numbers" || ok
 
 # ---- identity and formats ----------------------------------------------------
 expect 0 "" -- -q cubic -v 1 in16.wav id16.wav
