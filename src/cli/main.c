@@ -5,6 +5,7 @@
  */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
+#include <limits.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -20,6 +21,8 @@
 #define EXIT_RUN 1
 #define EXIT_USAGE 2
 #define MAX_BLOCK (1 << 20)
+#define MAX_LENGTH (1LL << 50)     /* frames: positions stay exact below 2^53 */
+#define MAX_DURATION 1e9           /* seconds */
 
 static const char *usage_text =
     "usage: reparam [options] -v VELOCITY INPUT OUTPUT\n"
@@ -228,9 +231,18 @@ static int parse(int argc, char **argv, options *o)
             if (strcmp(val, "linear"))
                 return usage_error("--curve '%s': use linear", val);
         } else if (!strcmp(name, "--length")) {
-            if (!parse_whole(val, 0, (1LL << 50), &o->length))
+            /* a whole number too large for strtoll is still a whole number */
+            if (!parse_whole(val, LLONG_MIN, LLONG_MAX, &o->length) &&
+                (val[strspn(val, "+-0123456789")] != '\0' || !strpbrk(val, "0123456789")))
                 return usage_error("--length '%s' is not a whole number of frames", val);
+            if (errno == ERANGE || o->length < 1 || o->length > MAX_LENGTH)
+                return usage_error("--length %s: give 1 to 2^50 (%lld) frames", val,
+                                   MAX_LENGTH);
         } else if (!strcmp(name, "--duration")) {
+            if (parse_real(val, &o->duration) && (!(o->duration > 0) ||
+                                                  o->duration > MAX_DURATION))
+                return usage_error("--duration %s: give more than 0 and at most %.0f "
+                                   "seconds (30 years)", val, MAX_DURATION);
             if (!parse_real(val, &o->duration) || o->duration < 0)
                 return usage_error("--duration '%s' is not a number of seconds >= 0", val);
         } else if (!strcmp(name, "--keep-ends")) {
@@ -353,6 +365,11 @@ static rp_map *make_map(const options *o, const reader *in)
         }
         cfg.rescale = RP_RESCALE_LENGTH;
         cfg.length = llround(o->duration * in->rate);
+        if (cfg.length < 1 || cfg.length > MAX_LENGTH) {
+            cli_error("%s: --duration %g s is %lld frames at %g Hz: give 1 to 2^50 frames",
+                      in->name, o->duration, cfg.length, in->rate);
+            return NULL;
+        }
     }
     if (o->length >= 0) {
         cfg.rescale = RP_RESCALE_LENGTH;

@@ -88,6 +88,16 @@ expect 2 "--list-plugins takes no other arguments" -- --list-plugins in16.wav
 expect 2 "--unwrap is not available yet" -- --unwrap 1-3 -v 1 in16.wav o.wav
 expect 2 "--rotations is not available yet" -- --rotations quat -v 1 in16.wav o.wav
 expect 2 "--length and --duration" -- --length 5 --duration 1 -v 1 in16.wav o.wav
+expect 2 "--length 0: give 1 to 2^50" -- --length 0 -v 1 in16.wav o.wav
+expect 2 "--length 9223372036854775807: give 1 to 2^50" -- \
+    --length 9223372036854775807 -v 1 in16.wav o.wav
+expect 2 "--length 99999999999999999999: give 1 to 2^50" -- \
+    --length 99999999999999999999 -v 1 in16.wav o.wav
+expect 2 "--length '12x' is not a whole number" -- --length 12x -v 1 in16.wav o.wav
+expect 2 "--length 2000000000000000: give 1 to 2^50" -- --length 2000000000000000 -v 1 in16.wav o.wav
+expect 2 "--duration 0: give more than 0" -- --duration 0 -v 1 in16.wav o.wav
+expect 2 "--duration 1e300: give more than 0" -- --duration 1e300 -v 1 in16.wav o.wav
+expect 1 "--duration 1e-06 s is 0 frames at 48000 Hz" -- --duration 1e-6 -v 1 in16.wav o.wav
 expect 2 "--raw needs --rate and --channels" -- --raw f32 -v 1 - o.wav
 expect 2 "--raw 'u8'" -- --raw u8 --rate 8000 --channels 1 -v 1 - o.wav
 expect 2 "--type 'mp9'" -- -t mp9 -v 1 in16.wav o
