@@ -46,8 +46,8 @@ static const char *help_text =
     "      --keep-ends             output's last frame on the input's last (poses)\n"
     "      --block-size FRAMES     processing block, 1 to 1048576 (same bytes for any)\n"
     "  -t, --type TYPE             output format when the name does not say: wav,\n"
-    "                              flac, aiff, au, caf, ogg, ..., csv, tsv, txt,\n"
-    "                              f32, f64, s16\n"
+    "                              flac, aiff, au, caf, ogg, opus, ..., csv, tsv,\n"
+    "                              txt, f32, f64, s16\n"
     "      --raw f32|f64|s16       the input is headerless samples (with --rate and\n"
     "                              --channels), native byte order\n"
     "      --rate HZ               sample rate of raw or text input\n"
@@ -557,6 +557,10 @@ int main(int argc, char **argv)
         goto fail;
     if (have_map && report_map(&mapout, map, frames_in) < 0)
         goto fail;
+    if (rp_map_output_length(map, frames_in) == 0)
+        cli_note("%s: the output has no frames (the input has %lld, and the map makes "
+                 "less than half a frame of them)", o.output ? o.output : o.map_file,
+                 frames_in);
     also[0] = have_map ? &mapout : NULL;
     have_writer = 0;
     if (have_out ? output_finish(&w, &out, also, 1) < 0 : outfile_commit(&mapout) < 0)

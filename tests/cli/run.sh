@@ -346,6 +346,14 @@ fi
 printf '0f 1e5\n100f 1e5\n100f 1\n' > drop.vel
 expect 0 "MiB of stream memory" -- -q linear -v drop.vel in64.wav drop.wav
 
+# ---- an empty result is said, not written silently ------------------------------
+sox -n -r 8000 -c 1 tiny.wav synth 0.06 sine 300 2>/dev/null
+expect 0 "tiny-out.wav: the output has no frames (the input has 480" -- -v 1e6 tiny.wav tiny-out.wav
+[ "$(soxi -s tiny-out.wav)" = 0 ] && ok || bad "an empty result was not an empty file"
+: > nothing.f32
+expect 0 "nothing-out.f32: the output has no frames (the input has 0" -- --raw f32 --rate 100 \
+    --channels 1 --length 10 -v 1 nothing.f32 nothing-out.f32
+
 # ---- clipping is reported, --quiet keeps quiet --------------------------------
 sox -n -r 8000 -c 1 -b 16 loud.wav synth 0.2 square 300 gain -n 2>/dev/null
 expect 0 "samples clipped" -- -v 0.7 loud.wav loud-out.wav
