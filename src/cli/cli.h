@@ -108,6 +108,8 @@ int reader_open(reader *r, const char *path, const read_opts *o);
 int sndfile_reader_open(reader *r, const char *path, int fd);
 /* stdin: audio through libsndfile, or text columns, by its first bytes */
 int stdin_reader_open(reader *r, const read_opts *o);
+/* The same for any descriptor that cannot seek (a FIFO given by name). */
+int stream_reader_open(reader *r, int fd, const read_opts *o);
 int text_reader_open(reader *r, const char *path, const read_opts *o);
 int raw_reader_open(reader *r, const char *path, int fd, const read_opts *o);
 

@@ -3,8 +3,11 @@
  */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
+#include <fcntl.h>
 #include <stdio.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <sndfile.h>
 
@@ -13,6 +16,7 @@
 int reader_open(reader *r, const char *path, const read_opts *o)
 {
     fmt_spec spec;
+    struct stat sb;
     int is_stdin = strcmp(path, "-") == 0;
     memset(r, 0, sizeof *r);
     r->name = is_stdin ? "stdin" : path;
@@ -20,6 +24,19 @@ int reader_open(reader *r, const char *path, const read_opts *o)
         return raw_reader_open(r, path, is_stdin ? 0 : -1, o);
     if (is_stdin)
         return stdin_reader_open(r, o);
+    /* a FIFO, <(cmd) or a device cannot be read twice nor reopened: read
+     * it as stdin is read (sniffed, text spooled), whatever its name */
+    if (stat(path, &sb) == 0 && !S_ISREG(sb.st_mode) && !S_ISDIR(sb.st_mode)) {
+        int fd = open(path, O_RDONLY), rc;
+        if (fd < 0) {
+            cli_error("%s: %s", path, strerror(errno));
+            return -1;
+        }
+        rc = stream_reader_open(r, fd, o);
+        if (rc < 0)
+            close(fd);
+        return rc;
+    }
     fmt_from_name(path, &spec);
     if (spec.kind == FMT_TEXT)
         return text_reader_open(r, path, o);

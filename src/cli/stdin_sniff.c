@@ -1,12 +1,13 @@
 /*
- * stdin_sniff.c - what arrives on stdin: audio for libsndfile, or text
- * columns. The first block is read and looked at:
+ * stdin_sniff.c - what arrives on stdin, or on any input that cannot seek
+ * (a named FIFO, <(cmd), a device): audio for libsndfile, or text columns.
+ * The first block is read and looked at:
  *   - text (no control bytes but tab, CR and LF): the whole of stdin is
  *     spooled to a temporary file, since the text reader makes two passes;
  *     the file is removed as soon as it is open;
  *   - anything else: a child process writes that block and then the rest
- *     of stdin into a pipe, and libsndfile reads the pipe as it would have
- *     read stdin, streaming in bounded memory.
+ *     of the input into a pipe, and libsndfile reads the pipe as it would
+ *     have read stdin, streaming in bounded memory.
  */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
@@ -63,20 +64,21 @@ static int looks_like_text(const unsigned char *b, size_t n)
     return 1;
 }
 
-/* Copy head and then the rest of fd 0 to out; 0 or -1. */
-static int copy_rest(int out, const unsigned char *head, size_t n)
+/* Copy head and then the rest of src to out; 0 or -1. */
+static int copy_rest(int src, int out, const unsigned char *head, size_t n)
 {
     unsigned char buf[65536];
     ssize_t k;
     if (write_all(out, head, n) < 0)
         return -1;
-    while ((k = read_some(0, buf, sizeof buf)) > 0)
+    while ((k = read_some(src, buf, sizeof buf)) > 0)
         if (write_all(out, buf, (size_t)k) < 0)
             return -1;
     return k < 0 ? -1 : 0;
 }
 
-static int open_text(reader *r, const unsigned char *head, size_t n, const read_opts *o)
+static int open_text(reader *r, int src, const unsigned char *head, size_t n,
+                     const read_opts *o)
 {
     char dir[4096], path[4200];
     const char *tmp = getenv("TMPDIR");
@@ -84,14 +86,14 @@ static int open_text(reader *r, const unsigned char *head, size_t n, const read_
     int fd, rc;
     snprintf(dir, sizeof dir, "%s/reparam-stdin-XXXXXX", tmp && *tmp ? tmp : "/tmp");
     if (!mkdtemp(dir)) {
-        cli_error("stdin: cannot make a temporary directory for the text: %s",
+        cli_error("%s: cannot make a temporary directory for the text: %s", r->name,
                   strerror(errno));
         return -1;
     }
     snprintf(path, sizeof path, "%s/stdin.%s", dir, ext);
     fd = open(path, O_WRONLY | O_CREAT | O_EXCL, 0600);
-    if (fd < 0 || copy_rest(fd, head, n) < 0 || close(fd) != 0) {
-        cli_error("stdin: cannot spool the text: %s", strerror(errno));
+    if (fd < 0 || copy_rest(src, fd, head, n) < 0 || close(fd) != 0) {
+        cli_error("%s: cannot spool the text: %s", r->name, strerror(errno));
         if (fd >= 0)
             unlink(path);
         rmdir(dir);
@@ -104,17 +106,17 @@ static int open_text(reader *r, const unsigned char *head, size_t n, const read_
     return rc;
 }
 
-static int open_audio(reader *r, const unsigned char *head, size_t n)
+static int open_audio(reader *r, int src, const unsigned char *head, size_t n)
 {
     int p[2];
     pid_t pid;
     if (pipe(p) != 0) {
-        cli_error("stdin: %s", strerror(errno));
+        cli_error("%s: %s", r->name, strerror(errno));
         return -1;
     }
     pid = fork();
     if (pid < 0) {
-        cli_error("stdin: %s", strerror(errno));
+        cli_error("%s: %s", r->name, strerror(errno));
         close(p[0]);
         close(p[1]);
         return -1;
@@ -123,7 +125,7 @@ static int open_audio(reader *r, const unsigned char *head, size_t n)
         /* the child feeds the pipe; if reparam stops reading, EPIPE ends it */
         signal(SIGPIPE, SIG_DFL);
         close(p[0]);
-        _exit(copy_rest(p[1], head, n) < 0 ? 1 : 0);
+        _exit(copy_rest(src, p[1], head, n) < 0 ? 1 : 0);
     }
     close(p[1]);
     if (sndfile_reader_open(r, "-", p[0]) < 0) {
@@ -137,19 +139,24 @@ static int open_audio(reader *r, const unsigned char *head, size_t n)
     return 0;
 }
 
-int stdin_reader_open(reader *r, const read_opts *o)
+int stream_reader_open(reader *r, int src, const read_opts *o)
 {
     unsigned char head[HEAD];
-    ssize_t n = read_some(0, head, sizeof head);
+    ssize_t n = read_some(src, head, sizeof head);
     if (n < 0) {
-        cli_error("stdin: %s", strerror(errno));
+        cli_error("%s: %s", r->name, strerror(errno));
         return -1;
     }
     if (n == 0) {
-        cli_error("stdin: no input");
+        cli_error("%s: no input", r->name);
         return -1;
     }
     if (looks_like_text(head, (size_t)n))
-        return open_text(r, head, (size_t)n, o);
-    return open_audio(r, head, (size_t)n);
+        return open_text(r, src, head, (size_t)n, o);
+    return open_audio(r, src, head, (size_t)n);
+}
+
+int stdin_reader_open(reader *r, const read_opts *o)
+{
+    return stream_reader_open(r, STDIN_FILENO, o);
 }

@@ -274,6 +274,20 @@ sox piped-in.wav -t f32 pi.f32; same f.f32 pi.f32 "stdin to a file"
 rp -v ramp.vel in3.wav - | sox -t wav - piped-out.wav
 sox piped-out.wav -t f32 po.f32; same f.f32 po.f32 "a file to stdout"
 
+# ---- inputs that cannot seek, by name: a FIFO, <(cmd) -----------------------------
+rm -f in.fifo in-fifo.csv
+mkfifo in.fifo in-fifo.csv
+( sox in16.wav -t wav - > in.fifo & )
+expect 0 "" -- -q cubic -v 1 in.fifo fifo-out.wav
+sox fifo-out.wav -t s16 fifo.s16; sox in16.wav -t s16 in16.s16
+same in16.s16 fifo.s16 "WAV from a FIFO without an extension"
+( cat walk.csv > in-fifo.csv & )
+expect 0 "" -- -v 1 --time-column time in-fifo.csv fifo-out.csv
+same walk.csv fifo-out.csv "CSV from a FIFO named .csv"
+( printf 'not audio' > in.fifo & )
+expect 1 "in.fifo: " -- -v 1 in.fifo fifo-bad.wav
+rm -f in.fifo in-fifo.csv
+
 # ---- text columns --------------------------------------------------------------
 expect 0 "" -- -v 1 --time-column time walk.csv same.csv
 same walk.csv same.csv "CSV at v = 1"
