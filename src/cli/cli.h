@@ -183,6 +183,11 @@ int outfile_commit_all(outfile *const *o, int n);
 int outfile_commit(outfile *o);
 /* Remove the temporary; the target stays as it was. */
 void outfile_discard(outfile *o);
+/* Another temporary for the signal handler to remove (a spooled stdin, its
+ * directory): its slot, or -1 when none is free. cli_temp_forget once it
+ * is gone. */
+int cli_temp_add(const char *path, int is_dir);
+void cli_temp_forget(int slot);
 
 /* Flush and close f, with a message naming `name` if either fails
  * (a full disk shows here). 0 or -1. Closes f either way. */

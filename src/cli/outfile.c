@@ -2,7 +2,7 @@
  * outfile.c - safe output. The result goes to a temporary file beside the
  * target and is renamed onto it only when everything has been written, so
  * a failed or interrupted run leaves no partial output and an existing file
- * as it was. SIGINT, SIGTERM and SIGHUP remove the temporary file before
+ * as it was. SIGINT, SIGTERM, SIGHUP, SIGQUIT and SIGPIPE remove the temporaries before
  * the program dies of the signal. Devices and pipes (stdout, /dev/null,
  * /dev/full) are written directly: there is nothing to rename. A symlink
  * is written through to its target. A run's outputs (the signal, the
@@ -21,25 +21,31 @@
 
 #include "cli.h"
 
-/* The temporary files of this process (the output, the --map file), for
- * the signal handler. */
-#define SLOTS 4
+/* The temporary files of this process (the outputs, the --map file, a
+ * spooled stdin and its directory), for the signal handler: slot by slot,
+ * so a spool file (registered first) goes before its directory. */
+#define SLOTS 6
 static char temp_path[SLOTS][4096];
-static volatile sig_atomic_t have_temp[SLOTS];
+static volatile sig_atomic_t have_temp[SLOTS];   /* 1: a file, 2: a directory */
 
 static void on_signal(int sig)
 {
     int i;
-    for (i = 0; i < SLOTS; i++)
-        if (have_temp[i])
+    for (i = 0; i < SLOTS; i++) {
+        if (have_temp[i] == 1)
             unlink(temp_path[i]);
+        else if (have_temp[i] == 2)
+            rmdir(temp_path[i]);
+    }
     signal(sig, SIG_DFL);
     raise(sig);
 }
 
+/* Every signal whose default ends the process: SIGPIPE too (stderr to a
+ * closed pipe, with --progress), and SIGQUIT. */
 static void catch_signals(void)
 {
-    static const int sigs[] = { SIGINT, SIGTERM, SIGHUP };
+    static const int sigs[] = { SIGINT, SIGTERM, SIGHUP, SIGPIPE, SIGQUIT };
     struct sigaction sa;
     size_t i;
     memset(&sa, 0, sizeof sa);
@@ -184,4 +190,23 @@ void outfile_discard(outfile *o)
         unlink(temp_path[o->slot]);
         have_temp[o->slot] = 0;
     }
+}
+
+int cli_temp_add(const char *path, int is_dir)
+{
+    int i;
+    for (i = 0; i < SLOTS && have_temp[i]; i++)
+        ;
+    if (i == SLOTS || strlen(path) >= sizeof temp_path[0])
+        return -1;
+    strcpy(temp_path[i], path);
+    catch_signals();
+    have_temp[i] = is_dir ? 2 : 1;
+    return i;
+}
+
+void cli_temp_forget(int slot)
+{
+    if (slot >= 0 && slot < SLOTS)
+        have_temp[slot] = 0;
 }

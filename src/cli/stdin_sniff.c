@@ -83,7 +83,7 @@ static int open_text(reader *r, int src, const unsigned char *head, size_t n,
     char dir[4096], path[4200];
     const char *tmp = getenv("TMPDIR");
     const char *ext = memchr(head, ',', n) ? "csv" : memchr(head, '\t', n) ? "tsv" : "txt";
-    int fd, rc;
+    int fd, rc, s_file, s_dir;
     snprintf(dir, sizeof dir, "%s/reparam-stdin-XXXXXX", tmp && *tmp ? tmp : "/tmp");
     if (!mkdtemp(dir)) {
         cli_error("%s: cannot make a temporary directory for the text: %s", r->name,
@@ -91,18 +91,26 @@ static int open_text(reader *r, int src, const unsigned char *head, size_t n,
         return -1;
     }
     snprintf(path, sizeof path, "%s/stdin.%s", dir, ext);
+    /* a signal while the text is spooled removes the file, then the
+     * directory (the file's slot comes first) */
+    s_file = cli_temp_add(path, 0);
+    s_dir = cli_temp_add(dir, 1);
     fd = open(path, O_WRONLY | O_CREAT | O_EXCL, 0600);
     if (fd < 0 || copy_rest(src, fd, head, n) < 0 || close(fd) != 0) {
         cli_error("%s: cannot spool the text: %s", r->name, strerror(errno));
         if (fd >= 0)
             unlink(path);
         rmdir(dir);
+        cli_temp_forget(s_file);
+        cli_temp_forget(s_dir);
         return -1;
     }
     rc = text_reader_open(r, path, o);
     /* open (or refused): the file is not needed by name any more */
     unlink(path);
     rmdir(dir);
+    cli_temp_forget(s_file);
+    cli_temp_forget(s_dir);
     return rc;
 }
 
@@ -122,8 +130,13 @@ static int open_audio(reader *r, int src, const unsigned char *head, size_t n)
         return -1;
     }
     if (pid == 0) {
-        /* the child feeds the pipe; if reparam stops reading, EPIPE ends it */
+        /* the child feeds the pipe; if reparam stops reading, EPIPE ends it.
+         * It has no temporary files of its own: the default actions. */
         signal(SIGPIPE, SIG_DFL);
+        signal(SIGINT, SIG_DFL);
+        signal(SIGTERM, SIG_DFL);
+        signal(SIGHUP, SIG_DFL);
+        signal(SIGQUIT, SIG_DFL);
         close(p[0]);
         _exit(copy_rest(src, p[1], head, n) < 0 ? 1 : 0);
     }

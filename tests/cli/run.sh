@@ -452,9 +452,9 @@ if [ -z "$RUN" ]; then
     # keeps a signal that was ignored at startup ignored (as for nohup): the
     # job is started with the default actions, as from a terminal
     dfl='import os, signal, sys
-for s in (signal.SIGINT, signal.SIGTERM): signal.signal(s, signal.SIG_DFL)
+for s in (signal.SIGINT, signal.SIGTERM, signal.SIGQUIT): signal.signal(s, signal.SIG_DFL)
 os.execv(sys.argv[1], sys.argv[1:])'
-    for sig in INT TERM; do
+    for sig in INT TERM QUIT; do
         # reparam reads a FIFO that the test holds open: it is mid-run, with
         # its temporary file beside the output, when the signal comes
         mkdir -p sig$sig; cp in16.wav sig$sig/out.wav
@@ -476,6 +476,31 @@ os.execv(sys.argv[1], sys.argv[1:])'
         same in16.wav sig$sig/out.wav "SIG$sig kept the existing output"
         no_temp sig$sig "SIG$sig"
     done
+fi
+
+if [ -z "$RUN" ]; then
+    # SIGPIPE: stderr (the progress bar) into a pipe that closes mid-run
+    mkdir -p sigpipe
+    (sox in16.wav -t wav -; sleep 2) | rp --progress -v 0.5 - sigpipe/out.wav 2>&1 >/dev/null |
+        head -c 1 > /dev/null
+    sleep 0.5
+    no_temp sigpipe "SIGPIPE on stderr"
+    [ -e sigpipe/out.wav ] && bad "SIGPIPE left an output" || ok
+    # SIGINT while text from stdin is being spooled
+    mkdir -p spooltmp
+    mkfifo spool.fifo
+    TMPDIR="$T/spooltmp" python3 -c "$dfl" "$BIN" -v 0.5 --time-column time - spool.csv \
+        < spool.fifo 2>/dev/null &
+    rpid=$!
+    exec 3> spool.fifo
+    cat walk.csv >&3
+    sleep 1
+    [ -n "$(ls spooltmp)" ] && ok || bad "no spool directory while spooling"
+    kill -INT $rpid
+    wait $rpid
+    exec 3>&-
+    [ -z "$(ls -A spooltmp)" ] && ok || bad "SIGINT while spooling left $(ls -A spooltmp)"
+    rm -f spool.fifo
 fi
 
 # ---- plugins: the built-in path and plugins/reparam.so give the same bytes ---------
