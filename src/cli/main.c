@@ -329,7 +329,28 @@ static int load_velocity(rp_map *map, const char *v)
     struct stat sb;
     double x;
     int rc;
-    if (stat(v, &sb) != 0 && parse_real(v, &x)) {
+    /* decimal only, as in velocity files (strtod would take 0x1p-1) */
+    int number = parse_real(v, &x) && !strpbrk(v, "xX");
+    if (stat(v, &sb) != 0 && !number) {
+        /* neither a file nor a number: say which of the two it resembles */
+        char *end;
+        double y = strtod(v, &end);
+        if (!strcmp(v, "-"))
+            cli_error("-v -: the velocity cannot come from stdin: give a file or a number");
+        else if (strpbrk(v, "xX") && end != v && !*end)
+            cli_error("-v %s: no such file, and not a decimal number (hexadecimal is not "
+                      "taken, as in velocity files)", v);
+        else if (end != v && !isfinite(y) && !*end)
+            cli_error("-v %s: no such file, and a velocity must be a finite number", v);
+        else if (end != v)
+            cli_error("-v %s: no such file, and not a number ('%s' after %.*s; units "
+                      "belong in a velocity file's TIME column)", v, end, (int)(end - v), v);
+        else
+            cli_error("-v %s: no such file, and not a number (give a velocity file or a "
+                      "number such as 0.5)", v);
+        return -1;
+    }
+    if (stat(v, &sb) != 0) {
         double t0 = 0.0;
         if (!(x >= 1e-6 && x <= 1e6)) {
             cli_error("-v %s: a velocity must be in [1e-6, 1e6]", v);

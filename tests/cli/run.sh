@@ -106,7 +106,14 @@ expect 2 "--map - and OUTPUT - both" -- --map - -v 1 in16.wav -
 
 # ---- failures while running: exit 1, file[:line]: message ------------------
 expect 1 "reparam: nope.wav: No such file or directory" -- -v 1 nope.wav o.wav
-expect 1 "reparam: nope.vel: " -- -v nope.vel in16.wav o.wav
+expect 1 "reparam: -v nope.vel: no such file, and not a number" -- -v nope.vel in16.wav o.wav
+expect 1 "-v nan: no such file, and a velocity must be a finite number" -- -v nan in16.wav o.wav
+expect 1 "-v inf: no such file, and a velocity must be a finite number" -- -v inf in16.wav o.wav
+expect 1 "-v 0.5x: no such file, and not a number ('x' after 0.5" -- -v 0.5x in16.wav o.wav
+expect 1 "-v 50%: no such file, and not a number ('%' after 50" -- -v 50% in16.wav o.wav
+expect 1 "-v 0.5 : no such file, and not a number (' ' after 0.5" -- -v '0.5 ' in16.wav o.wav
+expect 1 "-v -: the velocity cannot come from stdin" -- -v - in16.wav o.wav
+expect 1 "-v 0x1p-1: no such file, and not a decimal number" -- -v 0x1p-1 in16.wav o.wav
 expect 1 "reparam: -v 1e-7: a velocity must be in [1e-6, 1e6]" -- -v 1e-7 in16.wav o.wav
 # a velocity file is text: refused at the first NUL byte, not read whole
 expect 1 "reparam: /dev/zero:1: NUL byte in the text" -- -v /dev/zero in16.wav o.wav
