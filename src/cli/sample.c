@@ -114,3 +114,17 @@ int sample_check_finite(const reader *r, const void *buf, long n, long long firs
     }
     return 0;
 }
+
+int sample_audio_rate(const char *name, double rate)
+{
+    if (!(rate > 0)) {
+        cli_error("%s: audio output needs a sample rate: give --rate", name);
+        return -1;
+    }
+    if (rate < 0.5 || rate >= 2147483647.5) {
+        cli_error("%s: a rate of %g Hz: audio files hold whole rates from 1 to 2147483647 Hz",
+                  name, rate);
+        return -1;
+    }
+    return (int)lround(rate);
+}

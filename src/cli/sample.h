@@ -34,6 +34,11 @@ void sample_conv_init(sample_conv *c, const reader *in, int out_format);
 const void *sample_convert(const sample_conv *c, const void *buf, long n, void *tmp,
                            long long *clipped);
 
+/* The whole rate in Hz an audio file of `name` is written with: rate
+ * rounded, refused (with the limits) where audio files cannot hold it.
+ * The rate, or -1 after a message. */
+int sample_audio_rate(const char *name, double rate);
+
 /* Refuse a block with a NaN or an infinity, naming the frame (first_frame
  * is the block's first) and the channel, 1-based. 0, or -1 after a
  * message. */

@@ -242,12 +242,10 @@ int sndfile_writer_open(writer *w, const char *name, int fd, int major, int sub,
 {
     SF_INFO info;
     sf_writer *s;
-    int rf64, rate = (int)lround(in->rate > 0 ? in->rate : 0);
+    int rf64, rate = sample_audio_rate(name, in->rate);
     memset(&info, 0, sizeof info);
-    if (rate <= 0) {
-        cli_error("%s: audio output needs a sample rate: give --rate", name);
+    if (rate < 0)
         return -1;
-    }
     info.channels = in->channels;
     info.samplerate = rate;
     info.format = pick_subtype(major, sub, in, in->channels, rate);

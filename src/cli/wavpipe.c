@@ -116,11 +116,9 @@ int wavpipe_writer_open(writer *w, const char *name, int fd, const reader *in,
     int rf64 = 0;
     wavpipe *p;
     int sub = in->fmt.kind == FMT_SNDFILE ? in->sf_format & SF_FORMAT_SUBMASK : 0;
-    int format, rate = (int)(in->rate + 0.5);
-    if (rate <= 0) {
-        cli_error("%s: audio output needs a sample rate: give --rate", name);
+    int format, rate = sample_audio_rate(name, in->rate);
+    if (rate < 0)
         return -1;
-    }
     /* keep the input's sample format where WAV has it */
     if (sub == SF_FORMAT_PCM_U8 || sub == SF_FORMAT_PCM_16 || sub == SF_FORMAT_PCM_24 ||
         sub == SF_FORMAT_PCM_32 || sub == SF_FORMAT_FLOAT || sub == SF_FORMAT_DOUBLE)

@@ -190,6 +190,12 @@ expect 0 "" -- -v 0.5 in16.wav slow.flac
 expect 0 "" -- -v 2 in3.wav -t au fast
 [ "$(soxi -s fast)" = 7200 ] && ok || bad "v = 2 au has $(soxi -s fast) frames, expected 7200"
 sox in3.wav -t f32 - > in3.f32
+expect 1 "o.wav: a rate of 1e+10 Hz: audio files hold whole rates from 1 to 2147483647 Hz" -- \
+    --raw f32 --rate 1e10 --channels 3 -v 1 in3.f32 o.wav
+expect 1 "o.wav: a rate of 3e+09 Hz: audio files hold whole rates" -- \
+    --raw f32 --rate 3e9 --channels 3 -v 1 in3.f32 o.wav
+expect 1 "o.wav: a rate of 1e-300 Hz: audio files hold whole rates" -- \
+    --raw f32 --rate 1e-300 --channels 3 -v 1 in3.f32 o.wav
 expect 0 "" -- -q cubic --raw f32 --rate 48000 --channels 3 -v 1 in3.f32 out3.f32
 same in3.f32 out3.f32 "raw f32 at v = 1"
 rp --raw f32 --rate 48000 --channels 3 -v 0.5 in3.f32 -t f32 - > raw-pipe.f32
