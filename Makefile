@@ -262,12 +262,12 @@ fuzz: $(BF)/fuzz_velocity $(BF)/fuzz_stream $(BF)/fuzz_text
 
 # ---- benchmark --------------------------------------------------------------
 
-$(B)/bench: bench/bench.c $(STATIC)
+$(B)/bench: bench/bench.c bench/inputs.h $(STATIC)
 	@mkdir -p $(B)
 	$(CC) $(BASEFLAGS) -O3 -g $(shell pkg-config --cflags samplerate 2>/dev/null) $< -o $@ \
 	    $(STATIC) $(shell pkg-config --libs samplerate 2>/dev/null) $(LDLIBS)
 
-$(B)/bench-sinc: bench/sinc.c $(STATIC)
+$(B)/bench-sinc: bench/sinc.c bench/inputs.h $(STATIC)
 	@mkdir -p $(B)
 	$(CC) $(BASEFLAGS) -O3 -g $(shell pkg-config --cflags samplerate soxr 2>/dev/null) $< -o $@ \
 	    $(STATIC) $(shell pkg-config --libs samplerate soxr 2>/dev/null) $(LDLIBS)

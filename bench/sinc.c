@@ -24,19 +24,11 @@
 #include <soxr.h>
 
 #include "reparam.h"
+#include "inputs.h"
 
-#define TWO_PI 6.283185307179586
 #define REPEAT 3
 #define BLOCK 4096
 #define RATE 48000.0
-
-typedef struct input {
-    const char *name;
-    float *x;
-    size_t frames;
-    int channels;
-    double rate;
-} input;
 
 typedef enum { E_SINC, E_BEST, E_SRC_MED, E_SRC_BEST, E_SOXR } engine_kind;
 
@@ -54,70 +46,10 @@ static const engine engines[] = {
 };
 #define N_ENGINES (sizeof engines / sizeof engines[0])
 
-static double now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t); /* as bench.c: thread CPU time */
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
-static void *xmalloc(size_t n)
-{
-    void *p = malloc(n ? n : 1);
-    if (!p) {
-        fprintf(stderr, "bench: out of memory\n");
-        exit(1);
-    }
-    return p;
-}
-
 static void die(const char *what, const char *why)
 {
     fprintf(stderr, "bench: %s: %s\n", what, why);
     exit(1);
-}
-
-static unsigned long long rng = 0x9e3779b97f4a7c15ULL;
-static double noise(void)
-{
-    rng ^= rng >> 12;
-    rng ^= rng << 25;
-    rng ^= rng >> 27;
-    return (double)((rng * 2685821657736338717ULL) >> 11) / 9007199254740992.0 * 2.0 - 1.0;
-}
-
-/* bench.c's inputs: 60 s of a stereo log sweep with noise at 48 kHz; 10
- * min of 64 mocap-like channels at 120 Hz */
-static input make_audio(void)
-{
-    input in = { "audio 48k x2, 60 s", NULL, 60 * 48000, 2, 48000 };
-    double T = 60.0, f0 = 20.0, f1 = 20000.0, K = T / log(f1 / f0);
-    size_t i;
-    in.x = xmalloc(in.frames * 2 * sizeof *in.x);
-    for (i = 0; i < in.frames; i++) {
-        double t = (double)i / in.rate, s = 0.5 * sin(TWO_PI * f0 * K * (exp(t / K) - 1.0));
-        in.x[2 * i] = (float)(s + 0.01 * noise());
-        in.x[2 * i + 1] = (float)(0.8 * s + 0.01 * noise());
-    }
-    return in;
-}
-
-static input make_mocap(void)
-{
-    input in = { "mocap 120 Hz x64, 10 min", NULL, 10 * 60 * 120, 64, 120 };
-    size_t i;
-    int c;
-    in.x = xmalloc(in.frames * 64 * sizeof *in.x);
-    for (i = 0; i < in.frames; i++) {
-        double t = (double)i / in.rate;
-        for (c = 0; c < 64; c++) {
-            double f = 0.8 + 0.01 * c;
-            in.x[i * 64 + (size_t)c] =
-                (float)(30.0 * sin(TWO_PI * f * t + c) + 8.0 * sin(2 * TWO_PI * f * t + 0.5 * c)
-                        + 2.0 * sin(3 * TWO_PI * f * t) + 0.05 * noise());
-        }
-    }
-    return in;
 }
 
 static input make_tone(double hz, double seconds)
@@ -128,23 +60,6 @@ static input make_tone(double hz, double seconds)
     for (i = 0; i < in.frames; i++)
         in.x[i] = (float)sin(TWO_PI * hz * (double)i / RATE);
     return in;
-}
-
-static rp_map *schedule(const char *text, const char *file, const input *in)
-{
-    rp_map_config cfg;
-    rp_map *map;
-    int err, rc;
-    rp_map_config_init(&cfg);
-    cfg.rate = in->rate;
-    cfg.frames = (long long)in->frames;
-    map = rp_map_new(&cfg, &err);
-    if (!map)
-        die("map", rp_strerror(err));
-    rc = file ? rp_map_load_file(map, file) : rp_map_load_string(map, text, "schedule");
-    if (rc != RP_OK)
-        die("schedule", rp_map_error(map));
-    return map;
 }
 
 /* One run of one engine over the whole input; returns CPU seconds. */

@@ -84,9 +84,8 @@ static void gather_lanes(const rp_stream *st, const slot *s, double *acc, double
     *wsum = ws[0];
 }
 
-/* The gathered sum of output `s` (all its frames present) into acc/wsum.
- * At w = 1 only 2 (tent) or 4 (Keys) candidates can weigh anything; the
- * loop is the same sum over fewer candidates. */
+/* The gathered sum of output `s` (all its frames present) into acc/wsum:
+ * one lane (the short kernels) or the kernel's lanes. */
 void rpi_gather(const rp_stream *st, const slot *s, double *acc, double *wsum)
 {
     long long i, from = s->lo, to = s->hi;
@@ -97,34 +96,23 @@ void rpi_gather(const rp_stream *st, const slot *s, double *acc, double *wsum)
         return;
     }
     if (s->inv_w == 1.0) {
+        /* at w = 1 only i0 - S + 1 .. i0 + S can weigh anything (|i - p|
+         * is at least S further out): the same sum over fewer candidates */
         long long i0 = (long long)floor(s->p);
-        from = st->kernel == RP_KERNEL_LINEAR ? i0 : i0 - 1;
-        to = st->kernel == RP_KERNEL_LINEAR ? i0 + 1 : i0 + 2;
+        from = i0 - st->r1 + 1;
+        to = i0 + st->r1;
     }
     for (c = 0; c < ch; c++)
         acc[c] = -0.0;
-    if (st->kernel == RP_KERNEL_LINEAR) {
-        for (i = from; i <= to; i++) {
-            double wt = rpi_tent(((double)i - s->p) * s->inv_w);
-            const double *x;
-            if (wt == 0.0)
-                continue;
-            x = frame(st, i);
-            ws += wt;
-            for (c = 0; c < ch; c++)
-                acc[c] += wt * x[c];
-        }
-    } else {
-        for (i = from; i <= to; i++) {
-            double wt = rpi_keys(((double)i - s->p) * s->inv_w);
-            const double *x;
-            if (wt == 0.0)
-                continue;
-            x = frame(st, i);
-            ws += wt;
-            for (c = 0; c < ch; c++)
-                acc[c] += wt * x[c];
-        }
+    for (i = from; i <= to; i++) {
+        double wt = kernel_weight(&st->kern, ((double)i - s->p) * s->inv_w);
+        const double *x;
+        if (wt == 0.0)
+            continue;
+        x = frame(st, i);
+        ws += wt;
+        for (c = 0; c < ch; c++)
+            acc[c] += wt * x[c];
     }
     *wsum = ws;
 }
