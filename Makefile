@@ -119,10 +119,13 @@ $(B)/tests/bad_size.so: tests/bad_plugin.c include/reparam_plugin.h
 	@mkdir -p $(dir $@)
 	$(CC) $(BASEFLAGS) -fPIC -DBAD_SIZE $(CFLAGS) -shared -o $@ $< $(LDFLAGS)
 
-$(B)/tests/stall.so $(B)/tests/bad_status.so $(B)/tests/no_detail.so: tests/bad_plugin.c \
-                                                                 include/reparam_plugin.h
+# misbehaving plugins, one build flag each (tests/bad_plugin.c)
+BAD_RUNNING = stall:STALL bad_status:BAD_STATUS no_detail:NO_DETAIL null_id:NULL_ID \
+              endless:ENDLESS
+BAD_RUNNING_SO = $(foreach b,$(BAD_RUNNING),$(B)/tests/$(word 1,$(subst :, ,$(b))).so)
+$(BAD_RUNNING_SO): tests/bad_plugin.c include/reparam_plugin.h
 	@mkdir -p $(dir $@)
-	$(CC) $(BASEFLAGS) -fPIC -D$(if $(findstring stall,$@),STALL,$(if $(findstring status,$@),BAD_STATUS,NO_DETAIL)) \
+	$(CC) $(BASEFLAGS) -fPIC -D$(word 2,$(subst :, ,$(filter $(basename $(notdir $@)):%,$(BAD_RUNNING)))) \
 	    $(CFLAGS) -shared -o $@ $< $(LDFLAGS)
 
 $(B)/tests/no_symbol.so: tests/bad_plugin.c
@@ -196,7 +199,7 @@ $(B)/maxrss: tests/cli/maxrss.c
 	$(CC) $(WARN) $(CFLAGS) $< -o $@
 
 check-run: $(TEST_BIN) $(B)/embed $(CLI) $(PLUGIN) $(HOST_EXAMPLE) $(B)/mkwalk $(B)/maxrss \
-           $(B)/tests/stall.so $(B)/tests/bad_status.so $(B)/tests/no_detail.so
+           $(BAD_RUNNING_SO)
 	@fail=0; for t in $(TEST_BIN); do $(RUN) $$t || fail=1; done; \
 	RUN="$(RUN)" B="$(B)" SANITIZED="$$SANITIZED" tests/cli/run.sh || fail=1; \
 	$(RUN) $(B)/embed > $(B)/embed.out 2>&1 && tests/embed_example.sh verify README.md $(B)/embed.out \

@@ -14,6 +14,54 @@
 #define RPI_PLUGIN_DIR "/usr/local/lib/reparam/plugins"
 #endif
 
+/* What a host takes from a plugin, so that nothing it returns makes the
+ * host loop, crash or print without end (doc/DESIGN.md). */
+#define RPH_MAX_DESCRIPTORS 256   /* discovery: index 256 must give NULL    */
+#define RPH_MAX_PARAMS 256
+#define RPH_MAX_CHOICES 256
+#define RPH_MAX_TEXT 256          /* labels and parameter ids               */
+
+/* Parameter k of descriptor d: an id (what -P names), a name, a type of
+ * the ABI, an ordered finite range with its default inside for numbers,
+ * a bounded NULL-terminated list for choices. */
+static int check_param(const rpp_descriptor *d, uint32_t k, char *err, size_t n)
+{
+    const rpp_param *q = &d->params[k];
+    size_t c;
+    if (q->struct_size < sizeof(rpp_param)) {
+        snprintf(err, n, "descriptor '%s': parameter %u is %u bytes; ABI %d.0 needs %u",
+                 d->label, (unsigned)k, (unsigned)q->struct_size, RPP_ABI_MAJOR,
+                 (unsigned)sizeof(rpp_param));
+        return -1;
+    }
+    if (!q->id || !*q->id || strlen(q->id) > RPH_MAX_TEXT || !q->name) {
+        snprintf(err, n, "descriptor '%s': parameter %u has no id or no name", d->label,
+                 (unsigned)k);
+        return -1;
+    }
+    if (q->type < RPP_PARAM_NUMBER || q->type > RPP_PARAM_PATH) {
+        snprintf(err, n, "descriptor '%s': parameter '%s' has type %u, which the ABI does not "
+                 "have", d->label, q->id, (unsigned)q->type);
+        return -1;
+    }
+    if ((q->type == RPP_PARAM_NUMBER || q->type == RPP_PARAM_INTEGER) &&
+        !(q->min <= q->max && q->default_number >= q->min && q->default_number <= q->max)) {
+        snprintf(err, n, "descriptor '%s': parameter '%s' has the range [%g, %g] and the "
+                 "default %g", d->label, q->id, q->min, q->max, q->default_number);
+        return -1;
+    }
+    if (q->type == RPP_PARAM_CHOICE) {
+        for (c = 0; q->choices && c < RPH_MAX_CHOICES && q->choices[c]; c++)
+            ;
+        if (!q->choices || c == 0 || c == RPH_MAX_CHOICES) {
+            snprintf(err, n, "descriptor '%s': parameter '%s' has no list of choices, or one "
+                     "of %d or more", d->label, q->id, RPH_MAX_CHOICES);
+            return -1;
+        }
+    }
+    return 0;
+}
+
 int rph_check(const rpp_descriptor *d, char *err, size_t n)
 {
     /* struct_size and the version are the first fields in every version */
@@ -33,6 +81,21 @@ int rph_check(const rpp_descriptor *d, char *err, size_t n)
         snprintf(err, n, "descriptor '%s' lacks a field that ABI %d.0 requires",
                  d->label ? d->label : "?", RPP_ABI_MAJOR);
         return -1;
+    }
+    if (!*d->label || strlen(d->label) > RPH_MAX_TEXT) {
+        snprintf(err, n, "its label is empty or longer than %d bytes", RPH_MAX_TEXT);
+        return -1;
+    }
+    if (d->param_count > RPH_MAX_PARAMS) {
+        snprintf(err, n, "descriptor '%s' has %u parameters (a host takes at most %d)",
+                 d->label, (unsigned)d->param_count, RPH_MAX_PARAMS);
+        return -1;
+    }
+    {
+        uint32_t k;
+        for (k = 0; k < d->param_count; k++)
+            if (check_param(d, k, err, n) < 0)
+                return -1;
     }
     return 0;
 }
@@ -115,6 +178,17 @@ static rpp_discovery_fn open_file(const char *path, void **handle, char *err, si
     return fn;
 }
 
+/* Whether discovery ends: NULL at index RPH_MAX_DESCRIPTORS at the
+ * latest (every loop over the indices below stops there). */
+static int discovery_ends(rpp_discovery_fn fn)
+{
+    uint32_t i;
+    for (i = 0; i <= RPH_MAX_DESCRIPTORS; i++)
+        if (!fn(i))
+            return 1;
+    return 0;
+}
+
 int rph_open(const char *spec, rph_plugin *p, char *err, size_t n)
 {
     char file[4096], dir[4096];
@@ -158,6 +232,12 @@ int rph_open(const char *spec, rph_plugin *p, char *err, size_t n)
     fn = open_file(p->path, &p->handle, err, n);
     if (!fn)
         return -1;
+    if (!discovery_ends(fn)) {
+        snprintf(err, n, "%s: its discovery function gives descriptors past index %d: it "
+                 "must return NULL after the last", p->path, RPH_MAX_DESCRIPTORS - 1);
+        rph_close(p);
+        return -1;
+    }
     for (i = 0;; i++) {
         const rpp_descriptor *d = fn(i);
         char why[256];
@@ -233,6 +313,12 @@ static void list_file(FILE *out, const char *path, int *count)
     uint32_t i, k;
     if (!fn) {
         fprintf(out, "# %s: %s\n", path, err);
+        return;
+    }
+    if (!discovery_ends(fn)) {
+        fprintf(out, "# %s: its discovery function gives descriptors past index %d: it must "
+                "return NULL after the last\n", path, RPH_MAX_DESCRIPTORS - 1);
+        dlclose(h);
         return;
     }
     for (i = 0; fn(i); i++) {

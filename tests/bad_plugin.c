@@ -8,12 +8,16 @@
  *   STALL      process() returns OK but takes and gives nothing
  *   BAD_STATUS process() returns 7, a status the ABI does not have
  *   NO_DETAIL  process() fails with an empty detail text
+ * And plugins whose descriptors the host must refuse before any call:
+ *   NULL_ID    a parameter without an id
+ *   ENDLESS    a discovery function that never returns NULL
  */
 #include <string.h>
 
 #include "reparam_plugin.h"
 
-#if defined(STALL) || defined(BAD_STATUS) || defined(NO_DETAIL)
+#if defined(STALL) || defined(BAD_STATUS) || defined(NO_DETAIL) || defined(NULL_ID) || \
+    defined(ENDLESS)
 struct rpp_instance {
     int started;
 };
@@ -86,15 +90,29 @@ static const void *extension(const rpp_descriptor *d, const char *id)
     (void)d, (void)id;
     return NULL;
 }
+#ifdef NULL_ID
+static const rpp_param params[] = {
+    { sizeof(rpp_param), RPP_PARAM_NUMBER, 0, NULL, "No id", "", 0, 1, 0, NULL, NULL },
+};
+#define N_PARAMS 1
+#else
+static const rpp_param *const params = NULL;
+#define N_PARAMS 0
+#endif
 static const rpp_descriptor running = {
     sizeof(rpp_descriptor), RPP_ABI_MAJOR, RPP_ABI_MINOR, "bad", "A plugin that misbehaves",
-    "tests", "0", 0, 0, NULL, create, destroy, set_param, start, process, drain,
+    "tests", "0", 0, N_PARAMS, params, create, destroy, set_param, start, process, drain,
     output_length, reset, stop, detail, extension
 };
 const rpp_descriptor *reparam_plugin_descriptor(uint32_t index);
 const rpp_descriptor *reparam_plugin_descriptor(uint32_t index)
 {
+#ifdef ENDLESS
+    (void)index;
+    return &running;
+#else
     return index == 0 ? &running : NULL;
+#endif
 }
 #elif defined(NO_SYMBOL)
 int not_a_plugin(void);

@@ -550,12 +550,20 @@ expect 1 "returned status 7, which the plugin ABI does not have" -- \
 expect 1 "process() failed with status -6 and no detail" -- \
     --plugin "$ROOT/$B/tests/no_detail.so" in3.wav o.wav
 [ -e o.wav ] && bad "a plugin that failed left o.wav" || ok
+expect 1 "descriptor 'bad': parameter 0 has no id or no name" -- \
+    --plugin "$ROOT/$B/tests/null_id.so" -P x=1 in3.wav o.wav
+expect 1 "its discovery function gives descriptors past index 255" -- \
+    --plugin "$ROOT/$B/tests/endless.so:nope" in3.wav o.wav
 REPARAM_PLUGIN_PATH="/nonexistent:$ROOT/$B/plugins" rp --plugin reparam:speed -v 2 in3.wav sp2.wav \
     && ok || bad "--plugin found by REPARAM_PLUGIN_PATH"
 REPARAM_PLUGIN_PATH="$ROOT/$B/plugins:$ROOT/$B/tests" rp --list-plugins > list.txt 2>&1
 grep -q "^reparam .*reparam.so" list.txt && grep -q "^speed " list.txt && ok || bad "--list-plugins: $(cat list.txt)"
 grep -q "bad_major.so: descriptor 0: it was built for plugin ABI 0.9" list.txt && ok \
     || bad "--list-plugins does not name the broken plugin: $(cat list.txt)"
+grep -q "endless.so: its discovery function gives descriptors past index 255" list.txt && ok \
+    || bad "--list-plugins does not stop at an endless discovery: $(head -c 300 list.txt)"
+grep -q "null_id.so: descriptor 0: descriptor 'bad': parameter 0 has no id" list.txt && ok \
+    || bad "--list-plugins does not refuse a parameter without an id"
 # examples/host.c, the README's walk-through, over the same file
 $RUN "$ROOT/$B/examples/host" "$PLUG:speed" in3.wav host.wav speed=0.5 > host.txt \
     && ok || bad "examples/host failed"
