@@ -101,6 +101,7 @@ static int number(const char *s, double *v, int *decimals, int *exponent)
  * Sets *crlf when it ended in \r\n. */
 static int next_line(text_reader *t, const char *name, int *crlf)
 {
+    int at_start = ftell(t->f) == 0;
     ssize_t n = getline(&t->line, &t->line_cap, t->f);
     if (n < 0) {
         if (ferror(t->f)) {
@@ -110,6 +111,11 @@ static int next_line(text_reader *t, const char *name, int *crlf)
         return 0;
     }
     t->lineno++;
+    /* a UTF-8 byte order mark (spreadsheets write one) is not a field's */
+    if (at_start && n >= 3 && memcmp(t->line, "\xEF\xBB\xBF", 3) == 0) {
+        memmove(t->line, t->line + 3, (size_t)n - 2);
+        n -= 3;
+    }
     if (memchr(t->line, '\0', (size_t)n)) {
         cli_error("%s:%ld: a NUL byte: this is not a text file", name, t->lineno);
         return -1;
@@ -145,8 +151,14 @@ static int parse_row(text_reader *t, const char *name, double *row, int learn)
     for (c = 0; c < n; c++) {
         int dec, ex;
         if (!number(field[c], &row[c], &dec, &ex)) {
-            cli_error("%s:%ld: column %d: \"%.40s\" is not a number", name, t->lineno, c + 1,
-                      field[c]);
+            const char *hint = strchr(field[c], ';')    ? " (';' separates nothing here: "
+                                                          "reparam reads ',', tabs or blanks)"
+                               : strchr(field[c], '"') ? " (quoted fields are not read)"
+                               : !*field[c]             ? " (an empty field)"
+                               : strlen(field[c]) > 40  ? " (too long for a number)"
+                                                        : "";
+            cli_error("%s:%ld: column %d: \"%.40s%s\" is not a number%s", name, t->lineno,
+                      c + 1, field[c], strlen(field[c]) > 40 ? "..." : "", hint);
             return -1;
         }
         if (learn) {
@@ -296,12 +308,9 @@ int text_reader_open(reader *r, const char *path, const read_opts *o)
                 break;
             }
             t->meta.cols = n;
-            if (is_header) {
-                if (t->meta.header) {
-                    cli_error("%s:%ld: a second header line", r->name, t->lineno);
-                    rc = -1;
-                    break;
-                }
+            /* after a header every line is data: its own message says what
+             * is wrong with it (parse_row below) */
+            if (is_header && !t->meta.header) {
                 t->meta.header = strdup(t->line);
                 t->meta.cols = 0; /* the data decides the count */
                 if (!t->meta.header) {

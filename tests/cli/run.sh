@@ -136,6 +136,18 @@ expect 1 "nan.csv:3: column 2: \"zz\" is not a number" -- -v 0.5 nan.csv o.csv
 printf 'a,b\n1,2\n3,4\n' > norate.csv
 expect 1 "the sample rate is needed (give --rate or --time-column)" -- -v ramp.vel norate.csv o.csv
 expect 1 "no such column" -- --time-column nope -v 1 walk.csv o.csv
+# the first data row says what is wrong with it; a byte order mark is no field's
+printf 'a,b\n"1","2"\n' > quoted.csv
+expect 1 "quoted.csv:2: column 1: \"\"1\"\" is not a number (quoted fields are not read)" -- \
+    --rate 100 -v 1 quoted.csv o.csv
+printf 'a,b\n1;2\n' > semi.csv
+expect 1 "semi.csv:2: column 1: \"1;2\" is not a number (';' separates nothing here" -- \
+    --rate 100 -v 1 semi.csv o.csv
+printf 'a,b\n1,2,\n' > trail.csv
+expect 1 "trail.csv:2: column 3: \"\" is not a number (an empty field)" -- --rate 100 -v 1 trail.csv o.csv
+printf '\357\273\277time,x\n0,1\n0.01,2\n0.02,3\n' > bom.csv
+expect 0 "" -- -v 1 --time-column time bom.csv bom-out.csv
+[ "$(head -1 bom-out.csv)" = "time,x" ] && ok || bad "the BOM was kept: $(head -1 bom-out.csv | od -c | head -1)"
 printf 't,x\n0,1\n1,2\n2,3\n6,4\n' > jumpy.csv
 expect 1 "jumpy.csv:5: time column: 6 is off the uniform steps of 1" -- --time-column t -v 1 jumpy.csv o.csv
 expect 1 "BVH is not available yet" -- -v 1 "$ROOT/tests/data/mocap/cmu_131_01.bvh" o.csv
