@@ -20,21 +20,30 @@ static inline const double *frame(const rp_stream *st, long long i)
     return st->buf + (size_t)(i - st->buf_first) * (size_t)st->ch;
 }
 
-/* Add taps [from, to] of output s into its accumulators, ascending. */
-void rpi_add_taps(const rp_stream *st, slot *s, long long from, long long to)
+/* The one-lane sum: taps [from, to] of the output at p (width 1 / inv_w)
+ * added into acc and *wsum, ascending, zero weights left out. The scatter
+ * slots call it as frames arrive, the gather once from -0.0. */
+static void add_range(const rp_stream *st, double p, double inv_w, long long from,
+                      long long to, double *acc, double *wsum)
 {
     long long i;
     int c, ch = st->ch;
     for (i = from; i <= to; i++) {
-        double wt = kernel_weight(&st->kern, ((double)i - s->p) * s->inv_w);
+        double wt = kernel_weight(&st->kern, ((double)i - p) * inv_w);
         const double *x;
         if (wt == 0.0)
             continue;
         x = frame(st, i);
-        s->wsum += wt;
+        *wsum += wt;
         for (c = 0; c < ch; c++)
-            s->acc[c] += wt * x[c];
+            acc[c] += wt * x[c];
     }
+}
+
+/* Add taps [from, to] of output s into its accumulators, ascending. */
+void rpi_add_taps(const rp_stream *st, slot *s, long long from, long long to)
+{
+    add_range(st, s->p, s->inv_w, from, to, s->acc, &s->wsum);
 }
 
 void rpi_slot_clear(const rp_stream *st, slot *s)
@@ -88,9 +97,8 @@ static void gather_lanes(const rp_stream *st, const slot *s, double *acc, double
  * one lane (the short kernels) or the kernel's lanes. */
 void rpi_gather(const rp_stream *st, const slot *s, double *acc, double *wsum)
 {
-    long long i, from = s->lo, to = s->hi;
+    long long from = s->lo, to = s->hi;
     int c, ch = st->ch;
-    double ws = -0.0;
     if (st->kern.d->lanes > 1) {
         gather_lanes(st, s, acc, wsum);
         return;
@@ -104,17 +112,8 @@ void rpi_gather(const rp_stream *st, const slot *s, double *acc, double *wsum)
     }
     for (c = 0; c < ch; c++)
         acc[c] = -0.0;
-    for (i = from; i <= to; i++) {
-        double wt = kernel_weight(&st->kern, ((double)i - s->p) * s->inv_w);
-        const double *x;
-        if (wt == 0.0)
-            continue;
-        x = frame(st, i);
-        ws += wt;
-        for (c = 0; c < ch; c++)
-            acc[c] += wt * x[c];
-    }
-    *wsum = ws;
+    *wsum = -0.0;
+    add_range(st, s->p, s->inv_w, from, to, acc, wsum);
 }
 
 void rpi_put(const rp_stream *st, void *out, size_t at, const double *acc, double wsum)
