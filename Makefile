@@ -62,7 +62,8 @@ TEST_BIN= $(TESTS:%=$(B)/tests/check_%)
 CLI_SRC = src/cli/main.c src/cli/io.c src/cli/format.c src/cli/sample.c \
           src/cli/sndfile_io.c src/cli/wavpipe.c src/cli/raw.c src/cli/text.c \
           src/cli/outfile.c src/cli/report.c src/cli/progress.c src/cli/plugin_run.c \
-          src/cli/diag.c src/cli/stdin_sniff.c src/cli/paths.c src/cli/pump.c
+          src/cli/diag.c src/cli/stdin_sniff.c src/cli/paths.c src/cli/pump.c \
+          src/cli/angles.c src/cli/bvh_read.c src/cli/bvh_write.c
 CLI_OBJ = $(CLI_SRC:src/cli/%.c=$(B)/obj/cli/%.o) $(B)/obj/host.o
 PLUGINDIR ?= $(LIBDIR)/reparam/plugins
 PLUGIN  = $(B)/plugins/reparam.so
@@ -229,7 +230,8 @@ FUZZ_SAN   = -fsanitize=address,undefined -fno-sanitize-recover=all
 FUZZ_FLAGS = -std=c99 -g -O1 -ffp-contract=off -fno-trapping-math -Iinclude -Isrc -Isrc/cli
 FUZZ_CLI   = src/cli/io.c src/cli/format.c src/cli/sample.c src/cli/sndfile_io.c \
              src/cli/wavpipe.c src/cli/raw.c src/cli/text.c src/cli/diag.c src/cli/outfile.c \
-             src/cli/stdin_sniff.c src/cli/paths.c
+             src/cli/stdin_sniff.c src/cli/paths.c src/cli/angles.c src/cli/bvh_read.c \
+             src/cli/bvh_write.c
 # the library once for all three targets (stream.c alone takes ~30 s here)
 FUZZ_LIB   = $(LIB_SRC:src/%.c=$(BF)/obj/%.o)
 

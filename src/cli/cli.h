@@ -39,7 +39,7 @@ typedef enum {
     FMT_SNDFILE,   /* anything libsndfile reads or writes              */
     FMT_TEXT,      /* delimited columns: .csv .tsv .txt                */
     FMT_RAW,       /* headerless f32 / f64 / s16, native byte order    */
-    FMT_BVH        /* motion capture: a later issue                    */
+    FMT_BVH        /* motion capture: hierarchy and frames (bvh_read.c) */
 } fmt_kind;
 
 typedef enum { RAW_F32 = 1, RAW_F64, RAW_S16 } raw_type;
@@ -58,6 +58,9 @@ typedef struct fmt_spec {
  * "csv", "f32"). 0 when known, -1 (kind FMT_NONE) when not. */
 int fmt_from_name(const char *path, fmt_spec *spec);
 int fmt_from_type(const char *type, fmt_spec *spec);
+/* What the first bytes of a stream are: FMT_BVH, FMT_TEXT, or FMT_SNDFILE
+ * for anything else (libsndfile tells what it is, or refuses it). */
+fmt_kind fmt_probe(const unsigned char *head, size_t n);
 
 /* ---- readers -------------------------------------------------------- */
 
@@ -75,6 +78,52 @@ typedef struct text_meta {
     double t0, dt;         /* the time column's start and step           */
 } text_meta;
 
+/* What a BVH reader saw (bvh_read.c), for the BVH writer: the file's own
+ * bytes around the frames, so that v = 1 gives the input back byte for
+ * byte, and how each channel's values were written. */
+typedef struct bvh_meta {
+    char *head;            /* from the start to the Frames: count        */
+    size_t head_len;
+    char *mid;             /* after the count to the first value: the    */
+    size_t mid_len;        /* Frame Time line, as written                */
+    char *sep;             /* between two values of a frame              */
+    char *row_end;         /* from a frame's last value to the next's    */
+    char *tail;            /* after the last value, to the end           */
+    int channels;
+    char **names;          /* "Hips.Xrotation", for messages and headers */
+    char *style;           /* 'f' fixed decimals, 't' the same with the  */
+                           /* trailing zeros taken off, 'e'/'E' exponent, */
+                           /* 'g'/'G' significant digits                 */
+    int *digits;           /* decimals ('f', 't', 'e') or significant    */
+    int *keep;             /* 't': the decimals always kept ("0.0")      */
+    double frame_time;
+} bvh_meta;
+
+/* Channels that are angles (BVH rotations): unwrapped as they are read,
+ * so that a curve crossing +-180 degrees is resampled as the motion it is,
+ * and wrapped back into the input's own range as they are written
+ * (angles.c; the pump applies both). */
+typedef struct angle_plan {
+    int channels;
+    unsigned char *is_angle;
+    double *period;        /* 360 for degrees                            */
+    double *lo, *hi;       /* the input's range: values inside stay as   */
+                           /* they are, others go into the window below  */
+    double *win;           /* [win, win + period): centered on the range */
+    double *prev, *offset; /* unwrapping: the last value, the turns added */
+    int started;
+} angle_plan;
+
+/* A plan for `channels` channels, none of them angles yet; NULL when out of
+ * memory. */
+angle_plan *angle_plan_new(int channels);
+void angle_plan_free(angle_plan *a);
+/* Mark channel c an angle of `period` whose input lies in [lo, hi]. */
+void angle_plan_set(angle_plan *a, int c, double period, double lo, double hi);
+/* Unwrap n frames in place (read order), or wrap n output frames back. */
+void angle_unwrap(angle_plan *a, void *buf, long n, int is_double);
+void angle_wrap(const angle_plan *a, void *buf, long n, int is_double);
+
 typedef struct reader reader;
 struct reader {
     const char *name;      /* for messages: the path, or "stdin"        */
@@ -88,6 +137,9 @@ struct reader {
     int sf_format;         /* libsndfile's full format, if FMT_SNDFILE  */
     const text_meta *text; /* what a text input had (header, time        */
                            /* column, decimals), else NULL               */
+    const bvh_meta *bvh;   /* what a BVH input had, else NULL            */
+    angle_plan *angles;    /* its angle channels, else NULL (the reader  */
+                           /* frees it)                                  */
     /* read up to n frames into buf: frames read, 0 at the end, -1 error */
     long (*read)(reader *r, void *buf, long n);
     void (*close)(reader *r);
@@ -104,6 +156,8 @@ typedef struct read_opts {
 
 /* Open INPUT ("-" for stdin). 0 or -1 after a message. */
 int reader_open(reader *r, const char *path, const read_opts *o);
+/* Open the regular file path as a `kind` input (the format table). */
+int fmt_open_reader(fmt_kind kind, reader *r, const char *path, const read_opts *o);
 
 int sndfile_reader_open(reader *r, const char *path, int fd);
 /* stdin: audio through libsndfile, or text columns, by its first bytes */
@@ -112,6 +166,7 @@ int stdin_reader_open(reader *r, const read_opts *o);
 int stream_reader_open(reader *r, int fd, const read_opts *o);
 int text_reader_open(reader *r, const char *path, const read_opts *o);
 int raw_reader_open(reader *r, const char *path, int fd, const read_opts *o);
+int bvh_reader_open(reader *r, const char *path, const read_opts *o);
 
 /* ---- writers -------------------------------------------------------- */
 
@@ -142,6 +197,8 @@ int sample_bytes(int sf_format);
 int wav_too_big(long long bytes);
 int text_writer_open(writer *w, const char *name, int fd, const reader *in);
 int raw_writer_open(writer *w, const char *name, int fd, raw_type t, const reader *in);
+/* BVH needs a BVH input: the hierarchy comes from it. */
+int bvh_writer_open(writer *w, const char *name, int fd, const reader *in, long long frames);
 
 /* ---- which file a name is (paths.c) ---------------------------------- */
 

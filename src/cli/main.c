@@ -69,19 +69,20 @@ static const char *help_text =
     "\n"
     "INPUT and OUTPUT may be '-' for stdin and stdout (WAV streams to a pipe).\n"
     "Formats: everything libsndfile reads and writes, by extension or content;\n"
-    ".csv .tsv .txt columns; raw with --raw. Output keeps the input's rate,\n"
-    "channels and sample format.\n"
+    ".csv .tsv .txt columns; raw with --raw; .bvh motion capture (the hierarchy\n"
+    "kept as it is, rotations unwrapped before resampling and wrapped back).\n"
+    "Output keeps the input's rate, channels and sample format.\n"
     "\n"
     "Velocity file: one breakpoint a line, TIME VELOCITY, blanks or one comma\n"
     "between; TIME in s (default), ms, f (frames) or % of the input; '#' comments;\n"
     "two equal times make a step. Velocity in [1e-6, 1e6].\n"
     "\n"
     "Example:\n"
-    "  reparam -v examples/fig3.vel walk.csv walk-retimed.csv\n"
+    "  reparam -v examples/fig3.vel --time-column time walk.csv walk-retimed.csv\n"
+    "  reparam -v examples/fig3.vel tests/data/mocap/cmu_131_01.bvh walk-fig3.bvh\n"
     "  sox in.wav -t wav - | reparam -v 0.5 - - | sox -t wav - slow.flac\n"
     "\n"
-    "Not available yet: --mode output, --curve smooth, --unwrap, --rotations,\n"
-    "BVH files.\n";
+    "Not available yet: --mode output, --curve smooth, --unwrap, --rotations.\n";
 
 typedef struct options {
     const char *velocity, *input, *output, *type, *map_file;

@@ -3,6 +3,8 @@
  * processor (the library's stream, or a plugin), write what it made, until
  * the processor says the output is complete. The built-in path (main.c)
  * and the plugin path (plugin_run.c) are two processors of this loop.
+ * Angle channels (angles.c) are unwrapped as they come in and wrapped back
+ * as they go out, whatever the processor.
  */
 #include <stdlib.h>
 
@@ -33,6 +35,9 @@ int pump(reader *in, const processor *p, writer *w, long block, int progress,
             have = in->read(in, narrow ? (void *)rbuf : (void *)ibuf, block);
             if (have < 0)
                 goto done;
+            if (in->angles)
+                angle_unwrap(in->angles, narrow ? (void *)rbuf : (void *)ibuf, have,
+                             in->use_double);
             if (narrow) {
                 size_t i;
                 for (i = 0; i < (size_t)have * ch; i++)
@@ -48,6 +53,8 @@ int pump(reader *in, const processor *p, writer *w, long block, int progress,
         if (rc < 0)
             goto done;
         at += (long)used;
+        if (made > 0 && w && in->angles)
+            angle_wrap(in->angles, obuf, (long)made, p->out_double);
         if (made > 0 && w && w->write(w, obuf, (long)made) < 0)
             goto done;
     }

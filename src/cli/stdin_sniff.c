@@ -1,10 +1,11 @@
 /*
  * stdin_sniff.c - what arrives on stdin, or on any input that cannot seek
- * (a named FIFO, <(cmd), a device): audio for libsndfile, or text columns.
- * The first block is read and looked at:
- *   - text (no control bytes but tab, CR and LF): the whole of stdin is
- *     spooled to a temporary file, since the text reader makes two passes;
- *     the file is removed as soon as it is open;
+ * (a named FIFO, <(cmd), a device): audio for libsndfile, text columns or
+ * BVH. The first block is read and looked at (fmt_probe):
+ *   - BVH (it starts with HIERARCHY) or text (no control bytes but tab, CR
+ *     and LF): the whole of stdin is spooled to a temporary file, since
+ *     these readers make two passes; the file is removed as soon as it is
+ *     open;
  *   - anything else: a child process writes that block and then the rest
  *     of the input into a pipe, and libsndfile reads the pipe as it would
  *     have read stdin, streaming in bounded memory.
@@ -53,17 +54,6 @@ static int write_all(int fd, const unsigned char *buf, size_t n)
     return 0;
 }
 
-static int looks_like_text(const unsigned char *b, size_t n)
-{
-    size_t i;
-    if (n == 0)
-        return 0;
-    for (i = 0; i < n; i++)
-        if (b[i] < 0x20 && b[i] != '\t' && b[i] != '\n' && b[i] != '\r')
-            return 0;
-    return 1;
-}
-
 /* Copy head and then the rest of src to out; 0 or -1. */
 static int copy_rest(int src, int out, const unsigned char *head, size_t n)
 {
@@ -77,27 +67,30 @@ static int copy_rest(int src, int out, const unsigned char *head, size_t n)
     return k < 0 ? -1 : 0;
 }
 
-static int open_text(reader *r, int src, const unsigned char *head, size_t n,
-                     const read_opts *o)
+static int open_spooled(reader *r, fmt_kind kind, int src, const unsigned char *head,
+                        size_t n, const read_opts *o)
 {
     char dir[4096], path[4200];
     const char *tmp = getenv("TMPDIR");
-    const char *ext = memchr(head, ',', n) ? "csv" : memchr(head, '\t', n) ? "tsv" : "txt";
+    const char *ext = kind == FMT_BVH           ? "bvh"
+                      : memchr(head, ',', n)    ? "csv"
+                      : memchr(head, '\t', n)  ? "tsv"
+                                               : "txt";
     int fd, rc, s_file, s_dir;
     snprintf(dir, sizeof dir, "%s/reparam-stdin-XXXXXX", tmp && *tmp ? tmp : "/tmp");
     if (!mkdtemp(dir)) {
-        cli_error("%s: cannot make a temporary directory for the text: %s", r->name,
+        cli_error("%s: cannot make a temporary directory for the input: %s", r->name,
                   strerror(errno));
         return -1;
     }
     snprintf(path, sizeof path, "%s/stdin.%s", dir, ext);
-    /* a signal while the text is spooled removes the file, then the
+    /* a signal while the input is spooled removes the file, then the
      * directory (the file's slot comes first) */
     s_file = cli_temp_add(path, 0);
     s_dir = cli_temp_add(dir, 1);
     fd = open(path, O_WRONLY | O_CREAT | O_EXCL, 0600);
     if (fd < 0 || copy_rest(src, fd, head, n) < 0 || close(fd) != 0) {
-        cli_error("%s: cannot spool the text: %s", r->name, strerror(errno));
+        cli_error("%s: cannot spool the input: %s", r->name, strerror(errno));
         if (fd >= 0)
             unlink(path);
         rmdir(dir);
@@ -105,7 +98,9 @@ static int open_text(reader *r, int src, const unsigned char *head, size_t n,
         cli_temp_forget(s_dir);
         return -1;
     }
-    rc = text_reader_open(r, path, o);
+    /* r->name stays "stdin" (or the FIFO's name): messages name the input
+     * as the user knows it, not the spool */
+    rc = fmt_open_reader(kind, r, path, o);
     /* open (or refused): the file is not needed by name any more */
     unlink(path);
     rmdir(dir);
@@ -156,6 +151,7 @@ int stream_reader_open(reader *r, int src, const read_opts *o)
 {
     unsigned char head[HEAD];
     ssize_t n = read_some(src, head, sizeof head);
+    fmt_kind kind;
     if (n < 0) {
         cli_error("%s: %s", r->name, strerror(errno));
         return -1;
@@ -164,8 +160,9 @@ int stream_reader_open(reader *r, int src, const read_opts *o)
         cli_error("%s: no input", r->name);
         return -1;
     }
-    if (looks_like_text(head, (size_t)n))
-        return open_text(r, src, head, (size_t)n, o);
+    kind = fmt_probe(head, (size_t)n);
+    if (kind == FMT_BVH || kind == FMT_TEXT)
+        return open_spooled(r, kind, src, head, (size_t)n, o);
     return open_audio(r, src, head, (size_t)n);
 }
 

@@ -532,6 +532,16 @@ int text_writer_open(writer *w, const char *name, int fd, const reader *in)
         t->meta.cols = in->channels;
         t->meta.time_col = -1;
         t->meta.eol = "\n";
+        if (in->bvh) {
+            /* a BVH clip as columns: each channel with its decimals */
+            int c;
+            t->from_text = 1;
+            for (c = 0; c < in->channels && c < MAX_COLS; c++) {
+                char st = in->bvh->style[c];
+                t->meta.decimals[c] = in->bvh->digits[c];
+                t->meta.exponent[c] = st != 'f' && st != 't';
+            }
+        }
     }
     t->f = fdopen(dup(fd), "w");
     if (!t->f) {
@@ -543,6 +553,16 @@ int text_writer_open(writer *w, const char *name, int fd, const reader *in)
         cli_error("out of memory");
         text_wfree(w);
         return -1;
+    }
+    if (!in->text && in->bvh) {
+        /* the header names each channel by its joint: Hips.Xrotation */
+        int c;
+        for (c = 0; c < in->channels; c++) {
+            if (c)
+                fputc(t->meta.delim, t->f);
+            fputs(in->bvh->names[c], t->f);
+        }
+        fputs(t->meta.eol, t->f);
     }
     w->name = name;
     w->write = text_write;

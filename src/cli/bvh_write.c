@@ -1,0 +1,185 @@
+/*
+ * bvh_write.c - a BVH file from what the BVH reader kept (doc/DESIGN.md,
+ * "BVH"): the input's hierarchy byte for byte, the Frames: count of the
+ * output, the Frame Time line as written (the rate does not change), and
+ * each value in its channel's own format, rows laid out as the input's
+ * were. At v = 1 the output is the input, byte for byte.
+ *
+ * The count comes before the frames: when the output length is not known
+ * in advance (a plugin that does not say), the rows are spooled to an
+ * unnamed temporary file and copied after the header at the end.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "cli.h"
+
+typedef struct bvh_writer {
+    FILE *f;               /* the output                                  */
+    FILE *rows;            /* the spool when the count is not known, or f */
+    const bvh_meta *m;
+    int is_double;
+    long long announced;   /* the count written, -1 until the end        */
+    long long k;           /* frames written                             */
+} bvh_writer;
+
+/* One value as its channel was written; a tiny negative that rounds to
+ * zero is written as 0 ("-0.0000" only where the input had -0). */
+static void put_value(FILE *f, const bvh_meta *m, int c, double v)
+{
+    char s[512];
+    char st = m->style[c];
+    int n = snprintf(s, sizeof s, st == 'e'   ? "%.*e"
+                                  : st == 'E' ? "%.*E"
+                                  : st == 'g' ? "%.*g"
+                                  : st == 'G' ? "%.*G"
+                                              : "%.*f",
+                     m->digits[c], v);
+    if (st == 't' && n > 0 && n < (int)sizeof s) {
+        /* as the input's writer did: trailing zeros off, down to `keep` */
+        char *dot = strchr(s, '.');
+        if (dot) {
+            int dec = (int)strlen(dot + 1);
+            while (dec > m->keep[c] && s[n - 1] == '0')
+                s[--n] = '\0', dec--;
+            if (dec == 0)
+                s[--n] = '\0';
+        }
+    }
+    if (n > 0 && s[0] == '-' && v != 0 && strspn(s + 1, "0.") == strlen(s + 1))
+        fputs(s + 1, f);
+    else
+        fputs(s, f);
+}
+
+static int bvh_write(writer *w, const void *buf, long n)
+{
+    bvh_writer *b = w->impl;
+    const bvh_meta *m = b->m;
+    long i;
+    int c;
+    for (i = 0; i < n; i++) {
+        /* rows are separated by what came between the input's first two */
+        if (b->k > 0)
+            fputs(m->row_end, b->rows);
+        for (c = 0; c < m->channels; c++) {
+            size_t at = (size_t)i * (size_t)m->channels + (size_t)c;
+            double v = b->is_double ? ((const double *)buf)[at] : ((const float *)buf)[at];
+            if (c)
+                fputs(m->sep, b->rows);
+            put_value(b->rows, m, c, v);
+        }
+        b->k++;
+    }
+    if (ferror(b->rows)) {
+        cli_error("%s: %s", w->name, strerror(errno));
+        return -1;
+    }
+    return 0;
+}
+
+static void bvh_wfree(writer *w)
+{
+    bvh_writer *b = w->impl;
+    if (b) {
+        if (b->rows && b->rows != b->f)
+            fclose(b->rows);
+        if (b->f)
+            fclose(b->f);
+        free(b);
+    }
+    w->impl = NULL;
+}
+
+static int put_header(bvh_writer *b, long long frames)
+{
+    const bvh_meta *m = b->m;
+    fwrite(m->head, 1, m->head_len, b->f);
+    fprintf(b->f, "%lld", frames);
+    fwrite(m->mid, 1, m->mid_len, b->f);
+    b->announced = frames;
+    return ferror(b->f) ? -1 : 0;
+}
+
+static int bvh_finish(writer *w)
+{
+    bvh_writer *b = w->impl;
+    int rc = 0;
+    if (b->announced < 0) {
+        char chunk[65536];
+        size_t k;
+        if (put_header(b, b->k) < 0 || fflush(b->rows) != 0 || fseek(b->rows, 0, SEEK_SET) != 0)
+            rc = -1;
+        while (rc == 0 && (k = fread(chunk, 1, sizeof chunk, b->rows)) > 0)
+            if (fwrite(chunk, 1, k, b->f) != k)
+                rc = -1;
+        if (rc == 0 && ferror(b->rows))
+            rc = -1;
+        if (rc < 0)
+            cli_error("%s: %s", w->name, strerror(errno));
+    } else if (b->k != b->announced) {
+        cli_error("%s: %lld frames written, but its Frames: line says %lld", w->name, b->k,
+                  b->announced);
+        rc = -1;
+    }
+    /* an input without a line end after its last value gets none */
+    if (rc == 0 && b->k > 0)
+        fputs(b->m->tail, b->f);
+    if (b->rows != b->f)
+        fclose(b->rows);
+    b->rows = NULL;
+    if (cli_fclose(b->f, w->name) < 0)
+        rc = -1;
+    b->f = NULL;
+    bvh_wfree(w);
+    return rc;
+}
+
+int bvh_writer_open(writer *w, const char *name, int fd, const reader *in, long long frames)
+{
+    bvh_writer *b;
+    if (!in->bvh) {
+        cli_error("%s: BVH output needs a BVH input: the hierarchy comes from it", name);
+        return -1;
+    }
+    b = calloc(1, sizeof *b);
+    if (!b) {
+        cli_error("out of memory");
+        return -1;
+    }
+    b->m = in->bvh;
+    b->is_double = in->use_double;
+    b->announced = -1;
+    b->f = fdopen(dup(fd), "w");
+    if (!b->f) {
+        cli_error("%s: %s", name, strerror(errno));
+        free(b);
+        return -1;
+    }
+    w->impl = b;
+    w->name = name;
+    w->write = bvh_write;
+    w->finish = bvh_finish;
+    w->discard = bvh_wfree;
+    if (frames >= 0) {
+        b->rows = b->f;
+        if (put_header(b, frames) < 0) {
+            cli_error("%s: %s", name, strerror(errno));
+            bvh_wfree(w);
+            return -1;
+        }
+    } else {
+        b->rows = tmpfile();
+        if (!b->rows) {
+            cli_error("%s: cannot make a temporary file for the frames: %s", name,
+                      strerror(errno));
+            bvh_wfree(w);
+            return -1;
+        }
+    }
+    return 0;
+}
