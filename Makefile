@@ -63,7 +63,7 @@ CLI_SRC = src/cli/main.c src/cli/io.c src/cli/format.c src/cli/sample.c \
           src/cli/sndfile_io.c src/cli/wavpipe.c src/cli/raw.c src/cli/text.c \
           src/cli/outfile.c src/cli/report.c src/cli/progress.c src/cli/plugin_run.c \
           src/cli/diag.c src/cli/stdin_sniff.c src/cli/paths.c src/cli/pump.c \
-          src/cli/angles.c src/cli/bvh_read.c src/cli/bvh_write.c
+          src/cli/chan_plan.c src/cli/bvh_hier.c src/cli/bvh_read.c src/cli/bvh_write.c
 CLI_OBJ = $(CLI_SRC:src/cli/%.c=$(B)/obj/cli/%.o) $(B)/obj/host.o
 PLUGINDIR ?= $(LIBDIR)/reparam/plugins
 PLUGIN  = $(B)/plugins/reparam.so
@@ -86,7 +86,7 @@ cli: $(CLI)
 
 plugin: $(PLUGIN)
 
-$(B)/obj/cli/%.o: src/cli/%.c src/cli/cli.h src/cli/sample.h src/host.h include/reparam.h \
+$(B)/obj/cli/%.o: src/cli/%.c src/cli/cli.h src/cli/sample.h src/cli/bvh.h src/host.h include/reparam.h \
                   include/reparam_plugin.h
 	@mkdir -p $(dir $@)
 	$(CC) $(BASEFLAGS) $(DEPFLAGS) -Isrc $(SNDFILE_FLAGS) $(CFLAGS) -c $< -o $@
@@ -203,6 +203,7 @@ check-run: $(TEST_BIN) $(B)/embed $(CLI) $(PLUGIN) $(HOST_EXAMPLE) $(B)/mkwalk $
            $(BAD_RUNNING_SO)
 	@fail=0; for t in $(TEST_BIN); do $(RUN) $$t || fail=1; done; \
 	RUN="$(RUN)" B="$(B)" SANITIZED="$$SANITIZED" tests/cli/run.sh || fail=1; \
+	RUN="$(RUN)" B="$(B)" tests/cli/bvh.sh || fail=1; \
 	$(RUN) $(B)/embed > $(B)/embed.out 2>&1 && tests/embed_example.sh verify README.md $(B)/embed.out \
 	    || { echo "embed example: FAILED"; fail=1; }; \
 	exit $$fail
@@ -230,7 +231,7 @@ FUZZ_SAN   = -fsanitize=address,undefined -fno-sanitize-recover=all
 FUZZ_FLAGS = -std=c99 -g -O1 -ffp-contract=off -fno-trapping-math -Iinclude -Isrc -Isrc/cli
 FUZZ_CLI   = src/cli/io.c src/cli/format.c src/cli/sample.c src/cli/sndfile_io.c \
              src/cli/wavpipe.c src/cli/raw.c src/cli/text.c src/cli/diag.c src/cli/outfile.c \
-             src/cli/stdin_sniff.c src/cli/paths.c src/cli/angles.c src/cli/bvh_read.c \
+             src/cli/stdin_sniff.c src/cli/paths.c src/cli/chan_plan.c src/cli/bvh_hier.c src/cli/bvh_read.c \
              src/cli/bvh_write.c
 # the library once for all three targets (stream.c alone takes ~30 s here)
 FUZZ_LIB   = $(LIB_SRC:src/%.c=$(BF)/obj/%.o)
@@ -249,16 +250,21 @@ $(BF)/fuzz_text: tests/fuzz/fuzz_text.c $(FUZZ_CLI) $(FUZZ_LIB) src/cli/cli.h
 	$(FUZZ_CC) $(FUZZ_FLAGS) $(FUZZ_SAN) -fsanitize=fuzzer $(SNDFILE_FLAGS) $< $(FUZZ_CLI) \
 	    $(FUZZ_LIB) -o $@ $(SNDFILE_LIBS) -lm
 
+$(BF)/fuzz_bvh: tests/fuzz/fuzz_bvh.c $(FUZZ_CLI) $(FUZZ_LIB) src/cli/cli.h
+	$(FUZZ_CC) $(FUZZ_FLAGS) $(FUZZ_SAN) -fsanitize=fuzzer $(SNDFILE_FLAGS) $< $(FUZZ_CLI) \
+	    $(FUZZ_LIB) -o $@ $(SNDFILE_LIBS) -lm
+
 # Each target runs FUZZ_SECONDS from the seeds; new inputs stay in
 # build-fuzz/corpus-*. A crash stops make with the input saved in build-fuzz.
-fuzz: $(BF)/fuzz_velocity $(BF)/fuzz_stream $(BF)/fuzz_text
-	@mkdir -p $(BF)/corpus-velocity $(BF)/corpus-stream $(BF)/corpus-text
+fuzz: $(BF)/fuzz_velocity $(BF)/fuzz_stream $(BF)/fuzz_text $(BF)/fuzz_bvh
+	@mkdir -p $(BF)/corpus-velocity $(BF)/corpus-stream $(BF)/corpus-text $(BF)/corpus-bvh
 	@cd $(BF) && for t in velocity:4096:"../tests/data/good ../tests/data/bad" \
-	        stream:512:../tests/fuzz/seeds/stream text:4096:../tests/fuzz/seeds/text; do \
+	        stream:512:../tests/fuzz/seeds/stream text:4096:../tests/fuzz/seeds/text \
+	        bvh:4096:"../tests/data/mocap/good ../tests/data/mocap/bad"; do \
 	    name=$${t%%:*}; rest=$${t#*:}; len=$${rest%%:*}; seeds=$${rest#*:}; \
 	    echo "== fuzz_$$name, $(FUZZ_SECONDS) s"; \
 	    ./fuzz_$$name -max_total_time=$(FUZZ_SECONDS) -max_len=$$len -print_final_stats=1 \
-	        $$( [ $$name = text ] && echo -close_fd_mask=2 ) corpus-$$name $$seeds \
+	        $$( [ $$name = text ] || [ $$name = bvh ] && echo -close_fd_mask=2 ) corpus-$$name $$seeds \
 	        > fuzz_$$name.log 2>&1; st=$$?; \
 	    grep -E '^(Done|stat::(number_of_executed_units|new_units_added|peak_rss_mb))' \
 	        fuzz_$$name.log; \

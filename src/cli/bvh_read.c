@@ -27,118 +27,15 @@
 #include <string.h>
 #include <strings.h>
 
-#include "cli.h"
+#include "bvh.h"
 
-#define MAX_DEPTH 256
-#define MAX_HEAD (64L << 20)       /* bytes of hierarchy: far past any rig  */
 #define MAX_FRAMES (1LL << 40)
 #define MAX_LAYOUT 4096            /* bytes kept of a separator or the tail */
-
-/* ---- bytes with line numbers ------------------------------------------ */
-
-typedef struct src {
-    FILE *f;
-    const char *name;
-    long line;          /* of the next byte                             */
-    int prev;           /* the byte before, for CRLF                     */
-    long long pos;      /* offset of the next byte                       */
-} src;
-
-static int next(src *s)
-{
-    int c = getc(s->f);
-    if (c == EOF)
-        return EOF;
-    s->pos++;
-    if (c == '\r' || (c == '\n' && s->prev != '\r'))
-        s->line++;
-    s->prev = c;
-    return c;
-}
-
-static int peek(src *s)
-{
-    int c = getc(s->f);
-    if (c != EOF)
-        ungetc(c, s->f);
-    return c;
-}
-
-static int is_blank(int c)
-{
-    return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v';
-}
-
-/* A growing byte buffer. */
-typedef struct buf {
-    char *p;
-    size_t n, cap;
-} buf;
-
-static int put(buf *b, int c)
-{
-    if (b->n + 2 > b->cap) {
-        size_t cap = b->cap ? 2 * b->cap : 256;
-        char *p = realloc(b->p, cap);
-        if (!p)
-            return -1;
-        b->p = p;
-        b->cap = cap;
-    }
-    b->p[b->n++] = (char)c;
-    b->p[b->n] = '\0';
-    return 0;
-}
-
-/* ---- numbers as BVH writes them ---------------------------------------- */
-
-/* How one value was written: decimals, significant digits, exponent. */
-typedef struct numfmt {
-    int decimals, sig;
-    char ex;            /* 0, 'e' or 'E'                                 */
-} numfmt;
-
-/* A decimal number filling the whole token (no hex, no inf or nan). */
-static int parse_number(const char *t, double *v, numfmt *nf)
-{
-    const char *p = t;
-    int digits = 0, lead = 1;
-    char *end;
-    nf->decimals = nf->sig = 0;
-    nf->ex = 0;
-    if (*p == '+' || *p == '-')
-        p++;
-    for (; isdigit((unsigned char)*p); p++, digits++)
-        if (*p != '0' || !lead)
-            lead = 0, nf->sig++;
-    if (*p == '.')
-        for (p++; isdigit((unsigned char)*p); p++, digits++, nf->decimals++)
-            if (*p != '0' || !lead)
-                lead = 0, nf->sig++;
-    if (digits == 0)
-        return 0;
-    if (*p == 'e' || *p == 'E') {
-        nf->ex = *p++;
-        if (*p == '+' || *p == '-')
-            p++;
-        if (!isdigit((unsigned char)*p))
-            return 0;
-        while (isdigit((unsigned char)*p))
-            p++;
-    }
-    if (*p)
-        return 0;
-    if (nf->sig == 0)
-        nf->sig = 1;
-    errno = 0;
-    *v = strtod(t, &end);
-    return *end == '\0' && isfinite(*v);
-}
 
 /* ---- the reader --------------------------------------------------------- */
 
 typedef struct bvh_reader {
-    src s;
+    bvh_src s;
     bvh_meta meta;
     long long data_pos;   /* offset of the first value                  */
     long data_line;
@@ -147,6 +44,7 @@ typedef struct bvh_reader {
     int one_line;         /* each frame is one line (else rows wrap)    */
     long long done;       /* frames read in pass 2                      */
     double *row;
+    double *first;        /* frame 1, for the held channels            */
     char *tok;
     size_t tok_cap;
 } bvh_reader;
@@ -176,26 +74,27 @@ static void bvh_rclose(reader *r)
             fclose(b->s.f);
         meta_free(&b->meta);
         free(b->row);
+        free(b->first);
         free(b->tok);
         free(b);
     }
-    angle_plan_free(r->angles);
-    r->angles = NULL;
+    chan_plan_free(r->plan);
+    r->plan = NULL;
     r->impl = NULL;
 }
 
 /* Read one token (a run of non-blanks) into b->tok, the blanks before it
  * into `gap` when given (kept up to MAX_LAYOUT bytes). *nl says whether
  * the blanks held a line end. 1, 0 at the end of the file, -1 on error. */
-static int token(bvh_reader *b, buf *gap, int *nl, long *line)
+static int token(bvh_reader *b, bvh_buf *gap, int *nl, long *line)
 {
-    size_t n = 0;
+    size_t n = 0, kept = 0;
     int c;
     *nl = 0;
-    while ((c = next(&b->s)) != EOF && is_blank(c)) {
+    while ((c = bvh_next(&b->s)) != EOF && bvh_is_blank(c)) {
         if (c == '\r' || c == '\n')
             *nl = 1;
-        if (gap && gap->n < MAX_LAYOUT && put(gap, c) < 0)
+        if (gap && kept++ < MAX_LAYOUT && bvh_put(gap, c) < 0)
             return -1;
     }
     if (c == EOF)
@@ -215,394 +114,20 @@ static int token(bvh_reader *b, buf *gap, int *nl, long *line)
             return -2;
         }
         b->tok[n++] = (char)c;
-        c = peek(&b->s);
-        if (c == EOF || is_blank(c))
+        c = bvh_peek(&b->s);
+        if (c == EOF || bvh_is_blank(c))
             break;
-        c = next(&b->s);
+        c = bvh_next(&b->s);
     }
     b->tok[n] = '\0';
     return 1;
-}
-
-/* ---- the hierarchy ----------------------------------------------------- */
-
-typedef struct joint {
-    char *name;
-    int end_site;
-} joint;
-
-typedef struct hier {
-    joint stack[MAX_DEPTH];
-    int depth;              /* open braces                              */
-    char *pending;          /* a joint named, its '{' not yet seen      */
-    int pending_end;
-    int roots, seen_hierarchy;
-    int channels;
-    char **names;
-    unsigned char *rot;
-    int has_channels[MAX_DEPTH];
-    int has_offset[MAX_DEPTH];
-} hier;
-
-static void hier_free(hier *h)
-{
-    int i;
-    for (i = 0; i < h->depth; i++)
-        free(h->stack[i].name);
-    free(h->pending);
-}
-
-/* Split a line into words in place; at most max. */
-static int words(char *line, char **w, int max)
-{
-    int n = 0;
-    char *p = line;
-    for (;;) {
-        while (*p && is_blank((unsigned char)*p))
-            p++;
-        if (!*p || n == max)
-            return n;
-        w[n++] = p;
-        while (*p && !is_blank((unsigned char)*p))
-            p++;
-        if (*p)
-            *p++ = '\0';
-    }
-}
-
-/* The name after ROOT / JOINT / End Site: the rest of the line, blanks
- * and a '{' at its end taken off (names may hold blanks). Sets *brace. */
-static char *name_of(const char *rest, int *brace)
-{
-    size_t len;
-    char *n;
-    while (*rest == ' ' || *rest == '\t')
-        rest++;
-    len = strlen(rest);
-    while (len > 0 && (rest[len - 1] == ' ' || rest[len - 1] == '\t'))
-        len--;
-    *brace = len > 0 && rest[len - 1] == '{';
-    if (*brace) {
-        len--;
-        while (len > 0 && (rest[len - 1] == ' ' || rest[len - 1] == '\t'))
-            len--;
-    }
-    n = malloc(len + 1);
-    if (n) {
-        memcpy(n, rest, len);
-        n[len] = '\0';
-    }
-    return n;
-}
-
-static int open_brace(hier *h, const char *file, long line)
-{
-    if (!h->pending) {
-        cli_error("%s:%ld: '{' without a ROOT, JOINT or End Site before it", file, line);
-        return -1;
-    }
-    if (h->depth == MAX_DEPTH) {
-        cli_error("%s:%ld: joints nested more than %d deep", file, line, MAX_DEPTH);
-        return -1;
-    }
-    h->stack[h->depth].name = h->pending;
-    h->stack[h->depth].end_site = h->pending_end;
-    h->has_channels[h->depth] = h->has_offset[h->depth] = 0;
-    h->depth++;
-    h->pending = NULL;
-    return 0;
-}
-
-static const char *const channel_names[] = { "Xposition", "Yposition", "Zposition",
-                                             "Xrotation", "Yrotation", "Zrotation" };
-
-static int add_channels(hier *h, char **w, int n, const char *file, long line)
-{
-    char *end;
-    long count;
-    int i, k, seen = 0;
-    joint *j = &h->stack[h->depth - 1];
-    if (n < 2) {
-        cli_error("%s:%ld: CHANNELS needs a count", file, line);
-        return -1;
-    }
-    count = strtol(w[1], &end, 10);
-    if (*end || end == w[1] || count < 0 || count > 6) {
-        cli_error("%s:%ld: CHANNELS '%s': give a count from 0 to 6", file, line, w[1]);
-        return -1;
-    }
-    if (count != n - 2) {
-        cli_error("%s:%ld: CHANNELS %ld, but %d channel names follow", file, line, count, n - 2);
-        return -1;
-    }
-    if (j->end_site) {
-        cli_error("%s:%ld: an End Site has no channels", file, line);
-        return -1;
-    }
-    if (h->has_channels[h->depth - 1]++) {
-        cli_error("%s:%ld: a second CHANNELS line for joint %s", file, line, j->name);
-        return -1;
-    }
-    if (h->channels + count > CLI_MAX_CHANNELS) {
-        cli_error("%s:%ld: more than %d channels in all", file, line, CLI_MAX_CHANNELS);
-        return -1;
-    }
-    for (i = 2; i < n; i++) {
-        for (k = 0; k < 6; k++)
-            if (!strcasecmp(w[i], channel_names[k]))
-                break;
-        if (k == 6) {
-            cli_error("%s:%ld: channel '%.40s': use Xposition .. Zposition, Xrotation .. "
-                      "Zrotation", file, line, w[i]);
-            return -1;
-        }
-        if (seen & (1 << k)) {
-            cli_error("%s:%ld: channel %s twice for joint %s", file, line, w[i], j->name);
-            return -1;
-        }
-        seen |= 1 << k;
-        {
-            size_t len = strlen(j->name) + strlen(w[i]) + 2;
-            char *full = malloc(len);
-            if (!full)
-                return -1;
-            snprintf(full, len, "%s.%s", j->name, w[i]);
-            h->names[h->channels] = full;
-            h->rot[h->channels] = k >= 3;
-            h->channels++;
-        }
-    }
-    return 0;
-}
-
-/* One line of the hierarchy. 1 at MOTION, 0 to go on, -1 after a message. */
-static int hier_line(hier *h, char *line, const char *file, long lineno)
-{
-    char *copy = strdup(line), *w[16];
-    int n, i, rc = 0, brace;
-    if (!copy)
-        return -1;
-    n = words(copy, w, 16);
-    if (n == 0)
-        goto done;
-    if (!h->seen_hierarchy) {
-        if (strcasecmp(w[0], "HIERARCHY") != 0 || n > 1) {
-            cli_error("%s:%ld: not a BVH file: it does not start with HIERARCHY", file, lineno);
-            rc = -1;
-        }
-        h->seen_hierarchy = 1;
-        goto done;
-    }
-    if (!strcasecmp(w[0], "ROOT") || !strcasecmp(w[0], "JOINT") ||
-        (!strcasecmp(w[0], "End") && n >= 2 && !strncasecmp(w[1], "Site", 4) &&
-         (w[1][4] == '\0' || w[1][4] == '{'))) {
-        int is_root = !strcasecmp(w[0], "ROOT"), is_end = !strcasecmp(w[0], "End");
-        const char *rest = line + (w[is_end ? 1 : 0] - copy) + (is_end ? 4 : strlen(w[0]));
-        if (h->pending) {
-            cli_error("%s:%ld: '%s' before the '{' of %s", file, lineno, w[0], h->pending);
-            rc = -1;
-            goto done;
-        }
-        if (is_root && h->depth > 0) {
-            cli_error("%s:%ld: ROOT inside joint %s (a '}' is missing)", file, lineno,
-                      h->stack[h->depth - 1].name);
-            rc = -1;
-            goto done;
-        }
-        if (!is_root && h->depth == 0) {
-            cli_error("%s:%ld: %s outside any ROOT", file, lineno, is_end ? "End Site" : "JOINT");
-            rc = -1;
-            goto done;
-        }
-        if (!is_root && h->stack[h->depth - 1].end_site) {
-            cli_error("%s:%ld: an End Site has no joints inside", file, lineno);
-            rc = -1;
-            goto done;
-        }
-        h->pending = name_of(rest, &brace);
-        h->pending_end = is_end;
-        if (!h->pending) {
-            rc = -1;
-            goto done;
-        }
-        if (!is_end && !*h->pending) {
-            cli_error("%s:%ld: %s without a name", file, lineno, w[0]);
-            rc = -1;
-            goto done;
-        }
-        if (is_end) {
-            /* an end site's name (some exporters write one) is not a joint's */
-            free(h->pending);
-            h->pending = strdup("End Site");
-            if (!h->pending) {
-                rc = -1;
-                goto done;
-            }
-        }
-        h->roots += is_root;
-        if (brace)
-            rc = open_brace(h, file, lineno);
-        goto done;
-    }
-    if (w[0][0] == '{' || w[0][0] == '}') {
-        /* a line of braces only: "{", "}", "} }" */
-        for (i = 0; i < n && rc == 0; i++) {
-            const char *p;
-            for (p = w[i]; *p && rc == 0; p++) {
-                if (*p == '{') {
-                    rc = open_brace(h, file, lineno);
-                } else if (*p == '}') {
-                    if (h->pending) {
-                        cli_error("%s:%ld: '}' before the '{' of %s", file, lineno, h->pending);
-                        rc = -1;
-                    } else if (h->depth == 0) {
-                        cli_error("%s:%ld: '}' without a '{' (unbalanced braces)", file, lineno);
-                        rc = -1;
-                    } else {
-                        h->depth--;
-                        free(h->stack[h->depth].name);
-                        h->stack[h->depth].name = NULL;
-                    }
-                } else {
-                    cli_error("%s:%ld: '%.40s' after a brace", file, lineno, w[i]);
-                    rc = -1;
-                }
-            }
-        }
-        goto done;
-    }
-    if (!strcasecmp(w[0], "MOTION")) {
-        if (h->pending || h->depth > 0) {
-            cli_error("%s:%ld: MOTION with %d '{' not closed (unbalanced braces)", file, lineno,
-                      h->depth + (h->pending != NULL));
-            rc = -1;
-        } else if (h->roots == 0) {
-            cli_error("%s:%ld: MOTION before any ROOT", file, lineno);
-            rc = -1;
-        } else if (n > 1) {
-            cli_error("%s:%ld: '%.40s' after MOTION", file, lineno, w[1]);
-            rc = -1;
-        } else {
-            rc = 1;
-        }
-        goto done;
-    }
-    if (h->pending || h->depth == 0) {
-        cli_error("%s:%ld: %s outside a joint's braces", file, lineno, w[0]);
-        rc = -1;
-        goto done;
-    }
-    if (!strcasecmp(w[0], "OFFSET")) {
-        double v;
-        numfmt nf;
-        if (n != 4) {
-            cli_error("%s:%ld: OFFSET needs 3 numbers, not %d", file, lineno, n - 1);
-            rc = -1;
-            goto done;
-        }
-        for (i = 1; i < 4; i++)
-            if (!parse_number(w[i], &v, &nf)) {
-                cli_error("%s:%ld: OFFSET: '%.40s' is not a number", file, lineno, w[i]);
-                rc = -1;
-                goto done;
-            }
-        if (h->has_offset[h->depth - 1]++) {
-            cli_error("%s:%ld: a second OFFSET for %s", file, lineno,
-                      h->stack[h->depth - 1].name);
-            rc = -1;
-        }
-        goto done;
-    }
-    if (!strcasecmp(w[0], "CHANNELS")) {
-        rc = add_channels(h, w, n, file, lineno);
-        goto done;
-    }
-    cli_error("%s:%ld: '%.40s' is not a BVH keyword (ROOT, JOINT, End Site, OFFSET, "
-              "CHANNELS, braces, MOTION)", file, lineno, w[0]);
-    rc = -1;
-done:
-    free(copy);
-    return rc;
-}
-
-/* From the start of the file through the MOTION line, kept in b->meta.head.
- * 0 or -1 after a message. */
-static int read_hierarchy(bvh_reader *b, hier *h)
-{
-    buf head = { NULL, 0, 0 }, line = { NULL, 0, 0 };
-    long lineno = 1;
-    int c, rc = 0;
-    for (;;) {
-        line.n = 0;
-        if (line.p)
-            line.p[0] = '\0';
-        lineno = b->s.line;
-        while ((c = next(&b->s)) != EOF) {
-            if (put(&head, c) < 0) {
-                rc = -2;
-                break;
-            }
-            if (c == '\0') {
-                cli_error("%s:%ld: a NUL byte: this is not a BVH file", b->s.name, lineno);
-                rc = -1;
-                break;
-            }
-            if (c == '\n')
-                break;
-            if (c == '\r') {
-                if (peek(&b->s) == '\n' && put(&head, next(&b->s)) < 0)
-                    rc = -2;
-                break;
-            }
-            if (put(&line, c) < 0) {
-                rc = -2;
-                break;
-            }
-        }
-        if (rc)
-            break;
-        if ((long)head.n > MAX_HEAD) {
-            cli_error("%s: no MOTION in the first %ld MiB: not a BVH file", b->s.name,
-                      MAX_HEAD >> 20);
-            rc = -1;
-            break;
-        }
-        /* a UTF-8 byte order mark is not part of the first keyword */
-        if (lineno == 1 && line.n >= 3 && memcmp(line.p, "\xEF\xBB\xBF", 3) == 0)
-            memmove(line.p, line.p + 3, line.n - 2);
-        if (line.n > 0) {
-            rc = hier_line(h, line.p, b->s.name, lineno);
-            if (rc != 0)
-                break;
-        }
-        if (c == EOF) {
-            if (ferror(b->s.f))
-                cli_error("%s: %s", b->s.name, strerror(errno));
-            else if (!h->seen_hierarchy)
-                cli_error("%s: an empty file", b->s.name);
-            else
-                cli_error("%s:%ld: the file ends before MOTION", b->s.name, b->s.line);
-            rc = -1;
-            break;
-        }
-    }
-    free(line.p);
-    if (rc == -2)
-        cli_error("out of memory");
-    if (rc < 0) {
-        free(head.p);
-        return -1;
-    }
-    b->meta.head = head.p;
-    b->meta.head_len = head.n;
-    return 0;
 }
 
 /* ---- MOTION, Frames:, Frame Time: ------------------------------------ */
 
 /* Read the next token, which must be `want` (any case); the blanks and the
  * token go into `into`. */
-static int expect_word(bvh_reader *b, buf *into, const char *want, const char *what)
+static int expect_word(bvh_reader *b, bvh_buf *into, const char *want, const char *what)
 {
     int nl, rc;
     long line = b->s.line;
@@ -610,7 +135,7 @@ static int expect_word(bvh_reader *b, buf *into, const char *want, const char *w
     rc = token(b, into, &nl, &line);
     if (rc == 1 && strcasecmp(b->tok, want) == 0) {
         for (i = 0; b->tok[i]; i++)
-            if (put(into, b->tok[i]) < 0)
+            if (bvh_put(into, b->tok[i]) < 0)
                 return -1;
         return 0;
     }
@@ -625,8 +150,8 @@ static int expect_word(bvh_reader *b, buf *into, const char *want, const char *w
 
 static int read_motion_header(bvh_reader *b, double *rate)
 {
-    buf mid = { NULL, 0, 0 }, head = { b->meta.head, b->meta.head_len, b->meta.head_len + 1 };
-    numfmt nf;
+    bvh_buf mid = { NULL, 0, 0 }, head = { b->meta.head, b->meta.head_len, b->meta.head_len + 1 };
+    bvh_numfmt nf;
     double v, ft;
     int nl, rc = -1;
     long line = b->s.line;
@@ -658,13 +183,13 @@ static int read_motion_header(bvh_reader *b, double *rate)
         cli_error("%s:%ld: the file ends before the frame time", b->s.name, b->s.line);
         goto out;
     }
-    if (!parse_number(b->tok, &ft, &nf) || !(ft > 0) || !(1.0 / ft < 1e9)) {
+    if (!bvh_parse_number(b->tok, &ft, &nf) || !(ft > 0) || !(1.0 / ft < 1e9)) {
         cli_error("%s:%ld: Frame Time: '%.40s' is not a time in seconds above 0", b->s.name,
                   line, b->tok);
         goto out;
     }
     for (i = 0; b->tok[i]; i++)
-        if (put(&mid, b->tok[i]) < 0)
+        if (bvh_put(&mid, b->tok[i]) < 0)
             goto nomem;
     /* the time is rounded to its digits: if a whole rate fits within that
      * rounding, it is the rate (.0083333 is 120 Hz, 0.033333 is 30 Hz) */
@@ -704,6 +229,7 @@ typedef struct learned {
     int decimals, sig;  /* the most seen                                 */
     int fewest;         /* the fewest decimals seen                      */
     int zero_end;       /* the most decimals of a value ending in 0, -1  */
+    int varies;         /* not every value is the first, bit for bit     */
 } learned;
 
 /* A column of fixed decimals whose writer took the trailing zeros off
@@ -719,8 +245,8 @@ static int trimmed(const learned *l, int *keep)
  * a message. */
 static int value(bvh_reader *b, int c, long line, long long frame, double *v, learned *l)
 {
-    numfmt nf;
-    if (!parse_number(b->tok, v, &nf)) {
+    bvh_numfmt nf;
+    if (!bvh_parse_number(b->tok, v, &nf)) {
         cli_error("%s:%ld: '%.40s' is not a number (frame %lld, channel %s)", b->s.name, line,
                   b->tok, frame, b->meta.names[c]);
         return -1;
@@ -755,12 +281,12 @@ static int value(bvh_reader *b, int c, long line, long long frame, double *v, le
 static int scan_frames(bvh_reader *b, double *lo, double *hi, learned *l)
 {
     const int C = b->meta.channels;
-    buf gap = { NULL, 0, 0 }, mid = { b->meta.mid, b->meta.mid_len, b->meta.mid_len + 1 };
+    bvh_buf gap = { NULL, 0, 0 }, mid = { b->meta.mid, b->meta.mid_len, b->meta.mid_len + 1 };
     long long f = 1;
-    long line = b->s.line, row_line = 0;
+    long line = b->s.line, row_line = 0, last_line = b->s.line;
     int k = 0, nl, rc, result = -1;
     for (;;) {
-        buf *g = f == 1 && k == 0 ? &mid : &gap;
+        bvh_buf *g = f == 1 && k == 0 ? &mid : &gap;
         double v;
         gap.n = 0;
         if (gap.p)
@@ -780,7 +306,7 @@ static int scan_frames(bvh_reader *b, double *lo, double *hi, learned *l)
             }
             if (f - 1 < b->frames) {
                 cli_error("%s:%ld: the file ends after %lld frames, but Frames: says %lld",
-                          b->s.name, b->s.line, f - 1, b->frames);
+                          b->s.name, last_line, f - 1, b->frames);
                 goto out;
             }
             /* what follows the last value: its line end, if any */
@@ -826,6 +352,11 @@ static int scan_frames(bvh_reader *b, double *lo, double *hi, learned *l)
         }
         if (value(b, k, line, f, &v, &l[k]) < 0)
             goto out;
+        last_line = line;
+        if (f == 1)
+            b->first[k] = v;
+        else if (v != b->first[k] || signbit(v) != signbit(b->first[k]))
+            l[k].varies = 1;
         if (f == 1 || v < lo[k])
             lo[k] = v;
         if (f == 1 || v > hi[k])
@@ -874,7 +405,7 @@ static long bvh_read(reader *r, void *out, long n)
 int bvh_reader_open(reader *r, const char *path, const read_opts *o)
 {
     bvh_reader *b = calloc(1, sizeof *b);
-    hier h;
+    bvh_hier h;
     double rate = 0, *lo = NULL, *hi = NULL;
     learned *l = NULL;
     int c;
@@ -904,7 +435,7 @@ int bvh_reader_open(reader *r, const char *path, const read_opts *o)
         cli_error("out of memory");
         goto fail;
     }
-    if (read_hierarchy(b, &h) < 0)
+    if (bvh_read_hierarchy(&b->s, &h, &b->meta.head, &b->meta.head_len) < 0)
         goto fail;
     b->meta.names = h.names;    /* the reader owns them from here */
     b->meta.channels = h.channels;
@@ -922,8 +453,9 @@ int bvh_reader_open(reader *r, const char *path, const read_opts *o)
     hi = calloc((size_t)h.channels, sizeof *hi);
     l = calloc((size_t)h.channels, sizeof *l);
     b->row = calloc((size_t)h.channels, sizeof *b->row);
-    r->angles = angle_plan_new(h.channels);
-    if (!b->meta.style || !b->meta.digits || !b->meta.keep || !lo || !hi || !l || !b->row || !r->angles) {
+    b->first = calloc((size_t)h.channels, sizeof *b->first);
+    r->plan = chan_plan_new(h.channels);
+    if (!b->meta.style || !b->meta.digits || !b->meta.keep || !lo || !hi || !l || !b->row || !b->first || !r->plan) {
         cli_error("out of memory");
         goto fail;
     }
@@ -945,14 +477,17 @@ int bvh_reader_open(reader *r, const char *path, const read_opts *o)
         if (!(b->meta.row_end = strdup(eol)))
             goto nomem;
     }
-    for (c = 0; c < h.channels; c++)
-        if (h.rot[c])
-            angle_plan_set(r->angles, c, 360.0, lo[c], hi[c]);
+    for (c = 0; c < h.channels; c++) {
+        if (!l[c].varies)
+            chan_plan_hold(r->plan, c, b->first[c]);
+        else if (h.rot[c])
+            chan_plan_angle(r->plan, c, 360.0, lo[c], hi[c]);
+    }
     free(lo);
     free(hi);
     free(l);
     free(h.rot);
-    hier_free(&h);
+    bvh_hier_free(&h);
     /* pass 2 starts at the first value */
     if (fseek(b->s.f, (long)b->data_pos, SEEK_SET) != 0) {
         cli_error("%s: %s", r->name, strerror(errno));
@@ -982,7 +517,7 @@ fail:
             free(h.names[c]);
         free(h.names);
     }
-    hier_free(&h);
+    bvh_hier_free(&h);
 fail_nofree:
     bvh_rclose(r);
     return -1;

@@ -99,11 +99,15 @@ typedef struct bvh_meta {
     double frame_time;
 } bvh_meta;
 
-/* Channels that are angles (BVH rotations): unwrapped as they are read,
- * so that a curve crossing +-180 degrees is resampled as the motion it is,
- * and wrapped back into the input's own range as they are written
- * (angles.c; the pump applies both). */
-typedef struct angle_plan {
+/* What the pump does to a reader's channels on the way in and out
+ * (chan_plan.c):
+ * - angles (BVH rotations) are unwrapped as they are read, so that a curve
+ *   crossing +-180 degrees is resampled as the motion it is, and wrapped
+ *   back into the input's own range as they are written;
+ * - a channel the input holds constant is written as that very value: a
+ *   joint that never moves stays bit-identical (kernels whose weights sum
+ *   to 1 only to rounding would change its last bit, or a zero's sign). */
+typedef struct chan_plan {
     int channels;
     unsigned char *is_angle;
     double *period;        /* 360 for degrees                            */
@@ -112,17 +116,22 @@ typedef struct angle_plan {
     double *win;           /* [win, win + period): centered on the range */
     double *prev, *offset; /* unwrapping: the last value, the turns added */
     int started;
-} angle_plan;
+    unsigned char *held;   /* constant in the input                      */
+    double *held_value;
+} chan_plan;
 
-/* A plan for `channels` channels, none of them angles yet; NULL when out of
- * memory. */
-angle_plan *angle_plan_new(int channels);
-void angle_plan_free(angle_plan *a);
+/* A plan for `channels` channels that changes nothing yet; NULL when out
+ * of memory. */
+chan_plan *chan_plan_new(int channels);
+void chan_plan_free(chan_plan *a);
 /* Mark channel c an angle of `period` whose input lies in [lo, hi]. */
-void angle_plan_set(angle_plan *a, int c, double period, double lo, double hi);
-/* Unwrap n frames in place (read order), or wrap n output frames back. */
-void angle_unwrap(angle_plan *a, void *buf, long n, int is_double);
-void angle_wrap(const angle_plan *a, void *buf, long n, int is_double);
+void chan_plan_angle(chan_plan *a, int c, double period, double lo, double hi);
+/* Mark channel c constant at v in the input. */
+void chan_plan_hold(chan_plan *a, int c, double v);
+/* Unwrap n frames in place (read order); wrap n output frames back and
+ * restore the held channels. */
+void chan_plan_in(chan_plan *a, void *buf, long n, int is_double);
+void chan_plan_out(const chan_plan *a, void *buf, long n, int is_double);
 
 typedef struct reader reader;
 struct reader {
@@ -138,8 +147,8 @@ struct reader {
     const text_meta *text; /* what a text input had (header, time        */
                            /* column, decimals), else NULL               */
     const bvh_meta *bvh;   /* what a BVH input had, else NULL            */
-    angle_plan *angles;    /* its angle channels, else NULL (the reader  */
-                           /* frees it)                                  */
+    chan_plan *plan;       /* what the pump does to its channels, else   */
+                           /* NULL (the reader frees it)                 */
     /* read up to n frames into buf: frames read, 0 at the end, -1 error */
     long (*read)(reader *r, void *buf, long n);
     void (*close)(reader *r);

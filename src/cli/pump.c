@@ -3,7 +3,7 @@
  * processor (the library's stream, or a plugin), write what it made, until
  * the processor says the output is complete. The built-in path (main.c)
  * and the plugin path (plugin_run.c) are two processors of this loop.
- * Angle channels (angles.c) are unwrapped as they come in and wrapped back
+ * Angle channels (chan_plan.c) are unwrapped as they come in and wrapped back
  * as they go out, whatever the processor.
  */
 #include <stdlib.h>
@@ -35,8 +35,8 @@ int pump(reader *in, const processor *p, writer *w, long block, int progress,
             have = in->read(in, narrow ? (void *)rbuf : (void *)ibuf, block);
             if (have < 0)
                 goto done;
-            if (in->angles)
-                angle_unwrap(in->angles, narrow ? (void *)rbuf : (void *)ibuf, have,
+            if (in->plan)
+                chan_plan_in(in->plan, narrow ? (void *)rbuf : (void *)ibuf, have,
                              in->use_double);
             if (narrow) {
                 size_t i;
@@ -53,8 +53,8 @@ int pump(reader *in, const processor *p, writer *w, long block, int progress,
         if (rc < 0)
             goto done;
         at += (long)used;
-        if (made > 0 && w && in->angles)
-            angle_wrap(in->angles, obuf, (long)made, p->out_double);
+        if (made > 0 && w && in->plan)
+            chan_plan_out(in->plan, obuf, (long)made, p->out_double);
         if (made > 0 && w && w->write(w, obuf, (long)made) < 0)
             goto done;
     }

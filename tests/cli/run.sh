@@ -150,7 +150,6 @@ expect 0 "" -- -v 1 --time-column time bom.csv bom-out.csv
 [ "$(head -1 bom-out.csv)" = "time,x" ] && ok || bad "the BOM was kept: $(head -1 bom-out.csv | od -c | head -1)"
 printf 't,x\n0,1\n1,2\n2,3\n6,4\n' > jumpy.csv
 expect 1 "jumpy.csv:5: time column: 6 is off the uniform steps of 1" -- --time-column t -v 1 jumpy.csv o.csv
-expect 1 "BVH is not available yet" -- -v 1 "$ROOT/tests/data/mocap/cmu_131_01.bvh" o.csv
 expect 1 "cannot tell the output format" -- -v 1 in16.wav noext
 printf 'not audio at all\n' > junk.wav
 expect 1 "reparam: junk.wav: " -- -v 1 junk.wav o.wav

@@ -1,5 +1,8 @@
 /*
- * angles.c - angle channels (doc/DESIGN.md, "Angles"): a rotation that
+ * chan_plan.c - what the pump does to a reader's channels (doc/DESIGN.md,
+ * "Angles and held channels").
+ *
+ * Angles: a rotation that
  * wraps at +-180 degrees is a jump of 360 in its samples but no motion at
  * all, and a kernel across that jump would draw a spin through every angle
  * in between. So angles are unwrapped as they are read (each frame moved
@@ -11,15 +14,19 @@
  * computed), and a value the output writes inside the input's range is
  * written as it is, so a channel that never wraps comes out exactly as
  * the stream made it.
+ *
+ * Held channels: a channel the input holds constant is written as that
+ * value, bit for bit: every kernel interpolates, so this is what it makes
+ * up to its rounding.
  */
 #include <math.h>
 #include <stdlib.h>
 
 #include "cli.h"
 
-angle_plan *angle_plan_new(int channels)
+chan_plan *chan_plan_new(int channels)
 {
-    angle_plan *a = calloc(1, sizeof *a);
+    chan_plan *a = calloc(1, sizeof *a);
     size_t n = (size_t)(channels > 0 ? channels : 1);
     if (!a)
         return NULL;
@@ -31,14 +38,17 @@ angle_plan *angle_plan_new(int channels)
     a->win = calloc(n, sizeof(double));
     a->prev = calloc(n, sizeof(double));
     a->offset = calloc(n, sizeof(double));
-    if (!a->is_angle || !a->period || !a->lo || !a->hi || !a->win || !a->prev || !a->offset) {
-        angle_plan_free(a);
+    a->held = calloc(n, 1);
+    a->held_value = calloc(n, sizeof(double));
+    if (!a->is_angle || !a->period || !a->lo || !a->hi || !a->win || !a->prev || !a->offset ||
+        !a->held || !a->held_value) {
+        chan_plan_free(a);
         return NULL;
     }
     return a;
 }
 
-void angle_plan_free(angle_plan *a)
+void chan_plan_free(chan_plan *a)
 {
     if (!a)
         return;
@@ -49,10 +59,12 @@ void angle_plan_free(angle_plan *a)
     free(a->win);
     free(a->prev);
     free(a->offset);
+    free(a->held);
+    free(a->held_value);
     free(a);
 }
 
-void angle_plan_set(angle_plan *a, int c, double period, double lo, double hi)
+void chan_plan_angle(chan_plan *a, int c, double period, double lo, double hi)
 {
     double span = hi - lo;
     a->is_angle[c] = 1;
@@ -64,7 +76,13 @@ void angle_plan_set(angle_plan *a, int c, double period, double lo, double hi)
     a->win[c] = span < period ? lo - (period - span) / 2 : lo;
 }
 
-void angle_unwrap(angle_plan *a, void *buf, long n, int is_double)
+void chan_plan_hold(chan_plan *a, int c, double v)
+{
+    a->held[c] = 1;
+    a->held_value[c] = v;
+}
+
+void chan_plan_in(chan_plan *a, void *buf, long n, int is_double)
 {
     size_t ch = (size_t)a->channels, i, c;
     for (i = 0; i < (size_t)n; i++) {
@@ -90,13 +108,20 @@ void angle_unwrap(angle_plan *a, void *buf, long n, int is_double)
     }
 }
 
-void angle_wrap(const angle_plan *a, void *buf, long n, int is_double)
+void chan_plan_out(const chan_plan *a, void *buf, long n, int is_double)
 {
     size_t ch = (size_t)a->channels, i, c;
     for (i = 0; i < (size_t)n; i++)
         for (c = 0; c < ch; c++) {
             size_t at = i * ch + c;
             double y, p;
+            if (a->held[c]) {
+                if (is_double)
+                    ((double *)buf)[at] = a->held_value[c];
+                else
+                    ((float *)buf)[at] = (float)a->held_value[c];
+                continue;
+            }
             if (!a->is_angle[c])
                 continue;
             y = is_double ? ((double *)buf)[at] : (double)((float *)buf)[at];

@@ -1,0 +1,119 @@
+#!/bin/sh
+# tests/cli/bvh.sh - motion capture through the `reparam` command: BVH read
+# and written back byte for byte, the real-world variations of
+# tests/data/mocap/good, the bad-file corpus of tests/data/mocap/bad with the
+# exact message of each, retimed values against an independent
+# interpolation (tests/cli/bvh_check.py), rotations across the +-180 seam.
+#
+#   B=build RUN="" tests/cli/bvh.sh
+set -u
+B=${B:-build}
+RUN=${RUN:-}
+ROOT=$(pwd)
+BIN="$ROOT/$B/reparam"
+CHECK="python3 $ROOT/tests/cli/bvh_check.py"
+DATA="$ROOT/tests/data/mocap"
+CMU="$DATA/cmu_131_01.bvh"
+T=$(mktemp -d "${TMPDIR:-/tmp}/reparam-bvh.XXXXXX")
+trap 'rm -rf "$T"' EXIT
+pass=0
+fail=0
+
+rp() { $RUN "$BIN" "$@"; }
+ok() { pass=$((pass + 1)); }
+bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
+same() { if cmp -s "$1" "$2"; then ok; else bad "$3: $1 and $2 differ"; fi; }
+check() { # check WHAT bvh_check.py-args...
+    what=$1
+    shift
+    if out=$($CHECK "$@" 2>&1); then ok; else bad "$what: $out"; fi
+}
+frames() { sed -n 's/^Frames:[[:space:]]*\([0-9]*\).*/\1/p' "$1" | tr -d '\r'; }
+cd "$T" || exit 1
+cp "$ROOT/examples/fig3.vel" fig3.vel
+printf '0 1\n50%% 0.5\n100%% 0.75\n' > slow.vel
+
+# ---- v = 1 gives the input back, byte for byte --------------------------
+rp -v 1 "$CMU" cmu.bvh && same "$CMU" cmu.bvh "CMU clip at v = 1"
+rp -v 1 - - < "$CMU" > cmu-pipe.bvh && same "$CMU" cmu-pipe.bvh "CMU clip at v = 1, stdin to stdout"
+cat "$CMU" | rp -v 1 - cmu-cat.bvh && same "$CMU" cmu-cat.bvh "CMU clip at v = 1 from a pipe"
+for f in "$DATA"/good/*.bvh; do
+    n=$(basename "$f" .bvh)
+    if rp -v 1 "$f" "$n.bvh" 2> err.txt; then
+        case $n in
+        *.relaid) # rows that wrap come out one frame a line, values kept
+            if [ "$(tr -s ' \r\n' '\n\n\n' < "$f" | sed -n '/^Time:$/,$p')" = \
+                 "$(tr -s ' \r\n' '\n\n\n' < "$n.bvh" | sed -n '/^Time:$/,$p')" ]; then ok
+            else bad "$n: values differ after v = 1"; fi ;;
+        *) same "$f" "$n.bvh" "$n at v = 1" ;;
+        esac
+    else
+        bad "$n: refused: $(cat err.txt)"
+    fi
+done
+
+# ---- the bad-file corpus: FILE:LINE: message, exit 1, nothing written ----
+cp "$DATA"/bad/*.bvh .
+for f in "$DATA"/bad/*.bvh; do
+    n=$(basename "$f" .bvh)
+    echo keep > out.bvh
+    rp -v 1 "$n.bvh" out.bvh 2> err.txt
+    code=$?
+    want="reparam: $n.bvh$(cat "$DATA/bad/$n.err")"
+    if [ $code -ne 1 ]; then bad "$n: exit $code, expected 1"
+    elif [ "$(cat err.txt)" != "$want" ]; then bad "$n: said '$(cat err.txt)', expected '$want'"
+    elif [ "$(cat out.bvh)" != keep ]; then bad "$n: the existing output was replaced"
+    elif ls -a | grep -q 'reparam-'; then bad "$n: a temporary file was left"
+    else ok; fi
+done
+
+# ---- retimed values ---------------------------------------------------------
+# linear kernel, h <= 1: the tent between the unwrapped neighbours, at the
+# map's own positions, within half a unit of the column's last decimal
+rp -q linear -v slow.vel --map slow.csv "$CMU" slow.bvh && check "CMU slow, linear" interp "$CMU" slow.bvh slow.csv
+$CHECK spinclip spin.bvh
+rp -q linear -v slow.vel --map spin-slow.csv spin.bvh spin-slow.bvh &&
+    check "spinning clip, linear" interp spin.bvh spin-slow.bvh spin-slow.csv
+# the paper's curve, default kernel (cubic at 30 and 120 Hz): no spin
+# through the seam, the turns kept, constant joints untouched
+rp -v fig3.vel spin.bvh spin-fig3.bvh && check "spinning clip, fig3" spin spin.bvh spin-fig3.bvh
+rp -v fig3.vel "$CMU" cmu-fig3.bvh && check "CMU, fig3" spin "$CMU" cmu-fig3.bvh
+check "CMU, fig3, still joints" still "$CMU" cmu-fig3.bvh
+rp -q sinc -v fig3.vel "$CMU" cmu-sinc.bvh && check "CMU, sinc, still joints" still "$CMU" cmu-sinc.bvh
+# the same bytes for any block size
+for bs in 1 7 1000; do
+    rp --block-size $bs -v fig3.vel "$CMU" "cmu-bs$bs.bvh" && same cmu-fig3.bvh "cmu-bs$bs.bvh" "block size $bs"
+done
+# the hierarchy kept, Frames: the output's count, Frame Time as written
+head -c "$(grep -b -m1 '^Frames:' "$CMU" | cut -d: -f1)" "$CMU" > head-in
+head -c "$(grep -b -m1 '^Frames:' cmu-fig3.bvh | cut -d: -f1)" cmu-fig3.bvh > head-out
+same head-in head-out "hierarchy after retiming"
+if [ "$(grep -m1 '^Frame Time' cmu-fig3.bvh)" = "Frame Time: .0083333" ]; then ok; else bad "Frame Time not kept"; fi
+rp -v fig3.vel --map fig3.csv "$CMU" cmu-fig3b.bvh
+if [ "$(frames cmu-fig3.bvh)" = "$(($(wc -l < fig3.csv) - 1))" ]; then ok; else bad "Frames: $(frames cmu-fig3.bvh) vs the map's rows"; fi
+
+# ---- the rate is 1 / Frame Time, a whole rate where the time rounds to it ---
+rp -v 1 --duration 2 "$CMU" d.bvh && [ "$(frames d.bvh)" = 240 ] && ok || bad ".0083333 is not 120 Hz: $(frames d.bvh)"
+rp -v 1 --duration 2 "$DATA/good/lf.bvh" d30.bvh && [ "$(frames d30.bvh)" = 60 ] && ok || bad "0.033333 is not 30 Hz: $(frames d30.bvh)"
+printf '0 1\n2s 1\n2s 0.5\n' > sec.vel
+rp --regions -v sec.vel "$CMU" > regions.txt && grep -q '^  1  *0.000  *240.000' regions.txt && ok || bad "a time in s on a BVH: $(head -3 regions.txt)"
+
+# ---- --length, --keep-ends, --regions, --map, --plugin ----------------------
+rp -v fig3.vel --length 500 "$CMU" l.bvh && [ "$(frames l.bvh)" = 500 ] && ok || bad "--length 500 on BVH"
+rp -v fig3.vel --keep-ends "$CMU" k.bvh
+if [ "$(tail -n 1 k.bvh | cut -d' ' -f1-3)" = "$(tail -n 1 "$CMU" | cut -d' ' -f1-3)" ]; then ok; else bad "--keep-ends: the last frame is not the input's"; fi
+PLUGIN="$ROOT/$B/plugins/reparam.so"
+rp --plugin "$PLUGIN" -v fig3.vel "$CMU" p.bvh && [ "$(frames p.bvh)" = "$(frames cmu-fig3.bvh)" ] &&
+    same head-in "$(head -c "$(grep -b -m1 '^Frames:' p.bvh | cut -d: -f1)" p.bvh > head-p; echo head-p)" "hierarchy through the plugin" ||
+    bad "--plugin on BVH"
+
+# ---- between formats ----------------------------------------------------------
+rp -v 1 "$CMU" cols.csv && [ "$(head -n 1 cols.csv | cut -d, -f1-3)" = "Hips.Xposition,Hips.Yposition,Hips.Zposition" ] &&
+    [ "$(sed -n 2p cols.csv | cut -d, -f1-3)" = "5.2300,16.9002,-33.8986" ] && ok || bad "BVH to CSV: $(head -c 80 cols.csv)"
+rp -v 1 cols.csv back.bvh 2> err.txt
+if [ $? -eq 1 ] && grep -qF "BVH output needs a BVH input" err.txt; then ok; else bad "CSV to BVH: $(cat err.txt)"; fi
+rp -v 1 --rate 50 "$CMU" r.bvh 2> err.txt
+if [ $? -eq 1 ] && grep -qF -- "--rate is for text and raw input" err.txt; then ok; else bad "--rate on BVH: $(cat err.txt)"; fi
+
+echo "bvh: $pass passed, $fail failed"
+[ "$fail" -eq 0 ]

@@ -1,0 +1,49 @@
+/*
+ * fuzz_bvh.c - libFuzzer target: any bytes as a .bvh file for the CLI's
+ * BVH reader. It must either refuse the file with a message or read
+ * exactly the frames it announced, each frame through the channel plan
+ * (unwrap in, wrap out) without a fault.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <unistd.h>
+
+#include "cli.h"
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+    static char path[64];
+    read_opts o = { 0, 0, 0, NULL };
+    FILE *f;
+    if (!path[0])
+        snprintf(path, sizeof path, "/tmp/fuzz-bvh-%ld.bvh", (long)getpid());
+    f = fopen(path, "wb");
+    if (!f || fwrite(data, 1, size, f) != size || fclose(f) != 0)
+        abort();
+    cli_quiet = 1;
+    {
+        reader r;
+        double buf[64 * 16];
+        long long got = 0;
+        long n;
+        if (reader_open(&r, path, &o) != 0)
+            return 0;
+        if (r.channels < 1 || r.frames < 0)
+            abort();
+        while ((n = r.read(&r, buf, r.channels <= 64 ? 16 : 0)) > 0) {
+            if (r.plan) {
+                chan_plan_in(r.plan, buf, n, 1);
+                chan_plan_out(r.plan, buf, n, 1);
+            }
+            got += n;
+        }
+        if (r.channels <= 64 && n == 0 && got != r.frames)
+            abort();
+        r.close(&r);
+    }
+    return 0;
+}
