@@ -170,15 +170,15 @@ demo:
 	@tools/deps.sh
 	@$(MAKE) --no-print-directory demo-run
 
-demo-run: $(CLI) $(B)/mkwalk
+demo-run: $(CLI)
 	@mkdir -p $(B)/demo
-	@$(B)/mkwalk > $(B)/demo/walk.csv
-	@echo "== a walk cycle, 4 s at 120 Hz: $(B)/demo/walk.csv"
+	@echo "== a real clip: tests/data/mocap/cmu_131_01.bvh (CMU subject 131, start, walk, stop;"
+	@echo "   994 frames at 120 Hz, 31 joints)"
 	@echo "== the regions of examples/fig3.vel over it (the paper's Figure 3):"
-	$(CLI) --regions -v examples/fig3.vel --time-column time $(B)/demo/walk.csv
-	$(CLI) -v examples/fig3.vel --time-column time $(B)/demo/walk.csv $(B)/demo/walk-fig3.csv
-	@echo "== retimed: $(B)/demo/walk-fig3.csv ($$(($$(wc -l < $(B)/demo/walk.csv) - 1)) frames in," \
-	    "$$(($$(wc -l < $(B)/demo/walk-fig3.csv) - 1)) frames out)"
+	$(CLI) --regions -v examples/fig3.vel tests/data/mocap/cmu_131_01.bvh
+	$(CLI) -v examples/fig3.vel tests/data/mocap/cmu_131_01.bvh $(B)/demo/cmu_131_01-fig3.bvh
+	@echo "== retimed: $(B)/demo/cmu_131_01-fig3.bvh ($$(sed -n 's/^Frames: *//p' $(B)/demo/cmu_131_01-fig3.bvh | tr -d '\r')" \
+	    "frames; open it in any BVH viewer, or in Blender: File > Import > Motion Capture (.bvh))"
 
 $(B)/tests/check_%: tests/check_%.c tests/testutil.h $(STATIC)
 	@mkdir -p $(dir $@)
