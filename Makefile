@@ -59,7 +59,7 @@ SONAME  = libreparam.so.$(SOVERSION)
 TESTS   = velocity map kernel stream batch quality plugin
 TEST_BIN= $(TESTS:%=$(B)/tests/check_%)
 
-CLI_SRC = src/cli/main.c src/cli/io.c src/cli/format.c src/cli/sample.c \
+CLI_SRC = src/cli/main.c src/cli/options.c src/cli/io.c src/cli/format.c src/cli/sample.c \
           src/cli/sndfile_io.c src/cli/wavpipe.c src/cli/raw.c src/cli/text.c \
           src/cli/outfile.c src/cli/report.c src/cli/progress.c src/cli/plugin_run.c \
           src/cli/diag.c src/cli/stdin_sniff.c src/cli/paths.c src/cli/pump.c \
@@ -86,7 +86,7 @@ cli: $(CLI)
 
 plugin: $(PLUGIN)
 
-$(B)/obj/cli/%.o: src/cli/%.c src/cli/cli.h src/cli/sample.h src/cli/bvh.h src/host.h include/reparam.h \
+$(B)/obj/cli/%.o: src/cli/%.c src/cli/cli.h src/cli/sample.h src/cli/bvh.h src/cli/options.h src/host.h include/reparam.h \
                   include/reparam_plugin.h
 	@mkdir -p $(dir $@)
 	$(CC) $(BASEFLAGS) $(DEPFLAGS) -Isrc $(SNDFILE_FLAGS) $(CFLAGS) -c $< -o $@
@@ -158,7 +158,7 @@ $(SHARED): $(LIB_OBJ) src/libreparam.map
 
 # sox is a test dependency: the CLI tests run real pipelines through it
 deps:
-	@tools/deps.sh sox
+	@tools/deps.sh sox parallel
 
 # ---- demo -------------------------------------------------------------
 

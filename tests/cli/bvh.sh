@@ -115,5 +115,48 @@ if [ $? -eq 1 ] && grep -qF "BVH output needs a BVH input" err.txt; then ok; els
 rp -v 1 --rate 50 "$CMU" r.bvh 2> err.txt
 if [ $? -eq 1 ] && grep -qF -- "--rate is for text and raw input" err.txt; then ok; else bad "--rate on BVH: $(cat err.txt)"; fi
 
+# ---- many clips at once: -o DIR, and the README's GNU parallel recipes --------
+mkdir -p archive/a archive/b batch
+cp "$CMU" archive/a/
+cp "$DATA/good/lf.bvh" "$DATA/good/crlf.bvh" archive/b/
+cp "$DATA/bad/short-row.bvh" archive/b/broken.bvh
+for f in archive/a/cmu_131_01.bvh archive/b/lf.bvh archive/b/crlf.bvh; do
+    rp -v fig3.vel "$f" "single-$(basename "$f")"
+done
+rp -v fig3.vel -o batch archive/a/cmu_131_01.bvh archive/b/broken.bvh archive/b/lf.bvh \
+    archive/b/crlf.bvh 2> err.txt
+code=$?
+[ $code -eq 1 ] && ok || bad "a batch with a broken clip: exit $code, expected 1"
+[ "$(tail -n 1 err.txt)" = "reparam: 3 done, 1 failed" ] && ok || bad "batch summary: $(tail -n 1 err.txt)"
+grep -qF "broken.bvh:20: 8 values on the row of frame 2" err.txt && ok || bad "batch: the broken clip's message: $(cat err.txt)"
+[ ! -e batch/broken.bvh ] && ok || bad "batch: the broken clip was written"
+for f in cmu_131_01.bvh lf.bvh crlf.bvh; do
+    same "single-$f" "batch/$f" "batch output $f"    # % times per clip's own length
+done
+rp -v 1 -t csv -o batch archive/b/lf.bvh 2> /dev/null && [ -s batch/lf.csv ] && ok || bad "-t csv -o: no batch/lf.csv"
+rp -v 1 -o batch archive/b/lf.bvh batch/lf.bvh 2> err.txt
+[ $? -eq 1 ] && grep -qF "would both be written to batch/lf.bvh: nothing done" err.txt && ok ||
+    bad "two inputs of one name: $(cat err.txt)"
+rm -f archive/b/broken.bvh
+if command -v parallel > /dev/null; then
+    awk '/^<!-- mocap-recipes -->$/ { on = 1; next } /^<!-- \/mocap-recipes -->$/ { on = 0 }
+         on && !/^```/ && NF' "$ROOT/README.md" > recipes.txt
+    [ "$(wc -l < recipes.txt)" -ge 3 ] && ok || bad "README has no mocap recipes"
+    n=0
+    while IFS= read -r line; do
+        n=$((n + 1))
+        mkdir "par$n" && cp -r archive fig3.vel "par$n/"
+        if (cd "par$n" && PATH="$ROOT/$B:$PATH" sh -ec "$line" > out.txt 2> err.txt); then
+            for f in cmu_131_01.bvh lf.bvh crlf.bvh; do
+                same "single-$f" "par$n/out/$f" "recipe $n: $f"
+            done
+        else
+            bad "README recipe failed: $line: $(head -c 300 "par$n/err.txt")"
+        fi
+    done < recipes.txt
+else
+    bad "GNU parallel is missing: the README's recipes need it (apt-get install parallel)"
+fi
+
 echo "bvh: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

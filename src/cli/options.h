@@ -1,0 +1,40 @@
+/*
+ * options.h - the command line's options (options.c parses them): what
+ * one run is asked to do.
+ */
+#ifndef RPI_CLI_OPTIONS_H
+#define RPI_CLI_OPTIONS_H
+
+#include "cli.h"
+
+#define EXIT_RUN 1
+#define EXIT_USAGE 2
+#define MAX_BLOCK (1 << 20)
+#define MAX_LENGTH (1LL << 50)     /* frames: positions stay exact below 2^53 */
+#define MAX_DURATION 1e9           /* seconds */
+#define MAX_INPUTS 100000          /* inputs of one batch (-o DIR)            */
+
+typedef struct options {
+    const char *velocity, *input, *output, *type, *map_file;
+    const char *out_dir;   /* -o DIR: every input into DIR               */
+    char **inputs;         /* the inputs of a batch (argv's own strings) */
+    int n_inputs;
+    rp_mode mode;
+    rp_kernel kernel;
+    long long length;
+    double duration;
+    int keep_ends, regions, progress, list_plugins;
+    long block;
+    read_opts ro;
+    plugin_args plug;      /* --plugin and the values it is given       */
+} options;
+
+/* Parse argv into o: 0, an exit status (EXIT_USAGE after a message), or
+ * -1 after --help or --version (exit 0). o->inputs is malloc'd. */
+int options_parse(int argc, char **argv, options *o);
+void options_free(options *o);
+
+/* A finite decimal number filling all of s. */
+int parse_real(const char *s, double *v);
+
+#endif
