@@ -78,8 +78,6 @@ static void bvh_rclose(reader *r)
         free(b->tok);
         free(b);
     }
-    chan_plan_free(r->plan);
-    r->plan = NULL;
     r->impl = NULL;
 }
 
@@ -520,5 +518,7 @@ fail:
     bvh_hier_free(&h);
 fail_nofree:
     bvh_rclose(r);
+    chan_plan_free(r->plan);   /* reader_close frees it once open */
+    r->plan = NULL;
     return -1;
 }

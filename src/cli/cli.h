@@ -75,6 +75,7 @@ typedef struct text_meta {
     int time_col;          /* 0-based, -1 for none                       */
     int decimals[TEXT_MAX_COLS];
     int exponent[TEXT_MAX_COLS]; /* the column used exponents: %.17g     */
+    double lo[TEXT_MAX_COLS], hi[TEXT_MAX_COLS]; /* each column's range  */
     double t0, dt;         /* the time column's start and step           */
 } text_meta;
 
@@ -148,9 +149,13 @@ struct reader {
                            /* column, decimals), else NULL               */
     const bvh_meta *bvh;   /* what a BVH input had, else NULL            */
     chan_plan *plan;       /* what the pump does to its channels, else   */
-                           /* NULL (the reader frees it)                 */
+                           /* NULL (reader_close frees it)               */
     /* read up to n frames into buf: frames read, 0 at the end, -1 error */
     long (*read)(reader *r, void *buf, long n);
+    /* each channel's range over the whole input into lo[], hi[] (before
+     * the first read): 0, -1 after a message; NULL where the reader cannot
+     * tell (a pipe) */
+    int (*range)(reader *r, double *lo, double *hi);
     void (*close)(reader *r);
     void *impl;
 };
@@ -165,6 +170,12 @@ typedef struct read_opts {
 
 /* Open INPUT ("-" for stdin). 0 or -1 after a message. */
 int reader_open(reader *r, const char *path, const read_opts *o);
+/* --unwrap LIST[:PERIOD] (unwrap.c): mark the channels LIST names as angles
+ * of PERIOD (360 by default), on r's plan (made if r has none). 0, or -1
+ * after a message. */
+int unwrap_option(reader *r, const char *spec);
+/* Close r and free its channel plan; r may be closed already. */
+void reader_close(reader *r);
 /* Open the regular file path as a `kind` input (the format table). */
 int fmt_open_reader(fmt_kind kind, reader *r, const char *path, const read_opts *o);
 

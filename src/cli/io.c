@@ -138,6 +138,15 @@ int reader_open(reader *r, const char *path, const read_opts *o)
     return fmt_open_reader(spec.kind, r, path, o);
 }
 
+void reader_close(reader *r)
+{
+    if (r->close)
+        r->close(r);
+    r->close = NULL;
+    chan_plan_free(r->plan);
+    r->plan = NULL;
+}
+
 int writer_open(writer *w, const char *name, int fd, int seekable, const fmt_spec *spec,
                 const reader *in, long long frames)
 {

@@ -218,6 +218,8 @@ static int run_one(const options *base, const char *input, const char *output)
         return EXIT_RUN;
     if (reader_open(&in, o.input, &o.ro) < 0)
         return EXIT_RUN;
+    if (o.unwrap && unwrap_option(&in, o.unwrap) < 0)
+        goto fail;
     if (o.plug.spec) {
         o.plug.velocity = o.velocity;
         o.plug.length = o.length;
@@ -243,7 +245,7 @@ static int run_one(const options *base, const char *input, const char *output)
             cli_error("stdout: %s", strerror(errno));
             goto fail;
         }
-        in.close(&in);
+        reader_close(&in);
         rp_map_free(map);
         return 0;
     }
@@ -285,7 +287,7 @@ static int run_one(const options *base, const char *input, const char *output)
     have_writer = 0;
     if (have_out ? output_finish(&w, &out, also, 1) < 0 : outfile_commit(&mapout) < 0)
         goto done;
-    in.close(&in);
+    reader_close(&in);
     rp_map_free(map);
     return 0;
 fail:
@@ -296,8 +298,7 @@ fail:
     if (have_map)
         outfile_discard(&mapout);
 done:
-    if (in.close)
-        in.close(&in);
+    reader_close(&in);
     rp_map_free(map);
     return EXIT_RUN;
 }

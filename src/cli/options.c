@@ -46,6 +46,9 @@ static const char *help_text =
     "      --channels N            channel count of raw input\n"
     "      --time-column N|NAME    text: this column is time; it is regenerated and\n"
     "                              gives the rate when --rate is absent\n"
+    "      --unwrap LIST[:PERIOD]  these channels are angles (numbers as columns or\n"
+    "                              channels count, N-M, or names); PERIOD 360\n"
+    "                              unless given (BVH rotations are angles anyway)\n"
     "  -o, --output-dir DIR        each INPUT into DIR under its own name (with -t,\n"
     "                              its extension); a bad one is reported, the\n"
     "                              others still run\n"
@@ -77,7 +80,7 @@ static const char *help_text =
     "  reparam -v examples/fig3.vel tests/data/mocap/cmu_131_01.bvh walk-fig3.bvh\n"
     "  sox in.wav -t wav - | reparam -v 0.5 - - | sox -t wav - slow.flac\n"
     "\n"
-    "Not available yet: --mode output, --curve smooth, --unwrap, --rotations.\n";
+    "Not available yet: --mode output, --curve smooth, --rotations.\n";
 
 
 static int usage_error(const char *fmt, ...)
@@ -107,7 +110,7 @@ int parse_real(const char *s, double *v)
     return *s && !*end && errno == 0 && isfinite(*v);
 }
 /* Options that belong to later issues. */
-static const char *later[] = { "--unwrap", "--rotations", NULL };
+static const char *later[] = { "--rotations", NULL };
 
 int options_parse(int argc, char **argv, options *o)
 {
@@ -165,7 +168,8 @@ int options_parse(int argc, char **argv, options *o)
                 !strcmp(name, "--raw") || !strcmp(name, "--rate") ||
                 !strcmp(name, "--channels") || !strcmp(name, "--time-column") ||
                 !strcmp(name, "--map") || !strcmp(name, "--plugin") ||
-                !strcmp(name, "--param") || !strcmp(name, "--output-dir");
+                !strcmp(name, "--param") || !strcmp(name, "--output-dir") ||
+                !strcmp(name, "--unwrap");
         if (takes && !val) {
             if (i + 1 >= argc)
                 return usage_error("%s needs a value", name);
@@ -187,6 +191,10 @@ int options_parse(int argc, char **argv, options *o)
             o->velocity = val;
         } else if (!strcmp(name, "--plugin")) {
             o->plug.spec = val;
+        } else if (!strcmp(name, "--unwrap")) {
+            if (!*val)
+                return usage_error("--unwrap needs channels: LIST[:PERIOD]");
+            o->unwrap = val;
         } else if (!strcmp(name, "--output-dir")) {
             if (!*val)
                 return usage_error("-o needs a directory");

@@ -191,7 +191,7 @@ int plugin_main(const plugin_args *a, reader *in, const char *output, const char
     s.spec = a->spec;
     if (rph_open(a->spec, &s.plugin, err, sizeof err) < 0) {
         cli_error("%s", err);
-        in->close(in);
+        reader_close(in);
         return -1;
     }
     s.d = s.plugin.desc;
@@ -255,7 +255,7 @@ done:
         s.d->destroy(s.inst);
     }
     rph_close(&s.plugin);
-    in->close(in);
+    reader_close(in);
     return result;
 }
 

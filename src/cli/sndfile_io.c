@@ -41,6 +41,36 @@ static long sf_read(reader *r, void *buf, long n)
     return (long)got;
 }
 
+/* Each channel's range: one pass over the file, then back to its start
+ * (a file only: a pipe cannot go back, and has no range method). */
+static int sf_range(reader *r, double *lo, double *hi)
+{
+    sf_reader *s = r->impl;
+    size_t ch = (size_t)r->channels, i;
+    double *buf = malloc(4096 * ch * sizeof *buf);
+    sf_count_t got, total = 0;
+    if (!buf) {
+        cli_error("out of memory");
+        return -1;
+    }
+    while ((got = sf_readf_double(s->sf, buf, 4096)) > 0) {
+        for (i = 0; i < (size_t)got * ch; i++) {
+            size_t c = i % ch;
+            if ((total == 0 && i < ch) || buf[i] < lo[c])
+                lo[c] = buf[i];
+            if ((total == 0 && i < ch) || buf[i] > hi[c])
+                hi[c] = buf[i];
+        }
+        total += got;
+    }
+    free(buf);
+    if (sf_error(s->sf) != SF_ERR_NO_ERROR || sf_seek(s->sf, 0, SEEK_SET) != 0) {
+        cli_error("%s: %s", r->name, sf_strerror(s->sf));
+        return -1;
+    }
+    return 0;
+}
+
 static void sf_rclose(reader *r)
 {
     sf_reader *s = r->impl;
@@ -99,6 +129,7 @@ int sndfile_reader_open(reader *r, const char *path, int fd)
         sf_command(s->sf, SFC_SET_NORM_DOUBLE, NULL, SF_FALSE);
     }
     r->read = sf_read;
+    r->range = fd < 0 ? sf_range : NULL;
     r->close = sf_rclose;
     r->impl = s;
     return 0;

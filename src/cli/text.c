@@ -30,6 +30,7 @@ typedef struct text_reader {
     char *line;
     size_t line_cap;
     long lineno;
+    long long rows_learned; /* data rows of pass 1 so far              */
     double *row;
 } text_reader;
 
@@ -162,11 +163,17 @@ static int parse_row(text_reader *t, const char *name, double *row, int learn)
             return -1;
         }
         if (learn) {
+            if (t->rows_learned == 0 || row[c] < t->meta.lo[c])
+                t->meta.lo[c] = row[c];
+            if (t->rows_learned == 0 || row[c] > t->meta.hi[c])
+                t->meta.hi[c] = row[c];
             if (dec > t->meta.decimals[c])
                 t->meta.decimals[c] = dec;
             t->meta.exponent[c] |= ex;
         }
     }
+    if (learn)
+        t->rows_learned++;
     return 0;
 }
 
@@ -192,6 +199,19 @@ static long text_read(reader *r, void *buf, long n)
         got++;
     }
     return got;
+}
+
+/* Each channel's range, from pass 1. */
+static int text_range(reader *r, double *lo, double *hi)
+{
+    text_reader *t = r->impl;
+    int c, k = 0;
+    for (c = 0; c < t->meta.cols; c++)
+        if (c != t->meta.time_col) {
+            lo[k] = t->meta.lo[c];
+            hi[k++] = t->meta.hi[c];
+        }
+    return 0;
 }
 
 static void text_rclose(reader *r)
@@ -405,6 +425,7 @@ int text_reader_open(reader *r, const char *path, const read_opts *o)
     r->int_bits = 0;
     r->fmt = spec;
     r->read = text_read;
+    r->range = text_range;
     /* pass 2 starts at the first data line */
     if (fseek(t->f, data_start, SEEK_SET) != 0) {
         cli_error("%s: %s", r->name, strerror(errno));

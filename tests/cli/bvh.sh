@@ -115,6 +115,56 @@ if [ $? -eq 1 ] && grep -qF "BVH output needs a BVH input" err.txt; then ok; els
 rp -v 1 --rate 50 "$CMU" r.bvh 2> err.txt
 if [ $? -eq 1 ] && grep -qF -- "--rate is for text and raw input" err.txt; then ok; else bad "--rate on BVH: $(cat err.txt)"; fi
 
+# ---- angles in text and audio: --unwrap LIST[:PERIOD] ------------------------
+# a heading that turns 7 degrees a frame, wrapping at +-180, and a sine
+python3 -c "
+import math
+print('time,heading,x')
+for k in range(200):
+    print('%.4f,%.4f,%.4f' % (k / 100, (k * 7.0 + 180) % 360 - 180, math.sin(k / 10)))
+" > heading.csv
+# the largest turn between two frames of column COL, and the column's range
+# (the input spans -180 .. 179: the window of one turn around it is -180.5 .. 179.5)
+steps() { python3 -c "
+import sys
+rows = [l.split(',') for l in open('$1').read().split()[1:]]
+v = [float(r[$2]) for r in rows]
+print('%.4f %.4f %.4f' % (max(abs((v[k] - v[k - 1] + 180) % 360 - 180) for k in range(1, len(v))),
+                          min(v), max(v)))"; }
+rp -q linear -v 0.5 --time-column time --unwrap heading heading.csv hu.csv &&
+    [ "$(steps hu.csv 1)" = "3.5000 -180.5000 179.0000" ] && ok || bad "--unwrap heading: $(steps hu.csv 1)"
+rp -q linear -v 0.5 --time-column time --unwrap 2 heading.csv hu2.csv && same hu.csv hu2.csv "--unwrap by number"
+rp -q linear -v 0.5 --time-column time heading.csv hn.csv
+s=$(steps hn.csv 1)
+[ "${s%% *}" != 3.5000 ] && ok || bad "without --unwrap the heading should spin through the seam"
+# the other columns are not touched
+[ "$(cut -d, -f3 hu.csv)" = "$(cut -d, -f3 hn.csv)" ] && ok || bad "--unwrap changed another column"
+# radians in a float WAV (its range from a pass of its own), and on a pipe
+python3 -c "
+import struct, math, sys
+for k in range(400):
+    sys.stdout.buffer.write(struct.pack('ff', (k * 0.2 + math.pi) % (2 * math.pi) - math.pi, math.sin(k / 9)))
+" > rad.f32
+rp --raw f32 --rate 100 --channels 2 -v 1 rad.f32 rad.wav
+radsteps() { python3 -c "
+import sys, struct, math
+b = sys.stdin.buffer.read(); v = struct.unpack('%df' % (len(b) // 4), b)[0::2]
+ok = all(-math.pi <= x <= math.pi for x in v)
+print('%.3f %s' % (max(abs((v[k] - v[k - 1] + math.pi) % (2 * math.pi) - math.pi) for k in range(1, len(v))), ok))"; }
+rp -q linear -v 0.5 --unwrap 1:6.283185307179586 rad.wav radu.wav &&
+    [ "$(rp -v 1 radu.wav -t f32 - | radsteps)" = "0.100 True" ] && ok || bad "--unwrap on a float WAV: $(rp -v 1 radu.wav -t f32 - | radsteps)"
+[ "$(rp --raw f32 --rate 100 --channels 2 -q linear -v 0.5 --unwrap 1:6.283185307179586 - -t f32 - < rad.f32 | radsteps)" = "0.100 True" ] &&
+    ok || bad "--unwrap on a pipe"
+for c in "1:column 1 is the time column" "4:'4': heading.csv has 3 columns" \
+         "nope:heading.csv has no channel named 'nope'" "2:0:the period must be a number above 0" \
+         "time:time is the time column"; do
+    arg=${c%%:*} msg=${c#*:}
+    case $c in 2:0:*) arg=2:0 msg=${c#2:0:} ;; esac
+    rp -v 0.5 --time-column time --unwrap "$arg" heading.csv x.csv 2> err.txt
+    [ $? -eq 1 ] && grep -qF -- "$msg" err.txt && ok || bad "--unwrap $arg: $(cat err.txt)"
+done
+rp -v 1 --unwrap Hips.Xposition "$DATA/good/lf.bvh" lfu.bvh && same "$DATA/good/lf.bvh" lfu.bvh "--unwrap on a BVH channel, v = 1"
+
 # ---- many clips at once: -o DIR, and the README's GNU parallel recipes --------
 mkdir -p archive/a archive/b batch
 cp "$CMU" archive/a/

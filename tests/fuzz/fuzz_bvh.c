@@ -43,7 +43,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         }
         if (r.channels <= 64 && n == 0 && got != r.frames)
             abort();
-        r.close(&r);
+        reader_close(&r);
     }
     return 0;
 }

@@ -1,0 +1,174 @@
+/*
+ * unwrap.c - --unwrap LIST[:PERIOD]: channels of any input that are angles
+ * (doc/DESIGN.md, "Angles and held channels"). LIST is comma-separated:
+ * 1-based numbers (the column of a text file, as --time-column counts, or
+ * the channel of audio and BVH), ranges N-M, or names (a text header's
+ * column, a BVH channel such as Hips.Yrotation). PERIOD is one turn in
+ * the channels' unit: 360 (degrees) unless given, 6.283185307179586 for
+ * radians.
+ *
+ * The channels are wrapped back into the range the input used, which the
+ * reader tells where it can (text from its first pass, audio files by a
+ * pass of their own); on a pipe they go into [-PERIOD/2, PERIOD/2).
+ */
+#define _POSIX_C_SOURCE 200809L
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+
+/* The channel a text column is (-1: the time column), 0-based. */
+static int column_channel(const reader *r, long col)
+{
+    int tc = r->text ? r->text->time_col : -1;
+    if (tc >= 0 && col == tc)
+        return -1;
+    return (int)(tc >= 0 && col > tc ? col - 1 : col);
+}
+
+/* The channel a name is: a text header's field or a BVH channel; -1. */
+static int named_channel(const reader *r, const char *name)
+{
+    int c;
+    if (r->bvh) {
+        for (c = 0; c < r->bvh->channels; c++)
+            if (!strcmp(r->bvh->names[c], name))
+                return c;
+        return -1;
+    }
+    if (r->text && r->text->header) {
+        char *copy = strdup(r->text->header), *s, *f;
+        long col = 0;
+        int found = -1;
+        char delim = r->text->delim;
+        if (!copy)
+            return -1;
+        for (s = copy; s && found < 0; col++) {
+            char *e;
+            size_t len;
+            if (delim == ' ') {
+                while (*s == ' ' || *s == '\t')
+                    s++;
+                if (!*s)
+                    break;
+                e = s + strcspn(s, " \t");
+            } else {
+                e = strchr(s, delim);
+                if (!e)
+                    e = s + strlen(s);
+            }
+            f = s;
+            while (f < e && (*f == ' ' || *f == '"'))
+                f++;
+            len = (size_t)(e - f);
+            while (len > 0 && (f[len - 1] == ' ' || f[len - 1] == '"'))
+                len--;
+            if (len == strlen(name) && !strncmp(f, name, len))
+                found = column_channel(r, col) >= 0 ? column_channel(r, col) : -2;
+            s = *e ? e + 1 : NULL;
+        }
+        free(copy);
+        return found;
+    }
+    return -1;
+}
+
+int unwrap_option(reader *r, const char *spec)
+{
+    char *list = strdup(spec), *colon, *item, *save = NULL;
+    double period = 360.0, *lo = NULL, *hi = NULL;
+    unsigned char *want = NULL;
+    int c, rc = -1, have_range = 0;
+    if (!list) {
+        cli_error("out of memory");
+        return -1;
+    }
+    colon = strrchr(list, ':');
+    /* a BVH name holds no ':' of its own, but Mixamo's do: a period is a
+     * number after the last ':' */
+    if (colon) {
+        char *end;
+        double p;
+        errno = 0;
+        p = strtod(colon + 1, &end);
+        if (end != colon + 1 && !*end) {
+            if (!(p > 0) || !isfinite(p) || errno) {
+                cli_error("--unwrap %s: the period must be a number above 0 (360 for "
+                          "degrees, 6.283185307179586 for radians)", spec);
+                goto out;
+            }
+            period = p;
+            *colon = '\0';
+        }
+    }
+    want = calloc((size_t)r->channels, 1);
+    lo = calloc((size_t)r->channels, sizeof *lo);
+    hi = calloc((size_t)r->channels, sizeof *hi);
+    if (!want || !lo || !hi) {
+        cli_error("out of memory");
+        goto out;
+    }
+    for (item = strtok_r(list, ",", &save); item; item = strtok_r(NULL, ",", &save)) {
+        char *end;
+        long a = strtol(item, &end, 10), b = a;
+        if (end != item && *end == '-' && end[1])
+            b = strtol(end + 1, &end, 10);
+        if (end != item && !*end) {
+            long n = r->text ? r->text->cols : r->channels, k;
+            if (a < 1 || b < a || b > n) {
+                cli_error("--unwrap %s: '%s': %s has %ld %s", spec, item, r->name, n,
+                          r->text ? "columns" : "channels");
+                goto out;
+            }
+            for (k = a - 1; k < b; k++) {
+                int ch = r->text ? column_channel(r, k) : (int)k;
+                if (ch < 0) {
+                    cli_error("--unwrap %s: column %ld is the time column", spec, k + 1);
+                    goto out;
+                }
+                want[ch] = 1;
+            }
+            continue;
+        }
+        c = named_channel(r, item);
+        if (c == -2) {
+            cli_error("--unwrap %s: %s is the time column", spec, item);
+            goto out;
+        }
+        if (c < 0) {
+            cli_error("--unwrap %s: %s has no channel named '%s'%s", spec, r->name, item,
+                      r->bvh || (r->text && r->text->header) ? "" : " (it has no names: give "
+                                                                   "numbers)");
+            goto out;
+        }
+        want[c] = 1;
+    }
+    if (r->range) {
+        if (r->range(r, lo, hi) < 0)
+            goto out;
+        have_range = 1;
+    }
+    if (!r->plan) {
+        r->plan = chan_plan_new(r->channels);
+        if (!r->plan) {
+            cli_error("out of memory");
+            goto out;
+        }
+    }
+    for (c = 0; c < r->channels; c++)
+        if (want[c] && !r->plan->held[c] && !r->plan->is_angle[c]) {
+            if (have_range)
+                chan_plan_angle(r->plan, c, period, lo[c], hi[c]);
+            else
+                chan_plan_angle(r->plan, c, period, -period / 2, period / 2);
+        }
+    rc = 0;
+out:
+    free(list);
+    free(want);
+    free(lo);
+    free(hi);
+    return rc;
+}
