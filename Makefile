@@ -63,7 +63,7 @@ CLI_SRC = src/cli/main.c src/cli/options.c src/cli/io.c src/cli/format.c src/cli
           src/cli/sndfile_io.c src/cli/wavpipe.c src/cli/raw.c src/cli/text.c \
           src/cli/outfile.c src/cli/report.c src/cli/progress.c src/cli/plugin_run.c \
           src/cli/diag.c src/cli/stdin_sniff.c src/cli/paths.c src/cli/pump.c \
-          src/cli/chan_plan.c src/cli/unwrap.c src/cli/bvh_hier.c src/cli/bvh_read.c src/cli/bvh_write.c
+          src/cli/chan_plan.c src/cli/quat.c src/cli/unwrap.c src/cli/bvh_hier.c src/cli/bvh_read.c src/cli/bvh_write.c
 CLI_OBJ = $(CLI_SRC:src/cli/%.c=$(B)/obj/cli/%.o) $(B)/obj/host.o
 PLUGINDIR ?= $(LIBDIR)/reparam/plugins
 PLUGIN  = $(B)/plugins/reparam.so
@@ -86,7 +86,7 @@ cli: $(CLI)
 
 plugin: $(PLUGIN)
 
-$(B)/obj/cli/%.o: src/cli/%.c src/cli/cli.h src/cli/sample.h src/cli/bvh.h src/cli/options.h src/host.h include/reparam.h \
+$(B)/obj/cli/%.o: src/cli/%.c src/cli/cli.h src/cli/sample.h src/cli/bvh.h src/cli/options.h src/cli/quat.h src/host.h include/reparam.h \
                   include/reparam_plugin.h
 	@mkdir -p $(dir $@)
 	$(CC) $(BASEFLAGS) $(DEPFLAGS) -Isrc $(SNDFILE_FLAGS) $(CFLAGS) -c $< -o $@
@@ -231,8 +231,8 @@ FUZZ_SAN   = -fsanitize=address,undefined -fno-sanitize-recover=all
 FUZZ_FLAGS = -std=c99 -g -O1 -ffp-contract=off -fno-trapping-math -Iinclude -Isrc -Isrc/cli
 FUZZ_CLI   = src/cli/io.c src/cli/format.c src/cli/sample.c src/cli/sndfile_io.c \
              src/cli/wavpipe.c src/cli/raw.c src/cli/text.c src/cli/diag.c src/cli/outfile.c \
-             src/cli/stdin_sniff.c src/cli/paths.c src/cli/chan_plan.c src/cli/bvh_hier.c src/cli/bvh_read.c \
-             src/cli/bvh_write.c
+             src/cli/stdin_sniff.c src/cli/paths.c src/cli/chan_plan.c src/cli/quat.c \
+             src/cli/bvh_hier.c src/cli/bvh_read.c src/cli/bvh_write.c
 # the library once for all three targets (stream.c alone takes ~30 s here)
 FUZZ_LIB   = $(LIB_SRC:src/%.c=$(BF)/obj/%.o)
 

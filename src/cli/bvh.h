@@ -51,7 +51,7 @@ typedef struct bvh_joint {
 } bvh_joint;
 
 /* The hierarchy as it is read: the open joints, and the channels so far
- * (names[] and rot[] hold CLI_MAX_CHANNELS). */
+ * (names[], rot[] and joint_of[] hold CLI_MAX_CHANNELS). */
 typedef struct bvh_hier {
     bvh_joint stack[BVH_MAX_DEPTH];
     int depth;              /* open braces                              */
@@ -60,7 +60,9 @@ typedef struct bvh_hier {
     int roots, seen_hierarchy;
     int channels;
     char **names;           /* "Hips.Xrotation"                         */
-    unsigned char *rot;     /* a rotation channel                       */
+    char *rot;              /* a rotation channel's axis 'X' 'Y' 'Z', or 0 */
+    int *joint_of;          /* which joint with channels it belongs to  */
+    int joints;             /* joints with a CHANNELS line              */
     int has_channels[BVH_MAX_DEPTH];
     int has_offset[BVH_MAX_DEPTH];
 } bvh_hier;

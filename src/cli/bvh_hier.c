@@ -223,10 +223,12 @@ static int add_channels(bvh_hier *h, char **w, int n, const char *file, long lin
                 return -1;
             snprintf(full, len, "%s.%s", j->name, w[i]);
             h->names[h->channels] = full;
-            h->rot[h->channels] = k >= 3;
+            h->rot[h->channels] = k >= 3 ? "XYZ"[k - 3] : 0;
+            h->joint_of[h->channels] = h->joints;
             h->channels++;
         }
     }
+    h->joints++;
     return 0;
 }
 

@@ -64,6 +64,9 @@ static void meta_free(bvh_meta *m)
     free(m->style);
     free(m->digits);
     free(m->keep);
+    free(m->neg_zero);
+    free(m->triple);
+    free(m->axes);
 }
 
 static void bvh_rclose(reader *r)
@@ -228,6 +231,7 @@ typedef struct learned {
     int fewest;         /* the fewest decimals seen                      */
     int zero_end;       /* the most decimals of a value ending in 0, -1  */
     int varies;         /* not every value is the first, bit for bit     */
+    int neg_zero;       /* "-0.0000" written: its writer keeps the sign  */
 } learned;
 
 /* A column of fixed decimals whose writer took the trailing zeros off
@@ -260,6 +264,8 @@ static int value(bvh_reader *b, int c, long line, long long frame, double *v, le
             l->fewest = nf.decimals;
             l->zero_end = -1;
         }
+        if (*v == 0 && b->tok[0] == '-')
+            l->neg_zero = 1;
         if (nf.decimals < l->fewest)
             l->fewest = nf.decimals;
         if (nf.decimals > 0 && b->tok[len - 1] == '0' && nf.decimals > l->zero_end)
@@ -400,6 +406,33 @@ static long bvh_read(reader *r, void *out, long n)
     return got;
 }
 
+/* The joints whose rotation is three channels, for --rotations quat. */
+static int triples_of(bvh_meta *m, const bvh_hier *h)
+{
+    int c, j, n = 0;
+    m->triple = calloc((size_t)h->channels + 1, sizeof *m->triple);
+    m->axes = calloc((size_t)h->channels + 1, 1);
+    if (!m->triple || !m->axes)
+        return -1;
+    for (j = 0, c = 0; j < h->joints; j++) {
+        int at[3], k = 0;
+        for (; c < h->channels && h->joint_of[c] == j; c++)
+            if (h->rot[c] && k < 3)
+                at[k++] = c;
+            else if (h->rot[c])
+                k = 4;
+        if (k != 3)
+            continue;
+        for (k = 0; k < 3; k++) {
+            m->triple[3 * n + k] = at[k];
+            m->axes[3 * n + k] = h->rot[at[k]];
+        }
+        n++;
+    }
+    m->triples = n;
+    return 0;
+}
+
 int bvh_reader_open(reader *r, const char *path, const read_opts *o)
 {
     bvh_reader *b = calloc(1, sizeof *b);
@@ -429,7 +462,8 @@ int bvh_reader_open(reader *r, const char *path, const read_opts *o)
     }
     h.names = calloc(CLI_MAX_CHANNELS, sizeof *h.names);
     h.rot = calloc(CLI_MAX_CHANNELS, 1);
-    if (!h.names || !h.rot) {
+    h.joint_of = calloc(CLI_MAX_CHANNELS, sizeof *h.joint_of);
+    if (!h.names || !h.rot || !h.joint_of) {
         cli_error("out of memory");
         goto fail;
     }
@@ -447,13 +481,14 @@ int bvh_reader_open(reader *r, const char *path, const read_opts *o)
     b->meta.style = calloc((size_t)h.channels, 1);
     b->meta.digits = calloc((size_t)h.channels, sizeof(int));
     b->meta.keep = calloc((size_t)h.channels, sizeof(int));
+    b->meta.neg_zero = calloc((size_t)h.channels, 1);
     lo = calloc((size_t)h.channels, sizeof *lo);
     hi = calloc((size_t)h.channels, sizeof *hi);
     l = calloc((size_t)h.channels, sizeof *l);
     b->row = calloc((size_t)h.channels, sizeof *b->row);
     b->first = calloc((size_t)h.channels, sizeof *b->first);
     r->plan = chan_plan_new(h.channels);
-    if (!b->meta.style || !b->meta.digits || !b->meta.keep || !lo || !hi || !l || !b->row || !b->first || !r->plan) {
+    if (!b->meta.style || !b->meta.digits || !b->meta.keep || !b->meta.neg_zero || !lo || !hi || !l || !b->row || !b->first || !r->plan) {
         cli_error("out of memory");
         goto fail;
     }
@@ -465,6 +500,7 @@ int bvh_reader_open(reader *r, const char *path, const read_opts *o)
         goto fail;
     for (c = 0; c < h.channels; c++) {
         b->meta.style[c] = trimmed(&l[c], &b->meta.keep[c]) ? 't' : l[c].style;
+        b->meta.neg_zero[c] = (char)l[c].neg_zero;
         b->meta.digits[c] = l[c].style == 'g' || l[c].style == 'G' ? l[c].sig : l[c].decimals;
     }
     if (!b->meta.sep && !(b->meta.sep = strdup(" ")))
@@ -475,6 +511,8 @@ int bvh_reader_open(reader *r, const char *path, const read_opts *o)
         if (!(b->meta.row_end = strdup(eol)))
             goto nomem;
     }
+    if (triples_of(&b->meta, &h) < 0)
+        goto nomem;
     for (c = 0; c < h.channels; c++) {
         if (!l[c].varies)
             chan_plan_hold(r->plan, c, b->first[c]);
@@ -485,6 +523,7 @@ int bvh_reader_open(reader *r, const char *path, const read_opts *o)
     free(hi);
     free(l);
     free(h.rot);
+    free(h.joint_of);
     bvh_hier_free(&h);
     /* pass 2 starts at the first value */
     if (fseek(b->s.f, (long)b->data_pos, SEEK_SET) != 0) {
@@ -510,6 +549,7 @@ fail:
     free(hi);
     free(l);
     free(h.rot);
+    free(h.joint_of);
     if (h.names) {
         for (c = 0; c < h.channels; c++)
             free(h.names[c]);

@@ -28,7 +28,8 @@ typedef struct bvh_writer {
 } bvh_writer;
 
 /* One value as its channel was written; a tiny negative that rounds to
- * zero is written as 0 ("-0.0000" only where the input had -0). */
+ * zero is written as 0, unless the column has "-0.0000" of its own (its
+ * writer printed the sign: the CMU clip's does). */
 static void put_value(FILE *f, const bvh_meta *m, int c, double v)
 {
     char s[512];
@@ -50,7 +51,8 @@ static void put_value(FILE *f, const bvh_meta *m, int c, double v)
                 s[--n] = '\0';
         }
     }
-    if (n > 0 && s[0] == '-' && v != 0 && strspn(s + 1, "0.") == strlen(s + 1))
+    if (n > 0 && s[0] == '-' && v != 0 && !m->neg_zero[c] &&
+        strspn(s + 1, "0.") == strlen(s + 1))
         fputs(s + 1, f);
     else
         fputs(s, f);

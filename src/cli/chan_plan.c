@@ -21,8 +21,10 @@
  */
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "cli.h"
+#include "quat.h"
 
 chan_plan *chan_plan_new(int channels)
 {
@@ -61,6 +63,10 @@ void chan_plan_free(chan_plan *a)
     free(a->offset);
     free(a->held);
     free(a->held_value);
+    free(a->q_idx);
+    free(a->q_axes);
+    free(a->q_in);
+    free(a->q_near);
     free(a);
 }
 
@@ -134,4 +140,107 @@ void chan_plan_out(const chan_plan *a, void *buf, long n, int is_double)
             else
                 ((float *)buf)[at] = (float)y;
         }
+}
+
+/* ---- quaternion joints (--rotations quat) ------------------------------ */
+
+int chan_plan_quat(chan_plan *a, int joints, const int *idx, const char *axes)
+{
+    size_t n = (size_t)(joints > 0 ? joints : 1);
+    a->q_idx = malloc(3 * n * sizeof *a->q_idx);
+    a->q_axes = malloc(3 * n);
+    a->q_in = calloc(4 * n, sizeof *a->q_in);
+    a->q_near = calloc(3 * n, sizeof *a->q_near);
+    int j, m, k = 0;
+    if (!a->q_idx || !a->q_axes || !a->q_in || !a->q_near)
+        return -1;
+    for (j = 0; j < joints; j++) {
+        const int *c = idx + 3 * j;
+        /* a joint that never moves stays as it is; one that moves on some
+         * axes is one rotation: none of its angles is held on its own */
+        if (a->held[c[0]] && a->held[c[1]] && a->held[c[2]])
+            continue;
+        for (m = 0; m < 3; m++)
+            if (a->held[c[m]]) {
+                a->held[c[m]] = 0;
+                chan_plan_angle(a, c[m], 360.0, a->held_value[c[m]], a->held_value[c[m]]);
+            }
+        memcpy(a->q_idx + 3 * k, c, 3 * sizeof *c);
+        memcpy(a->q_axes + 3 * k, axes + 3 * j, 3);
+        k++;
+    }
+    a->quats = k;
+    return 0;
+}
+
+int chan_plan_proc_channels(const chan_plan *a)
+{
+    return a->channels + 4 * a->quats;
+}
+
+void chan_plan_expand(chan_plan *a, const double *src, double *dst, long n)
+{
+    size_t C = (size_t)a->channels, P = (size_t)chan_plan_proc_channels(a), i;
+    int j, m;
+    for (i = 0; i < (size_t)n; i++) {
+        const double *f = src + i * C;
+        double *o = dst + i * P;
+        memcpy(o, f, C * sizeof *o);
+        for (j = 0; j < a->quats; j++) {
+            double e[3], q[4], *prev = a->q_in + 4 * j, dot = 0;
+            for (m = 0; m < 3; m++)
+                e[m] = f[a->q_idx[3 * j + m]];
+            quat_from_euler(e, a->q_axes + 3 * j, q);
+            /* q and -q are one rotation: keep each on the side of the one
+             * before, so that the kernel blends the short way */
+            for (m = 0; m < 4; m++)
+                dot += q[m] * prev[m];
+            if (a->q_in_started && dot < 0)
+                for (m = 0; m < 4; m++)
+                    q[m] = -q[m];
+            if (!a->q_in_started)
+                /* the output starts on the input's own branch of angles */
+                memcpy(a->q_near + 3 * j, e, sizeof e);
+            memcpy(prev, q, sizeof q);
+            memcpy(o + C + 4 * (size_t)j, q, sizeof q);
+        }
+        a->q_in_started = 1;
+    }
+}
+
+void chan_plan_reduce(chan_plan *a, const void *src, void *dst, long n, int is_double)
+{
+    size_t C = (size_t)a->channels, P = (size_t)chan_plan_proc_channels(a), i, sz;
+    int j, m;
+    sz = is_double ? sizeof(double) : sizeof(float);
+    for (i = 0; i < (size_t)n; i++) {
+        const char *f = (const char *)src + i * P * sz;
+        char *o = (char *)dst + i * C * sz;
+        memcpy(o, f, C * sz);
+        for (j = 0; j < a->quats; j++) {
+            double q[4], norm = 0, e[3], *near = a->q_near + 3 * j;
+            for (m = 0; m < 4; m++) {
+                size_t at = C + 4 * (size_t)j + (size_t)m;
+                q[m] = is_double ? ((const double *)f)[at] : ((const float *)f)[at];
+                norm += q[m] * q[m];
+            }
+            norm = sqrt(norm);
+            if (norm > 0 && isfinite(norm)) {
+                for (m = 0; m < 4; m++)
+                    q[m] /= norm;
+                euler_from_quat(q, a->q_axes + 3 * j, near, e);
+            } else {
+                /* a blend of opposite rotations has no direction: hold */
+                memcpy(e, near, sizeof e);
+            }
+            memcpy(near, e, sizeof e);
+            for (m = 0; m < 3; m++) {
+                size_t at = (size_t)a->q_idx[3 * j + m];
+                if (is_double)
+                    ((double *)o)[at] = e[m];
+                else
+                    ((float *)o)[at] = (float)e[m];
+            }
+        }
+    }
 }

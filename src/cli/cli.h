@@ -92,11 +92,16 @@ typedef struct bvh_meta {
     char *tail;            /* after the last value, to the end           */
     int channels;
     char **names;          /* "Hips.Xrotation", for messages and headers */
+    int triples;           /* joints with three rotation channels        */
+    int *triple;           /* their channels, 3 a joint, in file order   */
+    char *axes;            /* and their axes, 'X' 'Y' 'Z', 3 a joint     */
     char *style;           /* 'f' fixed decimals, 't' the same with the  */
                            /* trailing zeros taken off, 'e'/'E' exponent, */
                            /* 'g'/'G' significant digits                 */
     int *digits;           /* decimals ('f', 't', 'e') or significant    */
     int *keep;             /* 't': the decimals always kept ("0.0")      */
+    char *neg_zero;        /* the column has "-0.0000": a tiny negative  */
+                           /* keeps its sign, as its writer did          */
     double frame_time;
 } bvh_meta;
 
@@ -119,6 +124,14 @@ typedef struct chan_plan {
     int started;
     unsigned char *held;   /* constant in the input                      */
     double *held_value;
+    /* --rotations quat: joints whose three angles are resampled as one
+     * quaternion, in 4 channels the processor sees after the reader's */
+    int quats;
+    int *q_idx;            /* each joint's three channels                */
+    char *q_axes;          /* and their axes                             */
+    double *q_in;          /* the last quaternion read (4 a joint)       */
+    double *q_near;        /* the last angles written (3 a joint)        */
+    int q_in_started;
 } chan_plan;
 
 /* A plan for `channels` channels that changes nothing yet; NULL when out
@@ -129,10 +142,23 @@ void chan_plan_free(chan_plan *a);
 void chan_plan_angle(chan_plan *a, int c, double period, double lo, double hi);
 /* Mark channel c constant at v in the input. */
 void chan_plan_hold(chan_plan *a, int c, double v);
+/* Resample `joints` joints as quaternions: idx and axes hold 3 each (the
+ * joint's rotation channels in file order). 0, or -1 out of memory. */
+int chan_plan_quat(chan_plan *a, int joints, const int *idx, const char *axes);
+/* How many channels the processor sees: the reader's, and 4 a quaternion
+ * joint after them. */
+int chan_plan_proc_channels(const chan_plan *a);
 /* Unwrap n frames in place (read order); wrap n output frames back and
  * restore the held channels. */
 void chan_plan_in(chan_plan *a, void *buf, long n, int is_double);
 void chan_plan_out(const chan_plan *a, void *buf, long n, int is_double);
+/* Quaternion joints: n frames of the reader's channels (doubles) to the
+ * processor's, each joint's quaternion on the same hemisphere as the one
+ * before; and back, each joint's angles from its renormalized quaternion,
+ * the solution nearest the angles written before (src of the processor's
+ * type, dst of the same type with the reader's channels). */
+void chan_plan_expand(chan_plan *a, const double *src, double *dst, long n);
+void chan_plan_reduce(chan_plan *a, const void *src, void *dst, long n, int is_double);
 
 typedef struct reader reader;
 struct reader {
@@ -290,6 +316,9 @@ typedef struct processor {
     int out_double;    /* its output is double                            */
 } processor;
 
+/* The channels the processor sees: the reader's, and 4 a quaternion joint
+ * of its plan. */
+int pump_channels(const reader *in);
 /* Read `in` in blocks of `block` frames through p into w (NULL: count
  * only), with the progress bar; *frames_in gets the input's length. 0, or
  * -1 after a message. */

@@ -162,7 +162,7 @@ static int run(const options *o, reader *in, const rp_map *map, writer *w,
     int err, rc;
     sp.name = in->name;
     sp.use_double = in->use_double;
-    sp.st = rp_stream_new(map, in->channels, o->kernel,
+    sp.st = rp_stream_new(map, pump_channels(in), o->kernel,
                           in->use_double ? RP_SAMPLE_DOUBLE : RP_SAMPLE_FLOAT, &err);
     if (!sp.st) {
         cli_error("%s: %s%s", in->name, rp_strerror(err),
@@ -220,6 +220,17 @@ static int run_one(const options *base, const char *input, const char *output)
         return EXIT_RUN;
     if (o.unwrap && unwrap_option(&in, o.unwrap) < 0)
         goto fail;
+    if (o.quat) {
+        if (!in.bvh) {
+            cli_error("%s: --rotations quat is for BVH input (its joints say which angles "
+                      "make one rotation)", in.name);
+            goto fail;
+        }
+        if (chan_plan_quat(in.plan, in.bvh->triples, in.bvh->triple, in.bvh->axes) < 0) {
+            cli_error("out of memory");
+            goto fail;
+        }
+    }
     if (o.plug.spec) {
         o.plug.velocity = o.velocity;
         o.plug.length = o.length;

@@ -49,6 +49,8 @@ static const char *help_text =
     "      --unwrap LIST[:PERIOD]  these channels are angles (numbers as columns or\n"
     "                              channels count, N-M, or names); PERIOD 360\n"
     "                              unless given (BVH rotations are angles anyway)\n"
+    "      --rotations euler|quat  BVH: resample each unwrapped angle (default), or\n"
+    "                              each joint's rotation as a quaternion\n"
     "  -o, --output-dir DIR        each INPUT into DIR under its own name (with -t,\n"
     "                              its extension); a bad one is reported, the\n"
     "                              others still run\n"
@@ -80,7 +82,7 @@ static const char *help_text =
     "  reparam -v examples/fig3.vel tests/data/mocap/cmu_131_01.bvh walk-fig3.bvh\n"
     "  sox in.wav -t wav - | reparam -v 0.5 - - | sox -t wav - slow.flac\n"
     "\n"
-    "Not available yet: --mode output, --curve smooth, --rotations.\n";
+    "Not available yet: --mode output, --curve smooth.\n";
 
 
 static int usage_error(const char *fmt, ...)
@@ -109,9 +111,6 @@ int parse_real(const char *s, double *v)
     *v = strtod(s, &end);
     return *s && !*end && errno == 0 && isfinite(*v);
 }
-/* Options that belong to later issues. */
-static const char *later[] = { "--rotations", NULL };
-
 int options_parse(int argc, char **argv, options *o)
 {
     int i, npos = 0;
@@ -130,7 +129,7 @@ int options_parse(int argc, char **argv, options *o)
     for (i = 1; i < argc; i++) {
         const char *a = argv[i], *val = NULL, *eq;
         char name[64];
-        int k, takes;
+        int takes;
         if (strcmp(a, "-") == 0 || a[0] != '-') {
             pos[npos++] = argv[i];
             continue;
@@ -158,9 +157,6 @@ int options_parse(int argc, char **argv, options *o)
         else if (!strcmp(name, "-h")) strcpy(name, "--help");
         else if (!strcmp(name, "-P")) strcpy(name, "--param");
         else if (!strcmp(name, "-o")) strcpy(name, "--output-dir");
-        for (k = 0; later[k]; k++)
-            if (!strcmp(name, later[k]))
-                return usage_error("%s is not available yet", name);
         takes = !strcmp(name, "--velocity") || !strcmp(name, "--mode") ||
                 !strcmp(name, "--quality") || !strcmp(name, "--type") ||
                 !strcmp(name, "--curve") || !strcmp(name, "--length") ||
@@ -169,7 +165,7 @@ int options_parse(int argc, char **argv, options *o)
                 !strcmp(name, "--channels") || !strcmp(name, "--time-column") ||
                 !strcmp(name, "--map") || !strcmp(name, "--plugin") ||
                 !strcmp(name, "--param") || !strcmp(name, "--output-dir") ||
-                !strcmp(name, "--unwrap");
+                !strcmp(name, "--unwrap") || !strcmp(name, "--rotations");
         if (takes && !val) {
             if (i + 1 >= argc)
                 return usage_error("%s needs a value", name);
@@ -191,6 +187,10 @@ int options_parse(int argc, char **argv, options *o)
             o->velocity = val;
         } else if (!strcmp(name, "--plugin")) {
             o->plug.spec = val;
+        } else if (!strcmp(name, "--rotations")) {
+            if (strcmp(val, "euler") && strcmp(val, "quat"))
+                return usage_error("--rotations '%s': use euler or quat", val);
+            o->quat = !strcmp(val, "quat");
         } else if (!strcmp(name, "--unwrap")) {
             if (!*val)
                 return usage_error("--unwrap needs channels: LIST[:PERIOD]");

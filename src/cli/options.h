@@ -18,6 +18,7 @@ typedef struct options {
     const char *velocity, *input, *output, *type, *map_file;
     const char *out_dir;   /* -o DIR: every input into DIR               */
     const char *unwrap;    /* --unwrap LIST[:PERIOD]                     */
+    int quat;              /* --rotations quat                           */
     char **inputs;         /* the inputs of a batch (argv's own strings) */
     int n_inputs;
     rp_mode mode;

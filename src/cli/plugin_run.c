@@ -209,7 +209,7 @@ int plugin_main(const plugin_args *a, reader *in, const char *output, const char
     memset(&fi, 0, sizeof fi);
     memset(&fo, 0, sizeof fo);
     fi.struct_size = fo.struct_size = sizeof(rpp_format);
-    fi.channels = (uint32_t)in->channels;
+    fi.channels = (uint32_t)pump_channels(in);
     fi.rate = in->rate;
     fi.frames = in->frames;
     if (s.d->start(s.inst, &fi, &fo) != RPP_OK) {

@@ -80,6 +80,26 @@ rp -v fig3.vel spin.bvh spin-fig3.bvh && check "spinning clip, fig3" spin spin.b
 rp -v fig3.vel "$CMU" cmu-fig3.bvh && check "CMU, fig3" spin "$CMU" cmu-fig3.bvh
 check "CMU, fig3, still joints" still "$CMU" cmu-fig3.bvh
 rp -q sinc -v fig3.vel "$CMU" cmu-sinc.bvh && check "CMU, sinc, still joints" still "$CMU" cmu-sinc.bvh
+# --rotations quat: each joint's rotation is the blend of its neighbouring
+# quaternions (a clip with 12 decimals for 1e-9; the CMU clip's 4 decimals
+# give 1e-4 degrees; the slerp is not checked there: its right wrist and
+# thumb jump by up to a radian between two frames, glitches of the capture,
+# where a blend and a slerp part), never-moving joints kept, any block size
+# the same
+$CHECK quatclip quat.bvh
+rp -q linear -v slow.vel --rotations quat --map quat.csv quat.bvh quat-slow.bvh &&
+    check "quaternions, linear" quat quat.bvh quat-slow.bvh quat.csv
+rp -q linear -v slow.vel --rotations quat "$CMU" cmu-quat.bvh &&
+    check "CMU quaternions, linear" quat "$CMU" cmu-quat.bvh slow.csv 1e-5 4
+rp -v fig3.vel --rotations quat "$CMU" cmu-quat-fig3.bvh &&
+    check "CMU quaternions, fig3, still joints" still "$CMU" cmu-quat-fig3.bvh
+rp --block-size 7 -v fig3.vel --rotations quat "$CMU" cmu-quat-bs7.bvh &&
+    same cmu-quat-fig3.bvh cmu-quat-bs7.bvh "quaternions, block size 7"
+rp --plugin "$ROOT/$B/plugins/reparam.so" -v fig3.vel --rotations quat "$CMU" cmu-quat-p.bvh &&
+    [ "$(frames cmu-quat-p.bvh)" = "$(frames cmu-quat-fig3.bvh)" ] && ok || bad "--rotations quat through the plugin"
+printf "a,b\n1,2\n3,4\n" > plain.csv
+rp -v 1 --rotations quat plain.csv x.csv 2> err.txt
+[ $? -eq 1 ] && grep -qF "rotations quat is for BVH input" err.txt && ok || bad "--rotations quat on CSV: $(cat err.txt)"
 # the same bytes for any block size
 for bs in 1 7 1000; do
     rp --block-size $bs -v fig3.vel "$CMU" "cmu-bs$bs.bvh" && same cmu-fig3.bvh "cmu-bs$bs.bvh" "block size $bs"
