@@ -384,16 +384,13 @@ int main(int argc, char **argv)
 {
     options o;
     int rc = options_parse(argc, argv, &o);
-    if (rc) {
-        options_free(&o);
+    if (rc)
         return rc < 0 ? 0 : rc;
-    }
     if (o.list_plugins)
         rc = plugin_list() < 0 ? EXIT_RUN : 0;
     else if (o.out_dir)
         rc = batch(&o);
     else
         rc = run_one(&o, o.input, o.output);
-    options_free(&o);
     return rc;
 }

@@ -114,12 +114,10 @@ int parse_real(const char *s, double *v)
 int options_parse(int argc, char **argv, options *o)
 {
     int i, npos = 0;
-    char **pos = calloc((size_t)argc + 1, sizeof *pos);
+    /* the arguments that are no options are gathered at the front of argv
+     * (argv[1 + npos] was read already, so nothing unread is overwritten) */
+    char **pos = argv + 1;
     memset(o, 0, sizeof *o);
-    if (!pos) {
-        fputs("reparam: out of memory\n", stderr);
-        return EXIT_RUN;
-    }
     o->inputs = pos;
     o->mode = RP_MODE_SOURCE;
     o->kernel = RP_KERNEL_DEFAULT;   /* by the input's rate (rp_kernel_default) */
@@ -297,7 +295,7 @@ int options_parse(int argc, char **argv, options *o)
     if (o->plug.spec && o->duration >= 0)
         return usage_error("--duration is not a plugin parameter: use --length");
     o->n_inputs = npos;
-    o->input = pos[0];
+    o->input = npos > 0 ? pos[0] : NULL;
     o->output = npos > 1 ? pos[1] : NULL;
     if (!o->input)
         return usage_error("no INPUT");
@@ -330,10 +328,4 @@ int options_parse(int argc, char **argv, options *o)
     if (o->ro.raw && (o->ro.rate <= 0 || o->ro.channels <= 0))
         return usage_error("--raw needs --rate and --channels");
     return 0;
-}
-
-void options_free(options *o)
-{
-    free(o->inputs);
-    o->inputs = NULL;
 }

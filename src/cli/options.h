@@ -19,7 +19,7 @@ typedef struct options {
     const char *out_dir;   /* -o DIR: every input into DIR               */
     const char *unwrap;    /* --unwrap LIST[:PERIOD]                     */
     int quat;              /* --rotations quat                           */
-    char **inputs;         /* the inputs of a batch (argv's own strings) */
+    char **inputs;         /* the inputs of a batch (in argv itself)     */
     int n_inputs;
     rp_mode mode;
     rp_kernel kernel;
@@ -32,9 +32,9 @@ typedef struct options {
 } options;
 
 /* Parse argv into o: 0, an exit status (EXIT_USAGE after a message), or
- * -1 after --help or --version (exit 0). o->inputs is malloc'd. */
+ * -1 after --help or --version (exit 0). The arguments that are no
+ * options are moved to the front of argv: o->inputs points there. */
 int options_parse(int argc, char **argv, options *o);
-void options_free(options *o);
 
 /* A finite decimal number filling all of s. */
 int parse_real(const char *s, double *v);

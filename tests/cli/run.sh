@@ -86,7 +86,8 @@ expect 2 "--param 'speed': use ID=VALUE" -- --plugin x.so -P speed in16.wav o.wa
 expect 2 "--regions needs the built-in map" -- --plugin x.so --regions -v 1 in16.wav
 expect 2 "--list-plugins takes no other arguments" -- --list-plugins in16.wav
 expect 1 "--unwrap 1-3: '1-3': in16.wav has 2 channels" -- --unwrap 1-3 -v 1 in16.wav o.wav
-expect 2 "--rotations is not available yet" -- --rotations quat -v 1 in16.wav o.wav
+expect 1 "--rotations quat is for BVH input" -- --rotations quat -v 1 in16.wav o.wav
+expect 2 "--rotations 'slerp': use euler or quat" -- --rotations slerp -v 1 in16.wav o.wav
 expect 2 "--length and --duration" -- --length 5 --duration 1 -v 1 in16.wav o.wav
 expect 2 "--length 0: give 1 to 2^50" -- --length 0 -v 1 in16.wav o.wav
 expect 2 "--length 9223372036854775807: give 1 to 2^50" -- \
