@@ -246,6 +246,14 @@ int raw_writer_open(writer *w, const char *name, int fd, raw_type t, const reade
 /* BVH needs a BVH input: the hierarchy comes from it. */
 int bvh_writer_open(writer *w, const char *name, int fd, const reader *in, long long frames);
 
+/* ---- the output's size (size_guard.c) -------------------------------- */
+
+/* Before the first sample: note an output above 1 GiB, and refuse one
+ * above 1 TiB or the free space of its file system unless `force` (exact
+ * sizes only: compressed formats are noted). 0, or -1 after a message. */
+int size_guard(const char *output, const fmt_spec *spec, const reader *in, long long frames,
+               int force);
+
 /* ---- which file a name is (paths.c) ---------------------------------- */
 
 /* One file a run reads or writes, named for messages ("input", "output",
@@ -347,6 +355,7 @@ typedef struct plugin_args {
     int n_params;
     long block;
     int progress;
+    int force;                 /* --force (size_guard)                     */
 } plugin_args;
 
 /* Run INPUT through the plugin into OUTPUT (safe output as the built-in

@@ -239,6 +239,7 @@ static int run_one(const options *base, const char *input, const char *output)
         o.plug.kernel = o.kernel;
         o.plug.block = o.block;
         o.plug.progress = o.progress;
+        o.plug.force = o.force;
         return plugin_main(&o.plug, &in, o.output, o.type) < 0 ? EXIT_RUN : 0;
     }
     map = make_map(&o, &in);
@@ -268,6 +269,9 @@ static int run_one(const options *base, const char *input, const char *output)
         cli_error("%s: cannot tell the output format from the name: give -t TYPE", o.output);
         goto fail;
     }
+    if (o.output && size_guard(strcmp(o.output, "-") ? o.output : "stdout", &spec, &in,
+                               rp_map_output_length(map, in.frames), o.force) < 0)
+        goto fail;
     /* every output is opened before the first sample, so that one that
      * cannot be written fails the run before anything is replaced */
     if (o.output) {

@@ -62,6 +62,8 @@ static const char *help_text =
     "  -P, --param ID=VALUE        set a plugin parameter (repeatable)\n"
     "      --list-plugins          the plugins on REPARAM_PLUGIN_PATH,\n"
     "                              ~/.reparam/plugins and the install directory\n"
+    "      --force                 write an output above 1 TiB or the free space\n"
+    "                              of its file system (refused otherwise)\n"
     "      --progress              show a progress bar even when stderr is no terminal\n"
     "      --quiet                 no progress bar and no notes\n"
     "  -h, --help                  this help\n"
@@ -272,6 +274,8 @@ int options_parse(int argc, char **argv, options *o)
             o->regions = 1;
         } else if (!strcmp(name, "--map")) {
             o->map_file = val;
+        } else if (!strcmp(name, "--force")) {
+            o->force = 1;
         } else if (!strcmp(name, "--progress")) {
             o->progress = 1;
         } else if (!strcmp(name, "--quiet")) {

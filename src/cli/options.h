@@ -19,6 +19,7 @@ typedef struct options {
     const char *out_dir;   /* -o DIR: every input into DIR               */
     const char *unwrap;    /* --unwrap LIST[:PERIOD]                     */
     int quat;              /* --rotations quat                           */
+    int force;             /* --force: write an output however large     */
     char **inputs;         /* the inputs of a batch (in argv itself)     */
     int n_inputs;
     rp_mode mode;

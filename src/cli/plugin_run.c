@@ -229,6 +229,9 @@ int plugin_main(const plugin_args *a, reader *in, const char *output, const char
         cli_error("%s: cannot tell the output format from the name: give -t TYPE", output);
         goto done;
     }
+    if (size_guard(strcmp(output, "-") ? output : "stdout", &spec, &as_float, fo.frames,
+                   a->force) < 0)
+        goto done;
     if (!strcmp(output, "-") && isatty(STDOUT_FILENO)) {
         cli_error("stdout is a terminal: redirect it, or give an OUTPUT file");
         goto done;

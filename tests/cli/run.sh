@@ -586,6 +586,28 @@ $RUN "$ROOT/$B/examples/host" "$PLUG" in3.wav host2.wav velocity=ramp.vel qualit
     > /dev/null && ok || bad "examples/host with a velocity file"
 sox host2.wav -t f32 h2.f32; same f.f32 h2.f32 "examples/host with ramp.vel"
 
+# ---- huge outputs: said before the first sample, refused past 1 TiB or the free space ----
+sox -n -r 48000 -c 2 -b 16 s3.wav synth 3 sine 440 gain -6 2>/dev/null
+expect 1 "s3big.wav: the output would be 4.0 PB (1000000000000000 frames of 2 channels), more than reparam writes without --force (1 TiB)" -- \
+    --length 1000000000000000 -v 1 s3.wav s3big.wav
+[ ! -e s3big.wav ] && ok || bad "a refused huge output was written"
+# twice the free space here, where that is below 1 TiB: refused for the space
+free_kb=$(df -Pk . | awk 'NR == 2 { print $4 }')
+if [ -n "$free_kb" ] && [ "$free_kb" -lt 268435456 ]; then
+    expect 1 "and its file system has" -- --length $((free_kb * 512)) -v 1 s3.wav s3big.wav
+fi
+# --force writes it: the run is still going when timeout stops it
+if [ -z "$RUN" ]; then
+    timeout 2 "$BIN" --force --quiet --length 1000000000000000 -v 1 s3.wav -t f32 /dev/null
+    [ $? -eq 124 ] && ok || bad "--force did not let a huge output start"
+fi
+# above 1 GiB the size is said before the first sample (here to a pipe that
+# takes 100 bytes of it; a compressed format says "up to")
+rp --length 300000000 -v 1 s3.wav -t wav - 2> err.txt | head -c 100 > /dev/null
+grep -qF "stdout: the output will be 1.2 GB (300000000 frames)" err.txt && ok || bad "no size note: $(cat err.txt)"
+rp --length 300000000 -v 1 s3.wav -t flac - 2> err.txt | head -c 100 > /dev/null
+grep -qF "stdout: the output will be up to 1.2 GB" err.txt && ok || bad "no size note for FLAC: $(cat err.txt)"
+
 # ---- the README's pipeline recipes, each line as it is written there ----------
 mkdir recipes
 sox -n -r 48000 -c 2 -e float -b 32 recipes/in.wav synth 0.5 sine 440 sine 660 gain -3
