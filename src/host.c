@@ -226,7 +226,14 @@ int rph_open(const char *spec, rph_plugin *p, char *err, size_t n)
         }
     }
     if (!exists(p->path)) {
-        snprintf(err, n, "%s: no such plugin file", p->path);
+        struct stat sb;
+        if (stat(p->path, &sb) == 0 && S_ISDIR(sb.st_mode))
+            snprintf(err, n, "%s: a directory, not a plugin file (give the .so in it, or "
+                     "put the directory on REPARAM_PLUGIN_PATH)", p->path);
+        else if (stat(p->path, &sb) == 0)
+            snprintf(err, n, "%s: not a regular file", p->path);
+        else
+            snprintf(err, n, "%s: no such plugin file", p->path);
         return -1;
     }
     fn = open_file(p->path, &p->handle, err, n);
@@ -341,10 +348,26 @@ static void list_file(FILE *out, const char *path, int *count)
 int rph_list(FILE *out)
 {
     char dir[4096], path[8192];
-    int d, count = 0;
+    /* a directory on the path twice (or the install directory named in
+     * REPARAM_PLUGIN_PATH too) is listed once */
+    struct { dev_t dev; ino_t ino; } seen[64];
+    int d, count = 0, n_seen = 0;
     for (d = 0; search_dir(d, dir, sizeof dir); d++) {
-        DIR *dp = opendir(dir);
+        DIR *dp;
         struct dirent *e;
+        struct stat sb;
+        int k, dup = 0;
+        if (stat(dir, &sb) != 0)
+            continue;
+        for (k = 0; k < n_seen; k++)
+            dup |= seen[k].dev == sb.st_dev && seen[k].ino == sb.st_ino;
+        if (dup)
+            continue;
+        if (n_seen < 64) {
+            seen[n_seen].dev = sb.st_dev;
+            seen[n_seen++].ino = sb.st_ino;
+        }
+        dp = opendir(dir);
         if (!dp)
             continue;
         while ((e = readdir(dp)) != NULL) {

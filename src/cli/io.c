@@ -109,7 +109,30 @@ int fmt_open_reader(fmt_kind kind, reader *r, const char *path, const read_opts 
     return f ? f->open_reader(r, path, o) : sndfile_by_name(r, path, o);
 }
 
+static int open_any(reader *r, const char *path, const read_opts *o);
+
+/* Options a format has no use for are refused, not ignored: a WAV has its
+ * own rate, and only text has columns. */
 int reader_open(reader *r, const char *path, const read_opts *o)
+{
+    int rc = open_any(r, path, o);
+    if (rc < 0)
+        return rc;
+    if (o->time_column && r->fmt.kind != FMT_TEXT) {
+        cli_error("%s: --time-column is for text input (.csv .tsv .txt)", r->name);
+        reader_close(r);
+        return -1;
+    }
+    if (o->rate > 0 && r->fmt.kind == FMT_SNDFILE) {
+        cli_error("%s: --rate is for raw and text input: this file has its own rate, %g Hz",
+                  r->name, r->rate);
+        reader_close(r);
+        return -1;
+    }
+    return 0;
+}
+
+static int open_any(reader *r, const char *path, const read_opts *o)
 {
     fmt_spec spec;
     struct stat sb;

@@ -14,6 +14,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include <sndfile.h>
 
@@ -81,8 +82,44 @@ static void sf_rclose(reader *r)
     r->impl = NULL;
 }
 
+/* libsndfile's own words, with what they mean for the user. */
+static const char *explain(const char *text)
+{
+    static const struct {
+        const char *says, *means;
+    } known[] = {
+        { "SF_INFO struct incomplete",
+          "the header is incomplete (a sample rate or channel count of 0?)" },
+        { "SD2 file without a file name",
+          "SD2 keeps its samples in a resource fork: give the file by its name" },
+        { "Format not recognised",
+          "not an audio format libsndfile knows, nor text (.csv .tsv .txt) or .bvh by its "
+          "name" },
+        { "unknown format", "not an audio format libsndfile knows" },
+    };
+    size_t i;
+    for (i = 0; i < sizeof known / sizeof known[0]; i++)
+        if (strstr(text, known[i].says))
+            return known[i].means;
+    return NULL;
+}
+
+/* "name: libsndfile's text", explained where it says little. */
+static void sf_fail(const char *name, const char *text)
+{
+    const char *means = explain(text);
+    size_t len = strlen(text);
+    while (len > 0 && (text[len - 1] == '.' || text[len - 1] == '\n'))
+        len--;
+    if (means)
+        cli_error("%s: %s (libsndfile: %.*s)", name, means, (int)len, text);
+    else
+        cli_error("%s: %.*s", name, (int)len, text);
+}
+
 int sndfile_reader_open(reader *r, const char *path, int fd)
 {
+    struct stat sb;
     SF_INFO info;
     sf_reader *s;
     memset(&info, 0, sizeof info);
@@ -98,7 +135,7 @@ int sndfile_reader_open(reader *r, const char *path, int fd)
         if (fd < 0 && !f)
             cli_error("%s: %s", r->name, strerror(errno));
         else
-            cli_error("%s: %s", r->name, sf_strerror(NULL));
+            sf_fail(r->name, sf_strerror(NULL));
         if (f)
             fclose(f);
         free(s);
@@ -115,7 +152,8 @@ int sndfile_reader_open(reader *r, const char *path, int fd)
     r->rate = info.samplerate;
     /* a pipe has no length; libsndfile says SF_COUNT_MAX for a file whose
      * length it cannot tell (a truncated Ogg): unknown, not a length */
-    r->frames = fd >= 0 || info.frames < 0 || info.frames >= SF_COUNT_MAX
+    r->frames = (fd >= 0 && !(fstat(fd, &sb) == 0 && S_ISREG(sb.st_mode))) ||
+                        info.frames < 0 || info.frames >= SF_COUNT_MAX
                     ? -1 : (long long)info.frames;
     r->sf_format = info.format;
     r->fmt.kind = FMT_SNDFILE;

@@ -16,6 +16,7 @@
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <sys/types.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -150,7 +151,9 @@ static int open_audio(reader *r, int src, const unsigned char *head, size_t n)
 int stream_reader_open(reader *r, int src, const read_opts *o)
 {
     unsigned char head[HEAD];
+    off_t start = lseek(src, 0, SEEK_CUR);  /* -1 on a pipe */
     ssize_t n = read_some(src, head, sizeof head);
+    struct stat sb;
     fmt_kind kind;
     if (n < 0) {
         cli_error("%s: %s", r->name, strerror(errno));
@@ -163,6 +166,11 @@ int stream_reader_open(reader *r, int src, const read_opts *o)
     kind = fmt_probe(head, (size_t)n);
     if (kind == FMT_BVH || kind == FMT_TEXT)
         return open_spooled(r, kind, src, head, (size_t)n, o);
+    /* stdin redirected from a file can go back: read it as the file it is,
+     * with its length (a pipe's is unknown) */
+    if (start >= 0 && fstat(src, &sb) == 0 && S_ISREG(sb.st_mode) &&
+        lseek(src, start, SEEK_SET) == start)
+        return sndfile_reader_open(r, "-", src);
     return open_audio(r, src, head, (size_t)n);
 }
 

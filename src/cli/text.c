@@ -236,7 +236,11 @@ static int find_time_column(const char *spec, const char *header, char delim, in
     long n = strtol(spec, &end, 10);
     int i, k;
     if (*spec && !*end) {
-        if (n < 1 || n > cols) {
+        if (n < 1) {
+            cli_error("%s: --time-column %ld: columns count from 1", name, n);
+            return -2;
+        }
+        if (n > cols) {
             cli_error("%s: --time-column %ld: the file has %d columns", name, n, cols);
             return -2;
         }
@@ -414,6 +418,15 @@ int text_reader_open(reader *r, const char *path, const read_opts *o)
             if (hz >= 1 && fabs(1.0 / hz - t->meta.dt) <= tol)
                 t->meta.dt = 1.0 / hz;
         }
+    }
+    /* a rate given and a time column that says another: the output's
+     * times would not be the rate it was retimed at */
+    if (o->rate > 0 && t->meta.time_col >= 0 && frames > 1 &&
+        fabs(1.0 / t->meta.dt - o->rate) > 1e-9 * o->rate) {
+        cli_error("%s: --rate %g, but the time column steps at %g Hz: give one of them",
+                  r->name, o->rate, 1.0 / t->meta.dt);
+        text_rclose(r);
+        return -1;
     }
     r->channels = t->meta.cols - (t->meta.time_col >= 0);
     r->frames = frames;

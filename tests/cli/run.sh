@@ -154,6 +154,25 @@ expect 1 "jumpy.csv:5: time column: 6 is off the uniform steps of 1" -- --time-c
 expect 1 "cannot tell the output format" -- -v 1 in16.wav noext
 printf 'not audio at all\n' > junk.wav
 expect 1 "reparam: junk.wav: " -- -v 1 junk.wav o.wav
+# libsndfile's words explained (hardening item 21)
+expect 1 "junk.wav: not an audio format libsndfile knows, nor text (.csv .tsv .txt) or .bvh by its name (libsndfile: Format not recognised)" -- -v 1 junk.wav o.wav
+python3 -c "
+import struct, sys
+d = b'\0\0' * 10
+sys.stdout.buffer.write(b'RIFF' + struct.pack('<I', 36 + len(d)) + b'WAVEfmt ' +
+    struct.pack('<IHHIIHH', 16, 1, 1, 0, 0, 2, 16) + b'data' + struct.pack('<I', len(d)) + d)" > rate0.wav
+expect 1 "rate0.wav: the header is incomplete (a sample rate or channel count of 0?) (libsndfile:" -- -v 1 rate0.wav o.wav
+# options a format has no use for are refused, not ignored
+expect 1 "in16.wav: --rate is for raw and text input: this file has its own rate, 48000 Hz" -- --rate 50 -v 1 in16.wav o.wav
+expect 1 "in16.wav: --time-column is for text input" -- --time-column 1 -v 1 in16.wav o.wav
+printf 't,x\n0,1\n0.0083333,2\n0.0166667,3\n0.025,4\n' > t120.csv
+expect 1 "t120.csv: --rate 50, but the time column steps at 120 Hz: give one of them" -- --rate 50 --time-column t -v 1 t120.csv o.csv
+expect 0 "" -- --rate 120 --time-column t -v 1 t120.csv o.csv
+expect 1 "t120.csv: --time-column 0: columns count from 1" -- --time-column 0 -v 1 t120.csv o.csv
+# stdin redirected from a file has a length: --keep-ends works, and the
+# WAV written is plain (no RF64 start for an unknown length)
+rp --keep-ends -q cubic -v 0.5 - keep-stdin.wav < in16.wav && rp --keep-ends -q cubic -v 0.5 in16.wav keep-file.wav &&
+    same keep-stdin.wav keep-file.wav "stdin from a file, --keep-ends"
 # NaN and infinities are refused in every input, with the frame and the channel
 python3 - <<'PY'
 import struct
@@ -181,8 +200,11 @@ expect 0 "" -- -v 0.5 trunc.ogg trunc-out.wav
 [ "$(soxi -s trunc-out.wav)" -gt 0 ] 2>/dev/null && ok || bad "a truncated Ogg gave no frames"
 head -c 10 in3.wav > trunc.wav
 expect 1 "reparam: trunc.wav: " -- -v 1 trunc.wav o.wav
-expect 1 "needs the input length, and a pipe has none" -- --keep-ends -v 1 - o.wav < in16.wav
-expect 1 "a pipe has no length" -- -v fig3.vel - o.wav < in16.wav
+mkfifo pipe16
+cat in16.wav > pipe16 & expect 1 "needs the input length, and a pipe has none" -- --keep-ends -v 1 - o.wav < pipe16
+wait
+cat in16.wav > pipe16 & expect 1 "a pipe has no length" -- -v fig3.vel - o.wav < pipe16
+wait
 sox in16.wav -t wav - | rp --regions -v 0.5 - > regions-pipe.txt 2> regions-pipe.err
 [ $? -eq 1 ] && grep -q "stdin: --regions needs the input's length, and a pipe has none" \
     regions-pipe.err && ok || bad "--regions on a pipe: $(cat regions-pipe.err)"
@@ -568,6 +590,11 @@ expect 1 "its discovery function gives descriptors past index 255" -- \
     --plugin "$ROOT/$B/tests/endless.so:nope" in3.wav o.wav
 REPARAM_PLUGIN_PATH="/nonexistent:$ROOT/$B/plugins" rp --plugin reparam:speed -v 2 in3.wav sp2.wav \
     && ok || bad "--plugin found by REPARAM_PLUGIN_PATH"
+# a directory twice on the path is listed once; a directory is not a plugin
+REPARAM_PLUGIN_PATH="$ROOT/$B/plugins:$ROOT/$B/plugins/" rp --list-plugins > list2.txt 2>&1
+[ "$(grep -c '^reparam ' list2.txt)" = 1 ] && ok || bad "--list-plugins names a plugin twice: $(cat list2.txt)"
+mkdir -p plugdir
+expect 1 "./plugdir: a directory, not a plugin file" -- --plugin ./plugdir -v 1 in16.wav o.wav
 REPARAM_PLUGIN_PATH="$ROOT/$B/plugins:$ROOT/$B/tests" rp --list-plugins > list.txt 2>&1
 grep -q "^reparam .*reparam.so" list.txt && grep -q "^speed " list.txt && ok || bad "--list-plugins: $(cat list.txt)"
 grep -q "bad_major.so: descriptor 0: it was built for plugin ABI 0.9" list.txt && ok \
