@@ -147,6 +147,12 @@ long long rp_map_output_length(const rp_map *map, long long frames);
 /* The scale factor that the rescale applied to tau (1 without one). */
 double rp_map_scale(const rp_map *map);
 
+/* Where the last breakpoint is, in source frames (% and seconds resolved;
+ * before any rescale): 0 for the identity a new map starts with, NaN for
+ * NULL. A host can tell a user that breakpoints past the input's end change
+ * nothing. */
+double rp_map_last_breakpoint(const rp_map *map);
+
 /* The region table: the pieces of the curve between breakpoints and the
  * held stretches at the ends, clipped to [0, N) (to [0, last breakpoint]
  * and one held region after it when N is unknown). */

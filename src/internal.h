@@ -83,6 +83,7 @@ struct rp_map {
     long long length;      /* M for config.frames, -1 if unknown         */
     double h_max;          /* largest step h anywhere on [0, N)          */
     double h_change;       /* largest h where h changes (ramps, steps)   */
+    double last_point;     /* the last breakpoint, source frames         */
     int simd;              /* the copy of the loops it runs: RPI_SIMD_*  */
     char error[512];
 };

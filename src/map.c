@@ -366,6 +366,7 @@ static int build(rp_map *map, const rpi_point *pts, size_t n, const char *name)
     }
     rc = resolve(&map->config, pts, n, name, t, v, map->error, sizeof map->error);
     if (rc == RP_OK) {
+        map->last_point = t[n - 1];
         rc = make_pieces(&map->config, t, v, n, &b);
         if (rc == RP_ERR_NOMEM)
             set_error(map->error, sizeof map->error, rc, name, 0, "out of memory");

@@ -246,6 +246,11 @@ double rp_map_scale(const rp_map *map)
     return map ? map->c : NAN;
 }
 
+double rp_map_last_breakpoint(const rp_map *map)
+{
+    return map ? map->last_point : NAN;
+}
+
 size_t rp_map_region_count(const rp_map *map)
 {
     return map ? map->n_regions : 0;

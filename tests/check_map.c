@@ -116,6 +116,26 @@ START_TEST(rescale_length_and_keep_ends)
 }
 END_TEST
 
+/* The last breakpoint in source frames, units resolved, before a rescale:
+ * a host says "past the end" with it. */
+START_TEST(last_breakpoint)
+{
+    rp_map_config cfg;
+    int err;
+    rp_map *map = map_cfg("0 1\n50% 2\n", RP_MODE_SOURCE, 300, RP_RESCALE_NONE, 0);
+    ck_assert(rp_map_last_breakpoint(map) == 150.0);
+    rp_map_free(map);
+    map = map_cfg("0 1\n1.5 2\n2s 0.5\n", RP_MODE_SOURCE, 100, RP_RESCALE_LENGTH, 7);
+    ck_assert(rp_map_last_breakpoint(map) == 200.0);  /* 2 s at 100 Hz, past N */
+    rp_map_free(map);
+    rp_map_config_init(&cfg);
+    map = rp_map_new(&cfg, &err);
+    ck_assert(rp_map_last_breakpoint(map) == 0.0);     /* the identity, one point at 0 */
+    rp_map_free(map);
+    ck_assert(isnan(rp_map_last_breakpoint(NULL)));
+}
+END_TEST
+
 START_TEST(config_errors)
 {
     rp_map_config cfg;
@@ -408,6 +428,7 @@ int main(void)
     tcase_add_test(tc, lengths_ramps_steps_held_ends);
     tcase_add_test(tc, rescale_length_and_keep_ends);
     tcase_add_test(tc, config_errors);
+    tcase_add_test(tc, last_breakpoint);
     tcase_add_test(tc, positions_match_analytic_inverse);
     tcase_add_test(tc, positions_batch_equals_single);
     tcase_add_test(tc, loop_copies_agree);

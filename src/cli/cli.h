@@ -74,7 +74,8 @@ typedef struct text_meta {
     int cols;
     int time_col;          /* 0-based, -1 for none                       */
     int decimals[TEXT_MAX_COLS];
-    int exponent[TEXT_MAX_COLS]; /* the column used exponents: %.17g     */
+    int exponent[TEXT_MAX_COLS]; /* the column used exponents: 1 'e', 2 'E' */
+    int sig[TEXT_MAX_COLS];      /* its most significant digits          */
     double lo[TEXT_MAX_COLS], hi[TEXT_MAX_COLS]; /* each column's range  */
     double t0, dt;         /* the time column's start and step           */
 } text_meta;
@@ -371,6 +372,8 @@ int output_format(const char *output, const char *type, const reader *in, fmt_sp
 
 void progress_start(int force, int quiet, long long total_frames);
 void progress_update(long long frames_done);
+/* The run is complete: a bar shown is drawn once more, full. */
+void progress_done(long long frames_done);
 void progress_end(void);
 
 #endif

@@ -68,6 +68,28 @@ static int load_velocity(rp_map *map, const char *v)
     return 0;
 }
 
+/* What a user may not expect of a velocity file's times: they count from
+ * the first frame, not from a text time column's first value, and
+ * breakpoints past the input's end change nothing. */
+static void notes_on_times(const options *o, const reader *in, const rp_map *map)
+{
+    struct stat sb;
+    double last = rp_map_last_breakpoint(map);
+    if (stat(o->velocity, &sb) != 0)
+        return;   /* a constant */
+    if (in->text && in->text->time_col >= 0 && in->text->t0 != 0)
+        cli_note("%s: its times count from the first frame (0 s), not from the time "
+                 "column's first value (%g s)", o->velocity, in->text->t0);
+    if (in->frames > 0 && last > (double)in->frames * (1 + 1e-12)) {
+        if (in->rate > 0)
+            cli_note("%s: a breakpoint at %g s is past the input's end (%g s): it changes "
+                     "nothing", o->velocity, last / in->rate, (double)in->frames / in->rate);
+        else
+            cli_note("%s: a breakpoint at frame %g is past the input's end (%lld frames): "
+                     "it changes nothing", o->velocity, last, in->frames);
+    }
+}
+
 static rp_map *make_map(const options *o, const reader *in)
 {
     rp_map_config cfg;
@@ -113,6 +135,7 @@ static rp_map *make_map(const options *o, const reader *in)
         rp_map_free(map);
         return NULL;
     }
+    notes_on_times(o, in, map);
     return map;
 }
 

@@ -30,15 +30,8 @@ void progress_start(int force, int quiet, long long total)
     pg.start = pg.last = now();
 }
 
-void progress_update(long long done)
+static void draw(long long done, double t)
 {
-    double t;
-    if (!pg.on)
-        return;
-    t = now();
-    /* wait half a second before the first bar; redraw ten times a second */
-    if (t - pg.start < 0.5 || t - pg.last < 0.1)
-        return;
     pg.last = t;
     pg.shown = 1;
     if (pg.total > 0) {
@@ -52,6 +45,25 @@ void progress_update(long long done)
         fprintf(stderr, "\rreparam: %lld frames %6.1f s", done, t - pg.start);
     }
     fflush(stderr);
+}
+
+void progress_update(long long done)
+{
+    double t;
+    if (!pg.on)
+        return;
+    t = now();
+    /* wait half a second before the first bar; redraw ten times a second */
+    if (t - pg.start < 0.5 || t - pg.last < 0.1)
+        return;
+    draw(done, t);
+}
+
+void progress_done(long long done)
+{
+    /* a bar on the screen ends on what was done: 100 % */
+    if (pg.on && pg.shown)
+        draw(pg.total > 0 ? pg.total : done, now());
 }
 
 void progress_end(void)

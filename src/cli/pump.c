@@ -86,6 +86,7 @@ int pump(reader *in, const processor *p, writer *w, long block, int progress,
     }
     if (frames_in)
         *frames_in = total;
+    progress_done(total);
     result = 0;
 done:
     progress_end();

@@ -71,9 +71,10 @@ static int split(char *line, char delim, char **field)
     }
 }
 
-/* A number filling the whole field (blanks around allowed); its decimals
- * and whether it has an exponent. */
-static int number(const char *s, double *v, int *decimals, int *exponent)
+/* A number filling the whole field (blanks around allowed); its decimals,
+ * its exponent (0 none, 1 'e', 2 'E') and, when sig is given, its
+ * significant digits. */
+static int number(const char *s, double *v, int *decimals, int *exponent, int *sig)
 {
     char *end;
     const char *dot;
@@ -90,11 +91,20 @@ static int number(const char *s, double *v, int *decimals, int *exponent)
     if (*end)
         return 0;
     *decimals = 0;
-    *exponent = strpbrk(s, "eE") != NULL;
+    *exponent = strchr(s, 'E') ? 2 : strchr(s, 'e') ? 1 : 0;
     dot = strchr(s, '.');
     if (dot)
         while (isdigit((unsigned char)dot[1 + *decimals]))
             (*decimals)++;
+    if (sig) {
+        /* significant digits of the mantissa: leading zeros do not count */
+        const char *p = s;
+        int lead = 1;
+        *sig = 0;
+        for (; *p && *p != 'e' && *p != 'E'; p++)
+            if (isdigit((unsigned char)*p) && (*p != '0' || !lead))
+                lead = 0, (*sig)++;
+    }
     return 1;
 }
 
@@ -150,8 +160,8 @@ static int parse_row(text_reader *t, const char *name, double *row, int learn)
         return -1;
     }
     for (c = 0; c < n; c++) {
-        int dec, ex;
-        if (!number(field[c], &row[c], &dec, &ex)) {
+        int dec, ex, sig;
+        if (!number(field[c], &row[c], &dec, &ex, &sig)) {
             const char *hint = strchr(field[c], ';')    ? " (';' separates nothing here: "
                                                           "reparam reads ',', tabs or blanks)"
                                : strchr(field[c], '"') ? " (quoted fields are not read)"
@@ -169,7 +179,10 @@ static int parse_row(text_reader *t, const char *name, double *row, int learn)
                 t->meta.hi[c] = row[c];
             if (dec > t->meta.decimals[c])
                 t->meta.decimals[c] = dec;
-            t->meta.exponent[c] |= ex;
+            if (ex > t->meta.exponent[c])
+                t->meta.exponent[c] = ex;
+            if (sig > t->meta.sig[c])
+                t->meta.sig[c] = sig;
         }
     }
     if (learn)
@@ -322,7 +335,7 @@ int text_reader_open(reader *r, const char *path, const read_opts *o)
             for (c = 0; c < n && c < MAX_COLS; c++) {
                 double v;
                 int d, e;
-                if (!number(field[c], &v, &d, &e))
+                if (!number(field[c], &v, &d, &e, NULL))
                     is_header = 1;
             }
             free(copy);
@@ -484,7 +497,9 @@ static int text_write(writer *w, const void *buf, long n)
             if (!t->from_text)
                 fprintf(t->f, t->is_double ? "%.17g" : "%.9g", v);
             else if (t->meta.exponent[c])
-                fprintf(t->f, "%.17g", v);
+                /* the column's significant digits, never fewer than %g's */
+                fprintf(t->f, t->meta.exponent[c] == 2 ? "%.*G" : "%.*g",
+                        t->meta.sig[c] > 17 ? 17 : t->meta.sig[c] < 6 ? 6 : t->meta.sig[c], v);
             else
                 fprintf(t->f, "%.*f", dec, v == 0 ? 0.0 : v); /* no "-0.00" */
         }
@@ -573,7 +588,9 @@ int text_writer_open(writer *w, const char *name, int fd, const reader *in)
             for (c = 0; c < in->channels && c < MAX_COLS; c++) {
                 char st = in->bvh->style[c];
                 t->meta.decimals[c] = in->bvh->digits[c];
-                t->meta.exponent[c] = st != 'f' && st != 't';
+                t->meta.exponent[c] = st == 'E' || st == 'G' ? 2 : st == 'e' || st == 'g';
+                t->meta.sig[c] = st == 'e' || st == 'E' ? in->bvh->digits[c] + 1
+                                                        : in->bvh->digits[c];
             }
         }
     }

@@ -613,6 +613,24 @@ $RUN "$ROOT/$B/examples/host" "$PLUG" in3.wav host2.wav velocity=ramp.vel qualit
     > /dev/null && ok || bad "examples/host with a velocity file"
 sox host2.wav -t f32 h2.f32; same f.f32 h2.f32 "examples/host with ramp.vel"
 
+# ---- small things a mature tool gets right (hardening item 22) --------------------
+# the progress bar ends full
+sox -n -r 48000 -c 2 -b 16 long10.wav synth 10 sine 440 gain -6 2>/dev/null
+rp --progress --block-size 1 -q sinc-best -v 0.5 long10.wav o10.wav 2> err.txt
+last=$(tr '\r' '\n' < err.txt | grep -v '^$' | tail -n 1)
+case $last in *"100%"*) ok ;; *) bad "the progress bar ends at: $last" ;; esac
+# an exponent column keeps its significant digits, not 17 of them
+printf 'x,y\n2E+2,1.5e-05\n3E+2,2.5e-05\n1E+2,1.25e-05\n' > ex.csv
+rp -v 0.7 -q linear ex.csv exo.csv && [ "$(sed -n 3p exo.csv)" = "270,2.2e-05" ] && ok ||
+    bad "exponent columns: $(sed -n 3p exo.csv)"
+# a log whose time column starts at 100 s, and a breakpoint past its end
+printf 'time,x\n100.00,1\n100.01,2\n100.02,3\n100.03,4\n' > late.csv
+printf '0 1\n5 2\n' > late.vel
+expect 0 "late.vel: its times count from the first frame (0 s), not from the time column's first value (100 s)" -- \
+    -v late.vel --time-column time late.csv o.csv
+expect 0 "late.vel: a breakpoint at 5 s is past the input's end (0.04 s): it changes nothing" -- \
+    -v late.vel --time-column time late.csv o.csv
+
 # ---- huge outputs: said before the first sample, refused past 1 TiB or the free space ----
 sox -n -r 48000 -c 2 -b 16 s3.wav synth 3 sine 440 gain -6 2>/dev/null
 expect 1 "s3big.wav: the output would be 4.0 PB (1000000000000000 frames of 2 channels), more than reparam writes without --force (1 TiB)" -- \
