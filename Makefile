@@ -121,9 +121,9 @@ $(B)/tests/bad_size.so: tests/bad_plugin.c include/reparam_plugin.h
 	@mkdir -p $(dir $@)
 	$(CC) $(BASEFLAGS) -fPIC -DBAD_SIZE $(CFLAGS) -shared -o $@ $< $(LDFLAGS)
 
-# misbehaving plugins, one build flag each (tests/bad_plugin.c)
+# misbehaving plugins and an old (ABI 1.0) one, a build flag each (tests/bad_plugin.c)
 BAD_RUNNING = stall:STALL bad_status:BAD_STATUS no_detail:NO_DETAIL null_id:NULL_ID \
-              endless:ENDLESS
+              endless:ENDLESS old_float:OLD_FLOAT
 BAD_RUNNING_SO = $(foreach b,$(BAD_RUNNING),$(B)/tests/$(word 1,$(subst :, ,$(b))).so)
 $(BAD_RUNNING_SO): tests/bad_plugin.c include/reparam_plugin.h
 	@mkdir -p $(dir $@)

@@ -33,7 +33,8 @@ int main(int argc, char **argv)
     rpp_discovery_fn discover;
     const rpp_descriptor *d = NULL;
     rpp_instance *inst;
-    rpp_format fi = { sizeof(rpp_format), 0, 0, 0 }, fo = { sizeof(rpp_format), 0, 0, 0 };
+    rpp_format fi = { sizeof(rpp_format), 0, 0, 0, RPP_SAMPLE_FLOAT32 },
+               fo = { sizeof(rpp_format), 0, 0, 0, RPP_SAMPLE_FLOAT32 };
     SF_INFO info;
     SNDFILE *in, *out;
     float *ibuf, *obuf;
@@ -99,7 +100,7 @@ int main(int argc, char **argv)
     /* 5. process: each call consumes some input and produces some output,
      * their counts independent; end_of_input after the last frame */
     while (rc != RPP_END) {
-        rpp_process b = { sizeof(rpp_process), 0, NULL, 0, 0, NULL, 0, 0 };
+        rpp_process b = { sizeof(rpp_process), 0, NULL, 0, 0, NULL, 0, 0, NULL, NULL };
         if (at == have && !eof) {
             have = sf_readf_float(in, ibuf, BLOCK);
             at = 0;

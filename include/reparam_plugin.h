@@ -29,8 +29,10 @@
  * struct_size says it is there. Structs the host passes in (rpp_format,
  * rpp_process) carry their struct_size too, so a plugin can do the same.
  *
- * Samples are interleaved 32-bit floats, any channel count. Counts are in
- * frames (one sample per channel).
+ * Samples are interleaved, any channel count: 32-bit floats, or from
+ * version 1.1 64-bit doubles where host and plugin agree on them in
+ * start() (rpp_format.sample_type). Counts are in frames (one sample per
+ * channel).
  *
  * Threads: one instance's functions are called from one thread at a time;
  * distinct instances are independent. No function may block on I/O other
@@ -47,7 +49,7 @@ extern "C" {
 #endif
 
 #define RPP_ABI_MAJOR 1
-#define RPP_ABI_MINOR 0
+#define RPP_ABI_MINOR 1
 
 /* The name of the one exported function, for dlsym(). */
 #define RPP_DISCOVERY_SYMBOL "reparam_plugin_descriptor"
@@ -90,12 +92,27 @@ typedef struct rpp_param {
 } rpp_param;
 
 /* ---- the stream's format ---------------------------------------------------- */
+/* Sample types (1.1). */
+enum {
+    RPP_SAMPLE_FLOAT32 = 0,   /* in, out, drain: what version 1.0 has       */
+    RPP_SAMPLE_FLOAT64 = 1    /* in64, out64, drain64                       */
+};
+
 typedef struct rpp_format {
     uint32_t struct_size;     /* sizeof(rpp_format), set by whoever fills it */
     uint32_t channels;        /* 1 or more                                  */
     double rate;              /* frames per second, > 0                     */
     int64_t frames;           /* length in frames, -1 if unknown (a pipe)   */
+    /* 1.1. In start's input: the type the host would rather give (its
+     * data's); in its output, preset by the host to RPP_SAMPLE_FLOAT32: the
+     * type the plugin takes and gives. A 1.0 plugin leaves it as preset; a
+     * 1.1 plugin that has doubles answers RPP_SAMPLE_FLOAT64 where it was
+     * asked for them. Read only where struct_size says it is there. */
+    uint32_t sample_type;
 } rpp_format;
+
+/* The size of the version 1.0 format: plugins accept it from old hosts. */
+#define RPP_FORMAT_SIZE_1_0 (offsetof(rpp_format, frames) + sizeof(int64_t))
 
 /* ---- one process() call ----------------------------------------------------- */
 typedef struct rpp_process {
@@ -107,7 +124,14 @@ typedef struct rpp_process {
     float *out;               /* room for out_capacity frames               */
     uint64_t out_capacity;
     uint64_t out_made;        /* set by the plugin: frames produced         */
+    /* 1.1, for a stream started with RPP_SAMPLE_FLOAT64: the samples are
+     * here, and in and out are NULL */
+    const double *in64;
+    double *out64;
 } rpp_process;
+
+/* The size of the version 1.0 block: plugins accept it from old hosts. */
+#define RPP_PROCESS_SIZE_1_0 (offsetof(rpp_process, out_made) + sizeof(uint64_t))
 
 /* ---- the descriptor ------------------------------------------------------------ */
 #define RPP_PROP_LENGTH_CHANGES 0x1u  /* output length may differ from input */
@@ -190,11 +214,18 @@ struct rpp_descriptor {
     /* An extension by string id ("org.example.thing"), or NULL. Version 1.0
      * defines none; it is here so that later ones need no new major. */
     const void *(*extension)(const rpp_descriptor *descriptor, const char *id);
+
+    /* 1.1: drain() for a stream started with RPP_SAMPLE_FLOAT64. NULL in a
+     * plugin that never answers RPP_SAMPLE_FLOAT64. */
+    int (*drain64)(rpp_instance *instance, double *out, uint64_t capacity, uint64_t *made);
 };
 
 /* The size of the version 1.0 descriptor: hosts refuse smaller ones. */
 #define RPP_DESCRIPTOR_SIZE_1_0 \
     (offsetof(rpp_descriptor, extension) + sizeof(((rpp_descriptor *)0)->extension))
+/* The size of the version 1.1 descriptor, with drain64. */
+#define RPP_DESCRIPTOR_SIZE_1_1 \
+    (offsetof(rpp_descriptor, drain64) + sizeof(((rpp_descriptor *)0)->drain64))
 
 /* The discovery function's type. */
 typedef const rpp_descriptor *(*rpp_discovery_fn)(uint32_t index);

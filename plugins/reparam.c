@@ -4,7 +4,8 @@
  *   reparam  a velocity file (or its text), mode, quality, length, keep-ends
  *   speed    one constant velocity
  * A thin layer: parameters become an rp_map config, start() builds the map
- * and the stream, process() is rp_stream_process. So its output is the
+ * and the stream, process() is rp_stream_process (or, where the host asks
+ * for doubles, ABI 1.1, rp_stream_process_double). So its output is the
  * built-in path's, bit for bit. Built with hidden visibility and a version
  * script: reparam_plugin_descriptor is the only exported symbol.
  */
@@ -65,6 +66,7 @@ struct rpp_instance {
     int speed_set;
     /* the stream, between start and stop */
     int started;
+    int doubles;            /* started with RPP_SAMPLE_FLOAT64 (ABI 1.1) */
     rp_map *map;
     rp_stream *stream;
     char detail[600];
@@ -258,8 +260,8 @@ static int start(rpp_instance *in, const rpp_format *fi, rpp_format *fo)
     if (!in)
         return RPP_ERR_ARG;
     in->detail[0] = '\0';
-    if (!fi || !fo || fi->struct_size < sizeof(rpp_format) ||
-        fo->struct_size < sizeof(rpp_format))
+    if (!fi || !fo || fi->struct_size < RPP_FORMAT_SIZE_1_0 ||
+        fo->struct_size < RPP_FORMAT_SIZE_1_0)
         return fail(in, RPP_ERR_ARG, "start needs the input and output formats", NULL);
     if (in->started)
         return fail(in, RPP_ERR_STATE, "already started: stop first", NULL);
@@ -270,7 +272,11 @@ static int start(rpp_instance *in, const rpp_format *fi, rpp_format *fo)
     in->map = build_map(in, fi->rate, (long long)fi->frames, &code);
     if (!in->map)
         return code;
-    in->stream = rp_stream_new(in->map, (int)fi->channels, in->kernel, RP_SAMPLE_FLOAT, &err);
+    /* doubles where the host asks for them and can hear the answer (1.1) */
+    in->doubles = fi->struct_size >= sizeof(rpp_format) &&
+                  fo->struct_size >= sizeof(rpp_format) && fi->sample_type == RPP_SAMPLE_FLOAT64;
+    in->stream = rp_stream_new(in->map, (int)fi->channels, in->kernel,
+                               in->doubles ? RP_SAMPLE_DOUBLE : RP_SAMPLE_FLOAT, &err);
     if (!in->stream) {
         rp_map_free(in->map);
         in->map = NULL;
@@ -280,18 +286,25 @@ static int start(rpp_instance *in, const rpp_format *fi, rpp_format *fo)
     fo->channels = fi->channels;
     fo->rate = fi->rate;
     fo->frames = fi->frames >= 0 ? rp_map_output_length(in->map, fi->frames) : -1;
+    if (fo->struct_size >= sizeof(rpp_format))
+        fo->sample_type = in->doubles ? RPP_SAMPLE_FLOAT64 : RPP_SAMPLE_FLOAT32;
     in->started = 1;
     return RPP_OK;
 }
 
-static int run(rpp_instance *in, const float *src, uint64_t n, uint64_t *used, float *out,
+/* One call on the stream, of the sample type it was started with (src and
+ * out are float or double). */
+static int run(rpp_instance *in, const void *src, uint64_t n, uint64_t *used, void *out,
                uint64_t cap, uint64_t *made, int eoi)
 {
     size_t u = 0, m = 0;
     int rc;
     if (!in->started)
         return fail(in, RPP_ERR_STATE, "process before start", NULL);
-    rc = rp_stream_process(in->stream, src, (size_t)n, &u, out, (size_t)cap, &m, eoi);
+    rc = in->doubles ? rp_stream_process_double(in->stream, src, (size_t)n, &u, out,
+                                                (size_t)cap, &m, eoi)
+                     : rp_stream_process(in->stream, src, (size_t)n, &u, out, (size_t)cap,
+                                         &m, eoi);
     *used = u;
     *made = m;
     if (rc == RP_OK)
@@ -310,17 +323,25 @@ static int process(rpp_instance *in, rpp_process *b)
     if (!in)
         return RPP_ERR_ARG;
     in->detail[0] = '\0';
-    if (!b || b->struct_size < sizeof(rpp_process))
+    if (!b || b->struct_size < RPP_PROCESS_SIZE_1_0 ||
+        (in->doubles && b->struct_size < sizeof(rpp_process)))
         return fail(in, RPP_ERR_ARG, "process needs an rpp_process block", NULL);
     b->in_used = 0;
     b->out_made = 0;
+    if (in->doubles) {
+        if ((!b->in64 && b->in_frames) || (!b->out64 && b->out_capacity))
+            return fail(in, RPP_ERR_ARG, "a NULL in64 or out64 with a nonzero count (the "
+                        "stream was started with doubles)", NULL);
+        return run(in, b->in64, b->in_frames, &b->in_used, b->out64, b->out_capacity,
+                   &b->out_made, b->end_of_input != 0);
+    }
     if ((!b->in && b->in_frames) || (!b->out && b->out_capacity))
         return fail(in, RPP_ERR_ARG, "a NULL buffer with a nonzero count", NULL);
     return run(in, b->in, b->in_frames, &b->in_used, b->out, b->out_capacity, &b->out_made,
                b->end_of_input != 0);
 }
 
-static int drain(rpp_instance *in, float *out, uint64_t cap, uint64_t *made)
+static int drain_any(rpp_instance *in, void *out, int doubles, uint64_t cap, uint64_t *made)
 {
     uint64_t used = 0, dummy = 0;
     if (!in)
@@ -331,7 +352,21 @@ static int drain(rpp_instance *in, float *out, uint64_t cap, uint64_t *made)
     *made = 0;
     if (!out && cap)
         return fail(in, RPP_ERR_ARG, "a NULL buffer with a nonzero count", NULL);
+    if (in->started && doubles != in->doubles)
+        return fail(in, RPP_ERR_ARG, doubles ? "drain64 on a stream of floats: use drain"
+                                             : "drain on a stream of doubles: use drain64",
+                    NULL);
     return run(in, NULL, 0, &used, out, cap, made, 1);
+}
+
+static int drain(rpp_instance *in, float *out, uint64_t cap, uint64_t *made)
+{
+    return drain_any(in, out, 0, cap, made);
+}
+
+static int drain64(rpp_instance *in, double *out, uint64_t cap, uint64_t *made)
+{
+    return drain_any(in, out, 1, cap, made);
 }
 
 static int64_t output_length(const rpp_instance *in, int64_t frames)
@@ -393,11 +428,11 @@ static const rpp_descriptor descriptors[2] = {
       RPP_PROP_LENGTH_CHANGES | RPP_PROP_NEEDS_LENGTH,
       sizeof reparam_params / sizeof reparam_params[0], reparam_params, create, destroy,
       set_param, start, process, drain, output_length, reset, stop, error_detail,
-      extension },
+      extension, drain64 },
     { sizeof(rpp_descriptor), RPP_ABI_MAJOR, RPP_ABI_MINOR, "speed", "Constant speed",
       "reparam", RP_VERSION_STRING, RPP_PROP_LENGTH_CHANGES,
       sizeof speed_params / sizeof speed_params[0], speed_params, create, destroy, set_param,
-      start, process, drain, output_length, reset, stop, error_detail, extension },
+      start, process, drain, output_length, reset, stop, error_detail, extension, drain64 },
 };
 
 EXPORT const rpp_descriptor *reparam_plugin_descriptor(uint32_t index);

@@ -62,6 +62,11 @@ static int check_param(const rpp_descriptor *d, uint32_t k, char *err, size_t n)
     return 0;
 }
 
+int rph_has_drain64(const rpp_descriptor *d)
+{
+    return d->struct_size >= RPP_DESCRIPTOR_SIZE_1_1 && d->drain64 != NULL;
+}
+
 int rph_check(const rpp_descriptor *d, char *err, size_t n)
 {
     /* struct_size and the version are the first fields in every version */

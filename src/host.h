@@ -36,6 +36,10 @@ void rph_close(rph_plugin *plugin);
  * the number of usable descriptors. */
 int rph_list(FILE *out);
 
+/* Whether d can drain a stream of doubles (ABI 1.1: its descriptor is
+ * long enough to hold drain64, and has one). */
+int rph_has_drain64(const rpp_descriptor *d);
+
 /* Index of parameter `id`, or -1. */
 int rph_param_index(const rpp_descriptor *d, const char *id);
 

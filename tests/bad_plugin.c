@@ -11,7 +11,12 @@
  * And plugins whose descriptors the host must refuse before any call:
  *   NULL_ID    a parameter without an id
  *   ENDLESS    a discovery function that never returns NULL
+ * And one the host must still run as it is:
+ *   OLD_FLOAT  an ABI 1.0 plugin (a 1.0 descriptor, floats only) that
+ *              copies its input: the host must not ask it for doubles, nor
+ *              read the drain64 its descriptor is too short to have
  */
+#include <stdlib.h>
 #include <string.h>
 
 #include "reparam_plugin.h"
@@ -40,9 +45,10 @@ static int set_param(rpp_instance *in, uint32_t i, double x, const char *t)
 }
 static int start(rpp_instance *in, const rpp_format *fi, rpp_format *fo)
 {
-    uint32_t size = fo->struct_size;
-    *fo = *fi;
-    fo->struct_size = size;
+    /* floats: the sample type stays as the host preset it */
+    fo->channels = fi->channels;
+    fo->rate = fi->rate;
+    fo->frames = fi->frames;
     in->started = 1;
     return RPP_OK;
 }
@@ -102,7 +108,7 @@ static const rpp_param *const params = NULL;
 static const rpp_descriptor running = {
     sizeof(rpp_descriptor), RPP_ABI_MAJOR, RPP_ABI_MINOR, "bad", "A plugin that misbehaves",
     "tests", "0", 0, N_PARAMS, params, create, destroy, set_param, start, process, drain,
-    output_length, reset, stop, detail, extension
+    output_length, reset, stop, detail, extension, NULL
 };
 const rpp_descriptor *reparam_plugin_descriptor(uint32_t index);
 const rpp_descriptor *reparam_plugin_descriptor(uint32_t index)
@@ -113,6 +119,90 @@ const rpp_descriptor *reparam_plugin_descriptor(uint32_t index)
 #else
     return index == 0 ? &running : NULL;
 #endif
+}
+#elif defined(OLD_FLOAT)
+struct rpp_instance {
+    uint32_t channels;
+};
+static rpp_instance the_one;
+static rpp_instance *create(const rpp_descriptor *d, int *error)
+{
+    (void)d;
+    if (error)
+        *error = RPP_OK;
+    return &the_one;
+}
+static void destroy(rpp_instance *in)
+{
+    (void)in;
+}
+static int set_param(rpp_instance *in, uint32_t i, double x, const char *t)
+{
+    (void)in, (void)i, (void)x, (void)t;
+    return RPP_ERR_ARG;
+}
+static int start(rpp_instance *in, const rpp_format *fi, rpp_format *fo)
+{
+    /* what a 1.0 plugin knows of the format: no sample_type */
+    in->channels = fi->channels;
+    fo->channels = fi->channels;
+    fo->rate = fi->rate;
+    fo->frames = fi->frames;
+    return RPP_OK;
+}
+static int process(rpp_instance *in, rpp_process *b)
+{
+    uint64_t k = b->in_frames < b->out_capacity ? b->in_frames : b->out_capacity;
+    if (k)
+        memcpy(b->out, b->in, (size_t)(k * in->channels) * sizeof(float));
+    b->in_used = b->out_made = k;
+    return b->end_of_input && k == b->in_frames ? RPP_END : RPP_OK;
+}
+static int drain(rpp_instance *in, float *out, uint64_t cap, uint64_t *made)
+{
+    (void)in, (void)out, (void)cap;
+    *made = 0;
+    return RPP_END;
+}
+static int trap64(rpp_instance *in, double *out, uint64_t cap, uint64_t *made)
+{
+    (void)in, (void)out, (void)cap, (void)made;
+    abort();   /* past the 1.0 descriptor: a host must never call it */
+}
+static int64_t output_length(const rpp_instance *in, int64_t frames)
+{
+    (void)in;
+    return frames;
+}
+static int reset(rpp_instance *in)
+{
+    (void)in;
+    return RPP_OK;
+}
+static int stop(rpp_instance *in)
+{
+    (void)in;
+    return RPP_OK;
+}
+static const char *detail(const rpp_instance *in)
+{
+    (void)in;
+    return "";
+}
+static const void *extension(const rpp_descriptor *d, const char *id)
+{
+    (void)d, (void)id;
+    return NULL;
+}
+static const rpp_descriptor old = {
+    RPP_DESCRIPTOR_SIZE_1_0, RPP_ABI_MAJOR, 0, "copy", "A 1.0 plugin that copies", "tests",
+    "0", 0, 0, NULL, create, destroy, set_param, start, process, drain, output_length,
+    reset, stop, detail, extension, trap64
+};
+const rpp_descriptor *reparam_plugin_descriptor(uint32_t index);
+const rpp_descriptor *reparam_plugin_descriptor(uint32_t index)
+{
+    return index == 0 ? &old : NULL;
 }
 #elif defined(NO_SYMBOL)
 int not_a_plugin(void);

@@ -175,7 +175,8 @@ START_TEST(plugin_equals_library)
     float *x = signal_in(), *want, *got;
     rp_map *map = tu_map(RAMP, RP_MODE_SOURCE, 100, N);
     size_t M = (size_t)rp_map_output_length(map, N), made, a, b;
-    rpp_format fi = { sizeof(rpp_format), CH, 100, N }, fo = { sizeof(rpp_format), 0, 0, 0 };
+    rpp_format fi = { sizeof(rpp_format), CH, 100, N, RPP_SAMPLE_FLOAT32 },
+               fo = { sizeof(rpp_format), 0, 0, 0, RPP_SAMPLE_FLOAT32 };
     rpp_instance *in;
     int err;
     want = malloc(M * CH * sizeof *want);
@@ -225,12 +226,84 @@ START_TEST(plugin_equals_library)
 }
 END_TEST
 
+/* ABI 1.1: a host that asks for doubles gets them, and the same samples as
+ * rp_retime_double; a host of 1.0 (a shorter rpp_format) gets floats. */
+START_TEST(doubles_are_negotiated)
+{
+    const rpp_descriptor *d = open_label("reparam");
+    rp_map *map = tu_map(RAMP, RP_MODE_SOURCE, 100, N);
+    size_t M = (size_t)rp_map_output_length(map, N), made = 0, pos = 0, i;
+    double *x = malloc(N * CH * sizeof *x), *want = malloc(M * CH * sizeof *want);
+    double *got = calloc((M + 8) * CH, sizeof *got);
+    rpp_format fi = { sizeof(rpp_format), CH, 100, N, RPP_SAMPLE_FLOAT64 },
+               fo = { sizeof(rpp_format), 0, 0, 0, RPP_SAMPLE_FLOAT32 };
+    rpp_instance *in;
+    uint64_t m = 0;
+    int err, rc = RPP_OK;
+    for (i = 0; i < N * CH; i++)
+        x[i] = sin(0.01 * (double)i) + 1e-12 * (double)i;   /* not a float's values */
+    ck_assert_int_eq(rp_retime_double(map, CH, RP_KERNEL_CUBIC, x, N, want, M, &made), RP_OK);
+    ck_assert(d->struct_size >= RPP_DESCRIPTOR_SIZE_1_1 && d->drain64 != NULL);
+    in = d->create(d, &err);
+    ck_assert_int_eq(param(d, in, "velocity_text", 0, RAMP), RPP_OK);
+    ck_assert_int_eq(d->start(in, &fi, &fo), RPP_OK);
+    ck_assert_uint_eq(fo.sample_type, RPP_SAMPLE_FLOAT64);
+    made = 0;
+    while (rc == RPP_OK && pos < N) {
+        rpp_process b;
+        memset(&b, 0, sizeof b);
+        b.struct_size = sizeof b;
+        b.in64 = x + pos * CH;
+        b.in_frames = N - pos < 7 ? N - pos : 7;
+        b.out64 = got + made * CH;
+        b.out_capacity = 5;
+        rc = d->process(in, &b);
+        ck_assert_msg(rc >= 0, "process: %s", d->error_detail(in));
+        pos += b.in_used;
+        made += b.out_made;
+    }
+    /* the rest by drain64; drain (floats) is refused on this stream */
+    ck_assert_int_eq(d->drain(in, (float *)got, 0, &m), RPP_ERR_ARG);
+    while (rc != RPP_END) {
+        rc = d->drain64(in, got + made * CH, 3, &m);
+        ck_assert_msg(rc >= 0, "drain64: %s", d->error_detail(in));
+        made += m;
+    }
+    ck_assert_uint_eq(made, M);
+    ck_assert(memcmp(got, want, M * CH * sizeof *got) == 0);
+    ck_assert_int_eq(d->stop(in), RPP_OK);
+    /* a 1.0 host's format has no sample_type: floats, and fo's tail kept */
+    fi.struct_size = fo.struct_size = RPP_FORMAT_SIZE_1_0;
+    fo.sample_type = 77;
+    ck_assert_int_eq(d->start(in, &fi, &fo), RPP_OK);
+    ck_assert_uint_eq(fo.sample_type, 77);
+    {
+        rpp_process b;
+        float fx[CH] = { 0 }, fy[4 * CH];
+        memset(&b, 0, sizeof b);
+        b.struct_size = RPP_PROCESS_SIZE_1_0;
+        b.in = fx;
+        b.in_frames = 1;
+        b.out = fy;
+        b.out_capacity = 4;
+        ck_assert_int_ge(d->process(in, &b), 0);
+    }
+    d->destroy(in);
+    rp_map_free(map);
+    free(x);
+    free(want);
+    free(got);
+    rph_close(&plug);
+}
+END_TEST
+
 /* ---- misuse: codes and detail texts, never a crash ----------------------------- */
 
 START_TEST(misuse)
 {
     const rpp_descriptor *d = open_label("reparam");
-    rpp_format fi = { sizeof(rpp_format), 2, 48000, 100 }, fo = { sizeof(rpp_format), 0, 0, 0 };
+    rpp_format fi = { sizeof(rpp_format), 2, 48000, 100, RPP_SAMPLE_FLOAT32 },
+               fo = { sizeof(rpp_format), 0, 0, 0, RPP_SAMPLE_FLOAT32 };
     rpp_process b;
     float buf[64] = { 0 };
     uint64_t made = 9;
@@ -319,7 +392,8 @@ END_TEST
  * room for 100, then drain to the end. Returns the frames produced. */
 static size_t speed_frames(const rpp_descriptor *d, double v, int64_t *hint, int64_t *fo_frames)
 {
-    rpp_format fi = { sizeof(rpp_format), 3, 120, 1000 }, fo = { sizeof(rpp_format), 0, 0, 0 };
+    rpp_format fi = { sizeof(rpp_format), 3, 120, 1000, RPP_SAMPLE_FLOAT32 },
+               fo = { sizeof(rpp_format), 0, 0, 0, RPP_SAMPLE_FLOAT32 };
     float *x = calloc(1000 * 3, sizeof *x), *out = malloc(4000 * 3 * sizeof *out);
     rpp_instance *in;
     size_t made = 0, pos = 0;
@@ -358,7 +432,8 @@ static size_t speed_frames(const rpp_descriptor *d, double v, int64_t *hint, int
 START_TEST(speed_lengths_and_bad_values)
 {
     const rpp_descriptor *d = open_label("speed");
-    rpp_format fi = { sizeof(rpp_format), 1, 120, 10 }, fo = { sizeof(rpp_format), 0, 0, 0 };
+    rpp_format fi = { sizeof(rpp_format), 1, 120, 10, RPP_SAMPLE_FLOAT32 },
+               fo = { sizeof(rpp_format), 0, 0, 0, RPP_SAMPLE_FLOAT32 };
     int64_t hint, fo_frames;
     rpp_instance *in;
     int err;
@@ -394,6 +469,7 @@ int main(void)
     tcase_add_test(tc, loader_refuses_broken_plugins);
     tcase_add_test(tc, loader_search_path);
     tcase_add_test(tc, plugin_equals_library);
+    tcase_add_test(tc, doubles_are_negotiated);
     tcase_add_test(tc, misuse);
     tcase_add_test(tc, speed_lengths_and_bad_values);
     suite_add_tcase(s, tc);

@@ -25,6 +25,7 @@ typedef struct session {
     const char *spec;
     const char *input_name;    /* for messages */
     int stalls;                /* process() calls in a row without progress */
+    int doubles;               /* samples are double (ABI 1.1 agreed on it) */
 } session;
 
 #define STALL_LIMIT 3
@@ -128,9 +129,14 @@ static int plugin_process(void *self, const void *in, size_t n, size_t *used, vo
     int rc;
     memset(&b, 0, sizeof b);
     b.struct_size = sizeof b;
-    b.in = in;
+    if (s->doubles) {
+        b.in64 = in;
+        b.out64 = out;
+    } else {
+        b.in = in;
+        b.out = out;
+    }
     b.in_frames = (uint64_t)n;
-    b.out = out;
     b.out_capacity = (uint64_t)cap;
     b.end_of_input = eof;
     rc = s->d->process(s->inst, &b);
@@ -165,13 +171,14 @@ static int plugin_process(void *self, const void *in, size_t n, size_t *used, vo
     return rc == RPP_END;
 }
 
-/* The pass through the plugin: floats in and out (the ABI is float). */
+/* The pass through the plugin: doubles in and out where start() agreed on
+ * them (ABI 1.1), else floats. */
 static int pass(session *s, const plugin_args *a, reader *in, writer *w)
 {
     processor p;
     p.process = plugin_process;
     p.self = s;
-    p.in_double = p.out_double = 0;
+    p.in_double = p.out_double = s->doubles;
     s->input_name = in->name;
     s->stalls = 0;
     return pump(in, &p, w, a->block, a->progress, NULL);
@@ -212,19 +219,31 @@ int plugin_main(const plugin_args *a, reader *in, const char *output, const char
     fi.channels = (uint32_t)pump_channels(in);
     fi.rate = in->rate;
     fi.frames = in->frames;
+    /* doubles where the data is double (ABI 1.1): a 1.0 plugin leaves the
+     * answer at float, and the pump narrows for it */
+    fi.sample_type = in->use_double ? RPP_SAMPLE_FLOAT64 : RPP_SAMPLE_FLOAT32;
+    fo.sample_type = RPP_SAMPLE_FLOAT32;
     if (s.d->start(s.inst, &fi, &fo) != RPP_OK) {
         cli_error("%s: %s", a->spec, s.d->error_detail(s.inst));
         goto done;
     }
     started = 1;
+    if (fo.sample_type != RPP_SAMPLE_FLOAT32 &&
+        (fo.sample_type != RPP_SAMPLE_FLOAT64 || !fi.sample_type || !rph_has_drain64(s.d))) {
+        cli_error("%s: start() answered sample type %u, which it was not asked for or "
+                  "cannot drain (ABI 1.1 needs drain64 for doubles)", a->spec,
+                  (unsigned)fo.sample_type);
+        goto done;
+    }
+    s.doubles = fo.sample_type == RPP_SAMPLE_FLOAT64;
     if (fo.channels != fi.channels || fo.rate != fi.rate) {
         cli_error("%s: the plugin changes the channels or the rate; reparam cannot write that",
                   a->spec);
         goto done;
     }
-    /* the writer sees float frames whatever the reader gave */
+    /* the writer sees the frames of the type agreed on */
     as_float = *in;
-    as_float.use_double = 0;
+    as_float.use_double = s.doubles;
     if (output_format(output, type, in, &spec) < 0) {
         cli_error("%s: cannot tell the output format from the name: give -t TYPE", output);
         goto done;

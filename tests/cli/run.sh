@@ -569,6 +569,29 @@ same in16.wav plug16.wav "--plugin with --param at v = 1"
 expect 0 "" -- --plugin "$PLUG" -m paper -q linear --keep-ends -v fig3.vel in3.wav pk.wav
 expect 0 "" -- -m paper -q linear --keep-ends -v fig3.vel in3.wav bk.wav
 same bk.wav pk.wav "--plugin with -m -q --keep-ends"
+# doubles through the plugin (ABI 1.1): text, f64 and 32-bit PCM give the
+# built-in path's bytes (they went through float in 1.0)
+printf 't,x,y\n0,1.123456789012,2\n0.01,2.5,-1e-3\n0.02,-3.25,7.000000000001\n0.03,1e-3,0.1\n' > dbl.csv
+expect 0 "" -- --time-column t -v 0.7 dbl.csv dbl-b.csv
+expect 0 "" -- --plugin "$PLUG" --time-column t -v 0.7 dbl.csv dbl-p.csv
+same dbl-b.csv dbl-p.csv "--plugin on text (doubles)"
+sox -n -r 48000 -c 2 -e float -b 64 in64.wav synth 0.2 sine 440 sine 1001 gain -3 2>/dev/null
+sox -n -r 48000 -c 2 -e signed -b 32 in32.wav synth 0.2 sine 440 sine 1001 gain -3 2>/dev/null
+for f in in64 in32; do
+    expect 0 "" -- -v ramp.vel "$f.wav" "$f-b.wav"
+    expect 0 "" -- --plugin "$PLUG" -v ramp.vel "$f.wav" "$f-p.wav"
+    same "$f-b.wav" "$f-p.wav" "--plugin on $f.wav (doubles)"
+    expect 0 "" -- --plugin "$PLUG" -q cubic -v 1 "$f.wav" "$f-1.wav"
+    # the samples (sox writes another header for these)
+    sox "$f.wav" -t raw "$f.raw"
+    sox "$f-1.wav" -t raw "$f-1.raw"
+    same "$f.raw" "$f-1.raw" "--plugin at v = 1 on $f.wav"
+done
+# an ABI 1.0 plugin (floats only, a 1.0 descriptor) still runs
+printf 'a,b\n0.5,1.25\n2,-3.5\n' > cp.csv
+expect 0 "" -- --plugin "$ROOT/$B/tests/old_float.so" --rate 10 cp.csv cpo.csv
+expect 0 "" -- -q cubic -v 1 --rate 10 cp.csv cpb.csv
+same cpb.csv cpo.csv "an ABI 1.0 plugin"
 expect 1 "parameter mode: mode 'fast': use source or paper" -- --plugin "$PLUG" -P mode=fast \
     -v ramp.vel in3.wav o.wav
 expect 1 "no parameter 'bogus'" -- --plugin "$PLUG" -P bogus=1 -v ramp.vel in3.wav o.wav
