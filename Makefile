@@ -247,25 +247,25 @@ $(BF)/fuzz_velocity: tests/fuzz/fuzz_velocity.c $(FUZZ_LIB)
 $(BF)/fuzz_stream: tests/fuzz/fuzz_stream.c $(FUZZ_LIB)
 	$(FUZZ_CC) $(FUZZ_FLAGS) $(FUZZ_SAN) -fsanitize=fuzzer $< $(FUZZ_LIB) -o $@ -lm
 
-$(BF)/fuzz_text: tests/fuzz/fuzz_text.c $(FUZZ_CLI) $(FUZZ_LIB) src/cli/cli.h
-	$(FUZZ_CC) $(FUZZ_FLAGS) $(FUZZ_SAN) -fsanitize=fuzzer $(SNDFILE_FLAGS) $< $(FUZZ_CLI) \
-	    $(FUZZ_LIB) -o $@ $(SNDFILE_LIBS) -lm
-
-$(BF)/fuzz_bvh: tests/fuzz/fuzz_bvh.c $(FUZZ_CLI) $(FUZZ_LIB) src/cli/cli.h
+# the readers of the command line: any bytes as a file or a pipe
+FUZZ_READERS = $(BF)/fuzz_text $(BF)/fuzz_bvh $(BF)/fuzz_pipe $(BF)/fuzz_raw
+$(FUZZ_READERS): $(BF)/fuzz_%: tests/fuzz/fuzz_%.c $(FUZZ_CLI) $(FUZZ_LIB) src/cli/cli.h
 	$(FUZZ_CC) $(FUZZ_FLAGS) $(FUZZ_SAN) -fsanitize=fuzzer $(SNDFILE_FLAGS) $< $(FUZZ_CLI) \
 	    $(FUZZ_LIB) -o $@ $(SNDFILE_LIBS) -lm
 
 # Each target runs FUZZ_SECONDS from the seeds; new inputs stay in
 # build-fuzz/corpus-*. A crash stops make with the input saved in build-fuzz.
-fuzz: $(BF)/fuzz_velocity $(BF)/fuzz_stream $(BF)/fuzz_text $(BF)/fuzz_bvh
-	@mkdir -p $(BF)/corpus-velocity $(BF)/corpus-stream $(BF)/corpus-text $(BF)/corpus-bvh
+fuzz: $(BF)/fuzz_velocity $(BF)/fuzz_stream $(FUZZ_READERS)
 	@cd $(BF) && for t in velocity:4096:"../tests/data/good ../tests/data/bad" \
 	        stream:512:../tests/fuzz/seeds/stream text:4096:../tests/fuzz/seeds/text \
-	        bvh:4096:"../tests/data/mocap/good ../tests/data/mocap/bad"; do \
+	        bvh:4096:"../tests/data/mocap/good ../tests/data/mocap/bad" \
+	        pipe:4096:../tests/fuzz/seeds/pipe raw:1024:../tests/fuzz/seeds/raw; do \
 	    name=$${t%%:*}; rest=$${t#*:}; len=$${rest%%:*}; seeds=$${rest#*:}; \
+	    mkdir -p corpus-$$name; \
 	    echo "== fuzz_$$name, $(FUZZ_SECONDS) s"; \
 	    ./fuzz_$$name -max_total_time=$(FUZZ_SECONDS) -max_len=$$len -print_final_stats=1 \
-	        $$( [ $$name = text ] || [ $$name = bvh ] && echo -close_fd_mask=2 ) corpus-$$name $$seeds \
+	        $$( [ $$name != velocity ] && [ $$name != stream ] && echo -close_fd_mask=2 ) \
+	        corpus-$$name $$seeds \
 	        > fuzz_$$name.log 2>&1; st=$$?; \
 	    grep -E '^(Done|stat::(number_of_executed_units|new_units_added|peak_rss_mb))' \
 	        fuzz_$$name.log; \

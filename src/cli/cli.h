@@ -207,6 +207,9 @@ void reader_close(reader *r);
 int fmt_open_reader(fmt_kind kind, reader *r, const char *path, const read_opts *o);
 
 int sndfile_reader_open(reader *r, const char *path, int fd);
+/* The open sndfile reader r reads our pipe fd, fed by process feeder:
+ * closing r closes fd and reaps feeder. */
+void sndfile_reader_adopt(reader *r, int fd, int feeder);
 /* stdin: audio through libsndfile, or text columns, by its first bytes */
 int stdin_reader_open(reader *r, const read_opts *o);
 /* The same for any descriptor that cannot seek (a FIFO given by name). */

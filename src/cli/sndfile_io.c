@@ -15,6 +15,9 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <sndfile.h>
 
@@ -25,6 +28,8 @@ typedef struct sf_reader {
     SNDFILE *sf;
     long long pos;      /* frames read so far                            */
     int is_float;       /* float or double samples: NaN and Inf possible */
+    int own_fd;         /* a pipe of ours to close, or -1                */
+    int feeder;         /* the process that feeds it, to reap, or 0      */
 } sf_reader;
 
 static long sf_read(reader *r, void *buf, long n)
@@ -77,9 +82,22 @@ static void sf_rclose(reader *r)
     sf_reader *s = r->impl;
     if (s) {
         sf_close(s->sf);
+        /* libsndfile does not close a descriptor it was given: the pipe is
+         * closed here, which ends a feeder still writing (EPIPE) */
+        if (s->own_fd >= 0)
+            close(s->own_fd);
+        if (s->feeder > 0)
+            waitpid(s->feeder, NULL, 0);
         free(s);
     }
     r->impl = NULL;
+}
+
+void sndfile_reader_adopt(reader *r, int fd, int feeder)
+{
+    sf_reader *s = r->impl;
+    s->own_fd = fd;
+    s->feeder = feeder;
 }
 
 /* libsndfile's own words, with what they mean for the user. */
@@ -96,6 +114,8 @@ static const char *explain(const char *text)
           "not an audio format libsndfile knows, nor text (.csv .tsv .txt) or .bvh by its "
           "name" },
         { "unknown format", "not an audio format libsndfile knows" },
+        { "possibly a pipe", "libsndfile could not read it as MPEG audio, nor as any "
+                             "other format it knows" },
     };
     size_t i;
     for (i = 0; i < sizeof known / sizeof known[0]; i++)
@@ -166,6 +186,7 @@ int sndfile_reader_open(reader *r, const char *path, int fd)
         sf_command(s->sf, SFC_SET_NORM_FLOAT, NULL, SF_FALSE);
         sf_command(s->sf, SFC_SET_NORM_DOUBLE, NULL, SF_FALSE);
     }
+    s->own_fd = -1;
     r->read = sf_read;
     r->range = fd < 0 ? sf_range : NULL;
     r->close = sf_rclose;

@@ -5,7 +5,9 @@
  *   - BVH (it starts with HIERARCHY) or text (no control bytes but tab, CR
  *     and LF): the whole of stdin is spooled to a temporary file, since
  *     these readers make two passes; the file is removed as soon as it is
- *     open;
+ *     open; so is what starts like MPEG audio (libsndfile reads it safely
+ *     only from a file);
+ *   - stdin redirected from a regular file: read as that file;
  *   - anything else: a child process writes that block and then the rest
  *     of the input into a pipe, and libsndfile reads the pipe as it would
  *     have read stdin, streaming in bounded memory.
@@ -68,12 +70,19 @@ static int copy_rest(int src, int out, const unsigned char *head, size_t n)
     return k < 0 ? -1 : 0;
 }
 
+static int looks_like_mpeg(const unsigned char *b, size_t n)
+{
+    return (n >= 3 && b[0] == 'I' && b[1] == 'D' && b[2] == '3') ||
+           (n >= 2 && b[0] == 0xFF && (b[1] & 0xE0) == 0xE0);
+}
+
 static int open_spooled(reader *r, fmt_kind kind, int src, const unsigned char *head,
                         size_t n, const read_opts *o)
 {
     char dir[4096], path[4200];
     const char *tmp = getenv("TMPDIR");
-    const char *ext = kind == FMT_BVH           ? "bvh"
+    const char *ext = kind == FMT_SNDFILE       ? "mp3"
+                      : kind == FMT_BVH         ? "bvh"
                       : memchr(head, ',', n)    ? "csv"
                       : memchr(head, '\t', n)  ? "tsv"
                                                : "txt";
@@ -143,8 +152,8 @@ static int open_audio(reader *r, int src, const unsigned char *head, size_t n)
         waitpid(pid, NULL, 0);
         return -1;
     }
-    /* libsndfile does not close a descriptor it was given: it stays open
-     * until exit, which is where the child is reaped too */
+    /* the reader closes the pipe and reaps the child when it is closed */
+    sndfile_reader_adopt(r, p[0], pid);
     return 0;
 }
 
@@ -166,6 +175,12 @@ int stream_reader_open(reader *r, int src, const read_opts *o)
     kind = fmt_probe(head, (size_t)n);
     if (kind == FMT_BVH || kind == FMT_TEXT)
         return open_spooled(r, kind, src, head, (size_t)n, o);
+    /* MPEG audio has no header to stream by, and libsndfile 1.2's MPEG
+     * reader overruns a buffer on some pipes (make fuzz found it): what
+     * starts like MPEG (an ID3 tag, a frame sync) is read from a file */
+    if (looks_like_mpeg(head, (size_t)n) &&
+        !(fstat(src, &sb) == 0 && S_ISREG(sb.st_mode)))
+        return open_spooled(r, FMT_SNDFILE, src, head, (size_t)n, o);
     /* stdin redirected from a file can go back: read it as the file it is,
      * with its length (a pipe's is unknown) */
     if (start >= 0 && fstat(src, &sb) == 0 && S_ISREG(sb.st_mode) &&

@@ -6,6 +6,8 @@
 # interpolation (tests/cli/bvh_check.py), rotations across the +-180 seam.
 #
 #   B=build RUN="" tests/cli/bvh.sh
+# RUN is a wrapper for reparam (valgrind under make check-valgrind): a few
+# slow repeats run only without one.
 set -u
 B=${B:-build}
 RUN=${RUN:-}
@@ -79,7 +81,9 @@ rp -q linear -v slow.vel --map spin-slow.csv spin.bvh spin-slow.bvh &&
 rp -v fig3.vel spin.bvh spin-fig3.bvh && check "spinning clip, fig3" spin spin.bvh spin-fig3.bvh
 rp -v fig3.vel "$CMU" cmu-fig3.bvh && check "CMU, fig3" spin "$CMU" cmu-fig3.bvh
 check "CMU, fig3, still joints" still "$CMU" cmu-fig3.bvh
-rp -q sinc -v fig3.vel "$CMU" cmu-sinc.bvh && check "CMU, sinc, still joints" still "$CMU" cmu-sinc.bvh
+if [ -z "$RUN" ]; then
+    rp -q sinc -v fig3.vel "$CMU" cmu-sinc.bvh && check "CMU, sinc, still joints" still "$CMU" cmu-sinc.bvh
+fi
 # --rotations quat: each joint's rotation is the blend of its neighbouring
 # quaternions (a clip with 12 decimals for 1e-9; the CMU clip's 4 decimals
 # give 1e-4 degrees; the slerp is not checked there: its right wrist and
@@ -100,8 +104,11 @@ rp --plugin "$ROOT/$B/plugins/reparam.so" -v fig3.vel --rotations quat "$CMU" cm
 printf "a,b\n1,2\n3,4\n" > plain.csv
 rp -v 1 --rotations quat plain.csv x.csv 2> err.txt
 [ $? -eq 1 ] && grep -qF "rotations quat is for BVH input" err.txt && ok || bad "--rotations quat on CSV: $(cat err.txt)"
-# the same bytes for any block size
-for bs in 1 7 1000; do
+# the same bytes for any block size (under valgrind, RUN set, one of them:
+# the slow repeats are left to the other builds)
+sizes="1 7 1000"
+[ -n "$RUN" ] && sizes=7
+for bs in $sizes; do
     rp --block-size $bs -v fig3.vel "$CMU" "cmu-bs$bs.bvh" && same cmu-fig3.bvh "cmu-bs$bs.bvh" "block size $bs"
 done
 # the hierarchy kept, Frames: the output's count, Frame Time as written

@@ -162,6 +162,13 @@ d = b'\0\0' * 10
 sys.stdout.buffer.write(b'RIFF' + struct.pack('<I', 36 + len(d)) + b'WAVEfmt ' +
     struct.pack('<IHHIIHH', 16, 1, 1, 0, 0, 2, 16) + b'data' + struct.pack('<I', len(d)) + d)" > rate0.wav
 expect 1 "rate0.wav: the header is incomplete (a sample rate or channel count of 0?) (libsndfile:" -- -v 1 rate0.wav o.wav
+# bytes that start like MPEG audio on a pipe are read from a spooled file:
+# libsndfile 1.2's MPEG reader overran a heap buffer on this one from a pipe
+# (found by make fuzz; the sanitizer builds would stop here)
+cat "$ROOT/tests/data/audio/mpeg-sync-junk.bin" | rp -v 1 - o.wav 2> err.txt
+code=$?
+[ $code -eq 1 ] && grep -qF "stdin: libsndfile could not read it as MPEG audio" err.txt && ok ||
+    bad "MPEG-like junk on a pipe: exit $code: $(tail -c 300 err.txt)"
 # options a format has no use for are refused, not ignored
 expect 1 "in16.wav: --rate is for raw and text input: this file has its own rate, 48000 Hz" -- --rate 50 -v 1 in16.wav o.wav
 expect 1 "in16.wav: --time-column is for text input" -- --time-column 1 -v 1 in16.wav o.wav
