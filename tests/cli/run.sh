@@ -738,7 +738,7 @@ EOF
         flags=$(PKG_CONFIG_PATH="$D/usr/local/lib/pkgconfig" PKG_CONFIG_SYSROOT_DIR="$D" \
                 pkg-config --cflags --libs reparam)
         if cc -std=c99 -Wall -Werror use.c -o use $flags -Wl,-rpath,"$D/usr/local/lib" &&
-           ./use > use.out && grep -q '^0\.2\.0 100$' use.out; then ok
+           ./use > use.out && grep -qx "$(sed -n 's/^VERSION *= *//p' "$ROOT/Makefile") 100" use.out; then ok
         else bad "a program built with pkg-config --cflags --libs reparam ($flags)"; fi
     else
         bad "make install DESTDIR: $(tail -3 install.log)"
