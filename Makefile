@@ -38,7 +38,7 @@ LIB_SRC = src/error.c src/velocity.c src/curve.c src/map.c src/map_eval.c src/ma
           src/kernel_sinc.c \
           src/stream.c src/stream_sum.c src/fast.c src/fast_plain.c src/fast_avx2.c src/fast_avx512.c \
           src/fast_sinc.c src/fast_sinc_plain.c src/fast_sinc_avx2.c src/fast_sinc_avx512.c \
-          src/batch.c
+          src/batch.c src/map_times.c
 LIB_OBJ = $(LIB_SRC:src/%.c=$(B)/obj/%.o)
 LIB_HDR = include/reparam.h src/internal.h src/kernel.h src/sum.h src/expm1.h \
           src/stream_impl.h src/fast_core.h src/fast_common.h src/fast_batch.h src/fast_sinc_core.h src/map_ramp.h \
@@ -63,7 +63,7 @@ CLI_SRC = src/cli/main.c src/cli/options.c src/cli/io.c src/cli/format.c src/cli
           src/cli/sndfile_io.c src/cli/wavpipe.c src/cli/raw.c src/cli/text.c \
           src/cli/outfile.c src/cli/report.c src/cli/progress.c src/cli/plugin_run.c \
           src/cli/diag.c src/cli/stdin_sniff.c src/cli/paths.c src/cli/pump.c \
-          src/cli/chan_plan.c src/cli/quat.c src/cli/unwrap.c src/cli/size_guard.c \
+          src/cli/chan_plan.c src/cli/quat.c src/cli/unwrap.c src/cli/size_guard.c src/cli/companion.c \
           src/cli/bvh_hier.c src/cli/bvh_read.c src/cli/bvh_write.c
 CLI_OBJ = $(CLI_SRC:src/cli/%.c=$(B)/obj/cli/%.o) $(B)/obj/host.o
 PLUGINDIR ?= $(LIBDIR)/reparam/plugins
@@ -205,6 +205,7 @@ check-run: $(TEST_BIN) $(B)/embed $(CLI) $(PLUGIN) $(HOST_EXAMPLE) $(B)/mkwalk $
 	@fail=0; for t in $(TEST_BIN); do $(RUN) $$t || fail=1; done; \
 	RUN="$(RUN)" B="$(B)" SANITIZED="$$SANITIZED" tests/cli/run.sh || fail=1; \
 	RUN="$(RUN)" B="$(B)" tests/cli/bvh.sh || fail=1; \
+	RUN="$(RUN)" B="$(B)" tests/cli/companion.sh || fail=1; \
 	$(RUN) $(B)/embed > $(B)/embed.out 2>&1 && tests/embed_example.sh verify README.md $(B)/embed.out \
 	    || { echo "embed example: FAILED"; fail=1; }; \
 	exit $$fail

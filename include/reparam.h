@@ -153,6 +153,20 @@ double rp_map_scale(const rp_map *map);
  * nothing. */
 double rp_map_last_breakpoint(const rp_map *map);
 
+/* Companion times: event and label times through the same map as the
+ * signal. rp_map_to_output takes n source times to output times (tau),
+ * rp_map_to_source n output times back to source times (p = tau^-1), in
+ * frames or in seconds (the config's rate); src and out may be the same
+ * array. Exact as the positions are (1e-9 frames); before 0 and past the
+ * input the map goes on with its held end velocities. RP_OK, RP_ERR_ARG (a
+ * NULL, an unknown unit), RP_ERR_NEEDS_RATE (seconds without a rate),
+ * RP_ERR_VALUE (a time that is not finite; nothing is written). */
+typedef enum { RP_UNIT_FRAMES = 0, RP_UNIT_SECONDS = 1 } rp_unit;
+int rp_map_to_output(const rp_map *map, const double *src, size_t n, double *out,
+                     rp_unit unit);
+int rp_map_to_source(const rp_map *map, const double *out, size_t n, double *src,
+                     rp_unit unit);
+
 /* The region table: the pieces of the curve between breakpoints and the
  * held stretches at the ends, clipped to [0, N) (to [0, last breakpoint]
  * and one held region after it when N is unknown). */

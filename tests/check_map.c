@@ -116,6 +116,87 @@ START_TEST(rescale_length_and_keep_ends)
 }
 END_TEST
 
+/* tau of a polygon velocity through (t[i], v[i]) (frames), held at its
+ * ends, by the closed form on each piece in long double: the test's own. */
+static long double ref_tau(const long double *t, const long double *v, int n, long double s)
+{
+    long double acc = 0;
+    int i;
+    if (s <= t[0])
+        return s / v[0];
+    acc = t[0] / v[0];
+    for (i = 0; i + 1 < n && s > t[i]; i++) {
+        long double b = s < t[i + 1] ? s : t[i + 1], L = t[i + 1] - t[i];
+        long double m = L > 0 ? (v[i + 1] - v[i]) / L : 0, vb = v[i] + m * (b - t[i]);
+        acc += fabsl(m) < 1e-18L ? (b - t[i]) / v[i] : logl(vb / v[i]) / m;
+    }
+    if (s > t[n - 1])
+        acc += (s - t[n - 1]) / v[n - 1];
+    return acc;
+}
+
+/* Companion times: label times through the map, within 1e-9 of the test's
+ * own tau, back through the inverse, in frames and seconds, with rescales
+ * and in paper mode (the inverse of the map's own positions). */
+START_TEST(companion_times)
+{
+    static const long double t[4] = { 0, 200, 500, 800 }, v[4] = { 1, 2, 0.5, 0.5 };
+    const char *text = "0f 1\n200f 2\n500f 0.5\n800f 0.5\n";
+    double s[7] = { 0, 12.5, 199.99, 250, 640.25, 999, 1500 }, o[7], back[7], sec[7];
+    rp_map *map = map_cfg(text, RP_MODE_SOURCE, 1000, RP_RESCALE_NONE, 0);
+    int i, mode, rescale;
+    ck_assert_int_eq(rp_map_to_output(map, s, 7, o, RP_UNIT_FRAMES), RP_OK);
+    for (i = 0; i < 7; i++)
+        ck_assert_msg(fabsl((long double)o[i] - ref_tau(t, v, 4, s[i])) < 1e-9L,
+                      "tau(%g) = %.12g, expected %.12Lg", s[i], o[i], ref_tau(t, v, 4, s[i]));
+    /* seconds at the config's 100 Hz: the same numbers / 100 */
+    for (i = 0; i < 7; i++)
+        sec[i] = s[i] / 100;
+    ck_assert_int_eq(rp_map_to_output(map, sec, 7, sec, RP_UNIT_SECONDS), RP_OK);
+    for (i = 0; i < 7; i++)
+        ck_assert_double_eq_tol(sec[i] * 100, o[i], 1e-9);
+    /* before the start: the first velocity held */
+    s[0] = -10;
+    ck_assert_int_eq(rp_map_to_output(map, s, 1, o, RP_UNIT_FRAMES), RP_OK);
+    ck_assert_double_eq_tol(o[0], -10.0, 1e-12);
+    rp_map_free(map);
+    /* every mode and rescale: back through the inverse within 1e-9 frames */
+    for (mode = 0; mode < 2; mode++)
+        for (rescale = 0; rescale < 3; rescale++) {
+            double in[6] = { -3, 0, 17.25, 333.333, 777, 1000 };
+            map = map_cfg(text, mode ? RP_MODE_PAPER : RP_MODE_SOURCE, 1000,
+                          (rp_rescale)rescale, rescale == 1 ? 1234 : 0);
+            ck_assert_int_eq(rp_map_to_output(map, in, 6, o, RP_UNIT_FRAMES), RP_OK);
+            ck_assert_int_eq(rp_map_to_source(map, o, 6, back, RP_UNIT_FRAMES), RP_OK);
+            for (i = 0; i < 6; i++)
+                ck_assert_msg(fabs(back[i] - in[i]) < 1e-9, "mode %d rescale %d: %g -> %g -> %g",
+                              mode, rescale, in[i], o[i], back[i]);
+            /* the output length is where the input's end lands */
+            if (rescale != 2)
+                ck_assert_int_eq((long long)floor(o[5] + 0.5), rp_map_output_length(map, 1000));
+            rp_map_free(map);
+        }
+    /* errors: nothing written */
+    map = map_cfg(text, RP_MODE_SOURCE, 1000, RP_RESCALE_NONE, 0);
+    s[0] = NAN;
+    o[0] = 42;
+    ck_assert_int_eq(rp_map_to_output(map, s, 1, o, RP_UNIT_FRAMES), RP_ERR_VALUE);
+    ck_assert(o[0] == 42);
+    ck_assert_int_eq(rp_map_to_source(map, NULL, 1, o, RP_UNIT_FRAMES), RP_ERR_ARG);
+    ck_assert_int_eq(rp_map_to_output(map, s, 0, o, (rp_unit)7), RP_ERR_ARG);
+    rp_map_free(map);
+    {
+        rp_map_config cfg;
+        int err;
+        double x = 1;
+        rp_map_config_init(&cfg);
+        map = rp_map_new(&cfg, &err);
+        ck_assert_int_eq(rp_map_to_output(map, &x, 1, &x, RP_UNIT_SECONDS), RP_ERR_NEEDS_RATE);
+        rp_map_free(map);
+    }
+}
+END_TEST
+
 /* The last breakpoint in source frames, units resolved, before a rescale:
  * a host says "past the end" with it. */
 START_TEST(last_breakpoint)
@@ -429,6 +510,7 @@ int main(void)
     tcase_add_test(tc, rescale_length_and_keep_ends);
     tcase_add_test(tc, config_errors);
     tcase_add_test(tc, last_breakpoint);
+    tcase_add_test(tc, companion_times);
     tcase_add_test(tc, positions_match_analytic_inverse);
     tcase_add_test(tc, positions_batch_equals_single);
     tcase_add_test(tc, loop_copies_agree);

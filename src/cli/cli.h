@@ -267,7 +267,7 @@ typedef struct file_use {
     const char *what;
     int writes;
 } file_use;
-#define FILE_USES_MAX 8
+#define FILE_USES_MAX 16
 
 /* Refuse a run where a file written is a file read, or is written twice:
  * the same inode, or the same new directory entry, however spelled.
@@ -336,6 +336,14 @@ int pump_channels(const reader *in);
  * -1 after a message. */
 int pump(reader *in, const processor *p, writer *w, long block, int progress,
          long long *frames_in);
+
+/* ---- companion files (companion.c) ----------------------------------- */
+
+/* Retime the label track (labels: Audacity's START<TAB>END<TAB>TEXT) or
+ * the column of times in file `in`, seconds of r's source, into the open
+ * output o, by the map. 0, or -1 after a message (FILE:LINE). */
+int companion_write(const char *in, outfile *o, const rp_map *map, const reader *r,
+                    int labels);
 
 /* ---- reports -------------------------------------------------------- */
 

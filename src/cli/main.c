@@ -207,10 +207,10 @@ static int run(const options *o, reader *in, const rp_map *map, writer *w,
 
 /* Every file the run reads and writes, checked before anything is opened:
  * no file written may be one read or another written. */
-static int check_files(const options *o)
+static int check_files(const options *o, char *const *cin, char *const *cout)
 {
     file_use u[FILE_USES_MAX];
-    int n = 0;
+    int n = 0, i;
     u[n].path = o->input, u[n].what = "input", u[n++].writes = 0;
     if (o->velocity)
         u[n].path = o->velocity, u[n].what = "velocity file", u[n++].writes = 0;
@@ -218,7 +218,30 @@ static int check_files(const options *o)
         u[n].path = o->output, u[n].what = "output", u[n++].writes = 1;
     if (o->map_file)
         u[n].path = o->map_file, u[n].what = "--map file", u[n++].writes = 1;
+    for (i = 0; i < o->n_companions; i++) {
+        u[n].path = cin[i], u[n].what = "label or times file", u[n++].writes = 0;
+        u[n].path = cout[i], u[n].what = "retimed label or times file", u[n++].writes = 1;
+    }
     return files_distinct(u, n);
+}
+
+/* A companion file's name for one input: "{}" becomes the input's name
+ * without its directory and extension (clips/walk.bvh: walk). malloc'd. */
+static char *companion_name(const char *pattern, const char *input)
+{
+    const char *base = strrchr(input, '/'), *dot, *at = strstr(pattern, "{}");
+    size_t stem, n;
+    char *out;
+    base = base ? base + 1 : input;
+    dot = strrchr(base, '.');
+    stem = dot && dot != base ? (size_t)(dot - base) : strlen(base);
+    if (!at)
+        return strdup(pattern);
+    n = strlen(pattern) - 2 + stem + 1;
+    out = malloc(n);
+    if (out)
+        snprintf(out, n, "%.*s%.*s%s", (int)(at - pattern), pattern, (int)stem, base, at + 2);
+    return out;
 }
 
 /* One run: INPUT (and the map) into OUTPUT. 0, or EXIT_RUN after a
@@ -228,19 +251,28 @@ static int run_one(const options *base, const char *input, const char *output)
     options o = *base;
     reader in;
     rp_map *map = NULL;
-    outfile out, mapout;
-    outfile *also[1];
+    outfile out, mapout, comp[MAX_COMPANIONS];
+    outfile *also[1 + MAX_COMPANIONS];
+    char *cin[MAX_COMPANIONS] = { NULL }, *cout[MAX_COMPANIONS] = { NULL };
     writer w;
     fmt_spec spec;
     long long frames_in = 0;
-    int rc, have_out = 0, have_map = 0, have_writer = 0;
+    int rc, i, result = EXIT_RUN, have_out = 0, have_map = 0, have_writer = 0, n_comp = 0;
     o.input = input;
     o.output = output;
     memset(&in, 0, sizeof in);
-    if (!o.regions && check_files(&o) < 0)
-        return EXIT_RUN;
+    for (i = 0; i < o.n_companions; i++) {
+        cin[i] = companion_name(o.companions[i].in, input);
+        cout[i] = companion_name(o.companions[i].out, input);
+        if (!cin[i] || !cout[i]) {
+            cli_error("out of memory");
+            goto done;
+        }
+    }
+    if ((!o.regions || o.n_companions) && check_files(&o, cin, cout) < 0)
+        goto done;
     if (reader_open(&in, o.input, &o.ro) < 0)
-        return EXIT_RUN;
+        goto done;
     if (o.unwrap && unwrap_option(&in, o.unwrap) < 0)
         goto fail;
     if (o.quat) {
@@ -263,11 +295,23 @@ static int run_one(const options *base, const char *input, const char *output)
         o.plug.block = o.block;
         o.plug.progress = o.progress;
         o.plug.force = o.force;
-        return plugin_main(&o.plug, &in, o.output, o.type) < 0 ? EXIT_RUN : 0;
+        result = plugin_main(&o.plug, &in, o.output, o.type) < 0 ? EXIT_RUN : 0;
+        goto done;
     }
     map = make_map(&o, &in);
     if (!map)
         goto fail;
+    /* the companion files need only the map: written now, committed with
+     * the other outputs at the end */
+    for (i = 0; i < o.n_companions; i++) {
+        if (outfile_open(&comp[i], cout[i]) < 0)
+            goto fail;
+        n_comp++;
+        if (companion_write(cin[i], &comp[i], map, &in, o.companions[i].labels) < 0)
+            goto fail;
+    }
+    for (i = 0; i < n_comp; i++)
+        also[i] = &comp[i];
     if (o.regions) {
         /* the last region ends at the input's end: unknown on a pipe */
         if (in.frames < 0) {
@@ -280,9 +324,11 @@ static int run_one(const options *base, const char *input, const char *output)
             cli_error("stdout: %s", strerror(errno));
             goto fail;
         }
-        reader_close(&in);
-        rp_map_free(map);
-        return 0;
+        n_comp = 0;
+        if (outfile_commit_all(also, o.n_companions) < 0)
+            goto done;
+        result = 0;
+        goto done;
     }
     if (o.output && !strcmp(o.output, "-") && isatty(STDOUT_FILENO)) {
         cli_error("stdout is a terminal: redirect it, or give an OUTPUT file");
@@ -321,13 +367,20 @@ static int run_one(const options *base, const char *input, const char *output)
         cli_note("%s: the output has no frames (the input has %lld, and the map makes "
                  "less than half a frame of them)", o.output ? o.output : o.map_file,
                  frames_in);
-    also[0] = have_map ? &mapout : NULL;
-    have_writer = 0;
-    if (have_out ? output_finish(&w, &out, also, 1) < 0 : outfile_commit(&mapout) < 0)
+    also[n_comp] = have_map ? &mapout : NULL;
+    have_writer = have_map = 0;
+    i = n_comp;
+    n_comp = 0;
+    /* the signal, the map and the companions: all committed, or none */
+    if (have_out) {
+        have_out = 0;
+        if (output_finish(&w, &out, also, i + 1) < 0)
+            goto done;
+    } else if (outfile_commit_all(also, i + 1) < 0) {
         goto done;
-    reader_close(&in);
-    rp_map_free(map);
-    return 0;
+    }
+    result = 0;
+    goto done;
 fail:
     if (have_writer)
         w.discard(&w);
@@ -335,10 +388,16 @@ fail:
         outfile_discard(&out);
     if (have_map)
         outfile_discard(&mapout);
+    for (i = 0; i < n_comp; i++)
+        outfile_discard(&comp[i]);
 done:
     reader_close(&in);
     rp_map_free(map);
-    return EXIT_RUN;
+    for (i = 0; i < o.n_companions; i++) {
+        free(cin[i]);
+        free(cout[i]);
+    }
+    return result;
 }
 
 /* The output of one input of a batch: DIR/NAME, with -t TYPE's extension

@@ -19,7 +19,8 @@ static const char *usage_text =
     "usage: reparam [options] -v VELOCITY INPUT OUTPUT\n"
     "       reparam [options] -v VELOCITY -o DIR INPUT...\n"
     "       reparam --regions -v VELOCITY INPUT\n"
-    "       reparam --map FILE -v VELOCITY INPUT [OUTPUT]\n";
+    "       reparam --map FILE -v VELOCITY INPUT [OUTPUT]\n"
+    "       reparam --retime-labels IN OUT -v VELOCITY INPUT [OUTPUT]\n";
 
 static const char *help_text =
     "Retime a sampled signal by a velocity curve: v > 1 plays faster (fewer\n"
@@ -56,6 +57,10 @@ static const char *help_text =
     "                              others still run\n"
     "      --regions               print the region table for INPUT, write nothing\n"
     "      --map FILE              also write the map: k,position,step per output frame\n"
+    "      --retime-labels IN OUT  an Audacity label track (START<TAB>END<TAB>TEXT, in\n"
+    "                              s) retimed by the same map; {} in IN and OUT is\n"
+    "                              the input's name (for -o)\n"
+    "      --retime-times IN OUT   the same for a column of times in s, one a line\n"
     "      --plugin FILE[:LABEL]   run a plugin of include/reparam_plugin.h instead\n"
     "                              (-v, -m, -q, --length, --keep-ends set its\n"
     "                              parameters of those names)\n"
@@ -68,7 +73,10 @@ static const char *help_text =
     "      --quiet                 no progress bar and no notes\n"
     "  -h, --help                  this help\n"
     "      --version               versions of reparam, libreparam and libsndfile\n"
-    "\n"
+    "\n";
+
+/* (two strings: C99 compilers need take only 4095 bytes in one) */
+static const char *help_more =
     "INPUT and OUTPUT may be '-' for stdin and stdout (WAV streams to a pipe).\n"
     "Formats: everything libsndfile reads and writes, by extension or content;\n"
     ".csv .tsv .txt columns; raw with --raw; .bvh motion capture (the hierarchy\n"
@@ -157,6 +165,17 @@ int options_parse(int argc, char **argv, options *o)
         else if (!strcmp(name, "-h")) strcpy(name, "--help");
         else if (!strcmp(name, "-P")) strcpy(name, "--param");
         else if (!strcmp(name, "-o")) strcpy(name, "--output-dir");
+        if (!strcmp(name, "--retime-labels") || !strcmp(name, "--retime-times")) {
+            if (val || i + 2 >= argc)
+                return usage_error("%s takes two files: IN OUT", name);
+            if (o->n_companions == MAX_COMPANIONS)
+                return usage_error("more than %d --retime-labels and --retime-times",
+                                   MAX_COMPANIONS);
+            o->companions[o->n_companions].in = argv[++i];
+            o->companions[o->n_companions].out = argv[++i];
+            o->companions[o->n_companions++].labels = !strcmp(name, "--retime-labels");
+            continue;
+        }
         takes = !strcmp(name, "--velocity") || !strcmp(name, "--mode") ||
                 !strcmp(name, "--quality") || !strcmp(name, "--type") ||
                 !strcmp(name, "--curve") || !strcmp(name, "--length") ||
@@ -177,6 +196,7 @@ int options_parse(int argc, char **argv, options *o)
             fputs(usage_text, stdout);
             fputs("\n", stdout);
             fputs(help_text, stdout);
+            fputs(help_more, stdout);
             return -1;
         } else if (!strcmp(name, "--version")) {
             char sfv[128];
@@ -296,6 +316,9 @@ int options_parse(int argc, char **argv, options *o)
     if (o->plug.spec && (o->regions || o->map_file))
         return usage_error("--%s needs the built-in map, not --plugin",
                            o->regions ? "regions" : "map");
+    if (o->plug.spec && o->n_companions)
+        return usage_error("--retime-labels and --retime-times need the built-in map, not "
+                           "--plugin");
     if (o->plug.spec && o->duration >= 0)
         return usage_error("--duration is not a plugin parameter: use --length");
     o->n_inputs = npos;
@@ -314,13 +337,17 @@ int options_parse(int argc, char **argv, options *o)
             return usage_error("--%s writes one table: run it on each input, not with -o",
                                o->regions ? "regions" : "map");
         o->output = NULL;
+        for (i = 0; i < o->n_companions; i++)
+            if (!strstr(o->companions[i].out, "{}"))
+                return usage_error("with -o, --retime-%s needs {} in OUT: it stands for each "
+                                   "input's name", o->companions[i].labels ? "labels" : "times");
     } else {
         if (npos > 2)
             return usage_error("too many arguments: '%s' (several inputs go with -o DIR)",
                                pos[2]);
         if (o->regions && o->output)
             return usage_error("--regions writes nothing: give INPUT only");
-        if (!o->regions && !o->output && !o->map_file)
+        if (!o->regions && !o->output && !o->map_file && !o->n_companions)
             return usage_error("no OUTPUT");
         if (o->map_file && o->output && !strcmp(o->map_file, "-") && !strcmp(o->output, "-"))
             return usage_error("--map - and OUTPUT - both go to stdout: choose one");

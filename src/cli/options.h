@@ -13,6 +13,7 @@
 #define MAX_LENGTH (1LL << 50)     /* frames: positions stay exact below 2^53 */
 #define MAX_DURATION 1e9           /* seconds */
 #define MAX_INPUTS 100000          /* inputs of one batch (-o DIR)            */
+#define MAX_COMPANIONS 4           /* --retime-labels and --retime-times      */
 
 typedef struct options {
     const char *velocity, *input, *output, *type, *map_file;
@@ -20,6 +21,11 @@ typedef struct options {
     const char *unwrap;    /* --unwrap LIST[:PERIOD]                     */
     int quat;              /* --rotations quat                           */
     int force;             /* --force: write an output however large     */
+    struct {
+        const char *in, *out;  /* "{}" is the input's name (batch)       */
+        int labels;            /* Audacity labels, else a column of times */
+    } companions[MAX_COMPANIONS];
+    int n_companions;
     char **inputs;         /* the inputs of a batch (in argv itself)     */
     int n_inputs;
     rp_mode mode;

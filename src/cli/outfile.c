@@ -24,7 +24,7 @@
 /* The temporary files of this process (the outputs, the --map file, a
  * spooled stdin and its directory), for the signal handler: slot by slot,
  * so a spool file (registered first) goes before its directory. */
-#define SLOTS 6
+#define SLOTS 10
 static char temp_path[SLOTS][4096];
 static volatile sig_atomic_t have_temp[SLOTS];   /* 1: a file, 2: a directory */
 

@@ -1,0 +1,218 @@
+/*
+ * companion.c - files that travel with a clip, retimed by the same map
+ * (README, "Companion files"): an Audacity label track (--retime-labels)
+ * and a plain column of times (--retime-times), both in seconds of the
+ * source, written in seconds of the output.
+ *
+ * Audacity's label format: one label a line, START<TAB>END<TAB>TEXT, the
+ * times with 6 decimals, START = END for a point label; a line starting
+ * with '\' after a label holds its spectral range and is kept as it is.
+ * The text, the line ends (LF or CRLF) and a byte order mark are kept byte
+ * for byte; only the times change. A column of times keeps its '#'
+ * comments, blank lines and what follows each time on its line.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "cli.h"
+
+#define MAX_BYTES (64L << 20)
+
+/* A time: a decimal number filling [s, e); its decimals. */
+static int time_of(const char *s, const char *e, double *t, int *decimals)
+{
+    char buf[128], *end;
+    const char *dot;
+    size_t n = (size_t)(e - s);
+    if (n == 0 || n >= sizeof buf)
+        return 0;
+    memcpy(buf, s, n);
+    buf[n] = '\0';
+    if (strpbrk(buf, "xXnN"))  /* no hex, inf or nan */
+        return 0;
+    errno = 0;
+    *t = strtod(buf, &end);
+    if (end == buf || *end || !isfinite(*t))
+        return 0;
+    *decimals = 0;
+    dot = strchr(buf, '.');
+    if (dot)
+        while (isdigit((unsigned char)dot[1 + *decimals]))
+            (*decimals)++;
+    return 1;
+}
+
+typedef struct pass {
+    const char *name;
+    const rp_map *map;
+    double duration;          /* of the input in s, or -1 unknown         */
+    long outside;             /* times outside [0, duration]              */
+    FILE *out;
+} pass;
+
+static int retime(pass *p, double *t, size_t n, long line)
+{
+    size_t i;
+    for (i = 0; i < n; i++)
+        if (t[i] < 0 || (p->duration >= 0 && t[i] > p->duration * (1 + 1e-12)))
+            p->outside++;
+    if (rp_map_to_output(p->map, t, n, t, RP_UNIT_SECONDS) != RP_OK) {
+        cli_error("%s:%ld: the time cannot be mapped (the input has no rate: give --rate)",
+                  p->name, line);
+        return -1;
+    }
+    return 0;
+}
+
+/* One label line (without its end). 0, or -1 after a message. */
+static int label_line(pass *p, const char *s, long line, const char *eol)
+{
+    const char *tab1 = strchr(s, '\t'), *tab2, *text = NULL;
+    double t[2];
+    int d;
+    if (*s == '\\' || *s == '\0') {
+        /* a spectral range, or an empty line: kept */
+        fputs(s, p->out);
+        fputs(eol, p->out);
+        return 0;
+    }
+    if (!tab1) {
+        cli_error("%s:%ld: a label is START<TAB>END<TAB>TEXT (Audacity's export); this line "
+                  "has no tab", p->name, line);
+        return -1;
+    }
+    tab2 = strchr(tab1 + 1, '\t');
+    if (tab2)
+        text = tab2 + 1;
+    else
+        tab2 = tab1 + strlen(tab1);
+    if (!time_of(s, tab1, &t[0], &d)) {
+        cli_error("%s:%ld: '%.*s' is not a time in seconds", p->name, line,
+                  (int)(tab1 - s > 40 ? 40 : tab1 - s), s);
+        return -1;
+    }
+    if (!time_of(tab1 + 1, tab2, &t[1], &d)) {
+        cli_error("%s:%ld: '%.*s' is not a time in seconds", p->name, line,
+                  (int)(tab2 - tab1 - 1 > 40 ? 40 : tab2 - tab1 - 1), tab1 + 1);
+        return -1;
+    }
+    if (t[1] < t[0]) {
+        cli_error("%s:%ld: the label ends (%.6f) before it starts (%.6f)", p->name, line, t[1],
+                  t[0]);
+        return -1;
+    }
+    if (retime(p, t, 2, line) < 0)
+        return -1;
+    /* a point label stays a point: both times are one instant */
+    if (t[1] < t[0])
+        t[1] = t[0];
+    fprintf(p->out, "%.6f\t%.6f", t[0], t[1]);
+    if (text) {
+        fputc('\t', p->out);
+        fputs(text, p->out);
+    }
+    fputs(eol, p->out);
+    return 0;
+}
+
+/* One line of a column of times. */
+static int time_line(pass *p, const char *s, long line, const char *eol)
+{
+    const char *a = s, *e;
+    double t;
+    int d;
+    while (*a == ' ' || *a == '\t')
+        a++;
+    if (*a == '\0' || *a == '#') {
+        fputs(s, p->out);
+        fputs(eol, p->out);
+        return 0;
+    }
+    for (e = a; *e && *e != ' ' && *e != '\t' && *e != ','; e++)
+        ;
+    if (!time_of(a, e, &t, &d)) {
+        cli_error("%s:%ld: '%.*s' is not a time in seconds", p->name, line,
+                  (int)(e - a > 40 ? 40 : e - a), a);
+        return -1;
+    }
+    if (retime(p, &t, 1, line) < 0)
+        return -1;
+    fprintf(p->out, "%.*s%.*f%s%s", (int)(a - s), s, d > 6 ? d : 6, t, e, eol);
+    return 0;
+}
+
+int companion_write(const char *in, outfile *o, const rp_map *map, const reader *r,
+                    int labels)
+{
+    FILE *f = fopen(in, "rb");
+    char *line = NULL;
+    size_t cap = 0;
+    ssize_t n;
+    long lineno = 0, total = 0;
+    int rc = 0;
+    pass p;
+    if (!f) {
+        cli_error("%s: %s", in, strerror(errno));
+        return -1;
+    }
+    p.name = in;
+    p.map = map;
+    p.duration = r->frames >= 0 && r->rate > 0 ? (double)r->frames / r->rate : -1;
+    p.outside = 0;
+    p.out = fdopen(dup(o->fd), "w");
+    if (!p.out) {
+        cli_error("%s: %s", o->target, strerror(errno));
+        fclose(f);
+        return -1;
+    }
+    if (!(r->rate > 0)) {
+        cli_error("%s: label and event times are in seconds, and %s has no rate (give "
+                  "--rate)", in, r->name);
+        rc = -1;
+    }
+    while (rc == 0 && (n = getline(&line, &cap, f)) > 0) {
+        const char *eol = "";
+        char *s = line;
+        lineno++;
+        total += n;
+        if (total > MAX_BYTES || memchr(line, '\0', (size_t)n)) {
+            cli_error("%s:%ld: %s", in, lineno,
+                      total > MAX_BYTES ? "past 64 MiB: not a label file" : "a NUL byte: not "
+                                                                          "a text file");
+            rc = -1;
+            break;
+        }
+        if (n > 0 && line[n - 1] == '\n') {
+            line[--n] = '\0';
+            eol = "\n";
+            if (n > 0 && line[n - 1] == '\r') {
+                line[--n] = '\0';
+                eol = "\r\n";
+            }
+        }
+        /* a byte order mark is the file's, not the first time's */
+        if (lineno == 1 && n >= 3 && memcmp(s, "\xEF\xBB\xBF", 3) == 0) {
+            fputs("\xEF\xBB\xBF", p.out);
+            s += 3;
+        }
+        rc = labels ? label_line(&p, s, lineno, eol) : time_line(&p, s, lineno, eol);
+    }
+    if (rc == 0 && ferror(f)) {
+        cli_error("%s: %s", in, strerror(errno));
+        rc = -1;
+    }
+    free(line);
+    fclose(f);
+    if (cli_fclose(p.out, o->target) < 0)
+        rc = -1;
+    if (rc == 0 && p.outside > 0)
+        cli_note("%s: %ld time%s outside the input (0 .. %.6f s): mapped by the curve's "
+                 "held ends", in, p.outside, p.outside > 1 ? "s lie" : " lies", p.duration);
+    return rc;
+}

@@ -1,0 +1,72 @@
+/*
+ * map_times.c - companion times (doc/DESIGN.md, "Companion times"): the
+ * times of events, labels and annotations taken through the same map as
+ * the signal, so that a marker at 2.5 s in the source lands on the output
+ * frame that shows that instant. tau for source to output, its inverse p
+ * for output to source, with the exactness of the positions themselves.
+ *
+ * Before the start the map goes on with its first step (the held first
+ * velocity), as it does past the end with the last.
+ */
+#include <math.h>
+
+#include "internal.h"
+
+static int unit_scale(const rp_map *map, rp_unit unit, double *per_frame)
+{
+    if (unit == RP_UNIT_FRAMES) {
+        *per_frame = 1.0;
+        return RP_OK;
+    }
+    if (unit != RP_UNIT_SECONDS)
+        return RP_ERR_ARG;
+    if (!(map->config.rate > 0))
+        return RP_ERR_NEEDS_RATE;
+    *per_frame = map->config.rate;
+    return RP_OK;
+}
+
+static int all_finite(const double *x, size_t n)
+{
+    size_t i;
+    for (i = 0; i < n; i++)
+        if (!isfinite(x[i]))
+            return 0;
+    return 1;
+}
+
+int rp_map_to_output(const rp_map *map, const double *src, size_t n, double *out, rp_unit unit)
+{
+    double r, h0;
+    size_t i;
+    int rc;
+    if (!map || (n && (!src || !out)))
+        return RP_ERR_ARG;
+    if ((rc = unit_scale(map, unit, &r)) != RP_OK)
+        return rc;
+    if (!all_finite(src, n))
+        return RP_ERR_VALUE;
+    h0 = rp_map_step(map, 0.0);
+    for (i = 0; i < n; i++) {
+        double s = src[i] * r;
+        double t = s >= 0 ? rp_map_tau(map, s) : s / h0;
+        out[i] = t / r;
+    }
+    return RP_OK;
+}
+
+int rp_map_to_source(const rp_map *map, const double *out, size_t n, double *src, rp_unit unit)
+{
+    double r;
+    size_t i;
+    int rc;
+    if (!map || (n && (!src || !out)))
+        return RP_ERR_ARG;
+    if ((rc = unit_scale(map, unit, &r)) != RP_OK)
+        return rc;
+    if (!all_finite(out, n))
+        return RP_ERR_VALUE;
+    for (i = 0; i < n; i++)
+        src[i] = rp_map_position(map, out[i] * r) / r;
+    return RP_OK;
+}
