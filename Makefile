@@ -234,8 +234,8 @@ FUZZ_FLAGS = -std=c99 -g -O1 -ffp-contract=off -fno-trapping-math -Iinclude -Isr
 FUZZ_CLI   = src/cli/io.c src/cli/format.c src/cli/sample.c src/cli/sndfile_io.c \
              src/cli/wavpipe.c src/cli/raw.c src/cli/text.c src/cli/diag.c src/cli/outfile.c \
              src/cli/stdin_sniff.c src/cli/paths.c src/cli/chan_plan.c src/cli/quat.c \
-             src/cli/bvh_hier.c src/cli/bvh_read.c src/cli/bvh_write.c
-# the library once for all three targets (stream.c alone takes ~30 s here)
+             src/cli/bvh_hier.c src/cli/bvh_read.c src/cli/bvh_write.c src/cli/companion.c
+# the library once for every target (stream.c alone takes ~30 s here)
 FUZZ_LIB   = $(LIB_SRC:src/%.c=$(BF)/obj/%.o)
 
 $(BF)/obj/%.o: src/%.c $(LIB_HDR)
@@ -249,7 +249,7 @@ $(BF)/fuzz_stream: tests/fuzz/fuzz_stream.c $(FUZZ_LIB)
 	$(FUZZ_CC) $(FUZZ_FLAGS) $(FUZZ_SAN) -fsanitize=fuzzer $< $(FUZZ_LIB) -o $@ -lm
 
 # the readers of the command line: any bytes as a file or a pipe
-FUZZ_READERS = $(BF)/fuzz_text $(BF)/fuzz_bvh $(BF)/fuzz_pipe $(BF)/fuzz_raw
+FUZZ_READERS = $(BF)/fuzz_text $(BF)/fuzz_bvh $(BF)/fuzz_pipe $(BF)/fuzz_raw $(BF)/fuzz_labels
 $(FUZZ_READERS): $(BF)/fuzz_%: tests/fuzz/fuzz_%.c $(FUZZ_CLI) $(FUZZ_LIB) src/cli/cli.h
 	$(FUZZ_CC) $(FUZZ_FLAGS) $(FUZZ_SAN) -fsanitize=fuzzer $(SNDFILE_FLAGS) $< $(FUZZ_CLI) \
 	    $(FUZZ_LIB) -o $@ $(SNDFILE_LIBS) -lm
@@ -260,7 +260,8 @@ fuzz: $(BF)/fuzz_velocity $(BF)/fuzz_stream $(FUZZ_READERS)
 	@cd $(BF) && for t in velocity:4096:"../tests/data/good ../tests/data/bad" \
 	        stream:512:../tests/fuzz/seeds/stream text:4096:../tests/fuzz/seeds/text \
 	        bvh:4096:"../tests/data/mocap/good ../tests/data/mocap/bad" \
-	        pipe:4096:../tests/fuzz/seeds/pipe raw:1024:../tests/fuzz/seeds/raw; do \
+	        pipe:4096:../tests/fuzz/seeds/pipe raw:1024:../tests/fuzz/seeds/raw \
+	        labels:2048:../tests/fuzz/seeds/labels; do \
 	    name=$${t%%:*}; rest=$${t#*:}; len=$${rest%%:*}; seeds=$${rest#*:}; \
 	    mkdir -p corpus-$$name; \
 	    echo "== fuzz_$$name, $(FUZZ_SECONDS) s"; \
