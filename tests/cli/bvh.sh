@@ -37,7 +37,11 @@ printf '0 1\n50%% 0.5\n100%% 0.75\n' > slow.vel
 
 # ---- v = 1 gives the input back, byte for byte --------------------------
 rp -v 1 "$CMU" cmu.bvh && same "$CMU" cmu.bvh "CMU clip at v = 1"
-rp -v 1 - - < "$CMU" > cmu-pipe.bvh && same "$CMU" cmu-pipe.bvh "CMU clip at v = 1, stdin to stdout"
+# (heavy: the repeats that valgrind, RUN set, leaves to the other builds)
+heavy() { [ -z "$RUN" ]; }
+if heavy; then
+    rp -v 1 - - < "$CMU" > cmu-pipe.bvh && same "$CMU" cmu-pipe.bvh "CMU clip at v = 1, stdin to stdout"
+fi
 cat "$CMU" | rp -v 1 - cmu-cat.bvh && same "$CMU" cmu-cat.bvh "CMU clip at v = 1 from a pipe"
 for f in "$DATA"/good/*.bvh; do
     n=$(basename "$f" .bvh)
@@ -81,7 +85,7 @@ rp -q linear -v slow.vel --map spin-slow.csv spin.bvh spin-slow.bvh &&
 rp -v fig3.vel spin.bvh spin-fig3.bvh && check "spinning clip, fig3" spin spin.bvh spin-fig3.bvh
 rp -v fig3.vel "$CMU" cmu-fig3.bvh && check "CMU, fig3" spin "$CMU" cmu-fig3.bvh
 check "CMU, fig3, still joints" still "$CMU" cmu-fig3.bvh
-if [ -z "$RUN" ]; then
+if heavy; then
     rp -q sinc -v fig3.vel "$CMU" cmu-sinc.bvh && check "CMU, sinc, still joints" still "$CMU" cmu-sinc.bvh
 fi
 # --rotations quat: each joint's rotation is the blend of its neighbouring
@@ -97,17 +101,20 @@ rp -q linear -v slow.vel --rotations quat "$CMU" cmu-quat.bvh &&
     check "CMU quaternions, linear" quat "$CMU" cmu-quat.bvh slow.csv 1e-5 4
 rp -v fig3.vel --rotations quat "$CMU" cmu-quat-fig3.bvh &&
     check "CMU quaternions, fig3, still joints" still "$CMU" cmu-quat-fig3.bvh
-rp --block-size 7 -v fig3.vel --rotations quat "$CMU" cmu-quat-bs7.bvh &&
-    same cmu-quat-fig3.bvh cmu-quat-bs7.bvh "quaternions, block size 7"
-rp --plugin "$ROOT/$B/plugins/reparam.so" -v fig3.vel --rotations quat "$CMU" cmu-quat-p.bvh &&
-    [ "$(frames cmu-quat-p.bvh)" = "$(frames cmu-quat-fig3.bvh)" ] && ok || bad "--rotations quat through the plugin"
+if heavy; then
+    rp --block-size 7 -v fig3.vel --rotations quat "$CMU" cmu-quat-bs7.bvh &&
+        same cmu-quat-fig3.bvh cmu-quat-bs7.bvh "quaternions, block size 7"
+    rp --plugin "$ROOT/$B/plugins/reparam.so" -v fig3.vel --rotations quat "$CMU" cmu-quat-p.bvh &&
+        [ "$(frames cmu-quat-p.bvh)" = "$(frames cmu-quat-fig3.bvh)" ] && ok ||
+        bad "--rotations quat through the plugin"
+fi
 printf "a,b\n1,2\n3,4\n" > plain.csv
 rp -v 1 --rotations quat plain.csv x.csv 2> err.txt
 [ $? -eq 1 ] && grep -qF "rotations quat is for BVH input" err.txt && ok || bad "--rotations quat on CSV: $(cat err.txt)"
 # the same bytes for any block size (under valgrind, RUN set, one of them:
 # the slow repeats are left to the other builds)
 sizes="1 7 1000"
-[ -n "$RUN" ] && sizes=7
+heavy || sizes=7
 for bs in $sizes; do
     rp --block-size $bs -v fig3.vel "$CMU" "cmu-bs$bs.bvh" && same cmu-fig3.bvh "cmu-bs$bs.bvh" "block size $bs"
 done
@@ -116,7 +123,7 @@ head -c "$(grep -b -m1 '^Frames:' "$CMU" | cut -d: -f1)" "$CMU" > head-in
 head -c "$(grep -b -m1 '^Frames:' cmu-fig3.bvh | cut -d: -f1)" cmu-fig3.bvh > head-out
 same head-in head-out "hierarchy after retiming"
 if [ "$(grep -m1 '^Frame Time' cmu-fig3.bvh)" = "Frame Time: .0083333" ]; then ok; else bad "Frame Time not kept"; fi
-rp -v fig3.vel --map fig3.csv "$CMU" cmu-fig3b.bvh
+rp -v fig3.vel --map fig3.csv "$CMU"
 if [ "$(frames cmu-fig3.bvh)" = "$(($(wc -l < fig3.csv) - 1))" ]; then ok; else bad "Frames: $(frames cmu-fig3.bvh) vs the map's rows"; fi
 
 # ---- the rate is 1 / Frame Time, a whole rate where the time rounds to it ---

@@ -44,7 +44,11 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     if (r.channels <= 64)
         while ((n = r.read(&r, buf, 16)) > 0)
             got += n;
-    if (r.channels <= 64 && n == 0 && r.frames >= 0 && got != r.frames)
+    /* our readers give exactly the frames they announce; libsndfile's
+     * length of MPEG audio is an estimate (the stream refuses a length
+     * that turns out wrong, with a message) */
+    if (r.channels <= 64 && n == 0 && r.frames >= 0 && got != r.frames &&
+        r.fmt.kind != FMT_SNDFILE)
         abort();
     reader_close(&r);
     /* p[0] is ours on every path: the spools read it to its end, the audio
