@@ -320,6 +320,6 @@ uninstall:
 	      $(DESTDIR)$(LIBDIR)/pkgconfig/reparam.pc
 
 clean:
-	rm -rf build build-asan build-valgrind build-fuzz
+	rm -rf build build-asan build-valgrind build-fuzz build-ci
 
 -include $(wildcard $(B)/obj/*.d $(B)/obj/cli/*.d)
