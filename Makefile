@@ -61,7 +61,8 @@ TEST_BIN= $(TESTS:%=$(B)/tests/check_%)
 
 CLI_SRC = src/cli/main.c src/cli/options.c src/cli/io.c src/cli/format.c src/cli/sample.c \
           src/cli/sndfile_io.c src/cli/wavpipe.c src/cli/raw.c src/cli/text.c \
-          src/cli/outfile.c src/cli/report.c src/cli/progress.c src/cli/plugin_run.c \
+          src/cli/text_write.c src/cli/outfile.c src/cli/report.c src/cli/progress.c \
+          src/cli/plugin_run.c \
           src/cli/diag.c src/cli/stdin_sniff.c src/cli/paths.c src/cli/pump.c \
           src/cli/chan_plan.c src/cli/quat.c src/cli/unwrap.c src/cli/size_guard.c src/cli/companion.c \
           src/cli/bvh_hier.c src/cli/bvh_read.c src/cli/bvh_write.c
@@ -232,7 +233,8 @@ BF         = build-fuzz
 FUZZ_SAN   = -fsanitize=address,undefined -fno-sanitize-recover=all
 FUZZ_FLAGS = -std=c99 -g -O1 -ffp-contract=off -fno-trapping-math -Iinclude -Isrc -Isrc/cli
 FUZZ_CLI   = src/cli/io.c src/cli/format.c src/cli/sample.c src/cli/sndfile_io.c \
-             src/cli/wavpipe.c src/cli/raw.c src/cli/text.c src/cli/diag.c src/cli/outfile.c \
+             src/cli/wavpipe.c src/cli/raw.c src/cli/text.c src/cli/text_write.c src/cli/diag.c \
+             src/cli/outfile.c \
              src/cli/stdin_sniff.c src/cli/paths.c src/cli/chan_plan.c src/cli/quat.c \
              src/cli/bvh_hier.c src/cli/bvh_read.c src/cli/bvh_write.c src/cli/companion.c
 # the library once for every target (stream.c alone takes ~30 s here)

@@ -161,6 +161,10 @@ void chan_plan_out(const chan_plan *a, void *buf, long n, int is_double);
 void chan_plan_expand(chan_plan *a, const double *src, double *dst, long n);
 void chan_plan_reduce(chan_plan *a, const void *src, void *dst, long n, int is_double);
 
+/* Split line into at most TEXT_MAX_COLS fields in place, at `delim` (' ':
+ * runs of blanks); the count, TEXT_MAX_COLS + 1 when there are more. */
+int text_split(char *line, char delim, char **field);
+
 typedef struct reader reader;
 struct reader {
     const char *name;      /* for messages: the path, or "stdin"        */

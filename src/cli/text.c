@@ -1,9 +1,11 @@
 /*
- * text.c - delimited columns: .csv (comma), .tsv (tab), .txt (blanks).
- * One frame a line; blank lines and lines starting with '#' are skipped; a
- * first line with any non-numeric field is a header, copied to the output
- * (its fields joined by the output's delimiter where that differs). A time column (--time-column N|NAME) is regenerated for the
- * output instead of resampled, and gives the rate when --rate is absent.
+ * text.c - delimited columns in: .csv (comma), .tsv (tab), .txt (blanks);
+ * the writer is text_write.c. One frame a line; blank lines and lines
+ * starting with '#' are skipped; a first line with any non-numeric field is
+ * a header, copied to the output (its fields joined by the output's
+ * delimiter where that differs). A time column (--time-column N|NAME) is
+ * regenerated for the output instead of resampled, and gives the rate when
+ * --rate is absent.
  * Everything goes through the double path; each column is written back
  * with as many decimals as it had in the input.
  *
@@ -39,8 +41,7 @@ static int dec_of(const text_reader *t)
     return t->meta.decimals[t->meta.time_col];
 }
 
-/* Split line into at most MAX_COLS fields in place. */
-static int split(char *line, char delim, char **field)
+int text_split(char *line, char delim, char **field)
 {
     int n = 0;
     char *s = line;
@@ -153,7 +154,7 @@ static int skip(const char *line)
 static int parse_row(text_reader *t, const char *name, double *row, int learn)
 {
     char *field[MAX_COLS + 1];
-    int n = split(t->line, t->meta.delim, field), c;
+    int n = text_split(t->line, t->meta.delim, field), c;
     if (n != t->meta.cols) {
         cli_error("%s:%ld: %d columns, expected %d as on the first line", name, t->lineno,
                   n > MAX_COLS ? MAX_COLS + 1 : n, t->meta.cols);
@@ -268,7 +269,7 @@ static int find_time_column(const char *spec, const char *header, char delim, in
         cli_error("out of memory");
         return -2;
     }
-    k = split(copy, delim, field);
+    k = text_split(copy, delim, field);
     for (i = 0; i < k && i < MAX_COLS; i++) {
         char *f = field[i];
         size_t len;
@@ -331,7 +332,7 @@ int text_reader_open(reader *r, const char *path, const read_opts *o)
                 rc = -1;
                 break;
             }
-            n = split(copy, t->meta.delim, field);
+            n = text_split(copy, t->meta.delim, field);
             for (c = 0; c < n && c < MAX_COLS; c++) {
                 double v;
                 int d, e;
@@ -460,165 +461,5 @@ int text_reader_open(reader *r, const char *path, const read_opts *o)
     }
     t->lineno = first_line;
     clearerr(t->f);
-    return 0;
-}
-
-/* ---- writer --------------------------------------------------------- */
-
-typedef struct text_writer {
-    FILE *f;
-    text_meta meta;        /* header and decimals from a text input     */
-    int from_text;
-    int channels;
-    int is_double;
-    double out_dt;
-    long long k;           /* output frames written                     */
-} text_writer;
-
-static int text_write(writer *w, const void *buf, long n)
-{
-    text_writer *t = w->impl;
-    long i;
-    char sep = t->meta.delim;
-    for (i = 0; i < n; i++) {
-        int c, k = 0;
-        for (c = 0; c < t->meta.cols; c++) {
-            double v;
-            int dec;
-            if (c)
-                fputc(sep, t->f);
-            if (c == t->meta.time_col) {
-                v = t->meta.t0 + (double)t->k * t->out_dt;
-            } else {
-                size_t at = (size_t)i * (size_t)t->channels + (size_t)k++;
-                v = t->is_double ? ((const double *)buf)[at] : ((const float *)buf)[at];
-            }
-            dec = t->meta.decimals[c];
-            if (!t->from_text)
-                fprintf(t->f, t->is_double ? "%.17g" : "%.9g", v);
-            else if (t->meta.exponent[c])
-                /* the column's significant digits, never fewer than %g's */
-                fprintf(t->f, t->meta.exponent[c] == 2 ? "%.*G" : "%.*g",
-                        t->meta.sig[c] > 17 ? 17 : t->meta.sig[c] < 6 ? 6 : t->meta.sig[c], v);
-            else
-                fprintf(t->f, "%.*f", dec, v == 0 ? 0.0 : v); /* no "-0.00" */
-        }
-        fputs(t->meta.eol, t->f);
-        t->k++;
-    }
-    if (ferror(t->f)) {
-        cli_error("%s: %s", w->name, strerror(errno));
-        return -1;
-    }
-    return 0;
-}
-
-static void text_wfree(writer *w)
-{
-    text_writer *t = w->impl;
-    if (t) {
-        if (t->f)
-            fclose(t->f);
-        free(t);
-    }
-    w->impl = NULL;
-}
-
-static int text_finish(writer *w)
-{
-    text_writer *t = w->impl;
-    int rc = cli_fclose(t->f, w->name);
-    t->f = NULL;
-    text_wfree(w);
-    return rc;
-}
-
-/* The input's header, its fields joined by the output's delimiter (a
- * header of a .tsv written as .csv gets commas, as its rows do). */
-static int put_header(text_writer *t, const text_meta *in)
-{
-    char *copy, *field[MAX_COLS + 1];
-    int n, i;
-    if (t->meta.delim == in->delim) {
-        fputs(in->header, t->f);
-        fputs(t->meta.eol, t->f);
-        return 0;
-    }
-    copy = strdup(in->header);
-    if (!copy)
-        return -1;
-    n = split(copy, in->delim, field);
-    for (i = 0; i < n && i < MAX_COLS; i++) {
-        if (i)
-            fputc(t->meta.delim, t->f);
-        fputs(field[i], t->f);
-    }
-    fputs(t->meta.eol, t->f);
-    free(copy);
-    return 0;
-}
-
-int text_writer_open(writer *w, const char *name, int fd, const reader *in)
-{
-    text_writer *t = calloc(1, sizeof *t);
-    fmt_spec spec;
-    if (!t) {
-        cli_error("out of memory");
-        return -1;
-    }
-    t->channels = in->channels;
-    t->is_double = in->use_double;
-    fmt_from_name(name, &spec);
-    if (in->text) {
-        t->meta = *in->text;
-        t->meta.header = NULL;
-        t->from_text = 1;
-        if (spec.kind == FMT_TEXT && spec.delim != in->text->delim)
-            t->meta.delim = spec.delim;
-        t->out_dt = t->meta.dt;
-    } else {
-        t->meta.delim = spec.kind == FMT_TEXT ? spec.delim : ',';
-        t->meta.cols = in->channels;
-        t->meta.time_col = -1;
-        t->meta.eol = "\n";
-        if (in->bvh) {
-            /* a BVH clip as columns: each channel with its decimals */
-            int c;
-            t->from_text = 1;
-            for (c = 0; c < in->channels && c < MAX_COLS; c++) {
-                char st = in->bvh->style[c];
-                t->meta.decimals[c] = in->bvh->digits[c];
-                t->meta.exponent[c] = st == 'E' || st == 'G' ? 2 : st == 'e' || st == 'g';
-                t->meta.sig[c] = st == 'e' || st == 'E' ? in->bvh->digits[c] + 1
-                                                        : in->bvh->digits[c];
-            }
-        }
-    }
-    t->f = fdopen(dup(fd), "w");
-    if (!t->f) {
-        cli_error("%s: %s", name, strerror(errno));
-        free(t);
-        return -1;
-    }
-    if (in->text && in->text->header && put_header(t, in->text) < 0) {
-        cli_error("out of memory");
-        text_wfree(w);
-        return -1;
-    }
-    if (!in->text && in->bvh) {
-        /* the header names each channel by its joint: Hips.Xrotation */
-        int c;
-        for (c = 0; c < in->channels; c++) {
-            if (c)
-                fputc(t->meta.delim, t->f);
-            fputs(in->bvh->names[c], t->f);
-        }
-        fputs(t->meta.eol, t->f);
-    }
-    w->name = name;
-    w->write = text_write;
-    w->finish = text_finish;
-    w->discard = text_wfree;
-    w->impl = t;
     return 0;
 }

@@ -1,0 +1,174 @@
+/*
+ * text_write.c - delimited columns out (the reader is text.c): the input's
+ * header and each column's decimals from its text_meta, a time column
+ * regenerated at the input's rate, a BVH clip's channels named in the
+ * header. Fields are joined by the output's delimiter.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "cli.h"
+
+#define MAX_COLS TEXT_MAX_COLS
+
+typedef struct text_writer {
+    FILE *f;
+    text_meta meta;        /* header and decimals from a text input     */
+    int from_text;
+    int channels;
+    int is_double;
+    double out_dt;
+    long long k;           /* output frames written                     */
+} text_writer;
+
+static int text_write(writer *w, const void *buf, long n)
+{
+    text_writer *t = w->impl;
+    long i;
+    char sep = t->meta.delim;
+    for (i = 0; i < n; i++) {
+        int c, k = 0;
+        for (c = 0; c < t->meta.cols; c++) {
+            double v;
+            int dec;
+            if (c)
+                fputc(sep, t->f);
+            if (c == t->meta.time_col) {
+                v = t->meta.t0 + (double)t->k * t->out_dt;
+            } else {
+                size_t at = (size_t)i * (size_t)t->channels + (size_t)k++;
+                v = t->is_double ? ((const double *)buf)[at] : ((const float *)buf)[at];
+            }
+            dec = t->meta.decimals[c];
+            if (!t->from_text)
+                fprintf(t->f, t->is_double ? "%.17g" : "%.9g", v);
+            else if (t->meta.exponent[c])
+                /* the column's significant digits, never fewer than %g's */
+                fprintf(t->f, t->meta.exponent[c] == 2 ? "%.*G" : "%.*g",
+                        t->meta.sig[c] > 17 ? 17 : t->meta.sig[c] < 6 ? 6 : t->meta.sig[c], v);
+            else
+                fprintf(t->f, "%.*f", dec, v == 0 ? 0.0 : v); /* no "-0.00" */
+        }
+        fputs(t->meta.eol, t->f);
+        t->k++;
+    }
+    if (ferror(t->f)) {
+        cli_error("%s: %s", w->name, strerror(errno));
+        return -1;
+    }
+    return 0;
+}
+
+static void text_wfree(writer *w)
+{
+    text_writer *t = w->impl;
+    if (t) {
+        if (t->f)
+            fclose(t->f);
+        free(t);
+    }
+    w->impl = NULL;
+}
+
+static int text_finish(writer *w)
+{
+    text_writer *t = w->impl;
+    int rc = cli_fclose(t->f, w->name);
+    t->f = NULL;
+    text_wfree(w);
+    return rc;
+}
+
+/* The input's header, its fields joined by the output's delimiter (a
+ * header of a .tsv written as .csv gets commas, as its rows do). */
+static int put_header(text_writer *t, const text_meta *in)
+{
+    char *copy, *field[MAX_COLS + 1];
+    int n, i;
+    if (t->meta.delim == in->delim) {
+        fputs(in->header, t->f);
+        fputs(t->meta.eol, t->f);
+        return 0;
+    }
+    copy = strdup(in->header);
+    if (!copy)
+        return -1;
+    n = text_split(copy, in->delim, field);
+    for (i = 0; i < n && i < MAX_COLS; i++) {
+        if (i)
+            fputc(t->meta.delim, t->f);
+        fputs(field[i], t->f);
+    }
+    fputs(t->meta.eol, t->f);
+    free(copy);
+    return 0;
+}
+
+int text_writer_open(writer *w, const char *name, int fd, const reader *in)
+{
+    text_writer *t = calloc(1, sizeof *t);
+    fmt_spec spec;
+    if (!t) {
+        cli_error("out of memory");
+        return -1;
+    }
+    t->channels = in->channels;
+    t->is_double = in->use_double;
+    fmt_from_name(name, &spec);
+    if (in->text) {
+        t->meta = *in->text;
+        t->meta.header = NULL;
+        t->from_text = 1;
+        if (spec.kind == FMT_TEXT && spec.delim != in->text->delim)
+            t->meta.delim = spec.delim;
+        t->out_dt = t->meta.dt;
+    } else {
+        t->meta.delim = spec.kind == FMT_TEXT ? spec.delim : ',';
+        t->meta.cols = in->channels;
+        t->meta.time_col = -1;
+        t->meta.eol = "\n";
+        if (in->bvh) {
+            /* a BVH clip as columns: each channel with its decimals */
+            int c;
+            t->from_text = 1;
+            for (c = 0; c < in->channels && c < MAX_COLS; c++) {
+                char st = in->bvh->style[c];
+                t->meta.decimals[c] = in->bvh->digits[c];
+                t->meta.exponent[c] = st == 'E' || st == 'G' ? 2 : st == 'e' || st == 'g';
+                t->meta.sig[c] = st == 'e' || st == 'E' ? in->bvh->digits[c] + 1
+                                                        : in->bvh->digits[c];
+            }
+        }
+    }
+    t->f = fdopen(dup(fd), "w");
+    if (!t->f) {
+        cli_error("%s: %s", name, strerror(errno));
+        free(t);
+        return -1;
+    }
+    if (in->text && in->text->header && put_header(t, in->text) < 0) {
+        cli_error("out of memory");
+        text_wfree(w);
+        return -1;
+    }
+    if (!in->text && in->bvh) {
+        /* the header names each channel by its joint: Hips.Xrotation */
+        int c;
+        for (c = 0; c < in->channels; c++) {
+            if (c)
+                fputc(t->meta.delim, t->f);
+            fputs(in->bvh->names[c], t->f);
+        }
+        fputs(t->meta.eol, t->f);
+    }
+    w->name = name;
+    w->write = text_write;
+    w->finish = text_finish;
+    w->discard = text_wfree;
+    w->impl = t;
+    return 0;
+}
