@@ -34,6 +34,8 @@ typedef struct bvh_buf {
 
 /* Append one byte; 0 or -1 when out of memory. */
 int bvh_put(bvh_buf *b, int c);
+/* Append a string; 0 or -1 when out of memory. */
+int bvh_puts(bvh_buf *b, const char *s);
 
 /* How one value was written: decimals, significant digits, exponent. */
 typedef struct bvh_numfmt {

@@ -58,6 +58,14 @@ int bvh_put(bvh_buf *b, int c)
     return 0;
 }
 
+int bvh_puts(bvh_buf *b, const char *s)
+{
+    for (; *s; s++)
+        if (bvh_put(b, *s) < 0)
+            return -1;
+    return 0;
+}
+
 /* ---- numbers as BVH writes them ---------------------------------------- */
 
 /* A decimal number filling the whole token (no hex, no inf or nan). */

@@ -43,10 +43,8 @@ typedef struct bvh_reader {
     long long frames;     /* the Frames: count                          */
     int one_line;         /* each frame is one line (else rows wrap)    */
     long long done;       /* frames read in pass 2                      */
-    double *row;
     double *first;        /* frame 1, for the held channels            */
-    char *tok;
-    size_t tok_cap;
+    bvh_buf tok;          /* the last token, NUL-terminated             */
 } bvh_reader;
 
 static void meta_free(bvh_meta *m)
@@ -76,9 +74,8 @@ static void bvh_rclose(reader *r)
         if (b->s.f)
             fclose(b->s.f);
         meta_free(&b->meta);
-        free(b->row);
         free(b->first);
-        free(b->tok);
+        free(b->tok.p);
         free(b);
     }
     r->impl = NULL;
@@ -89,7 +86,7 @@ static void bvh_rclose(reader *r)
  * the blanks held a line end. 1, 0 at the end of the file, -1 on error. */
 static int token(bvh_reader *b, bvh_buf *gap, int *nl, long *line)
 {
-    size_t n = 0, kept = 0;
+    size_t kept = 0;
     int c;
     *nl = 0;
     while ((c = bvh_next(&b->s)) != EOF && bvh_is_blank(c)) {
@@ -101,26 +98,19 @@ static int token(bvh_reader *b, bvh_buf *gap, int *nl, long *line)
     if (c == EOF)
         return ferror(b->s.f) ? -1 : 0;
     *line = b->s.line;
+    b->tok.n = 0;
     for (;;) {
-        if (n + 2 > b->tok_cap) {
-            size_t cap = b->tok_cap ? 2 * b->tok_cap : 64;
-            char *p = realloc(b->tok, cap);
-            if (!p)
-                return -1;
-            b->tok = p;
-            b->tok_cap = cap;
-        }
         if (c == '\0') {
             cli_error("%s:%ld: a NUL byte: this is not a BVH file", b->s.name, b->s.line);
             return -2;
         }
-        b->tok[n++] = (char)c;
+        if (bvh_put(&b->tok, c) < 0)
+            return -1;
         c = bvh_peek(&b->s);
         if (c == EOF || bvh_is_blank(c))
             break;
         c = bvh_next(&b->s);
     }
-    b->tok[n] = '\0';
     return 1;
 }
 
@@ -132,16 +122,11 @@ static int expect_word(bvh_reader *b, bvh_buf *into, const char *want, const cha
 {
     int nl, rc;
     long line = b->s.line;
-    size_t i;
     rc = token(b, into, &nl, &line);
-    if (rc == 1 && strcasecmp(b->tok, want) == 0) {
-        for (i = 0; b->tok[i]; i++)
-            if (bvh_put(into, b->tok[i]) < 0)
-                return -1;
-        return 0;
-    }
+    if (rc == 1 && strcasecmp(b->tok.p, want) == 0)
+        return bvh_puts(into, b->tok.p);
     if (rc == 1)
-        cli_error("%s:%ld: '%.40s' where %s should be", b->s.name, line, b->tok, what);
+        cli_error("%s:%ld: '%.40s' where %s should be", b->s.name, line, b->tok.p, what);
     else if (rc == 0)
         cli_error("%s:%ld: the file ends before %s", b->s.name, b->s.line, what);
     else if (rc == -1)
@@ -156,7 +141,6 @@ static int read_motion_header(bvh_reader *b, double *rate)
     double v, ft;
     int nl, rc = -1;
     long line = b->s.line;
-    size_t i;
     char *end;
     /* "Frames:" and its count; head keeps everything before the count */
     if (expect_word(b, &head, "Frames:", "'Frames:'") < 0)
@@ -166,10 +150,10 @@ static int read_motion_header(bvh_reader *b, double *rate)
         goto out;
     }
     errno = 0;
-    b->frames = strtoll(b->tok, &end, 10);
-    if (*end || end == b->tok || errno || b->frames < 0 || b->frames > MAX_FRAMES) {
+    b->frames = strtoll(b->tok.p, &end, 10);
+    if (*end || end == b->tok.p || errno || b->frames < 0 || b->frames > MAX_FRAMES) {
         cli_error("%s:%ld: Frames: '%.40s' is not a whole number from 1 to 2^40", b->s.name,
-                  line, b->tok);
+                  line, b->tok.p);
         goto out;
     }
     if (b->frames == 0) {
@@ -184,20 +168,19 @@ static int read_motion_header(bvh_reader *b, double *rate)
         cli_error("%s:%ld: the file ends before the frame time", b->s.name, b->s.line);
         goto out;
     }
-    if (!bvh_parse_number(b->tok, &ft, &nf) || !(ft > 0) || !(1.0 / ft < 1e9)) {
+    if (!bvh_parse_number(b->tok.p, &ft, &nf) || !(ft > 0) || !(1.0 / ft < 1e9)) {
         cli_error("%s:%ld: Frame Time: '%.40s' is not a time in seconds above 0", b->s.name,
-                  line, b->tok);
+                  line, b->tok.p);
         goto out;
     }
-    for (i = 0; b->tok[i]; i++)
-        if (bvh_put(&mid, b->tok[i]) < 0)
-            goto nomem;
+    if (bvh_puts(&mid, b->tok.p) < 0)
+        goto nomem;
     /* the time is rounded to its digits: if a whole rate fits within that
      * rounding, it is the rate (.0083333 is 120 Hz, 0.033333 is 30 Hz) */
     {
         double unit = pow(10, -(double)nf.decimals), hz = floor(1.0 / ft + 0.5);
         if (nf.ex) {
-            const char *e = strpbrk(b->tok, "eE");
+            const char *e = strpbrk(b->tok.p, "eE");
             unit *= pow(10, strtod(e + 1, NULL));
         }
         v = 1.0 / ft;
@@ -205,7 +188,6 @@ static int read_motion_header(bvh_reader *b, double *rate)
             v = hz;
         *rate = v;
     }
-    b->meta.frame_time = ft;
     rc = 0;
     goto out;
 nomem:
@@ -248,27 +230,27 @@ static int trimmed(const learned *l, int *keep)
 static int value(bvh_reader *b, int c, long line, long long frame, double *v, learned *l)
 {
     bvh_numfmt nf;
-    if (!bvh_parse_number(b->tok, v, &nf)) {
+    if (!bvh_parse_number(b->tok.p, v, &nf)) {
         cli_error("%s:%ld: '%.40s' is not a number (frame %lld, channel %s)", b->s.name, line,
-                  b->tok, frame, b->meta.names[c]);
+                  b->tok.p, frame, b->meta.names[c]);
         return -1;
     }
     if (l) {
         /* a column written both with and without exponents came from a %g
          * writer: it is written back with its significant digits */
         char st = nf.ex ? nf.ex : 'f';
-        const char *e = strpbrk(b->tok, "eE");
-        size_t len = e ? (size_t)(e - b->tok) : strlen(b->tok);
+        const char *e = strpbrk(b->tok.p, "eE");
+        size_t len = e ? (size_t)(e - b->tok.p) : strlen(b->tok.p);
         if (frame == 1) {
             l->style = st;
             l->fewest = nf.decimals;
             l->zero_end = -1;
         }
-        if (*v == 0 && b->tok[0] == '-')
+        if (*v == 0 && b->tok.p[0] == '-')
             l->neg_zero = 1;
         if (nf.decimals < l->fewest)
             l->fewest = nf.decimals;
-        if (nf.decimals > 0 && b->tok[len - 1] == '0' && nf.decimals > l->zero_end)
+        if (nf.decimals > 0 && b->tok.p[len - 1] == '0' && nf.decimals > l->zero_end)
             l->zero_end = nf.decimals;
         else if (l->style != st && l->style != 'g' && l->style != 'G')
             l->style = st == 'E' || l->style == 'E' ? 'G' : 'g';
@@ -485,10 +467,9 @@ int bvh_reader_open(reader *r, const char *path, const read_opts *o)
     lo = calloc((size_t)h.channels, sizeof *lo);
     hi = calloc((size_t)h.channels, sizeof *hi);
     l = calloc((size_t)h.channels, sizeof *l);
-    b->row = calloc((size_t)h.channels, sizeof *b->row);
     b->first = calloc((size_t)h.channels, sizeof *b->first);
     r->plan = chan_plan_new(h.channels);
-    if (!b->meta.style || !b->meta.digits || !b->meta.keep || !b->meta.neg_zero || !lo || !hi || !l || !b->row || !b->first || !r->plan) {
+    if (!b->meta.style || !b->meta.digits || !b->meta.keep || !b->meta.neg_zero || !lo || !hi || !l || !b->first || !r->plan) {
         cli_error("out of memory");
         goto fail;
     }

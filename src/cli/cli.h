@@ -103,7 +103,6 @@ typedef struct bvh_meta {
     int *keep;             /* 't': the decimals always kept ("0.0")      */
     char *neg_zero;        /* the column has "-0.0000": a tiny negative  */
                            /* keeps its sign, as its writer did          */
-    double frame_time;
 } bvh_meta;
 
 /* What the pump does to a reader's channels on the way in and out
