@@ -26,26 +26,29 @@ static int unit_scale(const rp_map *map, rp_unit unit, double *per_frame)
     return RP_OK;
 }
 
-static int all_finite(const double *x, size_t n)
+/* The checks both directions share; *r gets frames per unit. */
+static int check(const rp_map *map, const double *x, size_t n, const double *y,
+                 rp_unit unit, double *r)
 {
     size_t i;
+    int rc;
+    if (!map || (n && (!x || !y)))
+        return RP_ERR_ARG;
+    if ((rc = unit_scale(map, unit, r)) != RP_OK)
+        return rc;
     for (i = 0; i < n; i++)
         if (!isfinite(x[i]))
-            return 0;
-    return 1;
+            return RP_ERR_VALUE;
+    return RP_OK;
 }
 
 int rp_map_to_output(const rp_map *map, const double *src, size_t n, double *out, rp_unit unit)
 {
     double r, h0;
     size_t i;
-    int rc;
-    if (!map || (n && (!src || !out)))
-        return RP_ERR_ARG;
-    if ((rc = unit_scale(map, unit, &r)) != RP_OK)
+    int rc = check(map, src, n, out, unit, &r);
+    if (rc != RP_OK)
         return rc;
-    if (!all_finite(src, n))
-        return RP_ERR_VALUE;
     h0 = rp_map_step(map, 0.0);
     for (i = 0; i < n; i++) {
         double s = src[i] * r;
@@ -59,13 +62,9 @@ int rp_map_to_source(const rp_map *map, const double *out, size_t n, double *src
 {
     double r;
     size_t i;
-    int rc;
-    if (!map || (n && (!src || !out)))
-        return RP_ERR_ARG;
-    if ((rc = unit_scale(map, unit, &r)) != RP_OK)
+    int rc = check(map, out, n, src, unit, &r);
+    if (rc != RP_OK)
         return rc;
-    if (!all_finite(out, n))
-        return RP_ERR_VALUE;
     for (i = 0; i < n; i++)
         src[i] = rp_map_position(map, out[i] * r) / r;
     return RP_OK;

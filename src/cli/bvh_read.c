@@ -427,12 +427,7 @@ int bvh_reader_open(reader *r, const char *path, const read_opts *o)
         cli_error("out of memory");
         return -1;
     }
-    if (o->rate > 0 || o->time_column) {
-        cli_error("%s: %s is for text and raw input: a BVH file's rate is 1 / its Frame Time",
-                  r->name, o->rate > 0 ? "--rate" : "--time-column");
-        free(b);
-        return -1;
-    }
+    (void)o;   /* --rate and --time-column are refused by reader_open */
     r->impl = b;
     r->close = bvh_rclose;
     b->s.name = r->name;

@@ -123,9 +123,13 @@ int reader_open(reader *r, const char *path, const read_opts *o)
         reader_close(r);
         return -1;
     }
-    if (o->rate > 0 && r->fmt.kind == FMT_SNDFILE) {
-        cli_error("%s: --rate is for raw and text input: this file has its own rate, %g Hz",
-                  r->name, r->rate);
+    if (o->rate > 0 && (r->fmt.kind == FMT_SNDFILE || r->fmt.kind == FMT_BVH)) {
+        if (r->fmt.kind == FMT_BVH)
+            cli_error("%s: --rate is for text and raw input: a BVH file's rate is 1 / its "
+                      "Frame Time", r->name);
+        else
+            cli_error("%s: --rate is for raw and text input: this file has its own rate, "
+                      "%g Hz", r->name, r->rate);
         reader_close(r);
         return -1;
     }
