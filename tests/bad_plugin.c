@@ -22,105 +22,7 @@
 #include "reparam_plugin.h"
 
 #if defined(STALL) || defined(BAD_STATUS) || defined(NO_DETAIL) || defined(NULL_ID) || \
-    defined(ENDLESS)
-struct rpp_instance {
-    int started;
-};
-static rpp_instance the_one;
-static rpp_instance *create(const rpp_descriptor *d, int *error)
-{
-    (void)d;
-    if (error)
-        *error = RPP_OK;
-    return &the_one;
-}
-static void destroy(rpp_instance *in)
-{
-    (void)in;
-}
-static int set_param(rpp_instance *in, uint32_t i, double x, const char *t)
-{
-    (void)in, (void)i, (void)x, (void)t;
-    return RPP_ERR_ARG;
-}
-static int start(rpp_instance *in, const rpp_format *fi, rpp_format *fo)
-{
-    /* floats: the sample type stays as the host preset it */
-    fo->channels = fi->channels;
-    fo->rate = fi->rate;
-    fo->frames = fi->frames;
-    in->started = 1;
-    return RPP_OK;
-}
-static int process(rpp_instance *in, rpp_process *b)
-{
-    (void)in;
-    b->in_used = 0;
-    b->out_made = 0;
-#if defined(STALL)
-    return RPP_OK;
-#elif defined(BAD_STATUS)
-    return 7;
-#else
-    return RPP_ERR_PROCESS;
-#endif
-}
-static int drain(rpp_instance *in, float *out, uint64_t cap, uint64_t *made)
-{
-    (void)in, (void)out, (void)cap;
-    *made = 0;
-    return RPP_END;
-}
-static int64_t output_length(const rpp_instance *in, int64_t frames)
-{
-    (void)in;
-    return frames;
-}
-static int reset(rpp_instance *in)
-{
-    (void)in;
-    return RPP_OK;
-}
-static int stop(rpp_instance *in)
-{
-    in->started = 0;
-    return RPP_OK;
-}
-static const char *detail(const rpp_instance *in)
-{
-    (void)in;
-    return "";
-}
-static const void *extension(const rpp_descriptor *d, const char *id)
-{
-    (void)d, (void)id;
-    return NULL;
-}
-#ifdef NULL_ID
-static const rpp_param params[] = {
-    { sizeof(rpp_param), RPP_PARAM_NUMBER, 0, NULL, "No id", "", 0, 1, 0, NULL, NULL },
-};
-#define N_PARAMS 1
-#else
-static const rpp_param *const params = NULL;
-#define N_PARAMS 0
-#endif
-static const rpp_descriptor running = {
-    sizeof(rpp_descriptor), RPP_ABI_MAJOR, RPP_ABI_MINOR, "bad", "A plugin that misbehaves",
-    "tests", "0", 0, N_PARAMS, params, create, destroy, set_param, start, process, drain,
-    output_length, reset, stop, detail, extension, NULL
-};
-const rpp_descriptor *reparam_plugin_descriptor(uint32_t index);
-const rpp_descriptor *reparam_plugin_descriptor(uint32_t index)
-{
-#ifdef ENDLESS
-    (void)index;
-    return &running;
-#else
-    return index == 0 ? &running : NULL;
-#endif
-}
-#elif defined(OLD_FLOAT)
+    defined(ENDLESS) || defined(OLD_FLOAT)
 struct rpp_instance {
     uint32_t channels;
 };
@@ -143,7 +45,8 @@ static int set_param(rpp_instance *in, uint32_t i, double x, const char *t)
 }
 static int start(rpp_instance *in, const rpp_format *fi, rpp_format *fo)
 {
-    /* what a 1.0 plugin knows of the format: no sample_type */
+    /* what a 1.0 plugin knows of the format: floats, the sample type left
+     * as the host preset it */
     in->channels = fi->channels;
     fo->channels = fi->channels;
     fo->rate = fi->rate;
@@ -152,22 +55,30 @@ static int start(rpp_instance *in, const rpp_format *fi, rpp_format *fo)
 }
 static int process(rpp_instance *in, rpp_process *b)
 {
+#if defined(OLD_FLOAT)
     uint64_t k = b->in_frames < b->out_capacity ? b->in_frames : b->out_capacity;
     if (k)
         memcpy(b->out, b->in, (size_t)(k * in->channels) * sizeof(float));
     b->in_used = b->out_made = k;
     return b->end_of_input && k == b->in_frames ? RPP_END : RPP_OK;
+#else
+    (void)in;
+    b->in_used = 0;
+    b->out_made = 0;
+#if defined(STALL)
+    return RPP_OK;
+#elif defined(BAD_STATUS)
+    return 7;
+#else
+    return RPP_ERR_PROCESS;
+#endif
+#endif
 }
 static int drain(rpp_instance *in, float *out, uint64_t cap, uint64_t *made)
 {
     (void)in, (void)out, (void)cap;
     *made = 0;
     return RPP_END;
-}
-static int trap64(rpp_instance *in, double *out, uint64_t cap, uint64_t *made)
-{
-    (void)in, (void)out, (void)cap, (void)made;
-    abort();   /* past the 1.0 descriptor: a host must never call it */
 }
 static int64_t output_length(const rpp_instance *in, int64_t frames)
 {
@@ -194,15 +105,43 @@ static const void *extension(const rpp_descriptor *d, const char *id)
     (void)d, (void)id;
     return NULL;
 }
-static const rpp_descriptor old = {
+#if defined(OLD_FLOAT)
+static int trap64(rpp_instance *in, double *out, uint64_t cap, uint64_t *made)
+{
+    (void)in, (void)out, (void)cap, (void)made;
+    abort();   /* past the 1.0 descriptor: a host must never call it */
+}
+/* a 1.0 descriptor: its size says drain64 is not there */
+static const rpp_descriptor running = {
     RPP_DESCRIPTOR_SIZE_1_0, RPP_ABI_MAJOR, 0, "copy", "A 1.0 plugin that copies", "tests",
     "0", 0, 0, NULL, create, destroy, set_param, start, process, drain, output_length,
     reset, stop, detail, extension, trap64
 };
+#else
+#ifdef NULL_ID
+static const rpp_param params[] = {
+    { sizeof(rpp_param), RPP_PARAM_NUMBER, 0, NULL, "No id", "", 0, 1, 0, NULL, NULL },
+};
+#define N_PARAMS 1
+#else
+static const rpp_param *const params = NULL;
+#define N_PARAMS 0
+#endif
+static const rpp_descriptor running = {
+    sizeof(rpp_descriptor), RPP_ABI_MAJOR, RPP_ABI_MINOR, "bad", "A plugin that misbehaves",
+    "tests", "0", 0, N_PARAMS, params, create, destroy, set_param, start, process, drain,
+    output_length, reset, stop, detail, extension, NULL
+};
+#endif
 const rpp_descriptor *reparam_plugin_descriptor(uint32_t index);
 const rpp_descriptor *reparam_plugin_descriptor(uint32_t index)
 {
-    return index == 0 ? &old : NULL;
+#ifdef ENDLESS
+    (void)index;
+    return &running;
+#else
+    return index == 0 ? &running : NULL;
+#endif
 }
 #elif defined(NO_SYMBOL)
 int not_a_plugin(void);
