@@ -252,7 +252,8 @@ $(BF)/fuzz_stream: tests/fuzz/fuzz_stream.c $(FUZZ_LIB)
 
 # the readers of the command line: any bytes as a file or a pipe
 FUZZ_READERS = $(BF)/fuzz_text $(BF)/fuzz_bvh $(BF)/fuzz_pipe $(BF)/fuzz_raw $(BF)/fuzz_labels
-$(FUZZ_READERS): $(BF)/fuzz_%: tests/fuzz/fuzz_%.c $(FUZZ_CLI) $(FUZZ_LIB) src/cli/cli.h
+$(FUZZ_READERS): $(BF)/fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/fuzz_file.h $(FUZZ_CLI) $(FUZZ_LIB) \
+                 src/cli/cli.h
 	$(FUZZ_CC) $(FUZZ_FLAGS) $(FUZZ_SAN) -fsanitize=fuzzer $(SNDFILE_FLAGS) $< $(FUZZ_CLI) \
 	    $(FUZZ_LIB) -o $@ $(SNDFILE_LIBS) -lm
 

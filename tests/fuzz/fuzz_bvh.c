@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "fuzz_file.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
@@ -18,12 +19,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     static char path[64];
     read_opts o = { 0, 0, 0, NULL };
-    FILE *f;
-    if (!path[0])
-        snprintf(path, sizeof path, "/tmp/fuzz-bvh-%ld.bvh", (long)getpid());
-    f = fopen(path, "wb");
-    if (!f || fwrite(data, 1, size, f) != size || fclose(f) != 0)
-        abort();
+    fuzz_file(path, sizeof path, "clip.bvh", data, size);
     cli_quiet = 1;
     {
         reader r;

@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "fuzz_file.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
@@ -37,11 +38,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     static rp_map *map;
     reader r;
     int labels;
-    FILE *f;
     if (!in_path[0]) {
         rp_map_config cfg;
         int err;
-        snprintf(in_path, sizeof in_path, "/tmp/fuzz-labels-%ld.txt", (long)getpid());
         snprintf(out_path, sizeof out_path, "/tmp/fuzz-labels-%ld.out", (long)getpid());
         rp_map_config_init(&cfg);
         cfg.rate = 100;
@@ -50,9 +49,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         if (!map || rp_map_load_string(map, "0 1\n2 2\n4 0.5\n", "fuzz") != RP_OK)
             abort();
     }
-    f = fopen(in_path, "wb");
-    if (!f || fwrite(data, 1, size, f) != size || fclose(f) != 0)
-        abort();
+    fuzz_file(in_path, sizeof in_path, "labels.txt", data, size);
     cli_quiet = 1;
     memset(&r, 0, sizeof r);
     r.name = "fuzz";

@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "fuzz_file.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
@@ -19,13 +20,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     static char path[64];
     static const raw_type types[3] = { RAW_F32, RAW_F64, RAW_S16 };
     static const size_t bytes[3] = { 4, 8, 2 };
-    FILE *f;
     int t, ch;
-    if (!path[0])
-        snprintf(path, sizeof path, "/tmp/fuzz-raw-%ld.f32", (long)getpid());
-    f = fopen(path, "wb");
-    if (!f || fwrite(data, 1, size, f) != size || fclose(f) != 0)
-        abort();
+    fuzz_file(path, sizeof path, "samples.f32", data, size);
     cli_quiet = 1;
     for (t = 0; t < 3; t++)
         for (ch = 1; ch <= 3; ch++) {

@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "fuzz_file.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
@@ -17,13 +18,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     static char path[64];
     read_opts o = { 0, 0, 0, NULL };
-    FILE *f;
     int pass;
-    if (!path[0])
-        snprintf(path, sizeof path, "/tmp/fuzz-text-%ld.csv", (long)getpid());
-    f = fopen(path, "wb");
-    if (!f || fwrite(data, 1, size, f) != size || fclose(f) != 0)
-        abort();
+    fuzz_file(path, sizeof path, "cols.csv", data, size);
     cli_quiet = 1;
     for (pass = 0; pass < 2; pass++) {
         reader r;
