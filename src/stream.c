@@ -113,6 +113,11 @@ rp_stream *rp_stream_new(const rp_map *map, int channels, rp_kernel kernel,
     window = 2.0 * S * fmin(fmax(st->map->h_max, 1.0), GATHER_W) + 8.0 +
              2.0 * reach + (double)st->margin;
     st->buf_cap = 2 * (long long)ceil(window) + (channels < 64 ? 4096 / channels + 256 : 256);
+    /* A window never needs more than the whole input: a short clip under
+     * a curve with a huge change of h (v = 1e6 then 1) holds its N frames,
+     * not the change's reach. */
+    if (map->config.frames >= 0 && st->buf_cap > map->config.frames + 16)
+        st->buf_cap = map->config.frames + 16;
     st->q_cap = (size_t)(4 * st->r1 + 16);
     /* wide enough that the outputs after the head have all their taps in
      * the block, and no wider than the window can take */

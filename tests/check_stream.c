@@ -545,6 +545,17 @@ START_TEST(memory_is_bounded)
         rp_stream_free(st);
         rp_map_free(map);
     }
+    /* a huge change of h on a short clip holds the clip, not the change's
+     * reach (found by fuzz_stream: 64 channels, v = 1e6 then 1, 63 frames) */
+    {
+        rp_map *map = tu_map("0 1e6\n100f 1\n", RP_MODE_SOURCE, 100, 63);
+        int err;
+        rp_stream *st = rp_stream_new(map, 64, RP_KERNEL_CUBIC, RP_SAMPLE_FLOAT, &err);
+        ck_assert(st != NULL);
+        ck_assert_uint_lt(rp_stream_memory(st), 1u << 20);
+        rp_stream_free(st);
+        rp_map_free(map);
+    }
     /* 1024 channels work and stay modest */
     {
         rp_map *map = tu_map(RAMPED, RP_MODE_SOURCE, 100, 3000);
