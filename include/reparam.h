@@ -67,13 +67,15 @@ const char *rp_strerror(int code);
 
 typedef enum {
     RP_MODE_SOURCE = 0,   /* curve over the source timeline, tau = int du/v   */
-    RP_MODE_OUTPUT = 1,   /* curve over the output timeline (not built yet)   */
+    RP_MODE_OUTPUT = 1,   /* curve over the output timeline, p = int v dt:    */
+                          /* v = 0 freezes, v < 0 plays backwards             */
     RP_MODE_PAPER = 2     /* the paper's per-region rule Delta_c / Delta_n    */
 } rp_mode;
 
 typedef enum {
     RP_CURVE_LINEAR = 0,  /* velocity linear between breakpoints              */
-    RP_CURVE_SMOOTH = 1   /* monotone cubic through the points (not built yet) */
+    RP_CURVE_SMOOTH = 1   /* monotone cubic through the points (PCHIP);     */
+                          /* output mode only so far (RP_ERR_UNSUPPORTED)    */
 } rp_curve;
 
 typedef enum {
@@ -167,6 +169,14 @@ int rp_map_to_output(const rp_map *map, const double *src, size_t n, double *out
 int rp_map_to_source(const rp_map *map, const double *out, size_t n, double *src,
                      rp_unit unit);
 
+/* Every output time, in frames, at which the map passes source position s,
+ * ascending, below the output's end when the map knows its length: the
+ * first `cap` stored in times, the count returned. In source and paper
+ * modes that is tau(s) alone; in output mode a position can be passed
+ * several times (a reversed stretch passes it again; a frozen one counts
+ * once, at its start) or never (0). */
+size_t rp_map_output_times(const rp_map *map, double s, double *times, size_t cap);
+
 /* The region table: the pieces of the curve between breakpoints and the
  * held stretches at the ends, clipped to [0, N) (to [0, last breakpoint]
  * and one held region after it when N is unknown). */
@@ -253,6 +263,44 @@ long long rp_stream_frames_out(const rp_stream *stream);
 
 /* Bytes the stream holds (its fixed working memory). */
 size_t rp_stream_memory(const rp_stream *stream);
+
+/* ------------------------------------------------------------------ */
+/* The pull renderer                                                   */
+
+/* The host's reader: put frames first .. first+count-1 (0 <= first, first
+ * + count <= N; interleaved, in the renderer's sample type) at `frames`.
+ * Return 0, or nonzero for a failure (the renderer then returns
+ * RP_ERR_IO). It may be asked for frames in any order, and for some more
+ * than once. */
+typedef int (*rp_read_frames)(void *user, long long first, size_t count, void *frames);
+
+typedef struct rp_render rp_render;
+
+/* Renders the output of any map from an input of `frames` frames that the
+ * host can read in any order: what an output-mode map that freezes or
+ * plays backwards needs, since it reads the input out of order. It reads
+ * only the frames each output's kernel covers, through a window of fixed
+ * size (memory bounded by the kernel, not by N), and gives each output
+ * the same bytes rp_stream gives for a map both take. Kernels follow |h|:
+ * reverse is anti-aliased as forward is, a frozen stretch repeats one
+ * value exactly. Errors: RP_ERR_ARG, RP_ERR_NOMEM, RP_ERR_LENGTH (the map
+ * was made for another N). */
+rp_render *rp_render_new(const rp_map *map, long long frames, int channels,
+                         rp_kernel kernel, rp_sample sample, rp_read_frames read,
+                         void *user, int *error);
+void rp_render_free(rp_render *render);
+
+/* Up to `capacity` next output frames into out (float or double, as made);
+ * *made says how many. RP_OK (more to come), RP_END (all
+ * rp_render_length() frames are out), RP_ERR_ARG, RP_ERR_IO (the reader
+ * failed; the renderer stays in error). */
+int rp_render_process(rp_render *render, void *out, size_t capacity, size_t *made);
+
+/* The output length (rp_map_output_length for its N), the frames produced
+ * so far, the bytes it holds. */
+long long rp_render_length(const rp_render *render);
+long long rp_render_frames_out(const rp_render *render);
+size_t rp_render_memory(const rp_render *render);
 
 /* ------------------------------------------------------------------ */
 /* Batch helpers for whole arrays in memory                            */

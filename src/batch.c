@@ -1,8 +1,44 @@
 /*
  * batch.c - whole arrays in one call, over the same stream (so a batch
- * run and a streamed run give the same bytes).
+ * run and a streamed run give the same bytes); output-mode maps over the
+ * pull renderer.
  */
+#include <string.h>
+
 #include "internal.h"
+
+/* An array in memory as the renderer's reader. */
+typedef struct array_src {
+    const char *base;
+    size_t frame_bytes;
+} array_src;
+
+static int read_array(void *user, long long first, size_t count, void *frames)
+{
+    const array_src *a = user;
+    memcpy(frames, a->base + (size_t)first * a->frame_bytes, count * a->frame_bytes);
+    return 0;
+}
+
+/* An output-mode map: through the renderer, which reads out of order. */
+static int render_all(const rp_map *map, int channels, rp_kernel kernel, rp_sample type,
+                      const void *in, size_t n_in, void *out, size_t M)
+{
+    array_src a;
+    rp_render *r;
+    size_t got = 0;
+    int rc;
+    a.base = in;
+    a.frame_bytes = (size_t)channels * (type == RP_SAMPLE_FLOAT ? sizeof(float) : sizeof(double));
+    r = rp_render_new(map, (long long)n_in, channels, kernel, type, read_array, &a, &rc);
+    if (!r)
+        return rc;
+    rc = rp_render_process(r, out, M, &got);
+    rp_render_free(r);
+    if (rc < 0)
+        return rc;
+    return rc == RP_END && got == M ? RP_OK : RP_ERR_INTERNAL;
+}
 
 static int retime(const rp_map *map, int channels, rp_kernel kernel, rp_sample type,
                   const void *in, size_t n_in, void *out, size_t out_capacity,
@@ -21,6 +57,12 @@ static int retime(const rp_map *map, int channels, rp_kernel kernel, rp_sample t
     M = rp_map_output_length(map, (long long)n_in);
     if (M < 0 || (size_t)M > out_capacity || (!out && M > 0))
         return RP_ERR_ARG;
+    if (map->config.mode == RP_MODE_OUTPUT) {
+        rc = render_all(map, channels, kernel, type, in, n_in, out, (size_t)M);
+        if (rc == RP_OK)
+            *made = (size_t)M;
+        return rc;
+    }
     st = rp_stream_new(map, channels, kernel, type, &rc);
     if (!st)
         return rc;

@@ -73,10 +73,20 @@ typedef struct rpi_piece {
     double scale;
 } rpi_piece;
 
+/* One piece of an output-mode map (map_output.c): from output time ta on,
+ * v = w0 + u (w1 + u (w2 + u w3)) and p = pa + u (q0 + u (q1 + u (q2 +
+ * u q3))) with u = t - ta (q the integrated w). */
+typedef struct rpi_opiece {
+    double ta, pa;
+    double w[4], q[4];
+} rpi_opiece;
+
 struct rp_map {
     rp_map_config config;
     rpi_piece *pieces;      /* evaluation pieces, flat neighbours merged  */
     size_t n_pieces;
+    rpi_opiece *opieces;    /* output mode's pieces instead (map_output.c) */
+    size_t n_opieces;
     rp_region *regions;
     size_t n_regions;
     double c, inv_c;       /* rescale: tau = c * tau0                    */
@@ -91,6 +101,36 @@ struct rp_map {
 /* Output position before the rescale for source position s: the pieces'
  * closed forms (map.c; the evaluation uses it too). */
 double rpi_map_tau0(const rpi_piece *pcs, size_t n, double s);
+
+/* The velocity just after and just before s on breakpoints t[], v[] (a
+ * step at s has both; the curve holds its end values outside). map.c. */
+double rpi_v_after(const double *t, const double *v, size_t n, double s);
+double rpi_v_before(const double *t, const double *v, size_t n, double s);
+
+/* smooth.c: the smooth curve's cubic on the piece [a, e) (inside one
+ * interval between breakpoints, or a held end), about a: v(a + u) =
+ * w0 + u (w1 + u (w2 + u w3)). */
+void rpi_smooth_coeffs(const double *t, const double *v, size_t n, double a, double e,
+                       double w[4]);
+
+/* ---- map_output.c: output mode --------------------------------------- */
+
+/* Pieces, regions and length of an output-mode map from resolved
+ * breakpoints (output frames, velocities), into map. RP_OK, RP_ERR_NOMEM,
+ * RP_ERR_VALUE (an output past 4e15 frames). */
+int rpi_output_build(rp_map *map, const double *t, const double *v, size_t n);
+/* p and h at output time t: raw (unclamped, h = v), and as the map gives
+ * them (clamped into [0, N-1], h = 0 where held). */
+void rpi_output_eval_raw(const rpi_opiece *pcs, size_t n, double t, size_t *hint, double *p,
+                         double *h);
+void rpi_output_eval(const rp_map *map, double t, size_t *hint, double *p, double *h);
+/* The first output time at which p passes source position s (NaN if
+ * none); every such time below the output's end (count, the first cap
+ * stored); the output length for `frames`; v at output time t. */
+double rpi_output_tau(const rp_map *map, double s);
+size_t rpi_output_times(const rp_map *map, double s, double *times, size_t cap);
+long long rpi_output_length(const rp_map *map, long long frames);
+double rpi_output_velocity(const rp_map *map, double t);
 
 /* A deep copy, for streams that must not see later loads. */
 rp_map *rpi_map_clone(const rp_map *map, int *error);

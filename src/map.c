@@ -61,7 +61,7 @@ static void built_free(built *b)
 
 /* Velocity just after s and just before s, on the breakpoints t[], v[]
  * (a step at s has both values; the curve holds its end values outside). */
-static double v_after(const double *t, const double *v, size_t n, double s)
+double rpi_v_after(const double *t, const double *v, size_t n, double s)
 {
     size_t lo = 0, hi = n, j;
     if (s < t[0])
@@ -81,7 +81,7 @@ static double v_after(const double *t, const double *v, size_t n, double s)
     return v[j] + (v[j + 1] - v[j]) * ((s - t[j]) / (t[j + 1] - t[j]));
 }
 
-static double v_before(const double *t, const double *v, size_t n, double s)
+double rpi_v_before(const double *t, const double *v, size_t n, double s)
 {
     size_t lo = 0, hi = n - 1, j;
     if (s <= t[0])
@@ -134,6 +134,13 @@ static int resolve(const rp_map_config *cfg, const rpi_point *pts, size_t n,
             t[j] = pt->time;
             break;
         case RPI_UNIT_PERCENT:
+            if (cfg->mode == RP_MODE_OUTPUT) {
+                snprintf(msg, sizeof msg,
+                         "time %s is a percentage: in output mode times are output "
+                         "times, and the output's length is not known in advance (give "
+                         "s, ms or f)", pt->time_text);
+                return set_error(err, err_size, RP_ERR_VALUE, name, pt->line, msg);
+            }
             if (cfg->frames < 0) {
                 snprintf(msg, sizeof msg,
                          "time %s is a percentage: the input length is needed",
@@ -148,7 +155,15 @@ static int resolve(const rp_map_config *cfg, const rpi_point *pts, size_t n,
             return set_error(err, err_size, RP_ERR_VALUE, name, pt->line, msg);
         }
         v[j] = pt->velocity;
-        if (!(v[j] >= V_MIN && v[j] <= V_MAX)) {
+        if (cfg->mode == RP_MODE_OUTPUT) {
+            /* over output time: 0 holds a frame, < 0 plays backwards */
+            if (!(fabs(v[j]) <= V_MAX)) {
+                snprintf(msg, sizeof msg,
+                         "velocity %s is out of range (in output mode it must be in "
+                         "[-1e6, 1e6])", pt->velocity_text);
+                return set_error(err, err_size, RP_ERR_VALUE, name, pt->line, msg);
+            }
+        } else if (!(v[j] >= V_MIN && v[j] <= V_MAX)) {
             snprintf(msg, sizeof msg,
                      "velocity %s is out of range (it must be in [1e-6, 1e6])",
                      pt->velocity_text);
@@ -202,8 +217,8 @@ static int make_pieces(const rp_map_config *cfg, const double *t,
     for (j = 0; j < nc; j++) {
         rpi_piece *pc = &b->pieces[j];
         double a = cut[j], e = j + 1 < nc ? cut[j + 1] : INFINITY;
-        double va = v_after(t, v, n, a);
-        double vb = isfinite(e) ? v_before(t, v, n, e) : va;
+        double va = rpi_v_after(t, v, n, a);
+        double vb = isfinite(e) ? rpi_v_before(t, v, n, e) : va;
         double len = e - a, span_src, span_mode;
         pc->a = a;
         pc->b = e;
@@ -365,6 +380,23 @@ static int build(rp_map *map, const rpi_point *pts, size_t n, const char *name)
         return RP_ERR_NOMEM;
     }
     rc = resolve(&map->config, pts, n, name, t, v, map->error, sizeof map->error);
+    if (rc == RP_OK && map->config.mode == RP_MODE_OUTPUT) {
+        double last = map->last_point;
+        map->last_point = t[n - 1];
+        rc = rpi_output_build(map, t, v, n);
+        if (rc == RP_ERR_NOMEM)
+            set_error(map->error, sizeof map->error, rc, name, 0, "out of memory");
+        else if (rc != RP_OK)
+            set_error(map->error, sizeof map->error, rc, name, 0,
+                      "the output would be longer than 4e15 frames");
+        else
+            map->error[0] = '\0';
+        if (rc != RP_OK)
+            map->last_point = last;
+        free(t);
+        free(v);
+        return rc;
+    }
     if (rc == RP_OK) {
         map->last_point = t[n - 1];
         rc = make_pieces(&map->config, t, v, n, &b);
@@ -418,8 +450,14 @@ rp_map *rp_map_new(const rp_map_config *config, int *error)
         *error = RP_ERR_ARG;
         return NULL;
     }
-    if (config->mode == RP_MODE_OUTPUT || config->curve == RP_CURVE_SMOOTH) {
+    if (config->curve == RP_CURVE_SMOOTH && config->mode != RP_MODE_OUTPUT) {
         *error = RP_ERR_UNSUPPORTED;
+        return NULL;
+    }
+    /* output mode's curve is in output time already: a length cuts or
+     * extends it, nothing rescales it */
+    if (config->mode == RP_MODE_OUTPUT && config->rescale == RP_RESCALE_KEEP_ENDS) {
+        *error = RP_ERR_ARG;
         return NULL;
     }
     if (config->rescale != RP_RESCALE_NONE && config->frames < 0) {
@@ -455,6 +493,7 @@ void rp_map_free(rp_map *map)
     if (!map)
         return;
     free(map->pieces);
+    free(map->opieces);
     free(map->regions);
     free(map);
 }
@@ -467,16 +506,20 @@ rp_map *rpi_map_clone(const rp_map *map, int *error)
         return NULL;
     }
     *copy = *map;
-    copy->pieces = malloc(map->n_pieces * sizeof *copy->pieces);
+    copy->pieces = malloc((map->n_pieces ? map->n_pieces : 1) * sizeof *copy->pieces);
+    copy->opieces = malloc((map->n_opieces ? map->n_opieces : 1) * sizeof *copy->opieces);
     copy->regions = malloc((map->n_regions ? map->n_regions : 1) * sizeof *copy->regions);
-    if (!copy->pieces || !copy->regions) {
+    if (!copy->pieces || !copy->regions || !copy->opieces) {
         free(copy->pieces);
+        free(copy->opieces);
         free(copy->regions);
         free(copy);
         *error = RP_ERR_NOMEM;
         return NULL;
     }
     memcpy(copy->pieces, map->pieces, map->n_pieces * sizeof *copy->pieces);
+    if (map->n_opieces)
+        memcpy(copy->opieces, map->opieces, map->n_opieces * sizeof *copy->opieces);
     memcpy(copy->regions, map->regions, map->n_regions * sizeof *copy->regions);
     *error = RP_OK;
     return copy;

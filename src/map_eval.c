@@ -56,11 +56,18 @@ static double ramp_distance(const rp_map *map, const rpi_piece *pc, double k, do
 
 static void eval_at(const rp_map *map, double k, size_t *hint, double *p, double *h)
 {
-    double kk = map->c == 1.0 ? k : k * map->inv_c;
-    size_t j = find_output(map, kk, hint ? *hint : 0);
-    const rpi_piece *pc = &map->pieces[j];
-    double t = (kk - pc->t0) * pc->scale;
-    double d = t >= 0 && pc->m != 0.0 ? ramp_distance(map, pc, k, t) : pc->va * t;
+    double kk, t, d;
+    size_t j;
+    const rpi_piece *pc;
+    if (map->config.mode == RP_MODE_OUTPUT) {
+        rpi_output_eval(map, k, hint, p, h);
+        return;
+    }
+    kk = map->c == 1.0 ? k : k * map->inv_c;
+    j = find_output(map, kk, hint ? *hint : 0);
+    pc = &map->pieces[j];
+    t = (kk - pc->t0) * pc->scale;
+    d = t >= 0 && pc->m != 0.0 ? ramp_distance(map, pc, k, t) : pc->va * t;
     if (hint)
         *hint = j;
     *p = pc->a + d;
@@ -138,6 +145,12 @@ void rpi_map_eval_run(const rp_map *map, long long first, size_t count, size_t *
     size_t i = 0, j = *hint < map->n_pieces ? *hint : 0;
     long long keep_last = map->config.rescale == RP_RESCALE_KEEP_ENDS && map->length > 1
                               ? map->length - 1 : -1;
+    if (map->config.mode == RP_MODE_OUTPUT) {
+        /* a polynomial per piece: nothing to hoist but the lookup */
+        for (i = 0; i < count; i++)
+            rpi_output_eval(map, (double)(first + (long long)i), hint, p + i, h + i);
+        return;
+    }
     while (i < count) {
         double k = (double)(first + (long long)i);
         double kk = map->c == 1.0 ? k : k * map->inv_c;
@@ -201,6 +214,8 @@ double rp_map_tau(const rp_map *map, double s)
 {
     if (!map)
         return NAN;
+    if (map->config.mode == RP_MODE_OUTPUT)
+        return rpi_output_tau(map, s);
     return rpi_map_tau0(map->pieces, map->n_pieces, s) * map->c;
 }
 
@@ -210,6 +225,8 @@ double rp_map_velocity(const rp_map *map, double s)
     const rpi_piece *pc;
     if (!map)
         return NAN;
+    if (map->config.mode == RP_MODE_OUTPUT)
+        return rpi_output_velocity(map, s);
     hi = map->n_pieces;
     while (hi - lo > 1) {
         size_t mid = (lo + hi) / 2;
@@ -231,6 +248,8 @@ long long rp_map_output_length(const rp_map *map, long long frames)
         return -1;
     if (frames == 0)
         return 0;
+    if (map->config.mode == RP_MODE_OUTPUT)
+        return rpi_output_length(map, frames);
     if (frames == map->config.frames && map->length >= 0)
         return map->length;
     if (map->config.rescale == RP_RESCALE_KEEP_ENDS) {

@@ -69,3 +69,16 @@ int rp_map_to_source(const rp_map *map, const double *out, size_t n, double *src
         src[i] = rp_map_position(map, out[i] * r) / r;
     return RP_OK;
 }
+
+size_t rp_map_output_times(const rp_map *map, double s, double *times, size_t cap)
+{
+    double t;
+    if (!map || !isfinite(s) || (cap && !times))
+        return 0;
+    if (map->config.mode == RP_MODE_OUTPUT)
+        return rpi_output_times(map, s, times, cap);
+    t = rp_map_tau(map, s);
+    if (cap)
+        times[0] = t;
+    return 1;
+}

@@ -80,6 +80,11 @@ rp_stream *rp_stream_new(const rp_map *map, int channels, rp_kernel kernel,
         *error = RP_ERR_ARG;
         return NULL;
     }
+    /* an output-mode map may read the input out of order: rp_render */
+    if (map->config.mode == RP_MODE_OUTPUT) {
+        *error = RP_ERR_UNSUPPORTED;
+        return NULL;
+    }
     S = kd->support;
     st = calloc(1, sizeof *st);
     if (!st) {

@@ -222,10 +222,6 @@ START_TEST(config_errors)
     rp_map_config cfg;
     int err;
     rp_map_config_init(&cfg);
-    cfg.mode = RP_MODE_OUTPUT;
-    ck_assert(rp_map_new(&cfg, &err) == NULL);
-    ck_assert_int_eq(err, RP_ERR_UNSUPPORTED);
-    rp_map_config_init(&cfg);
     cfg.curve = RP_CURVE_SMOOTH;
     ck_assert(rp_map_new(&cfg, &err) == NULL);
     ck_assert_int_eq(err, RP_ERR_UNSUPPORTED);
