@@ -334,6 +334,21 @@ typedef struct processor {
 /* The channels the processor sees: the reader's, and 4 a quaternion joint
  * of its plan. */
 int pump_channels(const reader *in);
+/* The pump's buffers and its two sides, for the passes that do not take
+ * the one loop (output mode's spool and render, render_run.c):
+ * pump_read reads a block and applies the channel plan on the way in
+ * (into ibuf, of the processor's type); pump_emit applies it on the way
+ * out (from obuf) and writes. */
+typedef struct pump_bufs {
+    char *ibuf, *obuf, *wbuf;
+    double *rbuf, *xbuf;
+    int in_double, out_double, expand, narrow, staged;
+} pump_bufs;
+int pump_bufs_init(pump_bufs *b, const reader *in, int in_double, int out_double, long block);
+void pump_bufs_free(pump_bufs *b);
+long pump_read(reader *in, pump_bufs *b, long block);
+int pump_emit(reader *in, pump_bufs *b, long made, writer *w);
+
 /* Read `in` in blocks of `block` frames through p into w (NULL: count
  * only), with the progress bar; *frames_in gets the input's length. 0, or
  * -1 after a message. */

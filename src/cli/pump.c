@@ -10,6 +10,7 @@
  * writer.
  */
 #include <stdlib.h>
+#include <string.h>
 
 #include "cli.h"
 
@@ -18,71 +19,110 @@ int pump_channels(const reader *in)
     return in->plan ? chan_plan_proc_channels(in->plan) : in->channels;
 }
 
+int pump_bufs_init(pump_bufs *b, const reader *in, int in_double, int out_double, long block)
+{
+    size_t isz = in_double ? sizeof(double) : sizeof(float);
+    size_t osz = out_double ? sizeof(double) : sizeof(float);
+    size_t ch = (size_t)in->channels, pch = (size_t)pump_channels(in), n = (size_t)block;
+    memset(b, 0, sizeof *b);
+    b->in_double = in_double;
+    b->out_double = out_double;
+    b->expand = pch != ch;
+    /* a reader of doubles for a processor of floats (the plugin ABI 1.0),
+     * or quaternion joints: read into rbuf, convert once per block */
+    b->narrow = in->use_double && !in_double;
+    b->staged = b->narrow || b->expand;
+    b->ibuf = malloc(n * pch * isz);
+    b->obuf = malloc(n * pch * osz);
+    b->rbuf = b->staged ? malloc(n * ch * sizeof(double)) : NULL;
+    b->xbuf = b->expand && b->narrow ? malloc(n * pch * sizeof(double)) : NULL;
+    b->wbuf = b->expand ? malloc(n * ch * osz) : NULL;
+    if (!b->ibuf || !b->obuf || (b->staged && !b->rbuf) || (b->expand && b->narrow && !b->xbuf) ||
+        (b->expand && !b->wbuf)) {
+        pump_bufs_free(b);
+        cli_error("out of memory");
+        return -1;
+    }
+    return 0;
+}
+
+void pump_bufs_free(pump_bufs *b)
+{
+    free(b->ibuf);
+    free(b->obuf);
+    free(b->rbuf);
+    free(b->xbuf);
+    free(b->wbuf);
+    memset(b, 0, sizeof *b);
+}
+
+long pump_read(reader *in, pump_bufs *b, long block)
+{
+    size_t pch = (size_t)pump_channels(in);
+    long have = in->read(in, b->staged ? (void *)b->rbuf : (void *)b->ibuf, block);
+    if (have < 0)
+        return -1;
+    if (in->plan)
+        chan_plan_in(in->plan, b->staged ? (void *)b->rbuf : (void *)b->ibuf, have,
+                     in->use_double);
+    if (b->staged) {
+        double *wide = b->rbuf;
+        size_t i;
+        if (b->expand) {
+            wide = b->narrow ? b->xbuf : (double *)b->ibuf;
+            chan_plan_expand(in->plan, b->rbuf, wide, have);
+        }
+        if (b->narrow)
+            for (i = 0; i < (size_t)have * pch; i++)
+                ((float *)b->ibuf)[i] = (float)wide[i];
+    }
+    return have;
+}
+
+int pump_emit(reader *in, pump_bufs *b, long made, writer *w)
+{
+    void *out = b->obuf;
+    if (made <= 0 || !w)
+        return 0;
+    if (b->expand) {
+        chan_plan_reduce(in->plan, b->obuf, b->wbuf, made, b->out_double);
+        out = b->wbuf;
+    }
+    if (in->plan)
+        chan_plan_out(in->plan, out, made, b->out_double);
+    return w->write(w, out, made) < 0 ? -1 : 0;
+}
+
 int pump(reader *in, const processor *p, writer *w, long block, int progress,
          long long *frames_in)
 {
     size_t isz = p->in_double ? sizeof(double) : sizeof(float);
-    size_t osz = p->out_double ? sizeof(double) : sizeof(float);
-    size_t ch = (size_t)in->channels, pch = (size_t)pump_channels(in), b = (size_t)block;
-    int expand = pch != ch;
-    /* a reader of doubles for a processor of floats (the plugin ABI 1.0),
-     * or quaternion joints: read into rbuf, convert once per block */
-    int narrow = in->use_double && !p->in_double;
-    int staged = narrow || expand;
-    char *ibuf = malloc(b * pch * isz), *obuf = malloc(b * pch * osz);
-    double *rbuf = staged ? malloc(b * ch * sizeof(double)) : NULL;
-    double *xbuf = expand && narrow ? malloc(b * pch * sizeof(double)) : NULL;
-    char *wbuf = expand ? malloc(b * ch * osz) : NULL;
+    size_t pch = (size_t)pump_channels(in);
+    pump_bufs b;
     long have = 0, at = 0;
     long long total = 0;
     int eof = 0, rc = 0, result = -1;
-    if (!ibuf || !obuf || (staged && !rbuf) || (expand && narrow && !xbuf) ||
-        (expand && !wbuf)) {
-        cli_error("out of memory");
-        goto done;
-    }
+    if (pump_bufs_init(&b, in, p->in_double, p->out_double, block) < 0)
+        return -1;
     progress_start(progress, cli_quiet, in->frames);
     while (rc == 0) {
         size_t used = 0, made = 0;
         if (at == have && !eof) {
-            have = in->read(in, staged ? (void *)rbuf : (void *)ibuf, block);
+            have = pump_read(in, &b, block);
             if (have < 0)
                 goto done;
-            if (in->plan)
-                chan_plan_in(in->plan, staged ? (void *)rbuf : (void *)ibuf, have,
-                             in->use_double);
-            if (staged) {
-                double *wide = rbuf;
-                size_t i;
-                if (expand) {
-                    wide = narrow ? xbuf : (double *)ibuf;
-                    chan_plan_expand(in->plan, rbuf, wide, have);
-                }
-                if (narrow)
-                    for (i = 0; i < (size_t)have * pch; i++)
-                        ((float *)ibuf)[i] = (float)wide[i];
-            }
             at = 0;
             total += have;
             eof = have == 0;
             progress_update(total);
         }
-        rc = p->process(p->self, ibuf + (size_t)at * pch * isz, (size_t)(have - at), &used,
-                        obuf, (size_t)block, &made, eof);
+        rc = p->process(p->self, b.ibuf + (size_t)at * pch * isz, (size_t)(have - at), &used,
+                        b.obuf, (size_t)block, &made, eof);
         if (rc < 0)
             goto done;
         at += (long)used;
-        if (made > 0 && w) {
-            void *out = obuf;
-            if (expand) {
-                chan_plan_reduce(in->plan, obuf, wbuf, (long)made, p->out_double);
-                out = wbuf;
-            }
-            if (in->plan)
-                chan_plan_out(in->plan, out, (long)made, p->out_double);
-            if (w->write(w, out, (long)made) < 0)
-                goto done;
-        }
+        if (pump_emit(in, &b, (long)made, w) < 0)
+            goto done;
     }
     if (frames_in)
         *frames_in = total;
@@ -90,10 +130,6 @@ int pump(reader *in, const processor *p, writer *w, long block, int progress,
     result = 0;
 done:
     progress_end();
-    free(ibuf);
-    free(obuf);
-    free(rbuf);
-    free(xbuf);
-    free(wbuf);
+    pump_bufs_free(&b);
     return result;
 }

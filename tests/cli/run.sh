@@ -411,8 +411,11 @@ if [ -z "$RUN" ]; then
 fi
 
 # a steep drop from a very high speed needs a wide window: said, not silent
+# (on a pipe: a file's window is never longer than the file)
 printf '0f 1e5\n100f 1e5\n100f 1\n' > drop.vel
-expect 0 "MiB of stream memory" -- -q linear -v drop.vel in64.wav drop.wav
+cat in64.wav | rp -q linear -v drop.vel - drop.wav 2> drop.err
+grep -q "MiB of stream memory" drop.err && ok || bad "a steep drop on a pipe: no note: $(cat drop.err)"
+expect 0 "" -- -q linear -v drop.vel in64.wav drop.wav
 
 # ---- an empty result is said, not written silently ------------------------------
 sox -n -r 8000 -c 1 tiny.wav synth 0.06 sine 300 2>/dev/null
