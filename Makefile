@@ -65,7 +65,7 @@ CLI_SRC = src/cli/main.c src/cli/options.c src/cli/io.c src/cli/format.c src/cli
           src/cli/plugin_run.c \
           src/cli/diag.c src/cli/stdin_sniff.c src/cli/paths.c src/cli/pump.c \
           src/cli/chan_plan.c src/cli/quat.c src/cli/unwrap.c src/cli/size_guard.c src/cli/companion.c \
-          src/cli/bvh_hier.c src/cli/bvh_read.c src/cli/bvh_write.c
+          src/cli/bvh_hier.c src/cli/bvh_read.c src/cli/bvh_write.c src/cli/render_run.c
 CLI_OBJ = $(CLI_SRC:src/cli/%.c=$(B)/obj/cli/%.o) $(B)/obj/host.o
 PLUGINDIR ?= $(LIBDIR)/reparam/plugins
 PLUGIN  = $(B)/plugins/reparam.so

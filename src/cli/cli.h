@@ -355,6 +355,25 @@ int pump_emit(reader *in, pump_bufs *b, long made, writer *w);
 int pump(reader *in, const processor *p, writer *w, long block, int progress,
          long long *frames_in);
 
+/* ---- output mode (render_run.c) ---------------------------------------- */
+
+/* The input as the processor sees it, in an unlinked temporary file. */
+typedef struct spool {
+    int fd;
+    long long frames;
+    size_t frame_bytes;
+    int use_double;
+} spool;
+
+/* Read all of `in` through its channel plan into sp; in->frames is then
+ * its length. 0, or -1 after a message. */
+int spool_input(reader *in, spool *sp, long block);
+void spool_close(spool *sp);
+/* Render map over the spool into w (NULL: nothing written), the outputs
+ * through the channel plan on the way out. 0, or -1 after a message. */
+int render_run(reader *in, const rp_map *map, rp_kernel kernel, spool *sp, writer *w,
+               long block, int progress);
+
 /* ---- companion files (companion.c) ----------------------------------- */
 
 /* Retime the label track (labels: Audacity's START<TAB>END<TAB>TEXT) or

@@ -10,6 +10,11 @@
  * The text, the line ends (LF or CRLF) and a byte order mark are kept byte
  * for byte; only the times change. A column of times keeps its '#'
  * comments, blank lines and what follows each time on its line.
+ *
+ * In output mode (a curve over output time that freezes or reverses) a
+ * source time can be shown at several output times or at none: every
+ * one is written, in time order, and the ones never shown are left out
+ * with a note.
  */
 #define _POSIX_C_SOURCE 200809L
 #include <ctype.h>
@@ -53,6 +58,8 @@ typedef struct pass {
     const rp_map *map;
     double duration;          /* of the input in s, or -1 unknown         */
     long outside;             /* times outside [0, duration]              */
+    long unseen;              /* output mode: times the output never shows */
+    int output_mode;
     FILE *out;
 } pass;
 
@@ -68,6 +75,83 @@ static int retime(pass *p, double *t, size_t n, long line)
         return -1;
     }
     return 0;
+}
+
+/* ---- output mode: a source time may be shown several times, or never --- */
+
+#define MAX_PASSES 4096
+
+/* Every output time (s) at which the map passes source time src (s). */
+static size_t passes(const pass *p, double src, double *t, size_t cap)
+{
+    double r = rp_map_get_config(p->map)->rate;
+    size_t n = rp_map_output_times(p->map, src * r, t, cap), i;
+    for (i = 0; i < n && i < cap; i++)
+        t[i] /= r;
+    return n < cap ? n : cap;
+}
+
+static void put_label(pass *p, double a, double b, const char *text, const char *eol)
+{
+    fprintf(p->out, "%.6f\t%.6f", a, b);
+    if (text) {
+        fputc('\t', p->out);
+        fputs(text, p->out);
+    }
+    fputs(eol, p->out);
+}
+
+/* A label in output mode: a point label once at every output time that
+ * shows its instant; a region label over every stretch of output time
+ * whose source positions lie inside it (cut where the map crosses its
+ * ends; a frozen or reversed stretch inside it stays inside). */
+static void output_label(pass *p, const double *t, const char *text, const char *eol)
+{
+    static double cut[2 * MAX_PASSES + 2];
+    double r = rp_map_get_config(p->map)->rate, end;
+    long long M = rp_map_output_length(p->map, rp_map_get_config(p->map)->frames);
+    size_t n, i, j;
+    int shown = 0;
+    if (t[0] == t[1]) {
+        n = passes(p, t[0], cut, MAX_PASSES);
+        for (i = 0; i < n; i++)
+            put_label(p, cut[i], cut[i], text, eol);
+        p->unseen += n == 0;
+        return;
+    }
+    end = M >= 0 ? (double)M / r : INFINITY;
+    n = 0;
+    cut[n++] = 0.0;
+    n += passes(p, t[0], cut + n, MAX_PASSES);
+    n += passes(p, t[1], cut + n, MAX_PASSES);
+    /* in time order (two sorted runs: an insertion sort is enough) */
+    for (i = 1; i < n; i++)
+        for (j = i; j > 0 && cut[j - 1] > cut[j]; j--) {
+            double x = cut[j];
+            cut[j] = cut[j - 1];
+            cut[j - 1] = x;
+        }
+    if (isfinite(end))
+        cut[n++] = end;
+    for (i = 0; i + 1 < n; i++) {
+        double a = cut[i], b = cut[i + 1], mid = 0.5 * (a + b), s;
+        if (!(b > a))
+            continue;
+        s = rp_map_position(p->map, mid * r) / r;
+        if (s < t[0] || s > t[1])
+            continue;
+        /* join with the stretches after it that are inside too */
+        while (i + 2 < n) {
+            double m2 = 0.5 * (cut[i + 1] + cut[i + 2]), s2;
+            s2 = rp_map_position(p->map, m2 * r) / r;
+            if (s2 < t[0] || s2 > t[1])
+                break;
+            i++;
+        }
+        put_label(p, a, cut[i + 1], text, eol);
+        shown = 1;
+    }
+    p->unseen += !shown;
 }
 
 /* One label line (without its end). 0, or -1 after a message. */
@@ -107,6 +191,10 @@ static int label_line(pass *p, const char *s, long line, const char *eol)
                   t[0]);
         return -1;
     }
+    if (p->output_mode) {
+        output_label(p, t, text, eol);
+        return 0;
+    }
     if (retime(p, t, 2, line) < 0)
         return -1;
     /* a point label stays a point: both times are one instant */
@@ -141,6 +229,15 @@ static int time_line(pass *p, const char *s, long line, const char *eol)
                   (int)(e - a > 40 ? 40 : e - a), a);
         return -1;
     }
+    if (p->output_mode) {
+        /* one line for every time the output shows it */
+        static double ts[MAX_PASSES];
+        size_t k, n = passes(p, t, ts, MAX_PASSES);
+        for (k = 0; k < n; k++)
+            fprintf(p->out, "%.*s%.*f%s%s", (int)(a - s), s, d > 6 ? d : 6, ts[k], e, eol);
+        p->unseen += n == 0;
+        return 0;
+    }
     if (retime(p, &t, 1, line) < 0)
         return -1;
     fprintf(p->out, "%.*s%.*f%s%s", (int)(a - s), s, d > 6 ? d : 6, t, e, eol);
@@ -165,6 +262,8 @@ int companion_write(const char *in, outfile *o, const rp_map *map, const reader 
     p.map = map;
     p.duration = r->frames >= 0 && r->rate > 0 ? (double)r->frames / r->rate : -1;
     p.outside = 0;
+    p.unseen = 0;
+    p.output_mode = rp_map_get_config(map)->mode == RP_MODE_OUTPUT;
     p.out = fdopen(dup(o->fd), "w");
     if (!p.out) {
         cli_error("%s: %s", o->target, strerror(errno));
@@ -211,7 +310,10 @@ int companion_write(const char *in, outfile *o, const rp_map *map, const reader 
     fclose(f);
     if (cli_fclose(p.out, o->target) < 0)
         rc = -1;
-    if (rc == 0 && p.outside > 0)
+    if (rc == 0 && p.unseen > 0)
+        cli_note("%s: %ld of its times the output never shows (output mode: the curve does "
+                 "not pass them): left out", in, p.unseen);
+    if (rc == 0 && p.outside > 0 && !p.output_mode)
         cli_note("%s: %ld time%s outside the input (0 .. %.6f s): mapped by the curve's "
                  "held ends", in, p.outside, p.outside > 1 ? "s lie" : " lies", p.duration);
     return rc;

@@ -22,7 +22,7 @@
 /* A velocity argument that is not a file but a number is a constant: one
  * breakpoint at frame 0, through rp_map_set_points (the velocity's range
  * checked here, so that the message names -v and the value as given). */
-static int load_velocity(rp_map *map, const char *v)
+static int load_velocity(rp_map *map, const char *v, rp_mode mode)
 {
     struct stat sb;
     double x;
@@ -50,8 +50,13 @@ static int load_velocity(rp_map *map, const char *v)
     }
     if (stat(v, &sb) != 0) {
         double t0 = 0.0;
-        if (!(x >= 1e-6 && x <= 1e6)) {
-            cli_error("-v %s: a velocity must be in [1e-6, 1e6]", v);
+        if (mode == RP_MODE_OUTPUT && !(fabs(x) <= 1e6)) {
+            cli_error("-v %s: in output mode a velocity must be in [-1e6, 1e6]", v);
+            return -1;
+        }
+        if (mode != RP_MODE_OUTPUT && !(x >= 1e-6 && x <= 1e6)) {
+            cli_error("-v %s: a velocity must be in [1e-6, 1e6]%s", v,
+                      x <= 0 ? " (0 and below hold or reverse: --mode output)" : "");
             return -1;
         }
         rc = rp_map_set_points(map, &t0, &x, 1);
@@ -97,6 +102,7 @@ static rp_map *make_map(const options *o, const reader *in)
     int err;
     rp_map_config_init(&cfg);
     cfg.mode = o->mode;
+    cfg.curve = o->curve;
     cfg.rate = in->rate;
     cfg.frames = in->frames;
     if (o->duration >= 0) {
@@ -128,10 +134,14 @@ static rp_map *make_map(const options *o, const reader *in)
     }
     map = rp_map_new(&cfg, &err);
     if (!map) {
-        cli_error("%s: %s", in->name, rp_strerror(err));
+        if (err == RP_ERR_UNSUPPORTED)
+            cli_error("--curve smooth is not built for --mode %s yet: use --mode output, or "
+                      "--curve linear", o->mode == RP_MODE_PAPER ? "paper" : "source");
+        else
+            cli_error("%s: %s", in->name, rp_strerror(err));
         return NULL;
     }
-    if (load_velocity(map, o->velocity) < 0) {
+    if (load_velocity(map, o->velocity, o->mode) < 0) {
         rp_map_free(map);
         return NULL;
     }
@@ -178,11 +188,18 @@ static int stream_process(void *self, const void *in, size_t n, size_t *used, vo
 
 /* The pass through the library's stream. 0 or -1 after a message. */
 static int run(const options *o, reader *in, const rp_map *map, writer *w,
-               long long *frames_in)
+               long long *frames_in, spool *spooled)
 {
     stream_proc sp;
     processor p;
     int err, rc;
+    if (o->mode == RP_MODE_OUTPUT) {
+        /* the renderer over the spooled input; with nothing to write, the
+         * length is all the run needs (known: the input was spooled or is
+         * a file) */
+        *frames_in = in->frames;
+        return w ? render_run(in, map, o->kernel, spooled, w, o->block, o->progress) : 0;
+    }
     sp.name = in->name;
     sp.use_double = in->use_double;
     sp.st = rp_stream_new(map, pump_channels(in), o->kernel,
@@ -258,6 +275,8 @@ static int run_one(const options *base, const char *input, const char *output)
     fmt_spec spec;
     long long frames_in = 0;
     int rc, i, result = EXIT_RUN, have_out = 0, have_map = 0, have_writer = 0, n_comp = 0;
+    spool sp;
+    int have_spool = 0;
     o.input = input;
     o.output = output;
     memset(&in, 0, sizeof in);
@@ -297,6 +316,13 @@ static int run_one(const options *base, const char *input, const char *output)
         o.plug.force = o.force;
         result = plugin_main(&o.plug, &in, o.output, o.type) < 0 ? EXIT_RUN : 0;
         goto done;
+    }
+    /* output mode reads the input out of order: spooled first (which also
+     * gives a pipe's length) */
+    if (o.mode == RP_MODE_OUTPUT && (o.output || in.frames < 0)) {
+        if (spool_input(&in, &sp, o.block) < 0)
+            goto fail;
+        have_spool = 1;
     }
     map = make_map(&o, &in);
     if (!map)
@@ -359,7 +385,7 @@ static int run_one(const options *base, const char *input, const char *output)
             goto fail;
         have_writer = 1;
     }
-    if (run(&o, &in, map, have_writer ? &w : NULL, &frames_in) < 0)
+    if (run(&o, &in, map, have_writer ? &w : NULL, &frames_in, have_spool ? &sp : NULL) < 0)
         goto fail;
     if (have_map && report_map(&mapout, map, frames_in) < 0)
         goto fail;
@@ -391,6 +417,8 @@ fail:
     for (i = 0; i < n_comp; i++)
         outfile_discard(&comp[i]);
 done:
+    if (have_spool)
+        spool_close(&sp);
     reader_close(&in);
     rp_map_free(map);
     for (i = 0; i < o.n_companions; i++) {

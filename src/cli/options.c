@@ -28,13 +28,17 @@ static const char *help_text =
     "\n"
     "  -v, --velocity FILE|NUMBER  velocity breakpoints (\"TIME VELOCITY\" lines), or\n"
     "                              one constant velocity such as 0.5\n"
-    "  -m, --mode source|paper     curve over the source timeline (default), or the\n"
-    "                              paper's per-region rule\n"
+    "  -m, --mode MODE             source: the curve over the source timeline\n"
+    "                              (default); output: over the output's time, where\n"
+    "                              0 holds a frame and < 0 plays backwards; paper:\n"
+    "                              the paper's per-region rule\n"
     "  -q, --quality KERNEL        linear (the paper's tent), cubic (Keys), sinc\n"
     "                              (audio) or sinc-best (mastering); default: sinc\n"
     "                              at 8 kHz and above, cubic below (motion capture)\n"
-    "      --curve linear          velocity linear between breakpoints (default)\n"
-    "      --length FRAMES         scale the map to this many output frames\n"
+    "      --curve linear|smooth   velocity linear between breakpoints (default), or\n"
+    "                              a monotone cubic through them (no overshoot)\n"
+    "      --length FRAMES         scale the map to this many output frames (output\n"
+    "                              mode: cut or hold the output at this length)\n"
     "      --duration SECONDS      scale the map to this duration\n"
     "      --keep-ends             output's last frame on the input's last (poses)\n"
     "      --block-size FRAMES     processing block, 1 to 1048576 (same bytes for any)\n"
@@ -85,14 +89,14 @@ static const char *help_more =
     "\n"
     "Velocity file: one breakpoint a line, TIME VELOCITY, blanks or one comma\n"
     "between; TIME in s (default), ms, f (frames) or % of the input; '#' comments;\n"
-    "two equal times make a step. Velocity in [1e-6, 1e6].\n"
+    "two equal times make a step. Velocity in [1e-6, 1e6]; in output mode TIME\n"
+    "is output time (no %) and velocity in [-1e6, 1e6].\n"
     "\n"
     "Example:\n"
     "  reparam -v examples/fig3.vel --time-column time walk.csv walk-retimed.csv\n"
     "  reparam -v examples/fig3.vel tests/data/mocap/cmu_131_01.bvh walk-fig3.bvh\n"
     "  sox in.wav -t wav - | reparam -v 0.5 - - | sox -t wav - slow.flac\n"
-    "\n"
-    "Not available yet: --mode output, --curve smooth.\n";
+    "  reparam -m output -q sinc -v examples/tape-stop.vel in.wav stop.wav\n";
 
 
 static int usage_error(const char *fmt, ...)
@@ -234,18 +238,20 @@ int options_parse(int argc, char **argv, options *o)
             else if (!strcmp(val, "paper"))
                 o->mode = RP_MODE_PAPER;
             else if (!strcmp(val, "output"))
-                return usage_error("--mode output is not available yet");
+                o->mode = RP_MODE_OUTPUT;
             else
-                return usage_error("--mode '%s': use source or paper", val);
+                return usage_error("--mode '%s': use source, output or paper", val);
         } else if (!strcmp(name, "--quality")) {
             o->plug.kernel_set = 1;
             if (rp_kernel_from_name(val, &o->kernel) != RP_OK)
                 return usage_error("--quality '%s': use linear, cubic, sinc or sinc-best", val);
         } else if (!strcmp(name, "--curve")) {
             if (!strcmp(val, "smooth"))
-                return usage_error("--curve smooth is not available yet");
-            if (strcmp(val, "linear"))
-                return usage_error("--curve '%s': use linear", val);
+                o->curve = RP_CURVE_SMOOTH;
+            else if (!strcmp(val, "linear"))
+                o->curve = RP_CURVE_LINEAR;
+            else
+                return usage_error("--curve '%s': use linear or smooth", val);
         } else if (!strcmp(name, "--length")) {
             /* a whole number too large for strtoll is still a whole number */
             if (!parse_whole(val, LLONG_MIN, LLONG_MAX, &o->length) &&
@@ -352,6 +358,12 @@ int options_parse(int argc, char **argv, options *o)
         if (o->map_file && o->output && !strcmp(o->map_file, "-") && !strcmp(o->output, "-"))
             return usage_error("--map - and OUTPUT - both go to stdout: choose one");
     }
+    if (o->mode == RP_MODE_OUTPUT && o->keep_ends)
+        return usage_error("--keep-ends is for source and paper mode: in output mode the curve "
+                           "says where the output ends (or --length does)");
+    if (o->mode == RP_MODE_OUTPUT && o->plug.spec)
+        return usage_error("--mode output reads the input out of order: the built-in path "
+                           "does it, not --plugin");
     if (o->length >= 0 && o->duration >= 0)
         return usage_error("--length and --duration both give the length: choose one");
     if (o->ro.channels && !o->ro.raw)

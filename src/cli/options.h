@@ -29,6 +29,7 @@ typedef struct options {
     char **inputs;         /* the inputs of a batch (in argv itself)     */
     int n_inputs;
     rp_mode mode;
+    rp_curve curve;
     rp_kernel kernel;
     long long length;
     double duration;

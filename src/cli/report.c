@@ -3,15 +3,49 @@
  */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
+#include <math.h>
 #include <string.h>
 #include <unistd.h>
 
 #include "cli.h"
 
+/* Output mode: the curve's pieces over output time, and where each takes
+ * the source (positions clamped into the input, as the output shows). */
+static int output_regions(FILE *f, const rp_map *map)
+{
+    size_t i, n = rp_map_region_count(map);
+    rp_region r;
+    double out = 0, travelled = 0, first = 0, last = 0;
+    fprintf(f, "# output mode: the curve over output time; out_* in output frames, src_* the "
+               "source positions there\n");
+    fprintf(f, "# %-6s %12s %12s %12s %12s %12s %12s %10s\n", "region", "out_start",
+            "out_end", "n_out", "src_start", "src_end", "travelled", "mean_v");
+    for (i = 0; i < n; i++) {
+        double ps, pe;
+        if (rp_map_region(map, i, &r) != RP_OK)
+            return -1;
+        ps = rp_map_position(map, r.start);
+        pe = rp_map_position(map, r.end);
+        fprintf(f, "  %-6zu %12.3f %12.3f %12.4f %12.3f %12.3f %12.4f %10.6f\n", i + 1,
+                r.start, r.end, r.out_frames, ps, pe, pe - ps,
+                r.out_frames > 0 ? (pe - ps) / r.out_frames : 0.0);
+        if (i == 0)
+            first = ps;
+        last = pe;
+        out += r.out_frames;
+        travelled += fabs(pe - ps);
+    }
+    fprintf(f, "  %-6s %12.3f %12.3f %12.4f %12.3f %12.3f %12.4f %10s\n", "total", 0.0, out,
+            out, first, last, travelled, "");
+    return ferror(f) ? -1 : 0;
+}
+
 int report_regions(FILE *f, const rp_map *map, rp_mode mode)
 {
     size_t i, n = rp_map_region_count(map);
     rp_region r, t;
+    if (mode == RP_MODE_OUTPUT)
+        return output_regions(f, map);
     memset(&t, 0, sizeof t);
     fprintf(f, "# %-6s %12s %12s %10s %12s %12s %10s %12s %12s\n", "region", "start", "end",
             "n_in", "delta_c", "delta_n", "delta_r",
