@@ -207,6 +207,7 @@ check-run: $(TEST_BIN) $(B)/embed $(CLI) $(PLUGIN) $(HOST_EXAMPLE) $(B)/mkwalk $
 	RUN="$(RUN)" B="$(B)" SANITIZED="$$SANITIZED" tests/cli/run.sh || fail=1; \
 	RUN="$(RUN)" B="$(B)" tests/cli/bvh.sh || fail=1; \
 	RUN="$(RUN)" B="$(B)" tests/cli/companion.sh || fail=1; \
+	RUN="$(RUN)" B="$(B)" tests/cli/output.sh || fail=1; \
 	$(RUN) $(B)/embed > $(B)/embed.out 2>&1 && tests/embed_example.sh verify README.md $(B)/embed.out \
 	    || { echo "embed example: FAILED"; fail=1; }; \
 	exit $$fail

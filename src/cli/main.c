@@ -389,7 +389,10 @@ static int run_one(const options *base, const char *input, const char *output)
         goto fail;
     if (have_map && report_map(&mapout, map, frames_in) < 0)
         goto fail;
-    if (rp_map_output_length(map, frames_in) == 0)
+    if (rp_map_output_length(map, frames_in) == 0 && o.mode == RP_MODE_OUTPUT)
+        cli_note("%s: the output has no frames (the curve never takes the input to its "
+                 "end, and its last breakpoint is at 0)", o.output ? o.output : o.map_file);
+    else if (rp_map_output_length(map, frames_in) == 0)
         cli_note("%s: the output has no frames (the input has %lld, and the map makes "
                  "less than half a frame of them)", o.output ? o.output : o.map_file,
                  frames_in);
