@@ -71,7 +71,25 @@ typedef struct rpi_piece {
     double va, m;
     double t0;
     double scale;
+    /* the smooth curve: v = va + u (m + u (c2 + u c3)) with u = s - a; a
+     * piece with nk > 0 is a cubic, its tau from map_smooth.c's table of
+     * nk cells at tab + k0 (starts, then T at each) */
+    double c2, c3;
+    size_t k0, nk;
 } rpi_piece;
+
+/* v on a piece at distance u from its start. */
+static inline double rpi_piece_v(const rpi_piece *pc, double u)
+{
+    return pc->va + u * (pc->m + u * (pc->c2 + u * pc->c3));
+}
+
+/* map_smooth.c: the table of a cubic piece of length len appended to
+ * *tab (RP_OK or RP_ERR_NOMEM); T(u) = integral_0^u 1/v; and its inverse,
+ * the distance covered in local output time t. */
+int rpi_cubic_table(rpi_piece *pc, double len, double **tab, size_t *ntab);
+double rpi_cubic_time(const rpi_piece *pc, const double *tab, double u);
+double rpi_cubic_distance(const rpi_piece *pc, const double *tab, double t);
 
 /* One piece of an output-mode map (map_output.c): from output time ta on,
  * v = w0 + u (w1 + u (w2 + u w3)) and p = pa + u (q0 + u (q1 + u (q2 +
@@ -87,6 +105,8 @@ struct rp_map {
     size_t n_pieces;
     rpi_opiece *opieces;    /* output mode's pieces instead (map_output.c) */
     size_t n_opieces;
+    double *stab;           /* the cubic pieces' tables (map_smooth.c)    */
+    size_t n_stab;
     rp_region *regions;
     size_t n_regions;
     double c, inv_c;       /* rescale: tau = c * tau0                    */
@@ -100,7 +120,7 @@ struct rp_map {
 
 /* Output position before the rescale for source position s: the pieces'
  * closed forms (map.c; the evaluation uses it too). */
-double rpi_map_tau0(const rpi_piece *pcs, size_t n, double s);
+double rpi_map_tau0(const rpi_piece *pcs, size_t n, const double *tab, double s);
 
 /* The velocity just after and just before s on breakpoints t[], v[] (a
  * step at s has both; the curve holds its end values outside). map.c. */

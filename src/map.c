@@ -46,6 +46,8 @@ void rp_map_config_init(rp_map_config *config)
 
 typedef struct built {
     rpi_piece *pieces;
+    double *tab;            /* the cubic pieces' tables */
+    size_t ntab;
     size_t n_pieces;
     rp_region *regions;
     size_t n_regions;
@@ -56,6 +58,7 @@ typedef struct built {
 static void built_free(built *b)
 {
     free(b->pieces);
+    free(b->tab);
     free(b->regions);
 }
 
@@ -220,18 +223,34 @@ static int make_pieces(const rp_map_config *cfg, const double *t,
         double va = rpi_v_after(t, v, n, a);
         double vb = isfinite(e) ? rpi_v_before(t, v, n, e) : va;
         double len = e - a, span_src, span_mode;
+        memset(pc, 0, sizeof *pc);
         pc->a = a;
         pc->b = e;
         pc->va = va;
         pc->m = (isfinite(e) && vb != va) ? (vb - va) / len : 0.0;
         pc->t0 = t0;
         pc->scale = 1.0;
+        if (cfg->curve == RP_CURVE_SMOOTH && isfinite(e)) {
+            double w[4];
+            rpi_smooth_coeffs(t, v, n, a, e, w);
+            pc->va = va = w[0];
+            pc->m = w[1];
+            pc->c2 = w[2];
+            pc->c3 = w[3];
+            if ((pc->c2 != 0.0 || pc->c3 != 0.0) &&
+                rpi_cubic_table(pc, len, &b->tab, &b->ntab) != RP_OK) {
+                free(cut);
+                return RP_ERR_NOMEM;
+            }
+        }
         if (isfinite(e)) {
-            double delta_n = 0.5 * (va + vb) * len;
+            double delta_n = pc->nk ? len * (va + len * (pc->m / 2 + len * (pc->c2 / 3 +
+                                                                         len * pc->c3 / 4)))
+                                    : 0.5 * (va + vb) * len;
             rp_region *rg = &b->regions[j];
-            span_src = rpi_seg_time(va, pc->m, len);
+            span_src = pc->nk ? rpi_cubic_time(pc, b->tab, len) : rpi_seg_time(va, pc->m, len);
             span_mode = span_src;
-            if (paper && pc->m != 0.0) {
+            if (paper && (pc->m != 0.0 || pc->nk)) {
                 span_mode = len * (len / delta_n);
                 pc->scale = span_src / span_mode;
             }
@@ -266,7 +285,7 @@ static int make_pieces(const rp_map_config *cfg, const double *t,
 }
 
 /* Output position before the rescale for source position s. */
-double rpi_map_tau0(const rpi_piece *pcs, size_t n, double s)
+double rpi_map_tau0(const rpi_piece *pcs, size_t n, const double *tab, double s)
 {
     size_t lo = 0, hi = n;
     const rpi_piece *pc;
@@ -280,6 +299,8 @@ double rpi_map_tau0(const rpi_piece *pcs, size_t n, double s)
     pc = &pcs[lo];
     if (s < pc->a) /* before 0: the first velocity, held */
         return pc->t0 + (s - pc->a) / pc->va;
+    if (pc->nk)
+        return pc->t0 + rpi_cubic_time(pc, tab, s - pc->a) / pc->scale;
     return pc->t0 + rpi_seg_time(pc->va, pc->m, s - pc->a) / pc->scale;
 }
 
@@ -293,7 +314,7 @@ static void merge_flat(built *b)
         rpi_piece *pc = &b->pieces[j];
         if (n > 0) {
             rpi_piece *prev = &b->pieces[n - 1];
-            if (prev->m == 0.0 && pc->m == 0.0 && prev->va == pc->va &&
+            if (prev->m == 0.0 && pc->m == 0.0 && prev->va == pc->va && !prev->nk && !pc->nk &&
                 prev->scale == 1.0 && pc->scale == 1.0) {
                 prev->b = pc->b;
                 continue;
@@ -317,12 +338,12 @@ static int rescale(const rp_map_config *cfg, built *b, char *err,
         return RP_OK;
     }
     if (cfg->rescale == RP_RESCALE_KEEP_ENDS) {
-        double last = rpi_map_tau0(b->pieces, b->n_pieces, (double)(N - 1));
+        double last = rpi_map_tau0(b->pieces, b->n_pieces, b->tab, (double)(N - 1));
         M = cfg->length > 0 ? cfg->length : (long long)floor(last + 0.5) + 1;
         if (last > 0 && M > 1)
             b->c = (double)(M - 1) / last;
     } else if (cfg->rescale == RP_RESCALE_LENGTH) {
-        double T = rpi_map_tau0(b->pieces, b->n_pieces, (double)N);
+        double T = rpi_map_tau0(b->pieces, b->n_pieces, b->tab, (double)N);
         M = cfg->length;
         if (M <= 0) {
             return set_error(err, err_size, RP_ERR_ARG, name, 0,
@@ -330,7 +351,7 @@ static int rescale(const rp_map_config *cfg, built *b, char *err,
         }
         b->c = (double)M / T;
     } else {
-        double T = rpi_map_tau0(b->pieces, b->n_pieces, (double)N);
+        double T = rpi_map_tau0(b->pieces, b->n_pieces, b->tab, (double)N);
         if (!(T < 4.0e15)) {
             return set_error(err, err_size, RP_ERR_VALUE, name, 0,
                              "the output would be longer than 4e15 frames");
@@ -355,7 +376,7 @@ static void finish(const rp_map_config *cfg, built *b)
     for (j = 0; j < b->n_pieces; j++) {
         const rpi_piece *pc = &b->pieces[j];
         double hs = pc->va * pc->scale * b->inv_c;
-        double he = isfinite(pc->b) ? (pc->va + pc->m * (pc->b - pc->a)) * pc->scale * b->inv_c : hs;
+        double he = isfinite(pc->b) ? rpi_piece_v(pc, pc->b - pc->a) * pc->scale * b->inv_c : hs;
         double hm = hs > he ? hs : he;
         if (pc->a < n_clip && hm > b->h_max)
             b->h_max = hm;
@@ -416,6 +437,9 @@ static int build(rp_map *map, const rpi_point *pts, size_t n, const char *name)
     finish(&map->config, &b);
     free(map->pieces);
     free(map->regions);
+    free(map->stab);
+    map->stab = b.tab;
+    map->n_stab = b.ntab;
     map->pieces = b.pieces;
     map->n_pieces = b.n_pieces;
     map->regions = b.regions;
@@ -448,10 +472,6 @@ rp_map *rp_map_new(const rp_map_config *config, int *error)
          config->rescale != RP_RESCALE_KEEP_ENDS) ||
         (config->rescale == RP_RESCALE_LENGTH && config->length < 1)) {
         *error = RP_ERR_ARG;
-        return NULL;
-    }
-    if (config->curve == RP_CURVE_SMOOTH && config->mode != RP_MODE_OUTPUT) {
-        *error = RP_ERR_UNSUPPORTED;
         return NULL;
     }
     /* output mode's curve is in output time already: a length cuts or
@@ -494,6 +514,7 @@ void rp_map_free(rp_map *map)
         return;
     free(map->pieces);
     free(map->opieces);
+    free(map->stab);
     free(map->regions);
     free(map);
 }
@@ -509,9 +530,11 @@ rp_map *rpi_map_clone(const rp_map *map, int *error)
     copy->pieces = malloc((map->n_pieces ? map->n_pieces : 1) * sizeof *copy->pieces);
     copy->opieces = malloc((map->n_opieces ? map->n_opieces : 1) * sizeof *copy->opieces);
     copy->regions = malloc((map->n_regions ? map->n_regions : 1) * sizeof *copy->regions);
-    if (!copy->pieces || !copy->regions || !copy->opieces) {
+    copy->stab = malloc((map->n_stab ? map->n_stab : 1) * sizeof *copy->stab);
+    if (!copy->pieces || !copy->regions || !copy->opieces || !copy->stab) {
         free(copy->pieces);
         free(copy->opieces);
+        free(copy->stab);
         free(copy->regions);
         free(copy);
         *error = RP_ERR_NOMEM;
@@ -520,6 +543,8 @@ rp_map *rpi_map_clone(const rp_map *map, int *error)
     memcpy(copy->pieces, map->pieces, map->n_pieces * sizeof *copy->pieces);
     if (map->n_opieces)
         memcpy(copy->opieces, map->opieces, map->n_opieces * sizeof *copy->opieces);
+    if (map->n_stab)
+        memcpy(copy->stab, map->stab, map->n_stab * sizeof *copy->stab);
     memcpy(copy->regions, map->regions, map->n_regions * sizeof *copy->regions);
     *error = RP_OK;
     return copy;

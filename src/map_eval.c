@@ -67,12 +67,16 @@ static void eval_at(const rp_map *map, double k, size_t *hint, double *p, double
     j = find_output(map, kk, hint ? *hint : 0);
     pc = &map->pieces[j];
     t = (kk - pc->t0) * pc->scale;
-    d = t >= 0 && pc->m != 0.0 ? ramp_distance(map, pc, k, t) : pc->va * t;
+    if (pc->nk) {
+        d = rpi_cubic_distance(pc, map->stab, t);
+    } else {
+        d = t >= 0 && pc->m != 0.0 ? ramp_distance(map, pc, k, t) : pc->va * t;
+    }
     if (hint)
         *hint = j;
     *p = pc->a + d;
     if (h)
-        *h = (pc->va + pc->m * d) * pc->scale * map->inv_c;
+        *h = rpi_piece_v(pc, d) * pc->scale * map->inv_c;
     /* keep-ends: the last output frame is the last input frame, exactly */
     if (map->config.rescale == RP_RESCALE_KEEP_ENDS && map->length > 1 &&
         k == (double)(map->length - 1))
@@ -132,9 +136,10 @@ static void eval_one(const rp_map *map, const rpi_piece *pc, long long k_int, do
     double kk = map->c == 1.0 ? k : k * map->inv_c;
     double t = (kk - pc->t0) * pc->scale;
     /* on a flat piece the distance is va * t * 1.0: the same value */
-    double d = t >= 0 && pc->m != 0.0 ? ramp_distance(map, pc, k, t) : pc->va * t;
+    double d = pc->nk ? rpi_cubic_distance(pc, map->stab, t)
+               : t >= 0 && pc->m != 0.0 ? ramp_distance(map, pc, k, t) : pc->va * t;
     *p = pc->a + d;
-    *h = (pc->va + pc->m * d) * pc->scale * map->inv_c;
+    *h = rpi_piece_v(pc, d) * pc->scale * map->inv_c;
 }
 
 #define RUN_EXACT_K 9007199254740992LL /* 2^53: (double)first + q is exact below */
@@ -161,7 +166,10 @@ void rpi_map_eval_run(const rp_map *map, long long first, size_t count, size_t *
         pc = &map->pieces[j];
         hi_t = j + 1 < map->n_pieces ? map->pieces[j + 1].t0 : INFINITY;
         n = run_length(map, first, i, count, hi_t);
-        if (pc->m == 0.0 && first + (long long)(i + n) < RUN_EXACT_K && n <= 65536) {
+        if (pc->nk) {
+            for (q = i; q < i + n; q++)
+                eval_one(map, pc, first + (long long)q, p + q, h + q);
+        } else if (pc->m == 0.0 && first + (long long)(i + n) < RUN_EXACT_K && n <= 65536) {
             eval_piece(map, pc, first + (long long)i, (int)n, p + i, h + i, 0);
         } else if (first + (long long)(i + n) < RUN_EXACT_K && n <= 65536 &&
                    ramp_fits(map, pc, first + (long long)i, first + (long long)(i + n) - 1)) {
@@ -216,7 +224,7 @@ double rp_map_tau(const rp_map *map, double s)
         return NAN;
     if (map->config.mode == RP_MODE_OUTPUT)
         return rpi_output_tau(map, s);
-    return rpi_map_tau0(map->pieces, map->n_pieces, s) * map->c;
+    return rpi_map_tau0(map->pieces, map->n_pieces, map->stab, s) * map->c;
 }
 
 double rp_map_velocity(const rp_map *map, double s)
@@ -238,7 +246,7 @@ double rp_map_velocity(const rp_map *map, double s)
     pc = &map->pieces[lo];
     if (s < pc->a)
         return pc->va;
-    return pc->va + pc->m * (s - pc->a);
+    return rpi_piece_v(pc, s - pc->a);
 }
 
 long long rp_map_output_length(const rp_map *map, long long frames)
@@ -253,10 +261,10 @@ long long rp_map_output_length(const rp_map *map, long long frames)
     if (frames == map->config.frames && map->length >= 0)
         return map->length;
     if (map->config.rescale == RP_RESCALE_KEEP_ENDS) {
-        T = rpi_map_tau0(map->pieces, map->n_pieces, (double)(frames - 1)) * map->c;
+        T = rpi_map_tau0(map->pieces, map->n_pieces, map->stab, (double)(frames - 1)) * map->c;
         return (long long)floor(T + 0.5) + 1;
     }
-    T = rpi_map_tau0(map->pieces, map->n_pieces, (double)frames) * map->c;
+    T = rpi_map_tau0(map->pieces, map->n_pieces, map->stab, (double)frames) * map->c;
     return (long long)floor(T + 0.5);
 }
 

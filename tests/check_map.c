@@ -222,9 +222,9 @@ START_TEST(config_errors)
     rp_map_config cfg;
     int err;
     rp_map_config_init(&cfg);
-    cfg.curve = RP_CURVE_SMOOTH;
+    cfg.curve = (rp_curve)7;
     ck_assert(rp_map_new(&cfg, &err) == NULL);
-    ck_assert_int_eq(err, RP_ERR_UNSUPPORTED);
+    ck_assert_int_eq(err, RP_ERR_ARG);
     rp_map_config_init(&cfg);
     cfg.rate = -1;
     ck_assert(rp_map_new(&cfg, &err) == NULL);

@@ -134,11 +134,7 @@ static rp_map *make_map(const options *o, const reader *in)
     }
     map = rp_map_new(&cfg, &err);
     if (!map) {
-        if (err == RP_ERR_UNSUPPORTED)
-            cli_error("--curve smooth is not built for --mode %s yet: use --mode output, or "
-                      "--curve linear", o->mode == RP_MODE_PAPER ? "paper" : "source");
-        else
-            cli_error("%s: %s", in->name, rp_strerror(err));
+        cli_error("%s: %s", in->name, rp_strerror(err));
         return NULL;
     }
     if (load_velocity(map, o->velocity, o->mode) < 0) {

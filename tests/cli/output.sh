@@ -139,7 +139,13 @@ expect 1 "pct.vel:2: time 50% is a percentage: in output mode" -- -m output -v p
 expect 2 "--keep-ends is for source and paper mode" -- -m output --keep-ends -v 1 tone.wav x.wav
 expect 1 "-v -1: a velocity must be in [1e-6, 1e6] (0 and below hold or reverse: --mode output)" \
     -- -v -1 tone.wav x.wav
-expect 1 "--curve smooth is not built for --mode source yet" -- --curve smooth -v 1 tone.wav x.wav
+# the smooth curve: a constant stays the identity; a ramp gives other positions
+expect 0 "" -- --curve smooth -q cubic -v 1 tone.wav smooth1.wav
+sox tone.wav -t f32 a.f32 2>/dev/null; sox smooth1.wav -t f32 b.f32 2>/dev/null
+same a.f32 b.f32 "--curve smooth at v = 1"
+expect 0 "" -- --curve smooth --map sm.csv -v "$ROOT/examples/fig3.vel" "$BVH"
+expect 0 "" -- --map lin.csv -v "$ROOT/examples/fig3.vel" "$BVH"
+cmp -s sm.csv lin.csv && bad "--curve smooth gave the linear curve's map" || ok
 expect 2 "--mode 'backwards': use source, output or paper" -- -m backwards -v 1 tone.wav x.wav
 expect 1 "in output mode a velocity must be in [-1e6, 1e6]" -- -m output -v 2e6 tone.wav x.wav
 expect 0 "the output has no frames" -- -m output -v 0 tone.wav x.wav
