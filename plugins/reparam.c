@@ -1,18 +1,24 @@
 /*
  * plugins/reparam.c - the library as a plugin of include/reparam_plugin.h,
  * with two labels:
- *   reparam  a velocity file (or its text), mode, quality, length, keep-ends
+ *   reparam  a velocity file (or its text), mode, quality, length, keep-ends,
+ *            curve
  *   speed    one constant velocity
  * A thin layer: parameters become an rp_map config, start() builds the map
  * and the stream, process() is rp_stream_process (or, where the host asks
  * for doubles, ABI 1.1, rp_stream_process_double). So its output is the
- * built-in path's, bit for bit. Built with hidden visibility and a version
+ * built-in path's, bit for bit. In output mode the map may read the input
+ * out of order: process() keeps the input in a temporary file (tmpfile())
+ * until end_of_input, then gives the pull renderer's output from it. Built with hidden visibility and a version
  * script: reparam_plugin_descriptor is the only exported symbol.
  */
 #define _POSIX_C_SOURCE 200809L
+#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/types.h>
+#include <unistd.h>
 
 #include "reparam.h"
 #include "reparam_plugin.h"
@@ -20,10 +26,13 @@
 #define EXPORT __attribute__((visibility("default")))
 
 enum { KIND_REPARAM = 0, KIND_SPEED = 1 };
-enum { P_VELOCITY, P_VELOCITY_TEXT, P_MODE, P_QUALITY, P_LENGTH, P_KEEP_ENDS };
+enum { P_VELOCITY, P_VELOCITY_TEXT, P_MODE, P_QUALITY, P_LENGTH, P_KEEP_ENDS, P_CURVE };
 enum { S_SPEED, S_QUALITY };
 
-static const char *const modes[] = { "source", "paper", NULL };
+/* new choices go at the end: a host may have shown these in this order */
+static const char *const modes[] = { "source", "paper", "output", NULL };
+static const rp_mode mode_of[] = { RP_MODE_SOURCE, RP_MODE_PAPER, RP_MODE_OUTPUT };
+static const char *const curves[] = { "linear", "smooth", NULL };
 /* in the order of rp_kernel, then "auto" for RP_KERNEL_DEFAULT */
 static const char *const qualities[] = { "linear", "cubic", "sinc", "sinc-best", "auto", NULL };
 
@@ -33,8 +42,9 @@ static const rpp_param reparam_params[] = {
     { sizeof(rpp_param), RPP_PARAM_TEXT, 0, "velocity_text", "Velocity text",
       "the same breakpoints as text, for hosts without a file", 0, 0, 0, NULL, NULL },
     { sizeof(rpp_param), RPP_PARAM_CHOICE, 0, "mode", "Mode",
-      "source: curve over the source timeline; paper: the paper's region rule", 0, 0, 0,
-      "source", modes },
+      "source: curve over the source timeline; output: over the output's time (0 holds, "
+      "< 0 plays backwards; the input is kept in a temporary file until its end); paper: "
+      "the paper's region rule", 0, 0, 0, "source", modes },
     { sizeof(rpp_param), RPP_PARAM_CHOICE, 0, "quality", "Kernel",
       "linear (tent), cubic (Keys), sinc, sinc-best; auto: sinc at 8 kHz and above, cubic "
       "below", 0, 0, 0, "auto", qualities },
@@ -43,6 +53,9 @@ static const rpp_param reparam_params[] = {
       NULL, NULL },
     { sizeof(rpp_param), RPP_PARAM_INTEGER, 0, "keep_ends", "Keep ends",
       "1: the last output frame sits on the last input frame", 0, 1, 0, NULL, NULL },
+    { sizeof(rpp_param), RPP_PARAM_CHOICE, 0, "curve", "Curve",
+      "linear between breakpoints, or smooth: a monotone cubic through them", 0, 0, 0,
+      "linear", curves },
 };
 
 static const rpp_param speed_params[] = {
@@ -59,6 +72,7 @@ struct rpp_instance {
     /* parameters */
     char *velocity, *velocity_text;
     rp_mode mode;
+    rp_curve curve;
     rp_kernel kernel;
     long long length;
     int keep_ends;
@@ -69,6 +83,11 @@ struct rpp_instance {
     int doubles;            /* started with RPP_SAMPLE_FLOAT64 (ABI 1.1) */
     rp_map *map;
     rp_stream *stream;
+    /* output mode: the input spooled until its end, then rendered */
+    FILE *spool;
+    long long spooled;
+    int channels;
+    rp_render *render;
     char detail[600];
 };
 
@@ -101,8 +120,13 @@ static rpp_instance *create(const rpp_descriptor *d, int *error)
 static void stop_stream(rpp_instance *in)
 {
     rp_stream_free(in->stream);
+    rp_render_free(in->render);
+    if (in->spool)
+        fclose(in->spool);
     rp_map_free(in->map);
     in->stream = NULL;
+    in->render = NULL;
+    in->spool = NULL;
     in->map = NULL;
     in->started = 0;
 }
@@ -169,8 +193,15 @@ static int set_param(rpp_instance *in, uint32_t index, double number, const char
         if (!text)
             return fail(in, RPP_ERR_ARG, "mode needs a text value", NULL);
         if (choice(modes, text) < 0)
-            return fail(in, RPP_ERR_PARAM, "mode '%.200s': use source or paper", text);
-        in->mode = choice(modes, text) == 0 ? RP_MODE_SOURCE : RP_MODE_PAPER;
+            return fail(in, RPP_ERR_PARAM, "mode '%.200s': use source, output or paper", text);
+        in->mode = mode_of[choice(modes, text)];
+        return RPP_OK;
+    case P_CURVE:
+        if (!text)
+            return fail(in, RPP_ERR_ARG, "curve needs a text value", NULL);
+        if (choice(curves, text) < 0)
+            return fail(in, RPP_ERR_PARAM, "curve '%.200s': use linear or smooth", text);
+        in->curve = (rp_curve)choice(curves, text);
         return RPP_OK;
     case P_QUALITY:
         if (!text)
@@ -206,6 +237,11 @@ static rp_map *build_map(rpp_instance *in, double rate, long long frames, int *c
     cfg.rate = rate;
     cfg.frames = frames;
     cfg.mode = in->kind == KIND_SPEED ? RP_MODE_SOURCE : in->mode;
+    cfg.curve = in->kind == KIND_SPEED ? RP_CURVE_LINEAR : in->curve;
+    if (cfg.mode == RP_MODE_OUTPUT && in->keep_ends) {
+        *code = fail(in, RPP_ERR_PARAM, "keep_ends is for source and paper mode", NULL);
+        return NULL;
+    }
     if (in->kind == KIND_REPARAM && in->length >= 0) {
         cfg.rescale = RP_RESCALE_LENGTH;
         cfg.length = in->length;
@@ -275,9 +311,22 @@ static int start(rpp_instance *in, const rpp_format *fi, rpp_format *fo)
     /* doubles where the host asks for them and can hear the answer (1.1) */
     in->doubles = fi->struct_size >= sizeof(rpp_format) &&
                   fo->struct_size >= sizeof(rpp_format) && fi->sample_type == RPP_SAMPLE_FLOAT64;
-    in->stream = rp_stream_new(in->map, (int)fi->channels, in->kernel,
-                               in->doubles ? RP_SAMPLE_DOUBLE : RP_SAMPLE_FLOAT, &err);
-    if (!in->stream) {
+    in->channels = (int)fi->channels;
+    in->spooled = 0;
+    if (rp_map_get_config(in->map)->mode == RP_MODE_OUTPUT) {
+        /* the map reads the input out of order: it is kept until its end */
+        in->spool = tmpfile();
+        if (!in->spool) {
+            rp_map_free(in->map);
+            in->map = NULL;
+            return fail(in, RPP_ERR_NOMEM, "output mode keeps the input in a temporary "
+                        "file, and none can be made", NULL);
+        }
+    } else {
+        in->stream = rp_stream_new(in->map, (int)fi->channels, in->kernel,
+                                   in->doubles ? RP_SAMPLE_DOUBLE : RP_SAMPLE_FLOAT, &err);
+    }
+    if (!in->stream && !in->spool) {
         rp_map_free(in->map);
         in->map = NULL;
         return fail(in, err == RP_ERR_NOMEM ? RPP_ERR_NOMEM : RPP_ERR_FORMAT, "%s",
@@ -292,6 +341,43 @@ static int start(rpp_instance *in, const rpp_format *fi, rpp_format *fo)
     return RPP_OK;
 }
 
+/* The renderer's reader: frames from the spool. */
+static int read_spool(void *user, long long first, size_t count, void *frames)
+{
+    rpp_instance *in = user;
+    size_t fb = (size_t)in->channels * (in->doubles ? sizeof(double) : sizeof(float));
+    if (fseeko(in->spool, (off_t)first * (off_t)fb, SEEK_SET) != 0)
+        return -1;
+    return fread(frames, fb, count, in->spool) == count ? 0 : -1;
+}
+
+/* Output mode: keep the input until its end, then render from it. */
+static int spool_run(rpp_instance *in, const void *src, size_t n, size_t *u, void *out,
+                     size_t cap, size_t *m, int eoi)
+{
+    size_t fb = (size_t)in->channels * (in->doubles ? sizeof(double) : sizeof(float));
+    int err;
+    *u = *m = 0;
+    if (!in->render && n > 0) {
+        if (fseeko(in->spool, 0, SEEK_END) != 0 || fwrite(src, fb, n, in->spool) != n)
+            return RP_ERR_IO;
+        in->spooled += (long long)n;
+        *u = n;
+    }
+    if (!eoi)
+        return RP_OK;
+    if (!in->render) {
+        if (fflush(in->spool) != 0)
+            return RP_ERR_IO;
+        in->render = rp_render_new(in->map, in->spooled, in->channels, in->kernel,
+                                   in->doubles ? RP_SAMPLE_DOUBLE : RP_SAMPLE_FLOAT,
+                                   read_spool, in, &err);
+        if (!in->render)
+            return err;
+    }
+    return rp_render_process(in->render, out, cap, m);
+}
+
 /* One call on the stream, of the sample type it was started with (src and
  * out are float or double). */
 static int run(rpp_instance *in, const void *src, uint64_t n, uint64_t *used, void *out,
@@ -301,10 +387,13 @@ static int run(rpp_instance *in, const void *src, uint64_t n, uint64_t *used, vo
     int rc;
     if (!in->started)
         return fail(in, RPP_ERR_STATE, "process before start", NULL);
-    rc = in->doubles ? rp_stream_process_double(in->stream, src, (size_t)n, &u, out,
-                                                (size_t)cap, &m, eoi)
-                     : rp_stream_process(in->stream, src, (size_t)n, &u, out, (size_t)cap,
-                                         &m, eoi);
+    if (in->spool)
+        rc = spool_run(in, src, (size_t)n, &u, out, (size_t)cap, &m, eoi);
+    else
+        rc = in->doubles ? rp_stream_process_double(in->stream, src, (size_t)n, &u, out,
+                                                    (size_t)cap, &m, eoi)
+                         : rp_stream_process(in->stream, src, (size_t)n, &u, out,
+                                             (size_t)cap, &m, eoi);
     *used = u;
     *made = m;
     if (rc == RP_OK)
@@ -315,6 +404,8 @@ static int run(rpp_instance *in, const void *src, uint64_t n, uint64_t *used, vo
         return fail(in, RPP_ERR_STATE, "%s (input after end_of_input)", rp_strerror(rc));
     if (rc == RP_ERR_ARG)
         return fail(in, RPP_ERR_ARG, "%s", rp_strerror(rc));
+    if (rc == RP_ERR_IO)
+        return fail(in, RPP_ERR_PROCESS, "the input's temporary file: %s", strerror(errno));
     return fail(in, RPP_ERR_PROCESS, "%s", rp_strerror(rc));
 }
 
@@ -396,6 +487,13 @@ static int reset(rpp_instance *in)
     in->detail[0] = '\0';
     if (!in->started)
         return fail(in, RPP_ERR_STATE, "reset before start", NULL);
+    if (in->spool) {
+        rp_render_free(in->render);
+        in->render = NULL;
+        in->spooled = 0;
+        rewind(in->spool);
+        return ftruncate(fileno(in->spool), 0) == 0 ? RPP_OK : RPP_ERR_PROCESS;
+    }
     return rp_stream_reset(in->stream) == RP_OK ? RPP_OK : RPP_ERR_PROCESS;
 }
 

@@ -226,6 +226,68 @@ START_TEST(plugin_equals_library)
 }
 END_TEST
 
+/* Output mode and the smooth curve as parameters: the plugin keeps the
+ * input until its end, then gives the renderer's output (rp_retime's),
+ * in any blocks, again after reset; fo.frames is known where N is. */
+START_TEST(output_mode_and_smooth_curve)
+{
+    static const char *REV = "0f 1\n200f 1\n200f -1\n350f -1\n350f 2\n";
+    const rpp_descriptor *d = open_label("reparam");
+    float *x = signal_in(), *want, *got;
+    rp_map_config cfg;
+    rp_map *map;
+    size_t M, made, k;
+    rpp_format fi = { sizeof(rpp_format), CH, 100, -1, RPP_SAMPLE_FLOAT32 },
+               fo = { sizeof(rpp_format), 0, 0, 0, RPP_SAMPLE_FLOAT32 };
+    rpp_instance *in;
+    int err, c;
+    for (c = 0; c < 2; c++) {
+        rp_map_config_init(&cfg);
+        cfg.mode = c ? RP_MODE_SOURCE : RP_MODE_OUTPUT;
+        cfg.curve = c ? RP_CURVE_SMOOTH : RP_CURVE_LINEAR;
+        cfg.rate = 100;
+        cfg.frames = N;
+        map = rp_map_new(&cfg, &err);
+        ck_assert_int_eq(rp_map_load_string(map, c ? RAMP : REV, "v"), RP_OK);
+        M = (size_t)rp_map_output_length(map, N);
+        want = malloc(M * CH * sizeof *want);
+        got = malloc((M + 8) * CH * sizeof *got);
+        ck_assert_int_eq(rp_retime(map, CH, RP_KERNEL_CUBIC, x, N, want, M, &made), RP_OK);
+        in = d->create(d, &err);
+        ck_assert_int_eq(param(d, in, "velocity_text", 0, c ? RAMP : REV), RPP_OK);
+        ck_assert_int_eq(param(d, in, "quality", 0, "cubic"), RPP_OK);
+        ck_assert_int_eq(param(d, in, c ? "curve" : "mode", 0, c ? "smooth" : "output"),
+                         RPP_OK);
+        ck_assert_int_eq(d->output_length(in, N), (int64_t)M);
+        ck_assert_int_eq(d->start(in, &fi, &fo), RPP_OK); /* a host without the length */
+        for (k = 0; k < 2; k++) {
+            ck_assert_int_eq(d->reset(in), RPP_OK);
+            memset(got, 0, (M + 8) * CH * sizeof *got);
+            ck_assert_uint_eq(run_plugin(d, in, x, N, got, M + 8, k ? 7 : 4096, k ? 5 : 4096),
+                              M);
+            ck_assert(memcmp(got, want, M * CH * sizeof *got) == 0);
+        }
+        ck_assert_int_eq(d->stop(in), RPP_OK);
+        d->destroy(in);
+        free(want);
+        free(got);
+        rp_map_free(map);
+    }
+    in = d->create(d, &err);
+    ck_assert_int_eq(param(d, in, "mode", 0, "backwards"), RPP_ERR_PARAM);
+    ck_assert_int_eq(param(d, in, "curve", 0, "spline"), RPP_ERR_PARAM);
+    ck_assert_int_eq(param(d, in, "mode", 0, "output"), RPP_OK);
+    ck_assert_int_eq(param(d, in, "keep_ends", 1, NULL), RPP_OK);
+    ck_assert_int_eq(param(d, in, "velocity_text", 0, REV), RPP_OK);
+    fi.frames = N;
+    ck_assert_int_eq(d->start(in, &fi, &fo), RPP_ERR_PARAM);
+    ck_assert(strstr(d->error_detail(in), "keep_ends") != NULL);
+    d->destroy(in);
+    free(x);
+    rph_close(&plug);
+}
+END_TEST
+
 /* ABI 1.1: a host that asks for doubles gets them, and the same samples as
  * rp_retime_double; a host of 1.0 (a shorter rpp_format) gets floats. */
 START_TEST(doubles_are_negotiated)
@@ -336,7 +398,7 @@ START_TEST(misuse)
     ck_assert_str_eq(d->error_detail(in), "stop before start");
     ck_assert_int_eq(d->set_param(in, 99, 0, "x"), RPP_ERR_ARG);
     ck_assert_int_eq(param(d, in, "mode", 0, "fast"), RPP_ERR_PARAM);
-    ck_assert_str_eq(d->error_detail(in), "mode 'fast': use source or paper");
+    ck_assert_str_eq(d->error_detail(in), "mode 'fast': use source, output or paper");
     ck_assert_int_eq(param(d, in, "mode", 0, NULL), RPP_ERR_ARG);
     ck_assert_int_eq(param(d, in, "length", 2.5, NULL), RPP_ERR_PARAM);
     ck_assert_str_eq(d->error_detail(in), "length 2.5 is not a whole number >= -1");
@@ -470,6 +532,7 @@ int main(void)
     tcase_add_test(tc, loader_search_path);
     tcase_add_test(tc, plugin_equals_library);
     tcase_add_test(tc, doubles_are_negotiated);
+    tcase_add_test(tc, output_mode_and_smooth_curve);
     tcase_add_test(tc, misuse);
     tcase_add_test(tc, speed_lengths_and_bad_values);
     suite_add_tcase(s, tc);

@@ -397,6 +397,7 @@ typedef struct plugin_args {
     const char *velocity;      /* -v, for a "velocity" or "speed" parameter */
     int mode_set, kernel_set;
     rp_mode mode;
+    rp_curve curve;            /* --curve smooth -> "curve"                 */
     rp_kernel kernel;
     long long length;          /* -1 unless --length                       */
     int keep_ends;

@@ -306,6 +306,7 @@ static int run_one(const options *base, const char *input, const char *output)
         o.plug.length = o.length;
         o.plug.keep_ends = o.keep_ends;
         o.plug.mode = o.mode;
+        o.plug.curve = o.curve;
         o.plug.kernel = o.kernel;
         o.plug.block = o.block;
         o.plug.progress = o.progress;

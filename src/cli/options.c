@@ -361,9 +361,6 @@ int options_parse(int argc, char **argv, options *o)
     if (o->mode == RP_MODE_OUTPUT && o->keep_ends)
         return usage_error("--keep-ends is for source and paper mode: in output mode the curve "
                            "says where the output ends (or --length does)");
-    if (o->mode == RP_MODE_OUTPUT && o->plug.spec)
-        return usage_error("--mode output reads the input out of order: the built-in path "
-                           "does it, not --plugin");
     if (o->length >= 0 && o->duration >= 0)
         return usage_error("--length and --duration both give the length: choose one");
     if (o->ro.channels && !o->ro.raw)

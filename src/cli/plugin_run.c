@@ -6,7 +6,7 @@
  * The command's own options set the plugin's parameters of the same
  * meaning when it has them: -v -> velocity (a file) or velocity_text or
  * speed (a number), -m -> mode, -q -> quality, --length -> length,
- * --keep-ends -> keep_ends. --param ID=VALUE sets any parameter and comes
+ * --keep-ends -> keep_ends, --curve smooth -> curve. --param ID=VALUE sets any parameter and comes
  * last, so it wins.
  */
 #define _POSIX_C_SOURCE 200809L
@@ -91,8 +91,12 @@ static int set_params(session *s, const plugin_args *a)
             return -1;
         }
     }
-    if (a->mode_set && set_by_text(s, "mode", a->mode == RP_MODE_PAPER ? "paper" : "source",
+    if (a->mode_set && set_by_text(s, "mode", a->mode == RP_MODE_PAPER    ? "paper"
+                                              : a->mode == RP_MODE_OUTPUT ? "output"
+                                                                          : "source",
                                    1) < 0)
+        return -1;
+    if (a->curve == RP_CURVE_SMOOTH && set_by_text(s, "curve", "smooth", 1) < 0)
         return -1;
     if (a->kernel_set && set_by_text(s, "quality", rp_kernel_name(a->kernel), 1) < 0)
         return -1;

@@ -103,6 +103,15 @@ grep -q '^Frames: 180' pose.bvh && ok || bad "BVH Frames: $(grep Frames: pose.bv
 cat "$BVH" | rp -m output -v pose.vel - pose-pipe.bvh 2>/dev/null
 same pose.bvh pose-pipe.bvh "BVH from a pipe"
 
+# the plugin takes the same parameters and gives the same bytes
+expect 0 "" -- --plugin "$ROOT/$B/plugins/reparam.so" -m output -v "$EX/reverse-return.vel" \
+    tone.wav rr-plug.wav
+same rr.wav rr-plug.wav "output mode through the plugin"
+expect 0 "" -- --plugin "$ROOT/$B/plugins/reparam.so" --curve smooth -v "$ROOT/examples/fig3.vel" \
+    "$BVH" sm-plug.bvh
+expect 0 "" -- --curve smooth -v "$ROOT/examples/fig3.vel" "$BVH" sm.bvh
+same sm.bvh sm-plug.bvh "the smooth curve through the plugin"
+
 # ---- --length cuts or holds; --regions, --map, labels --------------------------
 expect 0 "" -- -m output -v 0.5 --length 500 --time-column time walk.csv long.csv
 [ "$(($(wc -l < long.csv) - 1))" = 500 ] && ok || bad "--length 500: $(wc -l < long.csv) lines"
