@@ -601,7 +601,7 @@ printf 'a,b\n0.5,1.25\n2,-3.5\n' > cp.csv
 expect 0 "" -- --plugin "$ROOT/$B/tests/old_float.so" --rate 10 cp.csv cpo.csv
 expect 0 "" -- -q cubic -v 1 --rate 10 cp.csv cpb.csv
 same cpb.csv cpo.csv "an ABI 1.0 plugin"
-expect 1 "parameter mode: mode 'fast': use source or paper" -- --plugin "$PLUG" -P mode=fast \
+expect 1 "parameter mode: mode 'fast': use source, output or paper" -- --plugin "$PLUG" -P mode=fast \
     -v ramp.vel in3.wav o.wav
 expect 1 "no parameter 'bogus'" -- --plugin "$PLUG" -P bogus=1 -v ramp.vel in3.wav o.wav
 expect 1 "speed is required" -- --plugin "$PLUG:speed" in3.wav o.wav
