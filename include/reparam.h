@@ -31,9 +31,9 @@ extern "C" {
 #endif
 
 #define RP_VERSION_MAJOR 0
-#define RP_VERSION_MINOR 3
+#define RP_VERSION_MINOR 4
 #define RP_VERSION_PATCH 0
-#define RP_VERSION_STRING "0.3.0"
+#define RP_VERSION_STRING "0.4.0"
 
 /* The library's version as a string, e.g. "0.1.0" (may differ from the
  * header's RP_VERSION_STRING when linked against another build). */
@@ -74,13 +74,14 @@ typedef enum {
 
 typedef enum {
     RP_CURVE_LINEAR = 0,  /* velocity linear between breakpoints              */
-    RP_CURVE_SMOOTH = 1   /* monotone cubic through the points (PCHIP);     */
-                          /* output mode only so far (RP_ERR_UNSUPPORTED)    */
+    RP_CURVE_SMOOTH = 1   /* monotone cubic through the points (PCHIP): no  */
+                          /* overshoot, steps kept; every mode               */
 } rp_curve;
 
 typedef enum {
     RP_RESCALE_NONE = 0,
     RP_RESCALE_LENGTH = 1,     /* scale tau so that the output has `length`  */
+                               /* (output mode: cut or hold at `length`)    */
     RP_RESCALE_KEEP_ENDS = 2   /* output frame M-1 sits on input frame N-1;  */
                                /* with length > 0, M = length                */
 } rp_rescale;
@@ -103,8 +104,10 @@ typedef struct rp_map rp_map;
 
 /* A new map that is the identity (v = 1 everywhere) until a load succeeds.
  * Returns NULL with *error = RP_ERR_ARG for a bad config (rate < 0,
- * frames < -1, a rescale that needs `frames` without it: RP_ERR_NEEDS_LENGTH)
- * or RP_ERR_NOMEM. */
+ * frames < -1, an unknown mode or curve, RP_RESCALE_KEEP_ENDS in output
+ * mode), RP_ERR_NEEDS_LENGTH (a rescale without `frames`) or RP_ERR_NOMEM.
+ * In output mode times are output times (a % time is RP_ERR_VALUE) and
+ * velocities may be in [-1e6, 1e6]. */
 rp_map *rp_map_new(const rp_map_config *config, int *error);
 void rp_map_free(rp_map *map);
 
@@ -118,7 +121,8 @@ int rp_map_load_file(rp_map *map, const char *path);
 int rp_map_load_string(rp_map *map, const char *text, const char *name);
 
 /* Load n breakpoints given in frames: times[] never decreasing, at most two
- * equal in a row; velocities in [1e-6, 1e6]. Messages name "point I". */
+ * equal in a row; velocities in [1e-6, 1e6] ([-1e6, 1e6] in output mode).
+ * Messages name "point I". */
 int rp_map_set_points(rp_map *map, const double *times, const double *velocity,
                       size_t n);
 
@@ -131,7 +135,11 @@ const rp_map_config *rp_map_get_config(const rp_map *map);
 /* The map, all in frames. tau(s) is the output position of source position
  * s; p(k) the source position of output position k (tau^-1); h(k) = p'(k);
  * v(s) the velocity curve. Defined for s, k >= 0; beyond the input the map
- * continues with the last velocity. */
+ * continues with the last velocity. In output mode v is over output time
+ * (rp_map_velocity takes an output time), p(k) is clamped into [0, N-1]
+ * (into [0, inf) when N is unknown) with h = 0 where it is held and h < 0
+ * backwards, and tau(s) is the first output time at which p passes s (NaN
+ * if it never does; rp_map_output_times gives every one). */
 double rp_map_tau(const rp_map *map, double s);
 double rp_map_position(const rp_map *map, double k);
 double rp_map_step(const rp_map *map, double k);
@@ -143,7 +151,9 @@ void rp_map_positions(const rp_map *map, long long first, size_t count,
                       double *p, double *h);
 
 /* The output length M for an input of `frames` frames (the length rule
- * M = floor(tau(N) + 1/2), or the rescale's). -1 if frames < 0. */
+ * M = floor(tau(N) + 1/2), or the rescale's; in output mode floor(T) + 1
+ * for the first T where p reaches N-1, else the last breakpoint rounded, or
+ * the config's length). -1 if frames < 0. */
 long long rp_map_output_length(const rp_map *map, long long frames);
 
 /* The scale factor that the rescale applied to tau (1 without one). */
@@ -179,7 +189,11 @@ size_t rp_map_output_times(const rp_map *map, double s, double *times, size_t ca
 
 /* The region table: the pieces of the curve between breakpoints and the
  * held stretches at the ends, clipped to [0, N) (to [0, last breakpoint]
- * and one held region after it when N is unknown). */
+ * and one held region after it when N is unknown). In output mode a region
+ * is a piece of the curve over output time: start and end are output
+ * frames, clipped to [0, M); delta_c = out_frames = end - start, delta_n
+ * the source frames travelled (signed), delta_r their ratio, out_source and
+ * out_paper NaN. */
 typedef struct rp_region {
     double start, end;     /* source frames                                */
     long long frames_in;   /* input frames i with start <= i < end (n_i)   */
@@ -227,7 +241,8 @@ typedef struct rp_stream rp_stream;
 
 /* A stream over a copy of `map` (the map may be freed or reloaded after).
  * channels in 1 .. RP_MAX_CHANNELS. Errors: RP_ERR_ARG, RP_ERR_NOMEM,
- * RP_ERR_UNSUPPORTED (a kernel not built yet). All memory is allocated
+ * RP_ERR_UNSUPPORTED (an output-mode map, which may read the input out of
+ * order: render it with rp_render). All memory is allocated
  * here (the sinc kernels' tables too: about 160 KiB and 790 KiB, built in
  * a few milliseconds); rp_stream_process never allocates. */
 #define RP_MAX_CHANNELS 65536

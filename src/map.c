@@ -540,12 +540,14 @@ rp_map *rpi_map_clone(const rp_map *map, int *error)
         *error = RP_ERR_NOMEM;
         return NULL;
     }
-    memcpy(copy->pieces, map->pieces, map->n_pieces * sizeof *copy->pieces);
+    if (map->n_pieces)
+        memcpy(copy->pieces, map->pieces, map->n_pieces * sizeof *copy->pieces);
     if (map->n_opieces)
         memcpy(copy->opieces, map->opieces, map->n_opieces * sizeof *copy->opieces);
     if (map->n_stab)
         memcpy(copy->stab, map->stab, map->n_stab * sizeof *copy->stab);
-    memcpy(copy->regions, map->regions, map->n_regions * sizeof *copy->regions);
+    if (map->n_regions)
+        memcpy(copy->regions, map->regions, map->n_regions * sizeof *copy->regions);
     *error = RP_OK;
     return copy;
 }

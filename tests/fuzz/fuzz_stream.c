@@ -4,7 +4,10 @@
  * velocity file. Whenever the map loads, the stream must give the same
  * bytes for both schedules and exactly rp_map_output_length() frames; and
  * the same again in one whole block (which reads the input in place), with
- * the plain copy of the fast loops and with the CPU's best.
+ * the plain copy of the fast loops and with the CPU's best; and the pull
+ * renderer the same bytes as the stream. Two bits choose the smooth curve
+ * and output mode (whose maps only the renderer takes: in any blocks, and
+ * as rp_retime gives them).
  */
 #include <stdint.h>
 #include <stdlib.h>
@@ -50,6 +53,54 @@ static size_t run(const rp_map *map, int ch, rp_kernel k, const float *x, size_t
     return made;
 }
 
+/* The renderer's reader over the array; it may only be asked for frames
+ * inside it. */
+typedef struct array {
+    const float *x;
+    size_t n;
+    int ch;
+} array;
+
+static int read_array(void *user, long long first, size_t count, void *frames)
+{
+    const array *a = user;
+    if (first < 0 || (size_t)first + count > a->n)
+        abort();
+    memcpy(frames, a->x + (size_t)first * (size_t)a->ch, count * (size_t)a->ch * sizeof(float));
+    return 0;
+}
+
+/* The pull renderer in output blocks from `seed` (0: one call). */
+static size_t render(const rp_map *map, int ch, rp_kernel k, const float *x, size_t n, float *y,
+                     size_t cap, unsigned seed)
+{
+    array src;
+    int err, rc = RP_OK;
+    size_t made = 0;
+    rp_render *r;
+    src.x = x;
+    src.n = n;
+    src.ch = ch;
+    r = rp_render_new(map, (long long)n, ch, k, RP_SAMPLE_FLOAT, read_array, &src, &err);
+    if (!r)
+        abort();
+    while (rc == RP_OK) {
+        size_t m = 0, want = cap - made;
+        if (seed) {
+            seed = seed * 1103515245u + 12345u;
+            want = 1 + (seed >> 8) % 61;
+            if (want > cap - made)
+                want = cap - made;
+        }
+        rc = rp_render_process(r, y + made * (size_t)ch, want, &m);
+        if (rc < 0 || (m == 0 && rc != RP_END))
+            abort();
+        made += m;
+    }
+    rp_render_free(r);
+    return made;
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     rp_map_config cfg;
@@ -70,6 +121,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     rp_map_config_init(&cfg);
     cfg.rate = 100;
     cfg.frames = (long long)n;
+    /* bit 1: the smooth curve; bit 2: output mode (freeze, reverse) */
+    cfg.curve = data[1] & 2 ? RP_CURVE_SMOOTH : RP_CURVE_LINEAR;
+    cfg.mode = data[1] & 4 ? RP_MODE_OUTPUT : RP_MODE_SOURCE;
     map = rp_map_new(&cfg, &err);
     if (!map || rp_map_load_string(map, text, "fuzz") != RP_OK) {
         rp_map_free(map);
@@ -87,6 +141,17 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     b = malloc((M + 1) * (size_t)ch * sizeof *b);
     for (i = 0; i < n * (size_t)ch; i++)
         x[i] = (float)((i * 2654435761u) % 2001) / 1000.0f - 1.0f;
+    if (cfg.mode == RP_MODE_OUTPUT) {
+        /* the renderer: the same bytes in any blocks, and rp_retime's */
+        size_t made;
+        if (render(map, ch, kern, x, n, a, M + 1, 0) != M ||
+            render(map, ch, kern, x, n, b, M + 1, data[2] * 7u + 1) != M ||
+            memcmp(a, b, M * (size_t)ch * sizeof *a) != 0 ||
+            rp_retime(map, ch, kern, x, n, b, M + 1, &made) != RP_OK || made != M ||
+            memcmp(a, b, M * (size_t)ch * sizeof *a) != 0)
+            abort();
+        goto done;
+    }
     if (run(map, ch, kern, x, n, a, M + 1, data[1] | 1u, RPI_SIMD_AVX512) != M ||
         run(map, ch, kern, x, n, b, M + 1, data[2] * 7u + 1, RPI_SIMD_AVX512) != M ||
         memcmp(a, b, M * (size_t)ch * sizeof *a) != 0)
@@ -97,6 +162,11 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     if (run(map, ch, kern, x, n, b, M + 1, 0, RPI_SIMD_AVX512) != M ||
         memcmp(a, b, M * (size_t)ch * sizeof *a) != 0)
         abort();
+    /* and the renderer gives the stream's bytes */
+    if (render(map, ch, kern, x, n, b, M + 1, data[2] * 5u + 3) != M ||
+        memcmp(a, b, M * (size_t)ch * sizeof *a) != 0)
+        abort();
+done:
     free(x);
     free(a);
     free(b);

@@ -1,8 +1,10 @@
 /*
  * fuzz_velocity.c - libFuzzer target: any bytes as a velocity file, in
- * source and paper mode. A load either fails with a FILE:LINE message or
- * gives a map whose queries are finite and monotone; no crash, no leak, no
- * undefined behaviour (built with ASan and UBSan).
+ * source, paper and output mode, with the linear and the smooth curve. A
+ * load either fails with a FILE:LINE message or gives a map whose queries
+ * are finite and monotone (output mode: inside the input, the times that
+ * show a position ascending); no crash, no leak, no undefined behaviour
+ * (built with ASan and UBSan).
  */
 #include <math.h>
 #include <stdint.h>
@@ -21,12 +23,15 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         return 0;
     memcpy(text, data, size);
     text[size] = '\0';
-    for (mode = 0; mode < 2; mode++) {
+    /* source, paper, output; then the three again with the smooth curve */
+    for (mode = 0; mode < 6; mode++) {
         rp_map_config cfg;
         rp_map *map;
-        int err, rc;
+        int err, rc, out = mode % 3 == 2;
         rp_map_config_init(&cfg);
-        cfg.mode = mode ? RP_MODE_PAPER : RP_MODE_SOURCE;
+        cfg.mode = mode % 3 == 0 ? RP_MODE_SOURCE : mode % 3 == 1 ? RP_MODE_PAPER
+                                                                  : RP_MODE_OUTPUT;
+        cfg.curve = mode >= 3 ? RP_CURVE_SMOOTH : RP_CURVE_LINEAR;
         cfg.rate = 120;
         cfg.frames = 1000;
         map = rp_map_new(&cfg, &err);
@@ -42,13 +47,22 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
                 abort();
             rp_map_positions(map, 0, 64, p, h);
             for (k = 0; k < 64; k++) {
-                if (!isfinite(p[k]) || !(p[k] >= prev) || !(h[k] > 0))
+                /* output mode: inside the input, any direction */
+                if (out ? !(p[k] >= 0 && p[k] <= 999 && isfinite(h[k]))
+                        : !isfinite(p[k]) || !(p[k] >= prev) || !(h[k] > 0))
                     abort();
                 prev = p[k];
             }
             for (i = 0; i < n; i++)
                 if (rp_map_region(map, i, &r) != RP_OK || !(r.end >= r.start))
                     abort();
+            if (out) {
+                double t[8];
+                size_t j, nt = rp_map_output_times(map, 500.0, t, 8);
+                for (j = 1; j < nt && j < 8; j++)
+                    if (!(t[j] > t[j - 1]))
+                        abort();
+            }
         } else if (strncmp(rp_map_error(map), "fuzz:", 5) != 0) {
             abort(); /* every failure names the place */
         }
