@@ -165,6 +165,13 @@ double rp_map_scale(const rp_map *map);
  * nothing. */
 double rp_map_last_breakpoint(const rp_map *map);
 
+/* The breakpoints the map was built from, times in frames (units
+ * resolved; output frames in output mode) and velocities as given: the
+ * first `cap` into times and velocity (either may be NULL), the count
+ * returned (0 for NULL; the identity a new map starts with is one point,
+ * 0 f 1). For drawing the curve. */
+size_t rp_map_breakpoints(const rp_map *map, double *times, double *velocity, size_t cap);
+
 /* Companion times: event and label times through the same map as the
  * signal. rp_map_to_output takes n source times to output times (tau),
  * rp_map_to_source n output times back to source times (p = tau^-1), in

@@ -107,6 +107,8 @@ struct rp_map {
     size_t n_opieces;
     double *stab;           /* the cubic pieces' tables (map_smooth.c)    */
     size_t n_stab;
+    double *bp;             /* the breakpoints: n_bp times (frames), then */
+    size_t n_bp;            /* n_bp velocities                            */
     rp_region *regions;
     size_t n_regions;
     double c, inv_c;       /* rescale: tau = c * tau0                    */

@@ -388,38 +388,45 @@ static void finish(const rp_map_config *cfg, built *b)
         b->h_max = b->pieces[0].va * b->inv_c;
 }
 
+/* The new breakpoints (t, then v, in one block) into the map. */
+static void keep_points(rp_map *map, double *tv, size_t n)
+{
+    free(map->bp);
+    map->bp = tv;
+    map->n_bp = n;
+    map->last_point = tv[n - 1];
+}
+
 static int build(rp_map *map, const rpi_point *pts, size_t n, const char *name)
 {
     built b;
-    double *t = malloc(n * sizeof *t), *v = malloc(n * sizeof *v);
+    double *tv = malloc(2 * n * sizeof *tv), *t = tv, *v = tv ? tv + n : NULL;
     int rc;
     memset(&b, 0, sizeof b);
-    if (!t || !v) {
-        free(t);
-        free(v);
+    if (!tv) {
         set_error(map->error, sizeof map->error, RP_ERR_NOMEM, name, 0, "out of memory");
         return RP_ERR_NOMEM;
     }
     rc = resolve(&map->config, pts, n, name, t, v, map->error, sizeof map->error);
     if (rc == RP_OK && map->config.mode == RP_MODE_OUTPUT) {
         double last = map->last_point;
-        map->last_point = t[n - 1];
+        map->last_point = t[n - 1]; /* the length rule reads it */
         rc = rpi_output_build(map, t, v, n);
+        map->last_point = last;
         if (rc == RP_ERR_NOMEM)
             set_error(map->error, sizeof map->error, rc, name, 0, "out of memory");
         else if (rc != RP_OK)
             set_error(map->error, sizeof map->error, rc, name, 0,
                       "the output would be longer than 4e15 frames");
-        else
-            map->error[0] = '\0';
-        if (rc != RP_OK)
-            map->last_point = last;
-        free(t);
-        free(v);
-        return rc;
+        if (rc != RP_OK) {
+            free(tv);
+            return rc;
+        }
+        keep_points(map, tv, n);
+        map->error[0] = '\0';
+        return RP_OK;
     }
     if (rc == RP_OK) {
-        map->last_point = t[n - 1];
         rc = make_pieces(&map->config, t, v, n, &b);
         if (rc == RP_ERR_NOMEM)
             set_error(map->error, sizeof map->error, rc, name, 0, "out of memory");
@@ -428,13 +435,13 @@ static int build(rp_map *map, const rpi_point *pts, size_t n, const char *name)
         merge_flat(&b);
         rc = rescale(&map->config, &b, map->error, sizeof map->error, name);
     }
-    free(t);
-    free(v);
     if (rc != RP_OK) {
+        free(tv);
         built_free(&b);
         return rc;
     }
     finish(&map->config, &b);
+    keep_points(map, tv, n);
     free(map->pieces);
     free(map->regions);
     free(map->stab);
@@ -515,6 +522,7 @@ void rp_map_free(rp_map *map)
     free(map->pieces);
     free(map->opieces);
     free(map->stab);
+    free(map->bp);
     free(map->regions);
     free(map);
 }
@@ -531,10 +539,12 @@ rp_map *rpi_map_clone(const rp_map *map, int *error)
     copy->opieces = malloc((map->n_opieces ? map->n_opieces : 1) * sizeof *copy->opieces);
     copy->regions = malloc((map->n_regions ? map->n_regions : 1) * sizeof *copy->regions);
     copy->stab = malloc((map->n_stab ? map->n_stab : 1) * sizeof *copy->stab);
-    if (!copy->pieces || !copy->regions || !copy->opieces || !copy->stab) {
+    copy->bp = malloc(2 * map->n_bp * sizeof *copy->bp);
+    if (!copy->pieces || !copy->regions || !copy->opieces || !copy->stab || !copy->bp) {
         free(copy->pieces);
         free(copy->opieces);
         free(copy->stab);
+        free(copy->bp);
         free(copy->regions);
         free(copy);
         *error = RP_ERR_NOMEM;
@@ -546,6 +556,7 @@ rp_map *rpi_map_clone(const rp_map *map, int *error)
         memcpy(copy->opieces, map->opieces, map->n_opieces * sizeof *copy->opieces);
     if (map->n_stab)
         memcpy(copy->stab, map->stab, map->n_stab * sizeof *copy->stab);
+    memcpy(copy->bp, map->bp, 2 * map->n_bp * sizeof *copy->bp);
     if (map->n_regions)
         memcpy(copy->regions, map->regions, map->n_regions * sizeof *copy->regions);
     *error = RP_OK;

@@ -273,6 +273,20 @@ double rp_map_scale(const rp_map *map)
     return map ? map->c : NAN;
 }
 
+size_t rp_map_breakpoints(const rp_map *map, double *times, double *velocity, size_t cap)
+{
+    size_t i;
+    if (!map)
+        return 0;
+    for (i = 0; i < map->n_bp && i < cap; i++) {
+        if (times)
+            times[i] = map->bp[i];
+        if (velocity)
+            velocity[i] = map->bp[map->n_bp + i];
+    }
+    return map->n_bp;
+}
+
 double rp_map_last_breakpoint(const rp_map *map)
 {
     return map ? map->last_point : NAN;

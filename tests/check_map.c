@@ -208,6 +208,19 @@ START_TEST(last_breakpoint)
     rp_map_free(map);
     map = map_cfg("0 1\n1.5 2\n2s 0.5\n", RP_MODE_SOURCE, 100, RP_RESCALE_LENGTH, 7);
     ck_assert(rp_map_last_breakpoint(map) == 200.0);  /* 2 s at 100 Hz, past N */
+    {
+        /* the breakpoints, units resolved; a failed load changes nothing */
+        double t[8], v[8];
+        size_t n = rp_map_breakpoints(map, t, v, 8), i;
+        ck_assert_uint_gt(n, 1);
+        ck_assert(t[n - 1] == 200.0);
+        for (i = 1; i < n; i++)
+            ck_assert(t[i] >= t[i - 1] && v[i] > 0);
+        ck_assert_int_ne(rp_map_load_string(map, "0 1\n9 x\n", "bad"), RP_OK);
+        ck_assert_uint_eq(rp_map_breakpoints(map, NULL, NULL, 0), n);
+        ck_assert(rp_map_last_breakpoint(map) == 200.0);
+        ck_assert_uint_eq(rp_map_breakpoints(NULL, t, v, 8), 0);
+    }
     rp_map_free(map);
     rp_map_config_init(&cfg);
     map = rp_map_new(&cfg, &err);
