@@ -65,7 +65,8 @@ CLI_SRC = src/cli/main.c src/cli/options.c src/cli/io.c src/cli/format.c src/cli
           src/cli/plugin_run.c \
           src/cli/diag.c src/cli/stdin_sniff.c src/cli/paths.c src/cli/pump.c \
           src/cli/chan_plan.c src/cli/quat.c src/cli/unwrap.c src/cli/size_guard.c src/cli/companion.c \
-          src/cli/bvh_hier.c src/cli/bvh_read.c src/cli/bvh_write.c src/cli/render_run.c
+          src/cli/bvh_hier.c src/cli/bvh_read.c src/cli/bvh_write.c src/cli/render_run.c \
+          src/cli/plot.c src/cli/plot_svg.c
 CLI_OBJ = $(CLI_SRC:src/cli/%.c=$(B)/obj/cli/%.o) $(B)/obj/host.o
 PLUGINDIR ?= $(LIBDIR)/reparam/plugins
 PLUGIN  = $(B)/plugins/reparam.so
@@ -160,7 +161,7 @@ $(SHARED): $(LIB_OBJ) src/libreparam.map
 
 # sox is a test dependency: the CLI tests run real pipelines through it
 deps:
-	@tools/deps.sh sox parallel
+	@tools/deps.sh sox parallel librsvg2-bin libxml2-utils
 
 # ---- demo -------------------------------------------------------------
 
@@ -178,9 +179,15 @@ demo-run: $(CLI)
 	@echo "   994 frames at 120 Hz, 31 joints)"
 	@echo "== the regions of examples/fig3.vel over it (the paper's Figure 3):"
 	$(CLI) --regions -v examples/fig3.vel tests/data/mocap/cmu_131_01.bvh
-	$(CLI) -v examples/fig3.vel tests/data/mocap/cmu_131_01.bvh $(B)/demo/cmu_131_01-fig3.bvh
+	$(CLI) -v examples/fig3.vel --plot $(B)/demo/cmu_131_01-fig3.svg --plot-channel LeftKnee.Xrotation \
+	    tests/data/mocap/cmu_131_01.bvh $(B)/demo/cmu_131_01-fig3.bvh
 	@echo "== retimed: $(B)/demo/cmu_131_01-fig3.bvh ($$(sed -n 's/^Frames: *//p' $(B)/demo/cmu_131_01-fig3.bvh | tr -d '\r')" \
 	    "frames; open it in any BVH viewer, or in Blender: File > Import > Motion Capture (.bvh))"
+	@echo "== the picture: $(B)/demo/cmu_131_01-fig3.svg (the left knee; the README shows it as"
+	@echo "   doc/demo-fig3.svg)"
+	$(CLI) -m output -v examples/reverse-return.vel tests/data/mocap/cmu_131_01.bvh \
+	    $(B)/demo/cmu_131_01-reverse.bvh
+	@echo "== output mode: $(B)/demo/cmu_131_01-reverse.bvh walks 1 s, walks back, then on to the end"
 
 $(B)/tests/check_%: tests/check_%.c tests/testutil.h $(STATIC)
 	@mkdir -p $(dir $@)
@@ -208,6 +215,7 @@ check-run: $(TEST_BIN) $(B)/embed $(CLI) $(PLUGIN) $(HOST_EXAMPLE) $(B)/mkwalk $
 	RUN="$(RUN)" B="$(B)" tests/cli/bvh.sh || fail=1; \
 	RUN="$(RUN)" B="$(B)" tests/cli/companion.sh || fail=1; \
 	RUN="$(RUN)" B="$(B)" tests/cli/output.sh || fail=1; \
+	RUN="$(RUN)" B="$(B)" SANITIZED="$$SANITIZED" tests/cli/plot.sh || fail=1; \
 	$(RUN) $(B)/embed > $(B)/embed.out 2>&1 && tests/embed_example.sh verify README.md $(B)/embed.out \
 	    || { echo "embed example: FAILED"; fail=1; }; \
 	exit $$fail

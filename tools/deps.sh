@@ -10,6 +10,9 @@ pkg-config --exists sndfile 2>/dev/null || missing="$missing libsndfile1-dev"
 for extra in "$@"; do
     case "$extra" in
     libsamplerate0-dev) pkg-config --exists samplerate 2>/dev/null || missing="$missing $extra" ;;
+    # the tests of --plot check the pictures with these
+    librsvg2-bin) command -v rsvg-convert >/dev/null 2>&1 || missing="$missing $extra" ;;
+    libxml2-utils) command -v xmllint >/dev/null 2>&1 || missing="$missing $extra" ;;
     *) command -v "$extra" >/dev/null 2>&1 || dpkg -s "$extra" >/dev/null 2>&1 || missing="$missing $extra" ;;
     esac
 done

@@ -164,6 +164,7 @@ void chan_plan_reduce(chan_plan *a, const void *src, void *dst, long n, int is_d
  * runs of blanks); the count, TEXT_MAX_COLS + 1 when there are more. */
 int text_split(char *line, char delim, char **field);
 
+struct plot;
 typedef struct reader reader;
 struct reader {
     const char *name;      /* for messages: the path, or "stdin"        */
@@ -178,6 +179,8 @@ struct reader {
     const text_meta *text; /* what a text input had (header, time        */
                            /* column, decimals), else NULL               */
     const bvh_meta *bvh;   /* what a BVH input had, else NULL            */
+    struct plot *plot;     /* --plot: the pump shows it every frame in   */
+                           /* and out (plot.h), or NULL                  */
     chan_plan *plan;       /* what the pump does to its channels, else   */
                            /* NULL (reader_close frees it)               */
     /* read up to n frames into buf: frames read, 0 at the end, -1 error */
@@ -354,6 +357,15 @@ int pump_emit(reader *in, pump_bufs *b, long made, writer *w);
  * -1 after a message. */
 int pump(reader *in, const processor *p, writer *w, long block, int progress,
          long long *frames_in);
+
+/* ---- channels by number or name (unwrap.c) ----------------------------- */
+
+/* The 0-based channel ITEM names (a 1-based number: the column of a text
+ * file as --time-column counts, or the channel; or a header field or BVH
+ * channel name); -1 after a message that names OPT. */
+int reader_channel(const reader *r, const char *item, const char *opt);
+/* Channel c's name: the BVH channel, the header field, or "channel N". */
+void channel_name(const reader *r, int c, char *buf, size_t cap);
 
 /* ---- output mode (render_run.c) ---------------------------------------- */
 

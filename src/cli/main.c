@@ -18,6 +18,7 @@
 #include <sndfile.h>
 
 #include "options.h"
+#include "plot.h"
 
 /* A velocity argument that is not a file but a number is a constant: one
  * breakpoint at frame 0, through rp_map_set_points (the velocity's range
@@ -194,7 +195,8 @@ static int run(const options *o, reader *in, const rp_map *map, writer *w,
          * length is all the run needs (known: the input was spooled or is
          * a file) */
         *frames_in = in->frames;
-        return w ? render_run(in, map, o->kernel, spooled, w, o->block, o->progress) : 0;
+        return w || in->plot ? render_run(in, map, o->kernel, spooled, w, o->block, o->progress)
+                             : 0;
     }
     sp.name = in->name;
     sp.use_double = in->use_double;
@@ -231,6 +233,8 @@ static int check_files(const options *o, char *const *cin, char *const *cout)
         u[n].path = o->output, u[n].what = "output", u[n++].writes = 1;
     if (o->map_file)
         u[n].path = o->map_file, u[n].what = "--map file", u[n++].writes = 1;
+    if (o->plot_file)
+        u[n].path = o->plot_file, u[n].what = "--plot file", u[n++].writes = 1;
     for (i = 0; i < o->n_companions; i++) {
         u[n].path = cin[i], u[n].what = "label or times file", u[n++].writes = 0;
         u[n].path = cout[i], u[n].what = "retimed label or times file", u[n++].writes = 1;
@@ -257,6 +261,42 @@ static char *companion_name(const char *pattern, const char *input)
     return out;
 }
 
+/* The picture of the run into its (uncommitted) file. 0, or -1 after a
+ * message. */
+static int write_plot(plot *pl, outfile *po, const rp_map *map, const options *o,
+                      const reader *in, long long frames_in)
+{
+    plot_info info;
+    struct stat sb;
+    FILE *f = fdopen(dup(po->fd), "w");
+    int rc;
+    if (!f) {
+        cli_error("%s: %s", po->target, strerror(errno));
+        return -1;
+    }
+    info.input = in->name;
+    info.velocity = stat(o->velocity, &sb) == 0 ? o->velocity : NULL;
+    info.mode = o->mode;
+    info.curve = o->curve;
+    info.rate = in->rate;
+    info.frames_in = frames_in;
+    info.frames_out = rp_map_output_length(map, frames_in);
+    {
+        char constant[96];
+        if (!info.velocity) {
+            snprintf(constant, sizeof constant, "v = %s", o->velocity);
+            info.velocity = constant;
+        }
+        rc = plot_write(pl, f, map, &info);
+    }
+    if (rc < 0) {
+        cli_error("%s: %s", po->target, strerror(errno));
+        fclose(f);
+        return -1;
+    }
+    return cli_fclose(f, po->target);
+}
+
 /* One run: INPUT (and the map) into OUTPUT. 0, or EXIT_RUN after a
  * message. */
 static int run_one(const options *base, const char *input, const char *output)
@@ -264,13 +304,15 @@ static int run_one(const options *base, const char *input, const char *output)
     options o = *base;
     reader in;
     rp_map *map = NULL;
-    outfile out, mapout, comp[MAX_COMPANIONS];
-    outfile *also[1 + MAX_COMPANIONS];
+    outfile out, mapout, plotout, comp[MAX_COMPANIONS];
+    outfile *also[2 + MAX_COMPANIONS];
+    plot *pl = NULL;
     char *cin[MAX_COMPANIONS] = { NULL }, *cout[MAX_COMPANIONS] = { NULL };
     writer w;
     fmt_spec spec;
     long long frames_in = 0;
     int rc, i, result = EXIT_RUN, have_out = 0, have_map = 0, have_writer = 0, n_comp = 0;
+    int have_plot = 0;
     spool sp;
     int have_spool = 0;
     o.input = input;
@@ -316,7 +358,25 @@ static int run_one(const options *base, const char *input, const char *output)
     }
     /* output mode reads the input out of order: spooled first (which also
      * gives a pipe's length) */
-    if (o.mode == RP_MODE_OUTPUT && (o.output || in.frames < 0)) {
+    if (o.plot_file) {
+        /* the plotted channel, and the file, before anything is read */
+        int c = o.plot_channel ? reader_channel(&in, o.plot_channel, "--plot-channel") : 0;
+        char name[128];
+        if (c < 0)
+            goto fail;
+        pl = malloc(sizeof *pl);
+        if (!pl) {
+            cli_error("out of memory");
+            goto fail;
+        }
+        channel_name(&in, c, name, sizeof name);
+        plot_init(pl, c, name);
+        in.plot = pl;
+        if (outfile_open(&plotout, o.plot_file) < 0)
+            goto fail;
+        have_plot = 1;
+    }
+    if (o.mode == RP_MODE_OUTPUT && (o.output || o.plot_file || in.frames < 0)) {
         if (spool_input(&in, &sp, o.block) < 0)
             goto fail;
         have_spool = 1;
@@ -347,8 +407,19 @@ static int run_one(const options *base, const char *input, const char *output)
             cli_error("stdout: %s", strerror(errno));
             goto fail;
         }
+        if (have_plot) {
+            /* the picture needs the signal: one pass, nothing written */
+            if (run(&o, &in, map, NULL, &frames_in, have_spool ? &sp : NULL) < 0 ||
+                write_plot(pl, &plotout, map, &o, &in, frames_in) < 0)
+                goto fail;
+            also[n_comp] = &plotout;
+            have_plot = 0;
+            i = n_comp + 1;
+        } else {
+            i = n_comp;
+        }
         n_comp = 0;
-        if (outfile_commit_all(also, o.n_companions) < 0)
+        if (outfile_commit_all(also, i) < 0)
             goto done;
         result = 0;
         goto done;
@@ -386,6 +457,8 @@ static int run_one(const options *base, const char *input, const char *output)
         goto fail;
     if (have_map && report_map(&mapout, map, frames_in) < 0)
         goto fail;
+    if (have_plot && write_plot(pl, &plotout, map, &o, &in, frames_in) < 0)
+        goto fail;
     if (rp_map_output_length(map, frames_in) == 0 && o.mode == RP_MODE_OUTPUT)
         cli_note("%s: the output has no frames (the curve never takes the input to its "
                  "end, and its last breakpoint is at 0)", o.output ? o.output : o.map_file);
@@ -393,16 +466,20 @@ static int run_one(const options *base, const char *input, const char *output)
         cli_note("%s: the output has no frames (the input has %lld, and the map makes "
                  "less than half a frame of them)", o.output ? o.output : o.map_file,
                  frames_in);
-    also[n_comp] = have_map ? &mapout : NULL;
-    have_writer = have_map = 0;
     i = n_comp;
+    if (have_map)
+        also[i++] = &mapout;
+    if (have_plot)
+        also[i++] = &plotout;
+    have_writer = have_map = have_plot = 0;
     n_comp = 0;
-    /* the signal, the map and the companions: all committed, or none */
+    /* the signal, the map, the picture and the companions: all committed,
+     * or none */
     if (have_out) {
         have_out = 0;
-        if (output_finish(&w, &out, also, i + 1) < 0)
+        if (output_finish(&w, &out, also, i) < 0)
             goto done;
-    } else if (outfile_commit_all(also, i + 1) < 0) {
+    } else if (outfile_commit_all(also, i) < 0) {
         goto done;
     }
     result = 0;
@@ -414,9 +491,12 @@ fail:
         outfile_discard(&out);
     if (have_map)
         outfile_discard(&mapout);
+    if (have_plot)
+        outfile_discard(&plotout);
     for (i = 0; i < n_comp; i++)
         outfile_discard(&comp[i]);
 done:
+    free(pl);
     if (have_spool)
         spool_close(&sp);
     reader_close(&in);

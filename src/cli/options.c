@@ -20,6 +20,7 @@ static const char *usage_text =
     "       reparam [options] -v VELOCITY -o DIR INPUT...\n"
     "       reparam --regions -v VELOCITY INPUT\n"
     "       reparam --map FILE -v VELOCITY INPUT [OUTPUT]\n"
+    "       reparam --plot FILE.svg -v VELOCITY INPUT [OUTPUT]\n"
     "       reparam --retime-labels IN OUT -v VELOCITY INPUT [OUTPUT]\n";
 
 static const char *help_text =
@@ -60,7 +61,14 @@ static const char *help_text =
     "                              its extension); a bad one is reported, the\n"
     "                              others still run\n"
     "      --regions               print the region table for INPUT, write nothing\n"
-    "      --map FILE              also write the map: k,position,step per output frame\n"
+    "      --map FILE              also write the map: k,position,step per output frame\n";
+
+/* (three strings: C99 compilers need take only 4095 bytes in one) */
+static const char *help_rest =
+    "      --plot FILE.svg         also draw the run: the input with the regions, the\n"
+    "                              velocity curve, the output (the paper's Figs. 3-6)\n"
+    "      --plot-channel N|NAME   the channel it draws (default the first; a BVH\n"
+    "                              channel as Joint.Channel, a text column's name)\n"
     "      --retime-labels IN OUT  an Audacity label track (START<TAB>END<TAB>TEXT, in\n"
     "                              s) retimed by the same map; {} in IN and OUT is\n"
     "                              the input's name (for -o)\n"
@@ -79,7 +87,6 @@ static const char *help_text =
     "      --version               versions of reparam, libreparam and libsndfile\n"
     "\n";
 
-/* (two strings: C99 compilers need take only 4095 bytes in one) */
 static const char *help_more =
     "INPUT and OUTPUT may be '-' for stdin and stdout (WAV streams to a pipe).\n"
     "Formats: everything libsndfile reads and writes, by extension or content;\n"
@@ -183,6 +190,7 @@ int options_parse(int argc, char **argv, options *o)
         takes = !strcmp(name, "--velocity") || !strcmp(name, "--mode") ||
                 !strcmp(name, "--quality") || !strcmp(name, "--type") ||
                 !strcmp(name, "--curve") || !strcmp(name, "--length") ||
+                !strcmp(name, "--plot") || !strcmp(name, "--plot-channel") ||
                 !strcmp(name, "--duration") || !strcmp(name, "--block-size") ||
                 !strcmp(name, "--raw") || !strcmp(name, "--rate") ||
                 !strcmp(name, "--channels") || !strcmp(name, "--time-column") ||
@@ -200,6 +208,7 @@ int options_parse(int argc, char **argv, options *o)
             fputs(usage_text, stdout);
             fputs("\n", stdout);
             fputs(help_text, stdout);
+            fputs(help_rest, stdout);
             fputs(help_more, stdout);
             return -1;
         } else if (!strcmp(name, "--version")) {
@@ -300,6 +309,10 @@ int options_parse(int argc, char **argv, options *o)
             o->regions = 1;
         } else if (!strcmp(name, "--map")) {
             o->map_file = val;
+        } else if (!strcmp(name, "--plot")) {
+            o->plot_file = val;
+        } else if (!strcmp(name, "--plot-channel")) {
+            o->plot_channel = val;
         } else if (!strcmp(name, "--force")) {
             o->force = 1;
         } else if (!strcmp(name, "--progress")) {
@@ -319,9 +332,13 @@ int options_parse(int argc, char **argv, options *o)
         return usage_error("no velocity: give -v FILE or -v NUMBER");
     if (o->plug.n_params && !o->plug.spec)
         return usage_error("--param is for --plugin");
-    if (o->plug.spec && (o->regions || o->map_file))
+    if (o->plug.spec && (o->regions || o->map_file || o->plot_file))
         return usage_error("--%s needs the built-in map, not --plugin",
-                           o->regions ? "regions" : "map");
+                           o->regions ? "regions" : o->map_file ? "map" : "plot");
+    if (o->plot_channel && !o->plot_file)
+        return usage_error("--plot-channel is for --plot");
+    if (o->plot_file && o->map_file && !strcmp(o->plot_file, "-") && !strcmp(o->map_file, "-"))
+        return usage_error("--plot - and --map - both go to stdout: choose one");
     if (o->plug.spec && o->n_companions)
         return usage_error("--retime-labels and --retime-times need the built-in map, not "
                            "--plugin");
@@ -339,9 +356,11 @@ int options_parse(int argc, char **argv, options *o)
                 return usage_error("-o DIR takes input files, not stdin");
         if (npos > MAX_INPUTS)
             return usage_error("more than %d inputs: split the batch", MAX_INPUTS);
-        if (o->regions || o->map_file)
-            return usage_error("--%s writes one table: run it on each input, not with -o",
-                               o->regions ? "regions" : "map");
+        if (o->regions || o->map_file || o->plot_file)
+            return usage_error("--%s writes one %s: run it on each input, not with -o",
+                               o->regions ? "regions" : o->map_file ? "map" : "plot",
+                               o->plot_file && !o->regions && !o->map_file ? "picture"
+                                                                           : "table");
         o->output = NULL;
         for (i = 0; i < o->n_companions; i++)
             if (!strstr(o->companions[i].out, "{}"))
@@ -353,8 +372,12 @@ int options_parse(int argc, char **argv, options *o)
                                pos[2]);
         if (o->regions && o->output)
             return usage_error("--regions writes nothing: give INPUT only");
-        if (!o->regions && !o->output && !o->map_file && !o->n_companions)
+        if (!o->regions && !o->output && !o->map_file && !o->n_companions && !o->plot_file)
             return usage_error("no OUTPUT");
+        if (o->plot_file && o->output && !strcmp(o->plot_file, "-") && !strcmp(o->output, "-"))
+            return usage_error("--plot - and OUTPUT - both go to stdout: choose one");
+        if (o->plot_file && o->regions && !strcmp(o->plot_file, "-"))
+            return usage_error("--plot - and --regions both go to stdout: give --plot a file");
         if (o->map_file && o->output && !strcmp(o->map_file, "-") && !strcmp(o->output, "-"))
             return usage_error("--map - and OUTPUT - both go to stdout: choose one");
     }

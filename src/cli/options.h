@@ -19,6 +19,8 @@ typedef struct options {
     const char *velocity, *input, *output, *type, *map_file;
     const char *out_dir;   /* -o DIR: every input into DIR               */
     const char *unwrap;    /* --unwrap LIST[:PERIOD]                     */
+    const char *plot_file; /* --plot FILE.svg                            */
+    const char *plot_channel; /* --plot-channel N|NAME, or NULL: the first */
     int quat;              /* --rotations quat                           */
     int force;             /* --force: write an output however large     */
     struct {

@@ -13,6 +13,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "plot.h"
 
 int pump_channels(const reader *in)
 {
@@ -62,6 +63,9 @@ long pump_read(reader *in, pump_bufs *b, long block)
     long have = in->read(in, b->staged ? (void *)b->rbuf : (void *)b->ibuf, block);
     if (have < 0)
         return -1;
+    if (in->plot) /* as read: angles as the file has them */
+        plot_input(in->plot, b->staged ? (void *)b->rbuf : (void *)b->ibuf, have, in->channels,
+                   in->use_double);
     if (in->plan)
         chan_plan_in(in->plan, b->staged ? (void *)b->rbuf : (void *)b->ibuf, have,
                      in->use_double);
@@ -82,7 +86,7 @@ long pump_read(reader *in, pump_bufs *b, long block)
 int pump_emit(reader *in, pump_bufs *b, long made, writer *w)
 {
     void *out = b->obuf;
-    if (made <= 0 || !w)
+    if (made <= 0 || (!w && !in->plot))
         return 0;
     if (b->expand) {
         chan_plan_reduce(in->plan, b->obuf, b->wbuf, made, b->out_double);
@@ -90,7 +94,9 @@ int pump_emit(reader *in, pump_bufs *b, long made, writer *w)
     }
     if (in->plan)
         chan_plan_out(in->plan, out, made, b->out_double);
-    return w->write(w, out, made) < 0 ? -1 : 0;
+    if (in->plot)
+        plot_output(in->plot, out, made, in->channels, b->out_double);
+    return w && w->write(w, out, made) < 0 ? -1 : 0;
 }
 
 int pump(reader *in, const processor *p, writer *w, long block, int progress,

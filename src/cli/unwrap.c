@@ -3,7 +3,8 @@
  * (doc/DESIGN.md, "Angles and held channels"). LIST is comma-separated:
  * 1-based numbers (the column of a text file, as --time-column counts, or
  * the channel of audio and BVH), ranges N-M, or names (a text header's
- * column, a BVH channel such as Hips.Yrotation). PERIOD is one turn in
+ * column, a BVH channel such as Hips.Yrotation). One channel given the
+ * same way (--plot-channel) is reader_channel's, at the end. PERIOD is one turn in
  * the channels' unit: 360 (degrees) unless given, 6.283185307179586 for
  * radians.
  *
@@ -171,4 +172,88 @@ out:
     free(lo);
     free(hi);
     return rc;
+}
+
+/* ---- one channel by number or name (--plot-channel) ------------------- */
+
+/* The header field of text column col into buf ("" if none). */
+static void header_field(const reader *r, long col, char *buf, size_t cap)
+{
+    const char *s = r->text->header;
+    char delim = r->text->delim;
+    long k = 0;
+    buf[0] = '\0';
+    while (s && *s) {
+        const char *e, *f;
+        size_t len;
+        if (delim == ' ') {
+            while (*s == ' ' || *s == '\t')
+                s++;
+            if (!*s)
+                break;
+            e = s + strcspn(s, " \t");
+        } else {
+            e = strchr(s, delim);
+            if (!e)
+                e = s + strlen(s);
+        }
+        if (k++ == col) {
+            f = s;
+            while (f < e && (*f == ' ' || *f == '"'))
+                f++;
+            len = (size_t)(e - f);
+            while (len > 0 && (f[len - 1] == ' ' || f[len - 1] == '"'))
+                len--;
+            if (len >= cap)
+                len = cap - 1;
+            memcpy(buf, f, len);
+            buf[len] = '\0';
+            return;
+        }
+        s = *e ? e + 1 : NULL;
+    }
+}
+
+void channel_name(const reader *r, int c, char *buf, size_t cap)
+{
+    int tc = r->text ? r->text->time_col : -1;
+    buf[0] = '\0';
+    if (r->bvh && c < r->bvh->channels)
+        snprintf(buf, cap, "%s", r->bvh->names[c]);
+    else if (r->text && r->text->header)
+        header_field(r, tc >= 0 && c >= tc ? c + 1 : c, buf, cap);
+    if (!buf[0])
+        snprintf(buf, cap, "%s %d", r->text ? "column" : "channel",
+                 r->text && tc >= 0 && c >= tc ? c + 2 : c + 1);
+}
+
+int reader_channel(const reader *r, const char *item, const char *opt)
+{
+    char *end;
+    long a = strtol(item, &end, 10);
+    int c;
+    if (end != item && !*end) {
+        long n = r->text ? r->text->cols : r->channels;
+        if (a < 1 || a > n) {
+            cli_error("%s %s: %s has %ld %s", opt, item, r->name, n,
+                      r->text ? "columns" : "channels");
+            return -1;
+        }
+        c = r->text ? column_channel(r, a - 1) : (int)(a - 1);
+        if (c < 0) {
+            cli_error("%s %s: column %ld is the time column", opt, item, a);
+            return -1;
+        }
+        return c;
+    }
+    c = named_channel(r, item);
+    if (c == -2) {
+        cli_error("%s %s: %s is the time column", opt, item, item);
+        return -1;
+    }
+    if (c < 0)
+        cli_error("%s %s: %s has no channel named '%s'%s", opt, item, r->name, item,
+                  r->bvh || (r->text && r->text->header) ? "" : " (it has no names: give "
+                                                               "a number)");
+    return c;
 }
