@@ -367,6 +367,10 @@ int reader_channel(const reader *r, const char *item, const char *opt);
 /* Channel c's name: the BVH channel, the header field, or "channel N". */
 void channel_name(const reader *r, int c, char *buf, size_t cap);
 
+/* All n bytes to fd, through EINTR and short writes (stdin_sniff.c).
+ * 0, or -1 with errno. */
+int fd_write_all(int fd, const void *data, size_t n);
+
 /* ---- output mode (render_run.c) ---------------------------------------- */
 
 /* The input as the processor sees it, in an unlinked temporary file. */

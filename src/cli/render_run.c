@@ -17,20 +17,6 @@
 
 #include "cli.h"
 
-static int write_all(int fd, const char *buf, size_t n)
-{
-    while (n > 0) {
-        ssize_t k = write(fd, buf, n);
-        if (k < 0 && errno == EINTR)
-            continue;
-        if (k <= 0)
-            return -1;
-        buf += k;
-        n -= (size_t)k;
-    }
-    return 0;
-}
-
 void spool_close(spool *sp)
 {
     if (sp->fd >= 0)
@@ -63,7 +49,7 @@ int spool_input(reader *in, spool *sp, long block)
         return -1;
     }
     while ((have = pump_read(in, &b, block)) > 0) {
-        if (write_all(sp->fd, b.ibuf, (size_t)have * sp->frame_bytes) < 0) {
+        if (fd_write_all(sp->fd, b.ibuf, (size_t)have * sp->frame_bytes) < 0) {
             cli_error("%s: cannot spool the input to %s: %s", in->name,
                       tmp && *tmp ? tmp : "/tmp", strerror(errno));
             have = -1;

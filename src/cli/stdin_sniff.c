@@ -43,8 +43,9 @@ static ssize_t read_some(int fd, unsigned char *buf, size_t n)
     return (ssize_t)got;
 }
 
-static int write_all(int fd, const unsigned char *buf, size_t n)
+int fd_write_all(int fd, const void *data, size_t n)
 {
+    const unsigned char *buf = data;
     while (n > 0) {
         ssize_t k = write(fd, buf, n);
         if (k < 0 && errno == EINTR)
@@ -62,10 +63,10 @@ static int copy_rest(int src, int out, const unsigned char *head, size_t n)
 {
     unsigned char buf[65536];
     ssize_t k;
-    if (write_all(out, head, n) < 0)
+    if (fd_write_all(out, head, n) < 0)
         return -1;
     while ((k = read_some(src, buf, sizeof buf)) > 0)
-        if (write_all(out, buf, (size_t)k) < 0)
+        if (fd_write_all(out, buf, (size_t)k) < 0)
             return -1;
     return k < 0 ? -1 : 0;
 }

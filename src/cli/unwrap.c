@@ -29,50 +29,27 @@ static int column_channel(const reader *r, long col)
     return (int)(tc >= 0 && col > tc ? col - 1 : col);
 }
 
-/* The channel a name is: a text header's field or a BVH channel; -1. */
+static void header_field(const reader *r, long col, char *buf, size_t cap);
+
+/* The channel a name is: a text header's field or a BVH channel; -1, or
+ * -2 for the time column. */
 static int named_channel(const reader *r, const char *name)
 {
     int c;
+    long col;
     if (r->bvh) {
         for (c = 0; c < r->bvh->channels; c++)
             if (!strcmp(r->bvh->names[c], name))
                 return c;
         return -1;
     }
-    if (r->text && r->text->header) {
-        char *copy = strdup(r->text->header), *s, *f;
-        long col = 0;
-        int found = -1;
-        char delim = r->text->delim;
-        if (!copy)
-            return -1;
-        for (s = copy; s && found < 0; col++) {
-            char *e;
-            size_t len;
-            if (delim == ' ') {
-                while (*s == ' ' || *s == '\t')
-                    s++;
-                if (!*s)
-                    break;
-                e = s + strcspn(s, " \t");
-            } else {
-                e = strchr(s, delim);
-                if (!e)
-                    e = s + strlen(s);
-            }
-            f = s;
-            while (f < e && (*f == ' ' || *f == '"'))
-                f++;
-            len = (size_t)(e - f);
-            while (len > 0 && (f[len - 1] == ' ' || f[len - 1] == '"'))
-                len--;
-            if (len == strlen(name) && !strncmp(f, name, len))
-                found = column_channel(r, col) >= 0 ? column_channel(r, col) : -2;
-            s = *e ? e + 1 : NULL;
+    if (r->text && r->text->header)
+        for (col = 0; col < r->text->cols; col++) {
+            char field[256];
+            header_field(r, col, field, sizeof field);
+            if (!strcmp(field, name))
+                return column_channel(r, col) >= 0 ? column_channel(r, col) : -2;
         }
-        free(copy);
-        return found;
-    }
     return -1;
 }
 
@@ -176,7 +153,8 @@ out:
 
 /* ---- one channel by number or name (--plot-channel) ------------------- */
 
-/* The header field of text column col into buf ("" if none). */
+/* The header field of text column col into buf ("" if none), without
+ * the blanks and quotes around it. */
 static void header_field(const reader *r, long col, char *buf, size_t cap)
 {
     const char *s = r->text->header;

@@ -9,22 +9,12 @@
 # RUN is a wrapper for reparam (valgrind under make check-valgrind): a few
 # slow repeats run only without one.
 set -u
-B=${B:-build}
-RUN=${RUN:-}
-ROOT=$(pwd)
-BIN="$ROOT/$B/reparam"
+NAME=bvh
+. tests/cli/common.sh
 CHECK="python3 $ROOT/tests/cli/bvh_check.py"
 DATA="$ROOT/tests/data/mocap"
 CMU="$DATA/cmu_131_01.bvh"
-T=$(mktemp -d "${TMPDIR:-/tmp}/reparam-bvh.XXXXXX")
-trap 'rm -rf "$T"' EXIT
-pass=0
-fail=0
 
-rp() { $RUN "$BIN" "$@"; }
-ok() { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
-same() { if cmp -s "$1" "$2"; then ok; else bad "$3: $1 and $2 differ"; fi; }
 check() { # check WHAT bvh_check.py-args...
     what=$1
     shift

@@ -7,18 +7,8 @@
 #
 #   B=build RUN="" tests/cli/companion.sh
 set -u
-B=${B:-build}
-RUN=${RUN:-}
-ROOT=$(pwd)
-BIN="$ROOT/$B/reparam"
-T=$(mktemp -d "${TMPDIR:-/tmp}/reparam-companion.XXXXXX")
-trap 'rm -rf "$T"' EXIT
-pass=0
-fail=0
-rp() { $RUN "$BIN" "$@"; }
-ok() { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
-same() { if cmp -s "$1" "$2"; then ok; else bad "$3: $1 and $2 differ"; fi; }
+NAME=companion
+. tests/cli/common.sh
 cd "$T" || exit 1
 
 sox -n -r 8000 -c 1 -b 16 clip.wav synth 3 sine 440 gain -6 2>/dev/null

@@ -6,20 +6,10 @@
 #
 #   B=build RUN="" tests/cli/output.sh
 set -u
-B=${B:-build}
-RUN=${RUN:-}
-ROOT=$(pwd)
-BIN="$ROOT/$B/reparam"
+NAME=output
+. tests/cli/common.sh
 EX="$ROOT/examples"
 BVH="$ROOT/tests/data/mocap/cmu_131_01.bvh"
-T=$(mktemp -d "${TMPDIR:-/tmp}/reparam-output.XXXXXX")
-trap 'chmod -R u+w "$T" 2>/dev/null; rm -rf "$T"' EXIT
-pass=0
-fail=0
-rp() { $RUN "$BIN" "$@"; }
-ok() { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
-same() { if cmp -s "$1" "$2"; then ok; else bad "$3: $1 and $2 differ"; fi; }
 # expect STATUS TEXT -- ARGS: the exit status, and TEXT in stderr ("" for none)
 expect() {
     want=$1 text=$2
@@ -169,5 +159,4 @@ TMPDIR="$T/none" rp -m output -v 1 tone.wav y.wav 2> err.txt
 [ $? = 1 ] && grep -q "TMPDIR=$T/none" err.txt && [ ! -e y.wav ] && ok ||
     bad "missing TMPDIR: $(cat err.txt)"
 
-echo "output: $pass passed, $fail failed"
-[ "$fail" = 0 ]
+summary

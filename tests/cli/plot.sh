@@ -8,20 +8,10 @@
 #
 #   B=build RUN="" tests/cli/plot.sh
 set -u
-B=${B:-build}
-RUN=${RUN:-}
-ROOT=$(pwd)
-BIN="$ROOT/$B/reparam"
+NAME=plot
+. tests/cli/common.sh
 BVH="$ROOT/tests/data/mocap/cmu_131_01.bvh"
 FIG3="$ROOT/examples/fig3.vel"
-T=$(mktemp -d "${TMPDIR:-/tmp}/reparam-plot.XXXXXX")
-trap 'rm -rf "$T"' EXIT
-pass=0
-fail=0
-rp() { $RUN "$BIN" "$@"; }
-ok() { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
-same() { if cmp -s "$1" "$2"; then ok; else bad "$3: $1 and $2 differ"; fi; }
 cd "$T" || exit 1
 
 # valid, renders, not blank: the PNG's pixels are not all one value
@@ -182,5 +172,4 @@ if [ -z "$RUN" ] && [ -z "${SANITIZED:-}" ]; then
     valid long.svg
 fi
 
-echo "plot: $pass passed, $fail failed"
-[ "$fail" = 0 ]
+summary

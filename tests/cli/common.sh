@@ -1,0 +1,26 @@
+# tests/cli/common.sh - what every tests/cli/*.sh starts with; sourced
+# from the repository's root with NAME set (the temporary directory's):
+#   B      the build directory (build, build-asan, build-valgrind)
+#   RUN    a wrapper for reparam (valgrind under make check-valgrind)
+#   ROOT   the repository, BIN the reparam under test, T a fresh temporary
+#          directory removed at the end
+#   rp ARGS         reparam under RUN
+#   ok, bad TEXT    count a check (bad says what failed)
+#   same A B WHAT   A and B have the same bytes
+#   summary         "NAME: N passed, M failed", and the exit status
+B=${B:-build}
+RUN=${RUN:-}
+ROOT=$(pwd)
+BIN="$ROOT/$B/reparam"
+T=$(mktemp -d "${TMPDIR:-/tmp}/reparam-$NAME.XXXXXX")
+trap 'chmod -R u+w "$T" 2>/dev/null; rm -rf "$T"' EXIT
+pass=0
+fail=0
+rp() { $RUN "$BIN" "$@"; }
+ok() { pass=$((pass + 1)); }
+bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
+same() { if cmp -s "$1" "$2"; then ok; else bad "$3: $1 and $2 differ"; fi; }
+summary() {
+    echo "$NAME: $pass passed, $fail failed"
+    [ "$fail" = 0 ]
+}
