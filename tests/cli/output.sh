@@ -29,16 +29,17 @@ expect() {
 frames() { soxi -s "$1" 2>/dev/null; }
 cd "$T" || exit 1
 
-sox -n -r 48000 -c 2 -b 16 tone.wav synth 4 sine 440 gain -6 2>/dev/null
+# mono and 3 s: valgrind runs all of this too
+sox -n -r 48000 -c 1 -b 16 tone.wav synth 3 sine 440 gain -6 2>/dev/null
 
 # ---- the README's examples ---------------------------------------------------
 # tape stop: 2 s at full speed, to a halt over 0.5 s; the output ends there
 expect 0 "" -- -m output -q sinc -v "$EX/tape-stop.vel" tone.wav stop.wav
 [ "$(frames stop.wav)" = 120000 ] && ok || bad "tape stop: $(frames stop.wav) frames, not 120000"
 # reverse and return: 1 s on, 1 s back to the start, then on to the end:
-# 2 s + the 4 s input, the last output frame on the last input frame
+# 2 s + the 3 s input, the last output frame on the last input frame
 expect 0 "" -- -m output -v "$EX/reverse-return.vel" tone.wav rr.wav
-[ "$(frames rr.wav)" = 288000 ] && ok || bad "reverse-return: $(frames rr.wav) frames, not 288000"
+[ "$(frames rr.wav)" = 240000 ] && ok || bad "reverse-return: $(frames rr.wav) frames, not 240000"
 
 # ---- a pipe is spooled: the same bytes as the file ----------------------------
 cat tone.wav | rp -m output -v "$EX/reverse-return.vel" - rr-pipe.wav 2> err.txt
@@ -155,8 +156,10 @@ if [ "$(id -u)" != 0 ]; then
     [ $? = 1 ] && grep -q "cannot make a temporary file to read the input out of order" err.txt &&
         [ ! -e y.wav ] && ok || bad "unwritable TMPDIR: $(cat err.txt)"
 fi
+if [ -z "$RUN" ]; then # valgrind needs a TMPDIR of its own
 TMPDIR="$T/none" rp -m output -v 1 tone.wav y.wav 2> err.txt
 [ $? = 1 ] && grep -q "TMPDIR=$T/none" err.txt && [ ! -e y.wav ] && ok ||
     bad "missing TMPDIR: $(cat err.txt)"
+fi
 
 summary
