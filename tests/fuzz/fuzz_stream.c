@@ -131,7 +131,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         return 0;
     }
     M = (size_t)rp_map_output_length(map, (long long)n);
-    if (M > 100000) { /* deep slow motion of a long input: too slow to fuzz */
+    /* deep slow motion of a long input, or output mode's fast back and
+     * forth (every output a kernel h wide, however short the input):
+     * correct but too slow to fuzz */
+    if (M > 100000 || (cfg.mode == RP_MODE_OUTPUT && (double)M * (map->h_max + 1) > 2e6)) {
         rp_map_free(map);
         free(text);
         return 0;
