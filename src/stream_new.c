@@ -1,0 +1,181 @@
+/*
+ * stream_new.c - making a stream (doc/DESIGN.md, "The stream"): the copy
+ * of the map, the kernel's tables, and every buffer, sized once for the
+ * map (the window that the widest kernel and the largest change of speed
+ * need, never longer than a clip of known length); reset, free and the
+ * stream's counters. stream.c runs it.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "internal.h"
+#include "kernel.h"
+#include "stream_impl.h"
+
+/* ---- creation --------------------------------------------------------- */
+
+static void reset_state(rp_stream *st)
+{
+    st->buf_first = 0;
+    st->n_recv = 0;
+    st->N = st->map->config.frames;
+    st->M = st->N >= 0 ? rp_map_output_length(st->map, st->N) : -1;
+    st->m_bound = st->M >= 0 ? st->M : 0;
+    st->ended = 0;
+    st->error = RP_OK;
+    st->k_act = 0;
+    st->k_out = 0;
+    st->q_head = 0;
+    st->q_len = 0;
+    st->pos.k0 = 0;
+    st->pos.n = 0;
+    st->pos.hint = 0;
+    st->nx_valid = 0;
+}
+
+void rpi_stream_generic_only(rp_stream *st, int on)
+{
+    st->no_fast = on;
+}
+
+rp_stream *rp_stream_new(const rp_map *map, int channels, rp_kernel kernel,
+                         rp_sample sample, int *error)
+{
+    rp_stream *st;
+    const kernel_desc *kd;
+    int dummy, rc;
+    double S, reach, window;
+    size_t i;
+    if (!error)
+        error = &dummy;
+    if (map && kernel == RP_KERNEL_DEFAULT)
+        kernel = rp_kernel_default(map->config.rate);
+    kd = rpi_kernel_find(kernel);
+    if (!map || channels < 1 || channels > RP_MAX_CHANNELS ||
+        (sample != RP_SAMPLE_FLOAT && sample != RP_SAMPLE_DOUBLE) || !kd) {
+        *error = RP_ERR_ARG;
+        return NULL;
+    }
+    /* an output-mode map may read the input out of order: rp_render */
+    if (map->config.mode == RP_MODE_OUTPUT) {
+        *error = RP_ERR_UNSUPPORTED;
+        return NULL;
+    }
+    S = kd->support;
+    st = calloc(1, sizeof *st);
+    if (!st) {
+        *error = RP_ERR_NOMEM;
+        return NULL;
+    }
+    st->map = rpi_map_clone(map, &rc);
+    if (!st->map) {
+        free(st);
+        *error = rc;
+        return NULL;
+    }
+    rc = rpi_kernel_init(&st->kern, kd);
+    if (rc != RP_OK) {
+        rp_stream_free(st);
+        *error = rc;
+        return NULL;
+    }
+    st->ch = channels;
+    st->kernel = kernel;
+    st->sample = sample;
+    st->support = S;
+    st->r1 = (long long)ceil(S);
+
+    /* Later outputs reach back at most S * (their w - ours) frames, and w
+     * only grows where h changes (map.c's h_change). The window must hold
+     * that, a gathered kernel, and what arrives while a scatter slot at a
+     * change waits for its far end. */
+    reach = S * st->map->h_change;
+    st->margin = (long long)ceil(reach) + 4;
+    window = 2.0 * S * fmin(fmax(st->map->h_max, 1.0), GATHER_W) + 8.0 +
+             2.0 * reach + (double)st->margin;
+    st->buf_cap = 2 * (long long)ceil(window) + (channels < 64 ? 4096 / channels + 256 : 256);
+    /* A window never needs more than the whole input: a short clip under
+     * a curve with a huge change of h (v = 1e6 then 1) holds its N frames,
+     * not the change's reach. */
+    if (map->config.frames >= 0 && st->buf_cap > map->config.frames + 16)
+        st->buf_cap = map->config.frames + 16;
+    st->q_cap = (size_t)(4 * st->r1 + 16);
+    /* wide enough that the outputs after the head have all their taps in
+     * the block, and no wider than the window can take */
+    st->direct_head = 2 * (long long)ceil(S * fmin(fmax(st->map->h_max, 1.0), GATHER_W)) + 8;
+    if (st->direct_head > st->buf_cap / 2)
+        st->direct_head = st->buf_cap / 2;
+
+    st->buf = malloc((size_t)st->buf_cap * (size_t)channels * sizeof(double));
+    st->x0 = malloc((size_t)channels * sizeof(double));
+    st->xlast = malloc((size_t)channels * sizeof(double));
+    st->scratch = malloc((size_t)channels * sizeof(double));
+    st->lane_acc = malloc((size_t)kd->lanes * (size_t)channels * sizeof(double));
+    if (kd->lanes > 1) {
+        st->wbuf_taps = (size_t)rpi_kernel_max_taps(kd, GATHER_W);
+        st->wbuf = malloc(3 * st->wbuf_taps * sizeof(double));
+    }
+    st->q = calloc(st->q_cap, sizeof *st->q);
+    st->q_mem = malloc(st->q_cap * (size_t)channels * sizeof(double));
+    if (!st->buf || !st->x0 || !st->xlast || !st->scratch || !st->lane_acc || !st->q ||
+        !st->q_mem || (kd->lanes > 1 && !st->wbuf)) {
+        rp_stream_free(st);
+        *error = RP_ERR_NOMEM;
+        return NULL;
+    }
+    for (i = 0; i < st->q_cap; i++)
+        st->q[i].acc = st->q_mem + i * (size_t)channels;
+    rpi_stream_use_simd(st, rpi_simd_wanted());
+    reset_state(st);
+    *error = RP_OK;
+    return st;
+}
+
+void rp_stream_free(rp_stream *st)
+{
+    if (!st)
+        return;
+    rp_map_free(st->map);
+    rpi_kernel_fini(&st->kern);
+    free(st->lane_acc);
+    free(st->wbuf);
+    free(st->buf);
+    free(st->x0);
+    free(st->xlast);
+    free(st->scratch);
+    free(st->q);
+    free(st->q_mem);
+    free(st);
+}
+
+int rp_stream_reset(rp_stream *st)
+{
+    if (!st)
+        return RP_ERR_ARG;
+    reset_state(st);
+    return RP_OK;
+}
+
+long long rp_stream_frames_in(const rp_stream *st)
+{
+    return st ? st->n_recv : -1;
+}
+
+long long rp_stream_frames_out(const rp_stream *st)
+{
+    return st ? st->k_out : -1;
+}
+
+size_t rp_stream_memory(const rp_stream *st)
+{
+    if (!st)
+        return 0;
+    return sizeof *st + ((size_t)st->buf_cap + 3 + (size_t)st->kern.d->lanes) *
+                            (size_t)st->ch * sizeof(double) +
+           3 * st->wbuf_taps * sizeof(double) +
+           st->kern.units * (size_t)st->kern.sub * 4 * sizeof(double) +
+           st->q_cap * (sizeof(slot) + (size_t)st->ch * sizeof(double)) +
+           st->map->n_pieces * sizeof(rpi_piece) + st->map->n_regions * sizeof(rp_region);
+}
+
