@@ -33,7 +33,7 @@ DEPFLAGS   = -MMD -MP
 LDLIBS     = -lm
 B         ?= build
 
-LIB_SRC = src/error.c src/velocity.c src/curve.c src/map.c src/map_eval.c src/map_loops_plain.c \
+LIB_SRC = src/error.c src/velocity.c src/curve.c src/map.c src/map_points.c src/map_eval.c src/map_loops_plain.c \
           src/map_loops_avx2.c src/kernel.c \
           src/kernel_sinc.c \
           src/stream.c src/stream_new.c src/stream_sum.c src/fast.c src/fast_plain.c src/fast_avx2.c src/fast_avx512.c \

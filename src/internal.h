@@ -124,8 +124,17 @@ struct rp_map {
  * closed forms (map.c; the evaluation uses it too). */
 double rpi_map_tau0(const rpi_piece *pcs, size_t n, const double *tab, double s);
 
+/* ---- map_points.c: the breakpoints ----------------------------------- */
+
+/* "NAME:LINE: msg" (or "NAME: msg" for line 0) into err; returns code. */
+int rpi_map_set_error(char *err, size_t size, int code, const char *name, long line,
+                      const char *msg);
+/* Resolve units and check values and order: t[] gets frames, v[] the
+ * velocities. RP_OK, or an error code with its message in err. */
+int rpi_map_resolve(const rp_map_config *cfg, const rpi_point *pts, size_t n, const char *name,
+                    double *t, double *v, char *err, size_t err_size);
 /* The velocity just after and just before s on breakpoints t[], v[] (a
- * step at s has both; the curve holds its end values outside). map.c. */
+ * step at s has both; the curve holds its end values outside). */
 double rpi_v_after(const double *t, const double *v, size_t n, double s);
 double rpi_v_before(const double *t, const double *v, size_t n, double s);
 

@@ -23,9 +23,6 @@
 
 #include "internal.h"
 
-#define V_MIN 1e-6
-#define V_MAX 1e6
-#define T_MAX 9007199254740992.0 /* 2^53 frames: beyond, frames are not exact */
 #define VELOCITY_MAX_BYTES ((size_t)64 << 20)
 
 void rp_map_config_init(rp_map_config *config)
@@ -60,131 +57,6 @@ static void built_free(built *b)
     free(b->pieces);
     free(b->tab);
     free(b->regions);
-}
-
-/* Velocity just after s and just before s, on the breakpoints t[], v[]
- * (a step at s has both values; the curve holds its end values outside). */
-double rpi_v_after(const double *t, const double *v, size_t n, double s)
-{
-    size_t lo = 0, hi = n, j;
-    if (s < t[0])
-        return v[0];
-    if (s >= t[n - 1])
-        return v[n - 1];
-    while (hi - lo > 1) { /* last j with t[j] <= s */
-        size_t mid = (lo + hi) / 2;
-        if (t[mid] <= s)
-            lo = mid;
-        else
-            hi = mid;
-    }
-    j = lo;
-    if (t[j] == s)
-        return v[j];
-    return v[j] + (v[j + 1] - v[j]) * ((s - t[j]) / (t[j + 1] - t[j]));
-}
-
-double rpi_v_before(const double *t, const double *v, size_t n, double s)
-{
-    size_t lo = 0, hi = n - 1, j;
-    if (s <= t[0])
-        return v[0];
-    if (s > t[n - 1])
-        return v[n - 1];
-    while (lo < hi) { /* first j with t[j] >= s */
-        size_t mid = (lo + hi) / 2;
-        if (t[mid] >= s)
-            hi = mid;
-        else
-            lo = mid + 1;
-    }
-    j = lo;
-    if (t[j] == s)
-        return v[j];
-    return v[j - 1] + (v[j] - v[j - 1]) * ((s - t[j - 1]) / (t[j] - t[j - 1]));
-}
-
-static int set_error(char *err, size_t size, int code, const char *name,
-                     long line, const char *msg)
-{
-    if (line > 0)
-        snprintf(err, size, "%s:%ld: %s", name, line, msg);
-    else
-        snprintf(err, size, "%s: %s", name, msg);
-    return code;
-}
-
-/* Resolve units and check values and order. t[], v[] get frames and v. */
-static int resolve(const rp_map_config *cfg, const rpi_point *pts, size_t n,
-                   const char *name, double *t, double *v, char *err,
-                   size_t err_size)
-{
-    size_t j;
-    char msg[256];
-    for (j = 0; j < n; j++) {
-        const rpi_point *pt = &pts[j];
-        switch (pt->unit) {
-        case RPI_UNIT_SECONDS:
-        case RPI_UNIT_MS:
-            if (!(cfg->rate > 0)) {
-                snprintf(msg, sizeof msg, "time %s is in %s: the sample rate is needed",
-                         pt->time_text, pt->unit == RPI_UNIT_MS ? "ms" : "seconds");
-                return set_error(err, err_size, RP_ERR_NEEDS_RATE, name, pt->line, msg);
-            }
-            t[j] = pt->time * cfg->rate / (pt->unit == RPI_UNIT_MS ? 1000.0 : 1.0);
-            break;
-        case RPI_UNIT_FRAMES:
-            t[j] = pt->time;
-            break;
-        case RPI_UNIT_PERCENT:
-            if (cfg->mode == RP_MODE_OUTPUT) {
-                snprintf(msg, sizeof msg,
-                         "time %s is a percentage: in output mode times are output "
-                         "times, and the output's length is not known in advance (give "
-                         "s, ms or f)", pt->time_text);
-                return set_error(err, err_size, RP_ERR_VALUE, name, pt->line, msg);
-            }
-            if (cfg->frames < 0) {
-                snprintf(msg, sizeof msg,
-                         "time %s is a percentage: the input length is needed",
-                         pt->time_text);
-                return set_error(err, err_size, RP_ERR_NEEDS_LENGTH, name, pt->line, msg);
-            }
-            t[j] = pt->time * (double)cfg->frames / 100.0;
-            break;
-        }
-        if (!(fabs(t[j]) <= T_MAX)) {
-            snprintf(msg, sizeof msg, "time %s is out of range", pt->time_text);
-            return set_error(err, err_size, RP_ERR_VALUE, name, pt->line, msg);
-        }
-        v[j] = pt->velocity;
-        if (cfg->mode == RP_MODE_OUTPUT) {
-            /* over output time: 0 holds a frame, < 0 plays backwards */
-            if (!(fabs(v[j]) <= V_MAX)) {
-                snprintf(msg, sizeof msg,
-                         "velocity %s is out of range (in output mode it must be in "
-                         "[-1e6, 1e6])", pt->velocity_text);
-                return set_error(err, err_size, RP_ERR_VALUE, name, pt->line, msg);
-            }
-        } else if (!(v[j] >= V_MIN && v[j] <= V_MAX)) {
-            snprintf(msg, sizeof msg,
-                     "velocity %s is out of range (it must be in [1e-6, 1e6])",
-                     pt->velocity_text);
-            return set_error(err, err_size, RP_ERR_VALUE, name, pt->line, msg);
-        }
-        if (j > 0 && t[j] < t[j - 1]) {
-            snprintf(msg, sizeof msg, "time %s is before the previous %s",
-                     pt->time_text, pts[j - 1].time_text);
-            return set_error(err, err_size, RP_ERR_VALUE, name, pt->line, msg);
-        }
-        if (j > 1 && t[j] == t[j - 1] && t[j] == t[j - 2]) {
-            snprintf(msg, sizeof msg,
-                     "time %s is the third at the same instant (two make a step)",
-                     pt->time_text);
-            return set_error(err, err_size, RP_ERR_VALUE, name, pt->line, msg);
-        }
-    }
-    return RP_OK;
 }
 
 /* Cut [0, inf) at every breakpoint inside it and at N: one piece per
@@ -346,20 +218,20 @@ static int rescale(const rp_map_config *cfg, built *b, char *err,
         double T = rpi_map_tau0(b->pieces, b->n_pieces, b->tab, (double)N);
         M = cfg->length;
         if (M <= 0) {
-            return set_error(err, err_size, RP_ERR_ARG, name, 0,
+            return rpi_map_set_error(err, err_size, RP_ERR_ARG, name, 0,
                              "the rescale needs a length of at least one frame");
         }
         b->c = (double)M / T;
     } else {
         double T = rpi_map_tau0(b->pieces, b->n_pieces, b->tab, (double)N);
         if (!(T < 4.0e15)) {
-            return set_error(err, err_size, RP_ERR_VALUE, name, 0,
+            return rpi_map_set_error(err, err_size, RP_ERR_VALUE, name, 0,
                              "the output would be longer than 4e15 frames");
         }
         M = (long long)floor(T + 0.5);
     }
     if (!(b->c > 0 && isfinite(b->c)))
-        return set_error(err, err_size, RP_ERR_VALUE, name, 0, "the rescale is not finite");
+        return rpi_map_set_error(err, err_size, RP_ERR_VALUE, name, 0, "the rescale is not finite");
     b->length = M;
     return RP_OK;
 }
@@ -404,19 +276,19 @@ static int build(rp_map *map, const rpi_point *pts, size_t n, const char *name)
     int rc;
     memset(&b, 0, sizeof b);
     if (!tv) {
-        set_error(map->error, sizeof map->error, RP_ERR_NOMEM, name, 0, "out of memory");
+        rpi_map_set_error(map->error, sizeof map->error, RP_ERR_NOMEM, name, 0, "out of memory");
         return RP_ERR_NOMEM;
     }
-    rc = resolve(&map->config, pts, n, name, t, v, map->error, sizeof map->error);
+    rc = rpi_map_resolve(&map->config, pts, n, name, t, v, map->error, sizeof map->error);
     if (rc == RP_OK && map->config.mode == RP_MODE_OUTPUT) {
         double last = map->last_point;
         map->last_point = t[n - 1]; /* the length rule reads it */
         rc = rpi_output_build(map, t, v, n);
         map->last_point = last;
         if (rc == RP_ERR_NOMEM)
-            set_error(map->error, sizeof map->error, rc, name, 0, "out of memory");
+            rpi_map_set_error(map->error, sizeof map->error, rc, name, 0, "out of memory");
         else if (rc != RP_OK)
-            set_error(map->error, sizeof map->error, rc, name, 0,
+            rpi_map_set_error(map->error, sizeof map->error, rc, name, 0,
                       "the output would be longer than 4e15 frames");
         if (rc != RP_OK) {
             free(tv);
@@ -429,7 +301,7 @@ static int build(rp_map *map, const rpi_point *pts, size_t n, const char *name)
     if (rc == RP_OK) {
         rc = make_pieces(&map->config, t, v, n, &b);
         if (rc == RP_ERR_NOMEM)
-            set_error(map->error, sizeof map->error, rc, name, 0, "out of memory");
+            rpi_map_set_error(map->error, sizeof map->error, rc, name, 0, "out of memory");
     }
     if (rc == RP_OK) {
         merge_flat(&b);
@@ -573,7 +445,7 @@ int rp_map_load_string(rp_map *map, const char *text, const char *name)
     if (!name)
         name = "<string>";
     if (!text) {
-        set_error(map->error, sizeof map->error, RP_ERR_ARG, name, 0, "no text");
+        rpi_map_set_error(map->error, sizeof map->error, RP_ERR_ARG, name, 0, "no text");
         return RP_ERR_ARG;
     }
     rc = rpi_velocity_parse(text, strlen(text), name, &pts, &n, map->error,
@@ -596,12 +468,12 @@ int rp_map_load_file(rp_map *map, const char *path)
     if (!map)
         return RP_ERR_ARG;
     if (!path) {
-        set_error(map->error, sizeof map->error, RP_ERR_ARG, "(null)", 0, "no path");
+        rpi_map_set_error(map->error, sizeof map->error, RP_ERR_ARG, "(null)", 0, "no path");
         return RP_ERR_ARG;
     }
     f = fopen(path, "rb");
     if (!f) {
-        set_error(map->error, sizeof map->error, RP_ERR_IO, path, 0, strerror(errno));
+        rpi_map_set_error(map->error, sizeof map->error, RP_ERR_IO, path, 0, strerror(errno));
         return RP_ERR_IO;
     }
     for (;;) {
@@ -612,7 +484,7 @@ int rp_map_load_file(rp_map *map, const char *path)
             if (!nt) {
                 free(text);
                 fclose(f);
-                set_error(map->error, sizeof map->error, RP_ERR_NOMEM, path, 0, "out of memory");
+                rpi_map_set_error(map->error, sizeof map->error, RP_ERR_NOMEM, path, 0, "out of memory");
                 return RP_ERR_NOMEM;
             }
             text = nt;
@@ -632,7 +504,7 @@ int rp_map_load_file(rp_map *map, const char *path)
         if (len > VELOCITY_MAX_BYTES) {
             free(text);
             fclose(f);
-            set_error(map->error, sizeof map->error, RP_ERR_SYNTAX, path, 0,
+            rpi_map_set_error(map->error, sizeof map->error, RP_ERR_SYNTAX, path, 0,
                       "larger than 64 MiB: not a velocity file (a million breakpoints take "
                       "about 20 MB)");
             return RP_ERR_SYNTAX;
@@ -642,7 +514,7 @@ int rp_map_load_file(rp_map *map, const char *path)
         int e = errno;
         free(text);
         fclose(f);
-        set_error(map->error, sizeof map->error, RP_ERR_IO, path, 0,
+        rpi_map_set_error(map->error, sizeof map->error, RP_ERR_IO, path, 0,
                   e ? strerror(e) : "read error");
         return RP_ERR_IO;
     }
@@ -678,13 +550,13 @@ int rp_map_set_points(rp_map *map, const double *times, const double *velocity,
     if (!map)
         return RP_ERR_ARG;
     if (!times || !velocity || n == 0) {
-        set_error(map->error, sizeof map->error, RP_ERR_ARG, "points", 0,
+        rpi_map_set_error(map->error, sizeof map->error, RP_ERR_ARG, "points", 0,
                   "no breakpoints");
         return RP_ERR_ARG;
     }
     pts = calloc(n, sizeof *pts);
     if (!pts) {
-        set_error(map->error, sizeof map->error, RP_ERR_NOMEM, "points", 0, "out of memory");
+        rpi_map_set_error(map->error, sizeof map->error, RP_ERR_NOMEM, "points", 0, "out of memory");
         return RP_ERR_NOMEM;
     }
     for (j = 0; j < n; j++) {
@@ -698,7 +570,7 @@ int rp_map_set_points(rp_map *map, const double *times, const double *velocity,
             char msg[96];
             snprintf(msg, sizeof msg, "point %lu is not finite", (unsigned long)j + 1);
             free(pts);
-            return set_error(map->error, sizeof map->error, RP_ERR_VALUE, "points", 0, msg);
+            return rpi_map_set_error(map->error, sizeof map->error, RP_ERR_VALUE, "points", 0, msg);
         }
     }
     rc = build(map, pts, n, "points");

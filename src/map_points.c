@@ -1,0 +1,140 @@
+/*
+ * map_points.c - the breakpoints of a velocity curve as the map builds
+ * from them (doc/DESIGN.md, "The time map"): units resolved to frames,
+ * values and order checked with messages that quote what the user wrote
+ * ("NAME:LINE: ..."), and the velocity either side of a point, which is
+ * how the pieces (map.c, map_output.c) read a polygon with steps.
+ */
+#include <math.h>
+#include <stdio.h>
+
+#include "internal.h"
+
+#define V_MIN 1e-6
+#define V_MAX 1e6
+#define T_MAX 9007199254740992.0 /* 2^53 frames: beyond, frames are not exact */
+
+/* Velocity just after s and just before s, on the breakpoints t[], v[]
+ * (a step at s has both values; the curve holds its end values outside). */
+double rpi_v_after(const double *t, const double *v, size_t n, double s)
+{
+    size_t lo = 0, hi = n, j;
+    if (s < t[0])
+        return v[0];
+    if (s >= t[n - 1])
+        return v[n - 1];
+    while (hi - lo > 1) { /* last j with t[j] <= s */
+        size_t mid = (lo + hi) / 2;
+        if (t[mid] <= s)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    j = lo;
+    if (t[j] == s)
+        return v[j];
+    return v[j] + (v[j + 1] - v[j]) * ((s - t[j]) / (t[j + 1] - t[j]));
+}
+
+double rpi_v_before(const double *t, const double *v, size_t n, double s)
+{
+    size_t lo = 0, hi = n - 1, j;
+    if (s <= t[0])
+        return v[0];
+    if (s > t[n - 1])
+        return v[n - 1];
+    while (lo < hi) { /* first j with t[j] >= s */
+        size_t mid = (lo + hi) / 2;
+        if (t[mid] >= s)
+            hi = mid;
+        else
+            lo = mid + 1;
+    }
+    j = lo;
+    if (t[j] == s)
+        return v[j];
+    return v[j - 1] + (v[j] - v[j - 1]) * ((s - t[j - 1]) / (t[j] - t[j - 1]));
+}
+
+int rpi_map_set_error(char *err, size_t size, int code, const char *name, long line,
+                      const char *msg)
+{
+    if (line > 0)
+        snprintf(err, size, "%s:%ld: %s", name, line, msg);
+    else
+        snprintf(err, size, "%s: %s", name, msg);
+    return code;
+}
+
+/* Resolve units and check values and order. t[], v[] get frames and v. */
+int rpi_map_resolve(const rp_map_config *cfg, const rpi_point *pts, size_t n, const char *name,
+                    double *t, double *v, char *err, size_t err_size)
+{
+    size_t j;
+    char msg[256];
+    for (j = 0; j < n; j++) {
+        const rpi_point *pt = &pts[j];
+        switch (pt->unit) {
+        case RPI_UNIT_SECONDS:
+        case RPI_UNIT_MS:
+            if (!(cfg->rate > 0)) {
+                snprintf(msg, sizeof msg, "time %s is in %s: the sample rate is needed",
+                         pt->time_text, pt->unit == RPI_UNIT_MS ? "ms" : "seconds");
+                return rpi_map_set_error(err, err_size, RP_ERR_NEEDS_RATE, name, pt->line, msg);
+            }
+            t[j] = pt->time * cfg->rate / (pt->unit == RPI_UNIT_MS ? 1000.0 : 1.0);
+            break;
+        case RPI_UNIT_FRAMES:
+            t[j] = pt->time;
+            break;
+        case RPI_UNIT_PERCENT:
+            if (cfg->mode == RP_MODE_OUTPUT) {
+                snprintf(msg, sizeof msg,
+                         "time %s is a percentage: in output mode times are output "
+                         "times, and the output's length is not known in advance (give "
+                         "s, ms or f)", pt->time_text);
+                return rpi_map_set_error(err, err_size, RP_ERR_VALUE, name, pt->line, msg);
+            }
+            if (cfg->frames < 0) {
+                snprintf(msg, sizeof msg,
+                         "time %s is a percentage: the input length is needed",
+                         pt->time_text);
+                return rpi_map_set_error(err, err_size, RP_ERR_NEEDS_LENGTH, name, pt->line, msg);
+            }
+            t[j] = pt->time * (double)cfg->frames / 100.0;
+            break;
+        }
+        if (!(fabs(t[j]) <= T_MAX)) {
+            snprintf(msg, sizeof msg, "time %s is out of range", pt->time_text);
+            return rpi_map_set_error(err, err_size, RP_ERR_VALUE, name, pt->line, msg);
+        }
+        v[j] = pt->velocity;
+        if (cfg->mode == RP_MODE_OUTPUT) {
+            /* over output time: 0 holds a frame, < 0 plays backwards */
+            if (!(fabs(v[j]) <= V_MAX)) {
+                snprintf(msg, sizeof msg,
+                         "velocity %s is out of range (in output mode it must be in "
+                         "[-1e6, 1e6])", pt->velocity_text);
+                return rpi_map_set_error(err, err_size, RP_ERR_VALUE, name, pt->line, msg);
+            }
+        } else if (!(v[j] >= V_MIN && v[j] <= V_MAX)) {
+            snprintf(msg, sizeof msg,
+                     "velocity %s is out of range (it must be in [1e-6, 1e6])",
+                     pt->velocity_text);
+            return rpi_map_set_error(err, err_size, RP_ERR_VALUE, name, pt->line, msg);
+        }
+        if (j > 0 && t[j] < t[j - 1]) {
+            snprintf(msg, sizeof msg, "time %s is before the previous %s",
+                     pt->time_text, pts[j - 1].time_text);
+            return rpi_map_set_error(err, err_size, RP_ERR_VALUE, name, pt->line, msg);
+        }
+        if (j > 1 && t[j] == t[j - 1] && t[j] == t[j - 2]) {
+            snprintf(msg, sizeof msg,
+                     "time %s is the third at the same instant (two make a step)",
+                     pt->time_text);
+            return rpi_map_set_error(err, err_size, RP_ERR_VALUE, name, pt->line, msg);
+        }
+    }
+    return RP_OK;
+}
+
