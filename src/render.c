@@ -85,6 +85,9 @@ rp_render *rp_render_new(const rp_map *map, long long frames, int channels, rp_k
         *error = rc;
         return NULL;
     }
+    /* the map of this input: an output-mode map clamps its positions
+     * into it */
+    st->map->config.frames = frames;
     rc = rpi_kernel_init(&st->kern, kd);
     if (rc != RP_OK) {
         rp_render_free(r);
@@ -197,8 +200,7 @@ static int ensure(rp_render *r, long long lo, long long hi)
 }
 
 /* Output k's parameters, as the stream's next_params() makes them; in
- * output mode p clamped into the input (h = 0 where it is held) and the
- * kernel as wide as |h|. */
+ * output mode the kernel as wide as |h| (backwards as forwards). */
 static void params(rp_render *r, long long k, slot *s)
 {
     rp_stream *st = &r->st;
@@ -210,13 +212,8 @@ static void params(rp_render *r, long long k, slot *s)
     j = (size_t)(k - st->pos.k0);
     p = st->pos.p[j];
     h = st->pos.h[j];
-    if (st->map->config.mode == RP_MODE_OUTPUT) {
-        if (p > (double)(st->N - 1)) {
-            p = (double)(st->N - 1);
-            h = 0.0;
-        }
+    if (st->map->config.mode == RP_MODE_OUTPUT)
         h = fabs(h);
-    }
     w = h > 1.0 ? h : 1.0;
     i0 = (long long)floor(p);
     rr = w == 1.0 ? st->r1 : (long long)ceil(st->support * w);
@@ -251,13 +248,9 @@ static int one(rp_render *r, long long k, void *out, size_t at)
         long long from = s.lo;
         while (from <= s.hi) {
             long long to = from + st->buf_cap - 1 < s.hi ? from + st->buf_cap - 1 : s.hi;
-            /* the held ends need no window */
-            if (to >= 1 && from <= st->N - 2) {
-                long long a = from < 1 ? 1 : from;
-                rc = ensure(r, a, to < a + st->buf_cap - 1 ? to : a + st->buf_cap - 1);
-                if (rc != RP_OK)
-                    return rc;
-            }
+            rc = ensure(r, from, to); /* the held ends need no window */
+            if (rc != RP_OK)
+                return rc;
             rpi_add_taps(st, &s, from, to);
             from = to + 1;
         }
