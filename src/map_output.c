@@ -131,6 +131,20 @@ static long long length_for(const rpi_opiece *pcs, size_t n, double last_point, 
     return last_point > 0 ? (long long)floor(last_point + 0.5) : 0;
 }
 
+/* 0, then every breakpoint time inside (0, end), then end if finite: the
+ * cuts of output time into pieces. cut holds n + 2. */
+static size_t cuts(const double *t, size_t n, double end, double *cut)
+{
+    size_t nc = 0, j;
+    cut[nc++] = 0.0;
+    for (j = 0; j < n; j++)
+        if (t[j] > cut[nc - 1] && t[j] < end)
+            cut[nc++] = t[j];
+    if (isfinite(end) && end > cut[nc - 1])
+        cut[nc++] = end;
+    return nc;
+}
+
 /* One piece per stretch between breakpoints inside [0, inf), the curve
  * held before the first and after the last; p carried over from each
  * piece's end to the next's start; neighbours flat at one velocity merged
@@ -141,16 +155,13 @@ static int make_pieces(const rp_map_config *cfg, const double *t, const double *
     rpi_opiece *pcs = malloc((n + 2) * sizeof *pcs);
     size_t np = 0, j;
     double *cut = malloc((n + 2) * sizeof *cut);
-    size_t nc = 0;
+    size_t nc;
     if (!pcs || !cut) {
         free(pcs);
         free(cut);
         return RP_ERR_NOMEM;
     }
-    cut[nc++] = 0.0;
-    for (j = 0; j < n; j++)
-        if (t[j] > cut[nc - 1])
-            cut[nc++] = t[j];
+    nc = cuts(t, n, INFINITY, cut);
     for (j = 0; j < nc; j++) {
         double a = cut[j], e = j + 1 < nc ? cut[j + 1] : INFINITY;
         rpi_opiece pc;
@@ -190,19 +201,14 @@ static int make_regions(const rpi_opiece *pcs, size_t np, const double *t, size_
                         double end, rp_region **out, size_t *count)
 {
     rp_region *rg = malloc((n + 2) * sizeof *rg);
-    double *cut = malloc((n + 3) * sizeof *cut);
-    size_t nc = 0, nr = 0, j, hint = 0;
+    double *cut = malloc((n + 2) * sizeof *cut);
+    size_t nc, nr = 0, j, hint = 0;
     if (!rg || !cut) {
         free(rg);
         free(cut);
         return RP_ERR_NOMEM;
     }
-    cut[nc++] = 0.0;
-    for (j = 0; j < n; j++)
-        if (t[j] > cut[nc - 1] && t[j] < end)
-            cut[nc++] = t[j];
-    if (isfinite(end) && end > cut[nc - 1])
-        cut[nc++] = end;
+    nc = cuts(t, n, end, cut);
     for (j = 0; j + 1 < nc || (j + 1 == nc && !isfinite(end)); j++) {
         double a = cut[j], e = j + 1 < nc ? cut[j + 1] : INFINITY, pa, pe;
         rp_region *r = &rg[nr++];
