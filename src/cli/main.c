@@ -268,27 +268,23 @@ static int write_plot(plot *pl, outfile *po, const rp_map *map, const options *o
 {
     plot_info info;
     struct stat sb;
+    char constant[96];
     FILE *f = fdopen(dup(po->fd), "w");
     int rc;
     if (!f) {
         cli_error("%s: %s", po->target, strerror(errno));
         return -1;
     }
+    /* a velocity file by its name, a constant by its value */
+    snprintf(constant, sizeof constant, "v = %s", o->velocity);
     info.input = in->name;
-    info.velocity = stat(o->velocity, &sb) == 0 ? o->velocity : NULL;
+    info.velocity = stat(o->velocity, &sb) == 0 ? o->velocity : constant;
     info.mode = o->mode;
     info.curve = o->curve;
     info.rate = in->rate;
     info.frames_in = frames_in;
     info.frames_out = rp_map_output_length(map, frames_in);
-    {
-        char constant[96];
-        if (!info.velocity) {
-            snprintf(constant, sizeof constant, "v = %s", o->velocity);
-            info.velocity = constant;
-        }
-        rc = plot_write(pl, f, map, &info);
-    }
+    rc = plot_write(pl, f, map, &info);
     if (rc < 0) {
         cli_error("%s: %s", po->target, strerror(errno));
         fclose(f);

@@ -49,7 +49,8 @@ void plot_init(plot *p, int channel, const char *name);
 /* n frames of `channels` channels (double or float) passing in or out. */
 void plot_input(plot *p, const void *buf, long n, int channels, int is_double);
 void plot_output(plot *p, const void *buf, long n, int channels, int is_double);
-/* The SVG, after the run. 0, or -1 when the stream fails. */
+/* The SVG, after the run. 0, or -1 (errno set) when the stream fails or
+ * memory runs out. */
 int plot_write(plot *p, FILE *f, const rp_map *map, const plot_info *info);
 
 #endif

@@ -15,8 +15,10 @@
  * mark is where the map puts it. A small SVG writer of our own: the
  * format is text.
  */
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "plot.h"
@@ -278,12 +280,22 @@ static void set_axis(axis *a, int panel, double f1, double v0, double v1, double
 
 int plot_write(plot *p, FILE *f, const rp_map *map, const plot_info *in)
 {
-    double t[4096], v[4096], lo, hi, vlo = 0, vhi = 1, N = (double)in->frames_in,
-                                      M = (double)in->frames_out;
-    size_t n = rp_map_breakpoints(map, t, v, 4096), j, nb = n < 4096 ? n : 4096;
+    double *t, *v, lo, hi, vlo = 0, vhi = 1, N = (double)in->frames_in,
+                           M = (double)in->frames_out;
+    size_t nb = rp_map_breakpoints(map, NULL, NULL, 0), j;
     int out_mode = in->mode == RP_MODE_OUTPUT, smooth = in->curve == RP_CURVE_SMOOTH, c;
     axis a;
     char title[1200], sub[256];
+    /* every breakpoint (a file may have a million) */
+    t = malloc((nb ? nb : 1) * sizeof *t);
+    v = malloc((nb ? nb : 1) * sizeof *v);
+    if (!t || !v) {
+        free(t);
+        free(v);
+        errno = ENOMEM;
+        return -1;
+    }
+    rp_map_breakpoints(map, t, v, nb);
     env_finish(&p->in);
     env_finish(&p->out);
     value_range(p, &lo, &hi);
@@ -357,5 +369,7 @@ int plot_write(plot *p, FILE *f, const rp_map *map, const plot_info *in)
     signal(f, &a, &p->out);
     panel_end(f, &a);
     fputs("</svg>\n", f);
+    free(t);
+    free(v);
     return ferror(f) ? -1 : 0;
 }
