@@ -247,8 +247,7 @@ START_TEST(output_mode_and_smooth_curve)
         cfg.curve = c ? RP_CURVE_SMOOTH : RP_CURVE_LINEAR;
         cfg.rate = 100;
         cfg.frames = N;
-        map = rp_map_new(&cfg, &err);
-        ck_assert_int_eq(rp_map_load_string(map, c ? RAMP : REV, "v"), RP_OK);
+        map = tu_map_cfg(&cfg, c ? RAMP : REV);
         M = (size_t)rp_map_output_length(map, N);
         want = malloc(M * CH * sizeof *want);
         got = malloc((M + 8) * CH * sizeof *got);

@@ -131,19 +131,21 @@ static long double ref_position(long double k)
     return s;
 }
 
+static rp_map *smooth_map(const char *text, rp_mode mode, long long frames)
+{
+    rp_map_config cfg;
+    rp_map_config_init(&cfg);
+    cfg.mode = mode;
+    cfg.curve = RP_CURVE_SMOOTH;
+    cfg.rate = 100;
+    cfg.frames = frames;
+    return tu_map_cfg(&cfg, text);
+}
+
 START_TEST(curve_is_the_pchip)
 {
-    rp_map *map = tu_map(CURVE, RP_MODE_SOURCE, 100, -1);
-    rp_map_config cfg = *rp_map_get_config(map);
+    rp_map *map = smooth_map(CURVE, RP_MODE_SOURCE, -1);
     double s;
-    rp_map_free(map);
-    cfg.curve = RP_CURVE_SMOOTH;
-    {
-        int err;
-        map = rp_map_new(&cfg, &err);
-        ck_assert(map != NULL);
-        ck_assert_int_eq(rp_map_load_string(map, CURVE, "smooth"), RP_OK);
-    }
     for (s = -50; s < 13000; s += 7.31) {
         double v = rp_map_velocity(map, s), r = (double)ref_v(s);
         ck_assert_msg(fabs(v - r) <= 1e-12 * r, "v(%g) = %.17g, reference %.17g", s, v, r);
@@ -152,21 +154,6 @@ START_TEST(curve_is_the_pchip)
 }
 END_TEST
 
-static rp_map *smooth_map(const char *text, rp_mode mode, long long frames)
-{
-    rp_map_config cfg;
-    rp_map *map;
-    int err;
-    rp_map_config_init(&cfg);
-    cfg.mode = mode;
-    cfg.curve = RP_CURVE_SMOOTH;
-    cfg.rate = 100;
-    cfg.frames = frames;
-    map = rp_map_new(&cfg, &err);
-    ck_assert(map != NULL);
-    ck_assert_msg(rp_map_load_string(map, text, "smooth") == RP_OK, "%s", rp_map_error(map));
-    return map;
-}
 
 /* never above or below the two breakpoints around it; steps kept */
 START_TEST(bounded_and_steps_kept)

@@ -36,23 +36,29 @@ static inline int tu_light(void)
     return getenv("REPARAM_TEST_LIGHT") != NULL;
 }
 
-/* A map from velocity text; fails the test if it does not load. */
-static inline rp_map *tu_map(const char *text, rp_mode mode, double rate, long long frames)
+/* A map of a config from velocity text (none: the identity); fails the
+ * test if it does not load. */
+static inline rp_map *tu_map_cfg(const rp_map_config *cfg, const char *text)
 {
-    rp_map_config cfg;
-    rp_map *map;
     int err;
-    rp_map_config_init(&cfg);
-    cfg.mode = mode;
-    cfg.rate = rate;
-    cfg.frames = frames;
-    map = rp_map_new(&cfg, &err);
+    rp_map *map = rp_map_new(cfg, &err);
     ck_assert_msg(map != NULL, "rp_map_new: %s", rp_strerror(err));
     if (text) {
         int rc = rp_map_load_string(map, text, "test");
         ck_assert_msg(rc == RP_OK, "load: %s", rp_map_error(map));
     }
     return map;
+}
+
+/* The same for a mode, rate and input length, the linear curve. */
+static inline rp_map *tu_map(const char *text, rp_mode mode, double rate, long long frames)
+{
+    rp_map_config cfg;
+    rp_map_config_init(&cfg);
+    cfg.mode = mode;
+    cfg.rate = rate;
+    cfg.frames = frames;
+    return tu_map_cfg(&cfg, text);
 }
 
 /* Block sizes: a fixed size, or 0 for random sizes in 1..max_random. */

@@ -9,21 +9,12 @@
 # (make check-asan) skips what measures or links an uninstrumented build:
 # the memory figure and the install test.
 set -u
-B=${B:-build}
-RUN=${RUN:-}
-ROOT=$(pwd)
-BIN="$ROOT/$B/reparam"
-T=$(mktemp -d "${TMPDIR:-/tmp}/reparam-cli.XXXXXX")
-trap 'rm -rf "$T"' EXIT
-pass=0
-fail=0
+NAME=cli
+. tests/cli/common.sh
 
-rp() { $RUN "$BIN" "$@"; }
 # sox warns about the float WAV headers libsndfile writes; the tests need no notes
 sox() { command sox -V1 "$@"; }
 soxi() { command soxi "$@" 2>/dev/null; }
-ok() { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
 
 # expect CODE 'stderr substring' -- args...: run reparam, check both
 expect() {
@@ -38,10 +29,6 @@ expect() {
     else
         ok
     fi
-}
-
-same() { # same FILE FILE what
-    if cmp -s "$1" "$2"; then ok; else bad "$3: $1 and $2 differ"; fi
 }
 
 no_temp() { # no temporary file left in a directory
