@@ -281,10 +281,7 @@ static int build(rp_map *map, const rpi_point *pts, size_t n, const char *name)
     }
     rc = rpi_map_resolve(&map->config, pts, n, name, t, v, map->error, sizeof map->error);
     if (rc == RP_OK && map->config.mode == RP_MODE_OUTPUT) {
-        double last = map->last_point;
-        map->last_point = t[n - 1]; /* the length rule reads it */
         rc = rpi_output_build(map, t, v, n);
-        map->last_point = last;
         if (rc == RP_ERR_NOMEM)
             rpi_map_set_error(map->error, sizeof map->error, rc, name, 0, "out of memory");
         else if (rc != RP_OK)
