@@ -262,11 +262,18 @@ int options_parse(int argc, char **argv, options *o)
             else
                 return usage_error("--curve '%s': use linear or smooth", val);
         } else if (!strcmp(name, "--length")) {
-            /* a whole number too large for strtoll is still a whole number */
-            if (!parse_whole(val, LLONG_MIN, LLONG_MAX, &o->length) &&
-                (val[strspn(val, "+-0123456789")] != '\0' || !strpbrk(val, "0123456789")))
+            /* a whole number too large for strtoll is still a whole number,
+             * and so is one in E-notation (1e12, 2.2e9) */
+            double x;
+            int whole = parse_whole(val, LLONG_MIN, LLONG_MAX, &o->length);
+            if (!whole && val[strspn(val, "+-0123456789.eE")] == '\0' && parse_real(val, &x) &&
+                x == floor(x)) {
+                whole = 1;
+                o->length = fabs(x) < 1e18 ? (long long)x : (x < 0 ? -1 : LLONG_MAX);
+            } else if (!whole &&
+                       (val[strspn(val, "+-0123456789")] != '\0' || !strpbrk(val, "0123456789")))
                 return usage_error("--length '%s' is not a whole number of frames", val);
-            if (errno == ERANGE || o->length < 1 || o->length > MAX_LENGTH)
+            if (!whole || o->length < 1 || o->length > MAX_LENGTH)
                 return usage_error("--length %s: give 1 to 2^50 (%lld) frames", val,
                                    MAX_LENGTH);
         } else if (!strcmp(name, "--duration")) {

@@ -82,6 +82,12 @@ expect 2 "--length 99999999999999999999: give 1 to 2^50" -- \
     --length 99999999999999999999 -v 1 in16.wav o.wav
 expect 2 "--length '12x' is not a whole number" -- --length 12x -v 1 in16.wav o.wav
 expect 2 "--length 2000000000000000: give 1 to 2^50" -- --length 2000000000000000 -v 1 in16.wav o.wav
+# E-notation naming a whole number is a whole number; fractions and hex are not
+expect 2 "--length 1e300: give 1 to 2^50" -- --length 1e300 -v 1 in16.wav o.wav
+expect 2 "--length '1.5' is not a whole number" -- --length 1.5 -v 1 in16.wav o.wav
+expect 2 "--length '0x10' is not a whole number" -- --length 0x10 -v 1 in16.wav o.wav
+expect 0 "" -- --length 2.2e3 -q cubic -v 1 in16.wav e.wav
+[ "$(soxi -s e.wav)" = 2200 ] && ok || bad "--length 2.2e3 did not give 2200 frames"
 expect 2 "--duration 0: give more than 0" -- --duration 0 -v 1 in16.wav o.wav
 expect 2 "--duration 1e300: give more than 0" -- --duration 1e300 -v 1 in16.wav o.wav
 expect 1 "--duration 1e-06 s is 0 frames at 48000 Hz" -- --duration 1e-6 -v 1 in16.wav o.wav
