@@ -41,6 +41,67 @@ static inline int phase_exact(const kernel *k, long long i0)
     return (double)i0 >= 2.0 * k->half + 2.0 && i0 < 4503599627370496LL;
 }
 
+/* The weight of tap lo + q at w > 1 (base = lo): the weight function's
+ * expression (kernel_sinc.c), with its coefficients from the by-sub-interval
+ * copy of the table, and 0 outside the table (a zero of either sign: a
+ * zero weight is left out of the sum however it is signed). */
+static inline double wide_weight(const double *tab, double base, int q, double p,
+                                 double inv_w, double half, double scale, double limit)
+{
+    double pos = (((base + (double)q) - p) * inv_w + half) * scale;
+    int ok = (pos >= 0.0) & (pos < limit);
+    /* pc >= 0: floor is the truncation the weight function takes */
+    double pc = ok ? pos : 0.0, fl = floor(pc), t = pc - fl;
+    const double *c = tab + 4 * (size_t)(int)fl;
+    return (c[0] + t * (c[1] + t * (c[2] + t * c[3]))) * (ok ? 1.0 : 0.0);
+}
+
+#ifdef __AVX2__
+#include <immintrin.h>
+/* wide_weight for taps 0 .. 4 floor(len / 4) - 1, four at a time: the
+ * same IEEE operations in the same order (no FMA), so the same bytes; each
+ * tap's four coefficients are one 32-byte load, and four taps' loads are
+ * transposed into c0 .. c3. Returns the taps done. */
+static inline int wide_weights4(const double *tab, double base, double p, double inv_w,
+                                double half, double scale, double limit, int len,
+                                double *restrict wt)
+{
+    const __m256d vb = _mm256_set1_pd(base), vp = _mm256_set1_pd(p);
+    const __m256d vw = _mm256_set1_pd(inv_w), vh = _mm256_set1_pd(half);
+    const __m256d vs = _mm256_set1_pd(scale), vl = _mm256_set1_pd(limit);
+    const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0);
+    __m256d vq = _mm256_set_pd(3.0, 2.0, 1.0, 0.0);
+    const __m256d four = _mm256_set1_pd(4.0);
+    int q;
+    for (q = 0; q + 4 <= len; q += 4, vq = _mm256_add_pd(vq, four)) {
+        __m256d pos = _mm256_mul_pd(
+            _mm256_add_pd(_mm256_mul_pd(_mm256_sub_pd(_mm256_add_pd(vb, vq), vp), vw), vh), vs);
+        __m256d ok = _mm256_and_pd(_mm256_cmp_pd(pos, zero, _CMP_GE_OQ),
+                                   _mm256_cmp_pd(pos, vl, _CMP_LT_OQ));
+        __m256d pc = _mm256_and_pd(pos, ok), fl = _mm256_floor_pd(pc);
+        __m256d t = _mm256_sub_pd(pc, fl);
+        __m128i j = _mm256_cvttpd_epi32(fl);
+        __m256d r0 = _mm256_loadu_pd(tab + 4 * (size_t)(unsigned)_mm_cvtsi128_si32(j));
+        __m256d r1 = _mm256_loadu_pd(tab + 4 * (size_t)(unsigned)_mm_extract_epi32(j, 1));
+        __m256d r2 = _mm256_loadu_pd(tab + 4 * (size_t)(unsigned)_mm_extract_epi32(j, 2));
+        __m256d r3 = _mm256_loadu_pd(tab + 4 * (size_t)(unsigned)_mm_extract_epi32(j, 3));
+        /* rows (c0 c1 c2 c3) of taps 0..3 -> columns c0 .. c3 (loads and
+         * shuffles, not gathers: gathers are slow on many CPUs) */
+        __m256d u0 = _mm256_unpacklo_pd(r0, r1), u1 = _mm256_unpackhi_pd(r0, r1);
+        __m256d u2 = _mm256_unpacklo_pd(r2, r3), u3 = _mm256_unpackhi_pd(r2, r3);
+        __m256d c0 = _mm256_permute2f128_pd(u0, u2, 0x20);
+        __m256d c1 = _mm256_permute2f128_pd(u1, u3, 0x20);
+        __m256d c2 = _mm256_permute2f128_pd(u0, u2, 0x31);
+        __m256d c3 = _mm256_permute2f128_pd(u1, u3, 0x31);
+        __m256d w = _mm256_add_pd(
+            c0, _mm256_mul_pd(t, _mm256_add_pd(
+                                     c1, _mm256_mul_pd(t, _mm256_add_pd(c2, _mm256_mul_pd(t, c3))))));
+        _mm256_storeu_pd(wt + q, _mm256_mul_pd(w, _mm256_and_pd(ok, one)));
+    }
+    return q;
+}
+#endif
+
 /* The weights of the output at p (width 1 / inv_w) over candidates lo..hi:
  * *first and *n give the taps that weigh anything, wt[0 .. n) their
  * weights. 0 when a zero weight lies among them (the generic path leaves
@@ -61,39 +122,31 @@ static inline int weights(const kernel *k, double p, double inv_w, long long i0,
         j = (long long)q;
         t = q - (double)j;
         c = k->table + (size_t)j * 4 * U;
+        /* 64 bits, as wide as the weights: the test vectorizes as they do */
+        long long zeros = 0;
         for (u = 0; u < U; u++) {
             double w = c[u] + t * (c[U + u] + t * (c[2 * U + u] + t * c[3 * U + u]));
             wt[u] = w;
-            zero |= w == 0.0;
+            zeros |= (long long)(w == 0.0);
         }
         *first = f0;
         *n = (long long)U;
-        return !zero;
+        return !zeros;
     }
     {
         /* branch-free with 32-bit indices (the table has < 2^31 entries),
          * so that the loop vectorizes; the same expression as
          * kernel_sinc.c's weight function, and 0 outside the table */
-        const double *c0 = k->table, *c1 = c0 + U, *c2 = c1 + U, *c3 = c2 + U;
+        const double *tab = k->by_sub;
         const double half = k->half, scale = k->scale, limit = k->limit;
-        const int mask = k->sub - 1, shift = k->sub_shift, u4 = (int)(4 * U);
         const double base = (double)lo;
         const int len = (int)(hi - lo + 1);   /* taps of one output: < 2^31 */
-        int q;
-        for (q = 0; q < len; q++) {
-            double pos = (((base + (double)q) - p) * inv_w + half) * scale;
-            int ok = (pos >= 0.0) & (pos < limit);
-            /* pc >= 0: floor is the truncation the weight function takes
-             * (and, unlike it, lets GCC vectorize the loop) */
-            double pc = ok ? pos : 0.0, fl = floor(pc), t = pc - fl, w;
-            int m = (int)fl, at = (m & mask) * u4 + (m >> shift);
-            w = c0[at] + t * (c1[at] + t * (c2[at] + t * c3[at]));
-            /* outside the table the weight is a zero (of either sign: a
-             * zero weight is left out of the sum however it is signed);
-             * a product, not a select, so that the loads stay
-             * unconditional */
-            wt[q] = w * (ok ? 1.0 : 0.0);
-        }
+        int q = 0;
+#ifdef __AVX2__
+        q = wide_weights4(tab, base, p, inv_w, half, scale, limit, len, wt);
+#endif
+        for (; q < len; q++)
+            wt[q] = wide_weight(tab, base, q, p, inv_w, half, scale, limit);
     }
     for (a = 0; a <= hi - lo && wt[a] == 0.0; a++)
         ;
@@ -111,85 +164,107 @@ static inline int weights(const kernel *k, double p, double inv_w, long long i0,
     return !zero;
 }
 
-/* Combine a lane array pairwise: (l0 + l1) + (l2 + l3) ..., as
- * stream.c's gather_lanes; `stride` apart, lanes of one channel. */
-static inline double combine(double *a, size_t stride)
+/* Lane l of an output whose first tap is `first` is its taps i with
+ * i mod LANES == l, ascending (stream.c's gather_lanes). The loops below
+ * fill lanes relative to the first tap: relative lane q holds taps
+ * first + q, first + q + LANES, ..., which is absolute lane
+ * (first + q) mod LANES, in the same order. So no tap goes one by one to
+ * reach an aligned group; the rotation is undone when the lanes are
+ * combined, pairwise in absolute order: (l0 + l1) + (l2 + l3) ...
+ * `stride` apart: the lanes of one channel. Spelled out level by level so
+ * that the partial sums stay in registers. */
+static inline double combine(const double *r, size_t stride, size_t rot)
 {
-    size_t step, l;
-    for (step = 1; step < LANES; step *= 2)
-        for (l = 0; l + step < LANES; l += 2 * step)
-            a[l * stride] += a[(l + step) * stride];
-    return a[0];
+    double b[LANES / 2], c[LANES / 4];
+    size_t l;
+    for (l = 0; l < LANES / 2; l++)
+        b[l] = r[((2 * l + LANES - rot) & (LANES - 1)) * stride] +
+               r[((2 * l + 1 + LANES - rot) & (LANES - 1)) * stride];
+    for (l = 0; l < LANES / 4; l++)
+        c[l] = b[2 * l] + b[2 * l + 1];
+    return (c[0] + c[1]) + (c[2] + c[3]);
+}
+
+/* What one set of weights keeps for the outputs that share it: the
+ * weights as the sum reads them (repeated per channel for one and two
+ * channels, as they are for more), their relative lanes' sums, and where
+ * and while they hold. */
+typedef struct wset {
+    double f, inv_w;        /* the outputs' fraction p - floor(p) and 1 / w */
+    double reuse_from;      /* valid for floor(p) >= this                  */
+    long long first_off, n; /* taps floor(p) + first_off .. + n - 1         */
+    double s[LANES];        /* relative lanes of the weights' sum           */
+    double *wd;
+} wset;
+
+/* From one output's weights wt[0 .. n): the set's copy (each weight
+ * `rows` times) and lane sums. */
+static RPI_INLINE void wset_fill_rows(wset *e, const double *restrict wt, long long n,
+                                      size_t rows)
+{
+    double *restrict wd = e->wd;
+    long long j;
+    size_t q, c;
+    for (q = 0; q < LANES; q++)
+        e->s[q] = -0.0;
+    for (j = 0; j + LANES <= n; j += LANES)
+        for (q = 0; q < LANES; q++)
+            e->s[q] += wt[j + q];
+    for (q = 0; j < n; j++, q++)
+        e->s[q] += wt[j];
+    for (j = 0; j < n; j++)
+        for (c = 0; c < rows; c++)
+            wd[(size_t)j * rows + c] = wt[j];
+    e->n = n;
+}
+
+static void wset_fill(wset *e, const double *restrict wt, long long n, size_t ch)
+{
+    /* the row count as a constant, so that the copy is whole vectors */
+    if (ch == 2)
+        wset_fill_rows(e, wt, n, 2);
+    else
+        wset_fill_rows(e, wt, n, 1);
 }
 
 /* One or two channels: the frames' samples are a flat row x[0 .. n*ch),
- * and sample m of it belongs to tap m / ch, lane (first + m / ch) mod
+ * and sample m of it belongs to tap m / ch, relative lane (m / ch) mod
  * LANES. With the weights repeated per channel (wd), LANES * ch
- * accumulators over the row are the lanes of every channel, in order. */
-static RPI_INLINE void sum_row(const double *restrict x, const double *restrict wt,
-                           double *restrict wd, long long first, long long n, size_t ch,
-                           double *acc, double *ws)
+ * accumulators over the row are the relative lanes of every channel. */
+static RPI_INLINE void sum_row(const double *restrict x, const double *restrict wd,
+                               long long first, long long n, size_t ch, double *acc)
 {
-    double a[LANES * 2], s[LANES];
-    long long j, j0;
-    size_t q, c, m, len = (size_t)n * ch, m0;
+    double a[LANES * 2];
+    size_t q, c, m, len = (size_t)n * ch;
     for (q = 0; q < LANES * ch; q++)
         a[q] = -0.0;
-    for (q = 0; q < LANES; q++)
-        s[q] = -0.0;
-    /* taps before the first whole group of LANES go one by one */
-    j0 = (LANES - (first & (LANES - 1))) & (LANES - 1);
-    if (j0 > n)
-        j0 = n;
-    for (j = 0; j < j0; j++) {
-        size_t l = (size_t)((first + j) & (LANES - 1));
-        for (c = 0; c < ch; c++)
-            a[l * ch + c] += wt[j] * x[(size_t)j * ch + c];
-        s[l] += wt[j];
-    }
-    for (j = j0; j + LANES <= n; j += LANES)
-        for (q = 0; q < LANES; q++)
-            s[q] += wt[j + q];
-    for (j = j0; j < n; j++)
-        for (c = 0; c < ch; c++)
-            wd[(size_t)j * ch + c] = wt[j];
-    m0 = (size_t)j0 * ch;
-    for (m = m0; m + LANES * ch <= len; m += LANES * ch)
+    for (m = 0; m + LANES * ch <= len; m += LANES * ch)
         for (q = 0; q < LANES * ch; q++)
             a[q] += wd[m + q] * x[m + q];
     for (q = 0; m < len; m++, q++)
         a[q] += wd[m] * x[m];   /* the tail: less than one group */
-    for (j = j0 + ((n - j0) / LANES) * LANES; j < n; j++)
-        s[(size_t)((first + j) & (LANES - 1))] += wt[j];
     for (c = 0; c < ch; c++)
-        acc[c] = combine(a + c, ch);
-    *ws = combine(s, 1);
+        acc[c] = combine(a + c, ch, (size_t)(first & (LANES - 1)));
 }
 
-/* Three channels and more: the lanes' accumulators side by side, each tap
- * added across the channels (which vectorizes). */
+/* Three channels and more: the relative lanes' accumulators side by side,
+ * each tap added across the channels (which vectorizes). */
 static inline void sum_many(const double *restrict x, const double *restrict wt,
                             long long first, long long n, size_t ch, double *restrict la,
-                            double *acc, double *ws)
+                            double *acc)
 {
-    double s[LANES];
     long long j;
     size_t c;
-    for (c = 0; c < LANES; c++)
-        s[c] = -0.0;
     for (c = 0; c < LANES * ch; c++)
         la[c] = -0.0;
     for (j = 0; j < n; j++) {
-        size_t l = (size_t)((first + j) & (LANES - 1));
-        double w = wt[j], *restrict a = la + l * ch;
+        double w = wt[j], *restrict a = la + (size_t)(j & (LANES - 1)) * ch;
         const double *restrict xf = x + (size_t)j * ch;
-        s[l] += w;
         for (c = 0; c < ch; c++)
             a[c] += w * xf[c];
     }
     for (c = 0; c < ch; c++)
-        acc[c] = combine(la + c, ch);
-    *ws = combine(s, 1);
+        acc[c] = combine(la + c, ch, (size_t)(first & (LANES - 1)));
 }
 
 void FAST_SINC_NAME(const rp_stream *st, pos_chunk *pos, void *out, size_t cap, size_t *made);
@@ -198,16 +273,26 @@ void FAST_SINC_NAME(const rp_stream *st, pos_chunk *pos, void *out, size_t cap, 
     const kernel *kn = &st->kern;
     const size_t ch = (size_t)st->ch;
     long long k = st->k_act;
-    size_t m = *made, c;
+    size_t m = *made, c, e;
     double *acc = st->scratch;
-    /* the last weights computed, while valid for reuse */
-    int have = 0;
-    double last_f = 0, last_inv_w = 0, reuse_from = 0;
-    long long first_off = 0, last_n = 0;
+    /* The weights of recent outputs, while valid for reuse: constant
+     * speeds repeat a few fractions (v = 0.5: two; v = 1 and 2: one).
+     * Sets 0 .. RPI_SINC_SETS-1 take outputs of w <= 2 (round robin); the
+     * last takes any width. They live for this call only: a stream keeps
+     * no weights between calls, so its bytes cannot depend on the blocks. */
+    wset set[RPI_SINC_SETS + 1];
+    size_t n_valid = 0, next = 0;
+    const size_t rows = ch < 3 ? ch : 1;
+    for (e = 0; e <= RPI_SINC_SETS; e++) {
+        set[e].n = 0;
+        set[e].wd = st->wbuf + st->wbuf_taps +
+                    (e < RPI_SINC_SETS ? 2 * st->wbuf_taps + e * st->wset_len : 0);
+    }
     while (m < cap && k < st->m_bound) {
-        double p, h, w, inv_w, ws, inv, f;
-        long long i0, r, lo, hi, first, n;
+        double p, h, w, inv_w, inv, f;
+        long long i0, r, lo, hi, first;
         const double *x;
+        wset *use = NULL;
         if (k < pos->k0 || k >= pos->k0 + (long long)pos->n)
             pos_fill(st->map, pos, k);
         p = pos->p[k - pos->k0];
@@ -224,33 +309,48 @@ void FAST_SINC_NAME(const rp_stream *st, pos_chunk *pos, void *out, size_t cap, 
         if (lo < 0 || lo < st->buf_first || hi >= st->n_recv || (st->N >= 0 && hi > st->N - 1))
             break;
         f = p - (double)i0;
-        if (have && f == last_f && inv_w == last_inv_w && (double)i0 >= reuse_from) {
-            first = i0 + first_off;
-            n = last_n;
-        } else {
-            if (!weights(kn, p, inv_w, i0, lo, hi, st->wbuf, &first, &n)) {
-                have = 0;
+        for (e = 0; e < n_valid; e++)
+            if (set[e].f == f && set[e].inv_w == inv_w && (double)i0 >= set[e].reuse_from) {
+                use = &set[e];
                 break;
             }
+        if (!use && set[RPI_SINC_SETS].n > 0 && set[RPI_SINC_SETS].f == f &&
+            set[RPI_SINC_SETS].inv_w == inv_w && (double)i0 >= set[RPI_SINC_SETS].reuse_from)
+            use = &set[RPI_SINC_SETS];
+        if (use) {
+            first = i0 + use->first_off;
+        } else {
+            long long n;
+            if (!weights(kn, p, inv_w, i0, lo, hi, st->wbuf, &first, &n))
+                break;
+            if ((size_t)n * rows <= st->wset_len) {
+                use = &set[next];
+                next = (next + 1) % RPI_SINC_SETS;
+                if (n_valid < RPI_SINC_SETS)
+                    n_valid++;
+            } else {
+                use = &set[RPI_SINC_SETS];
+            }
+            wset_fill(use, st->wbuf, n, ch);
             /* the taps' distances i - p, hence their weights, depend on f
-             * and the width alone where they are exact: p >= r + 2 */
-            have = (double)i0 >= (double)r + 2.0 && i0 < 4503599627370496LL;
-            last_f = f;
-            last_inv_w = inv_w;
-            first_off = first - i0;
-            last_n = n;
-            reuse_from = (double)r + 2.0;
+             * and the width alone where they are exact: p >= r + 2 (an
+             * unusable set is one no output passes) */
+            use->f = f;
+            use->inv_w = inv_w;
+            use->first_off = first - i0;
+            use->reuse_from = (double)i0 >= (double)r + 2.0 && i0 < 4503599627370496LL
+                                  ? (double)r + 2.0 : HUGE_VAL;
         }
         x = st->buf + (size_t)(first - st->buf_first) * ch;
         /* the channel count as a constant, so that the row's loops are
          * whole vectors */
         if (ch == 1)
-            sum_row(x, st->wbuf, st->wbuf + st->wbuf_taps, first, n, 1, acc, &ws);
+            sum_row(x, use->wd, first, use->n, 1, acc);
         else if (ch == 2)
-            sum_row(x, st->wbuf, st->wbuf + st->wbuf_taps, first, n, 2, acc, &ws);
+            sum_row(x, use->wd, first, use->n, 2, acc);
         else
-            sum_many(x, st->wbuf, first, n, ch, st->lane_acc, acc, &ws);
-        inv = 1.0 / ws;
+            sum_many(x, use->wd, first, use->n, ch, st->lane_acc, acc);
+        inv = 1.0 / combine(use->s, 1, (size_t)(first & (LANES - 1)));
         if (st->sample == RP_SAMPLE_FLOAT) {
             float *o = (float *)out + m * ch;
             for (c = 0; c < ch; c++)

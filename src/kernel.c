@@ -54,7 +54,9 @@ int rpi_kernel_init(kernel *k, const kernel_desc *d)
 void rpi_kernel_fini(kernel *k)
 {
     free(k->table);
+    free(k->by_sub);
     k->table = NULL;
+    k->by_sub = NULL;
 }
 
 long long rpi_kernel_max_taps(const kernel_desc *d, double w)

@@ -54,6 +54,10 @@ struct kernel {
      * unit u at table[(s * 4 + c) * units + u] (units contiguous, so that
      * the taps of one output at w = 1 read them in a row) */
     double *table;
+    /* the same coefficients by sub-interval j = floor((x + S) * sub), all
+     * four together at by_sub[4 j .. 4 j + 3]: the taps of one output at
+     * w > 1 fall in scattered sub-intervals, and read one line each */
+    double *by_sub;
     size_t units;       /* 2S                                               */
     int sub;            /* sub-intervals per unit, a power of 2             */
     int sub_shift;      /* log2(sub)                                        */

@@ -82,7 +82,8 @@ static int sinc_build(kernel *k, const sinc_design *d)
     i0_beta = bessel_i0(d->beta, inv_k2);
     y = malloc((G + 1) * sizeof *y);
     k->table = malloc(units * sub * 4 * sizeof(double));
-    if (!y || !k->table) {
+    k->by_sub = malloc(units * sub * 4 * sizeof(double));
+    if (!y || !k->table || !k->by_sub) {
         free(y);
         return RP_ERR_NOMEM;
     }
@@ -107,6 +108,8 @@ static int sinc_build(kernel *k, const sinc_design *d)
             c[units] = (double)(3.0L * (d1 - d2 / 2.0L + d3 / 3.0L));
             c[2 * units] = (double)(9.0L * (d2 / 2.0L - d3 / 2.0L));
             c[3 * units] = (double)(27.0L * (d3 / 6.0L));
+            for (g = 0; g < 4; g++)
+                k->by_sub[4 * (u * sub + s) + g] = c[g * units];
         }
     free(y);
     return RP_OK;

@@ -12,6 +12,7 @@
 #include "kernel.h"
 
 #define GATHER_W 16.0   /* widest kernel computed by gather               */
+#define RPI_SINC_SETS 4 /* sets of recent weights the sinc loops keep     */
 #define POS_CHUNK 256   /* positions are computed this many at a time     */
 
 /* The positions of outputs [k0, k0 + n), computed POS_CHUNK at a time
@@ -77,9 +78,11 @@ struct rp_stream {
 
     double *scratch;    /* ch accumulators for direct gathers             */
     double *lane_acc;   /* lanes x ch partial sums (kernels with lanes)   */
-    double *wbuf;       /* one output's weights, then the same repeated   */
-                        /* per channel (the sinc loops: 3 x wbuf_taps)    */
+    double *wbuf;       /* the sinc loops: one output's weights, then the */
+                        /* same as the sums read them, for any width (2 x */
+                        /* wbuf_taps) and RPI_SINC_SETS sets of w <= 2    */
     size_t wbuf_taps;
+    size_t wset_len;    /* doubles of one such set                        */
     int simd;           /* which copy of the fast loops: RPI_SIMD_*       */
     int no_fast;        /* tests: every output by the generic path        */
     long long direct_head; /* frames of a block that go through the window */

@@ -114,7 +114,8 @@ rp_stream *rp_stream_new(const rp_map *map, int channels, rp_kernel kernel,
     st->lane_acc = malloc((size_t)kd->lanes * (size_t)channels * sizeof(double));
     if (kd->lanes > 1) {
         st->wbuf_taps = (size_t)rpi_kernel_max_taps(kd, GATHER_W);
-        st->wbuf = malloc(3 * st->wbuf_taps * sizeof(double));
+        st->wset_len = (size_t)rpi_kernel_max_taps(kd, 2.0) * (channels < 3 ? (size_t)channels : 1);
+        st->wbuf = malloc((3 * st->wbuf_taps + RPI_SINC_SETS * st->wset_len) * sizeof(double));
     }
     st->q = calloc(st->q_cap, sizeof *st->q);
     st->q_mem = malloc(st->q_cap * (size_t)channels * sizeof(double));
@@ -173,8 +174,9 @@ size_t rp_stream_memory(const rp_stream *st)
         return 0;
     return sizeof *st + ((size_t)st->buf_cap + 3 + (size_t)st->kern.d->lanes) *
                             (size_t)st->ch * sizeof(double) +
-           3 * st->wbuf_taps * sizeof(double) +
-           st->kern.units * (size_t)st->kern.sub * 4 * sizeof(double) +
+           (3 * st->wbuf_taps + RPI_SINC_SETS * st->wset_len) * sizeof(double) +
+           (st->kern.by_sub ? 2 : 1) * st->kern.units * (size_t)st->kern.sub * 4 *
+               sizeof(double) +
            st->q_cap * (sizeof(slot) + (size_t)st->ch * sizeof(double)) +
            st->map->n_pieces * sizeof(rpi_piece) + st->map->n_regions * sizeof(rp_region);
 }

@@ -218,12 +218,14 @@ static size_t run_copy(const rp_map *map, int ch, rp_kernel kern, rp_sample type
  * them) give the bytes of the generic path, the reference (doc/DESIGN.md):
  * constant speeds on and between frames, both batch classes (w = 1 and
  * 1 < w <= 2), wider kernels and steps, with signed zeros, an infinity and
- * subnormals in the signal; every kernel. */
+ * subnormals in the signal; every kernel. The sinc loop keeps a few sets
+ * of weights for reuse: v = 0.25 fills all of them (four fractions) and
+ * comes back to each, v = 2.5 is wider than they take. */
 #define GENERIC (-1)
 START_TEST(simd_copy_agrees)
 {
     const char *maps[] = { RAMPED, WILD, "0 2\n", "0 0.5\n", "0 1.7\n", "0 0.37\n",
-                           "0 1\n1000f 2\n2000f 0.5\n" };
+                           "0 1\n1000f 2\n2000f 0.5\n", "0 0.25\n", "0 2.5\n" };
     const int chans[] = { 1, 2, 3, 8 };
     const size_t n = 2600;
     size_t mi, ci, i;
