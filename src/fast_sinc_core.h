@@ -247,24 +247,75 @@ static RPI_INLINE void sum_row(const double *restrict x, const double *restrict 
         acc[c] = combine(a + c, ch, (size_t)(first & (LANES - 1)));
 }
 
-/* Three channels and more: the relative lanes' accumulators side by side,
- * each tap added across the channels (which vectorizes). */
+/* Three channels and more: relative lane q of channel c at la[q * ch + c].
+ * AVX-512: blocks of 8 channels with their 16 lanes in registers, so that
+ * a tap costs a load and a multiply-add per vector, not a load and a store
+ * of its lane too; the channels past the last block (and every channel in
+ * the other copies) tap by tap across them. */
+#if defined(__AVX512F__)
+#define MANY_TAP(q)                                                                    \
+    a##q = _mm512_add_pd(a##q, _mm512_mul_pd(_mm512_set1_pd(wt[j + q]),                \
+                                             _mm512_loadu_pd(x + (size_t)(j + q) * ch + cb)))
+#define MANY_PUT(q) _mm512_storeu_pd(la + (size_t)q * ch + cb, a##q)
+#endif
 static inline void sum_many(const double *restrict x, const double *restrict wt,
                             long long first, long long n, size_t ch, double *restrict la,
                             double *acc)
 {
+    const size_t rot = (size_t)(first & (LANES - 1));
+    size_t c, q, step, l, end = 0;
     long long j;
-    size_t c;
-    for (c = 0; c < LANES * ch; c++)
-        la[c] = -0.0;
-    for (j = 0; j < n; j++) {
-        double w = wt[j], *restrict a = la + (size_t)(j & (LANES - 1)) * ch;
-        const double *restrict xf = x + (size_t)j * ch;
-        for (c = 0; c < ch; c++)
-            a[c] += w * xf[c];
+#if defined(__AVX512F__)
+    size_t cb;
+    end = ch - ch % 8;
+    for (cb = 0; cb < end; cb += 8) {
+        __m512d a0, a1, a2, a3, a4, a5, a6, a7, a8, a9, a10, a11, a12, a13, a14, a15;
+        a0 = a1 = a2 = a3 = a4 = a5 = a6 = a7 = _mm512_set1_pd(-0.0);
+        a8 = a9 = a10 = a11 = a12 = a13 = a14 = a15 = a0;
+        for (j = 0; j + LANES <= n; j += LANES) {
+            MANY_TAP(0); MANY_TAP(1); MANY_TAP(2); MANY_TAP(3);
+            MANY_TAP(4); MANY_TAP(5); MANY_TAP(6); MANY_TAP(7);
+            MANY_TAP(8); MANY_TAP(9); MANY_TAP(10); MANY_TAP(11);
+            MANY_TAP(12); MANY_TAP(13); MANY_TAP(14); MANY_TAP(15);
+        }
+        MANY_PUT(0); MANY_PUT(1); MANY_PUT(2); MANY_PUT(3);
+        MANY_PUT(4); MANY_PUT(5); MANY_PUT(6); MANY_PUT(7);
+        MANY_PUT(8); MANY_PUT(9); MANY_PUT(10); MANY_PUT(11);
+        MANY_PUT(12); MANY_PUT(13); MANY_PUT(14); MANY_PUT(15);
+        for (q = 0; j < n; j++, q++) {
+            const double w = wt[j], *restrict xf = x + (size_t)j * ch + cb;
+            double *restrict d = la + q * ch + cb;
+            for (c = 0; c < 8; c++)
+                d[c] += w * xf[c];
+        }
     }
-    for (c = 0; c < ch; c++)
-        acc[c] = combine(la + c, ch, (size_t)(first & (LANES - 1)));
+#endif
+    if (end < ch) {
+        for (q = 0; q < LANES; q++)
+            for (c = end; c < ch; c++)
+                la[q * ch + c] = -0.0;
+        for (j = 0; j < n; j++) {
+            double w = wt[j], *restrict a = la + (size_t)(j & (LANES - 1)) * ch;
+            const double *restrict xf = x + (size_t)j * ch;
+            for (c = end; c < ch; c++)
+                a[c] += w * xf[c];
+        }
+    }
+    /* combine() for every channel at once, in place: level by level, each
+     * pair's sum into the first of it (absolute lane l is relative lane
+     * l - rot), the channels contiguous so that each level vectorizes */
+    for (step = 1; step < LANES; step *= 2)
+        for (l = 0; l < LANES; l += 2 * step) {
+            double *restrict d = la + ((l + LANES - rot) & (LANES - 1)) * ch;
+            const double *restrict e = la + ((l + step + LANES - rot) & (LANES - 1)) * ch;
+            for (c = 0; c < ch; c++)
+                d[c] += e[c];
+        }
+    {
+        const double *r = la + ((LANES - rot) & (LANES - 1)) * ch;
+        for (c = 0; c < ch; c++)
+            acc[c] = r[c];
+    }
 }
 
 void FAST_SINC_NAME(const rp_stream *st, pos_chunk *pos, void *out, size_t cap, size_t *made);

@@ -226,7 +226,7 @@ START_TEST(simd_copy_agrees)
 {
     const char *maps[] = { RAMPED, WILD, "0 2\n", "0 0.5\n", "0 1.7\n", "0 0.37\n",
                            "0 1\n1000f 2\n2000f 0.5\n", "0 0.25\n", "0 2.5\n" };
-    const int chans[] = { 1, 2, 3, 8 };
+    const int chans[] = { 1, 2, 3, 8, 11 };
     const size_t n = 2600;
     size_t mi, ci, i;
     int k, t, level;
@@ -241,6 +241,10 @@ START_TEST(simd_copy_agrees)
                     /* the sinc kernels' loop has three sums (one, two, more
                      * channels) and two weight paths (w = 1, wider): fewer
                      * maps cover them, and keep valgrind's run short */
+                    /* 11 channels: the sinc loop's blocks of 8 and the
+                     * channels past them */
+                    if (ch == 11 && (k < RP_KERNEL_SINC || (mi != 0 && mi != 3)))
+                        continue;
                     if (k >= RP_KERNEL_SINC && (ch == 8 || mi == 4 || mi == 6 ||
                                                 (k == RP_KERNEL_SINC_BEST && mi > 2) ||
                                                 (tu_light() && (mi == 1 || mi > 3))))
