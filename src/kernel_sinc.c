@@ -36,7 +36,7 @@ typedef struct sinc_design {
     int sub_shift;      /* log2 of the sub-intervals per unit              */
 } sinc_design;
 
-static const sinc_design design_sinc = { 80, 12.5, 0.475, 5 };
+static const sinc_design design_sinc = { 82, 12.8, 0.475, 5 };
 static const sinc_design design_best = { 192, 14.8, 0.4875, 6 };
 
 #define I0_TERMS 64
@@ -140,7 +140,7 @@ static double sinc_weight(const kernel *k, double x)
 }
 
 const kernel_desc rpi_kernel_sinc = {
-    RP_KERNEL_SINC, "sinc", 80.0, 16, init_sinc, sinc_weight, rpi_sinc_run, 0
+    RP_KERNEL_SINC, "sinc", 82.0, 16, init_sinc, sinc_weight, rpi_sinc_run, 0
 };
 const kernel_desc rpi_kernel_sinc_best = {
     RP_KERNEL_SINC_BEST, "sinc-best", 192.0, 16, init_best, sinc_weight, rpi_sinc_run, 0

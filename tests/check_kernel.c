@@ -51,11 +51,11 @@ START_TEST(names_and_supports)
     ck_assert_int_eq(rp_kernel_from_name("nearest", &k), RP_ERR_ARG);
     ck_assert(rpi_kernel_find(RP_KERNEL_LINEAR)->support == 1.0);
     ck_assert(rpi_kernel_find(RP_KERNEL_CUBIC)->support == 2.0);
-    ck_assert(rpi_kernel_find(RP_KERNEL_SINC)->support == 80.0);
+    ck_assert(rpi_kernel_find(RP_KERNEL_SINC)->support == 82.0);
     ck_assert(rpi_kernel_find(RP_KERNEL_SINC_BEST)->support == 192.0);
     ck_assert(rpi_kernel_find((rp_kernel)99) == NULL);
     ck_assert_int_eq(rpi_kernel_max_taps(rpi_kernel_find(RP_KERNEL_CUBIC), 1.0), 6);
-    ck_assert_int_eq(rpi_kernel_max_taps(rpi_kernel_find(RP_KERNEL_SINC), 2.5), 402);
+    ck_assert_int_eq(rpi_kernel_max_taps(rpi_kernel_find(RP_KERNEL_SINC), 2.5), 412); /* 2 ceil(82 * 2.5) + 2 */
     ck_assert_str_eq(rp_strerror(RP_ERR_UNSUPPORTED), "not available yet");
     ck_assert_str_eq(rp_strerror(12345), "unknown error");
     ck_assert_str_eq(rp_version(), RP_VERSION_STRING);
@@ -91,7 +91,7 @@ START_TEST(sinc_tables_match_kaiser)
     static const struct {
         rp_kernel id;
         double beta, fc;
-    } designs[] = { { RP_KERNEL_SINC, 12.5, 0.475 }, { RP_KERNEL_SINC_BEST, 14.8, 0.4875 } };
+    } designs[] = { { RP_KERNEL_SINC, 12.8, 0.475 }, { RP_KERNEL_SINC_BEST, 14.8, 0.4875 } };
     size_t d;
     for (d = 0; d < 2; d++) {
         kernel kn;
