@@ -134,9 +134,9 @@ static inline int weights(const kernel *k, double p, double inv_w, long long i0,
         return !zeros;
     }
     {
-        /* branch-free with 32-bit indices (the table has < 2^31 entries),
-         * so that the loop vectorizes; the same expression as
-         * kernel_sinc.c's weight function, and 0 outside the table */
+        /* each tap its own piece of the table: the weight function's
+         * expression (wide_weight), four taps at a time where the copy
+         * has AVX2; 32-bit indices (the table has < 2^31 entries) */
         const double *tab = k->by_sub;
         const double half = k->half, scale = k->scale, limit = k->limit;
         const double base = (double)lo;
