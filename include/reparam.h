@@ -222,7 +222,7 @@ int rp_map_region(const rp_map *map, size_t index, rp_region *region);
 typedef enum {
     RP_KERNEL_LINEAR = 0,     /* tent, width max(1, h): the paper's method   */
     RP_KERNEL_CUBIC = 1,      /* Keys a = -0.5, width max(1, h)              */
-    RP_KERNEL_SINC = 2,       /* Kaiser-windowed sinc, 160 taps at w = 1:    */
+    RP_KERNEL_SINC = 2,       /* Kaiser-windowed sinc, 164 taps at w = 1:    */
                               /* passband 0.9, for audio                     */
     RP_KERNEL_SINC_BEST = 3,  /* 384 taps, passband 0.95, mastering grade    */
     RP_KERNEL_DEFAULT = 4     /* rp_kernel_default(the map's rate)           */
@@ -250,7 +250,7 @@ typedef struct rp_stream rp_stream;
  * channels in 1 .. RP_MAX_CHANNELS. Errors: RP_ERR_ARG, RP_ERR_NOMEM,
  * RP_ERR_UNSUPPORTED (an output-mode map, which may read the input out of
  * order: render it with rp_render). All memory is allocated
- * here (the sinc kernels' tables too: about 160 KiB and 790 KiB, built in
+ * here (the sinc kernels' tables too: about 330 KiB and 1.6 MiB, built in
  * a few milliseconds); rp_stream_process never allocates. */
 #define RP_MAX_CHANNELS 65536
 rp_stream *rp_stream_new(const rp_map *map, int channels, rp_kernel kernel,
