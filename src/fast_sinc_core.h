@@ -102,12 +102,49 @@ static inline int wide_weights4(const double *tab, double base, double p, double
 }
 #endif
 
+#ifdef __AVX512F__
+/* wide_weights4 eight taps at a time, for AVX-512: the coefficients by
+ * gathers (measured faster there than eight loads and a transpose). */
+static inline int wide_weights8(const double *tab, double base, double p, double inv_w,
+                                double half, double scale, double limit, int len,
+                                double *restrict wt)
+{
+    const __m512d vb = _mm512_set1_pd(base), vp = _mm512_set1_pd(p);
+    const __m512d vw = _mm512_set1_pd(inv_w), vh = _mm512_set1_pd(half);
+    const __m512d vs = _mm512_set1_pd(scale), vl = _mm512_set1_pd(limit);
+    const __m512d zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0);
+    const __m512d eight = _mm512_set1_pd(8.0);
+    __m512d vq = _mm512_set_pd(7.0, 6.0, 5.0, 4.0, 3.0, 2.0, 1.0, 0.0);
+    int q;
+    for (q = 0; q + 8 <= len; q += 8, vq = _mm512_add_pd(vq, eight)) {
+        __m512d pos = _mm512_mul_pd(
+            _mm512_add_pd(_mm512_mul_pd(_mm512_sub_pd(_mm512_add_pd(vb, vq), vp), vw), vh), vs);
+        __mmask8 ok = _mm512_cmp_pd_mask(pos, zero, _CMP_GE_OQ) &
+                      _mm512_cmp_pd_mask(pos, vl, _CMP_LT_OQ);
+        __m512d pc = _mm512_maskz_mov_pd(ok, pos);
+        __m512d fl = _mm512_roundscale_pd(pc, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC);
+        __m512d t = _mm512_sub_pd(pc, fl);
+        __m256i j4 = _mm256_slli_epi32(_mm512_cvttpd_epi32(fl), 2);
+        __m512d c0 = _mm512_i32gather_pd(j4, tab, 8);
+        __m512d c1 = _mm512_i32gather_pd(j4, tab + 1, 8);
+        __m512d c2 = _mm512_i32gather_pd(j4, tab + 2, 8);
+        __m512d c3 = _mm512_i32gather_pd(j4, tab + 3, 8);
+        __m512d w = _mm512_add_pd(
+            c0, _mm512_mul_pd(t, _mm512_add_pd(
+                                     c1, _mm512_mul_pd(t, _mm512_add_pd(c2, _mm512_mul_pd(t, c3))))));
+        _mm512_storeu_pd(wt + q, _mm512_mul_pd(w, _mm512_maskz_mov_pd(ok, one)));
+    }
+    return q;
+}
+#endif
+
 /* The weights of the output at p (width 1 / inv_w) over candidates lo..hi:
- * *first and *n give the taps that weigh anything, wt[0 .. n) their
- * weights. 0 when a zero weight lies among them (the generic path leaves
+ * *first and *n give the taps that weigh anything, wt[off .. off + n)
+ * their weights. 0 when a zero weight lies among them (the generic path leaves
  * it out of the sum; this loop does not try). */
 static inline int weights(const kernel *k, double p, double inv_w, long long i0, long long lo,
-                          long long hi, double *restrict wt, long long *first, long long *n)
+                          long long hi, double *restrict wt, long long *first, long long *n,
+                          long long *off)
 {
     const size_t U = k->units;
     long long a, b, j;
@@ -131,19 +168,24 @@ static inline int weights(const kernel *k, double p, double inv_w, long long i0,
         }
         *first = f0;
         *n = (long long)U;
+        *off = 0;
         return !zeros;
     }
     {
         /* each tap its own piece of the table: the weight function's
-         * expression (wide_weight), four taps at a time where the copy
-         * has AVX2; 32-bit indices (the table has < 2^31 entries) */
+         * expression (wide_weight), eight taps at a time in the AVX-512
+         * copy, then four in the AVX2 and AVX-512 ones; 32-bit indices
+         * (the table has < 2^31 entries) */
         const double *tab = k->by_sub;
         const double half = k->half, scale = k->scale, limit = k->limit;
         const double base = (double)lo;
         const int len = (int)(hi - lo + 1);   /* taps of one output: < 2^31 */
         int q = 0;
+#if defined(__AVX512F__)
+        q = wide_weights8(tab, base, p, inv_w, half, scale, limit, len, wt);
+#endif
 #ifdef __AVX2__
-        q = wide_weights4(tab, base, p, inv_w, half, scale, limit, len, wt);
+        q += wide_weights4(tab, base + (double)q, p, inv_w, half, scale, limit, len - q, wt + q);
 #endif
         for (; q < len; q++)
             wt[q] = wide_weight(tab, base, q, p, inv_w, half, scale, limit);
@@ -154,13 +196,15 @@ static inline int weights(const kernel *k, double p, double inv_w, long long i0,
         ;
     if (a > b)
         return 0;
-    for (j = a; j <= b; j++)
-        zero |= wt[j] == 0.0;
+    {
+        long long zeros = 0;   /* 64 bits, as the weights: it vectorizes */
+        for (j = a; j <= b; j++)
+            zeros |= (long long)(wt[j] == 0.0);
+        zero = zeros != 0;
+    }
     *first = lo + a;
     *n = b - a + 1;
-    if (a > 0)
-        for (j = 0; j < *n; j++)
-            wt[j] = wt[a + j];
+    *off = a;
     return !zero;
 }
 
@@ -371,8 +415,8 @@ void FAST_SINC_NAME(const rp_stream *st, pos_chunk *pos, void *out, size_t cap, 
         if (use) {
             first = i0 + use->first_off;
         } else {
-            long long n;
-            if (!weights(kn, p, inv_w, i0, lo, hi, st->wbuf, &first, &n))
+            long long n, off;
+            if (!weights(kn, p, inv_w, i0, lo, hi, st->wbuf, &first, &n, &off))
                 break;
             if ((size_t)n * rows <= st->wset_len) {
                 use = &set[next];
@@ -382,7 +426,7 @@ void FAST_SINC_NAME(const rp_stream *st, pos_chunk *pos, void *out, size_t cap, 
             } else {
                 use = &set[RPI_SINC_SETS];
             }
-            wset_fill(use, st->wbuf, n, ch);
+            wset_fill(use, st->wbuf + off, n, ch);
             /* the taps' distances i - p, hence their weights, depend on f
              * and the width alone where they are exact: p >= r + 2 (an
              * unusable set is one no output passes) */
