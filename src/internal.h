@@ -140,7 +140,9 @@ double rpi_v_before(const double *t, const double *v, size_t n, double s);
 
 /* smooth.c: the smooth curve's cubic on the piece [a, e) (inside one
  * interval between breakpoints, or a held end), about a: v(a + u) =
- * w0 + u (w1 + u (w2 + u w3)). */
+ * w0 + u (w1 + u (w2 + u w3)). Intervals shorter than
+ * RPI_SMOOTH_MIN_GAP frames (the map's precision) are straight lines. */
+#define RPI_SMOOTH_MIN_GAP 1e-9
 void rpi_smooth_coeffs(const double *t, const double *v, size_t n, double a, double e,
                        double w[4]);
 

@@ -6,7 +6,8 @@
  * never overshoots a breakpoint: v stays inside the range the file gives.
  * Two equal times (a step) end one run of the curve and start the next;
  * at the ends of a run the slope is 0, so the curve joins the held end
- * values smoothly.
+ * values smoothly. Breakpoints less than RPI_SMOOTH_MIN_GAP frames apart
+ * are joined by a straight line.
  */
 #include <math.h>
 
@@ -60,6 +61,21 @@ void rpi_smooth_coeffs(const double *t, const double *v, size_t n, double a, dou
     H = t[j + 1] - t[j];
     y0 = v[j];
     y1 = v[j + 1];
+    x = a - t[j];
+    if (H < RPI_SMOOTH_MIN_GAP) {
+        /* breakpoints closer than the map's precision: a cubic there has
+         * coefficients in 1 / H^3, past what a double holds (a fuzzed file
+         * had 6e-125 frames), so they are joined by a straight line, or by
+         * a step where even its slope overflows */
+        dl = (y1 - y0) / H;
+        if (isfinite(dl)) {
+            w[0] = y0 + x * dl;
+            w[1] = dl;
+        } else {
+            w[0] = y0;
+        }
+        return;
+    }
     s0 = slope_at(t, v, first, last, j);
     s1 = slope_at(t, v, first, last, j + 1);
     dl = (y1 - y0) / H;
@@ -67,7 +83,6 @@ void rpi_smooth_coeffs(const double *t, const double *v, size_t n, double a, dou
     c3 = (s0 + s1 - 2.0 * dl) / (H * H);
     /* the cubic about a (a piece may start inside the interval: at 0 or
      * at the input's end) */
-    x = a - t[j];
     w[0] = y0 + x * (s0 + x * (c2 + x * c3));
     w[1] = s0 + x * (2.0 * c2 + x * 3.0 * c3);
     w[2] = c2 + x * 3.0 * c3;

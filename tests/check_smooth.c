@@ -179,6 +179,35 @@ START_TEST(bounded_and_steps_kept)
 }
 END_TEST
 
+/* Breakpoints closer than the map's precision (a fuzzed file had them
+ * 6e-125 s apart; before, its cubic's coefficients overflowed and output
+ * mode gave NaN positions): in every mode a finite map whose positions
+ * advance as the velocity 2 after the gap says, and a straight line (or a
+ * step, where even its slope overflows) across the gap. */
+START_TEST(breakpoints_closer_than_precision)
+{
+    static const char *files[] = { "0,11\n6e-125, 2\n", "0 11\n1e-310 2\n",
+                                   "0 1\n1 3\n1.0000000000001 0.5\n" };
+    static const rp_mode modes[] = { RP_MODE_SOURCE, RP_MODE_PAPER, RP_MODE_OUTPUT };
+    size_t f, m;
+    for (f = 0; f < sizeof files / sizeof files[0]; f++)
+        for (m = 0; m < 3; m++) {
+            rp_map *map = smooth_map(files[f], modes[m], 1000);
+            double p[64], h[64];
+            long long k, M = rp_map_output_length(map, 1000);
+            ck_assert_msg(M > 0 && M < 10000, "file %zu, mode %zu: %lld frames", f, m, M);
+            rp_map_positions(map, 0, 64, p, h);
+            for (k = 1; k < 64; k++)
+                ck_assert_msg(isfinite(p[k]) && p[k] > p[k - 1] && isfinite(h[k]),
+                              "file %zu, mode %zu: p(%lld) = %g after %g", f, m, k, p[k],
+                              p[k - 1]);
+            if (f < 2 && modes[m] != RP_MODE_PAPER)
+                ck_assert_double_eq_tol(p[63] - p[62], 2.0, 1e-9);
+            rp_map_free(map);
+        }
+}
+END_TEST
+
 /* tau and p against the long-double reference, to 1e-9 frames, including
  * a million frames past the last breakpoint: no drift */
 START_TEST(tau_and_positions_exact)
@@ -277,6 +306,7 @@ Suite *smooth_suite(void)
     tcase_add_test(tc, tau_and_positions_exact);
     tcase_add_test(tc, block_invariance_and_regions);
     tcase_add_test(tc, paper_and_output_mode);
+    tcase_add_test(tc, breakpoints_closer_than_precision);
     suite_add_tcase(s, tc);
     return s;
 }
