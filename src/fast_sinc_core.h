@@ -6,20 +6,22 @@
  *
  * It computes the generic path's bytes: the weights by kernel_sinc.c's
  * expression, the sum in the lanes of stream.c's gather_lanes (tap i into
- * lane i mod 16, each lane ascending, combined pairwise). The
- * copies differ only in the instructions the compiler picks for the same
- * IEEE operations (no FMA: -ffp-contract=off), so they give the same
- * bytes; the tests compare them with the generic path.
+ * lane i mod 16, each lane ascending, combined pairwise). The copies
+ * differ only in the instructions that carry out the same IEEE operations
+ * in the same order (the compiler's, and intrinsics under __AVX2__ and
+ * __AVX512F__; no FMA: -ffp-contract=off), so they give the same bytes;
+ * the tests compare them with the generic path.
  *
  * Where it is faster than the generic path:
  * - w = 1 and p far enough from 0 (see phase_exact): every tap shares the
  *   sub-interval and t, so the weights are a Horner step over contiguous
  *   table rows, which vectorizes;
- * - the sums run 16 lanes at once (across taps for one and two channels,
- *   across channels for more);
- * - where an output has the fraction p - floor(p) and the width of the
- *   one before (constant speeds), its weights are the same (see
- *   phase_exact) and are not computed again.
+ * - w > 1: several taps' weights at once from the by-piece table;
+ * - the sums run 16 lanes at once, counted from each output's first tap
+ *   (across taps for one and two channels, across channels for more, in
+ *   blocks of 8 channels held in registers with AVX-512);
+ * - outputs that share the fraction p - floor(p) and the width (constant
+ *   speeds) share their weights: a few recent sets are kept (wset).
  * It stops at the first output it cannot take: one whose taps reach past
  * the window or the signal's ends, a scatter-class output (w > GATHER_W),
  * or one with a zero weight inside its taps.
