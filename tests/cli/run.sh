@@ -528,10 +528,14 @@ os.execv(sys.argv[1], sys.argv[1:])'
 fi
 
 if [ -z "$RUN" ]; then
-    # SIGPIPE: stderr (the progress bar) into a pipe that closes mid-run
+    # SIGPIPE: stderr (the progress bar) into a pipe whose reader is gone
+    # when the first bar is drawn (half a second in, here at the input's
+    # end, 2 s in). A reader that read the first byte and then left (head
+    # -c 1) raced with the run's last writes: under load reparam could draw
+    # again and commit its output before head had exited.
     mkdir -p sigpipe
     (sox in16.wav -t wav -; sleep 2) | rp --progress -v 0.5 - sigpipe/out.wav 2>&1 >/dev/null |
-        head -c 1 > /dev/null
+        true
     sleep 0.5
     no_temp sigpipe "SIGPIPE on stderr"
     [ -e sigpipe/out.wav ] && bad "SIGPIPE left an output" || ok
