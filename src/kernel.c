@@ -59,6 +59,12 @@ void rpi_kernel_fini(kernel *k)
     k->by_sub = NULL;
 }
 
+size_t rpi_kernel_memory(const kernel *k)
+{
+    size_t one = k->units * (size_t)k->sub * 4 * sizeof(double);
+    return (k->table ? one : 0) + (k->by_sub ? one : 0);
+}
+
 long long rpi_kernel_max_taps(const kernel_desc *d, double w)
 {
     return 2 * (long long)ceil(d->support * (w > 1.0 ? w : 1.0)) + 2;

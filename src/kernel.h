@@ -72,6 +72,9 @@ const kernel_desc *rpi_kernel_find(rp_kernel id);
  * rpi_kernel_init built (and accepts a kernel that was never built). */
 int rpi_kernel_init(kernel *k, const kernel_desc *d);
 void rpi_kernel_fini(kernel *k);
+
+/* Bytes of the tables init built (for rp_stream_memory, rp_render_memory). */
+size_t rpi_kernel_memory(const kernel *k);
 /* The most candidate taps an output at width w can have: the frames
  * i0 - ceil(S w) .. i0 + ceil(S w) + 1 around i0 = floor(p). */
 long long rpi_kernel_max_taps(const kernel_desc *d, double w);

@@ -143,7 +143,7 @@ size_t rp_render_memory(const rp_render *r)
                sizeof(double) +
            (size_t)r->st.buf_cap * (size_t)r->st.ch *
                (r->st.sample == RP_SAMPLE_FLOAT ? sizeof(float) : sizeof(double)) +
-           r->st.kern.units * (size_t)r->st.kern.sub * 4 * sizeof(double) +
+           rpi_kernel_memory(&r->st.kern) +
            r->st.map->n_pieces * sizeof(rpi_piece) +
            r->st.map->n_opieces * sizeof(rpi_opiece) +
            r->st.map->n_regions * sizeof(rp_region);

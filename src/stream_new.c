@@ -175,8 +175,7 @@ size_t rp_stream_memory(const rp_stream *st)
     return sizeof *st + ((size_t)st->buf_cap + 3 + (size_t)st->kern.d->lanes) *
                             (size_t)st->ch * sizeof(double) +
            (3 * st->wbuf_taps + RPI_SINC_SETS * st->wset_len) * sizeof(double) +
-           (st->kern.by_sub ? 2 : 1) * st->kern.units * (size_t)st->kern.sub * 4 *
-               sizeof(double) +
+           rpi_kernel_memory(&st->kern) +
            st->q_cap * (sizeof(slot) + (size_t)st->ch * sizeof(double)) +
            st->map->n_pieces * sizeof(rpi_piece) + st->map->n_regions * sizeof(rp_region);
 }
