@@ -149,8 +149,7 @@ static inline int weights(const kernel *k, double p, double inv_w, long long i0,
                           long long *off)
 {
     const size_t U = k->units;
-    long long a, b, j;
-    int zero = 0;
+    long long a, b, j, zeros = 0; /* 64 bits, as the weights: the test vectorizes */
     if (inv_w == 1.0 && phase_exact(k, i0)) {
         /* p > i0: tap lo is left of the support, lo + 1 .. lo + 2S weigh;
          * p == i0: lo .. lo + 2S - 1 */
@@ -161,8 +160,6 @@ static inline int weights(const kernel *k, double p, double inv_w, long long i0,
         j = (long long)q;
         t = q - (double)j;
         c = k->table + (size_t)j * 4 * U;
-        /* 64 bits, as wide as the weights: the test vectorizes as they do */
-        long long zeros = 0;
         for (u = 0; u < U; u++) {
             double w = c[u] + t * (c[U + u] + t * (c[2 * U + u] + t * c[3 * U + u]));
             wt[u] = w;
@@ -198,16 +195,12 @@ static inline int weights(const kernel *k, double p, double inv_w, long long i0,
         ;
     if (a > b)
         return 0;
-    {
-        long long zeros = 0;   /* 64 bits, as the weights: it vectorizes */
-        for (j = a; j <= b; j++)
-            zeros |= (long long)(wt[j] == 0.0);
-        zero = zeros != 0;
-    }
+    for (j = a; j <= b; j++)
+        zeros |= (long long)(wt[j] == 0.0);
     *first = lo + a;
     *n = b - a + 1;
     *off = a;
-    return !zero;
+    return !zeros;
 }
 
 /* Lane l of an output whose first tap is `first` is its taps i with
@@ -370,23 +363,24 @@ void FAST_SINC_NAME(const rp_stream *st, pos_chunk *pos, void *out, size_t cap, 
     const kernel *kn = &st->kern;
     const size_t ch = (size_t)st->ch;
     long long k = st->k_act;
-    size_t m = *made, c, e;
+    size_t m = *made, e;
     double *acc = st->scratch;
     /* The weights of recent outputs, while valid for reuse: constant
      * speeds repeat a few fractions (v = 0.5: two; v = 1 and 2: one).
      * Sets 0 .. RPI_SINC_SETS-1 take outputs of w <= 2 (round robin); the
      * last takes any width. They live for this call only: a stream keeps
-     * no weights between calls, so its bytes cannot depend on the blocks. */
+     * no weights between calls, so its bytes cannot depend on the blocks.
+     * An empty set's fraction is NaN, which no output matches. */
     wset set[RPI_SINC_SETS + 1];
-    size_t n_valid = 0, next = 0;
+    size_t next = 0;
     const size_t rows = ch < 3 ? ch : 1;
     for (e = 0; e <= RPI_SINC_SETS; e++) {
-        set[e].n = 0;
+        set[e].f = NAN;
         set[e].wd = st->wbuf + st->wbuf_taps +
                     (e < RPI_SINC_SETS ? 2 * st->wbuf_taps + e * st->wset_len : 0);
     }
     while (m < cap && k < st->m_bound) {
-        double p, h, w, inv_w, inv, f;
+        double p, h, w, inv_w, f;
         long long i0, r, lo, hi, first;
         const double *x;
         wset *use = NULL;
@@ -406,14 +400,11 @@ void FAST_SINC_NAME(const rp_stream *st, pos_chunk *pos, void *out, size_t cap, 
         if (lo < 0 || lo < st->buf_first || hi >= st->n_recv || (st->N >= 0 && hi > st->N - 1))
             break;
         f = p - (double)i0;
-        for (e = 0; e < n_valid; e++)
+        for (e = 0; e <= RPI_SINC_SETS; e++)
             if (set[e].f == f && set[e].inv_w == inv_w && (double)i0 >= set[e].reuse_from) {
                 use = &set[e];
                 break;
             }
-        if (!use && set[RPI_SINC_SETS].n > 0 && set[RPI_SINC_SETS].f == f &&
-            set[RPI_SINC_SETS].inv_w == inv_w && (double)i0 >= set[RPI_SINC_SETS].reuse_from)
-            use = &set[RPI_SINC_SETS];
         if (use) {
             first = i0 + use->first_off;
         } else {
@@ -423,8 +414,6 @@ void FAST_SINC_NAME(const rp_stream *st, pos_chunk *pos, void *out, size_t cap, 
             if ((size_t)n * rows <= st->wset_len) {
                 use = &set[next];
                 next = (next + 1) % RPI_SINC_SETS;
-                if (n_valid < RPI_SINC_SETS)
-                    n_valid++;
             } else {
                 use = &set[RPI_SINC_SETS];
             }
@@ -447,16 +436,7 @@ void FAST_SINC_NAME(const rp_stream *st, pos_chunk *pos, void *out, size_t cap, 
             sum_row(x, use->wd, first, use->n, 2, acc);
         else
             sum_many(x, use->wd, first, use->n, ch, st->lane_acc, acc);
-        inv = 1.0 / combine(use->s, 1, (size_t)(first & (LANES - 1)));
-        if (st->sample == RP_SAMPLE_FLOAT) {
-            float *o = (float *)out + m * ch;
-            for (c = 0; c < ch; c++)
-                o[c] = (float)(acc[c] * inv);
-        } else {
-            double *o = (double *)out + m * ch;
-            for (c = 0; c < ch; c++)
-                o[c] = acc[c] * inv;
-        }
+        rpi_put(st, out, m, acc, combine(use->s, 1, (size_t)(first & (LANES - 1))));
         m++;
         k++;
     }
