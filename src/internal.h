@@ -133,6 +133,23 @@ int rpi_map_set_error(char *err, size_t size, int code, const char *name, long l
  * velocities. RP_OK, or an error code with its message in err. */
 int rpi_map_resolve(const rp_map_config *cfg, const rpi_point *pts, size_t n, const char *name,
                     double *t, double *v, char *err, size_t err_size);
+/* The interval of ascending x[0 .. n) that holds u: the last j <= n - 2
+ * with x[j] <= u (x[0] <= u < x[n - 1] for a true answer; 0 below, n - 2
+ * above). One binary search for the breakpoints, the curve and the cells
+ * of a cubic piece. */
+static inline size_t rpi_interval_of(const double *x, size_t n, double u)
+{
+    size_t lo = 0, hi = n - 1;
+    while (hi - lo > 1) {
+        size_t mid = (lo + hi) / 2;
+        if (x[mid] <= u)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    return lo;
+}
+
 /* The velocity just after and just before s on breakpoints t[], v[] (a
  * step at s has both; the curve holds its end values outside). */
 double rpi_v_after(const double *t, const double *v, size_t n, double s);

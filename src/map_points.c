@@ -18,19 +18,12 @@
  * (a step at s has both values; the curve holds its end values outside). */
 double rpi_v_after(const double *t, const double *v, size_t n, double s)
 {
-    size_t lo = 0, hi = n, j;
+    size_t j;
     if (s < t[0])
         return v[0];
     if (s >= t[n - 1])
         return v[n - 1];
-    while (hi - lo > 1) { /* last j with t[j] <= s */
-        size_t mid = (lo + hi) / 2;
-        if (t[mid] <= s)
-            lo = mid;
-        else
-            hi = mid;
-    }
-    j = lo;
+    j = rpi_interval_of(t, n, s); /* the last j with t[j] <= s */
     if (t[j] == s)
         return v[j];
     return v[j] + (v[j + 1] - v[j]) * ((s - t[j]) / (t[j + 1] - t[j]));

@@ -133,19 +133,6 @@ int rpi_cubic_table(rpi_piece *pc, double len, double **tab, size_t *ntab)
 }
 
 /* The cell of distance u: the last start at or below it. */
-static size_t cell_of_x(const double *x, size_t n, double u)
-{
-    size_t lo = 0, hi = n - 1; /* the last knot is the piece's end */
-    while (hi - lo > 1) {
-        size_t mid = (lo + hi) / 2;
-        if (x[mid] <= u)
-            lo = mid;
-        else
-            hi = mid;
-    }
-    return lo;
-}
-
 double rpi_cubic_time(const rpi_piece *pc, const double *tab, double u)
 {
     const double *x = tab + pc->k0, *T = x + pc->nk;
@@ -154,28 +141,21 @@ double rpi_cubic_time(const rpi_piece *pc, const double *tab, double u)
         return u / pc->va;
     if (u >= x[pc->nk - 1]) /* past the end (rounding): the end's slope */
         return T[pc->nk - 1] + (u - x[pc->nk - 1]) / v_at(pc, x[pc->nk - 1]);
-    j = cell_of_x(x, pc->nk, u);
+    j = rpi_interval_of(x, pc->nk, u); /* the last knot is the piece's end */
     return T[j] + gl(pc, x[j], u);
 }
 
 double rpi_cubic_distance(const rpi_piece *pc, const double *tab, double t)
 {
     const double *x = tab + pc->k0, *T = x + pc->nk;
-    size_t n = pc->nk, lo = 0, hi = n - 1, j;
+    size_t n = pc->nk, j;
     double a, b, u;
     int it;
     if (t <= 0.0)
         return t * pc->va;
     if (t >= T[n - 1])
         return x[n - 1] + (t - T[n - 1]) * v_at(pc, x[n - 1]);
-    while (hi - lo > 1) { /* the last cell starting at or below t */
-        size_t mid = (lo + hi) / 2;
-        if (T[mid] <= t)
-            lo = mid;
-        else
-            hi = mid;
-    }
-    j = lo;
+    j = rpi_interval_of(T, n, t); /* the last cell starting at or below t */
     a = x[j];
     b = x[j + 1];
     u = a + (t - T[j]) * v_at(pc, a);

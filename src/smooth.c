@@ -35,7 +35,7 @@ static double slope_at(const double *t, const double *v, size_t first, size_t la
 void rpi_smooth_coeffs(const double *t, const double *v, size_t n, double a, double e,
                        double w[4])
 {
-    size_t lo = 0, hi = n, j, first, last;
+    size_t j, first, last;
     double H, x, y0, y1, s0, s1, dl, c2, c3;
     (void)e;
     w[1] = w[2] = w[3] = 0.0;
@@ -43,14 +43,7 @@ void rpi_smooth_coeffs(const double *t, const double *v, size_t n, double a, dou
         w[0] = rpi_v_after(t, v, n, a);
         return;
     }
-    while (hi - lo > 1) { /* the last j with t[j] <= a */
-        size_t mid = (lo + hi) / 2;
-        if (t[mid] <= a)
-            lo = mid;
-        else
-            hi = mid;
-    }
-    j = lo;
+    j = rpi_interval_of(t, n, a); /* the last j with t[j] <= a */
     /* the run of the curve that holds interval j: bounded by steps */
     first = j;
     while (first > 0 && t[first - 1] != t[first])
