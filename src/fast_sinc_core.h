@@ -16,12 +16,17 @@
  * - w = 1 and p far enough from 0 (see phase_exact): every tap shares the
  *   sub-interval and t, so the weights are a Horner step over contiguous
  *   table rows, which vectorizes;
- * - w > 1: several taps' weights at once from the by-piece table;
+ * - w > 1: several taps' weights at once from the by-piece table, in two
+ *   passes (where each tap falls, then the lookups);
+ * - the weights are computed straight into the set that keeps them, and
+ *   used from there: no copy per output (two channels double them in
+ *   registers, or once in memory when a set is reused);
  * - the sums run 16 lanes at once, counted from each output's first tap
  *   (across taps for one and two channels, across channels for more, in
  *   blocks of 8 channels held in registers with AVX-512);
  * - outputs that share the fraction p - floor(p) and the width (constant
- *   speeds) share their weights: a few recent sets are kept (wset).
+ *   speeds) share their weights and the weights' sum: a few recent sets are
+ *   kept (wset).
  * It stops at the first output it cannot take: one whose taps reach past
  * the window or the signal's ends, a scatter-class output (w > GATHER_W),
  * or one with a zero weight inside its taps.
@@ -43,37 +48,44 @@ static inline int phase_exact(const kernel *k, long long i0)
     return (double)i0 >= 2.0 * k->half + 2.0 && i0 < 4503599627370496LL;
 }
 
-/* The weight of tap lo + q at w > 1 (base = lo): the weight function's
- * expression (kernel_sinc.c), with its coefficients from the by-sub-interval
- * copy of the table, and 0 outside the table (a zero of either sign: a
- * zero weight is left out of the sum however it is signed). */
-static inline double wide_weight(const double *tab, double base, int q, double p,
-                                 double inv_w, double half, double scale, double limit)
+/* Tap lo + q at w > 1 (base = lo), in two passes so that the lookups do
+ * not wait on the arithmetic before them. Pass 1: where the tap falls in
+ * the table, by the weight function's expression (kernel_sinc.c): its
+ * piece j and t (a tap outside the table gets the zero piece past its
+ * end and t = 0, so that it weighs +0: a zero of either sign is left out of
+ * the sum however it is signed). */
+static inline void wide_where(double base, int q, double p, double inv_w, double half,
+                              double scale, double limit, double *t, int *j)
 {
     double pos = (((base + (double)q) - p) * inv_w + half) * scale;
     int ok = (pos >= 0.0) & (pos < limit);
     /* pc >= 0: floor is the truncation the weight function takes */
-    double pc = ok ? pos : 0.0, fl = floor(pc), t = pc - fl;
-    const double *c = tab + 4 * (size_t)(int)fl;
-    return (c[0] + t * (c[1] + t * (c[2] + t * c[3]))) * (ok ? 1.0 : 0.0);
+    double pc = ok ? pos : 0.0, fl = floor(pc);
+    *t = pc - fl;
+    *j = ok ? (int)fl : (int)limit;
+}
+
+/* Pass 2: the weight from piece j's four coefficients at t. */
+static inline double wide_weight(const double *tab, int j, double t)
+{
+    const double *c = tab + 4 * (size_t)j;
+    return c[0] + t * (c[1] + t * (c[2] + t * c[3]));
 }
 
 #ifdef __AVX2__
 #include <immintrin.h>
-/* wide_weight for taps 0 .. 4 floor(len / 4) - 1, four at a time: the
- * same IEEE operations in the same order (no FMA), so the same bytes; each
- * tap's four coefficients are one 32-byte load, and four taps' loads are
- * transposed into c0 .. c3. Returns the taps done. */
-static inline int wide_weights4(const double *tab, double base, double p, double inv_w,
-                                double half, double scale, double limit, int len,
-                                double *restrict wt)
+/* wide_where for taps 0 .. 4 floor(len / 4) - 1, four at a time, the same
+ * IEEE operations in the same order (no FMA), so the same bytes. Returns
+ * the taps done. */
+static inline int wide_where4(double base, double p, double inv_w, double half, double scale,
+                              double limit, int len, double *restrict tt, int *restrict jj)
 {
     const __m256d vb = _mm256_set1_pd(base), vp = _mm256_set1_pd(p);
     const __m256d vw = _mm256_set1_pd(inv_w), vh = _mm256_set1_pd(half);
     const __m256d vs = _mm256_set1_pd(scale), vl = _mm256_set1_pd(limit);
-    const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0);
+    const __m256d zero = _mm256_setzero_pd(), four = _mm256_set1_pd(4.0);
+    const __m128i vend = _mm_set1_epi32((int)limit);
     __m256d vq = _mm256_set_pd(3.0, 2.0, 1.0, 0.0);
-    const __m256d four = _mm256_set1_pd(4.0);
     int q;
     for (q = 0; q + 4 <= len; q += 4, vq = _mm256_add_pd(vq, four)) {
         __m256d pos = _mm256_mul_pd(
@@ -81,32 +93,53 @@ static inline int wide_weights4(const double *tab, double base, double p, double
         __m256d ok = _mm256_and_pd(_mm256_cmp_pd(pos, zero, _CMP_GE_OQ),
                                    _mm256_cmp_pd(pos, vl, _CMP_LT_OQ));
         __m256d pc = _mm256_and_pd(pos, ok), fl = _mm256_floor_pd(pc);
-        __m256d t = _mm256_sub_pd(pc, fl);
-        __m128i j = _mm256_cvttpd_epi32(fl);
-        __m256d r0 = _mm256_loadu_pd(tab + 4 * (size_t)(unsigned)_mm_cvtsi128_si32(j));
-        __m256d r1 = _mm256_loadu_pd(tab + 4 * (size_t)(unsigned)_mm_extract_epi32(j, 1));
-        __m256d r2 = _mm256_loadu_pd(tab + 4 * (size_t)(unsigned)_mm_extract_epi32(j, 2));
-        __m256d r3 = _mm256_loadu_pd(tab + 4 * (size_t)(unsigned)_mm_extract_epi32(j, 3));
-        /* rows (c0 c1 c2 c3) of taps 0..3 -> columns c0 .. c3 (loads and
-         * shuffles, not gathers: gathers are slow on many CPUs) */
-        __m256d u0 = _mm256_unpacklo_pd(r0, r1), u1 = _mm256_unpackhi_pd(r0, r1);
-        __m256d u2 = _mm256_unpacklo_pd(r2, r3), u3 = _mm256_unpackhi_pd(r2, r3);
-        __m256d c0 = _mm256_permute2f128_pd(u0, u2, 0x20);
-        __m256d c1 = _mm256_permute2f128_pd(u1, u3, 0x20);
-        __m256d c2 = _mm256_permute2f128_pd(u0, u2, 0x31);
-        __m256d c3 = _mm256_permute2f128_pd(u1, u3, 0x31);
-        __m256d w = _mm256_add_pd(
-            c0, _mm256_mul_pd(t, _mm256_add_pd(
-                                     c1, _mm256_mul_pd(t, _mm256_add_pd(c2, _mm256_mul_pd(t, c3))))));
-        _mm256_storeu_pd(wt + q, _mm256_mul_pd(w, _mm256_and_pd(ok, one)));
+        /* the mask's four 64-bit lanes narrowed to 32 bits, for the pieces */
+        __m128i ok32 = _mm256_cvtpd_epi32(_mm256_and_pd(ok, _mm256_set1_pd(-1.0)));
+        _mm256_storeu_pd(tt + q, _mm256_sub_pd(pc, fl));
+        _mm_storeu_si128((__m128i *)(jj + q),
+                         _mm_blendv_epi8(vend, _mm256_cvttpd_epi32(fl), ok32));
+    }
+    return q;
+}
+
+/* wide_weight four taps at a time: each tap's coefficients are two 16-byte
+ * loads, paired into columns c0 .. c3 by inserts and unpacks (loads and
+ * shuffles, not gathers: gathers are slow on many CPUs). Returns the taps
+ * done. */
+static inline int wide_weights4(const double *tab, const int *restrict jj, int len,
+                                double *restrict wt)
+{
+    int q;
+    for (q = 0; q + 4 <= len; q += 4) {
+        const double *A = tab + 4 * (size_t)jj[q], *B = tab + 4 * (size_t)jj[q + 1];
+        const double *C = tab + 4 * (size_t)jj[q + 2], *D = tab + 4 * (size_t)jj[q + 3];
+        __m256d t = _mm256_loadu_pd(wt + q);
+        __m256d x01 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(A)),
+                                           _mm_loadu_pd(C), 1);
+        __m256d y01 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(B)),
+                                           _mm_loadu_pd(D), 1);
+        __m256d x23 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(A + 2)),
+                                           _mm_loadu_pd(C + 2), 1);
+        __m256d y23 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(B + 2)),
+                                           _mm_loadu_pd(D + 2), 1);
+        __m256d c0 = _mm256_unpacklo_pd(x01, y01), c1 = _mm256_unpackhi_pd(x01, y01);
+        __m256d c2 = _mm256_unpacklo_pd(x23, y23), c3 = _mm256_unpackhi_pd(x23, y23);
+        _mm256_storeu_pd(
+            wt + q,
+            _mm256_add_pd(c0, _mm256_mul_pd(
+                                  t, _mm256_add_pd(
+                                         c1, _mm256_mul_pd(
+                                                 t, _mm256_add_pd(c2, _mm256_mul_pd(t, c3)))))));
     }
     return q;
 }
 #endif
 
 #ifdef __AVX512F__
-/* wide_weights4 eight taps at a time, for AVX-512: the coefficients by
- * gathers (measured faster there than eight loads and a transpose). */
+/* The weights of taps 0 .. 8 floor(len / 8) - 1 in one pass, eight at a
+ * time, for AVX-512: the coefficients by gathers (measured faster there
+ * than eight loads and a transpose), a tap outside the table weighing
+ * +0 by a mask. Returns the taps done. */
 static inline int wide_weights8(const double *tab, double base, double p, double inv_w,
                                 double half, double scale, double limit, int len,
                                 double *restrict wt)
@@ -140,13 +173,14 @@ static inline int wide_weights8(const double *tab, double base, double p, double
 }
 #endif
 
-/* The weights of the output at p (width 1 / inv_w) over candidates lo..hi:
- * *first and *n give the taps that weigh anything, wt[off .. off + n)
- * their weights. 0 when a zero weight lies among them (the generic path leaves
- * it out of the sum; this loop does not try). */
+/* The weights of the output at p (width 1 / inv_w) over candidates lo..hi,
+ * into wt[0 .. hi - lo] (jj: scratch of as many ints): *first and *n give
+ * the taps that weigh anything, wt[off .. off + n) their weights. 0 when a
+ * zero weight lies among them (the generic path leaves it out of the sum;
+ * this loop does not try). */
 static inline int weights(const kernel *k, double p, double inv_w, long long i0, long long lo,
-                          long long hi, double *restrict wt, long long *first, long long *n,
-                          long long *off)
+                          long long hi, double *restrict wt, int *restrict jj, long long *first,
+                          long long *n, long long *off)
 {
     const size_t U = k->units;
     long long a, b, j, zeros = 0; /* 64 bits, as the weights: the test vectorizes */
@@ -171,23 +205,29 @@ static inline int weights(const kernel *k, double p, double inv_w, long long i0,
         return !zeros;
     }
     {
-        /* each tap its own piece of the table: the weight function's
-         * expression (wide_weight), eight taps at a time in the AVX-512
-         * copy, then four in the AVX2 and AVX-512 ones; 32-bit indices
-         * (the table has < 2^31 entries) */
+        /* each tap its own piece of the table (wide_where, wide_weight):
+         * eight taps at a time in one pass in the AVX-512 copy, then four
+         * at a time in two passes in the AVX2 and AVX-512 ones; 32-bit
+         * pieces (the table has < 2^31 entries) */
         const double *tab = k->by_sub;
         const double half = k->half, scale = k->scale, limit = k->limit;
         const double base = (double)lo;
         const int len = (int)(hi - lo + 1);   /* taps of one output: < 2^31 */
-        int q = 0;
+        int q = 0, q1;
 #if defined(__AVX512F__)
         q = wide_weights8(tab, base, p, inv_w, half, scale, limit, len, wt);
 #endif
+        q1 = q;
 #ifdef __AVX2__
-        q += wide_weights4(tab, base + (double)q, p, inv_w, half, scale, limit, len - q, wt + q);
+        q1 += wide_where4(base + (double)q, p, inv_w, half, scale, limit, len - q, wt + q, jj + q);
+#endif
+        for (; q1 < len; q1++)
+            wide_where(base, q1, p, inv_w, half, scale, limit, wt + q1, jj + q1);
+#ifdef __AVX2__
+        q += wide_weights4(tab, jj + q, len - q, wt + q);
 #endif
         for (; q < len; q++)
-            wt[q] = wide_weight(tab, base, q, p, inv_w, half, scale, limit);
+            wt[q] = wide_weight(tab, jj[q], wt[q]);
     }
     for (a = 0; a <= hi - lo && wt[a] == 0.0; a++)
         ;
@@ -225,65 +265,144 @@ static inline double combine(const double *r, size_t stride, size_t rot)
 }
 
 /* What one set of weights keeps for the outputs that share it: the
- * weights as the sum reads them (repeated per channel for one and two
- * channels, as they are for more), their relative lanes' sums, and where
- * and while they hold. */
+ * weights (computed into its storage wd, from w on), their relative
+ * lanes' sums, and where and while they hold. */
 typedef struct wset {
     double f, inv_w;        /* the outputs' fraction p - floor(p) and 1 / w */
     double reuse_from;      /* valid for floor(p) >= this                  */
     long long first_off, n; /* taps floor(p) + first_off .. + n - 1         */
     double s[LANES];        /* relative lanes of the weights' sum           */
-    double *wd;
+    double *wd;             /* storage: the candidates' weights             */
+    const double *w;        /* the n that weigh: wd + the first's offset    */
+    double *dup;            /* two channels: storage for each weight twice  */
+    int doubled;            /* whether dup holds this set's weights         */
+    double sum_at[LANES];   /* s combined for first mod LANES; NaN: not yet */
 } wset;
 
-/* From one output's weights wt[0 .. n): the set's copy (each weight
- * `rows` times) and lane sums. */
-static RPI_INLINE void wset_fill_rows(wset *e, const double *restrict wt, long long n,
-                                      size_t rows)
+/* The relative lanes' sums of the set's weights. */
+static void wset_sums(wset *e)
 {
-    double *restrict wd = e->wd;
+    const double *restrict wt = e->w;
+    const long long n = e->n;
     long long j;
-    size_t q, c;
-    for (q = 0; q < LANES; q++)
+    size_t q;
+    for (q = 0; q < LANES; q++) {
         e->s[q] = -0.0;
+        e->sum_at[q] = NAN;
+    }
     for (j = 0; j + LANES <= n; j += LANES)
         for (q = 0; q < LANES; q++)
             e->s[q] += wt[j + q];
     for (q = 0; j < n; j++, q++)
         e->s[q] += wt[j];
-    for (j = 0; j < n; j++)
-        for (c = 0; c < rows; c++)
-            wd[(size_t)j * rows + c] = wt[j];
-    e->n = n;
 }
 
-static void wset_fill(wset *e, const double *restrict wt, long long n, size_t ch)
+/* Two channels, once a set is reused: each of its weights twice in a row
+ * (dup), so that the sum runs along the frames' flat row as it does for
+ * one channel; made once, it saves a shuffle per pair of taps in every
+ * output that reuses the set. */
+static void wset_double(wset *e)
 {
-    /* the row count as a constant, so that the copy is whole vectors */
-    if (ch == 2)
-        wset_fill_rows(e, wt, n, 2);
-    else
-        wset_fill_rows(e, wt, n, 1);
+    const double *restrict wt = e->w;
+    double *restrict d = e->dup;
+    long long j;
+    for (j = 0; j < e->n; j++)
+        d[2 * j] = d[2 * j + 1] = wt[j];
+    e->doubled = 1;
 }
 
-/* One or two channels: the frames' samples are a flat row x[0 .. n*ch),
- * and sample m of it belongs to tap m / ch, relative lane (m / ch) mod
- * LANES. With the weights repeated per channel (wd), LANES * ch
- * accumulators over the row are the relative lanes of every channel. */
-static RPI_INLINE void sum_row(const double *restrict x, const double *restrict wd,
-                               long long first, long long n, size_t ch, double *acc)
+/* One channel: tap j (relative lane j mod LANES) is x[j]. */
+static RPI_INLINE void sum_one(const double *restrict x, const double *restrict w,
+                               long long first, long long n, double *acc)
+{
+    double a[LANES];
+    size_t q;
+    long long j;
+    for (q = 0; q < LANES; q++)
+        a[q] = -0.0;
+    for (j = 0; j + LANES <= n; j += LANES)
+        for (q = 0; q < LANES; q++)
+            a[q] += w[j + q] * x[j + q];
+    for (q = 0; j < n; j++, q++)
+        a[q] += w[j] * x[j];   /* the tail: less than one group */
+    acc[0] = combine(a, 1, (size_t)(first & (LANES - 1)));
+}
+
+/* Two channels: the frames' samples are a flat row x[0 .. 2n), tap j's at
+ * x[2j], x[2j + 1]; relative lane q of channel c accumulates at a[2q + c],
+ * so that 2 LANES accumulators run along the row. AVX2: each pair of
+ * weights is doubled in a register (w0 w0 w1 w1), not in memory. */
+static void sum_two(const double *restrict x, const double *restrict w,
+                               long long first, long long n, double *acc)
 {
     double a[LANES * 2];
-    size_t q, c, m, len = (size_t)n * ch;
-    for (q = 0; q < LANES * ch; q++)
+    const size_t rot = (size_t)(first & (LANES - 1));
+    size_t q;
+    long long j = 0;
+#ifdef __AVX2__
+    {
+        __m256d a0, a1, a2, a3, a4, a5, a6, a7;
+        a0 = a1 = a2 = a3 = a4 = a5 = a6 = a7 = _mm256_set1_pd(-0.0);
+#define TWO_TAPS(q, acc)                                                                      \
+    acc = _mm256_add_pd(                                                                      \
+        acc, _mm256_mul_pd(_mm256_permute_pd(_mm256_broadcast_pd((const __m128d *)(w + j + (q))), \
+                                             0xc),                                             \
+                           _mm256_loadu_pd(x + 2 * (j + (q)))))
+        for (; j + LANES <= n; j += LANES) {
+            TWO_TAPS(0, a0);
+            TWO_TAPS(2, a1);
+            TWO_TAPS(4, a2);
+            TWO_TAPS(6, a3);
+            TWO_TAPS(8, a4);
+            TWO_TAPS(10, a5);
+            TWO_TAPS(12, a6);
+            TWO_TAPS(14, a7);
+        }
+#undef TWO_TAPS
+        _mm256_storeu_pd(a, a0);
+        _mm256_storeu_pd(a + 4, a1);
+        _mm256_storeu_pd(a + 8, a2);
+        _mm256_storeu_pd(a + 12, a3);
+        _mm256_storeu_pd(a + 16, a4);
+        _mm256_storeu_pd(a + 20, a5);
+        _mm256_storeu_pd(a + 24, a6);
+        _mm256_storeu_pd(a + 28, a7);
+    }
+#else
+    for (q = 0; q < LANES * 2; q++)
         a[q] = -0.0;
-    for (m = 0; m + LANES * ch <= len; m += LANES * ch)
-        for (q = 0; q < LANES * ch; q++)
-            a[q] += wd[m + q] * x[m + q];
+    for (; j + LANES <= n; j += LANES)
+        for (q = 0; q < LANES; q++) {
+            a[2 * q] += w[j + q] * x[2 * (j + q)];
+            a[2 * q + 1] += w[j + q] * x[2 * (j + q) + 1];
+        }
+#endif
+    for (q = 0; j < n; j++, q++) {   /* the tail: less than one group */
+        a[2 * q] += w[j] * x[2 * j];
+        a[2 * q + 1] += w[j] * x[2 * j + 1];
+    }
+    acc[0] = combine(a, 2, rot);
+    acc[1] = combine(a + 1, 2, rot);
+}
+
+/* sum_two with the weights doubled (wset_double): sample m of the row
+ * (tap m / 2, channel m mod 2) times d[m] into a[m mod 2 LANES], the same
+ * products in the same order. */
+static RPI_INLINE void sum_two_doubled(const double *restrict x, const double *restrict d,
+                                       long long first, long long n, double *acc)
+{
+    double a[LANES * 2];
+    const size_t rot = (size_t)(first & (LANES - 1)), len = 2 * (size_t)n;
+    size_t q, m;
+    for (q = 0; q < LANES * 2; q++)
+        a[q] = -0.0;
+    for (m = 0; m + LANES * 2 <= len; m += LANES * 2)
+        for (q = 0; q < LANES * 2; q++)
+            a[q] += d[m + q] * x[m + q];
     for (q = 0; m < len; m++, q++)
-        a[q] += wd[m] * x[m];   /* the tail: less than one group */
-    for (c = 0; c < ch; c++)
-        acc[c] = combine(a + c, ch, (size_t)(first & (LANES - 1)));
+        a[q] += d[m] * x[m];
+    acc[0] = combine(a, 2, rot);
+    acc[1] = combine(a + 1, 2, rot);
 }
 
 /* Three channels and more: relative lane q of channel c at la[q * ch + c].
@@ -373,11 +492,12 @@ void FAST_SINC_NAME(const rp_stream *st, pos_chunk *pos, void *out, size_t cap, 
      * An empty set's fraction is NaN, which no output matches. */
     wset set[RPI_SINC_SETS + 1];
     size_t next = 0;
-    const size_t rows = ch < 3 ? ch : 1;
     for (e = 0; e <= RPI_SINC_SETS; e++) {
+        size_t at = e < RPI_SINC_SETS ? st->wbuf_taps + e * st->wset_len : 0;
         set[e].f = NAN;
-        set[e].wd = st->wbuf + st->wbuf_taps +
-                    (e < RPI_SINC_SETS ? 2 * st->wbuf_taps + e * st->wset_len : 0);
+        set[e].wd = st->wbuf + at;
+        /* two channels: the doubled copies after all the sets */
+        set[e].dup = st->wbuf + st->wbuf_taps + RPI_SINC_SETS * st->wset_len + 2 * at;
     }
     while (m < cap && k < st->m_bound) {
         double p, h, w, inv_w, f;
@@ -407,17 +527,23 @@ void FAST_SINC_NAME(const rp_stream *st, pos_chunk *pos, void *out, size_t cap, 
             }
         if (use) {
             first = i0 + use->first_off;
+            if (ch == 2 && !use->doubled)
+                wset_double(use);
         } else {
             long long n, off;
-            if (!weights(kn, p, inv_w, i0, lo, hi, st->wbuf, &first, &n, &off))
+            /* the weights go straight into the set that will keep them:
+             * the next of w <= 2 (round robin) if they fit, else the wide
+             * one; what it held is gone whether or not they are usable */
+            use = (size_t)(hi - lo + 1) <= st->wset_len ? &set[next] : &set[RPI_SINC_SETS];
+            use->f = NAN;
+            if (!weights(kn, p, inv_w, i0, lo, hi, use->wd, st->wjbuf, &first, &n, &off))
                 break;
-            if ((size_t)n * rows <= st->wset_len) {
-                use = &set[next];
+            if (use != &set[RPI_SINC_SETS])
                 next = (next + 1) % RPI_SINC_SETS;
-            } else {
-                use = &set[RPI_SINC_SETS];
-            }
-            wset_fill(use, st->wbuf + off, n, ch);
+            use->w = use->wd + off;
+            use->n = n;
+            use->doubled = 0;
+            wset_sums(use);
             /* the taps' distances i - p, hence their weights, depend on f
              * and the width alone where they are exact: p >= r + 2 (an
              * unusable set is one no output passes) */
@@ -428,15 +554,22 @@ void FAST_SINC_NAME(const rp_stream *st, pos_chunk *pos, void *out, size_t cap, 
                                   ? (double)r + 2.0 : HUGE_VAL;
         }
         x = st->buf + (size_t)(first - st->buf_first) * ch;
-        /* the channel count as a constant, so that the row's loops are
-         * whole vectors */
         if (ch == 1)
-            sum_row(x, use->wd, first, use->n, 1, acc);
+            sum_one(x, use->w, first, use->n, acc);
+        else if (ch == 2 && use->doubled)
+            sum_two_doubled(x, use->dup, first, use->n, acc);
         else if (ch == 2)
-            sum_row(x, use->wd, first, use->n, 2, acc);
+            sum_two(x, use->w, first, use->n, acc);
         else
-            sum_many(x, use->wd, first, use->n, ch, st->lane_acc, acc);
-        rpi_put(st, out, m, acc, combine(use->s, 1, (size_t)(first & (LANES - 1))));
+            sum_many(x, use->w, first, use->n, ch, st->lane_acc, acc);
+        {
+            /* the weights' sum: it depends on the set and on the lanes'
+             * rotation alone, so each set keeps it per rotation */
+            const size_t rot = (size_t)(first & (LANES - 1));
+            if (isnan(use->sum_at[rot]))
+                use->sum_at[rot] = combine(use->s, 1, rot);
+            rpi_put(st, out, m, acc, use->sum_at[rot]);
+        }
         m++;
         k++;
     }

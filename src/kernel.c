@@ -62,7 +62,7 @@ void rpi_kernel_fini(kernel *k)
 size_t rpi_kernel_memory(const kernel *k)
 {
     size_t one = k->units * (size_t)k->sub * 4 * sizeof(double);
-    return (k->table ? one : 0) + (k->by_sub ? one : 0);
+    return (k->table ? one : 0) + (k->by_sub ? one + 4 * sizeof(double) : 0);
 }
 
 long long rpi_kernel_max_taps(const kernel_desc *d, double w)

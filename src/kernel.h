@@ -56,7 +56,9 @@ struct kernel {
     double *table;
     /* the same coefficients by sub-interval j = floor((x + S) * sub), all
      * four together at by_sub[4 j .. 4 j + 3]: the taps of one output at
-     * w > 1 fall in scattered sub-intervals, and read one line each */
+     * w > 1 fall in scattered sub-intervals, and read one line each. One
+     * more piece past the end, j = units * sub, is all zeros: a tap outside
+     * the support reads it and weighs +0 with no test after the lookup */
     double *by_sub;
     size_t units;       /* 2S                                               */
     int sub;            /* sub-intervals per unit, a power of 2             */

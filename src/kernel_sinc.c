@@ -82,7 +82,7 @@ static int sinc_build(kernel *k, const sinc_design *d)
     i0_beta = bessel_i0(d->beta, inv_k2);
     y = malloc((G + 1) * sizeof *y);
     k->table = malloc(units * sub * 4 * sizeof(double));
-    k->by_sub = malloc(units * sub * 4 * sizeof(double));
+    k->by_sub = malloc((units * sub + 1) * 4 * sizeof(double));
     if (!y || !k->table || !k->by_sub) {
         free(y);
         return RP_ERR_NOMEM;
@@ -111,6 +111,8 @@ static int sinc_build(kernel *k, const sinc_design *d)
             for (g = 0; g < 4; g++)
                 k->by_sub[4 * (u * sub + s) + g] = c[g * units];
         }
+    for (g = 0; g < 4; g++)
+        k->by_sub[4 * units * sub + g] = 0.0;   /* the zero piece (kernel.h) */
     free(y);
     return RP_OK;
 }

@@ -78,11 +78,13 @@ struct rp_stream {
 
     double *scratch;    /* ch accumulators for direct gathers             */
     double *lane_acc;   /* lanes x ch partial sums (kernels with lanes)   */
-    double *wbuf;       /* the sinc loops: one output's weights, then the */
-                        /* same as the sums read them, for any width (2 x */
-                        /* wbuf_taps) and RPI_SINC_SETS sets of w <= 2    */
+    double *wbuf;       /* the sinc loops' sets of weights: one of any    */
+                        /* width (wbuf_taps), RPI_SINC_SETS of w <= 2     */
+                        /* (wset_len each), their doubled copies for two  */
+                        /* channels; rpi_wbuf_doubles in all              */
+    int *wjbuf;         /* their table pieces of one output (wbuf_taps)   */
     size_t wbuf_taps;
-    size_t wset_len;    /* doubles of one such set                        */
+    size_t wset_len;    /* doubles of one set of w <= 2                   */
     int simd;           /* which copy of the fast loops: RPI_SIMD_*       */
     int no_fast;        /* tests: every output by the generic path        */
     long long direct_head; /* frames of a block that go through the window */
@@ -115,6 +117,14 @@ void rpi_fast_direct(const rp_stream *st, pos_chunk *pos, void *out, size_t cap,
 
 /* n float samples into the double window, exactly. */
 void rpi_widen(const rp_stream *st, double *dst, const float *src, size_t n);
+
+/* The doubles of the sinc loops' sets (wbuf): one of any width, then
+ * RPI_SINC_SETS of w <= 2; for two channels as much twice over again, for
+ * each set's weights doubled (w0 w0 w1 w1 ...) once it is reused. */
+static inline size_t rpi_wbuf_doubles(const rp_stream *st)
+{
+    return (st->wbuf_taps + RPI_SINC_SETS * st->wset_len) * (st->ch == 2 ? 3 : 1);
+}
 
 
 #endif

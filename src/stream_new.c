@@ -114,13 +114,14 @@ rp_stream *rp_stream_new(const rp_map *map, int channels, rp_kernel kernel,
     st->lane_acc = malloc((size_t)kd->lanes * (size_t)channels * sizeof(double));
     if (kd->lanes > 1) {
         st->wbuf_taps = (size_t)rpi_kernel_max_taps(kd, GATHER_W);
-        st->wset_len = (size_t)rpi_kernel_max_taps(kd, 2.0) * (channels < 3 ? (size_t)channels : 1);
-        st->wbuf = malloc((3 * st->wbuf_taps + RPI_SINC_SETS * st->wset_len) * sizeof(double));
+        st->wset_len = (size_t)rpi_kernel_max_taps(kd, 2.0);
+        st->wbuf = malloc(rpi_wbuf_doubles(st) * sizeof(double));
+        st->wjbuf = malloc(st->wbuf_taps * sizeof(int));
     }
     st->q = calloc(st->q_cap, sizeof *st->q);
     st->q_mem = malloc(st->q_cap * (size_t)channels * sizeof(double));
     if (!st->buf || !st->x0 || !st->xlast || !st->scratch || !st->lane_acc || !st->q ||
-        !st->q_mem || (kd->lanes > 1 && !st->wbuf)) {
+        !st->q_mem || (kd->lanes > 1 && (!st->wbuf || !st->wjbuf))) {
         rp_stream_free(st);
         *error = RP_ERR_NOMEM;
         return NULL;
@@ -141,6 +142,7 @@ void rp_stream_free(rp_stream *st)
     rpi_kernel_fini(&st->kern);
     free(st->lane_acc);
     free(st->wbuf);
+    free(st->wjbuf);
     free(st->buf);
     free(st->x0);
     free(st->xlast);
@@ -174,7 +176,7 @@ size_t rp_stream_memory(const rp_stream *st)
         return 0;
     return sizeof *st + ((size_t)st->buf_cap + 3 + (size_t)st->kern.d->lanes) *
                             (size_t)st->ch * sizeof(double) +
-           (3 * st->wbuf_taps + RPI_SINC_SETS * st->wset_len) * sizeof(double) +
+           rpi_wbuf_doubles(st) * sizeof(double) + st->wbuf_taps * sizeof(int) +
            rpi_kernel_memory(&st->kern) +
            st->q_cap * (sizeof(slot) + (size_t)st->ch * sizeof(double)) +
            st->map->n_pieces * sizeof(rpi_piece) + st->map->n_regions * sizeof(rp_region);
