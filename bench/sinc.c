@@ -150,9 +150,14 @@ static double run(const engine *e, const input *in, const rp_map *map, float *ou
     return t0;
 }
 
-/* The quality figures of tests/check_quality.c, for one engine. */
+/* The quality figures of tests/check_quality.c, for one engine: the
+ * passband-edge tones at both edges the kernels are built for (0.9 of the
+ * output's Nyquist for sinc, 0.95 for sinc-best), at v = 0.5 and v = 2,
+ * so that each peer is measured at the edge of the kernel it is set
+ * against. */
 typedef struct quality {
     double ramp997, ramp7919, fold, slow997;
+    double edge90_slow, edge90_fast, edge95_slow, edge95_fast;
 } quality;
 
 static double tone_figure(const engine *e, const char *vel, const char *file, double hz,
@@ -188,6 +193,10 @@ static quality measure(const engine *e, const char *ramp)
     q.ramp7919 = tone_figure(e, NULL, ramp, 7919, 0);
     q.fold = tone_figure(e, "0 2", NULL, 0.7 * RATE / 2, 1);
     q.slow997 = tone_figure(e, "0 0.5", NULL, 997, 0);
+    q.edge90_slow = tone_figure(e, "0 0.5", NULL, 0.9 * RATE / 2, 0);
+    q.edge90_fast = tone_figure(e, "0 2", NULL, 0.9 * RATE / 4, 0);
+    q.edge95_slow = tone_figure(e, "0 0.5", NULL, 0.95 * RATE / 2, 0);
+    q.edge95_fast = tone_figure(e, "0 2", NULL, 0.95 * RATE / 4, 0);
     return q;
 }
 
@@ -235,21 +244,25 @@ int main(int argc, char **argv)
             free(out);
             rp_map_free(map);
         }
-    fprintf(csv, "engine,ramp_997_snr_db,ramp_7919_snr_db,fold_v2_dbfs,v0.5_997_snr_db");
+    fprintf(csv, "engine,ramp_997_snr_db,ramp_7919_snr_db,fold_v2_dbfs,v0.5_997_snr_db,"
+                 "edge0.9_v0.5_snr_db,edge0.9_v2_snr_db,edge0.95_v0.5_snr_db,edge0.95_v2_snr_db");
     for (i = 0; i < 2; i++)
         for (j = 0; j < 3; j++)
             fprintf(csv, ",%s %s Msamples/s", i ? "mocap" : "audio", sched_name[j]);
     fprintf(csv, "\n");
-    printf("%-13s %8s %8s %8s %8s |", "engine", "ramp997", "ramp7919", "fold", "v.5 997");
+    printf("%-13s %8s %8s %8s %8s %8s %8s %8s %8s |", "engine", "ramp997", "ramp7919", "fold",
+           "v.5 997", "e.9 v.5", "e.9 v2", "e.95 v.5", "e.95 v2");
     for (i = 0; i < 2; i++)
         for (j = 0; j < 3; j++)
             printf(" %5s:%-5s", i ? "mocap" : "audio", sched_name[j]);
     printf("\n");
     for (e = 0; e < N_ENGINES; e++) {
-        printf("%-13s %8.1f %8.1f %8.1f %8.1f |", engines[e].name, q[e].ramp997,
-               q[e].ramp7919, q[e].fold, q[e].slow997);
-        fprintf(csv, "%s,%.2f,%.2f,%.2f,%.2f", engines[e].name, q[e].ramp997, q[e].ramp7919,
-                q[e].fold, q[e].slow997);
+        printf("%-13s %8.1f %8.1f %8.1f %8.1f %8.1f %8.1f %8.1f %8.1f |", engines[e].name,
+               q[e].ramp997, q[e].ramp7919, q[e].fold, q[e].slow997, q[e].edge90_slow,
+               q[e].edge90_fast, q[e].edge95_slow, q[e].edge95_fast);
+        fprintf(csv, "%s,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f", engines[e].name, q[e].ramp997,
+                q[e].ramp7919, q[e].fold, q[e].slow997, q[e].edge90_slow, q[e].edge90_fast,
+                q[e].edge95_slow, q[e].edge95_fast);
         for (i = 0; i < 2; i++)
             for (j = 0; j < 3; j++) {
                 printf(" %11.2f", tput[i][j][e]);
