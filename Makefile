@@ -10,7 +10,7 @@
 #   make install         PREFIX (/usr/local) and DESTDIR honoured
 #   make clean
 
-VERSION    = 0.5.0
+VERSION    = 0.5.1
 SOVERSION  = 0
 PREFIX    ?= /usr/local
 LIBDIR    ?= $(PREFIX)/lib
