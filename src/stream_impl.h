@@ -12,7 +12,8 @@
 #include "kernel.h"
 
 #define GATHER_W 16.0   /* widest kernel computed by gather               */
-#define RPI_SINC_SETS 4 /* sets of recent weights the sinc loops keep     */
+#define RPI_SINC_SETS 8 /* sets of recent weights the sinc loops keep     */
+#define RPI_SINC_BATCH 8 /* outputs the sinc loops sum together (8+ ch)  */
 #define POS_CHUNK 256   /* positions are computed this many at a time     */
 
 /* The positions of outputs [k0, k0 + n), computed POS_CHUNK at a time
@@ -83,6 +84,9 @@ struct rp_stream {
                         /* (wset_len each), their doubled copies for two  */
                         /* channels; rpi_wbuf_doubles in all              */
     int *wjbuf;         /* their table pieces of one output (wbuf_taps)   */
+    double *tbuf;       /* 8+ channels: a block of 8 channels of the      */
+                        /* frames a batch reads, contiguous               */
+                        /* (rpi_tbuf_doubles)                             */
     size_t wbuf_taps;
     size_t wset_len;    /* doubles of one set of w <= 2                   */
     int simd;           /* which copy of the fast loops: RPI_SIMD_*       */
@@ -124,6 +128,14 @@ void rpi_widen(const rp_stream *st, double *dst, const float *src, size_t n);
 static inline size_t rpi_wbuf_doubles(const rp_stream *st)
 {
     return (st->wbuf_taps + RPI_SINC_SETS * st->wset_len) * (st->ch == 2 ? 3 : 1);
+}
+
+/* The doubles of tbuf: 8 channels of the frames of RPI_SINC_BATCH
+ * outputs of w <= 2 (each at most wset_len taps, each a step of at most 2
+ * frames from the last). */
+static inline size_t rpi_tbuf_doubles(const rp_stream *st)
+{
+    return st->ch >= 8 ? (st->wset_len + 2 * RPI_SINC_BATCH + 2) * 8 : 0;
 }
 
 

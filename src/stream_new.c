@@ -117,11 +117,13 @@ rp_stream *rp_stream_new(const rp_map *map, int channels, rp_kernel kernel,
         st->wset_len = (size_t)rpi_kernel_max_taps(kd, 2.0);
         st->wbuf = malloc(rpi_wbuf_doubles(st) * sizeof(double));
         st->wjbuf = malloc(st->wbuf_taps * sizeof(int));
+        if (channels >= 8)
+            st->tbuf = malloc(rpi_tbuf_doubles(st) * sizeof(double));
     }
     st->q = calloc(st->q_cap, sizeof *st->q);
     st->q_mem = malloc(st->q_cap * (size_t)channels * sizeof(double));
     if (!st->buf || !st->x0 || !st->xlast || !st->scratch || !st->lane_acc || !st->q ||
-        !st->q_mem || (kd->lanes > 1 && (!st->wbuf || !st->wjbuf))) {
+        !st->q_mem || (kd->lanes > 1 && (!st->wbuf || !st->wjbuf || (channels >= 8 && !st->tbuf)))) {
         rp_stream_free(st);
         *error = RP_ERR_NOMEM;
         return NULL;
@@ -143,6 +145,7 @@ void rp_stream_free(rp_stream *st)
     free(st->lane_acc);
     free(st->wbuf);
     free(st->wjbuf);
+    free(st->tbuf);
     free(st->buf);
     free(st->x0);
     free(st->xlast);
@@ -176,7 +179,8 @@ size_t rp_stream_memory(const rp_stream *st)
         return 0;
     return sizeof *st + ((size_t)st->buf_cap + 3 + (size_t)st->kern.d->lanes) *
                             (size_t)st->ch * sizeof(double) +
-           rpi_wbuf_doubles(st) * sizeof(double) + st->wbuf_taps * sizeof(int) +
+           (rpi_wbuf_doubles(st) + rpi_tbuf_doubles(st)) * sizeof(double) +
+           st->wbuf_taps * sizeof(int) +
            rpi_kernel_memory(&st->kern) +
            st->q_cap * (sizeof(slot) + (size_t)st->ch * sizeof(double)) +
            st->map->n_pieces * sizeof(rpi_piece) + st->map->n_regions * sizeof(rp_region);

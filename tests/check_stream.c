@@ -220,12 +220,17 @@ static size_t run_copy(const rp_map *map, int ch, rp_kernel kern, rp_sample type
  * 1 < w <= 2), wider kernels and steps, with signed zeros, an infinity and
  * subnormals in the signal; every kernel. The sinc loop keeps a few sets
  * of weights for reuse: v = 0.25 fills all of them (four fractions) and
- * comes back to each, v = 2.5 is wider than they take. */
+ * comes back to each, v = 2.5 is wider than they take. With 8 channels
+ * and more the AVX2 copy sums batches of outputs: 11 channels (a block of
+ * 8 and 3 past it) on the ramps, on jumps of the width within a batch
+ * (1 -> 2 -> 0.5), and where wider outputs (2.5, and WILD's 40 and 25) cut
+ * a batch short. */
 #define GENERIC (-1)
 START_TEST(simd_copy_agrees)
 {
     const char *maps[] = { RAMPED, WILD, "0 2\n", "0 0.5\n", "0 1.7\n", "0 0.37\n",
-                           "0 1\n1000f 2\n2000f 0.5\n", "0 0.25\n", "0 2.5\n" };
+                           "0 1\n1000f 2\n2000f 0.5\n", "0 0.25\n", "0 2.5\n",
+                           "0f 1\n1000f 1\n1000f 2\n1500f 2\n1500f 0.5\n" };
     const int chans[] = { 1, 2, 3, 8, 11 };
     const size_t n = 2600;
     size_t mi, ci, i;
@@ -243,7 +248,8 @@ START_TEST(simd_copy_agrees)
                      * maps cover them, and keep valgrind's run short */
                     /* 11 channels: the sinc loop's blocks of 8 and the
                      * channels past them */
-                    if (ch == 11 && (k < RP_KERNEL_SINC || (mi != 0 && mi != 3)))
+                    if (ch == 11 && (k < RP_KERNEL_SINC ||
+                                     (mi != 0 && mi != 1 && mi != 3 && mi != 8 && mi != 9)))
                         continue;
                     if (k >= RP_KERNEL_SINC && (ch == 8 || mi == 4 || mi == 6 ||
                                                 (k == RP_KERNEL_SINC_BEST && mi > 2) ||
