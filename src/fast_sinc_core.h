@@ -62,22 +62,27 @@ typedef struct wset {
     double sum_at[LANES];   /* s combined for first mod LANES; NaN: not yet */
 } wset;
 
-/* The relative lanes' sums of the set's weights. */
-static void wset_sums(wset *e)
+/* The relative lanes' sums of the set's weights (in a local array: the
+ * compiler cannot tell e->s from the weights, and would not keep the
+ * sums in registers). */
+static RPI_INLINE void wset_sums(wset *e)
 {
     const double *restrict wt = e->w;
     const long long n = e->n;
+    double s[LANES];
     long long j;
     size_t q;
-    for (q = 0; q < LANES; q++) {
-        e->s[q] = -0.0;
-        e->sum_at[q] = NAN;
-    }
+    for (q = 0; q < LANES; q++)
+        s[q] = -0.0;
     for (j = 0; j + LANES <= n; j += LANES)
         for (q = 0; q < LANES; q++)
-            e->s[q] += wt[j + q];
+            s[q] += wt[j + q];
     for (q = 0; j < n; j++, q++)
-        e->s[q] += wt[j];
+        s[q] += wt[j];
+    for (q = 0; q < LANES; q++) {
+        e->s[q] = s[q];
+        e->sum_at[q] = NAN;
+    }
 }
 
 /* Two channels, once a set is reused: each of its weights twice in a row
@@ -95,9 +100,14 @@ static void wset_double(wset *e)
 }
 
 
-void FAST_SINC_NAME(const rp_stream *st, pos_chunk *pos, void *out, size_t cap, size_t *made);
-void FAST_SINC_NAME(const rp_stream *st, pos_chunk *pos, void *out, size_t cap, size_t *made)
+/* The loop, written once and made twice (BATCHED constant): with the
+ * batches of fast_sinc_sums.h for 8 channels and more, and without them,
+ * so that one and two channels carry none of their tests (measured 5 %
+ * on their ramps). */
+static RPI_INLINE void sinc_loop(const rp_stream *st, pos_chunk *pos, void *out, size_t cap,
+                                 size_t *made, const int BATCHED)
 {
+    (void)BATCHED;   /* the copies without batches */
     const kernel *kn = &st->kern;
     const size_t ch = (size_t)st->ch;
     long long k = st->k_act;
@@ -111,13 +121,18 @@ void FAST_SINC_NAME(const rp_stream *st, pos_chunk *pos, void *out, size_t cap, 
      * An empty set's fraction is NaN, which no output matches. */
     wset set[RPI_SINC_SETS + 1];
     size_t next = 0;
+    /* the sets of w <= 2 in use: all of them for batches (a ramp, where
+     * every output has its own weights, then still fills one), half for
+     * fewer channels (each set more is a test on every output of a ramp:
+     * measured 4 % there) */
+    const size_t nsets = BATCHED ? RPI_SINC_SETS : RPI_SINC_SETS / 2;
 #ifdef SINC_BATCH
     /* the outputs waiting in a batch, and which sets hold their weights */
     batch_out bq[SINC_BATCH];
     size_t nb = 0;
     unsigned held = 0;
     long long b_lo = 0, b_hi = 0; /* the frames the waiting outputs read */
-    const int batched = ch >= 8;
+    const int batched = BATCHED;
     const long long b_rows = (long long)(rpi_tbuf_doubles(st) / 8);
 #define BATCH_FLUSH()                                                                     \
     do {                                                                                   \
@@ -154,11 +169,14 @@ void FAST_SINC_NAME(const rp_stream *st, pos_chunk *pos, void *out, size_t cap, 
         if (lo < 0 || lo < st->buf_first || hi >= st->n_recv || (st->N >= 0 && hi > st->N - 1))
             break;
         f = p - (double)i0;
-        for (e = 0; e <= RPI_SINC_SETS; e++)
+        for (e = 0; e < nsets; e++)
             if (set[e].f == f && set[e].inv_w == inv_w && (double)i0 >= set[e].reuse_from) {
                 use = &set[e];
                 break;
             }
+        e = RPI_SINC_SETS;
+        if (!use && set[e].f == f && set[e].inv_w == inv_w && (double)i0 >= set[e].reuse_from)
+            use = &set[e];
         if (use) {
             first = i0 + use->first_off;
             if (ch == 2 && !use->doubled)
@@ -177,7 +195,7 @@ void FAST_SINC_NAME(const rp_stream *st, pos_chunk *pos, void *out, size_t cap, 
             if (!weights(kn, p, inv_w, i0, lo, hi, use->wd, st->wjbuf, &first, &n, &off))
                 break;
             if (use != &set[RPI_SINC_SETS])
-                next = (next + 1) % RPI_SINC_SETS;
+                next = (next + 1) % nsets;
             use->w = use->wd + off;
             use->n = n;
             use->doubled = 0;
@@ -244,4 +262,15 @@ void FAST_SINC_NAME(const rp_stream *st, pos_chunk *pos, void *out, size_t cap, 
 #undef BATCH_FLUSH
 #endif
     *made = m;
+}
+
+void FAST_SINC_NAME(const rp_stream *st, pos_chunk *pos, void *out, size_t cap, size_t *made);
+void FAST_SINC_NAME(const rp_stream *st, pos_chunk *pos, void *out, size_t cap, size_t *made)
+{
+#ifdef SINC_BATCH
+    if (st->ch >= 8)
+        sinc_loop(st, pos, out, cap, made, 1);
+    else
+#endif
+        sinc_loop(st, pos, out, cap, made, 0);
 }

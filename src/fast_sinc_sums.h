@@ -203,7 +203,7 @@ static inline void sum_many(const double *restrict x, const double *restrict wt,
  * they fit). So outputs of w <= 2 go in batches of up to RPI_SINC_BATCH,
  * and the sums run block by block of 8 channels across the batch's
  * outputs: the block's frames are copied once into a contiguous buffer
- * (tbuf; in the window, 64-byte pieces one frame apart would fall in a
+ * (rpi_tbuf; in the window, 64-byte pieces one frame apart would fall in a
  * few sets of the cache and evict each other), where they stay in the
  * first level from one output to the next. Each output's lanes are the
  * same sums in the same order, combined as sum_many combines them. */
@@ -306,7 +306,7 @@ static void batch_run(const rp_stream *st, const batch_out *b, size_t nb, long l
     const size_t ch = (size_t)st->ch, rows = (size_t)(hi - lo);
     const double *x = st->buf + (size_t)(lo - st->buf_first) * ch;
     double *res = st->lane_acc; /* nb x ch: LANES x ch doubles are there */
-    double *restrict tb = st->tbuf;
+    double *restrict tb = rpi_tbuf(st);
     double tile[LANES * 8];
     size_t cb, i, r;
     for (cb = 0; cb + 8 <= ch; cb += 8) {

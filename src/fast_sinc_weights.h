@@ -147,7 +147,7 @@ static inline int wide_weights8(const double *tab, double base, double p, double
  * the taps that weigh anything, wt[off .. off + n) their weights. 0 when a
  * zero weight lies among them (the generic path leaves it out of the sum;
  * this loop does not try). */
-static inline int weights(const kernel *k, double p, double inv_w, long long i0, long long lo,
+static RPI_INLINE int weights(const kernel *k, double p, double inv_w, long long i0, long long lo,
                           long long hi, double *restrict wt, int *restrict jj, long long *first,
                           long long *n, long long *off)
 {

@@ -82,11 +82,10 @@ struct rp_stream {
     double *wbuf;       /* the sinc loops' sets of weights: one of any    */
                         /* width (wbuf_taps), RPI_SINC_SETS of w <= 2     */
                         /* (wset_len each), their doubled copies for two  */
-                        /* channels; rpi_wbuf_doubles in all              */
+                        /* channels; rpi_wbuf_doubles in all; then, for 8 */
+                        /* channels and more, tbuf (rpi_tbuf_doubles):    */
+                        /* no field of its own (see rpi_tbuf)             */
     int *wjbuf;         /* their table pieces of one output (wbuf_taps)   */
-    double *tbuf;       /* 8+ channels: a block of 8 channels of the      */
-                        /* frames a batch reads, contiguous               */
-                        /* (rpi_tbuf_doubles)                             */
     size_t wbuf_taps;
     size_t wset_len;    /* doubles of one set of w <= 2                   */
     int simd;           /* which copy of the fast loops: RPI_SIMD_*       */
@@ -136,6 +135,16 @@ static inline size_t rpi_wbuf_doubles(const rp_stream *st)
 static inline size_t rpi_tbuf_doubles(const rp_stream *st)
 {
     return st->ch >= 8 ? (st->wset_len + 2 * RPI_SINC_BATCH + 2) * 8 : 0;
+}
+
+/* tbuf: a block of 8 channels of the frames a batch of the sinc loop
+ * reads, contiguous. It follows the sets in wbuf rather than having a
+ * field: one more field in this struct made two-channel sinc at v = 2
+ * 1.3x slower on an AVX2 machine (heap placement; measured, not
+ * understood), so the struct keeps its size. */
+static inline double *rpi_tbuf(const rp_stream *st)
+{
+    return st->wbuf + rpi_wbuf_doubles(st);
 }
 
 

@@ -115,15 +115,13 @@ rp_stream *rp_stream_new(const rp_map *map, int channels, rp_kernel kernel,
     if (kd->lanes > 1) {
         st->wbuf_taps = (size_t)rpi_kernel_max_taps(kd, GATHER_W);
         st->wset_len = (size_t)rpi_kernel_max_taps(kd, 2.0);
-        st->wbuf = malloc(rpi_wbuf_doubles(st) * sizeof(double));
+        st->wbuf = malloc((rpi_wbuf_doubles(st) + rpi_tbuf_doubles(st)) * sizeof(double));
         st->wjbuf = malloc(st->wbuf_taps * sizeof(int));
-        if (channels >= 8)
-            st->tbuf = malloc(rpi_tbuf_doubles(st) * sizeof(double));
     }
     st->q = calloc(st->q_cap, sizeof *st->q);
     st->q_mem = malloc(st->q_cap * (size_t)channels * sizeof(double));
     if (!st->buf || !st->x0 || !st->xlast || !st->scratch || !st->lane_acc || !st->q ||
-        !st->q_mem || (kd->lanes > 1 && (!st->wbuf || !st->wjbuf || (channels >= 8 && !st->tbuf)))) {
+        !st->q_mem || (kd->lanes > 1 && (!st->wbuf || !st->wjbuf))) {
         rp_stream_free(st);
         *error = RP_ERR_NOMEM;
         return NULL;
@@ -145,7 +143,6 @@ void rp_stream_free(rp_stream *st)
     free(st->lane_acc);
     free(st->wbuf);
     free(st->wjbuf);
-    free(st->tbuf);
     free(st->buf);
     free(st->x0);
     free(st->xlast);
