@@ -121,11 +121,6 @@ static RPI_INLINE void sinc_loop(const rp_stream *st, pos_chunk *pos, void *out,
      * An empty set's fraction is NaN, which no output matches. */
     wset set[RPI_SINC_SETS + 1];
     size_t next = 0;
-    /* the sets of w <= 2 in use: all of them for batches (a ramp, where
-     * every output has its own weights, then still fills one), half for
-     * fewer channels (each set more is a test on every output of a ramp:
-     * measured 4 % there) */
-    const size_t nsets = BATCHED ? RPI_SINC_SETS : RPI_SINC_SETS / 2;
 #ifdef SINC_BATCH
     /* the outputs waiting in a batch, and which sets hold their weights */
     batch_out bq[SINC_BATCH];
@@ -133,6 +128,7 @@ static RPI_INLINE void sinc_loop(const rp_stream *st, pos_chunk *pos, void *out,
     unsigned held = 0;
     long long b_lo = 0, b_hi = 0; /* the frames the waiting outputs read */
     const int batched = BATCHED;
+    int in_batch;
     const long long b_rows = (long long)(rpi_tbuf_doubles(st) / 8);
 #define BATCH_FLUSH()                                                                     \
     do {                                                                                   \
@@ -169,7 +165,7 @@ static RPI_INLINE void sinc_loop(const rp_stream *st, pos_chunk *pos, void *out,
         if (lo < 0 || lo < st->buf_first || hi >= st->n_recv || (st->N >= 0 && hi > st->N - 1))
             break;
         f = p - (double)i0;
-        for (e = 0; e < nsets; e++)
+        for (e = 0; e < RPI_SINC_SETS; e++)
             if (set[e].f == f && set[e].inv_w == inv_w && (double)i0 >= set[e].reuse_from) {
                 use = &set[e];
                 break;
@@ -195,7 +191,7 @@ static RPI_INLINE void sinc_loop(const rp_stream *st, pos_chunk *pos, void *out,
             if (!weights(kn, p, inv_w, i0, lo, hi, use->wd, st->wjbuf, &first, &n, &off))
                 break;
             if (use != &set[RPI_SINC_SETS])
-                next = (next + 1) % nsets;
+                next = (next + 1) % RPI_SINC_SETS;
             use->w = use->wd + off;
             use->n = n;
             use->doubled = 0;
@@ -211,12 +207,13 @@ static RPI_INLINE void sinc_loop(const rp_stream *st, pos_chunk *pos, void *out,
         }
         x = st->buf + (size_t)(first - st->buf_first) * ch;
 #ifdef SINC_BATCH
-        if (batched && nb &&
-            (use == &set[RPI_SINC_SETS] ||
-             (first + use->n > b_hi ? first + use->n : b_hi) - (first < b_lo ? first : b_lo) >
-                 b_rows))
-            BATCH_FLUSH();   /* wider than a batch takes, or past its buffer */
-        if (batched && use != &set[RPI_SINC_SETS]) {
+        /* a batch takes outputs whose frames fit the first cache level
+         * (SINC_BATCH_TAPS) within its buffer */
+        in_batch = batched && use != &set[RPI_SINC_SETS] && use->n <= SINC_BATCH_TAPS;
+        if (nb && (!in_batch || (first + use->n > b_hi ? first + use->n : b_hi) -
+                                        (first < b_lo ? first : b_lo) > b_rows))
+            BATCH_FLUSH();
+        if (in_batch) {
             batch_out *o = &bq[nb++];
             if (nb == 1 || first < b_lo)
                 b_lo = first;

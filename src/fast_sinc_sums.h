@@ -209,6 +209,10 @@ static inline void sum_many(const double *restrict x, const double *restrict wt,
  * same sums in the same order, combined as sum_many combines them. */
 #if defined(__AVX2__) && !defined(__AVX512F__)
 #define SINC_BATCH RPI_SINC_BATCH
+/* the most taps of a batched output (RPI_SINC_BATCH_TAPS): 8 channels of
+ * 400 frames are 25 KiB, with the weights within a 32 KiB first level
+ * (sinc-best at w = 2, 770 taps, is not batched) */
+#define SINC_BATCH_TAPS RPI_SINC_BATCH_TAPS
 
 typedef struct batch_out {
     long long first;   /* the first tap's frame                         */

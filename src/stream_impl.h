@@ -12,8 +12,9 @@
 #include "kernel.h"
 
 #define GATHER_W 16.0   /* widest kernel computed by gather               */
-#define RPI_SINC_SETS 8 /* sets of recent weights the sinc loops keep     */
+#define RPI_SINC_SETS 4 /* sets of recent weights the sinc loops keep     */
 #define RPI_SINC_BATCH 8 /* outputs the sinc loops sum together (8+ ch)  */
+#define RPI_SINC_BATCH_TAPS 400 /* the most taps of an output in a batch  */
 #define POS_CHUNK 256   /* positions are computed this many at a time     */
 
 /* The positions of outputs [k0, k0 + n), computed POS_CHUNK at a time
@@ -134,7 +135,8 @@ static inline size_t rpi_wbuf_doubles(const rp_stream *st)
  * frames from the last). */
 static inline size_t rpi_tbuf_doubles(const rp_stream *st)
 {
-    return st->ch >= 8 ? (st->wset_len + 2 * RPI_SINC_BATCH + 2) * 8 : 0;
+    size_t taps = st->wset_len < RPI_SINC_BATCH_TAPS ? st->wset_len : RPI_SINC_BATCH_TAPS;
+    return st->ch >= 8 ? (taps + 2 * RPI_SINC_BATCH + 2) * 8 : 0;
 }
 
 /* tbuf: a block of 8 channels of the frames a batch of the sinc loop
