@@ -85,6 +85,16 @@ static RPI_INLINE void wset_sums(wset *e)
     }
 }
 
+/* The weights' sum of an output whose first tap is at rotation rot: it
+ * depends on the set and on the rotation alone, so each set keeps it per
+ * rotation. */
+static RPI_INLINE double wset_sum_at(wset *e, size_t rot)
+{
+    if (isnan(e->sum_at[rot]))
+        e->sum_at[rot] = combine(e->s, 1, rot);
+    return e->sum_at[rot];
+}
+
 /* Two channels, once a set is reused: each of its weights twice in a row
  * (dup), so that the sum runs along the frames' flat row as it does for
  * one channel; made once, it saves a shuffle per pair of taps in every
@@ -127,7 +137,6 @@ static RPI_INLINE void sinc_loop(const rp_stream *st, pos_chunk *pos, void *out,
     size_t nb = 0;
     unsigned held = 0;
     long long b_lo = 0, b_hi = 0; /* the frames the waiting outputs read */
-    const int batched = BATCHED;
     int in_batch;
     const long long b_rows = (long long)(rpi_tbuf_doubles(st) / 8);
 #define BATCH_FLUSH()                                                                     \
@@ -141,8 +150,10 @@ static RPI_INLINE void sinc_loop(const rp_stream *st, pos_chunk *pos, void *out,
         size_t at = e < RPI_SINC_SETS ? st->wbuf_taps + e * st->wset_len : 0;
         set[e].f = NAN;
         set[e].wd = st->wbuf + at;
-        /* two channels: the doubled copies after all the sets */
-        set[e].dup = st->wbuf + st->wbuf_taps + RPI_SINC_SETS * st->wset_len + 2 * at;
+        /* two channels: the doubled copies after all the sets (the
+         * others have no room for them) */
+        set[e].dup = ch == 2 ? st->wbuf + st->wbuf_taps + RPI_SINC_SETS * st->wset_len + 2 * at
+                             : NULL;
     }
     while (m < cap && k < st->m_bound) {
         double p, h, w, inv_w, f;
@@ -209,7 +220,7 @@ static RPI_INLINE void sinc_loop(const rp_stream *st, pos_chunk *pos, void *out,
 #ifdef SINC_BATCH
         /* a batch takes outputs whose frames fit the first cache level
          * (SINC_BATCH_TAPS) within its buffer */
-        in_batch = batched && use != &set[RPI_SINC_SETS] && use->n <= SINC_BATCH_TAPS;
+        in_batch = BATCHED && use != &set[RPI_SINC_SETS] && use->n <= SINC_BATCH_TAPS;
         if (nb && (!in_batch || (first + use->n > b_hi ? first + use->n : b_hi) -
                                         (first < b_lo ? first : b_lo) > b_rows))
             BATCH_FLUSH();
@@ -223,9 +234,7 @@ static RPI_INLINE void sinc_loop(const rp_stream *st, pos_chunk *pos, void *out,
             o->w = use->w;
             o->n = use->n;
             o->rot = (size_t)(first & (LANES - 1));
-            if (isnan(use->sum_at[o->rot]))
-                use->sum_at[o->rot] = combine(use->s, 1, o->rot);
-            o->wsum = use->sum_at[o->rot];
+            o->wsum = wset_sum_at(use, o->rot);
             held |= 1u << (use - set);
             m++;
             k++;
@@ -242,14 +251,7 @@ static RPI_INLINE void sinc_loop(const rp_stream *st, pos_chunk *pos, void *out,
             sum_two(x, use->w, first, use->n, acc);
         else
             sum_many(x, use->w, first, use->n, ch, st->lane_acc, acc);
-        {
-            /* the weights' sum: it depends on the set and on the lanes'
-             * rotation alone, so each set keeps it per rotation */
-            const size_t rot = (size_t)(first & (LANES - 1));
-            if (isnan(use->sum_at[rot]))
-                use->sum_at[rot] = combine(use->s, 1, rot);
-            rpi_put(st, out, m, acc, use->sum_at[rot]);
-        }
+        rpi_put(st, out, m, acc, wset_sum_at(use, (size_t)(first & (LANES - 1))));
         m++;
         k++;
     }

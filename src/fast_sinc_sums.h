@@ -29,7 +29,6 @@ static inline double combine(const double *r, size_t stride, size_t rot)
     return (c[0] + c[1]) + (c[2] + c[3]);
 }
 
-
 /* One channel: tap j (relative lane j mod LANES) is x[j]. */
 static RPI_INLINE void sum_one(const double *restrict x, const double *restrict w,
                                long long first, long long n, double *acc)
@@ -51,8 +50,8 @@ static RPI_INLINE void sum_one(const double *restrict x, const double *restrict 
  * x[2j], x[2j + 1]; relative lane q of channel c accumulates at a[2q + c],
  * so that 2 LANES accumulators run along the row. AVX2: each pair of
  * weights is doubled in a register (w0 w0 w1 w1), not in memory. */
-static void sum_two(const double *restrict x, const double *restrict w,
-                               long long first, long long n, double *acc)
+static void sum_two(const double *restrict x, const double *restrict w, long long first,
+                    long long n, double *acc)
 {
     double a[LANES * 2];
     const size_t rot = (size_t)(first & (LANES - 1));
@@ -124,6 +123,27 @@ static RPI_INLINE void sum_two_doubled(const double *restrict x, const double *r
     acc[1] = combine(a + 1, 2, rot);
 }
 
+/* combine() for `width` channels at once, in place: the lanes of channel
+ * c at la[q * stride + c], level by level, each pair's sum into the first
+ * of it (absolute lane l is relative lane l - rot), the channels
+ * contiguous so that each level vectorizes; the result into dst. */
+static RPI_INLINE void combine_lanes(double *restrict la, size_t stride, size_t width,
+                                     size_t rot, double *restrict dst)
+{
+    size_t step, l, c;
+    const double *r;
+    for (step = 1; step < LANES; step *= 2)
+        for (l = 0; l < LANES; l += 2 * step) {
+            double *restrict d = la + ((l + LANES - rot) & (LANES - 1)) * stride;
+            const double *restrict e = la + ((l + step + LANES - rot) & (LANES - 1)) * stride;
+            for (c = 0; c < width; c++)
+                d[c] += e[c];
+        }
+    r = la + ((LANES - rot) & (LANES - 1)) * stride;
+    for (c = 0; c < width; c++)
+        dst[c] = r[c];
+}
+
 /* Three channels and more: relative lane q of channel c at la[q * ch + c].
  * AVX-512: blocks of 8 channels with their 16 lanes in registers, so that
  * a tap costs a load and a multiply-add per vector, not a load and a store
@@ -140,7 +160,7 @@ static inline void sum_many(const double *restrict x, const double *restrict wt,
                             double *acc)
 {
     const size_t rot = (size_t)(first & (LANES - 1));
-    size_t c, q, step, l, end = 0;
+    size_t c, q, end = 0;
     long long j;
 #if defined(__AVX512F__)
     size_t cb;
@@ -178,21 +198,7 @@ static inline void sum_many(const double *restrict x, const double *restrict wt,
                 a[c] += w * xf[c];
         }
     }
-    /* combine() for every channel at once, in place: level by level, each
-     * pair's sum into the first of it (absolute lane l is relative lane
-     * l - rot), the channels contiguous so that each level vectorizes */
-    for (step = 1; step < LANES; step *= 2)
-        for (l = 0; l < LANES; l += 2 * step) {
-            double *restrict d = la + ((l + LANES - rot) & (LANES - 1)) * ch;
-            const double *restrict e = la + ((l + step + LANES - rot) & (LANES - 1)) * ch;
-            for (c = 0; c < ch; c++)
-                d[c] += e[c];
-        }
-    {
-        const double *r = la + ((LANES - rot) & (LANES - 1)) * ch;
-        for (c = 0; c < ch; c++)
-            acc[c] = r[c];
-    }
+    combine_lanes(la, ch, ch, rot, acc);
 }
 
 /* Eight channels and more on AVX2 (not AVX-512, whose blocks of 8
@@ -206,7 +212,7 @@ static inline void sum_many(const double *restrict x, const double *restrict wt,
  * (rpi_tbuf; in the window, 64-byte pieces one frame apart would fall in a
  * few sets of the cache and evict each other), where they stay in the
  * first level from one output to the next. Each output's lanes are the
- * same sums in the same order, combined as sum_many combines them. */
+ * same sums in the same order, combined by combine_lanes as sum_many's. */
 #if defined(__AVX2__) && !defined(__AVX512F__)
 #define SINC_BATCH RPI_SINC_BATCH
 /* the most taps of a batched output (RPI_SINC_BATCH_TAPS): 8 channels of
@@ -222,11 +228,12 @@ typedef struct batch_out {
     double wsum;
 } batch_out;
 
-/* The 16 relative lanes of 8 channels (x: their samples of the first
- * tap's frame) into tile[q * 8 + c]: four lanes at a time, two registers
- * each, each lane's taps ascending. */
+/* The 16 relative lanes of a block of 8 channels (x: the block's copy
+ * from the output's first tap on, 8 samples a frame) into
+ * tile[q * 8 + c]: four lanes at a time, two registers each, each lane's
+ * taps ascending. */
 static RPI_INLINE void tile8(const double *restrict x, const double *restrict wt, long long n,
-                             size_t ch, double *restrict tile)
+                             double *restrict tile)
 {
     size_t g;
     for (g = 0; g < LANES; g += 4) {
@@ -236,7 +243,7 @@ static RPI_INLINE void tile8(const double *restrict x, const double *restrict wt
 #define TILE_TAP(i, a, b)                                                                   \
     do {                                                                                     \
         const __m256d wv = _mm256_broadcast_sd(wt + j + (i));                               \
-        const double *restrict xf = x + (size_t)(j + (i)) * ch;                              \
+        const double *restrict xf = x + (size_t)(j + (i)) * 8;                               \
         a = _mm256_add_pd(a, _mm256_mul_pd(wv, _mm256_loadu_pd(xf)));                        \
         b = _mm256_add_pd(b, _mm256_mul_pd(wv, _mm256_loadu_pd(xf + 4)));                    \
     } while (0)
@@ -282,25 +289,6 @@ static void tile_rest(const double *restrict x, const double *restrict wt, long 
     }
 }
 
-/* A tile's lanes combined as sum_many combines them (absolute lane l is
- * relative lane l - rot), into dst[0 .. bw). */
-static RPI_INLINE void tile_combine(double *restrict tile, size_t rot, size_t bw,
-                                    double *restrict dst)
-{
-    size_t step, l, c;
-    const double *r;
-    for (step = 1; step < LANES; step *= 2)
-        for (l = 0; l < LANES; l += 2 * step) {
-            double *restrict d = tile + ((l + LANES - rot) & (LANES - 1)) * 8;
-            const double *restrict e = tile + ((l + step + LANES - rot) & (LANES - 1)) * 8;
-            for (c = 0; c < 8; c++)
-                d[c] += e[c];
-        }
-    r = tile + ((LANES - rot) & (LANES - 1)) * 8;
-    for (c = 0; c < bw; c++)
-        dst[c] = r[c];
-}
-
 /* The batch's sums, block by block of 8 channels, then its outputs from
  * output m0 on. Its outputs' taps lie in frames lo .. hi - 1 (at most
  * rpi_tbuf_doubles / 8 of them). */
@@ -321,15 +309,15 @@ static void batch_run(const rp_stream *st, const batch_out *b, size_t nb, long l
                 tb[r * 8 + c] = xs[r * ch + c];
         }
         for (i = 0; i < nb; i++) {
-            tile8(tb + (size_t)(b[i].first - lo) * 8, b[i].w, b[i].n, 8, tile);
-            tile_combine(tile, b[i].rot, 8, res + i * ch + cb);
+            tile8(tb + (size_t)(b[i].first - lo) * 8, b[i].w, b[i].n, tile);
+            combine_lanes(tile, 8, 8, b[i].rot, res + i * ch + cb);
         }
     }
     if (cb < ch)
         for (i = 0; i < nb; i++) {
             tile_rest(x + (size_t)(b[i].first - lo) * ch + cb, b[i].w, b[i].n, ch, ch - cb,
                       tile);
-            tile_combine(tile, b[i].rot, ch - cb, res + i * ch + cb);
+            combine_lanes(tile, 8, ch - cb, b[i].rot, res + i * ch + cb);
         }
     for (i = 0; i < nb; i++)
         rpi_put(st, out, m0 + i, res + i * ch, b[i].wsum);

@@ -131,8 +131,9 @@ static inline size_t rpi_wbuf_doubles(const rp_stream *st)
 }
 
 /* The doubles of tbuf: 8 channels of the frames of RPI_SINC_BATCH
- * outputs of w <= 2 (each at most wset_len taps, each a step of at most 2
- * frames from the last). */
+ * outputs of w <= 2 (each at most RPI_SINC_BATCH_TAPS taps, each a step of
+ * at most 2 frames from the last; the loop ends a batch early rather than
+ * pass it). */
 static inline size_t rpi_tbuf_doubles(const rp_stream *st)
 {
     size_t taps = st->wset_len < RPI_SINC_BATCH_TAPS ? st->wset_len : RPI_SINC_BATCH_TAPS;
