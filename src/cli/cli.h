@@ -276,9 +276,10 @@ typedef struct file_use {
 #define FILE_USES_MAX 16
 
 /* Refuse a run where a file written is a file read, or is written twice:
- * the same inode, or the same new directory entry, however spelled.
+ * the same inode, or the same new directory entry, however spelled (links
+ * followed). Any number of uses (a batch's whole run), in n log n.
  * 0, or -1 after a message. */
-int files_distinct(const file_use *uses, int n);
+int files_distinct(const file_use *uses, size_t n);
 /* Follow the symlinks of path to the name the data lands under (the path
  * itself when it is no link). 0, or -1 after a message. */
 int path_resolve(const char *path, char *out, size_t size);

@@ -239,7 +239,7 @@ static int check_files(const options *o, char *const *cin, char *const *cout)
         u[n].path = cin[i], u[n].what = "label or times file", u[n++].writes = 0;
         u[n].path = cout[i], u[n].what = "retimed label or times file", u[n++].writes = 1;
     }
-    return files_distinct(u, n);
+    return files_distinct(u, (size_t)n);
 }
 
 /* A companion file's name for one input: "{}" becomes the input's name
@@ -525,6 +525,48 @@ static char *batch_output(const options *o, const char *input)
     return out;
 }
 
+/* Every file the whole batch reads and writes, checked before its first
+ * write: one clip's output (or retimed companion) may be, through a link,
+ * another clip's input, which a check of each clip alone cannot see.
+ * 0, or -1 after a message. */
+static int check_batch_files(const options *o, char *const *out)
+{
+    size_t per = 2 + 2 * (size_t)o->n_companions, n = 0;
+    file_use *u = calloc((size_t)o->n_inputs * per + 1, sizeof *u);
+    char **names = calloc((size_t)o->n_inputs * 2 * (size_t)o->n_companions + 1, sizeof *names);
+    size_t nn = 0;
+    int i, c, rc = -1;
+    if (!u || !names) {
+        cli_error("out of memory");
+        goto end;
+    }
+    if (o->velocity)
+        u[n].path = o->velocity, u[n].what = "velocity file", u[n++].writes = 0;
+    for (i = 0; i < o->n_inputs; i++) {
+        u[n].path = o->inputs[i], u[n].what = "input", u[n++].writes = 0;
+        u[n].path = out[i], u[n].what = "output", u[n++].writes = 1;
+        for (c = 0; c < o->n_companions; c++) {
+            char *ci = companion_name(o->companions[c].in, o->inputs[i]);
+            char *co = companion_name(o->companions[c].out, o->inputs[i]);
+            names[nn++] = ci;
+            names[nn++] = co;
+            if (!ci || !co) {
+                cli_error("out of memory");
+                goto end;
+            }
+            u[n].path = ci, u[n].what = "label or times file", u[n++].writes = 0;
+            u[n].path = co, u[n].what = "retimed label or times file", u[n++].writes = 1;
+        }
+    }
+    rc = files_distinct(u, n);
+end:
+    while (names && nn > 0)
+        free(names[--nn]);
+    free(names);
+    free(u);
+    return rc;
+}
+
 /* reparam -o DIR INPUT...: each input on its own, into DIR; a bad one is
  * reported and the others still run. 0 when all were done. */
 static int batch(const options *o)
@@ -553,6 +595,10 @@ static int batch(const options *o)
                           o->inputs[k], o->inputs[i], out[i]);
                 goto end;
             }
+    }
+    if (check_batch_files(o, out) < 0) {
+        cli_error("nothing done");
+        goto end;
     }
     for (i = 0; i < o->n_inputs; i++) {
         if (run_one(o, o->inputs[i], out[i]) == 0)

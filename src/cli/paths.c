@@ -64,14 +64,17 @@ typedef struct file_id {
     int exists;
     dev_t dev;
     ino_t ino;
-    char entry[2 * PATH_MAX + 2];
+    char *entry;        /* malloc'd, for a file not yet there           */
+    size_t use;         /* its index in the uses given                  */
 } file_id;
 
-static void identify(const file_use *u, file_id *id)
+/* 0, or -1 when out of memory */
+static int identify(const file_use *u, file_id *id)
 {
     struct stat sb;
     char target[PATH_MAX], dir[PATH_MAX], real[PATH_MAX];
     const char *slash, *base;
+    size_t n;
     memset(id, 0, sizeof *id);
     if (!strcmp(u->path, "-")) {
         /* stdin redirected from a file is that file; stdout is not
@@ -81,7 +84,7 @@ static void identify(const file_use *u, file_id *id)
             id->dev = sb.st_dev;
             id->ino = sb.st_ino;
         }
-        return;
+        return 0;
     }
     if (stat(u->path, &sb) == 0) {
         /* devices and pipes may be read and written by anyone: /dev/null
@@ -91,17 +94,17 @@ static void identify(const file_use *u, file_id *id)
             id->dev = sb.st_dev;
             id->ino = sb.st_ino;
         }
-        return;
+        return 0;
     }
     if (!u->writes)
-        return;   /* a read that fails says so itself */
+        return 0;   /* a read that fails says so itself */
     /* a new file, perhaps through a dangling link */
     if (resolve(u->path, target, sizeof target) != 0)
-        return;
+        return 0;
     slash = strrchr(target, '/');
     base = slash ? slash + 1 : target;
     if (slash) {
-        size_t n = (size_t)(slash - target);
+        n = (size_t)(slash - target);
         memcpy(dir, target, n);
         dir[n] = '\0';
         if (n == 0)
@@ -110,9 +113,34 @@ static void identify(const file_use *u, file_id *id)
         strcpy(dir, ".");
     }
     if (!realpath(dir, real))
-        return;   /* no such directory: opening it will say so */
+        return 0;   /* no such directory: opening it will say so */
+    n = strlen(real) + 1 + strlen(base) + 1;
+    if (!(id->entry = malloc(n)))
+        return -1;
+    snprintf(id->entry, n, "%s/%s", real, base);
     id->known = 1;
-    snprintf(id->entry, sizeof id->entry, "%s/%s", real, base);
+    return 0;
+}
+
+/* The order that puts one file's uses next to each other, each file's in
+ * the order they were given; the unknown ones last. */
+static int by_file(const void *pa, const void *pb)
+{
+    const file_id *x = pa, *y = pb;
+    int c;
+    if (x->known != y->known)
+        return x->known ? -1 : 1;
+    if (x->known && x->exists != y->exists)
+        return x->exists ? -1 : 1;
+    if (x->known && x->exists) {
+        if (x->dev != y->dev)
+            return x->dev < y->dev ? -1 : 1;
+        if (x->ino != y->ino)
+            return x->ino < y->ino ? -1 : 1;
+    } else if (x->known && (c = strcmp(x->entry, y->entry)) != 0) {
+        return c;
+    }
+    return x->use < y->use ? -1 : x->use > y->use;
 }
 
 static int same(const file_id *a, const file_id *b)
@@ -122,29 +150,59 @@ static int same(const file_id *a, const file_id *b)
     return a->exists ? a->dev == b->dev && a->ino == b->ino : !strcmp(a->entry, b->entry);
 }
 
-int files_distinct(const file_use *uses, int n)
+int files_distinct(const file_use *uses, size_t n)
 {
-    file_id ids[FILE_USES_MAX];
+    file_id *ids = calloc(n ? n : 1, sizeof *ids);
+    size_t i, g, end, bad_w = (size_t)-1, bad_o = 0;
     const char *other;
-    int i, j;
-    if (n > FILE_USES_MAX)
-        n = FILE_USES_MAX;
-    for (i = 0; i < n; i++)
-        identify(&uses[i], &ids[i]);
-    for (i = 0; i < n; i++) {
-        if (!uses[i].writes)
-            continue;
-        for (j = 0; j < n; j++) {
-            if (j == i || (uses[j].writes && j > i) || !same(&ids[i], &ids[j]))
-                continue;
-            other = !strcmp(uses[j].path, "-")              ? " (stdin)"
-                    : !strcmp(uses[i].path, uses[j].path) ? ""
-                                                           : NULL;
-            cli_error("%s: the %s is the %s%s%s; write to another file", uses[i].path,
-                      uses[i].what, uses[j].what, other ? other : " ",
-                      other ? "" : uses[j].path);
-            return -1;
-        }
+    int rc = 0;
+    if (!ids) {
+        cli_error("out of memory");
+        return -1;
     }
-    return 0;
+    for (i = 0; i < n && rc == 0; i++) {
+        rc = identify(&uses[i], &ids[i]);
+        ids[i].use = i;
+    }
+    if (rc < 0) {
+        cli_error("out of memory");
+        goto end;
+    }
+    /* one file's uses side by side: n log n for a batch of many clips */
+    qsort(ids, n, sizeof *ids, by_file);
+    for (g = 0; g < n && ids[g].known; g = end) {
+        size_t w1 = (size_t)-1, w2 = (size_t)-1, r1 = (size_t)-1, w, o;
+        for (end = g; end < n && same(&ids[g], &ids[end]); end++) {
+            size_t u = ids[end].use;
+            if (!uses[u].writes)
+                r1 = r1 == (size_t)-1 ? u : r1;
+            else if (w1 == (size_t)-1)
+                w1 = u;
+            else if (w2 == (size_t)-1)
+                w2 = u;
+        }
+        /* a file written and read: the first writer and the first reader;
+         * written twice: the second writer and the first */
+        if (w1 == (size_t)-1 || (r1 == (size_t)-1 && w2 == (size_t)-1))
+            continue;
+        w = r1 != (size_t)-1 ? w1 : w2;
+        o = r1 != (size_t)-1 ? r1 : w1;
+        /* the first that the uses' own order meets, as a reader would */
+        if (bad_w == (size_t)-1 || w < bad_w)
+            bad_w = w, bad_o = o;
+    }
+    if (bad_w != (size_t)-1) {
+        other = !strcmp(uses[bad_o].path, "-")                 ? " (stdin)"
+                : !strcmp(uses[bad_w].path, uses[bad_o].path) ? ""
+                                                               : NULL;
+        cli_error("%s: the %s is the %s%s%s; write to another file", uses[bad_w].path,
+                  uses[bad_w].what, uses[bad_o].what, other ? other : " ",
+                  other ? "" : uses[bad_o].path);
+        rc = -1;
+    }
+end:
+    for (i = 0; i < n; i++)
+        free(ids[i].entry);
+    free(ids);
+    return rc;
 }

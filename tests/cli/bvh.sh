@@ -211,6 +211,17 @@ rp -v 1 -t csv -o batch archive/b/lf.bvh 2> /dev/null && [ -s batch/lf.csv ] && 
 rp -v 1 -o batch archive/b/lf.bvh batch/lf.bvh 2> err.txt
 [ $? -eq 1 ] && grep -qF "would both be written to batch/lf.bvh: nothing done" err.txt && ok ||
     bad "two inputs of one name: $(cat err.txt)"
+# one clip's output is, through a link, another clip's input: refused before
+# the first write, both named, and the input untouched (issue 25, item 1)
+mkdir -p f1 f2
+cp "$DATA/good/lf.bvh" f1/a.bvh
+cp "$DATA/good/lf.bvh" f1/b.bvh
+ln -s ../f1/b.bvh f2/a.bvh
+rp -v 0.5 -o f2 f1/a.bvh f1/b.bvh 2> err.txt
+[ $? -eq 1 ] && grep -qF "f2/a.bvh: the output is the input f1/b.bvh" err.txt && ok ||
+    bad "batch output through a link onto another input: $(cat err.txt)"
+same "$DATA/good/lf.bvh" f1/b.bvh "batch: an input written through a link"
+[ ! -e f2/b.bvh ] && ok || bad "batch: a clip was written though the run was refused"
 rm -f archive/b/broken.bvh
 if command -v parallel > /dev/null; then
     awk '/^<!-- mocap-recipes -->$/ { on = 1; next } /^<!-- \/mocap-recipes -->$/ { on = 0 }

@@ -83,6 +83,15 @@ cp labels.txt lab/b.txt
 rp -v v.vel -o out --retime-labels 'lab/{}.txt' 'out/{}.txt' clips/a.wav clips/b.wav 2> err.txt &&
     same want.txt out/a.txt "batch labels a" && same want.txt out/b.txt "batch labels b" ||
     bad "batch labels: $(cat err.txt)"
+# one clip's retimed labels are, through a link, another clip's labels
+rm -f out/a.txt out/b.txt out/a.wav out/b.wav
+ln -s ../lab/b.txt out/a.txt
+rp -v v.vel -o out --retime-labels 'lab/{}.txt' 'out/{}.txt' clips/a.wav clips/b.wav 2> err.txt
+[ $? -eq 1 ] && grep -qF "out/a.txt: the retimed label or times file is the label or times file lab/b.txt" err.txt &&
+    ok || bad "batch labels through a link onto another clip's labels: $(cat err.txt)"
+same labels.txt lab/b.txt "batch: labels written through a link"
+[ ! -e out/a.wav ] && [ ! -e out/b.wav ] && ok || bad "batch: a clip was written though the run was refused"
+rm -f out/a.txt
 rp -v v.vel -o out --retime-labels lab/a.txt out/a.txt clips/a.wav 2> err.txt
 [ $? -eq 2 ] && grep -qF "needs {} in OUT" err.txt && ok || bad "batch without {}: $(cat err.txt)"
 
