@@ -13,11 +13,14 @@
 
 #include "internal.h"
 
-/* The slope at breakpoint j of the run [first, last] (indices into t, v). */
-static double slope_at(const double *t, const double *v, size_t first, size_t last, size_t j)
+/* The slope at breakpoint j of n. A run of the curve ends at the file's
+ * ends and at each step (two equal times); its end slopes are 0. Whether
+ * j ends a run is known from its neighbours alone: no scan to the nearest
+ * step, so that building the map of n breakpoints stays n log n. */
+static double slope_at(const double *t, const double *v, size_t n, size_t j)
 {
     double h0, h1, d0, d1, w1, w2;
-    if (j == first || j == last)
+    if (j == 0 || j + 1 >= n || t[j - 1] == t[j] || t[j + 1] == t[j])
         return 0.0;
     h0 = t[j] - t[j - 1];
     h1 = t[j + 1] - t[j];
@@ -35,7 +38,7 @@ static double slope_at(const double *t, const double *v, size_t first, size_t la
 void rpi_smooth_coeffs(const double *t, const double *v, size_t n, double a, double e,
                        double w[4])
 {
-    size_t j, first, last;
+    size_t j;
     double H, x, y0, y1, s0, s1, dl, c2, c3;
     (void)e;
     w[1] = w[2] = w[3] = 0.0;
@@ -44,13 +47,6 @@ void rpi_smooth_coeffs(const double *t, const double *v, size_t n, double a, dou
         return;
     }
     j = rpi_interval_of(t, n, a); /* the last j with t[j] <= a */
-    /* the run of the curve that holds interval j: bounded by steps */
-    first = j;
-    while (first > 0 && t[first - 1] != t[first])
-        first--;
-    last = j + 1;
-    while (last + 1 < n && t[last + 1] != t[last])
-        last++;
     H = t[j + 1] - t[j];
     y0 = v[j];
     y1 = v[j + 1];
@@ -69,8 +65,8 @@ void rpi_smooth_coeffs(const double *t, const double *v, size_t n, double a, dou
         }
         return;
     }
-    s0 = slope_at(t, v, first, last, j);
-    s1 = slope_at(t, v, first, last, j + 1);
+    s0 = slope_at(t, v, n, j);
+    s1 = slope_at(t, v, n, j + 1);
     dl = (y1 - y0) / H;
     c2 = (3.0 * dl - 2.0 * s0 - s1) / H;
     c3 = (s0 + s1 - 2.0 * dl) / (H * H);

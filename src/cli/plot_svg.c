@@ -16,6 +16,7 @@
  * format is text.
  */
 #include <errno.h>
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -29,6 +30,7 @@
 #define PH 170.0
 #define TOP 64.0      /* the title */
 #define BLOCK 240.0   /* a panel with its title and axis */
+#define MAX_TICKS 40  /* nice_step makes about 10 */
 
 static const char *FILL[2] = { "#dce9f7", "#f7e7d3" };
 
@@ -45,15 +47,51 @@ static double ax_x(const axis *a, double f)
     return a->x0 + (f - a->f0) / (a->f1 - a->f0) * (a->x1 - a->x0);
 }
 
-static double ax_y(const axis *a, double v)
+/* Half of hi - lo, which never overflows (the halves are exact), where
+ * hi - lo itself can: a channel from -1e308 to 1e308. */
+static double half_span(double lo, double hi)
 {
-    return a->y0 + (v - a->v0) / (a->v1 - a->v0) * (a->y1 - a->y0);
+    return hi / 2 - lo / 2;
 }
 
-/* Text with XML's five characters escaped. */
-static void put_text(FILE *f, const char *s)
+static double ax_y(const axis *a, double v)
 {
-    for (; *s; s++)
+    return a->y0 + half_span(a->v0, v) / half_span(a->v0, a->v1) * (a->y1 - a->y0);
+}
+
+/* The length of the valid UTF-8 sequence at s (1 to 4), or 0 when it is
+ * not one: a stray continuation byte, a cut or overlong sequence, a
+ * surrogate, past U+10FFFF, or one of XML's two non-characters U+FFFE and
+ * U+FFFF. */
+static int utf8_length(const unsigned char *s)
+{
+    unsigned c = s[0], cp;
+    int n, i;
+    if (c < 0x80)
+        return 1;
+    n = c >= 0xF0 && c <= 0xF4 ? 4 : c >= 0xE0 && c <= 0xEF ? 3 : c >= 0xC2 && c <= 0xDF ? 2 : 0;
+    if (!n)
+        return 0;
+    cp = c & (0x7F >> n);
+    for (i = 1; i < n; i++) {
+        if ((s[i] & 0xC0) != 0x80)
+            return 0;   /* also stops at the string's end */
+        cp = cp << 6 | (s[i] & 0x3F);
+    }
+    if ((n == 3 && cp < 0x800) || (n == 4 && (cp < 0x10000 || cp > 0x10FFFF)) ||
+        (cp >= 0xD800 && cp <= 0xDFFF) || cp == 0xFFFE || cp == 0xFFFF)
+        return 0;
+    return n;
+}
+
+/* Text with XML's five characters escaped, control bytes as '?', and
+ * bytes that are not UTF-8 (a file name, a CSV header) as U+FFFD, so that
+ * the file stays well-formed whatever the names hold. */
+static void put_text(FILE *f, const char *text)
+{
+    const unsigned char *s = (const unsigned char *)text;
+    while (*s) {
+        int n = utf8_length(s);
         switch (*s) {
         case '&': fputs("&amp;", f); break;
         case '<': fputs("&lt;", f); break;
@@ -61,9 +99,15 @@ static void put_text(FILE *f, const char *s)
         case '"': fputs("&quot;", f); break;
         case '\'': fputs("&apos;", f); break;
         default:
-            /* control bytes are not XML */
-            fputc((unsigned char)*s < 0x20 ? '?' : *s, f);
+            if (n == 0)
+                fputs("\xEF\xBF\xBD", f);   /* U+FFFD, the replacement character */
+            else if (*s < 0x20)
+                fputc('?', f);               /* control bytes are not XML */
+            else
+                fwrite(s, 1, (size_t)n, f);
         }
+        s += n ? n : 1;
+    }
 }
 
 static void label(FILE *f, double x, double y, const char *anchor, const char *cls,
@@ -75,10 +119,11 @@ static void label(FILE *f, double x, double y, const char *anchor, const char *c
     fputs("</text>\n", f);
 }
 
-/* A step of 1, 2 or 5 times a power of ten giving about n ticks. */
-static double nice_step(double range, int n)
+/* A step of 1, 2 or 5 times a power of ten giving about n (>= 2) ticks
+ * over [lo, hi]. */
+static double nice_step(double lo, double hi, int n)
 {
-    double raw = range / n, mag, r;
+    double raw = half_span(lo, hi) / n * 2, mag, r;
     if (!(raw > 0) || !isfinite(raw))
         return 1;
     mag = pow(10, floor(log10(raw)));
@@ -90,14 +135,19 @@ static double nice_step(double range, int n)
 static void panel_begin(FILE *f, const char *id, const char *title, const axis *a)
 {
     double per = a->rate > 0 ? a->rate : 1, t0 = a->f0 / per, t1 = a->f1 / per;
-    double step = nice_step(t1 - t0, 10), t, vstep = nice_step(a->v1 - a->v0, 4), v;
+    double step = nice_step(t0, t1, 10), t, vstep = nice_step(a->v0, a->v1, 4), v;
     char buf[64];
+    int count;
     fprintf(f, "<g class=\"panel\" id=\"%s\" data-f0=\"%.17g\" data-f1=\"%.17g\" "
                "data-x0=\"%.2f\" data-x1=\"%.2f\" data-v0=\"%.17g\" data-v1=\"%.17g\" "
                "data-y0=\"%.2f\" data-y1=\"%.2f\">\n",
             id, a->f0, a->f1, a->x0, a->x1, a->v0, a->v1, a->y0, a->y1);
     label(f, a->x0, a->y1 - 10, "start", "panel-title", title);
-    for (t = ceil(t0 / step) * step; t <= t1 + step * 1e-9; t += step) {
+    /* every tick loop stops after MAX_TICKS, and where a step no longer
+     * moves the value (a step below its ulp) */
+    for (t = ceil(t0 / step) * step, count = 0; isfinite(t) && t <= t1 + step * 1e-9 &&
+         count < MAX_TICKS;
+         t = t + step > t ? t + step : INFINITY, count++) {
         double x = ax_x(a, t * per);
         fprintf(f, "<line x1=\"%.2f\" y1=\"%.2f\" x2=\"%.2f\" y2=\"%.2f\" class=\"tick\"/>\n", x,
                 a->y0, x, a->y0 + 5);
@@ -106,7 +156,8 @@ static void panel_begin(FILE *f, const char *id, const char *title, const axis *
     }
     label(f, a->x1, a->y0 + 34, "end", "axis-label",
           a->rate > 0 ? "time (s)" : "time (frames)");
-    for (v = ceil(a->v0 / vstep) * vstep; v <= a->v1 + vstep * 1e-9; v += vstep) {
+    for (v = ceil(a->v0 / vstep) * vstep, count = 0; isfinite(v) && v <= a->v1 + vstep * 1e-9 &&
+         count < MAX_TICKS; v = v + vstep > v ? v + vstep : INFINITY, count++) {
         double y = ax_y(a, v);
         fprintf(f, "<line x1=\"%.2f\" y1=\"%.2f\" x2=\"%.2f\" y2=\"%.2f\" class=\"grid\"/>\n",
                 a->x0, y, a->x1, y);
@@ -254,15 +305,18 @@ static void value_range(const plot *p, double *lo, double *hi)
     if (!(*lo <= *hi)) {
         *lo = -1;
         *hi = 1;
-    } else if (*hi - *lo < 1e-12 * (fabs(*hi) + 1)) {
+    } else if (half_span(*lo, *hi) < 0.5e-12 * (fabs(*hi) + 1)) {
         double d = fabs(*hi) > 0 ? 0.5 * fabs(*hi) : 1;
         *lo -= d;
         *hi += d;
     } else {
-        double d = 0.06 * (*hi - *lo);
+        double d = 0.12 * half_span(*lo, *hi);
         *lo -= d;
         *hi += d;
     }
+    /* widened, a range near the doubles' own stays finite */
+    *lo = *lo < -DBL_MAX ? -DBL_MAX : *lo;
+    *hi = *hi > DBL_MAX ? DBL_MAX : *hi;
 }
 
 static void set_axis(axis *a, int panel, double f1, double v0, double v1, double rate)
@@ -349,6 +403,8 @@ int plot_write(plot *p, FILE *f, const rp_map *map, const plot_info *in)
         regions(f, &a, map, 0);
     signal(f, &a, &p->in);
     panel_end(f, &a);
+    if (ferror(f))
+        goto end;   /* a full disk: stop at the first failed write */
 
     /* Fig. 3: the curve */
     set_axis(&a, 1, out_mode ? M : N, vlo, vhi, in->rate);
@@ -359,6 +415,8 @@ int plot_write(plot *p, FILE *f, const rp_map *map, const plot_info *in)
     regions(f, &a, map, 0);
     velocity(f, &a, map, t, v, nb, smooth);
     panel_end(f, &a);
+    if (ferror(f))
+        goto end;
 
     /* Fig. 6: the result, regions through tau */
     set_axis(&a, 2, M, lo, hi, in->rate);
@@ -369,6 +427,7 @@ int plot_write(plot *p, FILE *f, const rp_map *map, const plot_info *in)
     signal(f, &a, &p->out);
     panel_end(f, &a);
     fputs("</svg>\n", f);
+end:
     free(t);
     free(v);
     return ferror(f) ? -1 : 0;

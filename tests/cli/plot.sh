@@ -159,6 +159,27 @@ st=$?
 rp -o outdir --plot p.svg -v 1 "$BVH" 2> err.txt
 [ $? = 2 ] && grep -q "writes one picture" err.txt && ok || bad "--plot with -o: $(cat err.txt)"
 
+# ---- values near the doubles' own range, names that are not UTF-8 (issue 25) ----
+# -1e308 to 1e308 spans more than a double holds: the tick loops once never
+# ended (adding the step changed nothing) and filled the disk
+printf 'x\n-1e308\n1e308\n-1e308\n' > huge.csv
+printf 'x\n-1.79e308\n1.79e308\n-1.79e308\n' > huger.csv
+for c in huge huger; do
+    timeout 60 "$BIN" -q linear -v 1 --plot "$c.svg" "$c.csv" "$c-o.csv" 2> err.txt
+    st=$?
+    [ $st = 0 ] && ok || bad "--plot over $c.csv: exit $st $(cat err.txt)"
+    [ -f "$c.svg" ] && [ "$(wc -c < "$c.svg")" -lt 100000 ] && valid "$c.svg" ||
+        bad "$c.svg: missing or too large"
+    grep -q '>inf<\|nan' "$c.svg" && bad "$c.svg has an infinite or NaN mark" || ok
+done
+# a file name and a column name that are not UTF-8: U+FFFD in their place
+bad_name=$(printf 'bad\377\376.csv')
+printf 'time,\377leg\n0,1\n0.1,2\n0.2,3\n' > "$bad_name"
+rp -v 1 --time-column time --plot badname.svg "$bad_name" badname.csv 2> err.txt &&
+    valid badname.svg || bad "--plot with a name that is not UTF-8: $(cat err.txt)"
+[ "$(grep -c "$(printf '\357\277\275')" badname.svg)" -ge 2 ] && ok ||
+    bad "badname.svg: no U+FFFD where the bytes were not UTF-8"
+
 # ---- 20 minutes at 48 kHz through a pipe: a small picture, bounded memory -------------
 if [ -z "$RUN" ] && [ -z "${SANITIZED:-}" ]; then
     printf '0 1\n300 1\n480 2\n660 2\n840 0.5\n1020 0.5\n1200 1\n' > long.vel

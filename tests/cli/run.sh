@@ -110,7 +110,9 @@ expect 1 "-v 0x1p-1: no such file, and not a decimal number" -- -v 0x1p-1 in16.w
 expect 1 "reparam: -v 1e-7: a velocity must be in [1e-6, 1e6]" -- -v 1e-7 in16.wav o.wav
 # a velocity file is text: refused at the first NUL byte, not read whole
 expect 1 "reparam: /dev/zero:1: NUL byte in the text" -- -v /dev/zero in16.wav o.wav
-expect 1 "reparam: /dev/urandom:1: " -- -v /dev/urandom in16.wav o.wav
+# (random bytes may open with a newline or a '#': the error's line varies)
+expect 1 "reparam: /dev/urandom:" -- -v /dev/urandom in16.wav o.wav
+grep -q "^reparam: /dev/urandom:[0-9][0-9]*: " err.txt && ok || bad "/dev/urandom: no line number: $(cat err.txt)"
 expect 1 "in16.wav:1: NUL byte in the text" -- -v in16.wav in3.wav o.wav
 if [ -z "$RUN" ]; then
     yes '0 1' | head -c 70000000 > big.vel
@@ -659,6 +661,19 @@ expect 0 "late.vel: its times count from the first frame (0 s), not from the tim
     -v late.vel --time-column time late.csv o.csv
 expect 0 "late.vel: a breakpoint at 5 s is past the input's end (0.04 s): it changes nothing" -- \
     -v late.vel --time-column time late.csv o.csv
+
+# ---- a million breakpoints load in about a second, on either curve ---------------
+# (the smooth curve once scanned to the nearest step for every piece: 1e6
+# breakpoints took more than 2 minutes; a hang guard, not a speed figure)
+if [ -z "$RUN" ]; then
+    awk 'BEGIN { srand(7); for (i = 0; i < 1000000; i++) printf "%.6f %.4f\n", i * 0.001, 0.5 + rand() }' > mega.vel
+    sox -n -r 1000 -c 1 -e float -b 32 mega.wav synth 1000 sine 10
+    for curve in linear smooth; do
+        timeout 100 "$BIN" --curve $curve -q linear -v mega.vel mega.wav mega-o.wav 2> err.txt
+        st=$?
+        [ $st = 0 ] && ok || bad "1e6 breakpoints, --curve $curve: exit $st $(head -c 300 err.txt)"
+    done
+fi
 
 # ---- huge outputs: said before the first sample, refused past 1 TiB or the free space ----
 sox -n -r 48000 -c 2 -b 16 s3.wav synth 3 sine 440 gain -6 2>/dev/null
