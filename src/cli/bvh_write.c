@@ -40,6 +40,10 @@ static void put_value(FILE *f, const bvh_meta *m, int c, double v)
                                   : st == 'G' ? "%.*G"
                                               : "%.*f",
                      m->digits[c], v);
+    if (n > 0 && n < (int)sizeof s) {
+        text_number_fits(s, sizeof s, v);
+        n = (int)strlen(s);
+    }
     if (st == 't' && n > 0 && n < (int)sizeof s) {
         /* as the input's writer did: trailing zeros off, down to `keep` */
         char *dot = strchr(s, '.');

@@ -229,7 +229,10 @@ int bvh_reader_open(reader *r, const char *path, const read_opts *o);
 typedef struct writer writer;
 struct writer {
     const char *name;
-    long long clipped;     /* samples clipped to the integer range      */
+    long long clipped;     /* samples clipped to the format's range     */
+    double finite_max;     /* the largest magnitude the format holds:
+                            * DBL_MAX, FLT_MAX for float32 (writer_open
+                            * sets DBL_MAX; a writer lowers it)          */
     int (*write)(writer *w, const void *buf, long n);   /* 0 or -1      */
     int (*finish)(writer *w);                           /* 0 or -1      */
     void (*discard)(writer *w);     /* free everything, write nothing more */
@@ -247,6 +250,11 @@ int sndfile_writer_open(writer *w, const char *name, int fd, int major, int sub,
                         const reader *in, long long frames);
 int wavpipe_writer_open(writer *w, const char *name, int fd, const reader *in,
                         long long frames);
+/* A number written as text at its column's precision reads back as a
+ * number: near the largest double, rounding to fewer digits can pass it
+ * (DBL_MAX at 11 digits reads back as an infinity). Where it would, s is
+ * rewritten with the 17 digits that read back exactly. */
+void text_number_fits(char *s, size_t size, double v);
 /* The bytes per sample of a libsndfile PCM or float subtype, 0 for others. */
 int sample_bytes(int sf_format);
 /* Whether `bytes` of sample data overflow a RIFF WAV's 32-bit sizes. */
@@ -347,6 +355,7 @@ typedef struct pump_bufs {
     char *ibuf, *obuf, *wbuf;
     double *rbuf, *xbuf;
     int in_double, out_double, expand, narrow, staged;
+    long long emitted;     /* output frames handed on so far            */
 } pump_bufs;
 int pump_bufs_init(pump_bufs *b, const reader *in, int in_double, int out_double, long block);
 void pump_bufs_free(pump_bufs *b);

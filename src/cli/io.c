@@ -4,6 +4,7 @@
  */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
+#include <float.h>
 #include <fcntl.h>
 #include <stdio.h>
 #include <string.h>
@@ -180,6 +181,7 @@ int writer_open(writer *w, const char *name, int fd, int seekable, const fmt_spe
     const struct fmt_ops *f = ops_of(spec->kind);
     memset(w, 0, sizeof *w);
     w->name = name;
+    w->finite_max = DBL_MAX;
     if (!f) {
         cli_error("%s: unknown output format", name);
         return -1;

@@ -9,6 +9,8 @@
  * channels each for the processor and turned back into angles for the
  * writer.
  */
+#include <float.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -83,9 +85,44 @@ long pump_read(reader *in, pump_bufs *b, long block)
     return have;
 }
 
+/* Values past the format's range made finite, as integer formats clip:
+ * a kernel's overshoot on a square wave at +-3.4e38 exceeds a float, two
+ * poses at 1.7e308 a double, and nothing we write may be what our readers
+ * refuse. Clamped to +-max and counted; a NaN (the sums of a block that
+ * overflowed both ways) fails the run, naming the frame. 0, or -1 after a
+ * message. */
+static int make_finite(void *buf, long made, int channels, int is_double, double max,
+                       long long first, const char *name, long long *clipped)
+{
+    size_t i, n = (size_t)made * (size_t)channels;
+    long long clip = 0;
+    for (i = 0; i < n; i++) {
+        double x = is_double ? ((double *)buf)[i] : (double)((float *)buf)[i];
+        if (x >= -max && x <= max)
+            continue;
+        if (isnan(x)) {
+            cli_error("%s: output frame %lld (from 0), channel %d: the kernel's sum overflowed "
+                      "(the input's values are near the largest a double holds: scale them "
+                      "down)", name, first + (long long)(i / (size_t)channels),
+                      (int)(i % (size_t)channels) + 1);
+            return -1;
+        }
+        x = x > 0 ? max : -max;
+        if (is_double)
+            ((double *)buf)[i] = x;
+        else
+            ((float *)buf)[i] = (float)x;
+        clip++;
+    }
+    *clipped += clip;
+    return 0;
+}
+
 int pump_emit(reader *in, pump_bufs *b, long made, writer *w)
 {
     void *out = b->obuf;
+    long long clipped = 0;
+    double max;
     if (made <= 0 || (!w && !in->plot))
         return 0;
     if (b->expand) {
@@ -94,6 +131,15 @@ int pump_emit(reader *in, pump_bufs *b, long made, writer *w)
     }
     if (in->plan)
         chan_plan_out(in->plan, out, made, b->out_double);
+    max = w ? w->finite_max : b->out_double ? DBL_MAX : FLT_MAX;
+    if (!b->out_double && max > FLT_MAX)
+        max = FLT_MAX;
+    if (make_finite(out, made, in->channels, b->out_double, max, b->emitted,
+                    w ? w->name : in->name, &clipped) < 0)
+        return -1;
+    b->emitted += made;
+    if (w)
+        w->clipped += clipped;
     if (in->plot)
         plot_output(in->plot, out, made, in->channels, b->out_double);
     return w && w->write(w, out, made) < 0 ? -1 : 0;

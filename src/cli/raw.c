@@ -4,6 +4,7 @@
  * count come from --rate and --channels.
  */
 #define _POSIX_C_SOURCE 200809L
+#include <float.h>
 #include <errno.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -241,6 +242,8 @@ int raw_writer_open(writer *w, const char *name, int fd, raw_type t, const reade
         return -1;
     }
     w->name = name;
+    if (t != RAW_F64)
+        w->finite_max = FLT_MAX;
     w->write = raw_write;
     w->finish = raw_finish;
     w->discard = raw_wfree;

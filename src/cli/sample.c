@@ -2,6 +2,8 @@
  * sample.c - see sample.h.
  */
 #include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
 
 #include <sndfile.h>
 
@@ -99,6 +101,12 @@ const void *sample_convert(const sample_conv *c, const void *buf, long n, void *
     }
     *clipped += clip;
     return tmp;
+}
+
+void text_number_fits(char *s, size_t size, double v)
+{
+    if (fabs(v) > 1e308 && !isfinite(strtod(s, NULL)))
+        snprintf(s, size, "%.17g", v);
 }
 
 int sample_check_finite(const reader *r, const void *buf, long n, long long first_frame)

@@ -9,6 +9,7 @@
  * clips to the integer range itself, so that it can count what it clips.
  */
 #define _POSIX_C_SOURCE 200809L
+#include <float.h>
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -376,6 +377,10 @@ int sndfile_writer_open(writer *w, const char *name, int fd, int major, int sub,
         sf_command(s->sf, SFC_SET_NORM_DOUBLE, NULL, SF_FALSE);
     }
     w->name = name;
+    /* anything but double holds at most a float's range (the integer
+     * subtypes clip to their own, in sample_convert) */
+    if ((info.format & SF_FORMAT_SUBMASK) != SF_FORMAT_DOUBLE)
+        w->finite_max = FLT_MAX;
     w->write = sf_write;
     w->finish = sf_finish;
     w->discard = sf_wfree;

@@ -35,6 +35,7 @@ static int text_write(writer *w, const void *buf, long n)
         for (c = 0; c < t->meta.cols; c++) {
             double v;
             int dec;
+            char num[400];   /* %.*f of the largest double: 309 digits */
             if (c)
                 fputc(sep, t->f);
             if (c == t->meta.time_col) {
@@ -45,13 +46,19 @@ static int text_write(writer *w, const void *buf, long n)
             }
             dec = t->meta.decimals[c];
             if (!t->from_text)
-                fprintf(t->f, t->is_double ? "%.17g" : "%.9g", v);
+                snprintf(num, sizeof num, t->is_double ? "%.17g" : "%.9g", v);
             else if (t->meta.exponent[c])
                 /* the column's significant digits, never fewer than %g's */
-                fprintf(t->f, t->meta.exponent[c] == 2 ? "%.*G" : "%.*g",
-                        t->meta.sig[c] > 17 ? 17 : t->meta.sig[c] < 6 ? 6 : t->meta.sig[c], v);
-            else
-                fprintf(t->f, "%.*f", dec, v == 0 ? 0.0 : v); /* no "-0.00" */
+                snprintf(num, sizeof num, t->meta.exponent[c] == 2 ? "%.*G" : "%.*g",
+                         t->meta.sig[c] > 17 ? 17 : t->meta.sig[c] < 6 ? 6 : t->meta.sig[c], v);
+            else if (snprintf(num, sizeof num, "%.*f", dec, v == 0 ? 0.0 : v) >= (int)sizeof num)
+                /* no "-0.00"; more decimals than num holds: %f is exact,
+                 * so it reads back as it is */
+                fprintf(t->f, "%.*f", dec, v == 0 ? 0.0 : v), num[0] = '\0';
+            if (num[0]) {
+                text_number_fits(num, sizeof num, v);
+                fputs(num, t->f);
+            }
         }
         fputs(t->meta.eol, t->f);
         t->k++;

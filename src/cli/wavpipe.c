@@ -8,6 +8,7 @@
  * with a note. Samples are little-endian, as WAV is.
  */
 #define _POSIX_C_SOURCE 200809L
+#include <float.h>
 #include <errno.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -192,6 +193,8 @@ int wavpipe_writer_open(writer *w, const char *name, int fd, const reader *in,
         le(h + ds + 16, (uint64_t)frames, 8);
     }
     w->name = name;
+    if (p->bytes < 8)
+        w->finite_max = FLT_MAX;
     w->write = wp_write;
     w->finish = wp_finish;
     w->discard = wp_free;

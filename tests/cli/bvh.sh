@@ -189,6 +189,14 @@ for c in "1:column 1 is the time column" "4:'4': heading.csv has 3 columns" \
 done
 rp -v 1 --unwrap Hips.Xposition "$DATA/good/lf.bvh" lfu.bvh && same "$DATA/good/lf.bvh" lfu.bvh "--unwrap on a BVH channel, v = 1"
 
+# two poses at 1.7e308: the cubic's overshoot passes a double; clamped and
+# counted, never a literal inf that our own reader refuses (issue 25, item 4)
+awk 'NR == 20 || NR == 21 { $2 = "1.7e308" } { print }' "$DATA/good/lf.bvh" > huge.bvh
+rp -v 0.5 huge.bvh huge-o.bvh 2> err.txt && grep -qF "samples clipped to the format's range" err.txt &&
+    ok || bad "huge.bvh: $(cat err.txt)"
+grep -qi 'inf' huge-o.bvh && bad "huge-o.bvh holds an infinity" || ok
+rp -v 1 huge-o.bvh huge-o2.bvh 2> err.txt && ok || bad "huge-o.bvh does not read back: $(cat err.txt)"
+
 # ---- many clips at once: -o DIR, and the README's GNU parallel recipes --------
 mkdir -p archive/a archive/b batch
 cp "$CMU" archive/a/

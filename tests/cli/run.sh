@@ -425,6 +425,26 @@ expect 0 "samples clipped" -- -v 0.7 loud.wav loud-out.wav
 expect 0 "" -- --quiet -v 0.7 loud.wav loud-out.wav
 [ -s err.txt ] && bad "--quiet printed: $(cat err.txt)" || ok
 
+# past a float's or a double's range: clamped and counted, never an infinity
+# that our own readers refuse (issue 25, item 4)
+python3 -c "
+import struct, sys
+sys.stdout.buffer.write(struct.pack('4800f', *[3.4e38 if (i // 50) % 2 == 0 else -3.4e38 for i in range(4800)]))" > sqmax.f32
+rp --raw f32 --rate 48000 --channels 1 -q linear -v 1 sqmax.f32 sqmax.wav 2> /dev/null
+rp -q linear -v 1 sqmax.wav -t f32 sqmax-back.f32 2> /dev/null
+same sqmax.f32 sqmax-back.f32 "a float32 square wave at +-3.4e38 through v = 1"
+expect 0 "samples clipped to the format's range" -- -v 0.7 sqmax.wav sqmax-o.wav
+expect 0 "" -- -q linear -v 1 sqmax-o.wav sqmax-o2.wav
+rp -v 0.7 sqmax.wav -t f32 - 2> /dev/null | python3 -c "
+import math, struct, sys
+b = sys.stdin.buffer.read(); v = struct.unpack('%df' % (len(b) // 4), b)
+sys.exit(0 if v and all(math.isfinite(x) for x in v) else 1)" && ok || bad "sqmax: an infinity in the f32 output"
+# a column at 11 digits: the largest double rounds up past itself there
+printf 'x\n1\n1.7000000000e308\n1.7000000000e308\n1\n1\n' > huge11.csv
+expect 0 "samples clipped to the format's range" -- -v 0.5 huge11.csv huge11-o.csv
+expect 0 "" -- -v 1 huge11-o.csv huge11-o2.csv
+grep -qi 'inf' huge11-o.csv && bad "huge11-o.csv holds an infinity: $(cat huge11-o.csv)" || ok
+
 # ---- safe output ------------------------------------------------------------------
 mkdir keep; cp in16.wav keep/out.wav; cp keep/out.wav keep/orig.wav
 expect 1 "bad.vel:2" -- -v bad.vel in3.wav keep/out.wav
