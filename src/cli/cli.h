@@ -267,8 +267,9 @@ int bvh_writer_open(writer *w, const char *name, int fd, const reader *in, long 
 /* ---- the output's size (size_guard.c) -------------------------------- */
 
 /* Before the first sample: note an output above 1 GiB, and refuse one
- * above 1 TiB or the free space of its file system unless `force` (exact
- * sizes only: compressed formats are noted). 0, or -1 after a message. */
+ * above 1 TiB or the free space of its file system unless `force` (a
+ * compressed format's bound after its format's best ratio; stdout, "-",
+ * only where it is a regular file). 0, or -1 after a message. */
 int size_guard(const char *output, const fmt_spec *spec, const reader *in, long long frames,
                int force);
 

@@ -428,7 +428,7 @@ static int run_one(const options *base, const char *input, const char *output)
         cli_error("%s: cannot tell the output format from the name: give -t TYPE", o.output);
         goto fail;
     }
-    if (o.output && size_guard(strcmp(o.output, "-") ? o.output : "stdout", &spec, &in,
+    if (o.output && size_guard(o.output, &spec, &in,
                                rp_map_output_length(map, in.frames), o.force) < 0)
         goto fail;
     /* every output is opened before the first sample, so that one that

@@ -252,7 +252,7 @@ int plugin_main(const plugin_args *a, reader *in, const char *output, const char
         cli_error("%s: cannot tell the output format from the name: give -t TYPE", output);
         goto done;
     }
-    if (size_guard(strcmp(output, "-") ? output : "stdout", &spec, &as_float, fo.frames,
+    if (size_guard(output, &spec, &as_float, fo.frames,
                    a->force) < 0)
         goto done;
     if (!strcmp(output, "-") && isatty(STDOUT_FILENO)) {

@@ -8,12 +8,19 @@
  * sample when the input's length is), the channels and the bytes a frame
  * takes in the output format: exact for PCM, float and raw, close for text
  * and BVH (the digits of each column), and an upper bound for compressed
- * formats (FLAC, Ogg, MP3), which are noted but never refused on it.
+ * formats, the size of their PCM. Those are refused only where even a
+ * good coder's ratio would not fit them: FLAC at a quarter of that bound
+ * (a lossless coder's best on real audio is nearer a half), Ogg Vorbis,
+ * Opus and MP3 at a fiftieth (64 kbit/s Opus of 48 kHz float stereo).
+ * Free space is that of the output's file system; stdout is tested only
+ * when it is a regular file (fstatvfs), never a pipe or a device.
  */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <sys/statvfs.h>
+#include <unistd.h>
 
 #include <sndfile.h>
 
@@ -22,11 +29,15 @@
 #define NOTE_ABOVE (1LL << 30)         /* bytes: say the size above 1 GiB     */
 #define LIMIT (1LL << 40)              /* bytes: refuse above 1 TiB          */
 
-/* Bytes one frame takes in the output. *exact: not an upper bound. */
-static double frame_bytes(const fmt_spec *spec, const reader *in, int *exact)
+#define LOSSLESS_RATIO 4.0   /* FLAC: the bound over this is what is tested */
+#define LOSSY_RATIO 50.0     /* Ogg Vorbis, Opus, MP3                        */
+
+/* Bytes one frame takes in the output. *ratio: 1 for an exact size, else
+ * the compression by which the bound is divided before it is refused. */
+static double frame_bytes(const fmt_spec *spec, const reader *in, double *ratio)
 {
     int c, per = 0;
-    *exact = 1;
+    *ratio = 1;
     switch (spec->kind) {
     case FMT_RAW:
         return (double)in->channels * (spec->raw == RAW_F64 ? 8 : spec->raw == RAW_F32 ? 4 : 2);
@@ -38,9 +49,10 @@ static double frame_bytes(const fmt_spec *spec, const reader *in, int *exact)
                         : in->text && c < in->text->cols ? in->text->decimals[c] : 17);
         return per + 2;
     case FMT_SNDFILE:
-        if (spec->sf_major == SF_FORMAT_FLAC || spec->sf_major == SF_FORMAT_OGG ||
-            spec->sf_major == SF_FORMAT_MPEG)
-            *exact = 0;
+        if (spec->sf_major == SF_FORMAT_FLAC)
+            *ratio = LOSSLESS_RATIO;
+        else if (spec->sf_major == SF_FORMAT_OGG || spec->sf_major == SF_FORMAT_MPEG)
+            *ratio = LOSSY_RATIO;
         per = in->fmt.kind == FMT_SNDFILE ? sample_bytes(in->sf_format) : 0;
         if (per == 0)
             per = in->use_double ? 8 : 4;
@@ -60,12 +72,21 @@ static const char *human(double bytes, char *buf, size_t size)
     return buf;
 }
 
-/* The free bytes of the file system that `path` would be created in. */
+/* The free bytes of the file system that `path` would be created in;
+ * for stdout ("-"), of the regular file it is, else -1 (a pipe, a
+ * terminal, a device: nothing to test). */
 static double free_bytes(const char *path)
 {
     char real[4096], dir[4096];
     struct statvfs fs;
+    struct stat sb;
     char *slash;
+    if (!strcmp(path, "-")) {
+        if (fstat(STDOUT_FILENO, &sb) != 0 || !S_ISREG(sb.st_mode) ||
+            fstatvfs(STDOUT_FILENO, &fs) != 0)
+            return -1;
+        return (double)fs.f_bavail * (double)fs.f_frsize;
+    }
     if (path_resolve(path, real, sizeof real) < 0)
         return -1;
     snprintf(dir, sizeof dir, "%s", real);
@@ -84,30 +105,37 @@ static double free_bytes(const char *path)
 int size_guard(const char *output, const fmt_spec *spec, const reader *in, long long frames,
                int force)
 {
-    char a[32], b[32];
-    int exact;
-    double bytes, avail;
+    char a[32], b[32], c[32];
+    const char *name = output && !strcmp(output, "-") ? "stdout" : output;
+    double bytes, avail, ratio;
     if (frames < 0 || !output)
         return 0;
-    bytes = (double)frames * frame_bytes(spec, in, &exact);
+    bytes = (double)frames * frame_bytes(spec, in, &ratio);
     if (bytes <= NOTE_ABOVE)
         return 0;
-    if (!force && exact && bytes > (double)LIMIT) {
-        cli_error("%s: the output would be %s (%lld frames of %d channels), more than "
-                  "reparam writes without --force (1 TiB)", output, human(bytes, a, sizeof a),
-                  frames, in->channels);
+    if (!force && bytes / ratio > (double)LIMIT) {
+        cli_error("%s: the output would be %s%s (%lld frames of %d channels), more than "
+                  "reparam writes without --force (1 TiB%s)", name, ratio > 1 ? "up to " : "",
+                  human(bytes, a, sizeof a), frames, in->channels,
+                  ratio > 1 ? " after the format's best compression" : "");
         return -1;
     }
-    if (strcmp(output, "-") != 0 && !force && exact) {
+    if (!force) {
         avail = free_bytes(output);
-        if (avail >= 0 && bytes > avail) {
-            cli_error("%s: the output would be %s, and its file system has %s free (give "
-                      "--force to write anyway)", output, human(bytes, a, sizeof a),
-                      human(avail, b, sizeof b));
+        if (avail >= 0 && bytes / ratio > avail) {
+            if (ratio > 1)
+                cli_error("%s: the output would be up to %s, at least %s even compressed "
+                          "%g:1, and its file system has %s free (give --force to write "
+                          "anyway)", name, human(bytes, a, sizeof a),
+                          human(bytes / ratio, c, sizeof c), ratio, human(avail, b, sizeof b));
+            else
+                cli_error("%s: the output would be %s, and its file system has %s free (give "
+                          "--force to write anyway)", name, human(bytes, a, sizeof a),
+                          human(avail, b, sizeof b));
             return -1;
         }
     }
-    cli_note("%s: the output will be %s%s (%lld frames)", output, exact ? "" : "up to ",
+    cli_note("%s: the output will be %s%s (%lld frames)", name, ratio > 1 ? "up to " : "",
              human(bytes, a, sizeof a), frames);
     return 0;
 }

@@ -704,6 +704,17 @@ expect 1 "s3big.wav: the output would be 4.0 PB (1000000000000000 frames of 2 ch
 free_kb=$(df -Pk . | awk 'NR == 2 { print $4 }')
 if [ -n "$free_kb" ] && [ "$free_kb" -lt 268435456 ]; then
     expect 1 "and its file system has" -- --length $((free_kb * 512)) -v 1 s3.wav s3big.wav
+    # stdout: a pipe is not a file system (it was tested as the cwd's),
+    # a regular file is (fstatvfs)
+    rp --length $((free_kb * 512)) -v 1 s3.wav -t wav - 2> err.txt | head -c 100 > /dev/null
+    grep -qF "file system has" err.txt && bad "a pipe refused for the cwd's free space: $(cat err.txt)" || ok
+    rp --length $((free_kb * 512)) -v 1 s3.wav -t wav - > s3big-stdout.wav 2> err.txt
+    [ $? = 1 ] && grep -qF "stdout: the output would be" err.txt && ok ||
+        bad "stdout as a regular file: not refused past its free space: $(cat err.txt)"
+    rm -f s3big-stdout.wav
+    # a compressed output's bound, after the format's best ratio (FLAC 4:1)
+    expect 1 "even compressed 4:1, and its file system has" -- --length $((free_kb * 2048)) -v 1 s3.wav s3big.flac
+    [ ! -e s3big.flac ] && ok || bad "a refused FLAC was written"
 fi
 # --force writes it: the run is still going when timeout stops it
 if [ -z "$RUN" ]; then
