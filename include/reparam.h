@@ -153,7 +153,9 @@ void rp_map_positions(const rp_map *map, long long first, size_t count,
 /* The output length M for an input of `frames` frames (the length rule
  * M = floor(tau(N) + 1/2), or the rescale's; in output mode floor(T) + 1
  * for the first T where p reaches N-1, else the last breakpoint rounded, or
- * the config's length). -1 if frames < 0. */
+ * the config's length). -1 if frames < 0 or map is NULL; RP_ERR_VALUE when
+ * M would not fit a long long (2^63 frames and more: -v 1e-6 over 1e13
+ * frames). Never any other negative value. */
 long long rp_map_output_length(const rp_map *map, long long frames);
 
 /* The scale factor that the rescale applied to tau (1 without one). */
@@ -267,7 +269,11 @@ void rp_stream_free(rp_stream *stream);
  * produced; later calls produce nothing), RP_ERR_ARG, RP_ERR_TYPE (float
  * call on a double stream), RP_ERR_LENGTH (the map was made for N frames
  * and the input is longer, or ended shorter), RP_ERR_STATE (input after
- * end of input). After an error the stream stays in error until reset. */
+ * the end, or end_of_input = 0 after a call that passed 1; the rest of
+ * the last input after a full output is no error), RP_ERR_VALUE (the
+ * output would reach 2^63 frames). RP_ERR_ARG and RP_ERR_TYPE refuse the
+ * call and change nothing; after any other error the stream stays in
+ * error (every later call returns it) until rp_stream_reset. */
 int rp_stream_process(rp_stream *stream, const float *in, size_t in_frames,
                       size_t *used, float *out, size_t out_capacity,
                       size_t *made, int end_of_input);

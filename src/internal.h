@@ -123,6 +123,10 @@ struct rp_map {
 /* Output position before the rescale for source position s: the pieces'
  * closed forms (map.c; the evaluation uses it too). */
 double rpi_map_tau0(const rpi_piece *pcs, size_t n, const double *tab, double s);
+/* The output frames that the first n input frames bound, for a stream
+ * that does not know its length yet: rp_map_output_length(map, n), or
+ * LLONG_MAX where that passes a long long (no bound yet). */
+long long rpi_bound_of(const rp_map *map, long long n);
 
 /* ---- map_points.c: the breakpoints ----------------------------------- */
 

@@ -211,6 +211,10 @@ static int rescale(const rp_map_config *cfg, built *b, char *err,
     }
     if (cfg->rescale == RP_RESCALE_KEEP_ENDS) {
         double last = rpi_map_tau0(b->pieces, b->n_pieces, b->tab, (double)(N - 1));
+        if (cfg->length <= 0 && !(last < 4.0e15)) {
+            return rpi_map_set_error(err, err_size, RP_ERR_VALUE, name, 0,
+                             "the output would be longer than 4e15 frames");
+        }
         M = cfg->length > 0 ? cfg->length : (long long)floor(last + 0.5) + 1;
         if (last > 0 && M > 1)
             b->c = (double)(M - 1) / last;

@@ -8,6 +8,7 @@
  * Positions are computed from the piece's own start for each k, never by
  * stepping from the previous frame: the error does not grow with k.
  */
+#include <limits.h>
 #include <math.h>
 #include <stddef.h>
 
@@ -249,9 +250,20 @@ double rp_map_velocity(const rp_map *map, double s)
     return rpi_piece_v(pc, s - pc->a);
 }
 
+/* floor(T + 1/2) as a count of frames, or RP_ERR_VALUE where it does not
+ * fit a long long (converting it would be undefined behaviour). */
+static long long rounded_frames(double T)
+{
+    double m = floor(T + 0.5);
+    if (!(m >= 0.0 && m < ldexp(1.0, 63) - 1024.0))
+        return m < 0.0 ? 0 : RP_ERR_VALUE;
+    return (long long)m;
+}
+
 long long rp_map_output_length(const rp_map *map, long long frames)
 {
     double T;
+    long long M;
     if (!map || frames < 0)
         return -1;
     if (frames == 0)
@@ -262,10 +274,17 @@ long long rp_map_output_length(const rp_map *map, long long frames)
         return map->length;
     if (map->config.rescale == RP_RESCALE_KEEP_ENDS) {
         T = rpi_map_tau0(map->pieces, map->n_pieces, map->stab, (double)(frames - 1)) * map->c;
-        return (long long)floor(T + 0.5) + 1;
+        M = rounded_frames(T);
+        return M < 0 ? M : M + 1;
     }
     T = rpi_map_tau0(map->pieces, map->n_pieces, map->stab, (double)frames) * map->c;
-    return (long long)floor(T + 0.5);
+    return rounded_frames(T);
+}
+
+long long rpi_bound_of(const rp_map *map, long long n)
+{
+    long long M = rp_map_output_length(map, n);
+    return M == RP_ERR_VALUE ? LLONG_MAX : M;
 }
 
 double rp_map_scale(const rp_map *map)

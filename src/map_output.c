@@ -120,13 +120,13 @@ static long long length_for(const rpi_opiece *pcs, size_t n, double last_point, 
     if (!isnan(T)) {
         if (!(T < T_OUT_MAX)) {
             *too_long = 1;
-            return -1;
+            return RP_ERR_VALUE;
         }
         return (long long)floor(T) + 1;
     }
     if (!(last_point < T_OUT_MAX)) {
         *too_long = 1;
-        return -1;
+        return RP_ERR_VALUE;
     }
     return last_point > 0 ? (long long)floor(last_point + 0.5) : 0;
 }

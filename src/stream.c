@@ -240,7 +240,7 @@ static long long take_input(rp_stream *st, const void *in, size_t n)
             st->xlast[c] = dst[(size_t)(take - 1) * ch + c];
     st->n_recv += take;
     if (st->M < 0)
-        st->m_bound = rp_map_output_length(st->map, st->n_recv);
+        st->m_bound = rpi_bound_of(st->map, st->n_recv);
     return take;
 }
 
@@ -330,7 +330,7 @@ static int direct(rp_stream *st, const float *blk, size_t frames, size_t *used, 
     v.base = (const char *)blk;
     v.first = g0;
     v.last = g0 + (long long)frames - 1;
-    v.m_bound = st->M >= 0 ? st->M : rp_map_output_length(st->map, g0 + (long long)frames);
+    v.m_bound = st->M >= 0 ? st->M : rpi_bound_of(st->map, g0 + (long long)frames);
     st->nx_valid = 0;
     {
         size_t before = *made;
@@ -351,7 +351,7 @@ static int direct(rp_stream *st, const float *blk, size_t frames, size_t *used, 
         *used += (size_t)(g_end - st->n_recv);
         st->n_recv = g_end;
         if (st->M < 0)
-            st->m_bound = rp_map_output_length(st->map, st->n_recv);
+            st->m_bound = rpi_bound_of(st->map, st->n_recv);
     }
     return RP_OK;
 }
@@ -360,6 +360,8 @@ static int finish_input(rp_stream *st)
 {
     if (st->N >= 0 && st->n_recv != st->N)
         return RP_ERR_LENGTH;
+    if (rp_map_output_length(st->map, st->n_recv) < 0)
+        return RP_ERR_VALUE;   /* 2^63 output frames and more */
     st->N = st->n_recv;
     st->M = rp_map_output_length(st->map, st->N);
     st->m_bound = st->M;
@@ -386,6 +388,12 @@ static int process(rp_stream *st, rp_sample type, const void *in, size_t in_fram
         return st->error;
     if (st->ended && in_frames > 0)
         return st->error = RP_ERR_STATE;
+    /* end of input, once said, stays said: a call that takes it back
+     * (after one cut short by a full output) is out of order */
+    if (st->eoi_said && !eoi)
+        return st->error = RP_ERR_STATE;
+    if (eoi)
+        st->eoi_said = 1;
     ch = (size_t)st->ch;
     for (;;) {
         int r = produce(st, out, out_cap, made);

@@ -63,6 +63,7 @@ struct rp_stream {
     long long M;        /* output length, -1 until known                  */
     long long m_bound;  /* outputs below this are known to exist          */
     int ended;
+    int eoi_said;          /* a call has passed end_of_input = 1: latched */
     int error;
 
     /* outputs */

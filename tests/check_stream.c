@@ -3,6 +3,8 @@
  * invariance, the formula against a naive evaluation, ramps and constants,
  * lengths, memory, and misuse.
  */
+#include <limits.h>
+
 #include "internal.h"
 #include "kernel.h"
 #include "testutil.h"
@@ -662,6 +664,67 @@ START_TEST(backpressure_and_map_copy)
 }
 END_TEST
 
+/* end of input, once passed, is latched: a later call with 0 (after one
+ * cut short by a full output) is RP_ERR_STATE, and the error sticks; a
+ * wrong-type call is refused and changes nothing (issue 25, item 8) */
+START_TEST(end_of_input_is_latched)
+{
+    rp_map *map = tu_map("0 0.25", RP_MODE_SOURCE, 100, -1);
+    int err;
+    rp_stream *st = rp_stream_new(map, 1, RP_KERNEL_LINEAR, RP_SAMPLE_FLOAT, &err);
+    float *in = calloc(100000, sizeof *in), out[8];
+    double din[4] = { 0 }, dout[4];
+    size_t used, made;
+    ck_assert(st != NULL);
+    /* the output fills before the input is used up */
+    ck_assert_int_eq(rp_stream_process(st, in, 100000, &used, out, 8, &made, 1), RP_OK);
+    ck_assert_uint_lt(used, 100000);
+    /* the rest of the input, still with end_of_input = 1: no error */
+    ck_assert_int_eq(rp_stream_process(st, in + used, 100000 - used, &used, out, 8, &made, 1),
+                     RP_OK);
+    /* taking the end back is out of order, and stays an error */
+    ck_assert_int_eq(rp_stream_process(st, in, 10, &used, out, 8, &made, 0), RP_ERR_STATE);
+    ck_assert_uint_eq(used, 0);
+    ck_assert_int_eq(rp_stream_process(st, NULL, 0, &used, out, 8, &made, 1), RP_ERR_STATE);
+    ck_assert_int_eq(rp_stream_reset(st), RP_OK);
+    /* a double call on a float stream is refused, and the stream goes on */
+    ck_assert_int_eq(rp_stream_process_double(st, din, 4, &used, dout, 4, &made, 0), RP_ERR_TYPE);
+    ck_assert_int_eq(rp_stream_process(st, in, 100, &used, out, 8, &made, 0), RP_OK);
+    ck_assert_uint_eq(made, 8);
+    rp_stream_free(st);
+    rp_map_free(map);
+    free(in);
+}
+END_TEST
+
+/* an output length past 2^63 is an error, not an undefined conversion
+ * (it gave LLONG_MIN; issue 25, item 7) */
+START_TEST(output_length_past_long_long)
+{
+    rp_map *map = tu_map("0 1e-6", RP_MODE_SOURCE, 100, -1);
+    rp_map *ke, *big;
+    rp_map_config cfg;
+    ck_assert_int_eq(rp_map_output_length(map, 1000000), 1000000000000LL);
+    ck_assert_int_eq(rp_map_output_length(map, 9000000000000LL), 9000000000000000000LL);
+    ck_assert_int_eq(rp_map_output_length(map, 10000000000000LL), RP_ERR_VALUE);
+    ck_assert_int_eq(rp_map_output_length(map, LLONG_MAX), RP_ERR_VALUE);
+    ck_assert_int_eq(rp_map_output_length(map, -5), -1);
+    rp_map_config_init(&cfg);
+    cfg.rate = 100;
+    cfg.frames = 1000;
+    cfg.rescale = RP_RESCALE_KEEP_ENDS;
+    ke = tu_map_cfg(&cfg, "0 1e-6");
+    ck_assert_int_eq(rp_map_output_length(ke, 20000000000000LL), RP_ERR_VALUE);
+    /* a map made for such an N is refused as too long when it loads */
+    cfg.frames = 20000000000000LL;
+    big = tu_map_cfg(&cfg, NULL);
+    ck_assert_int_eq(rp_map_load_string(big, "0 1e-6", "test"), RP_ERR_VALUE);
+    rp_map_free(big);
+    rp_map_free(ke);
+    rp_map_free(map);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("stream");
@@ -683,6 +746,8 @@ int main(void)
     tcase_add_test(tc, extreme_compression_is_exact);
     tcase_add_test(tc, misuse_gives_errors);
     tcase_add_test(tc, backpressure_and_map_copy);
+    tcase_add_test(tc, end_of_input_is_latched);
+    tcase_add_test(tc, output_length_past_long_long);
     suite_add_tcase(s, tc);
     return tu_run_suite(s);
 }

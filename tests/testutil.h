@@ -84,24 +84,26 @@ static inline size_t tu_run(const rp_map *map, int ch, rp_kernel kernel, rp_samp
     int err, rc = RP_OK;
     rp_stream *st = rp_stream_new(map, ch, kernel, type, &err);
     size_t pos = 0, made_total = 0;
-    int guard = 0;
+    int guard = 0, eoi = 0;
     ck_assert_msg(st != NULL, "rp_stream_new: %s", rp_strerror(err));
     while (rc != RP_END) {
         size_t nin = tu_next_block(b.in, b.max_random, &b.seed);
         size_t nout = tu_next_block(b.out, b.max_random, &b.seed);
         size_t used = 0, made = 0;
-        if (nin > n - pos)
+        /* once end of input is said, it stays said, with all the rest */
+        if (nin > n - pos || eoi)
             nin = n - pos;
+        eoi = pos + nin == n;
         if (nout > cap - made_total)
             nout = cap - made_total;
         if (type == RP_SAMPLE_FLOAT)
             rc = rp_stream_process(st, (const float *)in + pos * (size_t)ch, nin, &used,
                                    (float *)out + made_total * (size_t)ch, nout, &made,
-                                   pos + nin == n);
+                                   eoi);
         else
             rc = rp_stream_process_double(st, (const double *)in + pos * (size_t)ch, nin,
                                           &used, (double *)out + made_total * (size_t)ch,
-                                          nout, &made, pos + nin == n);
+                                          nout, &made, eoi);
         ck_assert_msg(rc >= 0, "process: %s", rp_strerror(rc));
         ck_assert(used <= nin && made <= nout);
         pos += used;
