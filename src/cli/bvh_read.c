@@ -168,9 +168,16 @@ static int read_motion_header(bvh_reader *b, double *rate)
         cli_error("%s:%ld: the file ends before the frame time", b->s.name, b->s.line);
         goto out;
     }
-    if (!bvh_parse_number(b->tok.p, &ft, &nf) || !(ft > 0) || !(1.0 / ft < 1e9)) {
+    if (!bvh_parse_number(b->tok.p, &ft, &nf) || !(ft > 0)) {
         cli_error("%s:%ld: Frame Time: '%.40s' is not a time in seconds above 0", b->s.name,
                   line, b->tok.p);
+        goto out;
+    }
+    /* the rates a map takes: a frame time is one over them */
+    if (!(1.0 / ft < 1e9) || !(ft <= 1e6)) {
+        cli_error("%s:%ld: Frame Time: %.40s s is a rate of %g Hz: BVH clips here run at "
+                  "1e-6 Hz to 1e9 Hz (a frame time from 1e-9 s to 1e6 s)", b->s.name, line,
+                  b->tok.p, 1.0 / ft);
         goto out;
     }
     if (bvh_puts(&mid, b->tok.p) < 0)

@@ -15,7 +15,11 @@
 
 #include "reparam.h"
 
-#define CLI_MAX_CHANNELS 1024
+/* Channels of one input: 8192 is about 2700 BVH joints (a dense facial
+ * rig), or 8192 text columns; the library takes RP_MAX_CHANNELS (65536),
+ * but a text row's columns and their formats live in fixed tables here
+ * (README, "Limits"). */
+#define CLI_MAX_CHANNELS 8192
 
 /* ---- diagnostics (stderr only: stdout may carry the signal) ---------- */
 
@@ -204,9 +208,13 @@ typedef struct read_opts {
 /* Open INPUT ("-" for stdin). 0 or -1 after a message. */
 int reader_open(reader *r, const char *path, const read_opts *o);
 /* --unwrap LIST[:PERIOD] (unwrap.c): mark the channels LIST names as angles
- * of PERIOD (360 by default), on r's plan (made if r has none). 0, or -1
- * after a message. */
+ * of PERIOD (360 by default), on r's plan (made if r has none). 0; -2
+ * after a message about a channel r does not have, or names twice (a
+ * usage error); -1 after another. */
 int unwrap_option(reader *r, const char *spec);
+/* The shape of an --unwrap LIST[:PERIOD], before any input: 0, or -1
+ * after a message. */
+int unwrap_syntax(const char *spec);
 /* Close r and free its channel plan; r may be closed already. */
 void reader_close(reader *r);
 /* Open the regular file path as a `kind` input (the format table). */

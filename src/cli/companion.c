@@ -9,7 +9,9 @@
  * with '\' after a label holds its spectral range and is kept as it is.
  * The text, the line ends (LF or CRLF) and a byte order mark are kept byte
  * for byte; only the times change. A column of times keeps its '#'
- * comments, blank lines and what follows each time on its line.
+ * comments, blank lines and what follows each time on its line; its times
+ * may carry the velocity file's units (none or s: seconds, ms, f: frames),
+ * and are written back in the unit they had.
  *
  * In output mode (a curve over output time that freezes or reverses) a
  * source time can be shown at several output times or at none: every
@@ -212,35 +214,53 @@ static int label_line(pass *p, const char *s, long line, const char *eol)
 /* One line of a column of times. */
 static int time_line(pass *p, const char *s, long line, const char *eol)
 {
-    const char *a = s, *e;
-    double t;
+    const char *a = s, *e, *num_end, *unit = "";
+    double t, scale = 1.0;
     int d;
     while (*a == ' ' || *a == '\t')
         a++;
-    if (*a == '\0' || *a == '#') {
+    if (*a == '\0' || *a == '#' || *a == '\r') {
         fputs(s, p->out);
         fputs(eol, p->out);
         return 0;
     }
-    for (e = a; *e && *e != ' ' && *e != '\t' && *e != ','; e++)
+    /* the time ends at a blank, a comma or a stray carriage return (kept
+     * with the rest of the line) */
+    for (e = a; *e && *e != ' ' && *e != '\t' && *e != ',' && *e != '\r'; e++)
         ;
-    if (!time_of(a, e, &t, &d)) {
-        cli_error("%s:%ld: '%.*s' is not a time in seconds", p->name, line,
-                  (int)(e - a > 40 ? 40 : e - a), a);
+    num_end = e;
+    if (e - a > 2 && !strncmp(e - 2, "ms", 2))
+        num_end = e - 2, unit = "ms", scale = 1e-3;
+    else if (e - a > 1 && e[-1] == 's')
+        num_end = e - 1, unit = "s";
+    else if (e - a > 1 && e[-1] == 'f') {
+        double rate = rp_map_get_config(p->map)->rate;
+        if (!(rate > 0)) {
+            cli_error("%s:%ld: '%.*s' is in frames, and the input has no rate: give --rate",
+                      p->name, line, (int)(e - a > 40 ? 40 : e - a), a);
+            return -1;
+        }
+        num_end = e - 1, unit = "f", scale = 1.0 / rate;
+    }
+    if (!time_of(a, num_end, &t, &d)) {
+        cli_error("%s:%ld: '%.*s' is not a time (seconds, or a number with s, ms or f)",
+                  p->name, line, (int)(e - a > 40 ? 40 : e - a), a);
         return -1;
     }
+    t *= scale;
     if (p->output_mode) {
         /* one line for every time the output shows it */
         static double ts[MAX_PASSES];
         size_t k, n = passes(p, t, ts, MAX_PASSES);
         for (k = 0; k < n; k++)
-            fprintf(p->out, "%.*s%.*f%s%s", (int)(a - s), s, d > 6 ? d : 6, ts[k], e, eol);
+            fprintf(p->out, "%.*s%.*f%s%s%s", (int)(a - s), s, d > 6 ? d : 6, ts[k] / scale,
+                    unit, e, eol);
         p->unseen += n == 0;
         return 0;
     }
     if (retime(p, &t, 1, line) < 0)
         return -1;
-    fprintf(p->out, "%.*s%.*f%s%s", (int)(a - s), s, d > 6 ? d : 6, t, e, eol);
+    fprintf(p->out, "%.*s%.*f%s%s%s", (int)(a - s), s, d > 6 ? d : 6, t / scale, unit, e, eol);
     return 0;
 }
 

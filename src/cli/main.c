@@ -326,8 +326,11 @@ static int run_one(const options *base, const char *input, const char *output)
         goto done;
     if (reader_open(&in, o.input, &o.ro) < 0)
         goto done;
-    if (o.unwrap && unwrap_option(&in, o.unwrap) < 0)
+    if (o.unwrap && (rc = unwrap_option(&in, o.unwrap)) < 0) {
+        if (rc == -2)
+            result = EXIT_USAGE;   /* a channel the input does not have */
         goto fail;
+    }
     if (o.quat) {
         if (!in.bvh) {
             cli_error("%s: --rotations quat is for BVH input (its joints say which angles "

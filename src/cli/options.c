@@ -125,12 +125,18 @@ static int parse_whole(const char *s, long long lo, long long hi, long long *v)
     return *s && !*end && errno == 0 && *v >= lo && *v <= hi;
 }
 
+/* A finite number; blanks around it are ignored on both sides, as strtod
+ * ignores them before it (' 1' and '1 ' alike). */
 int parse_real(const char *s, double *v)
 {
     char *end;
     errno = 0;
     *v = strtod(s, &end);
-    return *s && !*end && errno == 0 && isfinite(*v);
+    if (end == s)
+        return 0;
+    while (*end == ' ' || *end == '\t')
+        end++;
+    return !*end && errno == 0 && isfinite(*v);
 }
 int options_parse(int argc, char **argv, options *o)
 {
@@ -227,6 +233,8 @@ int options_parse(int argc, char **argv, options *o)
         } else if (!strcmp(name, "--unwrap")) {
             if (!*val)
                 return usage_error("--unwrap needs channels: LIST[:PERIOD]");
+            if (unwrap_syntax(val) < 0)
+                return EXIT_USAGE;
             o->unwrap = val;
         } else if (!strcmp(name, "--output-dir")) {
             if (!*val)

@@ -270,20 +270,35 @@ static int find_time_column(const char *spec, const char *header, char delim, in
         return -2;
     }
     k = text_split(copy, delim, field);
-    for (i = 0; i < k && i < MAX_COLS; i++) {
-        char *f = field[i];
-        size_t len;
-        while (*f == ' ' || *f == '"')
-            f++;
-        len = strlen(f);
-        while (len > 0 && (f[len - 1] == ' ' || f[len - 1] == '"'))
-            len--;
-        if (len == strlen(spec) && strncmp(f, spec, len) == 0) {
-            free(copy);
-            return i;
+    {
+        int found = -1, more = 0;
+        char list[160] = "";
+        for (i = 0; i < k && i < MAX_COLS; i++) {
+            char *f = field[i];
+            size_t len;
+            while (*f == ' ' || *f == '"')
+                f++;
+            len = strlen(f);
+            while (len > 0 && (f[len - 1] == ' ' || f[len - 1] == '"'))
+                len--;
+            if (len == strlen(spec) && strncmp(f, spec, len) == 0) {
+                size_t at = strlen(list);
+                if (at < sizeof list - 16)
+                    snprintf(list + at, sizeof list - at, "%s%d", found < 0 ? "" : ", ", i + 1);
+                more += found >= 0;
+                found = found < 0 ? i : found;
+            }
         }
+        free(copy);
+        if (found >= 0 && more) {
+            /* two columns of one name: which is time is not ours to guess */
+            cli_error("%s: --time-column %s: the header names %d columns so (%s): give the "
+                      "column's number", name, spec, more + 1, list);
+            return -2;
+        }
+        if (found >= 0)
+            return found;
     }
-    free(copy);
     cli_error("%s: --time-column %s: no such column in the header", name, spec);
     return -2;
 }

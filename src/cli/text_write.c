@@ -163,12 +163,18 @@ int text_writer_open(writer *w, const char *name, int fd, const reader *in)
         return -1;
     }
     if (!in->text && in->bvh) {
-        /* the header names each channel by its joint: Hips.Xrotation */
-        int c;
+        /* the header names each channel by its joint: Hips.Xrotation; a
+         * name that an earlier channel has (two joints called Hips) gets
+         * its count (Hips.Xrotation_2), so that every column can be named */
+        int c, k, seen;
         for (c = 0; c < in->channels; c++) {
             if (c)
                 fputc(t->meta.delim, t->f);
             fputs(in->bvh->names[c], t->f);
+            for (k = 0, seen = 0; k < c; k++)
+                seen += !strcmp(in->bvh->names[k], in->bvh->names[c]);
+            if (seen)
+                fprintf(t->f, "_%d", seen + 1);
         }
         fputs(t->meta.eol, t->f);
     }

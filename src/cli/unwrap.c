@@ -31,31 +31,121 @@ static int column_channel(const reader *r, long col)
 
 static void header_field(const reader *r, long col, char *buf, size_t cap);
 
-/* The channel a name is: a text header's field or a BVH channel; -1, or
- * -2 for the time column. */
-static int named_channel(const reader *r, const char *name)
+/* Add number n to a list of matches ("4, 10"), while it has room. */
+static void list_add(char *list, size_t cap, long n)
 {
-    int c;
+    size_t at = strlen(list);
+    if (at + 24 < cap)
+        snprintf(list + at, cap - at, "%s%ld", at ? ", " : "", n);
+    else if (at + 5 < cap && !strstr(list, "..."))
+        snprintf(list + at, cap - at, ", ...");
+}
+
+/* The channel a name is: a text header's field or a BVH channel; -1, -2
+ * for the time column, or -3 when it names more than one (two joints
+ * called Hips, two columns called a): `matches` then lists their numbers
+ * (BVH channels, or text columns, 1-based), and which one was meant is not
+ * ours to guess. */
+static int named_channel(const reader *r, const char *name, char *matches, size_t cap)
+{
+    int c, found = -1, more = 0;
     long col;
+    matches[0] = '\0';
     if (r->bvh) {
         for (c = 0; c < r->bvh->channels; c++)
-            if (!strcmp(r->bvh->names[c], name))
-                return c;
-        return -1;
+            if (!strcmp(r->bvh->names[c], name)) {
+                list_add(matches, cap, c + 1);
+                more += found >= 0;
+                found = found < 0 ? c : found;
+            }
+        return more ? -3 : found;
     }
     if (r->text && r->text->header)
         for (col = 0; col < r->text->cols; col++) {
             char field[256];
             header_field(r, col, field, sizeof field);
-            if (!strcmp(field, name))
-                return column_channel(r, col) >= 0 ? column_channel(r, col) : -2;
+            if (!strcmp(field, name)) {
+                list_add(matches, cap, col + 1);
+                more += found != -1;
+                if (found == -1)
+                    found = column_channel(r, col) >= 0 ? column_channel(r, col) : -2;
+            }
         }
-    return -1;
+    return more ? -3 : found;
+}
+
+/* The message for a name that named_channel found more than once. */
+static void ambiguous(const reader *r, const char *opt, const char *spec, const char *name,
+                      const char *matches)
+{
+    cli_error("%s %s: '%s' names more than one %s of %s (%s): give the %s's number", opt, spec,
+              name, r->bvh ? "channel" : "column", r->name, matches,
+              r->bvh ? "channel" : "column");
+}
+
+/* The list's shape, before any input is open: items between commas, each
+ * a number from 1, a rising range N-M, or a name; a period, if any, after
+ * the last ':' and above 0. 0, or -1 after a message (a usage error). */
+int unwrap_syntax(const char *spec)
+{
+    const char *colon = strrchr(spec, ':'), *s = spec, *stop;
+    char *end;
+    double p;
+    errno = 0;
+    stop = spec + strlen(spec);
+    if (colon) {
+        p = strtod(colon + 1, &end);
+        if (end != colon + 1 && !*end) {
+            if (!(p > 0) || !isfinite(p) || errno) {
+                cli_error("--unwrap %s: the period must be a number above 0 (360 for "
+                          "degrees, 6.283185307179586 for radians)", spec);
+                return -1;
+            }
+            stop = colon;
+        }
+    }
+    if (stop == spec) {
+        cli_error("--unwrap %s: no channels before the period: give LIST:PERIOD (4-6:360)",
+                  spec);
+        return -1;
+    }
+    while (s <= stop) {
+        const char *e = memchr(s, ',', (size_t)(stop - s));
+        size_t len;
+        long a, b;
+        char item[64];
+        if (!e)
+            e = stop;
+        len = (size_t)(e - s);
+        if (len == 0) {
+            cli_error("--unwrap %s: an empty item%s: give channels between the commas", spec,
+                      s == spec ? " at the start" : e == stop ? " at the end" : "");
+            return -1;
+        }
+        snprintf(item, sizeof item, "%.*s", (int)(len < 63 ? len : 63), s);
+        a = strtol(item, &end, 10);
+        if (end != item && (!*end || (*end == '-' && end[1]))) {
+            b = a;
+            if (*end == '-')
+                b = strtol(end + 1, &end, 10);
+            if (!*end && a < 1) {
+                cli_error("--unwrap %s: '%s': channels count from 1", spec, item);
+                return -1;
+            }
+            if (!*end && b < a) {
+                cli_error("--unwrap %s: '%s': a range runs upward (%ld-%ld)", spec, item, b, a);
+                return -1;
+            }
+        }
+        s = e + 1;
+    }
+    return 0;
 }
 
 int unwrap_option(reader *r, const char *spec)
 {
     char *list = strdup(spec), *colon, *item, *save = NULL;
+    char matches[128];
     double period = 360.0, *lo = NULL, *hi = NULL;
     unsigned char *want = NULL;
     int c, rc = -1, have_range = 0;
@@ -98,19 +188,26 @@ int unwrap_option(reader *r, const char *spec)
             if (a < 1 || b < a || b > n) {
                 cli_error("--unwrap %s: '%s': %s has %ld %s", spec, item, r->name, n,
                           r->text ? "columns" : "channels");
+                rc = -2;
                 goto out;
             }
             for (k = a - 1; k < b; k++) {
                 int ch = r->text ? column_channel(r, k) : (int)k;
                 if (ch < 0) {
                     cli_error("--unwrap %s: column %ld is the time column", spec, k + 1);
+                    rc = -2;
                     goto out;
                 }
                 want[ch] = 1;
             }
             continue;
         }
-        c = named_channel(r, item);
+        c = named_channel(r, item, matches, sizeof matches);
+        rc = c < 0 ? -2 : -1;   /* a channel that is not there: a usage error */
+        if (c == -3) {
+            ambiguous(r, "--unwrap", spec, item, matches);
+            goto out;
+        }
         if (c == -2) {
             cli_error("--unwrap %s: %s is the time column", spec, item);
             goto out;
@@ -123,6 +220,7 @@ int unwrap_option(reader *r, const char *spec)
         }
         want[c] = 1;
     }
+    rc = -1;
     if (r->range) {
         if (r->range(r, lo, hi) < 0)
             goto out;
@@ -207,7 +305,7 @@ void channel_name(const reader *r, int c, char *buf, size_t cap)
 
 int reader_channel(const reader *r, const char *item, const char *opt)
 {
-    char *end;
+    char *end, matches[128];
     long a = strtol(item, &end, 10);
     int c;
     if (end != item && !*end) {
@@ -224,7 +322,11 @@ int reader_channel(const reader *r, const char *item, const char *opt)
         }
         return c;
     }
-    c = named_channel(r, item);
+    c = named_channel(r, item, matches, sizeof matches);
+    if (c == -3) {
+        ambiguous(r, opt, item, item, matches);
+        return -1;
+    }
     if (c == -2) {
         cli_error("%s %s: %s is the time column", opt, item, item);
         return -1;

@@ -185,7 +185,44 @@ for c in "1:column 1 is the time column" "4:'4': heading.csv has 3 columns" \
     arg=${c%%:*} msg=${c#*:}
     case $c in 2:0:*) arg=2:0 msg=${c#2:0:} ;; esac
     rp -v 0.5 --time-column time --unwrap "$arg" heading.csv x.csv 2> err.txt
-    [ $? -eq 1 ] && grep -qF -- "$msg" err.txt && ok || bad "--unwrap $arg: $(cat err.txt)"
+    [ $? -eq 2 ] && grep -qF -- "$msg" err.txt && ok || bad "--unwrap $arg: $(cat err.txt)"
+done
+# each malformed list says what is wrong with it, as a usage error (exit 2)
+for c in "3-2|'3-2': a range runs upward (2-3)" "0|'0': channels count from 1" \
+         "-3|'-3': channels count from 1" ":360|no channels before the period" \
+         "2,,3|an empty item: give channels" ",2|an empty item at the start" \
+         "2,|an empty item at the end"; do
+    arg=${c%%|*} msg=${c#*|}
+    rp -v 0.5 --time-column time --unwrap "$arg" heading.csv x.csv 2> err.txt
+    [ $? -eq 2 ] && grep -qF -- "$msg" err.txt && ok || bad "--unwrap $arg: $(cat err.txt)"
+done
+# one name for two columns, or two joints called Hips: refused with both
+# numbers, never one of them taken silently (issue 25, item 11)
+printf 'time,a,b,a\n0,1,2,3\n0.1,2,3,4\n0.2,3,4,5\n' > dup.csv
+rp -v 1 --time-column time --unwrap a dup.csv x.csv 2> err.txt
+[ $? -eq 2 ] && grep -qF "'a' names more than one column of dup.csv (2, 4)" err.txt && ok ||
+    bad "--unwrap on a duplicate column name: $(cat err.txt)"
+rp -v 1 --time-column a dup.csv x.csv 2> err.txt
+[ $? -eq 1 ] && grep -qF -- "--time-column a: the header names 2 columns so (2, 4)" err.txt && ok ||
+    bad "--time-column on a duplicate column name: $(cat err.txt)"
+sed 's/JOINT Spine/JOINT Hips/' "$DATA/good/lf.bvh" > twohips.bvh
+rp -v 1 --unwrap Hips.Xrotation twohips.bvh x.bvh 2> err.txt
+[ $? -eq 2 ] && grep -qF "'Hips.Xrotation' names more than one channel of twohips.bvh (5, 8)" err.txt && ok ||
+    bad "--unwrap on two joints called Hips: $(cat err.txt)"
+rp -v 1 --plot x.svg --plot-channel Hips.Yrotation twohips.bvh x.bvh 2> err.txt
+[ $? -eq 1 ] && grep -qF "names more than one channel of twohips.bvh (6, 9)" err.txt && [ ! -e x.svg ] &&
+    ok || bad "--plot-channel on two joints called Hips: $(cat err.txt)"
+# exported as columns, every header field is unique, and reads back by name
+rp -v 1 twohips.bvh twohips.csv && [ "$(head -n 1 twohips.csv)" = \
+    "Hips.Xposition,Hips.Yposition,Hips.Zposition,Hips.Zrotation,Hips.Xrotation,Hips.Yrotation,Hips.Zrotation_2,Hips.Xrotation_2,Hips.Yrotation_2" ] &&
+    ok || bad "duplicate BVH names exported as they are: $(head -n 1 twohips.csv)"
+rp -v 1 --unwrap Hips.Xrotation_2 twohips.csv x.csv 2> err.txt && ok || bad "the unique name does not read back: $(cat err.txt)"
+# Frame Time's limits said as rates (issue 25, item 9)
+for ft in 1e-20 1e300; do
+    sed "s/^Frame Time:.*/Frame Time: $ft/" "$DATA/good/lf.bvh" > ft.bvh
+    rp -v 1 ft.bvh x.bvh 2> err.txt
+    [ $? -eq 1 ] && grep -qF "Frame Time: $ft s is a rate of" err.txt && grep -qF "1e-6 Hz to 1e9 Hz" err.txt &&
+        ok || bad "Frame Time: $ft: $(cat err.txt)"
 done
 rp -v 1 --unwrap Hips.Xposition "$DATA/good/lf.bvh" lfu.bvh && same "$DATA/good/lf.bvh" lfu.bvh "--unwrap on a BVH channel, v = 1"
 

@@ -92,6 +92,19 @@ rp -v v.vel -o out --retime-labels 'lab/{}.txt' 'out/{}.txt' clips/a.wav clips/b
 same labels.txt lab/b.txt "batch: labels written through a link"
 [ ! -e out/a.wav ] && [ ! -e out/b.wav ] && ok || bad "batch: a clip was written though the run was refused"
 rm -f out/a.txt
+# a times file takes the velocity file's units and writes each time back in
+# its own; a stray carriage return ends a time (issue 25, item 9)
+printf '0.5\n0.5s\n500ms\n%sf\n1\r\n' "$(python3 -c "print(int(0.5 * $(soxi -r clip.wav)))")" > units.txt
+rp -v v.vel --retime-times units.txt units-out.txt clip.wav 2> err.txt && ok || bad "times with units: $(cat err.txt)"
+python3 - units-out.txt "$(soxi -r clip.wav)" <<'PYEOF' && ok || bad "times with units: $(cat units-out.txt)"
+import sys
+rows = open(sys.argv[1], 'rb').read().split(b'\n')
+rate = float(sys.argv[2])
+s = float(rows[0]); assert rows[1].endswith(b's') and abs(float(rows[1][:-1]) - s) < 1e-6, rows
+assert rows[2].endswith(b'ms') and abs(float(rows[2][:-2]) / 1000 - s) < 1e-6, rows
+assert rows[3].endswith(b'f') and abs(float(rows[3][:-1]) / rate - s) < 1e-6, rows
+assert rows[4].endswith(b'\r'), rows
+PYEOF
 rp -v v.vel -o out --retime-labels lab/a.txt out/a.txt clips/a.wav 2> err.txt
 [ $? -eq 2 ] && grep -qF "needs {} in OUT" err.txt && ok || bad "batch without {}: $(cat err.txt)"
 

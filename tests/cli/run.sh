@@ -71,7 +71,7 @@ expect 2 "--param is for --plugin" -- -P speed=2 -v 1 in16.wav o.wav
 expect 2 "--param 'speed': use ID=VALUE" -- --plugin x.so -P speed in16.wav o.wav
 expect 2 "--regions needs the built-in map" -- --plugin x.so --regions -v 1 in16.wav
 expect 2 "--list-plugins takes no other arguments" -- --list-plugins in16.wav
-expect 1 "--unwrap 1-3: '1-3': in16.wav has 2 channels" -- --unwrap 1-3 -v 1 in16.wav o.wav
+expect 2 "--unwrap 1-3: '1-3': in16.wav has 2 channels" -- --unwrap 1-3 -v 1 in16.wav o.wav
 expect 1 "--rotations quat is for BVH input" -- --rotations quat -v 1 in16.wav o.wav
 expect 2 "--rotations 'slerp': use euler or quat" -- --rotations slerp -v 1 in16.wav o.wav
 expect 2 "--length and --duration" -- --length 5 --duration 1 -v 1 in16.wav o.wav
@@ -104,7 +104,7 @@ expect 1 "-v nan: no such file, and a velocity must be a finite number" -- -v na
 expect 1 "-v inf: no such file, and a velocity must be a finite number" -- -v inf in16.wav o.wav
 expect 1 "-v 0.5x: no such file, and not a number ('x' after 0.5" -- -v 0.5x in16.wav o.wav
 expect 1 "-v 50%: no such file, and not a number ('%' after 50" -- -v 50% in16.wav o.wav
-expect 1 "-v 0.5 : no such file, and not a number (' ' after 0.5" -- -v '0.5 ' in16.wav o.wav
+expect 1 "-v 0.5 x: no such file, and not a number (' x' after 0.5" -- -v '0.5 x' in16.wav o.wav
 expect 1 "-v -: the velocity cannot come from stdin" -- -v - in16.wav o.wav
 expect 1 "-v 0x1p-1: no such file, and not a decimal number" -- -v 0x1p-1 in16.wav o.wav
 expect 1 "reparam: -v 1e-7: a velocity must be in [1e-6, 1e6]" -- -v 1e-7 in16.wav o.wav
@@ -681,6 +681,11 @@ expect 0 "late.vel: its times count from the first frame (0 s), not from the tim
     -v late.vel --time-column time late.csv o.csv
 expect 0 "late.vel: a breakpoint at 5 s is past the input's end (0.04 s): it changes nothing" -- \
     -v late.vel --time-column time late.csv o.csv
+
+# ---- numbers with blanks around them, as strtod takes them before ---------------
+expect 0 "" -- -v ' 0.5' in16.wav o-sp1.wav
+expect 0 "" -- -v '0.5 ' in16.wav o-sp2.wav
+same o-sp1.wav o-sp2.wav "-v ' 0.5' and -v '0.5 '"
 
 # ---- a million breakpoints load in about a second, on either curve ---------------
 # (the smooth curve once scanned to the nearest step for every piece: 1e6
