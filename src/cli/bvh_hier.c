@@ -441,7 +441,7 @@ int bvh_read_hierarchy(bvh_src *s, bvh_hier *h, char **head_out, size_t *head_le
         }
         if (c == EOF) {
             if (ferror(s->f))
-                cli_error("%s: %s", s->name, strerror(errno));
+                cli_error("%s: %s", s->name, cli_strerror(errno));
             else if (!h->seen_hierarchy)
                 cli_error("%s: an empty file", s->name);
             else

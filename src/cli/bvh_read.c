@@ -130,7 +130,7 @@ static int expect_word(bvh_reader *b, bvh_buf *into, const char *want, const cha
     else if (rc == 0)
         cli_error("%s:%ld: the file ends before %s", b->s.name, b->s.line, what);
     else if (rc == -1)
-        cli_error("%s: %s", b->s.name, ferror(b->s.f) ? strerror(errno) : "out of memory");
+        cli_error("%s: %s", b->s.name, ferror(b->s.f) ? cli_strerror(errno) : "out of memory");
     return -1;
 }
 
@@ -441,7 +441,7 @@ int bvh_reader_open(reader *r, const char *path, const read_opts *o)
     b->s.line = 1;
     b->s.f = fopen(path, "rb");
     if (!b->s.f) {
-        cli_error("%s: %s", r->name, strerror(errno));
+        cli_error("%s: %s", r->name, cli_strerror(errno));
         goto fail;
     }
     h.names = calloc(CLI_MAX_CHANNELS, sizeof *h.names);
@@ -510,7 +510,7 @@ int bvh_reader_open(reader *r, const char *path, const read_opts *o)
     bvh_hier_free(&h);
     /* pass 2 starts at the first value */
     if (fseek(b->s.f, (long)b->data_pos, SEEK_SET) != 0) {
-        cli_error("%s: %s", r->name, strerror(errno));
+        cli_error("%s: %s", r->name, cli_strerror(errno));
         goto fail_nofree;
     }
     b->s.pos = b->data_pos;

@@ -82,7 +82,7 @@ static int bvh_write(writer *w, const void *buf, long n)
         b->k++;
     }
     if (ferror(b->rows)) {
-        cli_error("%s: %s", w->name, strerror(errno));
+        cli_error("%s: %s", w->name, cli_strerror(errno));
         return -1;
     }
     return 0;
@@ -126,7 +126,7 @@ static int bvh_finish(writer *w)
         if (rc == 0 && ferror(b->rows))
             rc = -1;
         if (rc < 0)
-            cli_error("%s: %s", w->name, strerror(errno));
+            cli_error("%s: %s", w->name, cli_strerror(errno));
     } else if (b->k != b->announced) {
         cli_error("%s: %lld frames written, but its Frames: line says %lld", w->name, b->k,
                   b->announced);
@@ -162,7 +162,7 @@ int bvh_writer_open(writer *w, const char *name, int fd, const reader *in, long 
     b->announced = -1;
     b->f = fdopen(dup(fd), "w");
     if (!b->f) {
-        cli_error("%s: %s", name, strerror(errno));
+        cli_error("%s: %s", name, cli_strerror(errno));
         free(b);
         return -1;
     }
@@ -174,7 +174,7 @@ int bvh_writer_open(writer *w, const char *name, int fd, const reader *in, long 
     if (frames >= 0) {
         b->rows = b->f;
         if (put_header(b, frames) < 0) {
-            cli_error("%s: %s", name, strerror(errno));
+            cli_error("%s: %s", name, cli_strerror(errno));
             bvh_wfree(w);
             return -1;
         }
@@ -182,7 +182,7 @@ int bvh_writer_open(writer *w, const char *name, int fd, const reader *in, long 
         b->rows = tmpfile();
         if (!b->rows) {
             cli_error("%s: cannot make a temporary file for the frames: %s", name,
-                      strerror(errno));
+                      cli_strerror(errno));
             bvh_wfree(w);
             return -1;
         }

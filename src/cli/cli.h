@@ -24,6 +24,9 @@
 /* ---- diagnostics (stderr only: stdout may carry the signal) ---------- */
 
 /* "reparam: " + message + "\n" on stderr. */
+/* strerror(e), with what to do where the system's words say little (a
+ * full disk, a read-only file system, a closed descriptor). */
+const char *cli_strerror(int e);
 void cli_error(const char *fmt, ...)
 #ifdef __GNUC__
     __attribute__((format(printf, 1, 2)))

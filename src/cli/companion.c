@@ -275,7 +275,7 @@ int companion_write(const char *in, outfile *o, const rp_map *map, const reader 
     int rc = 0;
     pass p;
     if (!f) {
-        cli_error("%s: %s", in, strerror(errno));
+        cli_error("%s: %s", in, cli_strerror(errno));
         return -1;
     }
     p.name = in;
@@ -286,7 +286,7 @@ int companion_write(const char *in, outfile *o, const rp_map *map, const reader 
     p.output_mode = rp_map_get_config(map)->mode == RP_MODE_OUTPUT;
     p.out = fdopen(dup(o->fd), "w");
     if (!p.out) {
-        cli_error("%s: %s", o->target, strerror(errno));
+        cli_error("%s: %s", o->target, cli_strerror(errno));
         fclose(f);
         return -1;
     }
@@ -323,7 +323,7 @@ int companion_write(const char *in, outfile *o, const rp_map *map, const reader 
         rc = labels ? label_line(&p, s, lineno, eol) : time_line(&p, s, lineno, eol);
     }
     if (rc == 0 && ferror(f)) {
-        cli_error("%s: %s", in, strerror(errno));
+        cli_error("%s: %s", in, cli_strerror(errno));
         rc = -1;
     }
     free(line);

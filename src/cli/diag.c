@@ -2,12 +2,33 @@
  * diag.c - diagnostics on stderr: "reparam: " + message. stdout never
  * carries them, since it may carry the signal.
  */
+#include <errno.h>
 #include <stdarg.h>
 #include <stdio.h>
+#include <string.h>
 
 #include "cli.h"
 
 int cli_quiet;
+
+const char *cli_strerror(int e)
+{
+    switch (e) {
+    case ENOSPC:
+        return "No space left on device: the file system is full; free some space, or "
+               "write the output elsewhere";
+#ifdef EDQUOT
+    case EDQUOT:
+        return "Disk quota exceeded: free some space, or write the output elsewhere";
+#endif
+    case EROFS:
+        return "Read-only file system: write the output elsewhere";
+    case EBADF:
+        return "Bad file descriptor: the file is closed";
+    default:
+        return strerror(e);
+    }
+}
 
 void cli_error(const char *fmt, ...)
 {

@@ -153,7 +153,7 @@ static int open_any(reader *r, const char *path, const read_opts *o)
     if (stat(path, &sb) == 0 && !S_ISREG(sb.st_mode) && !S_ISDIR(sb.st_mode)) {
         int fd = open(path, O_RDONLY), rc;
         if (fd < 0) {
-            cli_error("%s: %s", path, strerror(errno));
+            cli_error("%s: %s", path, cli_strerror(errno));
             return -1;
         }
         rc = stream_reader_open(r, fd, o);
@@ -193,11 +193,11 @@ int cli_fclose(FILE *f, const char *name)
 {
     int rc = 0;
     if (fflush(f) != 0 || ferror(f)) {
-        cli_error("%s: %s", name, strerror(errno));
+        cli_error("%s: %s", name, cli_strerror(errno));
         rc = -1;
     }
     if (fclose(f) != 0 && rc == 0) {
-        cli_error("%s: %s", name, strerror(errno));
+        cli_error("%s: %s", name, cli_strerror(errno));
         rc = -1;
     }
     return rc;

@@ -6,6 +6,7 @@
  */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
+#include <fcntl.h>
 #include <limits.h>
 #include <math.h>
 #include <stdarg.h>
@@ -220,6 +221,9 @@ static int run(const options *o, reader *in, const rp_map *map, writer *w,
     return rc;
 }
 
+/* stdout was closed when the program started (hold_closed_std_streams) */
+static int stdout_closed;
+
 /* Every file the run reads and writes, checked before anything is opened:
  * no file written may be one read or another written. */
 static int check_files(const options *o, char *const *cin, char *const *cout)
@@ -272,7 +276,7 @@ static int write_plot(plot *pl, outfile *po, const rp_map *map, const options *o
     FILE *f = fdopen(dup(po->fd), "w");
     int rc;
     if (!f) {
-        cli_error("%s: %s", po->target, strerror(errno));
+        cli_error("%s: %s", po->target, cli_strerror(errno));
         return -1;
     }
     /* a velocity file by its name, a constant by its value */
@@ -286,7 +290,7 @@ static int write_plot(plot *pl, outfile *po, const rp_map *map, const options *o
     info.frames_out = rp_map_output_length(map, frames_in);
     rc = plot_write(pl, f, map, &info);
     if (rc < 0) {
-        cli_error("%s: %s", po->target, strerror(errno));
+        cli_error("%s: %s", po->target, cli_strerror(errno));
         fclose(f);
         return -1;
     }
@@ -403,7 +407,7 @@ static int run_one(const options *base, const char *input, const char *output)
         }
         rc = report_regions(stdout, map, o.mode);
         if (fflush(stdout) != 0 || rc < 0) {
-            cli_error("stdout: %s", strerror(errno));
+            cli_error("stdout: %s", cli_strerror(errno));
             goto fail;
         }
         if (have_plot) {
@@ -422,6 +426,11 @@ static int run_one(const options *base, const char *input, const char *output)
             goto done;
         result = 0;
         goto done;
+    }
+    if (o.output && !strcmp(o.output, "-") && stdout_closed) {
+        cli_error("stdout is closed: give an OUTPUT file, or redirect stdout (> out.wav, "
+                  "| sox ...)");
+        goto fail;
     }
     if (o.output && !strcmp(o.output, "-") && isatty(STDOUT_FILENO)) {
         cli_error("stdout is a terminal: redirect it, or give an OUTPUT file");
@@ -583,7 +592,7 @@ static int batch(const options *o)
     }
     if (stat(o->out_dir, &sb) != 0 || !S_ISDIR(sb.st_mode)) {
         cli_error("-o %s: %s", o->out_dir,
-                  stat(o->out_dir, &sb) != 0 ? strerror(errno) : "not a directory");
+                  stat(o->out_dir, &sb) != 0 ? cli_strerror(errno) : "not a directory");
         goto end;
     }
     for (i = 0; i < o->n_inputs; i++) {
@@ -619,10 +628,27 @@ end:
     return rc;
 }
 
+/* Standard streams closed by the caller (>&-) are held by /dev/null, so
+ * that the first file opened does not become "stdout" and take the
+ * signal; a run that was to write to the closed stdout is refused. */
+static void hold_closed_std_streams(void)
+{
+    int fd;
+    for (fd = 0; fd <= 2; fd++)
+        if (fcntl(fd, F_GETFD) < 0 && errno == EBADF) {
+            if (fd == STDOUT_FILENO)
+                stdout_closed = 1;
+            if (open("/dev/null", fd == 0 ? O_RDONLY : O_WRONLY) != fd)
+                break;   /* nothing better to do: the checks below still hold */
+        }
+}
+
 int main(int argc, char **argv)
 {
     options o;
-    int rc = options_parse(argc, argv, &o);
+    int rc;
+    hold_closed_std_streams();
+    rc = options_parse(argc, argv, &o);
     if (rc)
         return rc < 0 ? 0 : rc;
     if (o.list_plugins)

@@ -100,7 +100,7 @@ int outfile_open(outfile *o, const char *target)
             o->slot = SLOTS;
             o->fd = open(o->real, O_WRONLY);
             if (o->fd < 0) {
-                cli_error("%s: %s", target, strerror(errno));
+                cli_error("%s: %s", target, cli_strerror(errno));
                 return -1;
             }
             o->seekable = is_seekable(o->fd);
@@ -124,7 +124,7 @@ int outfile_open(outfile *o, const char *target)
     catch_signals();
     o->fd = mkstemp(temp_path[o->slot]);
     if (o->fd < 0) {
-        cli_error("%s: cannot create a file beside it: %s", target, strerror(errno));
+        cli_error("%s: cannot create a file beside it: %s", target, cli_strerror(errno));
         temp_path[o->slot][0] = '\0';
         return -1;
     }
@@ -143,11 +143,11 @@ static int settle(outfile *o)
         return 0;
     }
     if (o->slot < SLOTS && have_temp[o->slot] && fsync(o->fd) != 0) {
-        cli_error("%s: %s", o->target, strerror(errno));
+        cli_error("%s: %s", o->target, cli_strerror(errno));
         rc = -1;
     }
     if (close(o->fd) != 0 && rc == 0) {
-        cli_error("%s: %s", o->target, strerror(errno));
+        cli_error("%s: %s", o->target, cli_strerror(errno));
         rc = -1;
     }
     o->fd = -1;
@@ -166,7 +166,7 @@ int outfile_commit_all(outfile *const *o, int n)
         if (!o[i] || o[i]->slot >= SLOTS || !have_temp[o[i]->slot])
             continue;
         if (rc == 0 && rename(temp_path[o[i]->slot], o[i]->real) != 0) {
-            cli_error("%s: %s", o[i]->target, strerror(errno));
+            cli_error("%s: %s", o[i]->target, cli_strerror(errno));
             rc = -1;
         }
         if (rc != 0)

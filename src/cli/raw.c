@@ -37,7 +37,7 @@ static long read_frames(reader *r, raw_reader *s, void *dst, long n)
     size_t want = (size_t)n * s->frame_bytes;
     size_t got = fread(dst, 1, want, s->f);
     if (ferror(s->f)) {
-        cli_error("%s: %s", r->name, strerror(errno));
+        cli_error("%s: %s", r->name, cli_strerror(errno));
         return -1;
     }
     if (got % s->frame_bytes != 0) {
@@ -117,7 +117,7 @@ int raw_reader_open(reader *r, const char *path, int fd, const read_opts *o)
         s->f = fopen(path, "rb");
         s->own = 1;
         if (!s->f) {
-            cli_error("%s: %s", r->name, strerror(errno));
+            cli_error("%s: %s", r->name, cli_strerror(errno));
             free(s);
             return -1;
         }
@@ -183,7 +183,7 @@ static int raw_write(writer *w, const void *buf, long n)
             put = fwrite(src, s->type == RAW_F64 ? 8 : 4, count, s->f);
         }
         if (put != count) {
-            cli_error("%s: %s", w->name, strerror(errno));
+            cli_error("%s: %s", w->name, cli_strerror(errno));
             return -1;
         }
         buf = (const char *)buf + count * s->conv.in_size;
@@ -233,7 +233,7 @@ int raw_writer_open(writer *w, const char *name, int fd, raw_type t, const reade
     s->s16 = t == RAW_S16 ? malloc((size_t)RAW_BLOCK * (size_t)in->channels * 2) : NULL;
     s->f = fdopen(dup(fd), "wb");   /* the outfile keeps fd itself */
     if (!s->tmp || (t == RAW_S16 && !s->s16) || !s->f) {
-        cli_error("%s: %s", name, !s->f ? strerror(errno) : "out of memory");
+        cli_error("%s: %s", name, !s->f ? cli_strerror(errno) : "out of memory");
         if (s->f)
             fclose(s->f);
         free(s->tmp);

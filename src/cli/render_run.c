@@ -39,7 +39,7 @@ int spool_input(reader *in, spool *sp, long block)
     sp->fd = mkstemp(path);
     if (sp->fd < 0) {
         cli_error("%s: cannot make a temporary file to read the input out of order "
-                  "(TMPDIR=%s): %s", in->name, tmp && *tmp ? tmp : "/tmp", strerror(errno));
+                  "(TMPDIR=%s): %s", in->name, tmp && *tmp ? tmp : "/tmp", cli_strerror(errno));
         return -1;
     }
     /* removed at once: nothing is left behind, whatever stops the run */
@@ -51,7 +51,7 @@ int spool_input(reader *in, spool *sp, long block)
     while ((have = pump_read(in, &b, block)) > 0) {
         if (fd_write_all(sp->fd, b.ibuf, (size_t)have * sp->frame_bytes) < 0) {
             cli_error("%s: cannot spool the input to %s: %s", in->name,
-                      tmp && *tmp ? tmp : "/tmp", strerror(errno));
+                      tmp && *tmp ? tmp : "/tmp", cli_strerror(errno));
             have = -1;
             break;
         }

@@ -79,7 +79,7 @@ int report_map(outfile *o, const rp_map *map, long long frames)
     int fd = dup(o->fd);
     f = fd >= 0 ? fdopen(fd, "w") : NULL;
     if (!f) {
-        cli_error("%s: %s", o->target, strerror(errno));
+        cli_error("%s: %s", o->target, cli_strerror(errno));
         if (fd >= 0)
             close(fd);
         return -1;

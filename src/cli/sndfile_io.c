@@ -129,6 +129,12 @@ static const char *explain(const char *text)
 static void sf_fail(const char *name, const char *text)
 {
     const char *means = explain(text);
+    /* a write that failed for a full disk: libsndfile's text may name
+     * something else (FLAC: "initialization of the flac decoder") */
+    if (!means && (errno == ENOSPC || strstr(text, "No space left")))
+        means = cli_strerror(ENOSPC);
+    else if (!means && strstr(text, "Bad file descriptor"))
+        means = cli_strerror(EBADF);
     size_t len = strlen(text);
     while (len > 0 && (text[len - 1] == '.' || text[len - 1] == '\n'))
         len--;
@@ -154,7 +160,7 @@ int sndfile_reader_open(reader *r, const char *path, int fd)
         /* libsndfile says "System error : ..." for a file it cannot open */
         FILE *f = fd < 0 ? fopen(path, "rb") : NULL;
         if (fd < 0 && !f)
-            cli_error("%s: %s", r->name, strerror(errno));
+            cli_error("%s: %s", r->name, cli_strerror(errno));
         else
             sf_fail(r->name, sf_strerror(NULL));
         if (f)
@@ -226,7 +232,7 @@ static int sf_write(writer *w, const void *buf, long n)
         put = s->conv.out_double ? sf_writef_double(s->sf, src, m)
                                  : sf_writef_float(s->sf, src, m);
         if (put != m) {
-            cli_error("%s: %s", w->name, sf_strerror(s->sf));
+            sf_fail(w->name, sf_strerror(s->sf));
             return -1;
         }
         buf = (const char *)buf + (size_t)m * (size_t)s->channels * s->conv.in_size;
@@ -253,7 +259,7 @@ static int sf_finish(writer *w)
     int rc = 0;
     sf_write_sync(s->sf);
     if (sf_close(s->sf) != 0) {
-        cli_error("%s: %s", w->name, sf_strerror(NULL));
+        sf_fail(w->name, sf_strerror(NULL));
         rc = -1;
     }
     s->sf = NULL;
@@ -337,6 +343,15 @@ int sndfile_writer_open(writer *w, const char *name, int fd, int major, int sub,
     memset(&info, 0, sizeof info);
     if (rate < 0)
         return -1;
+    if (major == SF_FORMAT_SD2) {
+        /* libsndfile opens SD2 only by a name of its own (the samples go
+         * into a resource fork), and every output here goes through a
+         * temporary file's descriptor first (safe output) */
+        cli_error("%s: libsndfile writes Sound Designer II only by its own file name, and "
+                  "reparam writes through a temporary file: write AIFF (-t aiff) and convert",
+                  name);
+        return -1;
+    }
     info.channels = in->channels;
     info.samplerate = rate;
     info.format = pick_subtype(major, sub, in, in->channels, rate);
@@ -360,9 +375,13 @@ int sndfile_writer_open(writer *w, const char *name, int fd, int major, int sub,
     sample_conv_init(&s->conv, in, info.format);
     s->tmp_frames = 4096;
     s->tmp = malloc((size_t)s->tmp_frames * (size_t)in->channels * sizeof(double));
+    errno = 0;
     s->sf = s->tmp ? sf_open_fd(fd, SFM_WRITE, &info, 0) : NULL;
     if (!s->sf) {
-        cli_error("%s: %s", name, s->tmp ? sf_strerror(NULL) : "out of memory");
+        if (s->tmp)
+            sf_fail(name, sf_strerror(NULL));
+        else
+            cli_error("out of memory");
         free(s->tmp);
         free(s);
         return -1;

@@ -91,7 +91,7 @@ static int open_spooled(reader *r, fmt_kind kind, int src, const unsigned char *
     snprintf(dir, sizeof dir, "%s/reparam-stdin-XXXXXX", tmp && *tmp ? tmp : "/tmp");
     if (!mkdtemp(dir)) {
         cli_error("%s: cannot make a temporary directory for the input: %s", r->name,
-                  strerror(errno));
+                  cli_strerror(errno));
         return -1;
     }
     snprintf(path, sizeof path, "%s/stdin.%s", dir, ext);
@@ -101,7 +101,7 @@ static int open_spooled(reader *r, fmt_kind kind, int src, const unsigned char *
     s_dir = cli_temp_add(dir, 1);
     fd = open(path, O_WRONLY | O_CREAT | O_EXCL, 0600);
     if (fd < 0 || copy_rest(src, fd, head, n) < 0 || close(fd) != 0) {
-        cli_error("%s: cannot spool the input: %s", r->name, strerror(errno));
+        cli_error("%s: cannot spool the input: %s", r->name, cli_strerror(errno));
         if (fd >= 0)
             unlink(path);
         rmdir(dir);
@@ -125,12 +125,12 @@ static int open_audio(reader *r, int src, const unsigned char *head, size_t n)
     int p[2];
     pid_t pid;
     if (pipe(p) != 0) {
-        cli_error("%s: %s", r->name, strerror(errno));
+        cli_error("%s: %s", r->name, cli_strerror(errno));
         return -1;
     }
     pid = fork();
     if (pid < 0) {
-        cli_error("%s: %s", r->name, strerror(errno));
+        cli_error("%s: %s", r->name, cli_strerror(errno));
         close(p[0]);
         close(p[1]);
         return -1;
@@ -166,7 +166,7 @@ int stream_reader_open(reader *r, int src, const read_opts *o)
     struct stat sb;
     fmt_kind kind;
     if (n < 0) {
-        cli_error("%s: %s", r->name, strerror(errno));
+        cli_error("%s: %s", r->name, cli_strerror(errno));
         return -1;
     }
     if (n == 0) {

@@ -117,7 +117,7 @@ static int next_line(text_reader *t, const char *name, int *crlf)
     ssize_t n = getline(&t->line, &t->line_cap, t->f);
     if (n < 0) {
         if (ferror(t->f)) {
-            cli_error("%s: %s", name, strerror(errno));
+            cli_error("%s: %s", name, cli_strerror(errno));
             return -1;
         }
         return 0;
@@ -324,7 +324,7 @@ int text_reader_open(reader *r, const char *path, const read_opts *o)
     t->meta.time_col = -1;
     t->f = fopen(path, "rb");
     if (!t->f) {
-        cli_error("%s: %s", r->name, strerror(errno));
+        cli_error("%s: %s", r->name, cli_strerror(errno));
         text_rclose(r);
         return -1;
     }
@@ -470,7 +470,7 @@ int text_reader_open(reader *r, const char *path, const read_opts *o)
     r->range = text_range;
     /* pass 2 starts at the first data line */
     if (fseek(t->f, data_start, SEEK_SET) != 0) {
-        cli_error("%s: %s", r->name, strerror(errno));
+        cli_error("%s: %s", r->name, cli_strerror(errno));
         text_rclose(r);
         return -1;
     }

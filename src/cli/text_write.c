@@ -64,7 +64,7 @@ static int text_write(writer *w, const void *buf, long n)
         t->k++;
     }
     if (ferror(t->f)) {
-        cli_error("%s: %s", w->name, strerror(errno));
+        cli_error("%s: %s", w->name, cli_strerror(errno));
         return -1;
     }
     return 0;
@@ -153,7 +153,7 @@ int text_writer_open(writer *w, const char *name, int fd, const reader *in)
     }
     t->f = fdopen(dup(fd), "w");
     if (!t->f) {
-        cli_error("%s: %s", name, strerror(errno));
+        cli_error("%s: %s", name, cli_strerror(errno));
         free(t);
         return -1;
     }

@@ -41,7 +41,7 @@ static int put_all(wavpipe *p, const char *name, const void *buf, size_t n)
         if (k < 0 && errno == EINTR)
             continue;
         if (k <= 0) {
-            cli_error("%s: %s", name, strerror(k < 0 ? errno : EIO));
+            cli_error("%s: %s", name, cli_strerror(k < 0 ? errno : EIO));
             return -1;
         }
         b += k;

@@ -682,6 +682,18 @@ expect 0 "late.vel: its times count from the first frame (0 s), not from the tim
 expect 0 "late.vel: a breakpoint at 5 s is past the input's end (0.04 s): it changes nothing" -- \
     -v late.vel --time-column time late.csv o.csv
 
+# ---- libsndfile's bare texts said in our words, with the file's name (issue 25) ----
+expect 1 "o.sd2: libsndfile writes Sound Designer II only by its own file name" -- -v 1 in16.wav o.sd2
+[ ! -e o.sd2 ] && ok || bad "a refused SD2 output was written"
+rp -v 1 in16.wav -t wav - >&- 2> err.txt
+[ $? = 1 ] && grep -qF "stdout is closed: give an OUTPUT file, or redirect stdout" err.txt && ok ||
+    bad "stdout closed: $(cat err.txt)"
+rp -q linear -v 1 in16.wav closed-out.wav >&- 2> err.txt && same in16.wav closed-out.wav "stdout closed, a file output" ||
+    bad "stdout closed with a file output: $(cat err.txt)"
+for t in flac aiff wav; do
+    expect 1 "/dev/full: No space left on device: the file system is full; free some space" -- -v 1 in16.wav -t $t /dev/full
+done
+
 # ---- numbers with blanks around them, as strtod takes them before ---------------
 expect 0 "" -- -v ' 0.5' in16.wav o-sp1.wav
 expect 0 "" -- -v '0.5 ' in16.wav o-sp2.wav
