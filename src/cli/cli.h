@@ -312,6 +312,8 @@ typedef struct outfile {
     int fd;
     int seekable;
     int slot;              /* which temporary-file slot it holds        */
+    int unnamed;           /* fd is an O_TMPFILE, linked in at the commit */
+    char link_name[4096];  /* the name it is linked under, then renamed */
 } outfile;
 
 /* Open the output: a temporary file beside the link-resolved target, or

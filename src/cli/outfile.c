@@ -8,8 +8,14 @@
  * is written through to its target. A run's outputs (the signal, the
  * --map file) are committed together: all are synced before any is
  * renamed, and a failure in one leaves every target as it was.
+ *
+ * Where the file system has it (Linux's O_TMPFILE: ext4, xfs, btrfs,
+ * tmpfs), the temporary has no name at all until the commit links it in
+ * beside the target and renames it onto it, so that even SIGKILL, which no
+ * handler sees, leaves nothing behind. Elsewhere it is a named file,
+ * .NAME.reparam-XXXXXX, which the handled signals remove.
  */
-#define _POSIX_C_SOURCE 200809L
+#define _GNU_SOURCE   /* O_TMPFILE, linkat's AT_SYMLINK_FOLLOW: Linux, tested for below */
 #include <errno.h>
 #include <fcntl.h>
 #include <signal.h>
@@ -60,6 +66,31 @@ static void catch_signals(void)
     }
 }
 
+/* An unnamed file in the directory of `real` (O_TMPFILE), or -1 where the
+ * system or the file system has none (then a named temporary is used). A
+ * commit links it through /proc/self/fd, so that must be there too. */
+static int open_unnamed(const char *real, mode_t mode)
+{
+#ifdef O_TMPFILE
+    char dir[4096];
+    const char *slash = strrchr(real, '/');
+    int fd;
+    if (access("/proc/self/fd", X_OK) != 0)
+        return -1;
+    if (!slash)
+        strcpy(dir, ".");
+    else if (slash == real)
+        strcpy(dir, "/");
+    else
+        snprintf(dir, sizeof dir, "%.*s", (int)(slash - real), real);
+    fd = open(dir, O_TMPFILE | O_WRONLY, mode);
+    return fd;
+#else
+    (void)real, (void)mode;
+    return -1;
+#endif
+}
+
 static int is_seekable(int fd)
 {
     struct stat sb;
@@ -74,6 +105,7 @@ int outfile_open(outfile *o, const char *target)
     mode_t mode = 0666, mask;
     o->target = target;
     o->fd = -1;
+    o->unnamed = 0;
     o->real[0] = '\0';
     for (o->slot = 0; o->slot < SLOTS && have_temp[o->slot]; o->slot++)
         ;
@@ -122,6 +154,18 @@ int outfile_open(outfile *o, const char *target)
     snprintf(temp_path[o->slot] + dirlen, sizeof temp_path[0] - dirlen, ".%s.reparam-XXXXXX",
              o->real + dirlen);
     catch_signals();
+    o->fd = open_unnamed(o->real, mode);
+    o->unnamed = o->fd >= 0;
+    if (o->unnamed) {
+        /* the name it gets at the commit, kept in the outfile: the slot
+         * stays free until then */
+        snprintf(o->link_name, sizeof o->link_name, "%s", temp_path[o->slot]);
+        temp_path[o->slot][0] = '\0';
+        o->slot = SLOTS;
+        fchmod(o->fd, mode);
+        o->seekable = 1;
+        return 0;
+    }
     o->fd = mkstemp(temp_path[o->slot]);
     if (o->fd < 0) {
         cli_error("%s: cannot create a file beside it: %s", target, cli_strerror(errno));
@@ -134,7 +178,8 @@ int outfile_open(outfile *o, const char *target)
     return 0;
 }
 
-/* Sync and close one output's descriptor. 0 or -1 after a message. */
+/* Sync and close one output's descriptor (an unnamed one stays open: it
+ * is the file until it is linked). 0 or -1 after a message. */
 static int settle(outfile *o)
 {
     int rc = 0;
@@ -142,15 +187,56 @@ static int settle(outfile *o)
         o->fd = -1;
         return 0;
     }
-    if (o->slot < SLOTS && have_temp[o->slot] && fsync(o->fd) != 0) {
+    if (((o->slot < SLOTS && have_temp[o->slot]) || o->unnamed) && fsync(o->fd) != 0) {
         cli_error("%s: %s", o->target, cli_strerror(errno));
         rc = -1;
     }
+    if (o->unnamed)
+        return rc;
     if (close(o->fd) != 0 && rc == 0) {
         cli_error("%s: %s", o->target, cli_strerror(errno));
         rc = -1;
     }
     o->fd = -1;
+    return rc;
+}
+
+/* An unnamed output into its target: linked in under its temporary name
+ * (held for the signal handler for that moment), then renamed onto the
+ * target, as a named temporary is. 0 or -1 after a message. */
+static int link_unnamed(outfile *o)
+{
+    char proc[64];
+    int slot, rc = 0, tries;
+    size_t n = strlen(o->link_name);   /* it ends in XXXXXX, as mkstemp's */
+    snprintf(proc, sizeof proc, "/proc/self/fd/%d", o->fd);
+    slot = -1;
+    for (tries = 0; tries < 100; tries++) {
+        char digits[16];
+        /* six digits of the pid and the try (a name another run holds is
+         * skipped) */
+        snprintf(digits, sizeof digits, "%06u",
+                 (unsigned)(((unsigned long)getpid() * 31u + (unsigned long)tries * 7919u) %
+                            1000000u));
+        memcpy(o->link_name + n - 6, digits, 6);
+        cli_temp_forget(slot);
+        slot = cli_temp_add(o->link_name, 0);
+        if (linkat(AT_FDCWD, proc, AT_FDCWD, o->link_name, AT_SYMLINK_FOLLOW) == 0)
+            break;
+        if (errno != EEXIST) {
+            tries = 100;
+            break;
+        }
+    }
+    if (tries == 100) {
+        cli_error("%s: %s", o->target, cli_strerror(errno));
+        rc = -1;
+    } else if (rename(o->link_name, o->real) != 0) {
+        cli_error("%s: %s", o->target, cli_strerror(errno));
+        unlink(o->link_name);
+        rc = -1;
+    }
+    cli_temp_forget(slot);
     return rc;
 }
 
@@ -163,6 +249,14 @@ int outfile_commit_all(outfile *const *o, int n)
         if (o[i] && settle(o[i]) < 0)
             rc = -1;
     for (i = 0; i < n; i++) {
+        if (o[i] && o[i]->unnamed) {
+            if (rc == 0 && link_unnamed(o[i]) < 0)
+                rc = -1;
+            close(o[i]->fd);   /* unlinked, the file goes with it */
+            o[i]->fd = -1;
+            o[i]->unnamed = 0;
+            continue;
+        }
         if (!o[i] || o[i]->slot >= SLOTS || !have_temp[o[i]->slot])
             continue;
         if (rc == 0 && rename(temp_path[o[i]->slot], o[i]->real) != 0) {
@@ -184,8 +278,9 @@ int outfile_commit(outfile *o)
 void outfile_discard(outfile *o)
 {
     if (o->fd >= 0 && o->fd != STDOUT_FILENO)
-        close(o->fd);
+        close(o->fd);   /* an unnamed one is gone with it */
     o->fd = -1;
+    o->unnamed = 0;
     if (o->slot < SLOTS && have_temp[o->slot]) {
         unlink(temp_path[o->slot]);
         have_temp[o->slot] = 0;

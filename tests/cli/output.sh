@@ -162,4 +162,14 @@ TMPDIR="$T/none" rp -m output -v 1 tone.wav y.wav 2> err.txt
     bad "missing TMPDIR: $(cat err.txt)"
 fi
 
+# reversing past the start: the integral is kept, not reset (README, "Freeze
+# and reverse"): 1 s back from 0 at 10 Hz, then forward, holds frame 0 for
+# output frames 1 to 20 and reaches frame 1 at output frame 21
+{ echo x; seq 0 99; } > debt.csv
+printf '0 -1\n1 -1\n1 1\n3 1\n' > debt.vel
+rp -m output -v debt.vel --rate 10 -q linear --map debt-map.csv debt.csv debt-o.csv 2> err.txt &&
+    [ "$(sed -n '3,22p' debt-map.csv | cut -d, -f2 | sort -u)" = 0 ] &&
+    [ "$(sed -n 23p debt-map.csv | cut -d, -f2)" = 1 ] && [ "$(sed -n 23p debt-o.csv)" = 1 ] && ok ||
+    bad "reverse past the start: $(sed -n '2,24p' debt-map.csv | tr '\n' ' ') $(cat err.txt)"
+
 summary

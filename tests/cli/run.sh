@@ -525,7 +525,10 @@ if [ -z "$RUN" ]; then
     dfl='import os, signal, sys
 for s in (signal.SIGINT, signal.SIGTERM, signal.SIGQUIT): signal.signal(s, signal.SIG_DFL)
 os.execv(sys.argv[1], sys.argv[1:])'
-    for sig in INT TERM QUIT; do
+    # the temporary beside the output: a named one, or (O_TMPFILE) an open
+    # file of that directory with no name
+    has_temp() { ls -a "$1" | grep -q reparam- || ls -l /proc/$2/fd 2>/dev/null | grep -q "$1/#"; }
+    for sig in INT TERM QUIT KILL; do
         # reparam reads a FIFO that the test holds open: it is mid-run, with
         # its temporary file beside the output, when the signal comes
         mkdir -p sig$sig; cp in16.wav sig$sig/out.wav
@@ -535,7 +538,16 @@ os.execv(sys.argv[1], sys.argv[1:])'
         exec 3> sig$sig.fifo
         sox in16.wav -t wav - >&3
         sleep 1
-        ls -a sig$sig | grep -q reparam- && ok || bad "no temporary file while running"
+        has_temp "$(pwd)/sig$sig" $rpid && ok || bad "no temporary file while running"
+        # SIGKILL, which no handler sees, leaves nothing only where the
+        # temporary has no name (issue 25, item 14)
+        unnamed=0
+        python3 -c "import os, sys; os.close(os.open(sys.argv[1], os.O_TMPFILE | os.O_WRONLY))" \
+            "sig$sig" 2>/dev/null && unnamed=1
+        if [ $sig = KILL ] && [ $unnamed = 0 ]; then
+            echo "cli: this file system has no O_TMPFILE: SIGKILL leaves a named temporary"
+            kill -9 $rpid; wait $rpid; exec 3>&-; rm -f sig$sig/.*reparam-*; continue
+        fi
         kill -$sig $rpid
         n=0
         while kill -0 $rpid 2>/dev/null && [ $n -lt 50 ]; do sleep 0.1; n=$((n + 1)); done
