@@ -36,6 +36,7 @@ B         ?= build
 LIB_SRC = src/error.c src/velocity.c src/curve.c src/map.c src/map_points.c src/map_eval.c src/map_loops_plain.c \
           src/map_loops_avx2.c src/kernel.c \
           src/kernel_sinc.c \
+          src/kernel_lanczos.c \
           src/stream.c src/stream_new.c src/stream_sum.c src/fast.c src/fast_plain.c src/fast_avx2.c src/fast_avx512.c \
           src/fast_sinc.c src/fast_sinc_plain.c src/fast_sinc_avx2.c src/fast_sinc_avx512.c \
           src/batch.c src/map_times.c src/map_output.c src/smooth.c src/map_smooth.c src/render.c

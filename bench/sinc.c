@@ -30,7 +30,7 @@
 #define BLOCK 4096
 #define RATE 48000.0
 
-typedef enum { E_SINC, E_BEST, E_SRC_MED, E_SRC_BEST, E_SOXR } engine_kind;
+typedef enum { E_SINC, E_BEST, E_SRC_MED, E_SRC_BEST, E_SOXR, E_LANCZOS } engine_kind;
 
 typedef struct engine {
     const char *name;
@@ -43,6 +43,8 @@ static const engine engines[] = {
     { "SRC_MED/16", E_SRC_MED, 16 }, { "SRC_MED/256", E_SRC_MED, 256 },
     { "SRC_BEST/16", E_SRC_BEST, 16 }, { "SRC_BEST/256", E_SRC_BEST, 256 },
     { "soxr_VR/16", E_SOXR, 16 },   { "soxr_VR/256", E_SOXR, 256 },
+    /* a short kernel for scale: where its quality stands beside the sinc's */
+    { "lanczos3", E_LANCZOS, 0 },
 };
 #define N_ENGINES (sizeof engines / sizeof engines[0])
 
@@ -69,10 +71,12 @@ static double run(const engine *e, const input *in, const rp_map *map, float *ou
     size_t pos = 0, total = 0, ch = (size_t)in->channels;
     double t0;
     *memory = 0;
-    if (e->kind == E_SINC || e->kind == E_BEST) {
+    if (e->kind == E_SINC || e->kind == E_BEST || e->kind == E_LANCZOS) {
         int err, rc = RP_OK;
         rp_stream *st = rp_stream_new(map, in->channels,
-                                      e->kind == E_SINC ? RP_KERNEL_SINC : RP_KERNEL_SINC_BEST,
+                                      e->kind == E_SINC   ? RP_KERNEL_SINC
+                                      : e->kind == E_BEST ? RP_KERNEL_SINC_BEST
+                                                          : RP_KERNEL_LANCZOS3,
                                       RP_SAMPLE_FLOAT, &err);
         if (!st)
             die("stream", rp_strerror(err));

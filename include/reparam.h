@@ -221,17 +221,36 @@ int rp_map_region(const rp_map *map, size_t index, rp_region *region);
 /* ------------------------------------------------------------------ */
 /* The stream                                                          */
 
+/* The kernels. rp_kernel_count and rp_kernel_info list them (a host
+ * builds its menus from that list, not from these values); a new kernel
+ * takes the next value. */
 typedef enum {
+    RP_KERNEL_DEFAULT = -1,   /* rp_kernel_default(the map's rate)           */
     RP_KERNEL_LINEAR = 0,     /* tent, width max(1, h): the paper's method   */
     RP_KERNEL_CUBIC = 1,      /* Keys a = -0.5, width max(1, h)              */
     RP_KERNEL_SINC = 2,       /* Kaiser-windowed sinc, 164 taps at w = 1:    */
                               /* passband 0.9, for audio                     */
     RP_KERNEL_SINC_BEST = 3,  /* 384 taps, passband 0.95, mastering grade    */
-    RP_KERNEL_DEFAULT = 4     /* rp_kernel_default(the map's rate)           */
+    RP_KERNEL_LANCZOS3 = 4    /* sinc(x) sinc(x/3), 6 taps: sharper than     */
+                              /* Keys for images and smooth signals          */
 } rp_kernel;
 
-/* "linear", "cubic", "sinc", "sinc-best"; NULL for an unknown value (and
- * for RP_KERNEL_DEFAULT, which stands for one of them). */
+/* One kernel as the list gives it. */
+typedef struct rp_kernel_info {
+    rp_kernel id;
+    const char *name;         /* "linear", "cubic", "sinc", ... (-q's)       */
+    const char *summary;      /* one line: what it is and what it is for     */
+    double support;           /* half-width in units of w = max(1, h): an    */
+                              /* output weighs 2 support w input frames      */
+} rp_kernel_info;
+
+/* How many kernels there are; rp_kernel_info(i) for i below that. */
+size_t rp_kernel_count(void);
+/* Kernel i of the list into *info: RP_OK, or RP_ERR_ARG (NULL, or i past
+ * the end). */
+int rp_kernel_info_at(size_t index, rp_kernel_info *info);
+/* A kernel's name; NULL for an unknown value (and for RP_KERNEL_DEFAULT,
+ * which stands for one of them). */
 const char *rp_kernel_name(rp_kernel kernel);
 /* By name: RP_OK, or RP_ERR_ARG (unknown name or NULL). */
 int rp_kernel_from_name(const char *name, rp_kernel *kernel);

@@ -33,8 +33,21 @@ enum { S_SPEED, S_QUALITY };
 static const char *const modes[] = { "source", "paper", "output", NULL };
 static const rp_mode mode_of[] = { RP_MODE_SOURCE, RP_MODE_PAPER, RP_MODE_OUTPUT };
 static const char *const curves[] = { "linear", "smooth", NULL };
-/* in the order of rp_kernel, then "auto" for RP_KERNEL_DEFAULT */
-static const char *const qualities[] = { "linear", "cubic", "sinc", "sinc-best", "auto", NULL };
+/* The library's kernels by name (rp_kernel_info), then "auto" for
+ * RP_KERNEL_DEFAULT: filled when the plugin is loaded, so that a new
+ * kernel is in the menu with no line here. Hosts set a choice by its text. */
+#define MAX_QUALITIES 32
+static const char *qualities[MAX_QUALITIES + 2];
+
+__attribute__((constructor)) static void list_qualities(void)
+{
+    size_t i, n = 0;
+    rp_kernel_info k;
+    for (i = 0; i < MAX_QUALITIES && rp_kernel_info_at(i, &k) == RP_OK; i++)
+        qualities[n++] = k.name;
+    qualities[n++] = "auto";
+    qualities[n] = NULL;
+}
 
 static const rpp_param reparam_params[] = {
     { sizeof(rpp_param), RPP_PARAM_PATH, 0, "velocity", "Velocity file",
@@ -46,8 +59,8 @@ static const rpp_param reparam_params[] = {
       "< 0 plays backwards; the input is kept in a temporary file until its end); paper: "
       "the paper's region rule", 0, 0, 0, "source", modes },
     { sizeof(rpp_param), RPP_PARAM_CHOICE, 0, "quality", "Kernel",
-      "linear (tent), cubic (Keys), sinc, sinc-best; auto: sinc at 8 kHz and above, cubic "
-      "below", 0, 0, 0, "auto", qualities },
+      "the resampling kernel (its choices are the library's kernels, as reparam --help lists "
+      "them); auto: sinc at 8 kHz and above, cubic below", 0, 0, 0, "auto", qualities },
     { sizeof(rpp_param), RPP_PARAM_INTEGER, 0, "length", "Output length",
       "scale the map to this many output frames; -1 for none", -1, 9007199254740992.0, -1,
       NULL, NULL },
@@ -63,8 +76,8 @@ static const rpp_param speed_params[] = {
       "playback speed: 2 is twice as fast, 0.5 is 2x slow motion", 1e-6, 1e6, 1, NULL,
       NULL },
     { sizeof(rpp_param), RPP_PARAM_CHOICE, 0, "quality", "Kernel",
-      "linear (tent), cubic (Keys), sinc, sinc-best; auto: sinc at 8 kHz and above, cubic "
-      "below", 0, 0, 0, "auto", qualities },
+      "the resampling kernel (its choices are the library's kernels, as reparam --help lists "
+      "them); auto: sinc at 8 kHz and above, cubic below", 0, 0, 0, "auto", qualities },
 };
 
 struct rpp_instance {
@@ -206,10 +219,20 @@ static int set_param(rpp_instance *in, uint32_t index, double number, const char
     case P_QUALITY:
         if (!text)
             return fail(in, RPP_ERR_ARG, "quality needs a text value", NULL);
-        if (choice(qualities, text) < 0)
-            return fail(in, RPP_ERR_PARAM,
-                        "quality '%.200s': use linear, cubic, sinc, sinc-best or auto", text);
-        in->kernel = (rp_kernel)choice(qualities, text);
+        if (!strcmp(text, "auto")) {
+            in->kernel = RP_KERNEL_DEFAULT;
+            return RPP_OK;
+        }
+        if (rp_kernel_from_name(text, &in->kernel) != RP_OK) {
+            char names[200];
+            size_t i, at = 0;
+            for (i = 0; qualities[i] && at < sizeof names; i++)
+                at += (size_t)snprintf(names + at, sizeof names - at, "%s%s",
+                                       i == 0 ? "" : qualities[i + 1] ? ", " : " or ",
+                                       qualities[i]);
+            snprintf(in->detail, sizeof in->detail, "quality '%.150s': use %.199s", text, names);
+            return RPP_ERR_PARAM;
+        }
         return RPP_OK;
     case P_LENGTH:
         if (!(number >= -1 && number <= 9007199254740992.0) || number != (long long)number)

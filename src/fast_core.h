@@ -347,7 +347,7 @@ void FAST_NAME(widen)(double *restrict dst, const float *restrict src, size_t n)
 /* One copy of the loops per kernel, sample type and channel shape. */
 void FAST_NAME(run)(const rp_stream *st, pos_chunk *pos, void *out, size_t cap, size_t *made)
 {
-    int lin = st->kernel == RP_KERNEL_LINEAR, fl = st->sample == RP_SAMPLE_FLOAT;
+    int lin = st->kern.d->family == RPI_FAMILY_TENT, fl = st->sample == RP_SAMPLE_FLOAT;
     src_view v;
 #ifndef FAST_MANY_ONLY
     if (st->ch == 2) {
@@ -398,7 +398,7 @@ void FAST_NAME(direct)(const rp_stream *st, pos_chunk *pos, void *out, size_t ca
         return;
     }
 #endif
-    if (st->kernel == RP_KERNEL_LINEAR)
+    if (st->kern.d->family == RPI_FAMILY_TENT)
         fast_loop(st, pos, out, cap, made, v, 1, 1, 1);
     else
         fast_loop(st, pos, out, cap, made, v, 0, 1, 1);

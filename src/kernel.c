@@ -1,8 +1,10 @@
 /*
  * kernel.c - the table of kernel descriptors, and the short kernels' own
  * (the tent and Keys, whose functions are inline in kernel.h). The sinc
- * family lives in kernel_sinc.c. A new kernel is one new file with its
- * descriptor, and one line here.
+ * family lives in kernel_sinc.c, Lanczos in kernel_lanczos.c. A new kernel
+ * is one new file with its descriptor, one line in the table below, one in
+ * the Makefile's LIB_SRC, and its value in include/reparam.h's rp_kernel
+ * (CONTRIBUTING.md, "A new kernel").
  */
 #include <math.h>
 #include <stdlib.h>
@@ -23,17 +25,43 @@ static double keys_weight(const kernel *k, double x)
 }
 
 static const kernel_desc kernel_tent = {
-    RP_KERNEL_LINEAR, "linear", 1.0, 1, NULL, tent_weight, rpi_fast_run, 1
+    RP_KERNEL_LINEAR, "linear", "the paper's tent: linear interpolation, widened where "
+    "compressed", RPI_FAMILY_TENT, 1.0, 1, NULL, tent_weight, rpi_fast_run, 1
 };
 static const kernel_desc kernel_keys = {
-    RP_KERNEL_CUBIC, "cubic", 2.0, 1, NULL, keys_weight, rpi_fast_run, 1
+    RP_KERNEL_CUBIC, "cubic", "Keys' cubic (Catmull-Rom at speed <= 1): smooth, for motion",
+    RPI_FAMILY_KEYS, 2.0, 1, NULL, keys_weight, rpi_fast_run, 1
 };
 
+/* The list, in the order --help and the plugin's menu show it. */
+extern const kernel_desc rpi_kernel_sinc, rpi_kernel_sinc_best, rpi_kernel_lanczos3;
 static const kernel_desc *const kernels[] = {
-    &kernel_tent, &kernel_keys, &rpi_kernel_sinc, &rpi_kernel_sinc_best,
+    &kernel_tent, &kernel_keys, &rpi_kernel_lanczos3, &rpi_kernel_sinc, &rpi_kernel_sinc_best,
 };
 
 #define N_KERNELS (sizeof kernels / sizeof kernels[0])
+
+const kernel_desc *rpi_kernel_at(size_t index)
+{
+    return index < N_KERNELS ? kernels[index] : NULL;
+}
+
+size_t rp_kernel_count(void)
+{
+    return N_KERNELS;
+}
+
+int rp_kernel_info_at(size_t index, rp_kernel_info *info)
+{
+    const kernel_desc *d = rpi_kernel_at(index);
+    if (!d || !info)
+        return RP_ERR_ARG;
+    info->id = d->id;
+    info->name = d->name;
+    info->summary = d->summary;
+    info->support = d->support;
+    return RP_OK;
+}
 
 const kernel_desc *rpi_kernel_find(rp_kernel id)
 {

@@ -22,9 +22,23 @@ struct pos_chunk;   /* the stream's positions cache (stream_impl.h) */
 
 #define KERNEL_MAX_LANES 16
 
+/* What the loops know of a kernel beyond its weight function: the tent and
+ * Keys have inline weights (and closed forms at w = 1) that the fast loops
+ * and kernel_weight use; any other kernel goes through its descriptor. */
+typedef enum {
+    RPI_FAMILY_TENT,
+    RPI_FAMILY_KEYS,
+    RPI_FAMILY_TABLE    /* K through `weight` (a table, or a formula)        */
+} rpi_family;
+
+/* The one place a kernel is described: everything else (the stream, the
+ * fast loops, the CLI's -q and --help, the plugin's choices, the tests)
+ * learns a kernel from here. */
 typedef struct kernel_desc {
     rp_kernel id;
     const char *name;
+    const char *summary; /* one line for --help and rp_kernel_info          */
+    rpi_family family;
     double support;     /* half-width of K's support in units of w, > 0     */
     /* The gathered sum of one output runs in `lanes` partial sums, tap i
      * into lane i mod lanes, combined pairwise at the end: 1 for the short
@@ -39,10 +53,12 @@ typedef struct kernel_desc {
     /* The fast loops: compute what they can from output k_act on, giving
      * the generic path's bytes, and stop at the first output they cannot
      * take (the stream then computes it the generic way). They read the
-     * stream and move none of its counters (stream_impl.h). */
+     * stream and move none of its counters (stream_impl.h). NULL: the
+     * generic path does all (a new kernel starts so). */
     void (*fast)(const rp_stream *st, struct pos_chunk *pos, void *out, size_t cap,
                  size_t *made);
-    /* Whether fast.c's loops that read a float block in place apply. */
+    /* Whether fast.c's loops that read a float block in place apply (the
+     * tent and Keys families only). */
     int direct;
 } kernel_desc;
 
@@ -68,8 +84,9 @@ struct kernel {
     double limit;       /* units * sub: the end of the table                */
 };
 
-/* The descriptor of a kernel id, NULL if unknown. */
+/* The descriptor of a kernel id, NULL if unknown; the list, by index. */
 const kernel_desc *rpi_kernel_find(rp_kernel id);
+const kernel_desc *rpi_kernel_at(size_t index);
 /* Build k for descriptor d; RP_OK or RP_ERR_NOMEM. rpi_kernel_fini frees what
  * rpi_kernel_init built (and accepts a kernel that was never built). */
 int rpi_kernel_init(kernel *k, const kernel_desc *d);
@@ -83,7 +100,6 @@ long long rpi_kernel_max_taps(const kernel_desc *d, double w);
 
 /* The sinc family (kernel_sinc.c), and the fast loops of each family:
  * fast.c for the tent and Keys, fast_sinc_*.c for the sinc kernels. */
-extern const kernel_desc rpi_kernel_sinc, rpi_kernel_sinc_best;
 void rpi_fast_run(const rp_stream *st, struct pos_chunk *pos, void *out, size_t cap,
                   size_t *made);
 void rpi_sinc_run(const rp_stream *st, struct pos_chunk *pos, void *out, size_t cap,
@@ -133,9 +149,9 @@ static inline int rpi_keys4(double p, long long i0, double *w)
  * descriptor. */
 static inline double kernel_weight(const kernel *k, double x)
 {
-    if (k->d->id == RP_KERNEL_LINEAR)
+    if (k->d->family == RPI_FAMILY_TENT)
         return rpi_tent(x);
-    if (k->d->id == RP_KERNEL_CUBIC)
+    if (k->d->family == RPI_FAMILY_KEYS)
         return rpi_keys(x);
     return k->d->weight(k, x);
 }

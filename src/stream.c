@@ -109,7 +109,7 @@ static int produce(rp_stream *st, void *out, size_t cap, size_t *made)
         if (st->k_act >= st->m_bound || st->n_recv == 0)
             return NEED_INPUT;
         if (st->q_len == 0 && !st->nx_valid) {
-            if (!st->no_fast) {
+            if (!st->no_fast && st->kern.d->fast) {
                 size_t before = *made;
                 st->nx_valid = 0;
                 st->kern.d->fast(st, &st->pos, out, cap, made);
@@ -271,7 +271,7 @@ static int direct_ok(rp_stream *st, size_t frames)
     if (st->ch > 2)
         return 1;
     /* one or two channels: the tent at w = 1 only (small_direct) */
-    if (st->kernel != RP_KERNEL_LINEAR || (st->M >= 0 && st->k_act >= st->M))
+    if (st->kern.d->family != RPI_FAMILY_TENT || (st->M >= 0 && st->k_act >= st->M))
         return 0;
     next_params(st);
     return st->nx.inv_w == 1.0;

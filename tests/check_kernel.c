@@ -36,6 +36,67 @@ START_TEST(partition_of_unity)
 }
 END_TEST
 
+/* The list is the one place a kernel is known: every entry has a name that
+ * reads back, a summary that fits --help's line, a descriptor with the
+ * same support; RP_KERNEL_DEFAULT is none of them. */
+START_TEST(the_list_of_kernels)
+{
+    size_t i, j, n = rp_kernel_count();
+    rp_kernel_info k, other;
+    ck_assert_uint_ge(n, 5);
+    for (i = 0; i < n; i++) {
+        rp_kernel id;
+        ck_assert_int_eq(rp_kernel_info_at(i, &k), RP_OK);
+        ck_assert(k.id != RP_KERNEL_DEFAULT);
+        ck_assert_str_eq(rp_kernel_name(k.id), k.name);
+        ck_assert_int_eq(rp_kernel_from_name(k.name, &id), RP_OK);
+        ck_assert_int_eq(id, k.id);
+        ck_assert(k.summary && strlen(k.summary) > 10 && strlen(k.summary) <= 64);
+        ck_assert(rpi_kernel_find(k.id)->support == k.support);
+        for (j = 0; j < i; j++) {
+            ck_assert_int_eq(rp_kernel_info_at(j, &other), RP_OK);
+            ck_assert(other.id != k.id && strcmp(other.name, k.name) != 0);
+        }
+    }
+    ck_assert_int_eq(rp_kernel_info_at(n, &k), RP_ERR_ARG);
+    ck_assert_int_eq(rp_kernel_info_at(0, NULL), RP_ERR_ARG);
+    ck_assert(rp_kernel_name(RP_KERNEL_DEFAULT) == NULL);
+}
+END_TEST
+
+/* Lanczos-3: 1 at 0, exactly 0 at the other integers (so integer positions
+ * give the sample: the identity), even, 0 from 3 on, and against the
+ * formula sinc(x) sinc(x/3) in long double; its weights at w = 1 sum to
+ * about 1 (the stream normalizes them anyway). */
+START_TEST(lanczos3_weights)
+{
+    kernel kn;
+    int i;
+    ck_assert_int_eq(rpi_kernel_init(&kn, rpi_kernel_find(RP_KERNEL_LANCZOS3)), RP_OK);
+    ck_assert(kernel_weight(&kn, 0.0) == 1.0);
+    for (i = 1; i <= 4; i++) {
+        ck_assert(kernel_weight(&kn, (double)i) == 0.0);
+        ck_assert(kernel_weight(&kn, (double)-i) == 0.0);
+    }
+    ck_assert(kernel_weight(&kn, 3.0001) == 0.0);
+    for (i = 1; i < 600; i++) {
+        double x = i * 0.005, w = kernel_weight(&kn, x);
+        long double px = 3.14159265358979323846264338327950288L * (long double)x;
+        long double want = 3.0L * sinl(px) * sinl(px / 3.0L) / (px * px);
+        ck_assert(w == kernel_weight(&kn, -x));
+        ck_assert_msg(fabsl((long double)w - want) < 1e-15L, "x %g: %.17g, want %.17Lg", x, w, want);
+    }
+    for (i = 0; i < 100; i++) {
+        double f = i / 100.0, sum = 0.0;
+        int t;
+        for (t = -3; t <= 3; t++)
+            sum += kernel_weight(&kn, (double)t - f);
+        ck_assert_double_eq_tol(sum, 1.0, 0.02);
+    }
+    rpi_kernel_fini(&kn);
+}
+END_TEST
+
 START_TEST(names_and_supports)
 {
     rp_kernel k;
@@ -134,6 +195,8 @@ int main(void)
     tcase_add_test(tc, tent_and_keys_values);
     tcase_add_test(tc, partition_of_unity);
     tcase_add_test(tc, names_and_supports);
+    tcase_add_test(tc, the_list_of_kernels);
+    tcase_add_test(tc, lanczos3_weights);
     tcase_add_test(tc, sinc_tables_match_kaiser);
     suite_add_tcase(s, tc);
     return tu_run_suite(s);

@@ -150,14 +150,17 @@ START_TEST(freeze_repeats_one_frame)
 {
     long long n = 400;
     int k;
+    size_t ki;
     double *x = noise(n, 2, 11), *y = malloc(1000 * 2 * sizeof *y);
-    for (k = RP_KERNEL_LINEAR; k <= RP_KERNEL_SINC_BEST; k++) {
-        rp_map *map = tu_map("0 1\n100f 1\n100f 0\n180f 0\n180f 1\n", RP_MODE_OUTPUT, 100, n);
+    for (ki = 0; ki < rp_kernel_count(); ki++) {
+        rp_map *map;
+        k = tu_kernel_at(ki);
+        map = tu_map("0 1\n100f 1\n100f 0\n180f 0\n180f 1\n", RP_MODE_OUTPUT, 100, n);
         size_t M = render(map, (rp_kernel)k, x, n, 2, y, 1000, 64), j;
         ck_assert_uint_eq(M, 480);
         for (j = 100; j <= 180; j++)
             ck_assert(memcmp(y + j * 2, y + 100 * 2, 2 * sizeof *y) == 0);
-        if (k <= RP_KERNEL_CUBIC) /* at an integer p these kernels give the frame */
+        if (!tu_long_kernel((rp_kernel)k)) /* at an integer p the short kernels give the frame */
             ck_assert(memcmp(y + 100 * 2, x + 100 * 2, 2 * sizeof *y) == 0);
         rp_map_free(map);
     }
@@ -198,9 +201,10 @@ START_TEST(render_equals_stream)
                                   "0 40\n50% 40\n60% 0.5\n", "0 0.25" };
     long long n = tu_light() ? 3000 : 9000;
     int k, v, ch = 3;
+    size_t ki;
     double *x = noise(n, ch, 5);
     for (v = 0; v < 3; v++)
-        for (k = RP_KERNEL_LINEAR; k <= RP_KERNEL_SINC_BEST; k++) {
+        for (ki = 0; ki < rp_kernel_count() && (k = tu_kernel_at(ki), 1); ki++) {
             rp_map *map = tu_map(vels[v], RP_MODE_SOURCE, 100, n);
             size_t M = (size_t)rp_map_output_length(map, n), made;
             double *a = malloc(M * (size_t)ch * sizeof *a), *b = malloc(M * (size_t)ch * sizeof *b);

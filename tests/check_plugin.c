@@ -515,7 +515,7 @@ START_TEST(speed_lengths_and_bad_values)
     ck_assert_int_eq(param(d, in, "speed", NAN, NULL), RPP_ERR_PARAM);
     ck_assert_int_eq(param(d, in, "quality", 0, "sinc-fast"), RPP_ERR_PARAM);
     ck_assert_str_eq(d->error_detail(in),
-                     "quality 'sinc-fast': use linear, cubic, sinc, sinc-best or auto");
+                     "quality 'sinc-fast': use linear, cubic, lanczos3, sinc, sinc-best or auto");
     d->destroy(in);
     rph_close(&plug);
 }

@@ -170,11 +170,12 @@ static void check_columns(const char *text, rp_kernel kern, rp_sample type, int 
 START_TEST(channel_counts_agree)
 {
     int k, t;
-    for (k = RP_KERNEL_LINEAR; k <= RP_KERNEL_SINC_BEST; k++)
-        for (t = 0; t < 2; t++) {
+    size_t ki;
+    for (ki = 0; ki < rp_kernel_count(); ki++)
+        for (k = tu_kernel_at(ki), t = 0; t < 2; t++) {
             /* 5: the general loop's tail only; 13: its blocks of 8 and a tail */
             check_columns(RAMPED, (rp_kernel)k, (rp_sample)t, 5);
-            if (tu_light() && k >= RP_KERNEL_SINC)
+            if (tu_light() && tu_long_kernel((rp_kernel)k))
                 continue; /* valgrind: the sinc kernels' loops once */
             check_columns(WILD, (rp_kernel)k, (rp_sample)t, 5);
             check_columns(RAMPED, (rp_kernel)k, (rp_sample)t, 13);
@@ -235,12 +236,12 @@ START_TEST(simd_copy_agrees)
                            "0f 1\n1000f 1\n1000f 2\n1500f 2\n1500f 0.5\n" };
     const int chans[] = { 1, 2, 3, 8, 11 };
     const size_t n = 2600;
-    size_t mi, ci, i;
+    size_t mi, ci, i, ki;
     int k, t, level;
     for (mi = 0; mi < sizeof maps / sizeof maps[0]; mi++)
         for (ci = 0; ci < sizeof chans / sizeof chans[0]; ci++)
-            for (k = RP_KERNEL_LINEAR; k <= RP_KERNEL_SINC_BEST; k++)
-                for (t = 0; t < 2; t++) {
+            for (ki = 0; ki < rp_kernel_count(); ki++)
+                for (k = tu_kernel_at(ki), t = 0; t < 2; t++) {
                     int ch = chans[ci];
                     rp_sample type = (rp_sample)t;
                     size_t sz = type == RP_SAMPLE_FLOAT ? sizeof(float) : sizeof(double);
@@ -250,10 +251,10 @@ START_TEST(simd_copy_agrees)
                      * maps cover them, and keep valgrind's run short */
                     /* 11 channels: the sinc loop's blocks of 8 and the
                      * channels past them */
-                    if (ch == 11 && (k < RP_KERNEL_SINC ||
+                    if (ch == 11 && (!tu_long_kernel(kern) ||
                                      (mi != 0 && mi != 1 && mi != 3 && mi != 8 && mi != 9)))
                         continue;
-                    if (k >= RP_KERNEL_SINC && (ch == 8 || mi == 4 || mi == 6 ||
+                    if (tu_long_kernel(kern) && (ch == 8 || mi == 4 || mi == 6 ||
                                                 (k == RP_KERNEL_SINC_BEST && mi > 2) ||
                                                 (tu_light() && (mi == 1 || mi > 3))))
                         continue;
@@ -297,11 +298,11 @@ START_TEST(infinity_stays_in_its_taps)
 {
     const char *maps[] = { "0 0.5\n", "0 2\n", "0 1.5\n", RAMPED };
     const size_t n = 2600, bad = 1201;
-    size_t mi;
+    size_t mi, ki;
     int k, ch;
     for (mi = 0; mi < sizeof maps / sizeof maps[0]; mi++)
-        for (k = RP_KERNEL_LINEAR; k <= RP_KERNEL_SINC_BEST; k++)
-            for (ch = 1; ch <= 3; ch++) {
+        for (ki = 0; ki < rp_kernel_count(); ki++)
+            for (k = tu_kernel_at(ki), ch = 1; ch <= 3; ch++) {
                 rp_kernel kern = (rp_kernel)k;
                 kernel kn = kern_make(kern);
                 double S = kn.d->support;
@@ -413,6 +414,7 @@ static void check_naive(const char *text, size_t n, rp_kernel kern, double tol)
 START_TEST(formula_against_naive)
 {
     int k;
+    size_t ki;
     for (k = 0; k < 2; k++) {
         rp_kernel kern = k ? RP_KERNEL_CUBIC : RP_KERNEL_LINEAR;
         check_naive(RAMPED, 3000, kern, 1e-12);
@@ -421,8 +423,12 @@ START_TEST(formula_against_naive)
         check_naive("0 7\n1000f 300\n", 40000, kern, 1e-12);  /* scatter on a ramp */
         check_naive("0 0.01\n", 50, kern, 1e-12);          /* deep slow motion */
     }
-    /* the sinc kernels: the sums in lanes, the table, the scatter path */
-    for (k = RP_KERNEL_SINC; k <= RP_KERNEL_SINC_BEST; k++) {
+    /* every other kernel of the list (the sinc kernels: the sums in lanes,
+     * the table, the scatter path; Lanczos: the generic path alone) */
+    for (ki = 0; ki < rp_kernel_count(); ki++) {
+        k = tu_kernel_at(ki);
+        if (k == RP_KERNEL_LINEAR || k == RP_KERNEL_CUBIC)
+            continue;
         check_naive(RAMPED, 3000, (rp_kernel)k, 1e-12);
         check_naive("0 0.01\n", 50, (rp_kernel)k, 1e-12);
         if (tu_light())

@@ -14,6 +14,27 @@
 
 #include "reparam.h"
 
+/* The kernels as the library lists them: tests loop over the list, so a
+ * new kernel is tested with no line here. */
+static inline rp_kernel tu_kernel_at(size_t i)
+{
+    rp_kernel_info k;
+    ck_assert_int_eq(rp_kernel_info_at(i, &k), RP_OK);
+    return k.id;
+}
+
+/* A long kernel (the sinc family: dozens of taps), whose loops the slow
+ * runs (valgrind) take fewer times. */
+static inline int tu_long_kernel(rp_kernel id)
+{
+    size_t i;
+    rp_kernel_info k;
+    for (i = 0; rp_kernel_info_at(i, &k) == RP_OK; i++)
+        if (k.id == id)
+            return k.support > 8.0;
+    return 0;
+}
+
 /* xorshift64*: the same numbers on every machine */
 static inline uint64_t tu_rand(uint64_t *s)
 {

@@ -33,16 +33,16 @@ static const char *help_text =
     "                              (default); output: over the output's time, where\n"
     "                              0 holds a frame and < 0 plays backwards; paper:\n"
     "                              the paper's per-region rule\n"
-    "  -q, --quality KERNEL        linear (the paper's tent), cubic (Keys), sinc\n"
-    "                              (audio) or sinc-best (mastering); default: sinc\n"
-    "                              at 8 kHz and above, cubic below (motion capture)\n"
+    "  -q, --quality KERNEL        the resampling kernel (\"Kernels\" below); default:\n"
+    "                              sinc at 8 kHz and above, cubic below (motion\n"
+    "                              capture)\n"
     "      --curve linear|smooth   velocity linear between breakpoints (default), or\n"
     "                              a monotone cubic through them (no overshoot)\n"
     "      --length FRAMES         scale the map to this many output frames (output\n"
     "                              mode: cut or hold the output at this length)\n"
     "      --duration SECONDS      scale the map to this duration\n"
     "      --keep-ends             output's last frame on the input's last (poses)\n"
-    "      --block-size FRAMES     processing block, 1 to 1048576 (same bytes for any)\n"
+    "      --block-size FRAMES     processing block, 1 to 1048576 (any: same bytes)\n"
     "  -t, --type TYPE             output format when the name does not say: wav,\n"
     "                              flac, aiff, au, caf, ogg, opus, ..., csv, tsv,\n"
     "                              txt, f32, f64, s16\n"
@@ -61,7 +61,7 @@ static const char *help_text =
     "                              its extension); a bad one is reported, the\n"
     "                              others still run\n"
     "      --regions               print the region table for INPUT, write nothing\n"
-    "      --map FILE              also write the map: k,position,step per output frame\n";
+    "      --map FILE              also write the map: k,position,step per frame out\n";
 
 /* (three strings: C99 compilers need take only 4095 bytes in one) */
 static const char *help_rest =
@@ -69,9 +69,9 @@ static const char *help_rest =
     "                              velocity curve, the output (the paper's Figs. 3-6)\n"
     "      --plot-channel N|NAME   the channel it draws (default the first; a BVH\n"
     "                              channel as Joint.Channel, a text column's name)\n"
-    "      --retime-labels IN OUT  an Audacity label track (START<TAB>END<TAB>TEXT, in\n"
-    "                              s) retimed by the same map; {} in IN and OUT is\n"
-    "                              the input's name (for -o)\n"
+    "      --retime-labels IN OUT  an Audacity label track (START<TAB>END<TAB>TEXT,\n"
+    "                              in s) retimed by the same map; {} in IN and OUT\n"
+    "                              is the input's name (for -o)\n"
     "      --retime-times IN OUT   the same for a column of times in s, one a line\n"
     "      --plugin FILE[:LABEL]   run a plugin of include/reparam_plugin.h instead\n"
     "                              (-v, -m, -q, --length, --keep-ends set its\n"
@@ -81,7 +81,7 @@ static const char *help_rest =
     "                              ~/.reparam/plugins and the install directory\n"
     "      --force                 write an output above 1 TiB or the free space\n"
     "                              of its file system (refused otherwise)\n"
-    "      --progress              show a progress bar even when stderr is no terminal\n"
+    "      --progress              a progress bar even when stderr is no terminal\n"
     "      --quiet                 no progress bar and no notes\n"
     "  -h, --help                  this help\n"
     "      --version               versions of reparam, libreparam and libsndfile\n"
@@ -105,6 +105,29 @@ static const char *help_more =
     "  sox in.wav -t wav - | reparam -v 0.5 - - | sox -t wav - slow.flac\n"
     "  reparam -m output -q sinc -v examples/tape-stop.vel in.wav stop.wav\n";
 
+
+/* The kernels as the library lists them (-q's names): --help's section. */
+static void print_kernels(FILE *f)
+{
+    size_t i;
+    rp_kernel_info k;
+    fputs("Kernels (-q):\n", f);
+    for (i = 0; rp_kernel_info_at(i, &k) == RP_OK; i++)
+        fprintf(f, "  %-12s %s\n", k.name, k.summary);
+    fputc('\n', f);
+}
+
+/* "linear, cubic, ... or sinc-best": the names, for a message. */
+static const char *kernel_names(char *buf, size_t cap)
+{
+    size_t i, n = rp_kernel_count(), at = 0;
+    rp_kernel_info k;
+    buf[0] = '\0';
+    for (i = 0; i < n && rp_kernel_info_at(i, &k) == RP_OK && at < cap; i++)
+        at += (size_t)snprintf(buf + at, cap - at, "%s%s", i == 0 ? "" : i + 1 == n ? " or " : ", ",
+                               k.name);
+    return buf;
+}
 
 static int usage_error(const char *fmt, ...)
 {
@@ -215,6 +238,7 @@ int options_parse(int argc, char **argv, options *o)
             fputs("\n", stdout);
             fputs(help_text, stdout);
             fputs(help_rest, stdout);
+            print_kernels(stdout);
             fputs(help_more, stdout);
             return -1;
         } else if (!strcmp(name, "--version")) {
@@ -260,8 +284,11 @@ int options_parse(int argc, char **argv, options *o)
                 return usage_error("--mode '%s': use source, output or paper", val);
         } else if (!strcmp(name, "--quality")) {
             o->plug.kernel_set = 1;
-            if (rp_kernel_from_name(val, &o->kernel) != RP_OK)
-                return usage_error("--quality '%s': use linear, cubic, sinc or sinc-best", val);
+            if (rp_kernel_from_name(val, &o->kernel) != RP_OK) {
+                char names[256];
+                return usage_error("--quality '%s': use %s", val,
+                                   kernel_names(names, sizeof names));
+            }
         } else if (!strcmp(name, "--curve")) {
             if (!strcmp(val, "smooth"))
                 o->curve = RP_CURVE_SMOOTH;

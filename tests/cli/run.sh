@@ -55,6 +55,20 @@ for opt in $(grep -o -- '--[a-z][a-z-]*' help.txt | sort -u); do
     sed 's/\\-/-/g' "$ROOT/doc/reparam.1" | grep -q -- "$opt" || bad "doc/reparam.1 lacks $opt"
 done
 ok
+# the kernels: --help lists the library's, each is in the man page and runs;
+# the interpolating ones give the input back at v = 1
+sed -n '/^Kernels (-q):$/,/^$/p' help.txt | awk 'NF { print $1 }' | grep -v '^Kernels' > kernels.txt
+[ "$(wc -l < kernels.txt)" -ge 5 ] && ok || bad "--help lists $(wc -l < kernels.txt) kernels"
+awk 'length > 80 { bad = 1 } END { exit bad }' help.txt && ok || bad "--help has lines past 80 columns"
+sox in3.wav -t f32 in3.f32
+while read -r kname; do
+    sed 's/\\-/-/g' "$ROOT/doc/reparam.1" | grep -q -- "$kname" || bad "doc/reparam.1 lacks the kernel $kname"
+    rp -q "$kname" -v 0.7 in3.wav "k-$kname.wav" 2> err.txt && ok || bad "-q $kname: $(cat err.txt)"
+    case $kname in
+    linear|cubic|lanczos3)
+        rp -q "$kname" -v 1 in3.wav -t f32 "k-$kname.f32" && same in3.f32 "k-$kname.f32" "-q $kname at v = 1" ;;
+    esac
+done < kernels.txt
 expect 0 "" -- --version
 grep -q "^reparam [0-9]" out.txt && ok || bad "--version: $(cat out.txt)"
 expect 2 "no velocity" --
@@ -274,7 +288,7 @@ expect 0 "" -- -q sinc-best -v 0.7 in3.wav best.wav
 expect 0 "" -- -v 0.7 --time-column time walk.csv def.csv
 expect 0 "" -- -q cubic -v 0.7 --time-column time walk.csv cub.csv
 same def.csv cub.csv "the default kernel at 120 Hz is cubic"
-expect 2 "--quality 'best': use linear, cubic, sinc or sinc-best" -- -q best -v 1 in16.wav o.wav
+expect 2 "--quality 'best': use linear, cubic, lanczos3, sinc or sinc-best" -- -q best -v 1 in16.wav o.wav
 
 # ---- the same bytes for every block size -------------------------------------
 expect 0 "" -- -v ramp.vel in3.wav ref.wav

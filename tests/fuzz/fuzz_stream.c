@@ -113,7 +113,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     if (size < 4)
         return 0;
     ch = 1 + data[0] % 4 + (data[0] & 0x80 ? 60 : 0); /* 1-4, or 61-64 */
-    kern = data[1] & 1 ? RP_KERNEL_CUBIC : RP_KERNEL_LINEAR;
+    /* the short kernels (the sinc kernels' tables make each run slow);
+     * Lanczos-3 runs the generic path alone */
+    kern = data[1] & 1 ? RP_KERNEL_CUBIC : data[1] & 2 ? RP_KERNEL_LANCZOS3 : RP_KERNEL_LINEAR;
     n = (size_t)data[2] * 8 + data[3] % 8;
     text = malloc(size - 3);
     memcpy(text, data + 4, size - 4);
