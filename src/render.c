@@ -33,13 +33,7 @@ struct rp_render {
 
 static void render_free_parts(rp_render *r)
 {
-    rp_map_free(r->st.map);
-    rpi_kernel_fini(&r->st.kern);
-    free(r->st.buf);
-    free(r->st.x0);
-    free(r->st.xlast);
-    free(r->st.scratch);
-    free(r->st.lane_acc);
+    rpi_core_free(&r->st);
     free(r->io);
 }
 
@@ -58,14 +52,12 @@ rp_render *rp_render_new(const rp_map *map, long long frames, int channels, rp_k
     rp_stream *st;
     const kernel_desc *kd;
     int dummy, rc;
+    long long buf_cap;
     size_t isz = sample == RP_SAMPLE_FLOAT ? sizeof(float) : sizeof(double);
     if (!error)
         error = &dummy;
-    if (map && kernel == RP_KERNEL_DEFAULT)
-        kernel = rp_kernel_default(map->config.rate);
-    kd = rpi_kernel_find(kernel);
-    if (!map || !read || frames < 0 || channels < 1 || channels > RP_MAX_CHANNELS ||
-        (sample != RP_SAMPLE_FLOAT && sample != RP_SAMPLE_DOUBLE) || !kd) {
+    kd = rpi_core_args(map, channels, &kernel, sample);
+    if (!kd || !read || frames < 0) {
         *error = RP_ERR_ARG;
         return NULL;
     }
@@ -79,39 +71,24 @@ rp_render *rp_render_new(const rp_map *map, long long frames, int channels, rp_k
         return NULL;
     }
     st = &r->st;
-    st->map = rpi_map_clone(map, &rc);
-    if (!st->map) {
-        free(r);
+    rc = rpi_core_init(st, map, channels, kernel, kd, sample);
+    if (rc != RP_OK) {
+        rp_render_free(r);
         *error = rc;
         return NULL;
     }
     /* the map of this input: an output-mode map clamps its positions
      * into it */
     st->map->config.frames = frames;
-    rc = rpi_kernel_init(&st->kern, kd);
-    if (rc != RP_OK) {
-        rp_render_free(r);
-        *error = rc;
-        return NULL;
-    }
-    st->ch = channels;
-    st->kernel = kernel;
-    st->sample = sample;
-    st->support = kd->support;
-    st->r1 = (long long)ceil(kd->support);
     st->N = frames;
     st->M = rp_map_output_length(map, frames);
     /* a gathered output's taps fit, and reads stay large */
-    st->buf_cap = rpi_kernel_max_taps(kd, GATHER_W) + 16;
-    if (st->buf_cap < 8192 / channels + 64)
-        st->buf_cap = 8192 / channels + 64;
-    st->buf = malloc((size_t)st->buf_cap * (size_t)channels * sizeof(double));
-    st->x0 = malloc((size_t)channels * sizeof(double));
-    st->xlast = malloc((size_t)channels * sizeof(double));
-    st->scratch = malloc((size_t)channels * sizeof(double));
-    st->lane_acc = malloc((size_t)kd->lanes * (size_t)channels * sizeof(double));
-    r->io = malloc((size_t)st->buf_cap * (size_t)channels * isz);
-    if (!st->buf || !st->x0 || !st->xlast || !st->scratch || !st->lane_acc || !r->io) {
+    buf_cap = rpi_kernel_max_taps(kd, GATHER_W) + 16;
+    if (buf_cap < 8192 / channels + 64)
+        buf_cap = 8192 / channels + 64;
+    rc = rpi_core_buffers(st, buf_cap);
+    r->io = malloc((size_t)buf_cap * (size_t)channels * isz);
+    if (rc != RP_OK || !r->io) {
         rp_render_free(r);
         *error = RP_ERR_NOMEM;
         return NULL;
@@ -138,15 +115,9 @@ size_t rp_render_memory(const rp_render *r)
 {
     if (!r)
         return 0;
-    return sizeof *r +
-           ((size_t)r->st.buf_cap + 3 + (size_t)r->st.kern.d->lanes) * (size_t)r->st.ch *
-               sizeof(double) +
+    return sizeof *r + rpi_core_memory(&r->st) +
            (size_t)r->st.buf_cap * (size_t)r->st.ch *
-               (r->st.sample == RP_SAMPLE_FLOAT ? sizeof(float) : sizeof(double)) +
-           rpi_kernel_memory(&r->st.kern) +
-           r->st.map->n_pieces * sizeof(rpi_piece) +
-           r->st.map->n_opieces * sizeof(rpi_opiece) +
-           r->st.map->n_regions * sizeof(rp_region);
+               (r->st.sample == RP_SAMPLE_FLOAT ? sizeof(float) : sizeof(double));
 }
 
 /* Frames [first, first + n) from the host into dst (doubles). */

@@ -63,7 +63,6 @@ struct rp_stream {
     long long M;        /* output length, -1 until known                  */
     long long m_bound;  /* outputs below this are known to exist          */
     int ended;
-    int eoi_said;          /* a call has passed end_of_input = 1: latched */
     int error;
 
     /* outputs */
@@ -77,6 +76,8 @@ struct rp_stream {
 
     /* the next output's parameters, for k_act */
     int nx_valid;
+    int eoi_said;       /* a call passed end_of_input = 1: latched (here, in */
+                        /* nx_valid's padding: the struct keeps its size)   */
     slot nx;
 
     double *scratch;    /* ch accumulators for direct gathers             */
@@ -106,6 +107,26 @@ typedef struct src_view {
 
 /* The generic path's sums (stream_sum.c): the reference. */
 /* Taps [from, to] of slot s into its accumulators, ascending. */
+/* The core of a stream that rp_stream_new and rp_render_new share
+ * (stream_new.c), in this order:
+ * - rpi_core_args: the checks of both (map, channels, sample) and the
+ *   kernel (RP_KERNEL_DEFAULT resolved by the map's rate): its
+ *   descriptor, or NULL for RP_ERR_ARG;
+ * - rpi_core_init: the map's copy, the kernel's tables, the fields they
+ *   set; RP_OK or an RP_ERR_* code;
+ * - rpi_core_buffers: the window of buf_cap frames and the accumulators;
+ *   RP_OK or RP_ERR_NOMEM;
+ * rpi_core_free frees what they made (on a zeroed struct too);
+ * rpi_core_memory is their bytes, for rp_stream_memory and
+ * rp_render_memory. */
+const kernel_desc *rpi_core_args(const rp_map *map, int channels, rp_kernel *kernel,
+                                 rp_sample sample);
+int rpi_core_init(rp_stream *st, const rp_map *map, int channels, rp_kernel kernel,
+                  const kernel_desc *kd, rp_sample sample);
+int rpi_core_buffers(rp_stream *st, long long buf_cap);
+void rpi_core_free(rp_stream *st);
+size_t rpi_core_memory(const rp_stream *st);
+
 void rpi_add_taps(const rp_stream *st, slot *s, long long from, long long to);
 void rpi_slot_clear(const rp_stream *st, slot *s);
 /* The gathered sum of an output whose frames are all present. */

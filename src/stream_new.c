@@ -4,6 +4,13 @@
  * map (the window that the widest kernel and the largest change of speed
  * need, never longer than a clip of known length); reset, free and the
  * stream's counters. stream.c runs it.
+ *
+ * The core that a stream and the pull renderer share (render.c embeds an
+ * rp_stream for its sums) is here too, once: the checks, the default
+ * kernel, the map's copy, the kernel's tables, the window and the
+ * accumulators, and their part of the memory figure. Each then adds its
+ * own: the stream its slots and the sinc loops' sets, the renderer its
+ * read buffer.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -40,6 +47,72 @@ void rpi_stream_generic_only(rp_stream *st, int on)
     st->no_fast = on;
 }
 
+/* ---- the core a stream and a renderer share ------------------------------ */
+
+const kernel_desc *rpi_core_args(const rp_map *map, int channels, rp_kernel *kernel,
+                                 rp_sample sample)
+{
+    const kernel_desc *kd;
+    if (!map || channels < 1 || channels > RP_MAX_CHANNELS ||
+        (sample != RP_SAMPLE_FLOAT && sample != RP_SAMPLE_DOUBLE))
+        return NULL;
+    if (*kernel == RP_KERNEL_DEFAULT)
+        *kernel = rp_kernel_default(map->config.rate);
+    kd = rpi_kernel_find(*kernel);
+    return kd;
+}
+
+int rpi_core_init(rp_stream *st, const rp_map *map, int channels, rp_kernel kernel,
+                  const kernel_desc *kd, rp_sample sample)
+{
+    int rc;
+    st->map = rpi_map_clone(map, &rc);
+    if (!st->map)
+        return rc;
+    rc = rpi_kernel_init(&st->kern, kd);
+    if (rc != RP_OK)
+        return rc;
+    st->ch = channels;
+    st->kernel = kernel;
+    st->sample = sample;
+    st->support = kd->support;
+    st->r1 = (long long)ceil(kd->support);
+    return RP_OK;
+}
+
+int rpi_core_buffers(rp_stream *st, long long buf_cap)
+{
+    size_t ch = (size_t)st->ch;
+    st->buf_cap = buf_cap;
+    st->buf = malloc((size_t)buf_cap * ch * sizeof(double));
+    st->x0 = malloc(ch * sizeof(double));
+    st->xlast = malloc(ch * sizeof(double));
+    st->scratch = malloc(ch * sizeof(double));
+    st->lane_acc = malloc((size_t)st->kern.d->lanes * ch * sizeof(double));
+    return st->buf && st->x0 && st->xlast && st->scratch && st->lane_acc ? RP_OK : RP_ERR_NOMEM;
+}
+
+void rpi_core_free(rp_stream *st)
+{
+    rp_map_free(st->map);
+    rpi_kernel_fini(&st->kern);
+    free(st->buf);
+    free(st->x0);
+    free(st->xlast);
+    free(st->scratch);
+    free(st->lane_acc);
+}
+
+size_t rpi_core_memory(const rp_stream *st)
+{
+    return ((size_t)st->buf_cap + 3 + (size_t)st->kern.d->lanes) * (size_t)st->ch *
+               sizeof(double) +
+           rpi_kernel_memory(&st->kern) + st->map->n_pieces * sizeof(rpi_piece) +
+           st->map->n_opieces * sizeof(rpi_opiece) + st->map->n_regions * sizeof(rp_region);
+}
+
+/* ---- the stream --------------------------------------------------------- */
+
 rp_stream *rp_stream_new(const rp_map *map, int channels, rp_kernel kernel,
                          rp_sample sample, int *error)
 {
@@ -47,14 +120,12 @@ rp_stream *rp_stream_new(const rp_map *map, int channels, rp_kernel kernel,
     const kernel_desc *kd;
     int dummy, rc;
     double S, reach, window;
+    long long buf_cap;
     size_t i;
     if (!error)
         error = &dummy;
-    if (map && kernel == RP_KERNEL_DEFAULT)
-        kernel = rp_kernel_default(map->config.rate);
-    kd = rpi_kernel_find(kernel);
-    if (!map || channels < 1 || channels > RP_MAX_CHANNELS ||
-        (sample != RP_SAMPLE_FLOAT && sample != RP_SAMPLE_DOUBLE) || !kd) {
+    kd = rpi_core_args(map, channels, &kernel, sample);
+    if (!kd) {
         *error = RP_ERR_ARG;
         return NULL;
     }
@@ -69,23 +140,12 @@ rp_stream *rp_stream_new(const rp_map *map, int channels, rp_kernel kernel,
         *error = RP_ERR_NOMEM;
         return NULL;
     }
-    st->map = rpi_map_clone(map, &rc);
-    if (!st->map) {
-        free(st);
-        *error = rc;
-        return NULL;
-    }
-    rc = rpi_kernel_init(&st->kern, kd);
+    rc = rpi_core_init(st, map, channels, kernel, kd, sample);
     if (rc != RP_OK) {
         rp_stream_free(st);
         *error = rc;
         return NULL;
     }
-    st->ch = channels;
-    st->kernel = kernel;
-    st->sample = sample;
-    st->support = S;
-    st->r1 = (long long)ceil(S);
 
     /* Later outputs reach back at most S * (their w - ours) frames, and w
      * only grows where h changes (map.c's h_change). The window must hold
@@ -95,12 +155,13 @@ rp_stream *rp_stream_new(const rp_map *map, int channels, rp_kernel kernel,
     st->margin = (long long)ceil(reach) + 4;
     window = 2.0 * S * fmin(fmax(st->map->h_max, 1.0), GATHER_W) + 8.0 +
              2.0 * reach + (double)st->margin;
-    st->buf_cap = 2 * (long long)ceil(window) + (channels < 64 ? 4096 / channels + 256 : 256);
+    buf_cap = 2 * (long long)ceil(window) + (channels < 64 ? 4096 / channels + 256 : 256);
     /* A window never needs more than the whole input: a short clip under
      * a curve with a huge change of h (v = 1e6 then 1) holds its N frames,
      * not the change's reach. */
-    if (map->config.frames >= 0 && st->buf_cap > map->config.frames + 16)
-        st->buf_cap = map->config.frames + 16;
+    if (map->config.frames >= 0 && buf_cap > map->config.frames + 16)
+        buf_cap = map->config.frames + 16;
+    rc = rpi_core_buffers(st, buf_cap);
     st->q_cap = (size_t)(4 * st->r1 + 16);
     /* wide enough that the outputs after the head have all their taps in
      * the block, and no wider than the window can take */
@@ -108,11 +169,6 @@ rp_stream *rp_stream_new(const rp_map *map, int channels, rp_kernel kernel,
     if (st->direct_head > st->buf_cap / 2)
         st->direct_head = st->buf_cap / 2;
 
-    st->buf = malloc((size_t)st->buf_cap * (size_t)channels * sizeof(double));
-    st->x0 = malloc((size_t)channels * sizeof(double));
-    st->xlast = malloc((size_t)channels * sizeof(double));
-    st->scratch = malloc((size_t)channels * sizeof(double));
-    st->lane_acc = malloc((size_t)kd->lanes * (size_t)channels * sizeof(double));
     if (kd->lanes > 1) {
         st->wbuf_taps = (size_t)rpi_kernel_max_taps(kd, GATHER_W);
         st->wset_len = (size_t)rpi_kernel_max_taps(kd, 2.0);
@@ -121,8 +177,7 @@ rp_stream *rp_stream_new(const rp_map *map, int channels, rp_kernel kernel,
     }
     st->q = calloc(st->q_cap, sizeof *st->q);
     st->q_mem = malloc(st->q_cap * (size_t)channels * sizeof(double));
-    if (!st->buf || !st->x0 || !st->xlast || !st->scratch || !st->lane_acc || !st->q ||
-        !st->q_mem || (kd->lanes > 1 && (!st->wbuf || !st->wjbuf))) {
+    if (rc != RP_OK || !st->q || !st->q_mem || (kd->lanes > 1 && (!st->wbuf || !st->wjbuf))) {
         rp_stream_free(st);
         *error = RP_ERR_NOMEM;
         return NULL;
@@ -139,15 +194,9 @@ void rp_stream_free(rp_stream *st)
 {
     if (!st)
         return;
-    rp_map_free(st->map);
-    rpi_kernel_fini(&st->kern);
-    free(st->lane_acc);
+    rpi_core_free(st);
     free(st->wbuf);
     free(st->wjbuf);
-    free(st->buf);
-    free(st->x0);
-    free(st->xlast);
-    free(st->scratch);
     free(st->q);
     free(st->q_mem);
     free(st);
@@ -175,12 +224,9 @@ size_t rp_stream_memory(const rp_stream *st)
 {
     if (!st)
         return 0;
-    return sizeof *st + ((size_t)st->buf_cap + 3 + (size_t)st->kern.d->lanes) *
-                            (size_t)st->ch * sizeof(double) +
+    return sizeof *st + rpi_core_memory(st) +
            (rpi_wbuf_doubles(st) + rpi_tbuf_doubles(st)) * sizeof(double) +
            st->wbuf_taps * sizeof(int) +
-           rpi_kernel_memory(&st->kern) +
-           st->q_cap * (sizeof(slot) + (size_t)st->ch * sizeof(double)) +
-           st->map->n_pieces * sizeof(rpi_piece) + st->map->n_regions * sizeof(rp_region);
+           st->q_cap * (sizeof(slot) + (size_t)st->ch * sizeof(double));
 }
 
