@@ -33,15 +33,15 @@ DEPFLAGS   = -MMD -MP
 LDLIBS     = -lm
 B         ?= build
 
-LIB_SRC = src/error.c src/velocity.c src/curve.c src/map.c src/map_points.c src/map_eval.c src/map_loops_plain.c \
+LIB_SRC = src/simd.c src/error.c src/velocity.c src/curve.c src/map.c src/map_points.c src/map_eval.c src/map_loops_plain.c \
           src/map_loops_avx2.c src/kernel.c \
           src/kernel_sinc.c \
           src/kernel_lanczos.c \
           src/stream.c src/stream_new.c src/stream_sum.c src/fast.c src/fast_plain.c src/fast_avx2.c src/fast_avx512.c \
-          src/fast_sinc.c src/fast_sinc_plain.c src/fast_sinc_avx2.c src/fast_sinc_avx512.c \
+          src/fast_sinc_plain.c src/fast_sinc_avx2.c src/fast_sinc_avx512.c \
           src/batch.c src/map_times.c src/map_output.c src/smooth.c src/map_smooth.c src/render.c
 LIB_OBJ = $(LIB_SRC:src/%.c=$(B)/obj/%.o)
-LIB_HDR = include/reparam.h src/internal.h src/kernel.h src/sum.h src/expm1.h \
+LIB_HDR = include/reparam.h src/simd.h src/internal.h src/kernel.h src/sum.h src/expm1.h \
           src/stream_impl.h src/fast_core.h src/fast_common.h src/fast_batch.h src/fast_sinc_core.h src/map_ramp.h \
           src/map_loops_core.h
 

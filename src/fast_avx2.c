@@ -1,13 +1,11 @@
 /*
- * fast_avx2.c - the tent and Keys loops (fast_core.h) compiled with
- * -mavx2 (the Makefile's flags for this file, on x86-64 only). It runs only
- * where the CPU has avx2 (rp_stream_new asks it).
+ * fast_avx2.c - the tent and Keys loops (fast_core.h) compiled for avx2:
+ * -mavx2 (the Makefile, on x86-64 only); run where the CPU has AVX2.
+ * One wrapper per core and instruction set, all alike (simd.h).
  */
-#include "internal.h"
-#if RPI_HAVE_AVX2
-#define FAST_ISA avx2
+#define RPI_ISA avx2
 #define FAST_PREFETCH 1
+#include "simd.h"
+#if RPI_HAVE_AVX2
 #include "fast_core.h"
-#else
-typedef int rpi_no_fast_avx2; /* a translation unit may not be empty */
 #endif

@@ -2,8 +2,8 @@
  * fast_core.h - the stream's fast loops for the tent and Keys: almost every
  * output of those kernels is computed here. One source compiled once per
  * instruction set (doc/DESIGN.md, "Fast paths"): fast_plain.c, fast_avx2.c
- * and fast_avx512.c each define FAST_ISA and include this file, and the
- * Makefile gives each its -m flags. fast.c holds the table of the copies.
+ * and fast_avx512.c each define RPI_ISA and include this file, and the
+ * Makefile gives each its -m flags. simd.c holds the table of the copies.
  *
  * Each computes the stream's canonical sum (stream.c): taps ascending,
  * zero weights left out, from -0.0, times 1 / the sum of the weights.
@@ -30,9 +30,8 @@
 #include "stream_impl.h"
 #include "sum.h"
 
-#define FAST_CAT2(a, b) a##_##b
-#define FAST_CAT(a, b) FAST_CAT2(a, b)
-#define FAST_NAME(x) FAST_CAT(rpi_fast_##x, FAST_ISA)
+/* this copy's entry points: rpi_fast_run_avx2 and so on (simd.h) */
+#define FAST_NAME(x) RPI_ISA_NAME(rpi_fast_##x)
 
 #include "fast_common.h"
 #include "fast_batch.h"

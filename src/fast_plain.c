@@ -1,5 +1,8 @@
 /*
- * fast_plain.c - the tent and Keys loops (fast_core.h) for any CPU.
+ * fast_plain.c - the tent and Keys loops (fast_core.h) compiled for plain:
+ * no -m flags: any CPU.
+ * One wrapper per core and instruction set, all alike (simd.h).
  */
-#define FAST_ISA plain
+#define RPI_ISA plain
+#include "simd.h"
 #include "fast_core.h"

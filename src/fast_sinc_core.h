@@ -1,8 +1,9 @@
 /*
  * fast_sinc_core.h - the sinc kernels' fast loop, one source compiled once
  * per instruction set: fast_sinc_plain.c, fast_sinc_avx2.c and
- * fast_sinc_avx512.c each define FAST_SINC_NAME and include this file, and
- * the Makefile gives each its -m flags (doc/DESIGN.md, "Fast paths").
+ * fast_sinc_avx512.c each define RPI_ISA and include this file, and the
+ * Makefile gives each its -m flags; simd.c holds the table of the copies
+ * (doc/DESIGN.md, "Fast paths").
  * This file holds the loop and its sets of weights; fast_sinc_weights.h
  * the weights of one output, fast_sinc_sums.h the sums.
  *
@@ -263,8 +264,8 @@ static RPI_INLINE void sinc_loop(const rp_stream *st, pos_chunk *pos, void *out,
     *made = m;
 }
 
-void FAST_SINC_NAME(const rp_stream *st, pos_chunk *pos, void *out, size_t cap, size_t *made);
-void FAST_SINC_NAME(const rp_stream *st, pos_chunk *pos, void *out, size_t cap, size_t *made)
+void RPI_ISA_NAME(rpi_sinc_run)(const rp_stream *st, pos_chunk *pos, void *out, size_t cap, size_t *made);
+void RPI_ISA_NAME(rpi_sinc_run)(const rp_stream *st, pos_chunk *pos, void *out, size_t cap, size_t *made)
 {
 #ifdef SINC_BATCH
     if (st->ch >= 8)

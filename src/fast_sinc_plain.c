@@ -1,5 +1,8 @@
 /*
- * fast_sinc_plain.c - the sinc loop (fast_sinc_core.h) compiled for any x86-64 or other CPU.
+ * fast_sinc_plain.c - the sinc loop (fast_sinc_core.h) compiled for plain:
+ * no -m flags: any CPU.
+ * One wrapper per core and instruction set, all alike (simd.h).
  */
-#define FAST_SINC_NAME rpi_sinc_run_plain
+#define RPI_ISA plain
+#include "simd.h"
 #include "fast_sinc_core.h"

@@ -6,6 +6,7 @@
 
 #include <stddef.h>
 #include "reparam.h"
+#include "simd.h"
 
 /* ---- velocity.c: the velocity-file grammar -------------------------- */
 
@@ -44,18 +45,7 @@ double rpi_seg_time(double va, double m, double d);
  * Its output starts at t0 (before the rescale). In paper mode a piece is
  * traversed with the source-mode density stretched to the paper's span:
  * local source-rule time = (output offset) * scale. */
-/* x86-64 with GCC or Clang: the hot loops also get an AVX2 copy, picked at
- * run time with __builtin_cpu_supports. RPI_INLINE forces the loop bodies
- * into each copy. */
-#if defined(__x86_64__) && defined(__GNUC__)
-#define RPI_HAVE_AVX2 1
-#define RPI_AVX2 __attribute__((target("avx2")))
-#define RPI_AVX512 __attribute__((target("avx512f")))
-#else
-#define RPI_HAVE_AVX2 0
-#define RPI_AVX2
-#define RPI_AVX512
-#endif
+/* RPI_INLINE forces the loop bodies into each copy of the loops (simd.h). */
 #if defined(__GNUC__)
 #define RPI_INLINE inline __attribute__((always_inline))
 #define RPI_INLINE_ATTR __attribute__((always_inline))
@@ -194,25 +184,12 @@ rp_map *rpi_map_clone(const rp_map *map, int *error);
 void rpi_map_eval_run(const rp_map *map, long long first, size_t count, size_t *hint,
                       double *p, double *h);
 
-/* Which copy of its loops a stream or a map takes: the plain one, AVX2, or
- * (for 3 channels and more) AVX-512; by default the best the CPU has, at
- * most what REPARAM_SIMD allows. All give the same bytes; the tests
- * compare them. The use_simd calls ask for `level` and take the best the
- * CPU has up to it; they return the level taken. */
-enum { RPI_SIMD_NONE = 0, RPI_SIMD_AVX2 = 1, RPI_SIMD_AVX512 = 2 };
-int rpi_simd_best(int level);     /* the best the CPU has, up to level      */
-int rpi_simd_wanted(void);        /* REPARAM_SIMD: plain, avx2, avx512      */
+/* Which level of the loops' copies (simd.h) a stream or a map takes: by
+ * default the best the CPU has, at most what REPARAM_SIMD allows. All give
+ * the same bytes; the tests compare them. These ask for `level`, take the
+ * best the CPU has up to it, and return the level taken. */
 int rpi_stream_use_simd(rp_stream *st, int level);
 int rpi_map_use_simd(rp_map *map, int level);
-
-/* map_loops_core.h: outputs first .. first + n - 1 on one flat piece, or
- * on a ramp, per copy */
-typedef void rpi_map_loop(const rp_map *map, const rpi_piece *pc, long long first, int n,
-                          double *p, double *h);
-rpi_map_loop rpi_map_flat_plain, rpi_map_ramp_plain;
-#if RPI_HAVE_AVX2
-rpi_map_loop rpi_map_flat_avx2, rpi_map_ramp_avx2;
-#endif
 /* Tests: with on = 1 every output takes the generic path (the reference
  * the fast loops are compared with, byte for byte). */
 void rpi_stream_generic_only(rp_stream *st, int on);

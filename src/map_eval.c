@@ -111,13 +111,13 @@ static size_t run_length(const rp_map *map, long long first, size_t i, size_t co
 static void eval_piece(const rp_map *map, const rpi_piece *pc, long long first, int n,
                        double *p, double *h, int ramp)
 {
-#if RPI_HAVE_AVX2
-    if (map->simd >= RPI_SIMD_AVX2) {
-        (ramp ? rpi_map_ramp_avx2 : rpi_map_flat_avx2)(map, pc, first, n, p, h);
-        return;
-    }
-#endif
-    (ramp ? rpi_map_ramp_plain : rpi_map_flat_plain)(map, pc, first, n, p, h);
+    const rpi_simd_ops *row = rpi_simd_row(map->simd);
+    (ramp ? row->map_ramp : row->map_flat)(map, pc, first, n, p, h);
+}
+
+int rpi_map_use_simd(rp_map *map, int level)
+{
+    return map->simd = rpi_simd_best(level);
 }
 
 /* Whether the ramp loop may take outputs first .. last of piece pc. */

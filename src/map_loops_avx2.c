@@ -1,12 +1,10 @@
 /*
- * map_loops_avx2.c - the map's loops (map_loops_core.h) compiled with
- * -mavx2 (the Makefile's flags for this file, on x86-64 only). They run
- * only where the CPU has AVX2 (rpi_map_use_simd asks it).
+ * map_loops_avx2.c - the map's loops (map_loops_core.h) compiled for avx2:
+ * -mavx2 (the Makefile, on x86-64 only); run where the CPU has AVX2.
+ * One wrapper per core and instruction set, all alike (simd.h).
  */
-#include "internal.h"
+#define RPI_ISA avx2
+#include "simd.h"
 #if RPI_HAVE_AVX2
-#define MAP_ISA avx2
 #include "map_loops_core.h"
-#else
-typedef int rpi_no_map_avx2; /* a translation unit may not be empty */
 #endif

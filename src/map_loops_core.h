@@ -1,8 +1,9 @@
 /*
  * map_loops_core.h - the map's loops over runs of outputs on one piece,
  * one source compiled once per instruction set (doc/DESIGN.md, "Fast
- * paths"): map_loops_plain.c and map_loops_avx2.c define MAP_ISA and include
- * it. map_eval.c takes the copy of the map's level (rpi_map_use_simd).
+ * paths"): map_loops_plain.c and map_loops_avx2.c define RPI_ISA and include
+ * it; simd.c's table gives the AVX-512 level the AVX2 copy. map_eval.c
+ * takes the copy of the map's level (rpi_map_use_simd).
  */
 #include <math.h>
 
@@ -10,9 +11,8 @@
 #include "internal.h"
 #include "map_ramp.h"
 
-#define MAP_CAT2(a, b) a##_##b
-#define MAP_CAT(a, b) MAP_CAT2(a, b)
-#define MAP_NAME(x) MAP_CAT(rpi_map_##x, MAP_ISA)
+/* this copy's entry points: rpi_map_flat_avx2 and so on (simd.h) */
+#define MAP_NAME(x) RPI_ISA_NAME(rpi_map_##x)
 
 /* Outputs first .. first + n - 1 on one flat piece: p = a + va t, h fixed
  * (on a flat piece m d is +-0 and va + m d is va). Written without calls
