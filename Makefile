@@ -270,7 +270,7 @@ $(FUZZ_READERS): $(BF)/fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/fuzz_file.h $(FUZZ
 # Each target runs FUZZ_SECONDS from the seeds; new inputs stay in
 # build-fuzz/corpus-*. A crash stops make with the input saved in build-fuzz.
 fuzz: $(BF)/fuzz_velocity $(BF)/fuzz_stream $(FUZZ_READERS)
-	@cd $(BF) && for t in velocity:4096:"../tests/data/good ../tests/data/bad" \
+	@cd $(BF) && for t in velocity:4096:"../tests/data/good ../tests/data/bad ../tests/fuzz/seeds/velocity" \
 	        stream:512:../tests/fuzz/seeds/stream text:4096:../tests/fuzz/seeds/text \
 	        bvh:4096:"../tests/data/mocap/good ../tests/data/mocap/bad" \
 	        pipe:4096:../tests/fuzz/seeds/pipe raw:1024:../tests/fuzz/seeds/raw \

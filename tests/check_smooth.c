@@ -295,6 +295,33 @@ START_TEST(paper_and_output_mode)
 }
 END_TEST
 
+/* A smooth paper-mode region that crawls into its end (v from 93 down to
+ * 4e-5 over 6 s): its positions may step back by an ulp or two against
+ * the next (found by fuzz_velocity, tests/fuzz/seeds/velocity), never by
+ * more than the map's accuracy, and stay inside the input. */
+START_TEST(paper_smooth_crawl_stays_monotone)
+{
+    rp_map_config cfg;
+    rp_map *map;
+    double p[64], h[64], prev = -1;
+    int k;
+    rp_map_config_init(&cfg);
+    cfg.mode = RP_MODE_PAPER;
+    cfg.curve = RP_CURVE_SMOOTH;
+    cfg.rate = 120;
+    cfg.frames = 1000;
+    map = tu_map_cfg(&cfg, "0 093\n6 4e-5\n");
+    rp_map_positions(map, 0, 64, p, h);
+    for (k = 0; k < 64; k++) {
+        ck_assert_msg(p[k] >= prev - 1e-12 * (1 + fabs(prev)), "k %d: %.17g after %.17g", k,
+                      p[k], prev);
+        ck_assert(p[k] >= 0 && p[k] < 1000 && h[k] > 0);
+        prev = p[k];
+    }
+    rp_map_free(map);
+}
+END_TEST
+
 Suite *smooth_suite(void);
 Suite *smooth_suite(void)
 {
@@ -307,6 +334,7 @@ Suite *smooth_suite(void)
     tcase_add_test(tc, block_invariance_and_regions);
     tcase_add_test(tc, paper_and_output_mode);
     tcase_add_test(tc, breakpoints_closer_than_precision);
+    tcase_add_test(tc, paper_smooth_crawl_stays_monotone);
     suite_add_tcase(s, tc);
     return s;
 }

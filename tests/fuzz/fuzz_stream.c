@@ -25,6 +25,7 @@ static size_t run(const rp_map *map, int ch, rp_kernel k, const float *x, size_t
     int err, rc = RP_OK, idle = 0;
     rp_stream *st = rp_stream_new(map, ch, k, RP_SAMPLE_FLOAT, &err);
     size_t pos = 0, made = 0;
+    int eoi = 0;
     if (!st)
         abort();
     rpi_stream_use_simd(st, simd);
@@ -35,12 +36,15 @@ static size_t run(const rp_map *map, int ch, rp_kernel k, const float *x, size_t
             nin = 1 + (seed >> 16) % 97;
             nout = 1 + (seed >> 8) % 61;
         }
-        if (nin > n - pos)
+        /* end of input, once said, stays said, with all the rest of it
+         * (include/reparam.h: 0 after 1 is RP_ERR_STATE) */
+        if (nin > n - pos || eoi)
             nin = n - pos;
+        eoi = pos + nin == n;
         if (nout > cap - made)
             nout = cap - made;
         rc = rp_stream_process(st, x + pos * (size_t)ch, nin, &u, y + made * (size_t)ch, nout,
-                               &m, pos + nin == n);
+                               &m, eoi);
         if (rc < 0)
             abort();
         pos += u;

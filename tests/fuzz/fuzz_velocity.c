@@ -47,9 +47,13 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
                 abort();
             rp_map_positions(map, 0, 64, p, h);
             for (k = 0; k < 64; k++) {
-                /* output mode: inside the input, any direction */
+                /* output mode: inside the input, any direction; else
+                 * rising, to the map's accuracy (a smooth paper-mode map
+                 * crawling into a region's end at v = 4e-5 stepped back
+                 * 2 ulps: tests/fuzz/seeds/velocity/paper-smooth-crawl) */
                 if (out ? !(p[k] >= 0 && p[k] <= 999 && isfinite(h[k]))
-                        : !isfinite(p[k]) || !(p[k] >= prev) || !(h[k] > 0))
+                        : !isfinite(p[k]) || !(p[k] >= prev - 1e-12 * (1 + fabs(prev))) ||
+                              !(h[k] > 0))
                     abort();
                 prev = p[k];
             }
