@@ -10,8 +10,8 @@
 #   make install         PREFIX (/usr/local) and DESTDIR honoured
 #   make clean
 
-VERSION    = 0.5.1
-SOVERSION  = 0
+VERSION    = 0.6.0
+SOVERSION  = 1
 PREFIX    ?= /usr/local
 LIBDIR    ?= $(PREFIX)/lib
 INCLUDEDIR?= $(PREFIX)/include

@@ -31,9 +31,9 @@ extern "C" {
 #endif
 
 #define RP_VERSION_MAJOR 0
-#define RP_VERSION_MINOR 5
-#define RP_VERSION_PATCH 1
-#define RP_VERSION_STRING "0.5.1"
+#define RP_VERSION_MINOR 6
+#define RP_VERSION_PATCH 0
+#define RP_VERSION_STRING "0.6.0"
 
 /* The library's version as a string, e.g. "0.1.0" (may differ from the
  * header's RP_VERSION_STRING when linked against another build). */
