@@ -65,6 +65,13 @@ const char *rp_strerror(int code);
 /* ------------------------------------------------------------------ */
 /* The time map                                                        */
 
+/* The velocities a map takes: in source and paper mode [RP_VELOCITY_MIN,
+ * RP_VELOCITY_MAX]; in output mode [-RP_VELOCITY_MAX, RP_VELOCITY_MAX]
+ * (0 holds a frame, below 0 plays backwards). A value outside is
+ * RP_ERR_VALUE with the file and line. */
+#define RP_VELOCITY_MIN 1e-6
+#define RP_VELOCITY_MAX 1e6
+
 typedef enum {
     RP_MODE_SOURCE = 0,   /* curve over the source timeline, tau = int du/v   */
     RP_MODE_OUTPUT = 1,   /* curve over the output timeline, p = int v dt:    */

@@ -73,7 +73,8 @@ static const rpp_param reparam_params[] = {
 
 static const rpp_param speed_params[] = {
     { sizeof(rpp_param), RPP_PARAM_NUMBER, RPP_PARAM_REQUIRED, "speed", "Speed",
-      "playback speed: 2 is twice as fast, 0.5 is 2x slow motion", 1e-6, 1e6, 1, NULL,
+      "playback speed: 2 is twice as fast, 0.5 is 2x slow motion", RP_VELOCITY_MIN,
+      RP_VELOCITY_MAX, 1, NULL,
       NULL },
     { sizeof(rpp_param), RPP_PARAM_CHOICE, 0, "quality", "Kernel",
       "the resampling kernel (its choices are the library's kernels, as reparam --help lists "
@@ -185,7 +186,7 @@ static int set_param(rpp_instance *in, uint32_t index, double number, const char
     snprintf(num, sizeof num, "%.17g", number);
     if (in->kind == KIND_SPEED) {
         if (index == S_SPEED) {
-            if (!(number >= 1e-6 && number <= 1e6))
+            if (!(number >= RP_VELOCITY_MIN && number <= RP_VELOCITY_MAX))
                 return fail(in, RPP_ERR_PARAM, "speed %s is outside [1e-6, 1e6]", num);
             in->speed = number;
             in->speed_set = 1;

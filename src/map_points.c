@@ -10,8 +10,8 @@
 
 #include "internal.h"
 
-#define V_MIN 1e-6
-#define V_MAX 1e6
+#define V_MIN RP_VELOCITY_MIN
+#define V_MAX RP_VELOCITY_MAX
 #define T_MAX 9007199254740992.0 /* 2^53 frames: beyond, frames are not exact */
 
 /* Velocity just after s and just before s, on the breakpoints t[], v[]

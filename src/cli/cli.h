@@ -334,7 +334,7 @@ int cli_temp_add(const char *path, int is_dir);
 void cli_temp_forget(int slot);
 
 /* Flush and close f, with a message naming `name` if either fails
- * (a full disk shows here). 0 or -1. Closes f either way. */
+ * (a full disk shows here). 0 or -1. Closes f either way (fileio.c). */
 int cli_fclose(FILE *f, const char *name);
 
 /* Finish the writer, then commit its output together with the others in
@@ -391,7 +391,7 @@ int reader_channel(const reader *r, const char *item, const char *opt);
 /* Channel c's name: the BVH channel, the header field, or "channel N". */
 void channel_name(const reader *r, int c, char *buf, size_t cap);
 
-/* All n bytes to fd, through EINTR and short writes (stdin_sniff.c).
+/* All n bytes to fd, through EINTR and short writes (fileio.c, a leaf).
  * 0, or -1 with errno. */
 int fd_write_all(int fd, const void *data, size_t n);
 
@@ -454,7 +454,8 @@ int plugin_main(const plugin_args *a, reader *in, const char *output, const char
 /* --list-plugins on stdout. 0 or -1. */
 int plugin_list(void);
 
-/* The output format for OUTPUT: -t, the extension, or the input's. */
+/* The output format for OUTPUT: -t, the extension, or the input's (io.c,
+ * beside the format table). */
 int output_format(const char *output, const char *type, const reader *in, fmt_spec *spec);
 
 /* ---- progress ------------------------------------------------------- */

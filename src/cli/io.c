@@ -1,6 +1,8 @@
 /*
  * io.c - choose the reader for an input and the writer for an output:
- * the format table, and the end of a run (finish, commit).
+ * the format table, the output's format (output_format), and the end of a
+ * run (finish, commit). The formats call down into fileio.c, not back
+ * here.
  */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
@@ -189,18 +191,16 @@ int writer_open(writer *w, const char *name, int fd, int seekable, const fmt_spe
     return f->open_writer(w, name, fd, seekable, spec, in, frames);
 }
 
-int cli_fclose(FILE *f, const char *name)
+/* The output format: -t, else the name's extension, else (stdout) the
+ * input's kind. */
+int output_format(const char *output, const char *type, const reader *in, fmt_spec *spec)
 {
-    int rc = 0;
-    if (fflush(f) != 0 || ferror(f)) {
-        cli_error("%s: %s", name, cli_strerror(errno));
-        rc = -1;
-    }
-    if (fclose(f) != 0 && rc == 0) {
-        cli_error("%s: %s", name, cli_strerror(errno));
-        rc = -1;
-    }
-    return rc;
+    if (type)
+        return fmt_from_type(type, spec);
+    if (strcmp(output, "-") != 0)
+        return fmt_from_name(output, spec);
+    *spec = in->fmt;
+    return spec->kind == FMT_NONE ? -1 : 0;
 }
 
 int output_finish(writer *w, outfile *o, outfile *const *also, int n_also)

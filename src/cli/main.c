@@ -52,11 +52,11 @@ static int load_velocity(rp_map *map, const char *v, rp_mode mode)
     }
     if (stat(v, &sb) != 0) {
         double t0 = 0.0;
-        if (mode == RP_MODE_OUTPUT && !(fabs(x) <= 1e6)) {
+        if (mode == RP_MODE_OUTPUT && !(fabs(x) <= RP_VELOCITY_MAX)) {
             cli_error("-v %s: in output mode a velocity must be in [-1e6, 1e6]", v);
             return -1;
         }
-        if (mode != RP_MODE_OUTPUT && !(x >= 1e-6 && x <= 1e6)) {
+        if (mode != RP_MODE_OUTPUT && !(x >= RP_VELOCITY_MIN && x <= RP_VELOCITY_MAX)) {
             cli_error("-v %s: a velocity must be in [1e-6, 1e6]%s", v,
                       x <= 0 ? " (0 and below hold or reverse: --mode output)" : "");
             return -1;
@@ -145,18 +145,6 @@ static rp_map *make_map(const options *o, const reader *in)
     }
     notes_on_times(o, in, map);
     return map;
-}
-
-/* The output format: -t, else the name's extension, else (stdout) the
- * input's kind. */
-int output_format(const char *output, const char *type, const reader *in, fmt_spec *spec)
-{
-    if (type)
-        return fmt_from_type(type, spec);
-    if (strcmp(output, "-") != 0)
-        return fmt_from_name(output, spec);
-    *spec = in->fmt;
-    return spec->kind == FMT_NONE ? -1 : 0;
 }
 
 /* The library's stream as the pump's processor. */

@@ -43,21 +43,6 @@ static ssize_t read_some(int fd, unsigned char *buf, size_t n)
     return (ssize_t)got;
 }
 
-int fd_write_all(int fd, const void *data, size_t n)
-{
-    const unsigned char *buf = data;
-    while (n > 0) {
-        ssize_t k = write(fd, buf, n);
-        if (k < 0 && errno == EINTR)
-            continue;
-        if (k <= 0)
-            return -1;
-        buf += k;
-        n -= (size_t)k;
-    }
-    return 0;
-}
-
 /* Copy head and then the rest of src to out; 0 or -1. */
 static int copy_rest(int src, int out, const unsigned char *head, size_t n)
 {
