@@ -41,6 +41,37 @@ typedef struct options {
     plugin_args plug;      /* --plugin and the values it is given       */
 } options;
 
+/* ---- the options (options_table.c) ------------------------------------- */
+
+typedef enum {
+    OPT_VELOCITY, OPT_MODE, OPT_QUALITY, OPT_CURVE, OPT_LENGTH, OPT_DURATION,
+    OPT_KEEP_ENDS, OPT_BLOCK_SIZE, OPT_TYPE, OPT_RAW, OPT_RATE, OPT_CHANNELS,
+    OPT_TIME_COLUMN, OPT_UNWRAP, OPT_ROTATIONS, OPT_OUTPUT_DIR, OPT_REGIONS, OPT_MAP,
+    OPT_PLOT, OPT_PLOT_CHANNEL, OPT_RETIME_LABELS, OPT_RETIME_TIMES, OPT_PLUGIN, OPT_PARAM,
+    OPT_LIST_PLUGINS, OPT_FORCE, OPT_PROGRESS, OPT_QUIET, OPT_HELP, OPT_VERSION
+} opt_id;
+
+/* One option: its names, its value ("KERNEL"; NULL for a flag) and how
+ * many arguments it takes, its --help text. */
+typedef struct opt_def {
+    opt_id id;
+    char short_name;       /* 'v' for -v, or 0                            */
+    const char *name;      /* "--velocity"                                */
+    const char *arg;
+    int nargs;             /* 0, 1, or 2 (--retime-labels IN OUT)         */
+    const char *help;      /* lines of at most 48 columns                 */
+} opt_def;
+
+/* The option "--name" or "-x" is, or NULL. */
+const opt_def *opt_find(const char *name);
+/* The options' lines of --help, in the table's order. */
+void opt_print_help(FILE *f);
+/* The option nearest an unknown name (one or two edits, or a prefix), or
+ * NULL. */
+const char *opt_nearest(const char *name);
+
+/* ---- parsing (options.c) ---------------------------------------------------- */
+
 /* Parse argv into o: 0, an exit status (EXIT_USAGE after a message), or
  * -1 after --help or --version (exit 0). The arguments that are no
  * options are moved to the front of argv: o->inputs points there. */

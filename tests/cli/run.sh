@@ -50,11 +50,18 @@ for opt in --velocity --mode --quality --curve --length --duration --keep-ends \
     grep -q -- "$opt" out.txt 2>/dev/null || bad "--help does not mention $opt"
 done
 rp --help > help.txt; grep -q "Example" help.txt && ok || bad "--help has no example"
-# the man page documents every option --help lists
+# the man page and the README's table document every option --help lists
+# (--help is printed from the options table, src/cli/options_table.c)
 for opt in $(grep -o -- '--[a-z][a-z-]*' help.txt | sort -u); do
     sed 's/\\-/-/g' "$ROOT/doc/reparam.1" | grep -q -- "$opt" || bad "doc/reparam.1 lacks $opt"
+    grep -q -- "$opt" "$ROOT/README.md" || bad "README.md lacks $opt"
 done
 ok
+# a near miss is answered, and what reparam does not do is said
+expect 2 "unknown option '--qualty' (did you mean --quality?)" -- --qualty sinc -v 1 in16.wav o.wav
+expect 2 "unknown option '--dur' (did you mean --duration?)" -- --dur 3 -v 1 in16.wav o.wav
+expect 2 "speed is -v" -- --speed 2 in16.wav o.wav
+expect 2 "for one without the other use a time-stretcher such as rubberband" -- --pitch 2 in16.wav o.wav
 # the kernels: --help lists the library's, each is in the man page and runs;
 # the interpolating ones give the input back at v = 1
 sed -n '/^Kernels (-q):$/,/^$/p' help.txt | awk 'NF { print $1 }' | grep -v '^Kernels' > kernels.txt
