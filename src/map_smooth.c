@@ -6,7 +6,10 @@
  *
  *   - at build time the piece is cut adaptively into cells on which
  *     8-point Gauss-Legendre is exact to rounding (a cell is accepted when
- *     its two halves agree with it to 1e-15), and T at every cell's start
+ *     its two halves agree with it to 1e-15, or to the rounding of v
+ *     itself where that is coarser: a cubic from 2093 down to 3e-5 sums
+ *     terms of 5000 into 3e-5, and chasing that noise once spent the
+ *     65536 cells before the piece's end), and T at every cell's start
  *     is kept, summed with Neumaier's compensation: no rounding piles up
  *     along a long piece;
  *   - T(u) is then that start plus one Gauss-Legendre rule over the rest
@@ -19,6 +22,7 @@
  * Every value depends only on its argument: positions stay a function of
  * k alone, whatever runs and blocks they are computed in.
  */
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 
@@ -37,6 +41,15 @@ static const double gl_w[GL_N / 2] = { 0.3626837833783619829651504, 0.3137066458
 static inline double v_at(const rpi_piece *pc, double x)
 {
     return pc->va + x * (pc->m + x * (pc->c2 + x * pc->c3));
+}
+
+/* The relative rounding of 1 / v at x: the cubic's terms' magnitude over
+ * its value, times a few epsilons. */
+static double v_noise(const rpi_piece *pc, double x)
+{
+    double ax = fabs(x);
+    double mag = fabs(pc->va) + ax * (fabs(pc->m) + ax * (fabs(pc->c2) + ax * fabs(pc->c3)));
+    return 8.0 * DBL_EPSILON * mag / fabs(v_at(pc, x));
 }
 
 /* integral over [x0, x1] of 1 / v */
@@ -90,8 +103,9 @@ static void add(cells *c, double v)
 static int refine(const rpi_piece *pc, cells *c, double x0, double x1, double whole, int depth)
 {
     double mid = 0.5 * (x0 + x1), left = gl(pc, x0, mid), right = gl(pc, mid, x1);
+    double noise = fmax(v_noise(pc, x0), fmax(v_noise(pc, mid), v_noise(pc, x1)));
     if (depth >= MAX_DEPTH || c->n >= MAX_CELLS || mid <= x0 || mid >= x1 ||
-        fabs(left + right - whole) <= 1e-15 * fabs(left + right)) {
+        fabs(left + right - whole) <= fmax(1e-15, noise) * fabs(left + right)) {
         if (push(c, x0) < 0)
             return -1;
         add(c, left);

@@ -322,6 +322,60 @@ START_TEST(paper_smooth_crawl_stays_monotone)
 }
 END_TEST
 
+/* A run from 2093 down to 3e-5 over one second at 120 Hz (zero end slopes):
+ * the cubic's terms about its start reach 5000 where v is 3e-5, so 1 / v
+ * carries rounding that no cell can integrate below; the cells once chased
+ * it until their 65536 ran out, left the last 4 frames in one cell, and
+ * made tau 5x too short there, with positions stepping back (found by
+ * fuzz_velocity: tests/fuzz/seeds/velocity/smooth-cancellation). tau over
+ * the run against the test's own integral of the Hermite form (no
+ * cancellation: (1-t)^2 (1+2t) and t^2 (3-2t)), adaptive Simpson in long
+ * double. */
+static long double crawl_v(long double x)
+{
+    long double t = x / 120.0L, u = (120.0L - x) / 120.0L;
+    return 2093.0L * u * u * (1 + 2 * t) + 3e-5L * t * t * (3 - 2 * t);
+}
+
+static long double crawl_int(long double a, long double b, long double fa, long double fm,
+                             long double fb, long double whole, int depth)
+{
+    long double m = (a + b) / 2, flm = 1 / crawl_v((a + m) / 2), frm = 1 / crawl_v((m + b) / 2);
+    long double left = (m - a) / 6 * (fa + 4 * flm + fm), right = (b - m) / 6 * (fm + 4 * frm + fb);
+    if (depth > 50 || fabsl(left + right - whole) <= 1e-14L * fabsl(left + right))
+        return left + right + (left + right - whole) / 15;
+    return crawl_int(a, m, fa, flm, fm, left, depth + 1) +
+           crawl_int(m, b, fm, frm, fb, right, depth + 1);
+}
+
+START_TEST(steep_run_integrates_to_its_end)
+{
+    rp_map_config cfg;
+    rp_map *map;
+    long double f0 = 1 / crawl_v(0), f1 = 1 / crawl_v(60), f2 = 1 / crawl_v(120);
+    long double want = crawl_int(0, 120, f0, f1, f2, 120.0L / 6 * (f0 + 4 * f1 + f2), 0);
+    double got, p[64], h[64], prev = -1;
+    int k;
+    rp_map_config_init(&cfg);
+    cfg.curve = RP_CURVE_SMOOTH;
+    cfg.rate = 120;
+    cfg.frames = 1000;
+    map = tu_map_cfg(&cfg, "5 2093\n6 3e-5\n");
+    got = rp_map_tau(map, 720.0) - rp_map_tau(map, 600.0);
+    /* the cubic's own rounding where it is 3e-5 (terms of 5000) bounds tau
+     * to about 1e-8 of itself; a position errs by that times v, 1e-10
+     * frames here (the old cells were 5x short) */
+    ck_assert_msg(fabsl((long double)got - want) < 3e-8L * want, "tau over the run %.12g, want %.12Lg",
+                  got, want);
+    rp_map_positions(map, 0, 64, p, h);
+    for (k = 0; k < 64; k++) {
+        ck_assert_msg(p[k] >= prev, "k %d: %.17g after %.17g", k, p[k], prev);
+        prev = p[k];
+    }
+    rp_map_free(map);
+}
+END_TEST
+
 Suite *smooth_suite(void);
 Suite *smooth_suite(void)
 {
@@ -335,6 +389,7 @@ Suite *smooth_suite(void)
     tcase_add_test(tc, paper_and_output_mode);
     tcase_add_test(tc, breakpoints_closer_than_precision);
     tcase_add_test(tc, paper_smooth_crawl_stays_monotone);
+    tcase_add_test(tc, steep_run_integrates_to_its_end);
     suite_add_tcase(s, tc);
     return s;
 }
