@@ -90,13 +90,13 @@ cli: $(CLI)
 
 plugin: $(PLUGIN)
 
-$(B)/obj/cli/%.o: src/cli/%.c src/cli/cli.h src/cli/sample.h src/cli/bvh.h src/cli/options.h src/cli/quat.h src/host.h include/reparam.h \
+$(B)/obj/cli/%.o: src/cli/%.c src/cli/cli.h src/cli/sample.h src/cli/bvh.h src/cli/options.h src/cli/quat.h plugins/host.h include/reparam.h \
                   include/reparam_plugin.h
 	@mkdir -p $(dir $@)
-	$(CC) $(BASEFLAGS) $(DEPFLAGS) -Isrc $(SNDFILE_FLAGS) $(CFLAGS) -c $< -o $@
+	$(CC) $(BASEFLAGS) $(DEPFLAGS) -Isrc -Iplugins $(SNDFILE_FLAGS) $(CFLAGS) -c $< -o $@
 
 # the loader: part of the CLI (and of the plugin tests), not of libreparam
-$(B)/obj/host.o: src/host.c src/host.h include/reparam_plugin.h
+$(B)/obj/host.o: plugins/host.c plugins/host.h include/reparam_plugin.h
 	@mkdir -p $(dir $@)
 	$(CC) $(BASEFLAGS) -fPIC -DRPI_PLUGIN_DIR='"$(PLUGINDIR)"' $(CFLAGS) -c $< -o $@
 
@@ -141,7 +141,7 @@ $(B)/tests/check_plugin: tests/check_plugin.c tests/testutil.h $(STATIC) $(B)/ob
                          $(PLUGIN) $(B)/tests/bad_major.so $(B)/tests/bad_size.so \
                          $(B)/tests/no_symbol.so
 	@mkdir -p $(dir $@)
-	$(CC) $(BASEFLAGS) -Isrc $(CHECK_FLAGS) $(CFLAGS) -DTEST_DATA='"tests/data"' \
+	$(CC) $(BASEFLAGS) -Isrc -Iplugins $(CHECK_FLAGS) $(CFLAGS) -DTEST_DATA='"tests/data"' \
 	    -DPLUGIN_FILE='"$(PLUGIN)"' -DBAD_DIR='"$(B)/tests"' $< -o $@ $(B)/obj/host.o \
 	    $(STATIC) $(CHECK_LIBS) $(LDFLAGS) -ldl $(LDLIBS)
 
