@@ -285,6 +285,74 @@ static int write_plot(plot *pl, outfile *po, const rp_map *map, const options *o
     return cli_fclose(f, po->target);
 }
 
+/* --unwrap and --rotations on the open input: 0, EXIT_USAGE after a
+ * message about a channel it does not have, or EXIT_RUN after another. */
+static int channel_options(const options *o, reader *in)
+{
+    int rc;
+    if (o->unwrap && (rc = unwrap_option(in, o->unwrap)) < 0)
+        return rc == -2 ? EXIT_USAGE : EXIT_RUN;
+    if (!o->quat)
+        return 0;
+    if (!in->bvh) {
+        cli_error("%s: --rotations quat is for BVH input (its joints say which angles "
+                  "make one rotation)", in->name);
+        return EXIT_RUN;
+    }
+    if (chan_plan_quat(in->plan, in->bvh->triples, in->bvh->triple, in->bvh->axes) < 0) {
+        cli_error("out of memory");
+        return EXIT_RUN;
+    }
+    return 0;
+}
+
+/* The options a plugin takes as parameters of the same names. */
+static void plugin_args_of(options *o)
+{
+    o->plug.velocity = o->velocity;
+    o->plug.length = o->length;
+    o->plug.keep_ends = o->keep_ends;
+    o->plug.mode = o->mode;
+    o->plug.curve = o->curve;
+    o->plug.kernel = o->kernel;
+    o->plug.block = o->block;
+    o->plug.progress = o->progress;
+    o->plug.force = o->force;
+}
+
+/* --plot: the plotted channel and its file, before anything is read.
+ * 0, or -1 after a message (*pl may then be set: the caller frees it). */
+static int open_plot(const options *o, reader *in, plot **pl, outfile *plotout)
+{
+    int c = o->plot_channel ? reader_channel(in, o->plot_channel, "--plot-channel") : 0;
+    char name[128];
+    if (c < 0)
+        return -1;
+    *pl = malloc(sizeof **pl);
+    if (!*pl) {
+        cli_error("out of memory");
+        return -1;
+    }
+    channel_name(in, c, name, sizeof name);
+    plot_init(*pl, c, name);
+    in->plot = *pl;
+    return outfile_open(plotout, o->plot_file);
+}
+
+/* An empty result is said, not written silently. */
+static void note_empty_output(const options *o, const rp_map *map, long long frames_in)
+{
+    if (rp_map_output_length(map, frames_in) != 0)
+        return;
+    if (o->mode == RP_MODE_OUTPUT)
+        cli_note("%s: the output has no frames (the curve never takes the input to its "
+                 "end, and its last breakpoint is at 0)", o->output ? o->output : o->map_file);
+    else
+        cli_note("%s: the output has no frames (the input has %lld, and the map makes "
+                 "less than half a frame of them)", o->output ? o->output : o->map_file,
+                 frames_in);
+}
+
 /* One run: INPUT (and the map) into OUTPUT. 0, or EXIT_RUN after a
  * message. */
 static int run_one(const options *base, const char *input, const char *output)
@@ -318,55 +386,22 @@ static int run_one(const options *base, const char *input, const char *output)
         goto done;
     if (reader_open(&in, o.input, &o.ro) < 0)
         goto done;
-    if (o.unwrap && (rc = unwrap_option(&in, o.unwrap)) < 0) {
-        if (rc == -2)
-            result = EXIT_USAGE;   /* a channel the input does not have */
+    if ((rc = channel_options(&o, &in)) != 0) {
+        result = rc;
         goto fail;
     }
-    if (o.quat) {
-        if (!in.bvh) {
-            cli_error("%s: --rotations quat is for BVH input (its joints say which angles "
-                      "make one rotation)", in.name);
-            goto fail;
-        }
-        if (chan_plan_quat(in.plan, in.bvh->triples, in.bvh->triple, in.bvh->axes) < 0) {
-            cli_error("out of memory");
-            goto fail;
-        }
-    }
     if (o.plug.spec) {
-        o.plug.velocity = o.velocity;
-        o.plug.length = o.length;
-        o.plug.keep_ends = o.keep_ends;
-        o.plug.mode = o.mode;
-        o.plug.curve = o.curve;
-        o.plug.kernel = o.kernel;
-        o.plug.block = o.block;
-        o.plug.progress = o.progress;
-        o.plug.force = o.force;
+        plugin_args_of(&o);
         result = plugin_main(&o.plug, &in, o.output, o.type) < 0 ? EXIT_RUN : 0;
         goto done;
     }
-    /* output mode reads the input out of order: spooled first (which also
-     * gives a pipe's length) */
     if (o.plot_file) {
-        /* the plotted channel, and the file, before anything is read */
-        int c = o.plot_channel ? reader_channel(&in, o.plot_channel, "--plot-channel") : 0;
-        char name[128];
-        if (c < 0)
-            goto fail;
-        pl = malloc(sizeof *pl);
-        if (!pl) {
-            cli_error("out of memory");
-            goto fail;
-        }
-        channel_name(&in, c, name, sizeof name);
-        plot_init(pl, c, name);
-        in.plot = pl;
-        if (outfile_open(&plotout, o.plot_file) < 0)
+        if (open_plot(&o, &in, &pl, &plotout) < 0)
             goto fail;
         have_plot = 1;
     }
+    /* output mode reads the input out of order: spooled first (which also
+     * gives a pipe's length) */
     if (o.mode == RP_MODE_OUTPUT && (o.output || o.plot_file || in.frames < 0)) {
         if (spool_input(&in, &sp, o.block) < 0)
             goto fail;
@@ -455,13 +490,7 @@ static int run_one(const options *base, const char *input, const char *output)
         goto fail;
     if (have_plot && write_plot(pl, &plotout, map, &o, &in, frames_in) < 0)
         goto fail;
-    if (rp_map_output_length(map, frames_in) == 0 && o.mode == RP_MODE_OUTPUT)
-        cli_note("%s: the output has no frames (the curve never takes the input to its "
-                 "end, and its last breakpoint is at 0)", o.output ? o.output : o.map_file);
-    else if (rp_map_output_length(map, frames_in) == 0)
-        cli_note("%s: the output has no frames (the input has %lld, and the map makes "
-                 "less than half a frame of them)", o.output ? o.output : o.map_file,
-                 frames_in);
+    note_empty_output(&o, map, frames_in);
     i = n_comp;
     if (have_map)
         also[i++] = &mapout;
