@@ -299,11 +299,17 @@ $(B)/bench-sinc: bench/sinc.c bench/inputs.h $(STATIC)
 	$(CC) $(BASEFLAGS) -O3 -g $(shell pkg-config --cflags samplerate soxr 2>/dev/null) $< -o $@ \
 	    $(STATIC) $(shell pkg-config --libs samplerate soxr 2>/dev/null) $(LDLIBS)
 
+$(B)/bench-speeds: bench/speeds.c bench/inputs.h $(STATIC)
+	@mkdir -p $(B)
+	$(CC) $(BASEFLAGS) -O3 -g $(shell pkg-config --cflags samplerate soxr 2>/dev/null) $< -o $@ \
+	    $(STATIC) $(shell pkg-config --libs samplerate soxr 2>/dev/null) $(LDLIBS)
+
 bench:
 	@tools/deps.sh libsamplerate0-dev libsoxr-dev
-	@$(MAKE) --no-print-directory $(B)/bench $(B)/bench-sinc
+	@$(MAKE) --no-print-directory $(B)/bench $(B)/bench-sinc $(B)/bench-speeds
 	$(B)/bench bench/ramp.vel
 	$(B)/bench-sinc bench/ramp.vel $(B)/bench-sinc.csv
+	$(B)/bench-speeds
 
 # ---- install ------------------------------------------------------------
 
