@@ -727,6 +727,14 @@ for t in flac aiff wav; do
     expect 1 "/dev/full: No space left on device: the file system is full; free some space" -- -v 1 in16.wav -t $t /dev/full
 done
 
+# ---- 8192 channels (was 1024: about 341 BVH joints; issue 25, item 12) ------------
+python3 -c "
+import struct, sys
+sys.stdout.buffer.write(struct.pack('%df' % (20 * 5000), *[((i * 7919) % 1000) / 1000.0 for i in range(20 * 5000)]))" > wide.f32
+rp --raw f32 --rate 100 --channels 5000 -q linear -v 1 wide.f32 -t f32 wide-o.f32 2> err.txt &&
+    same wide.f32 wide-o.f32 "5000 channels through v = 1" || bad "5000 channels: $(cat err.txt)"
+expect 2 "--channels '8193' is not a whole number from 1 to 8192" -- --raw f32 --rate 100 --channels 8193 -v 1 wide.f32 -t f32 x.f32
+
 # ---- numbers with blanks around them, as strtod takes them before ---------------
 expect 0 "" -- -v ' 0.5' in16.wav o-sp1.wav
 expect 0 "" -- -v '0.5 ' in16.wav o-sp2.wav
@@ -734,8 +742,9 @@ same o-sp1.wav o-sp2.wav "-v ' 0.5' and -v '0.5 '"
 
 # ---- a million breakpoints load in about a second, on either curve ---------------
 # (the smooth curve once scanned to the nearest step for every piece: 1e6
-# breakpoints took more than 2 minutes; a hang guard, not a speed figure)
-if [ -z "$RUN" ]; then
+# breakpoints took more than 2 minutes; a hang guard, not a speed figure,
+# run where the build is not instrumented)
+if [ -z "$RUN" ] && [ -z "${SANITIZED:-}" ]; then
     awk 'BEGIN { srand(7); for (i = 0; i < 1000000; i++) printf "%.6f %.4f\n", i * 0.001, 0.5 + rand() }' > mega.vel
     sox -n -r 1000 -c 1 -e float -b 32 mega.wav synth 1000 sine 10
     for curve in linear smooth; do
