@@ -5,8 +5,13 @@
  *   K(x) = sinc(x) sinc(x / 3),  |x| < 3,   sinc(x) = sin(pi x) / (pi x),
  *
  * the common sharp choice of image and audio tools: six taps at w = 1,
- * flatter in the passband than Keys and with less ringing than a plain
- * truncated sinc. K is exactly 1 at 0 and exactly 0 at the other integers
+ * flatter in the upper passband than Keys and with less ringing than a
+ * plain truncated sinc. Its weights do not sum to 1 between the integers
+ * (by up to 2 %); the stream's normalization makes that a ripple that
+ * low tones show (997 Hz at 48 kHz, v = 0.7: 55 dB, where Keys, a
+ * partition of unity, gives 92), while high ones gain (7919 Hz: 40 dB
+ * against 34; at v = 2 28 against 16). K is exactly 1 at 0 and exactly 0
+ * at the other integers
  * (not sin(pi k) rounded), so that integer positions give the input sample
  * itself: v = 1 is the identity, bit for bit, as with the tent and Keys.
  *
@@ -43,6 +48,5 @@ static double lanczos_weight(const kernel *k, double x)
 }
 
 const kernel_desc rpi_kernel_lanczos3 = {
-    RP_KERNEL_LANCZOS3, "lanczos3", "Lanczos-3, 6 taps: sharper than cubic (images, smooth "
-    "signals)", RPI_FAMILY_TABLE, LOBES, 1, NULL, lanczos_weight, NULL, 0
+    RP_KERNEL_LANCZOS3, "lanczos3", "Lanczos-3, 6 taps: sharper than cubic in the upper band", RPI_FAMILY_TABLE, LOBES, 1, NULL, lanczos_weight, NULL, 0
 };
