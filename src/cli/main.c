@@ -40,6 +40,8 @@ static int load_velocity(rp_map *map, const char *v, rp_mode mode)
         else if (strpbrk(v, "xX") && end != v && !*end)
             cli_error("-v %s: no such file, and not a decimal number (hexadecimal is not "
                       "taken, as in velocity files)", v);
+        else if (strchr(v, '/') && end != v)
+            cli_error("-v %s: no such file, and not a ratio A/B of two numbers (B not 0)", v);
         else if (end != v && !isfinite(y) && !*end)
             cli_error("-v %s: no such file, and a velocity must be a finite number", v);
         else if (end != v)

@@ -85,7 +85,8 @@ static int parse_whole(const char *s, long long lo, long long hi, long long *v)
 }
 
 /* A finite number; blanks around it are ignored on both sides, as strtod
- * ignores them before it (' 1' and '1 ' alike). */
+ * ignores them before it (' 1' and '1 ' alike). A ratio A/B of two such
+ * numbers is their quotient (45/33.3333). */
 int parse_real(const char *s, double *v)
 {
     char *end;
@@ -95,6 +96,13 @@ int parse_real(const char *s, double *v)
         return 0;
     while (*end == ' ' || *end == '\t')
         end++;
+    if (*end == '/' && errno == 0 && isfinite(*v)) {
+        double den;
+        if (!parse_real(end + 1, &den) || strchr(end + 1, '/') || den == 0.0)
+            return 0;
+        *v /= den;
+        return isfinite(*v);
+    }
     return !*end && errno == 0 && isfinite(*v);
 }
 /* --length: a whole number of frames, also one too large for strtoll or
@@ -165,8 +173,25 @@ static int apply(options *o, const opt_def *d, const char *val, const char *val2
         o->companions[o->n_companions++].labels = d->id == OPT_RETIME_LABELS;
         return 0;
     case OPT_VELOCITY:
+        if (o->velocity_text[0])
+            return usage_error("-v and --semitones/--cents both give the speed: choose one");
         o->velocity = val;
         return 0;
+    case OPT_SEMITONES:
+    case OPT_CENTS: {
+        /* a speed as musicians say it: 12 semitones (1200 cents) an octave */
+        double n, v;
+        if (!parse_real(val, &n))
+            return usage_error("%s '%s' is not a number", d->name, val);
+        v = pow(2.0, n / (d->id == OPT_SEMITONES ? 12.0 : 1200.0));
+        if (!(v >= RP_VELOCITY_MIN && v <= RP_VELOCITY_MAX))
+            return usage_error("%s %s: a speed of %g, outside [1e-6, 1e6]", d->name, val, v);
+        if (o->velocity)
+            return usage_error("-v and --semitones/--cents both give the speed: choose one");
+        snprintf(o->velocity_text, sizeof o->velocity_text, "%.17g", v);
+        o->velocity = o->velocity_text;
+        return 0;
+    }
     case OPT_PLUGIN:
         o->plug.spec = val;
         return 0;
@@ -366,8 +391,12 @@ static int check_combinations(options *o, char **pos, int npos)
             return usage_error("--list-plugins takes no other arguments");
         return 0;
     }
+    /* --length or --duration alone: the constant speed that fits */
+    if (!o->velocity && !o->plug.spec && (o->length >= 0 || o->duration >= 0))
+        o->velocity = "1";
     if (!o->velocity && !o->plug.spec)
-        return usage_error("no velocity: give -v FILE or -v NUMBER");
+        return usage_error("no velocity: give -v FILE or -v NUMBER (or --semitones N, or "
+                           "--duration alone)");
     if (o->plug.n_params && !o->plug.spec)
         return usage_error("--param is for --plugin");
     if (o->plug.spec && (o->regions || o->map_file || o->plot_file))

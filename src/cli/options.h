@@ -17,6 +17,7 @@
 
 typedef struct options {
     const char *velocity, *input, *output, *type, *map_file;
+    char velocity_text[40]; /* --semitones, --cents: the velocity they give */
     const char *out_dir;   /* -o DIR: every input into DIR               */
     const char *unwrap;    /* --unwrap LIST[:PERIOD]                     */
     const char *plot_file; /* --plot FILE.svg                            */
@@ -48,7 +49,8 @@ typedef enum {
     OPT_KEEP_ENDS, OPT_BLOCK_SIZE, OPT_TYPE, OPT_RAW, OPT_RATE, OPT_CHANNELS,
     OPT_TIME_COLUMN, OPT_UNWRAP, OPT_ROTATIONS, OPT_OUTPUT_DIR, OPT_REGIONS, OPT_MAP,
     OPT_PLOT, OPT_PLOT_CHANNEL, OPT_RETIME_LABELS, OPT_RETIME_TIMES, OPT_PLUGIN, OPT_PARAM,
-    OPT_LIST_PLUGINS, OPT_FORCE, OPT_PROGRESS, OPT_QUIET, OPT_HELP, OPT_VERSION
+    OPT_LIST_PLUGINS, OPT_FORCE, OPT_PROGRESS, OPT_QUIET, OPT_HELP, OPT_VERSION,
+    OPT_SEMITONES, OPT_CENTS
 } opt_id;
 
 /* One option: its names, its value ("KERNEL"; NULL for a flag) and how
@@ -77,7 +79,8 @@ const char *opt_nearest(const char *name);
  * options are moved to the front of argv: o->inputs points there. */
 int options_parse(int argc, char **argv, options *o);
 
-/* A finite decimal number filling all of s. */
+/* A finite decimal number filling all of s (blanks around it allowed), or
+ * a ratio of two, A/B (45/33.3333: 33 1/3 to 45 rpm). */
 int parse_real(const char *s, double *v);
 
 #endif

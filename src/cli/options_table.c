@@ -17,6 +17,10 @@ static const opt_def table[] = {
     { OPT_VELOCITY, 'v', "--velocity", "FILE|NUMBER", 1,
       "velocity breakpoints (\"TIME VELOCITY\" lines), or\n"
       "one constant velocity such as 0.5" },
+    { OPT_SEMITONES, 0, "--semitones", "N", 1,
+      "a constant speed of N semitones, 2^(N/12) (1 up\n"
+      "is 1.0595); fractions and ratios taken" },
+    { OPT_CENTS, 0, "--cents", "N", 1, "the same in cents (2^(N/1200))" },
     { OPT_MODE, 'm', "--mode", "MODE", 1,
       "source: the curve over the source timeline\n"
       "(default); output: over the output's time, where\n"

@@ -735,6 +735,21 @@ rp --raw f32 --rate 100 --channels 5000 -q linear -v 1 wide.f32 -t f32 wide-o.f3
     same wide.f32 wide-o.f32 "5000 channels through v = 1" || bad "5000 channels: $(cat err.txt)"
 expect 2 "--channels '8193' is not a whole number from 1 to 8192" -- --raw f32 --rate 100 --channels 8193 -v 1 wide.f32 -t f32 x.f32
 
+# ---- speed as musicians say it, and ratios (issue 21) ------------------------------
+sox in3.wav -t f32 in3-s.f32 2> /dev/null
+rp --semitones 1 -q linear in3.wav -t f32 st-a.f32 && rp -v 1.0594630943592953 -q linear in3.wav -t f32 st-b.f32 &&
+    same st-a.f32 st-b.f32 "--semitones 1 and -v 2^(1/12)" || bad "--semitones 1"
+rp --cents 100 -q linear in3.wav -t f32 st-c.f32 && same st-a.f32 st-c.f32 "--cents 100 and --semitones 1" || bad "--cents"
+rp --semitones -12 -q linear in3.wav st-d.wav && [ "$(soxi -s st-d.wav)" = 28800 ] && ok || bad "--semitones -12: $(soxi -s st-d.wav)"
+rp -v 45/33.3333 -q linear in3.wav st-e.wav && [ "$(soxi -s st-e.wav)" = "$(python3 -c "print(int(14400 / (45 / 33.3333) + 0.5))")" ] && ok ||
+    bad "-v 45/33.3333: $(soxi -s st-e.wav)"
+expect 1 "not a ratio A/B of two numbers (B not 0)" -- -v 1/0 in3.wav o.wav
+expect 2 "-v and --semitones/--cents both give the speed" -- -v 1 --semitones 2 in3.wav o.wav
+expect 2 "--semitones 'up' is not a number" -- --semitones up in3.wav o.wav
+# --duration or --length alone: the constant speed that fits
+rp --duration 0.15 -q linear in3.wav st-f.wav && [ "$(soxi -s st-f.wav)" = 7200 ] && ok || bad "--duration alone: $(soxi -s st-f.wav)"
+rp --length 1000 -q linear in3.wav st-g.wav && [ "$(soxi -s st-g.wav)" = 1000 ] && ok || bad "--length alone: $(soxi -s st-g.wav)"
+
 # ---- numbers with blanks around them, as strtod takes them before ---------------
 expect 0 "" -- -v ' 0.5' in16.wav o-sp1.wav
 expect 0 "" -- -v '0.5 ' in16.wav o-sp2.wav
