@@ -27,7 +27,8 @@
  * - the sums run 16 lanes at once, counted from each output's first tap
  *   (across taps for one and two channels, across channels for more, in
  *   blocks of 8 channels held in registers with AVX-512; in batches of
- *   outputs, 8 channels at a time from a contiguous copy, with AVX2);
+ *   outputs, 8 channels at a time from a contiguous copy, with AVX2 and
+ *   AVX-512);
  * - outputs that share the fraction p - floor(p) and the width (constant
  *   speeds) share their weights and the weights' sum: a few recent sets are
  *   kept (wset).

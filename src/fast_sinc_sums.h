@@ -201,8 +201,7 @@ static inline void sum_many(const double *restrict x, const double *restrict wt,
     combine_lanes(la, ch, ch, rot, acc);
 }
 
-/* Eight channels and more on AVX2 (not AVX-512, whose blocks of 8
- * channels keep all 16 lanes in registers): the sums of one output read
+/* Eight channels and more on AVX2 and AVX-512: the sums of one output read
  * n frames of 8 * ch bytes, more than the first cache level holds at 64
  * channels, so every output read its frames from the second level again
  * (measured: 1.7-2 cycles a vector multiply-add, against 0.85-0.9 where
@@ -212,8 +211,12 @@ static inline void sum_many(const double *restrict x, const double *restrict wt,
  * (rpi_tbuf; in the window, 64-byte pieces one frame apart would fall in a
  * few sets of the cache and evict each other), where they stay in the
  * first level from one output to the next. Each output's lanes are the
- * same sums in the same order, combined by combine_lanes as sum_many's. */
-#if defined(__AVX2__) && !defined(__AVX512F__)
+ * same sums in the same order, combined by combine_lanes as sum_many's.
+ * The AVX-512 copy once went without them (its blocks of 8 channels keep
+ * all 16 lanes in registers); measured on an AVX-512 Xeon, 64 channels of
+ * sinc, ns an output and channel: v = 0.5 31 -> 24.5, v = 1.0595 38 -> 35,
+ * v = 2 57.5 -> 42, now within 5-8 % of the AVX2 copy there. */
+#if defined(__AVX2__)
 #define SINC_BATCH RPI_SINC_BATCH
 /* the most taps of a batched output (RPI_SINC_BATCH_TAPS): 8 channels of
  * 400 frames are 25 KiB, with the weights within a 32 KiB first level
