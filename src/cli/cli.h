@@ -188,6 +188,8 @@ struct reader {
     const bvh_meta *bvh;   /* what a BVH input had, else NULL            */
     struct plot *plot;     /* --plot: the pump shows it every frame in   */
                            /* and out (plot.h), or NULL                  */
+    const rp_map *tape;    /* --tape: the level of output frame k follows */
+                           /* the speed there, min(1, |h(k)|), or NULL    */
     chan_plan *plan;       /* what the pump does to its channels, else   */
                            /* NULL (reader_close frees it)               */
     /* read up to n frames into buf: frames read, 0 at the end, -1 error */

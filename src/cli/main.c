@@ -392,6 +392,17 @@ static int run_one(const options *base, const char *input, const char *output)
         result = rc;
         goto fail;
     }
+    if (o.tape && (in.bvh || in.text)) {
+        cli_error("%s: --tape is for audio: a level that follows the speed has no meaning "
+                  "for %s", in.name, in.bvh ? "poses" : "text columns");
+        result = EXIT_USAGE;
+        goto fail;
+    }
+    if (o.tape && o.plug.spec) {
+        cli_error("--tape needs the built-in map, not --plugin");
+        result = EXIT_USAGE;
+        goto fail;
+    }
     if (o.plug.spec) {
         plugin_args_of(&o);
         result = plugin_main(&o.plug, &in, o.output, o.type) < 0 ? EXIT_RUN : 0;
@@ -412,6 +423,8 @@ static int run_one(const options *base, const char *input, const char *output)
     map = make_map(&o, &in);
     if (!map)
         goto fail;
+    if (o.tape)
+        in.tape = map;
     /* the companion files need only the map: written now, committed with
      * the other outputs at the end */
     for (i = 0; i < o.n_companions; i++) {

@@ -260,6 +260,9 @@ static int apply(options *o, const opt_def *d, const char *val, const char *val2
     case OPT_KEEP_ENDS:
         o->keep_ends = 1;
         return 0;
+    case OPT_TAPE:
+        o->tape = 1;
+        return 0;
     case OPT_BLOCK_SIZE: {
         long long b;
         if (!parse_whole(val, 1, MAX_BLOCK, &b))

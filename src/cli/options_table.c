@@ -33,6 +33,9 @@ static const opt_def table[] = {
     { OPT_CURVE, 0, "--curve", "linear|smooth", 1,
       "velocity linear between breakpoints (default), or\n"
       "a monotone cubic through them (no overshoot)" },
+    { OPT_TAPE, 0, "--tape", NULL, 0,
+      "audio: the level follows the speed below 1, as a\n"
+      "tape's does, so a tape stop ends in silence" },
     { OPT_LENGTH, 0, "--length", "FRAMES", 1,
       "scale the map to this many output frames (output\n"
       "mode: cut or hold the output at this length)" },

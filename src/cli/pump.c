@@ -118,6 +118,29 @@ static int make_finite(void *buf, long made, int channels, int is_double, double
     return 0;
 }
 
+/* --tape: a tape's playback level falls with its speed, so below speed 1
+ * each output frame k is scaled by |h(k)|, the source frames it moves
+ * (a stop ends in silence, not on a held sample); at 1 and above the
+ * frame is left as it is, to the bit. */
+static void follow_speed(const rp_map *map, void *buf, long made, int channels, int is_double,
+                         long long first)
+{
+    long i;
+    int c;
+    for (i = 0; i < made; i++) {
+        double g = fabs(rp_map_step(map, (double)(first + i)));
+        if (!(g < 1.0))
+            continue;
+        for (c = 0; c < channels; c++) {
+            size_t at = (size_t)i * (size_t)channels + (size_t)c;
+            if (is_double)
+                ((double *)buf)[at] *= g;
+            else
+                ((float *)buf)[at] = (float)(((float *)buf)[at] * g);
+        }
+    }
+}
+
 int pump_emit(reader *in, pump_bufs *b, long made, writer *w)
 {
     void *out = b->obuf;
@@ -134,6 +157,8 @@ int pump_emit(reader *in, pump_bufs *b, long made, writer *w)
     max = w ? w->finite_max : b->out_double ? DBL_MAX : FLT_MAX;
     if (!b->out_double && max > FLT_MAX)
         max = FLT_MAX;
+    if (in->tape)
+        follow_speed(in->tape, out, made, in->channels, b->out_double, b->emitted);
     if (make_finite(out, made, in->channels, b->out_double, max, b->emitted,
                     w ? w->name : in->name, &clipped) < 0)
         return -1;

@@ -172,4 +172,26 @@ rp -m output -v debt.vel --rate 10 -q linear --map debt-map.csv debt.csv debt-o.
     [ "$(sed -n 23p debt-map.csv | cut -d, -f2)" = 1 ] && [ "$(sed -n 23p debt-o.csv)" = 1 ] && ok ||
     bad "reverse past the start: $(sed -n '2,24p' debt-map.csv | tr '\n' ' ') $(cat err.txt)"
 
+# --tape: the level follows the speed below 1 (issue 21): a constant 0.5
+# through the bundled tape stop is 0.5 |h(k)| at every frame, so the stop
+# ends in silence, and the frames at full speed are untouched
+python3 -c "
+import struct, sys
+sys.stdout.buffer.write(struct.pack('192000f', *([0.5] * 192000)))" > half.f32
+rp --raw f32 --rate 48000 --channels 1 -q linear --tape -m output -v "$ROOT/examples/tape-stop.vel" \
+    --map tape-map.csv half.f32 -t f32 tape.f32 2> err.txt && python3 - tape.f32 tape-map.csv <<'PYEOF' && ok ||
+import struct, sys
+b = open(sys.argv[1], 'rb').read(); y = struct.unpack('%df' % (len(b) // 4), b)
+h = [float(l.split(',')[2]) for l in open(sys.argv[2]).read().split('\n')[1:] if l]
+assert len(h) == len(y) == 120000, (len(h), len(y))
+for k in range(len(y)):
+    want = 0.5 * min(1.0, abs(h[k]))
+    assert abs(y[k] - want) <= 1e-6, (k, y[k], want)
+assert y[:96000] == tuple([0.5] * 96000) and y[-1] < 1e-3, y[-1]
+PYEOF
+    bad "--tape on the tape stop: $(cat err.txt)"
+expect_code() { rp "$@" > /dev/null 2> err.txt; echo $?; }
+[ "$(expect_code --tape -v 1 "$ROOT/tests/data/mocap/good/lf.bvh" x.bvh)" = 2 ] &&
+    grep -qF -- "--tape is for audio" err.txt && ok || bad "--tape on a BVH clip: $(cat err.txt)"
+
 summary
