@@ -44,12 +44,14 @@ static inline double v_at(const rpi_piece *pc, double x)
 }
 
 /* The relative rounding of 1 / v at x: the cubic's terms' magnitude over
- * its value, times a few epsilons. */
+ * its value, times two epsilons. Where the terms do not cancel (their
+ * magnitude within 2.27 of v) this is below 1e-15 and the cells are
+ * 0.5.1's to the bit. */
 static double v_noise(const rpi_piece *pc, double x)
 {
     double ax = fabs(x);
     double mag = fabs(pc->va) + ax * (fabs(pc->m) + ax * (fabs(pc->c2) + ax * fabs(pc->c3)));
-    return 8.0 * DBL_EPSILON * mag / fabs(v_at(pc, x));
+    return 2.0 * DBL_EPSILON * mag / fabs(v_at(pc, x));
 }
 
 /* integral over [x0, x1] of 1 / v */
