@@ -60,7 +60,8 @@ SONAME  = libreparam.so.$(SOVERSION)
 TESTS   = velocity map kernel stream batch quality output smooth plugin
 TEST_BIN= $(TESTS:%=$(B)/tests/check_%)
 
-CLI_SRC = src/cli/main.c src/cli/options.c src/cli/options_table.c src/cli/io.c src/cli/fileio.c src/cli/format.c src/cli/sample.c \
+CLI_SRC = src/cli/main.c src/cli/options.c src/cli/options_table.c src/cli/io.c src/cli/format_table.c \
+          src/cli/fileio.c src/cli/format.c src/cli/sample.c \
           src/cli/sndfile_io.c src/cli/wavpipe.c src/cli/raw.c src/cli/text.c \
           src/cli/text_write.c src/cli/outfile.c src/cli/report.c src/cli/progress.c \
           src/cli/plugin_run.c \
@@ -242,7 +243,7 @@ FUZZ_CC   ?= clang
 BF         = build-fuzz
 FUZZ_SAN   = -fsanitize=address,undefined -fno-sanitize-recover=all
 FUZZ_FLAGS = -std=c99 -g -O1 -ffp-contract=off -fno-trapping-math -Iinclude -Isrc -Isrc/cli
-FUZZ_CLI   = src/cli/io.c src/cli/fileio.c src/cli/format.c src/cli/sample.c src/cli/sndfile_io.c \
+FUZZ_CLI   = src/cli/io.c src/cli/format_table.c src/cli/fileio.c src/cli/format.c src/cli/sample.c src/cli/sndfile_io.c \
              src/cli/wavpipe.c src/cli/raw.c src/cli/text.c src/cli/text_write.c src/cli/diag.c \
              src/cli/outfile.c \
              src/cli/stdin_sniff.c src/cli/paths.c src/cli/chan_plan.c src/cli/quat.c \

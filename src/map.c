@@ -335,6 +335,11 @@ static int build(rp_map *map, const rpi_point *pts, size_t n, const char *name)
 
 /* ---- the object ----------------------------------------------------- */
 
+int rpi_map_use_simd(rp_map *map, int level)
+{
+    return map->simd = rpi_simd_best(level);
+}
+
 rp_map *rp_map_new(const rp_map_config *config, int *error)
 {
     rp_map *map;

@@ -115,10 +115,6 @@ static void eval_piece(const rp_map *map, const rpi_piece *pc, long long first, 
     (ramp ? row->map_ramp : row->map_flat)(map, pc, first, n, p, h);
 }
 
-int rpi_map_use_simd(rp_map *map, int level)
-{
-    return map->simd = rpi_simd_best(level);
-}
 
 /* Whether the ramp loop may take outputs first .. last of piece pc. */
 static int ramp_fits(const rp_map *map, const rpi_piece *pc, long long first, long long last)

@@ -252,6 +252,10 @@ struct writer {
     void *impl;
 };
 
+/* A writer of spec's kind onto fd (format_table.c; writer_open clears w
+ * first). 0 or -1 after a message. */
+int fmt_open_writer(writer *w, const char *name, int fd, int seekable, const fmt_spec *spec,
+                    const reader *in, long long frames);
 /* Open a writer of `spec` onto the open descriptor fd (already the
  * temporary file, or stdout). `seekable` says whether fd can seek;
  * `frames` is the output length when known, else -1 (a WAV that it would
