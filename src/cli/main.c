@@ -425,6 +425,15 @@ static int run_one(const options *base, const char *input, const char *output)
         goto fail;
     if (o.tape)
         in.tape = map;
+    /* output mode with nothing to play (-v 0, a curve that ends at its
+     * start): a file of no frames is no result, so the run fails (issue 22) */
+    if (o.mode == RP_MODE_OUTPUT && in.frames > 0 && rp_map_output_length(map, in.frames) == 0 &&
+        !o.regions) {
+        cli_error("%s: the output would have no frames: the curve never takes the input to "
+                  "its end, and its last breakpoint is at 0 (give --length, or a curve that "
+                  "plays)", in.name);
+        goto fail;
+    }
     /* the companion files need only the map: written now, committed with
      * the other outputs at the end */
     for (i = 0; i < o.n_companions; i++) {

@@ -148,7 +148,10 @@ expect 0 "" -- --map lin.csv -v "$ROOT/examples/fig3.vel" "$BVH"
 cmp -s sm.csv lin.csv && bad "--curve smooth gave the linear curve's map" || ok
 expect 2 "--mode 'backwards': use source, output or paper" -- -m backwards -v 1 tone.wav x.wav
 expect 1 "in output mode a velocity must be in [-1e6, 1e6]" -- -m output -v 2e6 tone.wav x.wav
-expect 0 "the output has no frames" -- -m output -v 0 tone.wav x.wav
+rm -f x.wav
+expect 1 "the output would have no frames: the curve never takes the input to its end" -- -m output -v 0 tone.wav x.wav
+[ ! -e x.wav ] && ok || bad "-m output -v 0 wrote a file of no frames"
+expect 1 "the output would have no frames" -- -m output -v 0 "$BVH" x.bvh
 # the spool needs room: a TMPDIR it cannot write to is said, and nothing is written
 mkdir ro && chmod a-w ro
 if [ "$(id -u)" != 0 ]; then
