@@ -6,7 +6,9 @@
  *     and LF): the whole of stdin is spooled to a temporary file, since
  *     these readers make two passes; the file is removed as soon as it is
  *     open; so is what starts like MPEG audio (libsndfile reads it safely
- *     only from a file);
+ *     only from a file), FLAC ("fLaC") and Ogg ("OggS": Vorbis, Opus),
+ *     whose decoders in libsndfile seek ("flac decoder lost sync" on a
+ *     pipe): compressed, their spool is the input's own size;
  *   - stdin redirected from a regular file: read as that file;
  *   - anything else: a child process writes that block and then the rest
  *     of the input into a pipe, and libsndfile reads the pipe as it would
@@ -62,12 +64,24 @@ static int looks_like_mpeg(const unsigned char *b, size_t n)
            (n >= 2 && b[0] == 0xFF && (b[1] & 0xE0) == 0xE0);
 }
 
+/* The compressed formats libsndfile reads only from a file: its
+ * extension for the spool, or NULL. */
+static const char *seeking_codec(const unsigned char *b, size_t n)
+{
+    if (n >= 4 && !memcmp(b, "fLaC", 4))
+        return "flac";
+    if (n >= 4 && !memcmp(b, "OggS", 4))
+        return "ogg";
+    return NULL;
+}
+
 static int open_spooled(reader *r, fmt_kind kind, int src, const unsigned char *head,
                         size_t n, const read_opts *o)
 {
     char dir[4096], path[4200];
     const char *tmp = getenv("TMPDIR");
-    const char *ext = kind == FMT_SNDFILE       ? "mp3"
+    const char *ext = kind == FMT_SNDFILE && seeking_codec(head, n) ? seeking_codec(head, n)
+                      : kind == FMT_SNDFILE     ? "mp3"
                       : kind == FMT_BVH         ? "bvh"
                       : memchr(head, ',', n)    ? "csv"
                       : memchr(head, '\t', n)  ? "tsv"
@@ -164,7 +178,7 @@ int stream_reader_open(reader *r, int src, const read_opts *o)
     /* MPEG audio has no header to stream by, and libsndfile 1.2's MPEG
      * reader overruns a buffer on some pipes (make fuzz found it): what
      * starts like MPEG (an ID3 tag, a frame sync) is read from a file */
-    if (looks_like_mpeg(head, (size_t)n) &&
+    if ((looks_like_mpeg(head, (size_t)n) || seeking_codec(head, (size_t)n)) &&
         !(fstat(src, &sb) == 0 && S_ISREG(sb.st_mode)))
         return open_spooled(r, FMT_SNDFILE, src, head, (size_t)n, o);
     /* stdin redirected from a file can go back: read it as the file it is,

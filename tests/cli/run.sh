@@ -319,6 +319,14 @@ sleep 1
 expect 0 "" -- -v ramp.vel in3.wav again.wav
 same ref.wav again.wav "a second run a second later (no timestamp in the file)"
 
+# ---- compressed input on a pipe: FLAC, Ogg Vorbis, Opus as from a file (issue 21) --
+for ext in flac ogg opus; do
+    rp -q linear -v 1 in16.wav "cpipe.$ext" 2> /dev/null
+    cat "cpipe.$ext" | rp -q linear -v 1.0595 - cpipe-p.wav 2> err.txt &&
+        rp -q linear -v 1.0595 "cpipe.$ext" cpipe-f.wav && same cpipe-f.wav cpipe-p.wav "$ext on a pipe" ||
+        bad "$ext on a pipe: $(cat err.txt)"
+done
+
 # ---- pipelines with sox: the same samples as file to file --------------------
 expect 0 "" -- -v ramp.vel in16.wav file16.wav
 sox in16.wav -t wav - | rp -v ramp.vel - - 2>/dev/null | sox -t wav - pipe16.wav
