@@ -236,7 +236,7 @@ check-valgrind: deps
 	@CK_FORK=no REPARAM_TEST_LIGHT=1 $(MAKE) --no-print-directory B=build-valgrind \
 	    CFLAGS="-O1 -g" RUN="$(VALGRIND)" check-run
 
-# ---- fuzzing (README, "Tests"): libFuzzer targets for the parsers and the stream ---
+# ---- fuzzing (doc/guide.md, "Tests, sanitizers, benchmark"): libFuzzer targets for the parsers and the stream ---
 
 FUZZ_SECONDS ?= 30
 FUZZ_CC   ?= clang

@@ -1,6 +1,6 @@
 /*
  * bench.c - throughput and memory of the stream's kernels against
- * libsamplerate, on the same generated inputs, in one run (README, "Performance").
+ * libsamplerate, on the same generated inputs, in one run (doc/PERFORMANCE.md).
  *
  *   bench [ramp.vel [audio|mocap [ramp|v=2|v=0.5]]]
  *

@@ -1,5 +1,5 @@
 /*
- * velocity.c - the velocity-file grammar (README, "The velocity file") -> breakpoints.
+ * velocity.c - the velocity-file grammar (doc/guide.md, "The velocity file") -> breakpoints.
  *
  *   file     = [BOM] { line }            LF or CRLF line ends
  *   line     = [ TIME SEP VELOCITY ] [ "#" comment ]

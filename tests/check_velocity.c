@@ -1,5 +1,5 @@
 /*
- * check_velocity.c - the velocity-file grammar (README): every file of the
+ * check_velocity.c - the velocity-file grammar (doc/guide.md): every file of the
  * good corpus parses to the breakpoints in its .expect file; every file of
  * the bad corpus fails with exactly the message in its .err file, from a
  * file and from a string alike, and a failed load changes nothing.

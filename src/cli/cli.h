@@ -18,7 +18,7 @@
 /* Channels of one input: 8192 is about 2700 BVH joints (a dense facial
  * rig), or 8192 text columns; the library takes RP_MAX_CHANNELS (65536),
  * but a text row's columns and their formats live in fixed tables here
- * (README, "Limits"). */
+ * (doc/guide.md, "The command line": Limits). */
 #define CLI_MAX_CHANNELS 8192
 
 /* ---- diagnostics (stderr only: stdout may carry the signal) ---------- */

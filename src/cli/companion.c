@@ -1,6 +1,6 @@
 /*
  * companion.c - files that travel with a clip, retimed by the same map
- * (README, "Companion files"): an Audacity label track (--retime-labels)
+ * (doc/guide.md, "Companion files"): an Audacity label track (--retime-labels)
  * and a plain column of times (--retime-times), both in seconds of the
  * source, written in seconds of the output.
  *

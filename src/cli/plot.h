@@ -1,5 +1,5 @@
 /*
- * plot.h - --plot FILE.svg: the paper's Figures 3-6 for a run (README,
+ * plot.h - --plot FILE.svg: the paper's Figures 3-6 for a run (doc/guide.md,
  * "Pictures"; doc/DESIGN.md, "Pictures"). plot.c gathers the plotted
  * channel as the pump passes it, in and out, into envelopes of bounded
  * size; plot_svg.c lays the three panels out and writes the SVG.

@@ -1,6 +1,6 @@
 /*
  * size_guard.c - a run that would write a huge output says so before the
- * first sample, and one that cannot fit is refused (README, "Safe
+ * first sample, and one that cannot fit is refused (doc/DESIGN.md, "Safe
  * output"): `-v 1e-6` on three seconds of stereo is 576 GB, and a user
  * should not learn that from a full disk an hour later.
  *

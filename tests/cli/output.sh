@@ -165,7 +165,7 @@ TMPDIR="$T/none" rp -m output -v 1 tone.wav y.wav 2> err.txt
     bad "missing TMPDIR: $(cat err.txt)"
 fi
 
-# reversing past the start: the integral is kept, not reset (README, "Freeze
+# reversing past the start: the integral is kept, not reset (doc/guide.md, "Freeze
 # and reverse"): 1 s back from 0 at 10 Hz, then forward, holds frame 0 for
 # output frames 1 to 20 and reaches frame 1 at output frame 21
 { echo x; seq 0 99; } > debt.csv

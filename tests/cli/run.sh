@@ -50,11 +50,11 @@ for opt in --velocity --mode --quality --curve --length --duration --keep-ends \
     grep -q -- "$opt" out.txt 2>/dev/null || bad "--help does not mention $opt"
 done
 rp --help > help.txt; grep -q "Example" help.txt && ok || bad "--help has no example"
-# the man page and the README's table document every option --help lists
+# the man page and the manual's table document every option --help lists
 # (--help is printed from the options table, src/cli/options_table.c)
 for opt in $(grep -o -- '--[a-z][a-z-]*' help.txt | sort -u); do
     sed 's/\\-/-/g' "$ROOT/doc/reparam.1" | grep -q -- "$opt" || bad "doc/reparam.1 lacks $opt"
-    grep -q -- "$opt" "$ROOT/README.md" || bad "README.md lacks $opt"
+    grep -q -- "$opt" "$ROOT/doc/guide.md" || bad "doc/guide.md lacks $opt"
 done
 ok
 # a near miss is answered, and what reparam does not do is said
