@@ -428,6 +428,11 @@ int render_run(reader *in, const rp_map *map, rp_kernel kernel, spool *sp, write
 int companion_write(const char *in, outfile *o, const rp_map *map, const reader *r,
                     int labels);
 
+/* A companion file's name for one input: "{}" in pattern becomes the
+ * input's name without its directory and extension (companion.c).
+ * malloc'd, or NULL when out of memory. */
+char *companion_name(const char *pattern, const char *input);
+
 /* ---- reports -------------------------------------------------------- */
 
 int report_regions(FILE *f, const rp_map *map, rp_mode mode);

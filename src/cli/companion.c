@@ -338,3 +338,22 @@ int companion_write(const char *in, outfile *o, const rp_map *map, const reader 
                  "held ends", in, p.outside, p.outside > 1 ? "s lie" : " lies", p.duration);
     return rc;
 }
+
+/* A companion file's name for one input: "{}" becomes the input's name
+ * without its directory and extension (clips/walk.bvh: walk). malloc'd. */
+char *companion_name(const char *pattern, const char *input)
+{
+    const char *base = strrchr(input, '/'), *dot, *at = strstr(pattern, "{}");
+    size_t stem, n;
+    char *out;
+    base = base ? base + 1 : input;
+    dot = strrchr(base, '.');
+    stem = dot && dot != base ? (size_t)(dot - base) : strlen(base);
+    if (!at)
+        return strdup(pattern);
+    n = strlen(pattern) - 2 + stem + 1;
+    out = malloc(n);
+    if (out)
+        snprintf(out, n, "%.*s%.*s%s", (int)(at - pattern), pattern, (int)stem, base, at + 2);
+    return out;
+}

@@ -1,153 +1,22 @@
 /*
  * main.c - the `reparam` command: the options (options.c), then one run
- * per input: reader -> stream -> writer, through the pump. Exit 0 when
- * done, 1 for a failure while running (bad data, I/O; in a batch, any
- * input), 2 for a usage error.
+ * per input: reader -> stream -> writer, through the pump. The map from
+ * -v is made in velocity_arg.c, the batch form (-o DIR) is batch_run.c.
+ * Exit 0 when done, 1 for a failure while running (bad data, I/O; in a
+ * batch, any input), 2 for a usage error.
  */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
 #include <fcntl.h>
-#include <limits.h>
-#include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <sndfile.h>
 
 #include "options.h"
 #include "plot.h"
-
-/* A velocity argument that is not a file but a number is a constant: one
- * breakpoint at frame 0, through rp_map_set_points (the velocity's range
- * checked here, so that the message names -v and the value as given). */
-static int load_velocity(rp_map *map, const char *v, rp_mode mode)
-{
-    struct stat sb;
-    double x;
-    int rc;
-    /* decimal only, as in velocity files (strtod would take 0x1p-1) */
-    int number = parse_real(v, &x) && !strpbrk(v, "xX");
-    if (stat(v, &sb) != 0 && !number) {
-        /* neither a file nor a number: say which of the two it resembles */
-        char *end;
-        double y = strtod(v, &end);
-        if (!strcmp(v, "-"))
-            cli_error("-v -: the velocity cannot come from stdin: give a file or a number");
-        else if (strpbrk(v, "xX") && end != v && !*end)
-            cli_error("-v %s: no such file, and not a decimal number (hexadecimal is not "
-                      "taken, as in velocity files)", v);
-        else if (strchr(v, '/') && end != v)
-            cli_error("-v %s: no such file, and not a ratio A/B of two numbers (B not 0)", v);
-        else if (end != v && !isfinite(y) && !*end)
-            cli_error("-v %s: no such file, and a velocity must be a finite number", v);
-        else if (end != v)
-            cli_error("-v %s: no such file, and not a number ('%s' after %.*s; units "
-                      "belong in a velocity file's TIME column)", v, end, (int)(end - v), v);
-        else
-            cli_error("-v %s: no such file, and not a number (give a velocity file or a "
-                      "number such as 0.5)", v);
-        return -1;
-    }
-    if (stat(v, &sb) != 0) {
-        double t0 = 0.0;
-        if (mode == RP_MODE_OUTPUT && !(fabs(x) <= RP_VELOCITY_MAX)) {
-            cli_error("-v %s: in output mode a velocity must be in [-1e6, 1e6]", v);
-            return -1;
-        }
-        if (mode != RP_MODE_OUTPUT && !(x >= RP_VELOCITY_MIN && x <= RP_VELOCITY_MAX)) {
-            cli_error("-v %s: a velocity must be in [1e-6, 1e6]%s", v,
-                      x <= 0 ? " (0 and below hold or reverse: --mode output)" : "");
-            return -1;
-        }
-        rc = rp_map_set_points(map, &t0, &x, 1);
-    } else {
-        rc = rp_map_load_file(map, v);
-    }
-    if (rc != RP_OK) {
-        const char *hint = rc == RP_ERR_NEEDS_RATE    ? " (give --rate or --time-column)"
-                           : rc == RP_ERR_NEEDS_LENGTH ? " (a pipe has no length: give a file)"
-                                                      : "";
-        cli_error("%s%s", rp_map_error(map), hint);
-        return -1;
-    }
-    return 0;
-}
-
-/* What a user may not expect of a velocity file's times: they count from
- * the first frame, not from a text time column's first value, and
- * breakpoints past the input's end change nothing. */
-static void notes_on_times(const options *o, const reader *in, const rp_map *map)
-{
-    struct stat sb;
-    double last = rp_map_last_breakpoint(map);
-    if (stat(o->velocity, &sb) != 0)
-        return;   /* a constant */
-    if (in->text && in->text->time_col >= 0 && in->text->t0 != 0)
-        cli_note("%s: its times count from the first frame (0 s), not from the time "
-                 "column's first value (%g s)", o->velocity, in->text->t0);
-    if (in->frames > 0 && last > (double)in->frames * (1 + 1e-12)) {
-        if (in->rate > 0)
-            cli_note("%s: a breakpoint at %g s is past the input's end (%g s): it changes "
-                     "nothing", o->velocity, last / in->rate, (double)in->frames / in->rate);
-        else
-            cli_note("%s: a breakpoint at frame %g is past the input's end (%lld frames): "
-                     "it changes nothing", o->velocity, last, in->frames);
-    }
-}
-
-static rp_map *make_map(const options *o, const reader *in)
-{
-    rp_map_config cfg;
-    rp_map *map;
-    int err;
-    rp_map_config_init(&cfg);
-    cfg.mode = o->mode;
-    cfg.curve = o->curve;
-    cfg.rate = in->rate;
-    cfg.frames = in->frames;
-    if (o->duration >= 0) {
-        if (in->rate <= 0) {
-            cli_error("%s: --duration needs the sample rate (give --rate)", in->name);
-            return NULL;
-        }
-        cfg.rescale = RP_RESCALE_LENGTH;
-        cfg.length = llround(o->duration * in->rate);
-        if (cfg.length < 1 || cfg.length > MAX_LENGTH) {
-            cli_error("%s: --duration %g s is %lld frames at %g Hz: give 1 to 2^50 frames",
-                      in->name, o->duration, cfg.length, in->rate);
-            return NULL;
-        }
-    }
-    if (o->length >= 0) {
-        cfg.rescale = RP_RESCALE_LENGTH;
-        cfg.length = o->length;
-    }
-    if (o->keep_ends) {
-        cfg.rescale = RP_RESCALE_KEEP_ENDS;
-        if (o->length < 0 && o->duration < 0)
-            cfg.length = 0;
-    }
-    if (cfg.rescale != RP_RESCALE_NONE && cfg.frames < 0) {
-        cli_error("%s: %s needs the input length, and a pipe has none: give a file", in->name,
-                  o->keep_ends ? "--keep-ends" : o->length >= 0 ? "--length" : "--duration");
-        return NULL;
-    }
-    map = rp_map_new(&cfg, &err);
-    if (!map) {
-        cli_error("%s: %s", in->name, rp_strerror(err));
-        return NULL;
-    }
-    if (load_velocity(map, o->velocity, o->mode) < 0) {
-        rp_map_free(map);
-        return NULL;
-    }
-    notes_on_times(o, in, map);
-    return map;
-}
 
 /* The library's stream as the pump's processor. */
 typedef struct stream_proc {
@@ -234,25 +103,6 @@ static int check_files(const options *o, char *const *cin, char *const *cout)
         u[n].path = cout[i], u[n].what = "retimed label or times file", u[n++].writes = 1;
     }
     return files_distinct(u, (size_t)n);
-}
-
-/* A companion file's name for one input: "{}" becomes the input's name
- * without its directory and extension (clips/walk.bvh: walk). malloc'd. */
-static char *companion_name(const char *pattern, const char *input)
-{
-    const char *base = strrchr(input, '/'), *dot, *at = strstr(pattern, "{}");
-    size_t stem, n;
-    char *out;
-    base = base ? base + 1 : input;
-    dot = strrchr(base, '.');
-    stem = dot && dot != base ? (size_t)(dot - base) : strlen(base);
-    if (!at)
-        return strdup(pattern);
-    n = strlen(pattern) - 2 + stem + 1;
-    out = malloc(n);
-    if (out)
-        snprintf(out, n, "%.*s%.*s%s", (int)(at - pattern), pattern, (int)stem, base, at + 2);
-    return out;
 }
 
 /* The picture of the run into its (uncommitted) file. 0, or -1 after a
@@ -357,7 +207,7 @@ static void note_empty_output(const options *o, const rp_map *map, long long fra
 
 /* One run: INPUT (and the map) into OUTPUT. 0, or EXIT_RUN after a
  * message. */
-static int run_one(const options *base, const char *input, const char *output)
+int run_one(const options *base, const char *input, const char *output)
 {
     options o = *base;
     reader in;
@@ -555,118 +405,6 @@ done:
         free(cout[i]);
     }
     return result;
-}
-
-/* The output of one input of a batch: DIR/NAME, with -t TYPE's extension
- * in place of NAME's. malloc'd, or NULL when out of memory. */
-static char *batch_output(const options *o, const char *input)
-{
-    const char *base = strrchr(input, '/'), *dot;
-    size_t n, stem;
-    char *out;
-    base = base ? base + 1 : input;
-    dot = strrchr(base, '.');
-    stem = o->type && dot && dot != base ? (size_t)(dot - base) : strlen(base);
-    n = strlen(o->out_dir) + 1 + stem + (o->type ? 1 + strlen(o->type) : 0) + 1;
-    out = malloc(n);
-    if (!out)
-        return NULL;
-    if (o->type)
-        snprintf(out, n, "%s/%.*s.%s", o->out_dir, (int)stem, base, o->type);
-    else
-        snprintf(out, n, "%s/%s", o->out_dir, base);
-    return out;
-}
-
-/* Every file the whole batch reads and writes, checked before its first
- * write: one clip's output (or retimed companion) may be, through a link,
- * another clip's input, which a check of each clip alone cannot see.
- * 0, or -1 after a message. */
-static int check_batch_files(const options *o, char *const *out)
-{
-    size_t per = 2 + 2 * (size_t)o->n_companions, n = 0;
-    file_use *u = calloc((size_t)o->n_inputs * per + 1, sizeof *u);
-    char **names = calloc((size_t)o->n_inputs * 2 * (size_t)o->n_companions + 1, sizeof *names);
-    size_t nn = 0;
-    int i, c, rc = -1;
-    if (!u || !names) {
-        cli_error("out of memory");
-        goto end;
-    }
-    if (o->velocity)
-        u[n].path = o->velocity, u[n].what = "velocity file", u[n++].writes = 0;
-    for (i = 0; i < o->n_inputs; i++) {
-        u[n].path = o->inputs[i], u[n].what = "input", u[n++].writes = 0;
-        u[n].path = out[i], u[n].what = "output", u[n++].writes = 1;
-        for (c = 0; c < o->n_companions; c++) {
-            char *ci = companion_name(o->companions[c].in, o->inputs[i]);
-            char *co = companion_name(o->companions[c].out, o->inputs[i]);
-            names[nn++] = ci;
-            names[nn++] = co;
-            if (!ci || !co) {
-                cli_error("out of memory");
-                goto end;
-            }
-            u[n].path = ci, u[n].what = "label or times file", u[n++].writes = 0;
-            u[n].path = co, u[n].what = "retimed label or times file", u[n++].writes = 1;
-        }
-    }
-    rc = files_distinct(u, n);
-end:
-    while (names && nn > 0)
-        free(names[--nn]);
-    free(names);
-    free(u);
-    return rc;
-}
-
-/* reparam -o DIR INPUT...: each input on its own, into DIR; a bad one is
- * reported and the others still run. 0 when all were done. */
-static int batch(const options *o)
-{
-    struct stat sb;
-    char **out = calloc((size_t)o->n_inputs, sizeof *out);
-    int i, k, failed = 0, done = 0, rc = EXIT_RUN;
-    if (!out) {
-        cli_error("out of memory");
-        return EXIT_RUN;
-    }
-    if (stat(o->out_dir, &sb) != 0 || !S_ISDIR(sb.st_mode)) {
-        cli_error("-o %s: %s", o->out_dir,
-                  stat(o->out_dir, &sb) != 0 ? cli_strerror(errno) : "not a directory");
-        goto end;
-    }
-    for (i = 0; i < o->n_inputs; i++) {
-        if (!(out[i] = batch_output(o, o->inputs[i]))) {
-            cli_error("out of memory");
-            goto end;
-        }
-        /* two inputs of one name would write one file twice */
-        for (k = 0; k < i; k++)
-            if (!strcmp(out[k], out[i])) {
-                cli_error("%s and %s would both be written to %s: nothing done",
-                          o->inputs[k], o->inputs[i], out[i]);
-                goto end;
-            }
-    }
-    if (check_batch_files(o, out) < 0) {
-        cli_error("nothing done");
-        goto end;
-    }
-    for (i = 0; i < o->n_inputs; i++) {
-        if (run_one(o, o->inputs[i], out[i]) == 0)
-            done++;
-        else
-            failed++;
-    }
-    if (failed || !cli_quiet)
-        fprintf(stderr, "reparam: %d done, %d failed\n", done, failed);
-    rc = failed ? EXIT_RUN : 0;
-end:
-    for (i = 0; i < o->n_inputs; i++)
-        free(out[i]);
-    free(out);
-    return rc;
 }
 
 /* Standard streams closed by the caller (>&-) are held by /dev/null, so

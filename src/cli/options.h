@@ -80,6 +80,18 @@ const char *opt_nearest(const char *name);
  * options are moved to the front of argv: o->inputs points there. */
 int options_parse(int argc, char **argv, options *o);
 
+/* ---- the runs (main.c, velocity_arg.c, batch_run.c) ------------------------ */
+
+/* The map of -v for input `in` (mode, curve, rescale from o). NULL after a
+ * message. */
+rp_map *make_map(const options *o, const reader *in);
+/* One run: INPUT (and the map) into OUTPUT. 0, or an exit status after a
+ * message. */
+int run_one(const options *base, const char *input, const char *output);
+/* -o DIR INPUT...: each input into DIR; 0 when all were done, else an exit
+ * status after the messages. */
+int batch(const options *o);
+
 /* A finite decimal number filling all of s (blanks around it allowed), or
  * a ratio of two, A/B (45/33.3333: 33 1/3 to 45 rpm). */
 int parse_real(const char *s, double *v);
