@@ -5,7 +5,8 @@
  * Makefile gives each its -m flags; simd.c holds the table of the copies
  * (doc/DESIGN.md, "Fast paths").
  * This file holds the loop and its sets of weights; fast_sinc_weights.h
- * the weights of one output, fast_sinc_sums.h the sums.
+ * the weights of one output, fast_sinc_sums.h the sums, fast_sinc_phase.h
+ * the one pass of weights and sums where all taps share a cell.
  *
  * It computes the generic path's bytes: the weights by kernel_sinc.c's
  * expression, the sum in the lanes of stream.c's gather_lanes (tap i into
@@ -19,8 +20,11 @@
  * - w = 1 and p far enough from 0 (see phase_exact): every tap shares the
  *   sub-interval and t, so the weights are a Horner step over contiguous
  *   table rows, which vectorizes;
- * - w > 1: several taps' weights at once from the by-piece table, in two
- *   passes (where each tap falls, then the lookups);
+ * - w > 1 where the stream has a phase table for that width (kernel.h):
+ *   the same Horner step over a cell's contiguous rows; for one and two
+ *   channels, as at w = 1, in one pass with the sums (fast_sinc_phase.h);
+ * - other w > 1: several taps' weights at once from the by-piece table, in
+ *   two passes (where each tap falls, then the lookups);
  * - the weights are computed straight into the set that keeps them, and
  *   used from there: no copy per output (two channels double them in
  *   registers, or once in memory when a set is reused);
@@ -48,6 +52,7 @@
 
 #include "fast_sinc_weights.h"
 #include "fast_sinc_sums.h"
+#include "fast_sinc_phase.h"
 
 /* What one set of weights keeps for the outputs that share it: the
  * weights (computed into its storage wd, from w on), their relative
@@ -190,6 +195,57 @@ static RPI_INLINE void sinc_loop(const rp_stream *st, pos_chunk *pos, void *out,
             first = i0 + use->first_off;
             if (ch == 2 && !use->doubled)
                 wset_double(use);
+        } else if (ch <= 2 && (inv_w == 1.0 ? phase_exact(kn, i0)
+                                             : rpi_phase_serves(kn, inv_w, i0 - lo))) {
+            /* rows of cubics shared by all taps (the table at w = 1, the
+             * phase table wider): weights and sums in one pass
+             * (fast_sinc_phase.h), the weights kept as any set's */
+            double t;
+            const double *cell;
+            long long ua, ub;
+            size_t rot, T;
+            if (inv_w == 1.0) {
+                /* as weights() at w = 1: p > i0: taps lo + 1 .. lo + 2S,
+                 * p == i0: lo .. lo + 2S - 1 */
+                long long f0 = p > (double)i0 ? lo + 1 : lo;
+                double q = (((double)f0 - p) * inv_w + kn->half) * kn->scale;
+                long long j = (long long)q;
+                t = q - (double)j;
+                T = kn->units;
+                cell = kn->table + (size_t)j * 4 * T;
+                ua = f0 - lo;
+                ub = ua + (long long)T - 1;
+            } else {
+                T = kn->ptaps;
+                cell = rpi_phase_cell(kn, f, &t);
+                rpi_phase_span(kn, f, &ua, &ub);
+                if (ua > ub)
+                    break;
+                cell += ua; /* the rows from the first tap that weighs */
+            }
+            use = (size_t)(hi - lo + 1) <= st->wset_len ? &set[next] : &set[RPI_SINC_SETS];
+            use->f = NAN;
+            first = lo + ua;
+            rot = (size_t)(first & (LANES - 1));
+            x = st->buf + (size_t)(first - st->buf_first) * ch;
+            if (!phase_one_pass(cell, T, ub - ua + 1, t, x, ch, rot, use->wd, use->s, acc))
+                break;
+            if (use != &set[RPI_SINC_SETS])
+                next = (next + 1) % RPI_SINC_SETS;
+            use->w = use->wd;
+            use->n = ub - ua + 1;
+            use->doubled = 0;
+            for (e = 0; e < LANES; e++)
+                use->sum_at[e] = NAN;
+            use->f = f;
+            use->inv_w = inv_w;
+            use->first_off = first - i0;
+            use->reuse_from = (double)i0 >= (double)r + 2.0 && i0 < 4503599627370496LL
+                                  ? (double)r + 2.0 : HUGE_VAL;
+            rpi_put(st, out, m, acc, wset_sum_at(use, rot));
+            m++;
+            k++;
+            continue;
         } else {
             long long n, off;
             /* the weights go straight into the set that will keep them:

@@ -173,6 +173,26 @@ static RPI_INLINE int weights(const kernel *k, double p, double inv_w, long long
         *off = 0;
         return !zeros;
     }
+    if (rpi_phase_serves(k, inv_w, i0 - lo)) {
+        /* the phase table (kernel.h): candidates ua .. ub of the cell of
+         * f, a Horner step over contiguous rows, as at w = 1 */
+        const size_t T = k->ptaps;
+        double f = p - (double)i0, t;
+        const double *c = rpi_phase_cell(k, f, &t);
+        long long ua, ub, u;
+        rpi_phase_span(k, f, &ua, &ub);
+        if (ua > ub)
+            return 0;
+        for (u = ua; u <= ub; u++) {
+            double w = rpi_phase_weight(c, T, u, t);
+            wt[u - ua] = w;
+            zeros |= (long long)(w == 0.0);
+        }
+        *first = lo + ua;
+        *n = ub - ua + 1;
+        *off = 0;
+        return !zeros;
+    }
     {
         /* each tap its own piece of the table (wide_where, wide_weight):
          * eight taps at a time in one pass in the AVX-512 copy, then four

@@ -26,11 +26,11 @@ static double keys_weight(const kernel *k, double x)
 
 static const kernel_desc kernel_tent = {
     RP_KERNEL_LINEAR, "linear", "the paper's tent: linear interpolation, widened where "
-    "compressed", RPI_FAMILY_TENT, 1.0, 1, NULL, tent_weight, rpi_fast_run, 1
+    "compressed", RPI_FAMILY_TENT, 1.0, 1, NULL, tent_weight, rpi_fast_run, 1, NULL
 };
 static const kernel_desc kernel_keys = {
     RP_KERNEL_CUBIC, "cubic", "Keys' cubic (Catmull-Rom at speed <= 1): smooth, for motion",
-    RPI_FAMILY_KEYS, 2.0, 1, NULL, keys_weight, rpi_fast_run, 1
+    RPI_FAMILY_KEYS, 2.0, 1, NULL, keys_weight, rpi_fast_run, 1, NULL
 };
 
 /* The list, in the order --help and the plugin's menu show it. */
@@ -83,14 +83,22 @@ void rpi_kernel_fini(kernel *k)
 {
     free(k->table);
     free(k->by_sub);
+    free(k->phase);
     k->table = NULL;
     k->by_sub = NULL;
+    k->phase = NULL;
+}
+
+int rpi_kernel_phase(kernel *k, double w)
+{
+    return k->d->phase ? k->d->phase(k, w) : RP_OK;
 }
 
 size_t rpi_kernel_memory(const kernel *k)
 {
     size_t one = k->units * (size_t)k->sub * 4 * sizeof(double);
-    return (k->table ? one : 0) + (k->by_sub ? one + 4 * sizeof(double) : 0);
+    return (k->table ? one : 0) + (k->by_sub ? one + 4 * sizeof(double) : 0) +
+           (k->phase ? k->ptaps * (size_t)k->psub * 4 * sizeof(double) : 0);
 }
 
 long long rpi_kernel_max_taps(const kernel_desc *d, double w)

@@ -60,6 +60,10 @@ typedef struct kernel_desc {
     /* Whether fast.c's loops that read a float block in place apply (the
      * tent and Keys families only). */
     int direct;
+    /* Build the phase table of one width w > 1 (below, "The phase
+     * table"); RP_OK or RP_ERR_NOMEM. NULL: the kernel has none, and every
+     * output's weights come from `weight`. */
+    int (*phase)(kernel *k, double w);
 } kernel_desc;
 
 /* One stream's kernel: the descriptor and what init built. */
@@ -82,6 +86,23 @@ struct kernel {
     double half;        /* S                                                */
     double scale;       /* sub, as a double: (x + S) * scale indexes        */
     double limit;       /* units * sub: the end of the table                */
+
+    /* The phase table (doc/DESIGN.md, "The phase table"): at one width
+     * w > 1, chosen for the stream from its map (the longest piece of
+     * constant speed), the weight of candidate tap u = i - (i0 - r) of an
+     * output at p = i0 + f is a cubic in f on each of psub cells of
+     * [0, 1), not a lookup per tap: coefficient c of cell s of tap u at
+     * phase[(s * 4 + c) * ptaps + u] (taps contiguous, as `table` at
+     * w = 1). NULL when there is none. It serves every output whose
+     * 1 / w is phase_inv_w and whose r is phase_r (rpi_phase_serves):
+     * a rule on the output alone, so the bytes do not depend on blocks. */
+    double *phase;
+    double phase_w;     /* the width it was built for                       */
+    double phase_inv_w; /* 1 / phase_w                                      */
+    long long phase_r;  /* ceil(S phase_w): the candidates i0 - r .. i0 + r + 1 */
+    size_t ptaps;       /* 2 r + 2                                          */
+    int psub;           /* cells per unit of f, a power of 2                */
+    double pscale;      /* psub, as a double                                */
 };
 
 /* The descriptor of a kernel id, NULL if unknown; the list, by index. */
@@ -91,6 +112,10 @@ const kernel_desc *rpi_kernel_at(size_t index);
  * rpi_kernel_init built (and accepts a kernel that was never built). */
 int rpi_kernel_init(kernel *k, const kernel_desc *d);
 void rpi_kernel_fini(kernel *k);
+
+/* Build k's phase table for width w (1 < w <= GATHER_W) where its
+ * descriptor has one; RP_OK (also when it has none) or RP_ERR_NOMEM. */
+int rpi_kernel_phase(kernel *k, double w);
 
 /* Bytes of the tables init built (for rp_stream_memory, rp_render_memory). */
 size_t rpi_kernel_memory(const kernel *k);
@@ -154,6 +179,52 @@ static inline double kernel_weight(const kernel *k, double x)
     if (k->d->family == RPI_FAMILY_KEYS)
         return rpi_keys(x);
     return k->d->weight(k, x);
+}
+
+/* Whether the phase table gives the weights of an output of width
+ * 1 / inv_w with candidates i0 - r .. i0 + r + 1. */
+static inline int rpi_phase_serves(const kernel *k, double inv_w, long long r)
+{
+    return k->phase && inv_w == k->phase_inv_w && r == k->phase_r;
+}
+
+/* Whether candidate u of an output at fraction f = p - floor(p) lies
+ * inside the support: |(u - r) - f| / w < S, in this one expression on
+ * every path. */
+static inline int rpi_phase_inside(const kernel *k, long long u, double f)
+{
+    return fabs(((double)(u - k->phase_r) - f) * k->phase_inv_w) < k->half;
+}
+
+/* The candidates inside the support at fraction f: ua .. ub (u = 0 and
+ * u = 2r + 1 never are; the distances grow with u, so the inside is one
+ * run). */
+static inline void rpi_phase_span(const kernel *k, double f, long long *ua, long long *ub)
+{
+    long long a = 1, b = (long long)k->ptaps - 2;
+    while (a <= b && !rpi_phase_inside(k, a, f))
+        a++;
+    while (b >= a && !rpi_phase_inside(k, b, f))
+        b--;
+    *ua = a;
+    *ub = b;
+}
+
+/* The cell of f and the place in it: s = floor(f psub), t = f psub - s,
+ * both exact (psub is a power of 2, 0 <= f < 1). */
+static inline const double *rpi_phase_cell(const kernel *k, double f, double *t)
+{
+    double q = f * k->pscale;
+    int s = (int)q;
+    *t = q - (double)s;
+    return k->phase + (size_t)s * 4 * k->ptaps;
+}
+
+/* The weight of candidate u from its cell's rows c (rpi_phase_cell): the
+ * expression every path computes. */
+static inline double rpi_phase_weight(const double *c, size_t T, long long u, double t)
+{
+    return c[u] + t * (c[T + u] + t * (c[2 * T + u] + t * c[3 * T + u]));
 }
 
 #endif

@@ -182,6 +182,50 @@ void rpi_map_eval_run(const rp_map *map, long long first, size_t count, size_t *
     *hint = j;
 }
 
+/* Output frames from output time a to b, or to the end of the output
+ * where b is infinite. */
+static double span_to(const rp_map *map, double a, double b)
+{
+    if (b == INFINITY)
+        return map->length >= 0 ? (double)map->length - a : HUGE_VAL;
+    return b - a;
+}
+
+double rpi_map_flat_step(const rp_map *map, double h_lo, double h_hi, double *span)
+{
+    double best = 0.0, best_span = 0.0;
+    size_t j;
+    if (map->config.mode == RP_MODE_OUTPUT) {
+        for (j = 0; j < map->n_opieces; j++) {
+            const rpi_opiece *pc = &map->opieces[j];
+            double len, h = fabs(pc->w[0]); /* the renderer's width: |h| */
+            if (pc->w[1] != 0.0 || pc->w[2] != 0.0 || pc->w[3] != 0.0 || !(h > h_lo && h <= h_hi))
+                continue;
+            len = span_to(map, pc->ta, j + 1 < map->n_opieces ? map->opieces[j + 1].ta : INFINITY);
+            if (len > best_span) {
+                best_span = len;
+                best = h;
+            }
+        }
+    } else {
+        for (j = 0; j < map->n_pieces; j++) {
+            const rpi_piece *pc = &map->pieces[j];
+            /* eval_one's h on a flat piece: v = va at every distance */
+            double len, h = rpi_piece_v(pc, 0.0) * pc->scale * map->inv_c;
+            if (pc->m != 0.0 || pc->nk || !(h > h_lo && h <= h_hi))
+                continue;
+            len = span_to(map, pc->t0 * map->c,
+                          j + 1 < map->n_pieces ? map->pieces[j + 1].t0 * map->c : INFINITY);
+            if (len > best_span) {
+                best_span = len;
+                best = h;
+            }
+        }
+    }
+    *span = best_span;
+    return best;
+}
+
 double rp_map_position(const rp_map *map, double k)
 {
     double p;

@@ -15,6 +15,7 @@
 #define RPI_SINC_SETS 4 /* sets of recent weights the sinc loops keep     */
 #define RPI_SINC_BATCH 8 /* outputs the sinc loops sum together (8+ ch)  */
 #define RPI_SINC_BATCH_TAPS 400 /* the most taps of an output in a batch  */
+#define RPI_PHASE_MIN_SPAN 32768.0 /* outputs a phase table must serve  */
 #define POS_CHUNK 256   /* positions are computed this many at a time     */
 
 /* The positions of outputs [k0, k0 + n), computed POS_CHUNK at a time

@@ -72,6 +72,17 @@ int rpi_core_init(rp_stream *st, const rp_map *map, int channels, rp_kernel kern
     rc = rpi_kernel_init(&st->kern, kd);
     if (rc != RP_OK)
         return rc;
+    if (kd->phase) {
+        /* the phase table for the map's longest piece of constant speed
+         * above 1 (doc/DESIGN.md, "The phase table"), where it is long
+         * enough to repay the table's making */
+        double span, h = rpi_map_flat_step(st->map, 1.0, GATHER_W, &span);
+        if (h > 0.0 && span >= RPI_PHASE_MIN_SPAN) {
+            rc = rpi_kernel_phase(&st->kern, h);
+            if (rc != RP_OK)
+                return rc;
+        }
+    }
     st->ch = channels;
     st->kernel = kernel;
     st->sample = sample;

@@ -60,16 +60,31 @@ void rpi_slot_clear(const rp_stream *st, slot *s)
 static void gather_lanes(const rp_stream *st, const slot *s, double *acc, double *wsum)
 {
     const int L = st->kern.d->lanes, ch = st->ch;
+    const kernel *kn = &st->kern;
     double *la = st->lane_acc, ws[KERNEL_MAX_LANES];
-    long long i;
+    long long i, i0 = (long long)floor(s->p);
     int c, l, step;
+    /* the phase table's outputs (kernel.h): candidate u = i - lo from its
+     * cell's rows, inside ua .. ub */
+    const int phase = s->inv_w != 1.0 && rpi_phase_serves(kn, s->inv_w, i0 - s->lo);
+    double f = s->p - (double)i0, t = 0.0;
+    const double *cell = phase ? rpi_phase_cell(kn, f, &t) : NULL;
+    long long ua = 0, ub = -1;
+    if (phase)
+        rpi_phase_span(kn, f, &ua, &ub);
     for (l = 0; l < L; l++)
         ws[l] = -0.0;
     for (c = 0; c < L * ch; c++)
         la[c] = -0.0;
     for (i = s->lo; i <= s->hi; i++) {
-        double wt = kernel_weight(&st->kern, ((double)i - s->p) * s->inv_w);
+        double wt;
         const double *x;
+        if (!phase)
+            wt = kernel_weight(kn, ((double)i - s->p) * s->inv_w);
+        else if (i - s->lo >= ua && i - s->lo <= ub)
+            wt = rpi_phase_weight(cell, kn->ptaps, i - s->lo, t);
+        else
+            wt = 0.0;
         double *a;
         if (wt == 0.0)
             continue;

@@ -188,6 +188,81 @@ START_TEST(sinc_tables_match_kaiser)
 }
 END_TEST
 
+/* The phase table of a width (kernel.h, doc/DESIGN.md "The phase
+ * table"): at every width it may be built for, each weight inside the
+ * support is the analytic kernel at ((u - r) - f) / w within -160 dB of
+ * its peak, the inside is the one run rpi_phase_span gives, and the cells
+ * join where they meet. */
+START_TEST(phase_tables_match_kaiser)
+{
+    static const struct {
+        rp_kernel id;
+        double beta, fc;
+    } designs[] = { { RP_KERNEL_SINC, 12.8, 0.475 }, { RP_KERNEL_SINC_BEST, 14.8, 0.4875 } };
+    const double widths[] = { 1.0594630943592953, 1.35, 1.9999999999, 2.0, 3.1, 7.9, 16.0 };
+    double worst_of[2] = { 0, 0 };
+    size_t d, wi;
+    for (d = 0; d < 2; d++)
+        for (wi = 0; wi < sizeof widths / sizeof widths[0]; wi++) {
+            kernel kn;
+            uint64_t seed = 11 + wi;
+            const double w = widths[wi];
+            double S, peak, worst = 0;
+            int n;
+            ck_assert_int_eq(rpi_kernel_init(&kn, rpi_kernel_find(designs[d].id)), RP_OK);
+            ck_assert_int_eq(rpi_kernel_phase(&kn, w), RP_OK);
+            S = kn.d->support;
+            peak = (double)kaiser_sinc_ref(0, S, designs[d].beta, designs[d].fc);
+            ck_assert(kn.phase_r == (long long)ceil(S * w) && kn.ptaps == 2 * (size_t)kn.phase_r + 2);
+            ck_assert(rpi_phase_serves(&kn, 1.0 / w, kn.phase_r));
+            ck_assert(!rpi_phase_serves(&kn, 1.0 / w, kn.phase_r + 1));
+            /* a cell is no wider in x than the base table's sub-interval */
+            ck_assert((double)kn.psub * w >= (double)kn.sub);
+            for (n = 0; n < (tu_light() ? 100 : 1000); n++) {
+                double f = tu_uniform(&seed), t;
+                const double *cell = rpi_phase_cell(&kn, f, &t);
+                long long ua, ub, u, pick[6], wrong = 0;
+                int q;
+                rpi_phase_span(&kn, f, &ua, &ub);
+                ck_assert(ua <= ub);
+                for (u = 0; u < (long long)kn.ptaps; u++)
+                    wrong += rpi_phase_inside(&kn, u, f) != (u >= ua && u <= ub);
+                ck_assert_msg(wrong == 0, "%s at w = %g, f = %.17g: the inside is not ua .. ub",
+                              kn.d->name, w, f);
+                /* the weights at the support's ends, the middle, and three more */
+                pick[0] = ua;
+                pick[1] = ub;
+                pick[2] = kn.phase_r;
+                for (q = 3; q < 6; q++)
+                    pick[q] = ua + (long long)(tu_uniform(&seed) * (double)(ub - ua));
+                for (q = 0; q < 6; q++) {
+                    long double x = ((long double)(pick[q] - kn.phase_r) - f) / w;
+                    double e = fabs(rpi_phase_weight(cell, kn.ptaps, pick[q], t) -
+                                    (double)kaiser_sinc_ref(x, S, designs[d].beta,
+                                                            designs[d].fc));
+                    worst = e > worst ? e : worst;
+                }
+            }
+            ck_assert_msg(worst <= 1e-8 * peak, "%s at w = %g: worst phase error %.3g of the peak",
+                          kn.d->name, w, worst / peak);
+            /* either side of a cell's boundary */
+            for (n = 1; n < kn.psub; n++) {
+                double f = (double)n / kn.pscale, fb = nextafter(f, 0.0), t, tb;
+                const double *c = rpi_phase_cell(&kn, f, &t), *cb = rpi_phase_cell(&kn, fb, &tb);
+                long long u = kn.phase_r;
+                ck_assert(t == 0.0 && c != cb);
+                ck_assert_double_eq_tol(rpi_phase_weight(c, kn.ptaps, u, t),
+                                        rpi_phase_weight(cb, kn.ptaps, u, tb), 1e-13 * peak);
+            }
+            if (worst / peak > worst_of[d])
+                worst_of[d] = worst / peak;
+            rpi_kernel_fini(&kn);
+        }
+    printf("kernel: phase tables within %.2f (sinc) and %.2f dB (sinc-best) of the Kaiser "
+           "sinc's peak\n", 20 * log10(worst_of[0]), 20 * log10(worst_of[1]));
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("kernel");
@@ -198,6 +273,7 @@ int main(void)
     tcase_add_test(tc, the_list_of_kernels);
     tcase_add_test(tc, lanczos3_weights);
     tcase_add_test(tc, sinc_tables_match_kaiser);
+    tcase_add_test(tc, phase_tables_match_kaiser);
     suite_add_tcase(s, tc);
     return tu_run_suite(s);
 }

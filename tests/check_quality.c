@@ -97,6 +97,23 @@ START_TEST(passband_edge_snr)
 }
 END_TEST
 
+/* Constant speeds whose fractions never repeat (a semitone up, 33 -> 45
+ * rpm): every output's weights from the phase table (doc/DESIGN.md, "The
+ * phase table"), at 997 Hz and at the passband's edge. */
+START_TEST(phase_table_snr)
+{
+    const char *semitone = "0 1.0594630943592953", *rpm = "0 1.35";
+    snr_at_least("v = 1.0595", semitone, 997, RP_KERNEL_SINC_BEST, 140);
+    snr_at_least("v = 1.0595", semitone, 997, RP_KERNEL_SINC, 120);
+    snr_at_least("edge, v = 1.0595", semitone, 0.95 * RATE / 2 / 1.0594630943592953,
+                 RP_KERNEL_SINC_BEST, 135);
+    snr_at_least("edge, v = 1.0595", semitone, 0.9 * RATE / 2 / 1.0594630943592953,
+                 RP_KERNEL_SINC, 100);
+    snr_at_least("edge, v = 1.35", rpm, 0.95 * RATE / 2 / 1.35, RP_KERNEL_SINC_BEST, 135);
+    snr_at_least("edge, v = 1.35", rpm, 0.9 * RATE / 2 / 1.35, RP_KERNEL_SINC, 100);
+}
+END_TEST
+
 /* v = 2 with a tone at 0.7 of the input's Nyquist: above the output's
  * Nyquist, so all of the output is fold-back. */
 START_TEST(fold_back)
@@ -152,6 +169,7 @@ int main(void)
     tcase_add_test(tc, ramp_snr);
     tcase_add_test(tc, expansion_snr);
     tcase_add_test(tc, passband_edge_snr);
+    tcase_add_test(tc, phase_table_snr);
     tcase_add_test(tc, fold_back);
     tcase_add_test(tc, constant_stays_constant);
     suite_add_tcase(s, tc);

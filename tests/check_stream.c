@@ -7,6 +7,7 @@
 
 #include "internal.h"
 #include "kernel.h"
+#include "stream_impl.h"
 #include "testutil.h"
 
 /* a map shaped like the paper's Figure 3, over 3000 frames */
@@ -282,6 +283,76 @@ START_TEST(simd_copy_agrees)
                                       "map %zu, %d channels, kernel %d, type %d: copy %d "
                                       "differs", mi, ch, k, t, level);
                     }
+                    free(xf);
+                    free(x);
+                    free(y0);
+                    free(y1);
+                    rp_map_free(map);
+                }
+}
+END_TEST
+
+/* The phase table (doc/DESIGN.md, "The phase table"): a constant speed
+ * above 1 long enough to have one gives the generic path's bytes on every
+ * copy of the loops and for any blocks, with the table built (the memory
+ * figure counts it), for one, two and three channels (the one-pass loop
+ * and the general sums), and where a ramp runs into the constant piece
+ * (outputs of other widths around it keep the table's rule: theirs do not
+ * match it). */
+START_TEST(phase_table_agrees)
+{
+    const char *maps[] = { "0 1.0594630943592953\n", "0 2.3\n",
+                           "0 0.7\n2000f 1.35\n" };
+    /* each long enough for 32768 outputs at the constant speed (the
+     * table's least span, stream_impl.h) */
+    const size_t lengths[] = { 36000, 78000, 47000 };
+    const int chans[] = { 1, 2, 3 };
+    size_t mi, ci;
+    int t, level, k;
+    for (mi = 0; mi < sizeof maps / sizeof maps[0]; mi++)
+        for (ci = 0; ci < sizeof chans / sizeof chans[0]; ci++)
+            for (k = RP_KERNEL_SINC; k <= RP_KERNEL_SINC_BEST; k++)
+                for (t = 0; t < 2; t++) {
+                    int ch = chans[ci], err;
+                    const size_t n = lengths[mi];
+                    rp_sample type = (rp_sample)t;
+                    rp_kernel kern = (rp_kernel)k;
+                    size_t sz = type == RP_SAMPLE_FLOAT ? sizeof(float) : sizeof(double), i, M;
+                    rp_map *map;
+                    rp_stream *st;
+                    float *xf;
+                    char *x, *y0, *y1;
+                    tu_blocks b = { 0, 0, 3000, 17 + mi };
+                    if (tu_light() && (k == RP_KERNEL_SINC_BEST || ch != 2 || t == 1 || mi == 1))
+                        continue; /* valgrind: the one-pass loop, twice */
+                    map = tu_map(maps[mi], RP_MODE_SOURCE, 48000, (long long)n);
+                    M = (size_t)rp_map_output_length(map, (long long)n);
+                    st = rp_stream_new(map, ch, kern, type, &err);
+                    ck_assert_ptr_nonnull(st);
+                    ck_assert_msg(st->kern.phase != NULL, "map %zu: no phase table", mi);
+                    rp_stream_free(st);
+                    xf = noise_f(n, ch, 23 + mi);
+                    x = malloc(n * ch * sz);
+                    y0 = malloc((M + 1) * ch * sz);
+                    y1 = malloc((M + 1) * ch * sz);
+                    for (i = 0; i < n * ch; i++) {
+                        if (type == RP_SAMPLE_FLOAT)
+                            ((float *)x)[i] = xf[i];
+                        else
+                            ((double *)x)[i] = (double)xf[i];
+                    }
+                    ck_assert_uint_eq(run_copy(map, ch, kern, type, x, n, y0, M + 1, GENERIC), M);
+                    for (level = RPI_SIMD_NONE; level <= RPI_SIMD_AVX512; level++) {
+                        ck_assert_uint_eq(run_copy(map, ch, kern, type, x, n, y1, M + 1, level),
+                                          M);
+                        ck_assert_msg(memcmp(y0, y1, M * ch * sz) == 0,
+                                      "map %zu, %d channels, kernel %d, type %d: copy %d differs",
+                                      mi, ch, k, t, level);
+                    }
+                    ck_assert_uint_eq(tu_run(map, ch, kern, type, x, n, y1, M + 1, b), M);
+                    ck_assert_msg(memcmp(y0, y1, M * ch * sz) == 0,
+                                  "map %zu, %d channels, kernel %d, type %d: random blocks differ",
+                                  mi, ch, k, t);
                     free(xf);
                     free(x);
                     free(y0);
@@ -740,6 +811,7 @@ int main(void)
     tcase_add_test(tc, block_invariance_ramped);
     tcase_add_test(tc, channel_counts_agree);
     tcase_add_test(tc, simd_copy_agrees);
+    tcase_add_test(tc, phase_table_agrees);
     tcase_add_test(tc, infinity_stays_in_its_taps);
     tcase_add_test(tc, block_invariance_wild_and_unknown_length);
     tcase_add_test(tc, block_invariance_sinc);
