@@ -33,7 +33,7 @@ extern "C" {
 #define RP_VERSION_MAJOR 0
 #define RP_VERSION_MINOR 6
 #define RP_VERSION_PATCH 0
-#define RP_VERSION_STRING "0.6.0"
+#define RP_VERSION_STRING "0.7.0"
 
 /* The library's version as a string, e.g. "0.1.0" (may differ from the
  * header's RP_VERSION_STRING when linked against another build). */
@@ -350,8 +350,21 @@ void rp_render_free(rp_render *render);
  * failed; the renderer stays in error). */
 int rp_render_process(rp_render *render, void *out, size_t capacity, size_t *made);
 
-/* The output length (rp_map_output_length for its N), the frames produced
- * so far, the bytes it holds. */
+/* Make output frame `frame` (0 <= frame <= rp_render_length()) the next
+ * one rp_render_process gives: any range [k0, k1) of the output renders
+ * on its own, by seeking to k0 and stopping after k1 - k0 frames, with the
+ * single run's bytes for that range (an output frame depends on its index
+ * alone: the map is exact, and its taps and weights follow from p(k) and
+ * h(k)), for every kernel, mode, curve and rescale. It reads only the
+ * frames the range's outputs cover; the memory is rp_render_memory's,
+ * whatever the range. So a long render can be split across threads or
+ * machines, one renderer per range. RP_OK, or RP_ERR_ARG (no renderer,
+ * frame out of range, or a renderer in error). */
+int rp_render_seek(rp_render *render, long long frame);
+
+/* The output length (rp_map_output_length for its N), the index of the
+ * next output frame (the frames produced so far, when it was not sought),
+ * the bytes it holds. */
 long long rp_render_length(const rp_render *render);
 long long rp_render_frames_out(const rp_render *render);
 size_t rp_render_memory(const rp_render *render);

@@ -200,5 +200,9 @@ int rpi_map_use_simd(rp_map *map, int level);
 /* Tests: with on = 1 every output takes the generic path (the reference
  * the fast loops are compared with, byte for byte). */
 void rpi_stream_generic_only(rp_stream *st, int on);
+/* The same for a renderer (render.c): its generic path alone, or its
+ * loops' copy at `level` (returns the level taken). */
+void rpi_render_generic_only(rp_render *r, int on);
+int rpi_render_use_simd(rp_render *r, int level);
 
 #endif

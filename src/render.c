@@ -18,6 +18,7 @@
 #include <string.h>
 
 #include "kernel.h"
+#include "simd.h"
 #include "stream_impl.h"
 
 struct rp_render {
@@ -94,11 +95,33 @@ rp_render *rp_render_new(const rp_map *map, long long frames, int channels, rp_k
         return NULL;
     }
     st->buf_first = st->n_recv = 0; /* the window: frames [buf_first, n_recv) */
+    st->m_bound = st->M;            /* for the fast loop: every output exists */
+    rpi_stream_use_simd(st, rpi_simd_wanted());
     r->read = read;
     r->user = user;
     r->M = st->M;
     *error = RP_OK;
     return r;
+}
+
+void rpi_render_generic_only(rp_render *r, int on)
+{
+    rpi_stream_generic_only(&r->st, on);
+}
+
+int rpi_render_use_simd(rp_render *r, int level)
+{
+    return rpi_stream_use_simd(&r->st, level);
+}
+
+int rp_render_seek(rp_render *r, long long frame)
+{
+    if (!r || r->error || frame < 0 || frame > r->M)
+        return RP_ERR_ARG;
+    /* nothing else to move: each output is made from its index, and the
+     * window follows whatever outputs come next */
+    r->k = frame;
+    return RP_OK;
 }
 
 long long rp_render_length(const rp_render *r)
@@ -251,6 +274,25 @@ int rp_render_process(rp_render *r, void *out, size_t capacity, size_t *made)
         r->started = 1;
     }
     while (*made < capacity && r->k < r->M) {
+        if (st->kern.d->lanes > 1 && !st->no_fast) {
+            /* the sinc kernels' fast loop, as the stream runs it, for as
+             * many outputs as the window holds the taps of (it stops at
+             * the first it cannot take, which one() then makes, moving
+             * the window): the same bytes (stream.c, tested) */
+            size_t before = *made;
+            slot s;
+            params(r, r->k, &s);
+            if (s.inv_w * GATHER_W >= 1.0) {
+                rc = ensure(r, s.lo, s.hi);
+                if (rc != RP_OK)
+                    return r->error = rc;
+            }
+            st->k_act = r->k;
+            st->kern.d->fast(st, &st->pos, out, capacity, made);
+            r->k += (long long)(*made - before);
+            if (*made > before)
+                continue;
+        }
         rc = one(r, r->k, out, *made);
         if (rc != RP_OK)
             return r->error = rc;

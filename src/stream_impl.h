@@ -6,6 +6,7 @@
 #ifndef RPI_STREAM_IMPL_H
 #define RPI_STREAM_IMPL_H
 
+#include <math.h>
 #include <stddef.h>
 
 #include "internal.h"
@@ -32,6 +33,13 @@ static inline void pos_fill(const rp_map *map, pos_chunk *pc, long long k)
     pc->k0 = k;
     pc->n = POS_CHUNK;
     rpi_map_eval_run(map, k, POS_CHUNK, &pc->hint, pc->p, pc->h);
+    if (map->config.mode == RP_MODE_OUTPUT) {
+        /* played backwards the kernel is as wide as forwards: |h| (the
+         * renderer's rule; no stream takes an output-mode map) */
+        size_t i;
+        for (i = 0; i < POS_CHUNK; i++)
+            pc->h[i] = fabs(pc->h[i]);
+    }
 }
 
 typedef struct slot {
@@ -115,8 +123,8 @@ typedef struct src_view {
  *   descriptor, or NULL for RP_ERR_ARG;
  * - rpi_core_init: the map's copy, the kernel's tables, the fields they
  *   set; RP_OK or an RP_ERR_* code;
- * - rpi_core_buffers: the window of buf_cap frames and the accumulators;
- *   RP_OK or RP_ERR_NOMEM;
+ * - rpi_core_buffers: the window of buf_cap frames, the accumulators and
+ *   the sinc loops' sets of weights; RP_OK or RP_ERR_NOMEM;
  * rpi_core_free frees what they made (on a zeroed struct too);
  * rpi_core_memory is their bytes, for rp_stream_memory and
  * rp_render_memory. */

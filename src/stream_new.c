@@ -100,6 +100,15 @@ int rpi_core_buffers(rp_stream *st, long long buf_cap)
     st->xlast = malloc(ch * sizeof(double));
     st->scratch = malloc(ch * sizeof(double));
     st->lane_acc = malloc((size_t)st->kern.d->lanes * ch * sizeof(double));
+    if (st->kern.d->lanes > 1) {
+        /* the sinc loops' sets of weights (stream_impl.h) */
+        st->wbuf_taps = (size_t)rpi_kernel_max_taps(st->kern.d, GATHER_W);
+        st->wset_len = (size_t)rpi_kernel_max_taps(st->kern.d, 2.0);
+        st->wbuf = malloc((rpi_wbuf_doubles(st) + rpi_tbuf_doubles(st)) * sizeof(double));
+        st->wjbuf = malloc(st->wbuf_taps * sizeof(int));
+        if (!st->wbuf || !st->wjbuf)
+            return RP_ERR_NOMEM;
+    }
     return st->buf && st->x0 && st->xlast && st->scratch && st->lane_acc ? RP_OK : RP_ERR_NOMEM;
 }
 
@@ -112,13 +121,17 @@ void rpi_core_free(rp_stream *st)
     free(st->xlast);
     free(st->scratch);
     free(st->lane_acc);
+    free(st->wbuf);
+    free(st->wjbuf);
 }
 
 size_t rpi_core_memory(const rp_stream *st)
 {
     return ((size_t)st->buf_cap + 3 + (size_t)st->kern.d->lanes) * (size_t)st->ch *
                sizeof(double) +
-           rpi_kernel_memory(&st->kern) + st->map->n_pieces * sizeof(rpi_piece) +
+           rpi_kernel_memory(&st->kern) +
+           (rpi_wbuf_doubles(st) + rpi_tbuf_doubles(st)) * sizeof(double) +
+           st->wbuf_taps * sizeof(int) + st->map->n_pieces * sizeof(rpi_piece) +
            st->map->n_opieces * sizeof(rpi_opiece) + st->map->n_regions * sizeof(rp_region);
 }
 
@@ -180,15 +193,9 @@ rp_stream *rp_stream_new(const rp_map *map, int channels, rp_kernel kernel,
     if (st->direct_head > st->buf_cap / 2)
         st->direct_head = st->buf_cap / 2;
 
-    if (kd->lanes > 1) {
-        st->wbuf_taps = (size_t)rpi_kernel_max_taps(kd, GATHER_W);
-        st->wset_len = (size_t)rpi_kernel_max_taps(kd, 2.0);
-        st->wbuf = malloc((rpi_wbuf_doubles(st) + rpi_tbuf_doubles(st)) * sizeof(double));
-        st->wjbuf = malloc(st->wbuf_taps * sizeof(int));
-    }
     st->q = calloc(st->q_cap, sizeof *st->q);
     st->q_mem = malloc(st->q_cap * (size_t)channels * sizeof(double));
-    if (rc != RP_OK || !st->q || !st->q_mem || (kd->lanes > 1 && (!st->wbuf || !st->wjbuf))) {
+    if (rc != RP_OK || !st->q || !st->q_mem) {
         rp_stream_free(st);
         *error = RP_ERR_NOMEM;
         return NULL;
@@ -206,8 +213,6 @@ void rp_stream_free(rp_stream *st)
     if (!st)
         return;
     rpi_core_free(st);
-    free(st->wbuf);
-    free(st->wjbuf);
     free(st->q);
     free(st->q_mem);
     free(st);
@@ -236,8 +241,6 @@ size_t rp_stream_memory(const rp_stream *st)
     if (!st)
         return 0;
     return sizeof *st + rpi_core_memory(st) +
-           (rpi_wbuf_doubles(st) + rpi_tbuf_doubles(st)) * sizeof(double) +
-           st->wbuf_taps * sizeof(int) +
            st->q_cap * (sizeof(slot) + (size_t)st->ch * sizeof(double));
 }
 

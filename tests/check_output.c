@@ -2,6 +2,8 @@
  * check_output.c - output mode (the curve over output time: freeze and
  * reverse) and the pull renderer that reads the input out of order.
  */
+#include "internal.h"
+#include "simd.h"
 #include "testutil.h"
 
 #define RATE 48000.0
@@ -32,9 +34,14 @@ static int read_src(void *user, long long first, size_t count, void *frames)
     return 0;
 }
 
-/* Render all of map over x (doubles) in blocks of `block` (0: random). */
-static size_t render(const rp_map *map, rp_kernel k, const double *x, long long n, int ch,
-                     double *y, size_t cap, size_t block)
+#define GENERIC (-1)
+#define BEST_COPY 99
+
+/* Render all of map over x (doubles) in blocks of `block` (0: random),
+ * by the loops' copy `simd` (an RPI_SIMD_* level, GENERIC: the generic
+ * path alone, BEST_COPY: the default). */
+static size_t render_by(const rp_map *map, rp_kernel k, const double *x, long long n, int ch,
+                        double *y, size_t cap, size_t block, int simd)
 {
     src s = { x, NULL, ch, n, 0, 0, -1 };
     int err, rc = RP_OK;
@@ -42,6 +49,10 @@ static size_t render(const rp_map *map, rp_kernel k, const double *x, long long 
     size_t made = 0;
     rp_render *r = rp_render_new(map, n, ch, k, RP_SAMPLE_DOUBLE, read_src, &s, &err);
     ck_assert_msg(r != NULL, "rp_render_new: %s", rp_strerror(err));
+    if (simd == GENERIC)
+        rpi_render_generic_only(r, 1);
+    else if (simd != BEST_COPY)
+        rpi_render_use_simd(r, simd);
     while (rc == RP_OK) {
         size_t m = 0, want = block ? block : 1 + tu_rand(&seed) % 37;
         if (want > cap - made)
@@ -54,6 +65,12 @@ static size_t render(const rp_map *map, rp_kernel k, const double *x, long long 
     ck_assert_uint_eq(made, (size_t)rp_render_length(r));
     rp_render_free(r);
     return made;
+}
+
+static size_t render(const rp_map *map, rp_kernel k, const double *x, long long n, int ch,
+                     double *y, size_t cap, size_t block)
+{
+    return render_by(map, k, x, n, ch, y, cap, block, BEST_COPY);
 }
 
 static double *noise(long long n, int ch, uint64_t seed)
@@ -220,6 +237,135 @@ START_TEST(render_equals_stream)
             rp_map_free(map);
         }
     free(x);
+}
+END_TEST
+
+/* The renderer runs the sinc kernels' fast loop wherever its window holds
+ * an output's taps (render.c): the generic path's bytes on every copy of
+ * the loop, on output-mode curves that stop like tape, hold, play
+ * backwards and run at a constant speed above 1 long enough for the phase
+ * table, for one, two, three and eleven channels (the one-pass loop, the
+ * general sums, the batches of 8 channels). */
+START_TEST(render_fast_equals_generic)
+{
+    static const char *vels[] = {
+        "0 1.5\n3000f 1.5\n4500f 0\n5500f 0\n5500f -1.3\n7000f -1.3\n8500f 0.6\n10000f 1\n",
+        "0 1.0594630943592953\n",
+    };
+    const int chans[] = { 1, 2, 3, 11 };
+    size_t vi, ci;
+    int k, level;
+    for (vi = 0; vi < 2; vi++)
+        for (ci = 0; ci < sizeof chans / sizeof chans[0]; ci++)
+            for (k = RP_KERNEL_SINC; k <= RP_KERNEL_SINC_BEST; k++) {
+                /* the constant row needs 32768 outputs for its table */
+                long long n = vi == 1 ? 36000 : (tu_light() ? 4000 : 12000);
+                int ch = chans[ci];
+                rp_map *map;
+                size_t M;
+                double *x, *a, *b;
+                if (tu_light() && (k == RP_KERNEL_SINC_BEST || ch == 3 || (vi == 1 && ch != 2)))
+                    continue; /* valgrind: each loop once */
+                map = tu_map(vels[vi], RP_MODE_OUTPUT, 48000, n);
+                M = (size_t)rp_map_output_length(map, n);
+                x = noise(n, ch, 31 + vi);
+                a = malloc(M * (size_t)ch * sizeof *a);
+                b = malloc(M * (size_t)ch * sizeof *b);
+                ck_assert_uint_eq(render_by(map, (rp_kernel)k, x, n, ch, a, M, 0, GENERIC), M);
+                for (level = RPI_SIMD_NONE; level <= RPI_SIMD_AVX512; level++) {
+                    ck_assert_uint_eq(render_by(map, (rp_kernel)k, x, n, ch, b, M,
+                                                level == RPI_SIMD_AVX2 ? 4096 : 0, level), M);
+                    ck_assert_msg(memcmp(a, b, M * (size_t)ch * sizeof *a) == 0,
+                                  "curve %zu, %d channels, %s: copy %d differs", vi, ch,
+                                  rp_kernel_name((rp_kernel)k), level);
+                }
+                free(x);
+                free(a);
+                free(b);
+                rp_map_free(map);
+            }
+}
+END_TEST
+
+/* Any range of the output renders on its own (rp_render_seek) with the
+ * single run's bytes: ranges that start inside a hold, a reverse and a
+ * tape stop, at the first and the last frame, for every kernel, in a
+ * source-mode ramp, an output-mode curve and a constant speed with its
+ * phase table; and seeking past the end is refused. */
+START_TEST(render_ranges_join)
+{
+    static const struct {
+        const char *vel;
+        rp_mode mode;
+        long long n;
+    } cases[] = {
+        { "0 1.5\n3000f 1.5\n4500f 0\n5500f 0\n5500f -1.3\n7000f -1.3\n8500f 0.6\n10000f 1\n",
+          RP_MODE_OUTPUT, 12000 },
+        { "0 1\n20% 0.3\n50% 2.5\n70% 0.8\n100% 1.2\n", RP_MODE_SOURCE, 9000 },
+        { "0 1.0594630943592953\n", RP_MODE_SOURCE, 36000 },
+    };
+    const int ch = 2;
+    size_t ci, ki;
+    int k;
+    for (ci = 0; ci < sizeof cases / sizeof cases[0]; ci++)
+        for (ki = 0; ki < rp_kernel_count() && (k = tu_kernel_at(ki), 1); ki++) {
+            rp_map *map = tu_map(cases[ci].vel, cases[ci].mode, 48000, cases[ci].n);
+            long long n = cases[ci].n;
+            size_t M = (size_t)rp_map_output_length(map, n), cut[6], c;
+            double *x = noise(n, ch, 41 + ci), *whole = malloc(M * ch * sizeof *whole),
+                   *part = malloc(M * ch * sizeof *part);
+            if (tu_light() && (ci == 2 || tu_long_kernel((rp_kernel)k)) && k != RP_KERNEL_SINC)
+                goto next; /* valgrind: sinc on each curve */
+            ck_assert_uint_eq(render(map, (rp_kernel)k, x, n, ch, whole, M, 4096), M);
+            /* the first frame, inside the hold (output 5000) and the
+             * reverse (6000), the middle, the last */
+            cut[0] = 0;
+            cut[1] = 1;
+            cut[2] = 5000;
+            cut[3] = 6000;
+            cut[4] = M / 2 > 6000 ? M / 2 : 6001;
+            cut[5] = M - 1;
+            for (c = 0; c < 6; c++) {
+                size_t k0 = cut[c], k1 = c + 1 < 6 ? cut[c + 1] : M, got = 0;
+                src s = { x, NULL, ch, n, 0, 0, -1 };
+                int err, rc = RP_OK;
+                rp_render *r = rp_render_new(map, n, ch, (rp_kernel)k, RP_SAMPLE_DOUBLE, read_src,
+                                             &s, &err);
+                ck_assert_ptr_nonnull(r);
+                ck_assert_int_eq(rp_render_seek(r, (long long)k0), RP_OK);
+                ck_assert_int_eq(rp_render_frames_out(r), (long long)k0);
+                while (rc == RP_OK && got < k1 - k0) {
+                    size_t m = 0, want = k1 - k0 - got < 777 ? k1 - k0 - got : 777;
+                    rc = rp_render_process(r, part + (k0 + got) * ch, want, &m);
+                    ck_assert_int_ge(rc, 0);
+                    got += m;
+                }
+                ck_assert_uint_eq(got, k1 - k0);
+                rp_render_free(r);
+            }
+            ck_assert_msg(memcmp(whole, part, M * ch * sizeof *whole) == 0,
+                          "case %zu, %s: the ranges joined differ from the whole",
+                          ci, rp_kernel_name((rp_kernel)k));
+            {
+                src s = { x, NULL, ch, n, 0, 0, -1 };
+                int err;
+                size_t m = 7;
+                rp_render *r = rp_render_new(map, n, ch, (rp_kernel)k, RP_SAMPLE_DOUBLE, read_src,
+                                             &s, &err);
+                ck_assert_int_eq(rp_render_seek(r, -1), RP_ERR_ARG);
+                ck_assert_int_eq(rp_render_seek(r, (long long)M + 1), RP_ERR_ARG);
+                ck_assert_int_eq(rp_render_seek(r, (long long)M), RP_OK);
+                ck_assert_int_eq(rp_render_process(r, part, 4, &m), RP_END);
+                ck_assert_uint_eq(m, 0);
+                ck_assert_int_eq(rp_render_seek(NULL, 0), RP_ERR_ARG);
+                rp_render_free(r);
+            }
+        next:
+            free(x);
+            free(whole);
+            free(part);
+            rp_map_free(map);
+        }
 }
 END_TEST
 
@@ -393,6 +539,8 @@ Suite *output_suite(void)
     tcase_add_test(tc, freeze_repeats_one_frame);
     tcase_add_test(tc, reverse_mirrors_forward);
     tcase_add_test(tc, render_equals_stream);
+    tcase_add_test(tc, render_fast_equals_generic);
+    tcase_add_test(tc, render_ranges_join);
     tcase_add_test(tc, float_and_batch_agree);
     tcase_add_test(tc, reverse_is_anti_aliased);
     tcase_add_test(tc, output_times_of_a_reversal);

@@ -190,6 +190,9 @@ struct reader {
                            /* and out (plot.h), or NULL                  */
     const rp_map *tape;    /* --tape: the level of output frame k follows */
                            /* the speed there, min(1, |h(k)|), or NULL    */
+    long long out_first;   /* --range: the output frame the writer's first */
+                           /* frame is (a regenerated time column starts   */
+                           /* there), else 0                               */
     chan_plan *plan;       /* what the pump does to its channels, else   */
                            /* NULL (reader_close frees it)               */
     /* read up to n frames into buf: frames read, 0 at the end, -1 error */
@@ -415,10 +418,11 @@ typedef struct spool {
  * its length. 0, or -1 after a message. */
 int spool_input(reader *in, spool *sp, long block);
 void spool_close(spool *sp);
-/* Render map over the spool into w (NULL: nothing written), the outputs
- * through the channel plan on the way out. 0, or -1 after a message. */
+/* Render output frames k0 .. k1 - 1 of map over the spool into w (NULL:
+ * nothing written), the outputs through the channel plan on the way out;
+ * k1 < 0: to the end. 0, or -1 after a message. */
 int render_run(reader *in, const rp_map *map, rp_kernel kernel, spool *sp, writer *w,
-               long block, int progress);
+               long block, int progress, long long k0, long long k1);
 
 /* ---- companion files (companion.c) ----------------------------------- */
 

@@ -8,6 +8,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
 #include <fcntl.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -44,17 +45,19 @@ static int stream_process(void *self, const void *in, size_t n, size_t *used, vo
 
 /* The pass through the library's stream. 0 or -1 after a message. */
 static int run(const options *o, reader *in, const rp_map *map, writer *w,
-               long long *frames_in, spool *spooled)
+               long long *frames_in, spool *spooled, long long k0, long long k1)
 {
     stream_proc sp;
     processor p;
     int err, rc;
-    if (o->mode == RP_MODE_OUTPUT) {
-        /* the renderer over the spooled input; with nothing to write, the
+    if (o->mode == RP_MODE_OUTPUT || o->range.set) {
+        /* the renderer over the spooled input (output mode reads it out
+         * of order; --range starts anywhere); with nothing to write, the
          * length is all the run needs (known: the input was spooled or is
          * a file) */
         *frames_in = in->frames;
-        return w || in->plot ? render_run(in, map, o->kernel, spooled, w, o->block, o->progress)
+        return w || in->plot ? render_run(in, map, o->kernel, spooled, w, o->block, o->progress,
+                                          k0, k1)
                              : 0;
     }
     sp.name = in->name;
@@ -204,6 +207,33 @@ static void note_empty_output(const options *o, const rp_map *map, long long fra
                  frames_in);
 }
 
+/* --range's ends as output frames (seconds at the output's rate,
+ * rounded to the nearest frame), B clamped to the output's end. 0, or -1
+ * after a message: a start past the end. */
+static int range_frames(const options *o, const reader *in, const rp_map *map,
+                        long long *k0, long long *k1)
+{
+    long long M = rp_map_output_length(map, in->frames);
+    double a = o->range.a_sec ? floor(o->range.a * in->rate + 0.5) : o->range.a;
+    double b = o->range.b < 0 ? (double)M
+               : o->range.b_sec ? floor(o->range.b * in->rate + 0.5) : o->range.b;
+    if (b > (double)M)
+        b = (double)M;
+    if (a > (double)M) {
+        cli_error("%s: --range starts at output frame %.0f, past the output's end (%lld "
+                  "frames)", in->name, a, M);
+        return -1;
+    }
+    if (b < a) {
+        cli_error("%s: --range ends at output frame %.0f, before its start (%.0f)", in->name,
+                  b, a);
+        return -1;
+    }
+    *k0 = (long long)a;
+    *k1 = (long long)b;
+    return 0;
+}
+
 /* One run: INPUT (and the map) into OUTPUT. 0, or EXIT_RUN after a
  * message. */
 int run_one(const options *base, const char *input, const char *output)
@@ -222,6 +252,7 @@ int run_one(const options *base, const char *input, const char *output)
     int have_plot = 0;
     spool sp;
     int have_spool = 0;
+    long long k0 = 0, k1 = -1, out_len;
     o.input = input;
     o.output = output;
     memset(&in, 0, sizeof in);
@@ -264,7 +295,7 @@ int run_one(const options *base, const char *input, const char *output)
     }
     /* output mode reads the input out of order: spooled first (which also
      * gives a pipe's length) */
-    if (o.mode == RP_MODE_OUTPUT && (o.output || o.plot_file || in.frames < 0)) {
+    if ((o.mode == RP_MODE_OUTPUT || o.range.set) && (o.output || o.plot_file || in.frames < 0)) {
         if (spool_input(&in, &sp, o.block) < 0)
             goto fail;
         have_spool = 1;
@@ -308,7 +339,7 @@ int run_one(const options *base, const char *input, const char *output)
         }
         if (have_plot) {
             /* the picture needs the signal: one pass, nothing written */
-            if (run(&o, &in, map, NULL, &frames_in, have_spool ? &sp : NULL) < 0 ||
+            if (run(&o, &in, map, NULL, &frames_in, have_spool ? &sp : NULL, 0, -1) < 0 ||
                 write_plot(pl, &plotout, map, &o, &in, frames_in) < 0)
                 goto fail;
             also[n_comp] = &plotout;
@@ -336,8 +367,11 @@ int run_one(const options *base, const char *input, const char *output)
         cli_error("%s: cannot tell the output format from the name: give -t TYPE", o.output);
         goto fail;
     }
-    if (o.output && size_guard(o.output, &spec, &in,
-                               rp_map_output_length(map, in.frames), o.force) < 0)
+    if (o.range.set && range_frames(&o, &in, map, &k0, &k1) < 0)
+        goto fail;
+    out_len = o.range.set ? k1 - k0 : rp_map_output_length(map, in.frames);
+    in.out_first = k0;
+    if (o.output && size_guard(o.output, &spec, &in, out_len, o.force) < 0)
         goto fail;
     /* every output is opened before the first sample, so that one that
      * cannot be written fails the run before anything is replaced */
@@ -353,11 +387,12 @@ int run_one(const options *base, const char *input, const char *output)
     }
     if (o.output) {
         if (writer_open(&w, strcmp(o.output, "-") ? o.output : "stdout", out.fd, out.seekable,
-                        &spec, &in, rp_map_output_length(map, in.frames)) < 0)
+                        &spec, &in, out_len) < 0)
             goto fail;
         have_writer = 1;
     }
-    if (run(&o, &in, map, have_writer ? &w : NULL, &frames_in, have_spool ? &sp : NULL) < 0)
+    if (run(&o, &in, map, have_writer ? &w : NULL, &frames_in, have_spool ? &sp : NULL, k0,
+            k1) < 0)
         goto fail;
     if (have_map && report_map(&mapout, map, frames_in) < 0)
         goto fail;

@@ -143,6 +143,45 @@ static int unknown_option(const char *a, const char *name)
     return usage_error("unknown option '%s'", a);
 }
 
+/* One end of --range: a whole number of frames, or seconds with an s
+ * (0.5s). 1, or 0 if it is neither. */
+static int range_end(const char *text, size_t len, double *v, int *sec)
+{
+    char buf[64];
+    long long f;
+    if (len == 0 || len >= sizeof buf)
+        return 0;
+    memcpy(buf, text, len);
+    buf[len] = '\0';
+    *sec = buf[len - 1] == 's';
+    if (*sec) {
+        buf[len - 1] = '\0';
+        return parse_real(buf, v) && *v >= 0 && *v <= MAX_DURATION;
+    }
+    if (!parse_whole(buf, 0, MAX_LENGTH, &f))
+        return 0;
+    *v = (double)f;
+    return 1;
+}
+
+/* --range A:B (B may be left out: to the end). */
+static int parse_range(options *o, const char *val)
+{
+    const char *colon = strchr(val, ':');
+    if (!colon || !range_end(val, (size_t)(colon - val), &o->range.a, &o->range.a_sec))
+        return usage_error("--range '%s': give A:B, output frames A to B-1 (1000:2000), or "
+                           "seconds with s (10s:20s); no B: to the end (10s:)", val);
+    o->range.b = -1.0;
+    o->range.b_sec = 0;
+    if (colon[1] && !range_end(colon + 1, strlen(colon + 1), &o->range.b, &o->range.b_sec))
+        return usage_error("--range '%s': '%s' is not a number of frames or of seconds (s)",
+                           val, colon + 1);
+    if (o->range.b >= 0 && o->range.a_sec == o->range.b_sec && o->range.b < o->range.a)
+        return usage_error("--range '%s': the end comes before the start", val);
+    o->range.set = 1;
+    return 0;
+}
+
 /* One option with its value(s) into o: 0, or EXIT_USAGE after a message;
  * -1 after --help or --version. */
 static int apply(options *o, const opt_def *d, const char *val, const char *val2)
@@ -260,6 +299,8 @@ static int apply(options *o, const opt_def *d, const char *val, const char *val2
     case OPT_KEEP_ENDS:
         o->keep_ends = 1;
         return 0;
+    case OPT_RANGE:
+        return parse_range(o, val);
     case OPT_TAPE:
         o->tape = 1;
         return 0;
@@ -405,6 +446,10 @@ static int check_combinations(options *o, char **pos, int npos)
     if (o->plug.spec && (o->regions || o->map_file || o->plot_file))
         return usage_error("--%s needs the built-in map, not --plugin",
                            o->regions ? "regions" : o->map_file ? "map" : "plot");
+    if (o->range.set && (o->plug.spec || o->regions || o->map_file || o->plot_file))
+        return usage_error("--range writes part of the output; --%s is about the whole run",
+                           o->plug.spec ? "plugin" : o->regions ? "regions"
+                           : o->map_file ? "map" : "plot");
     if (o->plot_channel && !o->plot_file)
         return usage_error("--plot-channel is for --plot");
     if (o->plot_file && o->map_file && !strcmp(o->plot_file, "-") && !strcmp(o->map_file, "-"))

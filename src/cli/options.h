@@ -38,6 +38,11 @@ typedef struct options {
     double duration;
     int keep_ends, regions, progress, list_plugins;
     int tape;              /* --tape: the level follows the speed below 1 */
+    struct {
+        int set;               /* --range A:B given                      */
+        double a, b;           /* its ends; b < 0: to the output's end   */
+        int a_sec, b_sec;      /* whether each is in seconds (s)         */
+    } range;
     long block;
     read_opts ro;
     plugin_args plug;      /* --plugin and the values it is given       */
@@ -51,7 +56,7 @@ typedef enum {
     OPT_TIME_COLUMN, OPT_UNWRAP, OPT_ROTATIONS, OPT_OUTPUT_DIR, OPT_REGIONS, OPT_MAP,
     OPT_PLOT, OPT_PLOT_CHANNEL, OPT_RETIME_LABELS, OPT_RETIME_TIMES, OPT_PLUGIN, OPT_PARAM,
     OPT_LIST_PLUGINS, OPT_FORCE, OPT_PROGRESS, OPT_QUIET, OPT_HELP, OPT_VERSION,
-    OPT_SEMITONES, OPT_CENTS, OPT_TAPE
+    OPT_SEMITONES, OPT_CENTS, OPT_TAPE, OPT_RANGE
 } opt_id;
 
 /* One option: its names, its value ("KERNEL"; NULL for a flag) and how

@@ -41,6 +41,10 @@ static const opt_def table[] = {
       "mode: cut or hold the output at this length)" },
     { OPT_DURATION, 0, "--duration", "SECONDS", 1, "scale the map to this duration" },
     { OPT_KEEP_ENDS, 0, "--keep-ends", NULL, 0, "output's last frame on the input's last (poses)" },
+    { OPT_RANGE, 0, "--range", "A:B", 1,
+      "write only output frames A to B-1 (s after a\n"
+      "number: seconds of output; no B: to the end):\n"
+      "the ranges of one run join into its bytes" },
     { OPT_BLOCK_SIZE, 0, "--block-size", "FRAMES", 1,
       "processing block, 1 to 1048576 (any: same bytes)" },
     { OPT_TYPE, 't', "--type", "TYPE", 1,

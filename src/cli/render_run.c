@@ -6,7 +6,8 @@
  * quaternions expanded) to an unlinked temporary file, which also gives
  * its length on a pipe; then the library's renderer reads the frames each
  * output needs from there, in any order, and the outputs leave through
- * the pump's output side (angles wrapped back) to the writer.
+ * the pump's output side (angles wrapped back) to the writer. --range
+ * takes this path in every mode: the renderer seeks to any output frame.
  */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
@@ -87,7 +88,7 @@ static int read_spool(void *user, long long first, size_t count, void *frames)
 }
 
 int render_run(reader *in, const rp_map *map, rp_kernel kernel, spool *sp, writer *w,
-               long block, int progress)
+               long block, int progress, long long k0, long long k1)
 {
     pump_bufs b;
     rp_render *r;
@@ -104,10 +105,18 @@ int render_run(reader *in, const rp_map *map, rp_kernel kernel, spool *sp, write
         rp_render_free(r);
         return -1;
     }
-    progress_start(progress, cli_quiet, rp_render_length(r));
-    while (rc == RP_OK) {
-        size_t made = 0;
-        rc = rp_render_process(r, b.obuf, (size_t)block, &made);
+    if (k1 < 0 || k1 > rp_render_length(r))
+        k1 = rp_render_length(r);
+    if (k0 > k1)
+        k0 = k1;
+    /* --range: from k0 on (each output is a function of its index: the
+     * same bytes as in the whole run), the pump counting from there */
+    rp_render_seek(r, k0);
+    b.emitted = k0;
+    progress_start(progress, cli_quiet, k1 - k0);
+    while (rc == RP_OK && done < k1 - k0) {
+        size_t made = 0, want = k1 - k0 - done < block ? (size_t)(k1 - k0 - done) : (size_t)block;
+        rc = rp_render_process(r, b.obuf, want, &made);
         if (rc < 0) {
             cli_error("%s: %s", in->name,
                       rc == RP_ERR_IO ? "the spooled input cannot be read back"

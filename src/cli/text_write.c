@@ -125,6 +125,7 @@ int text_writer_open(writer *w, const char *name, int fd, const reader *in)
     }
     t->channels = in->channels;
     t->is_double = in->use_double;
+    t->k = in->out_first;   /* --range: the time column of that frame on */
     fmt_from_name(name, &spec);
     if (in->text) {
         t->meta = *in->text;

@@ -754,6 +754,41 @@ rp -v 45/33.3333 -q linear in3.wav st-e.wav && [ "$(soxi -s st-e.wav)" = "$(pyth
 expect 1 "not a ratio A/B of two numbers (B not 0)" -- -v 1/0 in3.wav o.wav
 expect 2 "-v and --semitones/--cents both give the speed" -- -v 1 --semitones 2 in3.wav o.wav
 expect 2 "--semitones 'up' is not a number" -- --semitones up in3.wav o.wav
+# ---- --range: output frames A to B-1, ranges of one run join into its bytes ----
+rp -v 1.0595 in3.wav -t f32 rg-whole.f32 &&
+    rp -v 1.0595 --range 0:4000 in3.wav -t f32 rg-1.f32 &&
+    rp -v 1.0595 --range 4000:0.1s in3.wav -t f32 rg-2.f32 &&
+    rp -v 1.0595 --range 0.1s: in3.wav -t f32 rg-3.f32 &&
+    cat rg-1.f32 rg-2.f32 rg-3.f32 > rg-join.f32 && same rg-whole.f32 rg-join.f32 "--range pieces (sinc)" ||
+    bad "--range pieces (sinc)"
+# output mode (a hold and a reverse), the tape level, a pipe, and WAV joined by sox
+printf '0 1\n0.05 1\n0.08 0\n0.1 0\n0.1 -1\n0.15 -1\n0.2 1\n' > rg-out.vel
+rp -m output --tape -v rg-out.vel in3.wav -t f32 rg-owhole.f32 &&
+    rp -m output --tape -v rg-out.vel --range :3000 in3.wav -t f32 rg-o1.f32 2>/dev/null
+[ $? -ne 0 ] && ok || bad "--range :3000 (no start) was taken"
+rp -m output --tape -v rg-out.vel --range 0:3001 in3.wav -t f32 rg-o1.f32 &&
+    cat in3.wav | rp -m output --tape -v rg-out.vel --range 3001:6500 - -t f32 rg-o2.f32 &&
+    rp -m output --tape -v rg-out.vel --range 6500: in3.wav -t f32 rg-o3.f32 &&
+    cat rg-o1.f32 rg-o2.f32 rg-o3.f32 > rg-ojoin.f32 && same rg-owhole.f32 rg-ojoin.f32 "--range pieces (output mode, --tape, a pipe)" ||
+    bad "--range pieces (output mode, --tape, a pipe)"
+rp -v 1.0595 in3.wav rg-whole.wav && rp -v 1.0595 --range 0:5000 in3.wav rg-w1.wav &&
+    rp -v 1.0595 --range 5000: in3.wav rg-w2.wav && sox rg-w1.wav rg-w2.wav rg-wjoin.wav &&
+    sox rg-whole.wav -t f32 rg-w.f32 && sox rg-wjoin.wav -t f32 rg-wj.f32 &&
+    same rg-w.f32 rg-wj.f32 "--range WAV pieces joined by sox" || bad "--range WAV pieces joined by sox"
+[ "$(soxi -s rg-w1.wav)" = 5000 ] && ok || bad "--range 0:5000 wrote $(soxi -s rg-w1.wav) frames"
+# text: the regenerated time column goes on from the range's start
+rp -v 0.5 -q cubic walk.csv rg-t.csv && rp -v 0.5 -q cubic --range 0:100 walk.csv rg-t1.csv &&
+    rp -v 0.5 -q cubic --range 100: walk.csv rg-t2.csv &&
+    { cat rg-t1.csv; tail -n +2 rg-t2.csv; } > rg-tjoin.csv && same rg-t.csv rg-tjoin.csv "--range text pieces (header once)" ||
+    bad "--range text pieces"
+# BVH: the clip's frames A to B-1
+rp -v 0.5 --range 10:25 "$ROOT/tests/data/mocap/cmu_131_01.bvh" rg.bvh &&
+    grep -q "^Frames: 15" rg.bvh && ok || bad "--range 10:25 on BVH: $(grep Frames: rg.bvh)"
+expect 1 "--range starts at output frame 99999, past the output's end" -- -v 1 --range 99999: in3.wav o.wav
+expect 2 "--range '5:2': the end comes before the start" -- -v 1 --range 5:2 in3.wav o.wav
+expect 2 "--range 'x': give A:B" -- -v 1 --range x in3.wav o.wav
+expect 2 "--range writes part of the output; --plot is about the whole run" -- -v 1 --range 0:5 --plot p.svg in3.wav o.wav
+[ ! -e o.wav ] && ok || bad "a refused --range left o.wav"
 # --duration or --length alone: the constant speed that fits
 rp --duration 0.15 -q linear in3.wav st-f.wav && [ "$(soxi -s st-f.wav)" = 7200 ] && ok || bad "--duration alone: $(soxi -s st-f.wav)"
 rp --length 1000 -q linear in3.wav st-g.wav && [ "$(soxi -s st-g.wav)" = 1000 ] && ok || bad "--length alone: $(soxi -s st-g.wav)"
@@ -821,6 +856,10 @@ while IFS= read -r line; do
     if (cd recipes && PATH="$ROOT/$B:$PATH" sh -ec "$line" > out.txt 2> err.txt); then ok
     else bad "README recipe failed: $line: $(head -c 300 recipes/err.txt)"; fi
 done < recipes/lines
+# the render farm's pieces, joined, are the single run's samples
+(cd recipes && PATH="$ROOT/$B:$PATH" reparam --quiet -q sinc-best -v ramp.vel in.wav single.wav &&
+    sox single.wav -t f32 single.f32 && sox farm.wav -t f32 farm.f32) &&
+    same recipes/single.f32 recipes/farm.f32 "the README's render farm" || bad "the README's render farm"
 
 # ---- a 20-minute stream through a pipe in bounded memory ------------------------
 if [ -z "$RUN" ] && [ -z "${SANITIZED:-}" ]; then
