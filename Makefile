@@ -68,7 +68,7 @@ CLI_SRC = src/cli/main.c src/cli/velocity_arg.c src/cli/batch_run.c src/cli/opti
           src/cli/diag.c src/cli/stdin_sniff.c src/cli/paths.c src/cli/pump.c \
           src/cli/chan_plan.c src/cli/quat.c src/cli/unwrap.c src/cli/size_guard.c src/cli/companion.c \
           src/cli/bvh_hier.c src/cli/bvh_read.c src/cli/bvh_write.c src/cli/render_run.c \
-          src/cli/plot.c src/cli/plot_svg.c
+          src/cli/jobs_run.c src/cli/plot.c src/cli/plot_svg.c
 CLI_OBJ = $(CLI_SRC:src/cli/%.c=$(B)/obj/cli/%.o) $(B)/obj/host.o
 PLUGINDIR ?= $(LIBDIR)/reparam/plugins
 PLUGIN  = $(B)/plugins/reparam.so
@@ -80,7 +80,7 @@ SNDFILE_LIBS  = $(shell pkg-config --libs sndfile 2>/dev/null)
 CHECK_FLAGS = $(shell pkg-config --cflags check 2>/dev/null)
 CHECK_LIBS  = $(shell pkg-config --libs check 2>/dev/null)
 
-.PHONY: fuzz all lib cli plugin demo demo-run check check-run check-asan check-valgrind bench install \
+.PHONY: fuzz all lib cli plugin demo demo-run check check-run check-asan check-tsan check-valgrind bench install \
         uninstall clean deps embed-example
 
 all: lib cli plugin $(HOST_EXAMPLE)
@@ -94,7 +94,7 @@ plugin: $(PLUGIN)
 $(B)/obj/cli/%.o: src/cli/%.c src/cli/cli.h src/cli/sample.h src/cli/bvh.h src/cli/options.h src/cli/quat.h plugins/host.h include/reparam.h \
                   include/reparam_plugin.h
 	@mkdir -p $(dir $@)
-	$(CC) $(BASEFLAGS) $(DEPFLAGS) -Isrc -Iplugins $(SNDFILE_FLAGS) $(CFLAGS) -c $< -o $@
+	$(CC) $(BASEFLAGS) $(DEPFLAGS) -pthread -Isrc -Iplugins $(SNDFILE_FLAGS) $(CFLAGS) -c $< -o $@
 
 # the loader: part of the CLI (and of the plugin tests), not of libreparam
 $(B)/obj/host.o: plugins/host.c plugins/host.h include/reparam_plugin.h
@@ -102,7 +102,7 @@ $(B)/obj/host.o: plugins/host.c plugins/host.h include/reparam_plugin.h
 	$(CC) $(BASEFLAGS) -fPIC -DRPI_PLUGIN_DIR='"$(PLUGINDIR)"' $(CFLAGS) -c $< -o $@
 
 $(CLI): $(CLI_OBJ) $(STATIC)
-	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $(CLI_OBJ) $(STATIC) $(SNDFILE_LIBS) -ldl $(LDLIBS)
+	$(CC) $(CFLAGS) $(LDFLAGS) -pthread -o $@ $(CLI_OBJ) $(STATIC) $(SNDFILE_LIBS) -ldl $(LDLIBS)
 
 # The plugin carries its own copy of the library, hidden: the version
 # script leaves reparam_plugin_descriptor as its only exported symbol.
@@ -217,6 +217,7 @@ check-run: $(TEST_BIN) $(B)/embed $(CLI) $(PLUGIN) $(HOST_EXAMPLE) $(B)/mkwalk $
 	RUN="$(RUN)" B="$(B)" tests/cli/bvh.sh || fail=1; \
 	RUN="$(RUN)" B="$(B)" tests/cli/companion.sh || fail=1; \
 	RUN="$(RUN)" B="$(B)" tests/cli/output.sh || fail=1; \
+	RUN="$(RUN)" B="$(B)" tests/cli/jobs.sh || fail=1; \
 	RUN="$(RUN)" B="$(B)" SANITIZED="$$SANITIZED" tests/cli/plot.sh || fail=1; \
 	$(RUN) $(B)/embed > $(B)/embed.out 2>&1 && tests/embed_example.sh verify README.md $(B)/embed.out \
 	    || { echo "embed example: FAILED"; fail=1; }; \
@@ -227,6 +228,15 @@ ASAN = -O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize
 check-asan: deps
 	@SANITIZED=1 $(MAKE) --no-print-directory B=build-asan CFLAGS="$(ASAN)" \
 	    LDFLAGS="-fsanitize=address,undefined" check-run
+
+# ThreadSanitizer on the one part that has threads: the command line's -j
+# (tests/cli/jobs.sh), built with clang. The library has none.
+TSAN = -O1 -g -fsanitize=thread -fno-omit-frame-pointer
+check-tsan: deps
+	@command -v clang >/dev/null || { echo "clang is missing: apt-get install clang"; exit 1; }
+	@$(MAKE) --no-print-directory B=build-tsan CC=clang CFLAGS="$(TSAN)" \
+	    LDFLAGS="-fsanitize=thread" build-tsan/reparam
+	@TSAN_OPTIONS="halt_on_error=1 exitcode=66" B=build-tsan RUN="" tests/cli/jobs.sh
 
 VALGRIND = valgrind -q --error-exitcode=99 --leak-check=full --show-leak-kinds=all \
            --errors-for-leak-kinds=all

@@ -420,9 +420,14 @@ int spool_input(reader *in, spool *sp, long block);
 void spool_close(spool *sp);
 /* Render output frames k0 .. k1 - 1 of map over the spool into w (NULL:
  * nothing written), the outputs through the channel plan on the way out;
- * k1 < 0: to the end. 0, or -1 after a message. */
+ * k1 < 0: to the end; with `threads` > 1 by that many threads
+ * (render_jobs, jobs_run.c: the same bytes). 0, or -1 after a message. */
 int render_run(reader *in, const rp_map *map, rp_kernel kernel, spool *sp, writer *w,
-               long block, int progress, long long k0, long long k1);
+               long block, int progress, long long k0, long long k1, int threads);
+int render_jobs(reader *in, const rp_map *map, rp_kernel kernel, spool *sp, writer *w,
+                long block, int progress, long long k0, long long k1, int threads);
+/* The renderers' reader over the spool (user: the spool): 0 or -1. */
+int spool_read(void *user, long long first, size_t count, void *frames);
 
 /* ---- companion files (companion.c) ----------------------------------- */
 

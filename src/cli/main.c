@@ -50,14 +50,14 @@ static int run(const options *o, reader *in, const rp_map *map, writer *w,
     stream_proc sp;
     processor p;
     int err, rc;
-    if (o->mode == RP_MODE_OUTPUT || o->range.set) {
+    if (o->mode == RP_MODE_OUTPUT || o->range.set || o->jobs > 1) {
         /* the renderer over the spooled input (output mode reads it out
          * of order; --range starts anywhere); with nothing to write, the
          * length is all the run needs (known: the input was spooled or is
          * a file) */
         *frames_in = in->frames;
         return w || in->plot ? render_run(in, map, o->kernel, spooled, w, o->block, o->progress,
-                                          k0, k1)
+                                          k0, k1, in->plot ? 1 : o->jobs)
                              : 0;
     }
     sp.name = in->name;
@@ -295,7 +295,8 @@ int run_one(const options *base, const char *input, const char *output)
     }
     /* output mode reads the input out of order: spooled first (which also
      * gives a pipe's length) */
-    if ((o.mode == RP_MODE_OUTPUT || o.range.set) && (o.output || o.plot_file || in.frames < 0)) {
+    if ((o.mode == RP_MODE_OUTPUT || o.range.set || o.jobs > 1) &&
+        (o.output || o.plot_file || in.frames < 0)) {
         if (spool_input(&in, &sp, o.block) < 0)
             goto fail;
         have_spool = 1;

@@ -301,6 +301,14 @@ static int apply(options *o, const opt_def *d, const char *val, const char *val2
         return 0;
     case OPT_RANGE:
         return parse_range(o, val);
+    case OPT_JOBS: {
+        long long j;
+        if (!parse_whole(val, 1, MAX_JOBS, &j))
+            return usage_error("-j '%s' is not a whole number of threads from 1 to %d", val,
+                               MAX_JOBS);
+        o->jobs = (int)j;
+        return 0;
+    }
     case OPT_TAPE:
         o->tape = 1;
         return 0;
@@ -379,6 +387,7 @@ int options_parse(int argc, char **argv, options *o)
     o->length = -1;
     o->duration = -1;
     o->block = 4096;
+    o->jobs = 1;
     for (i = 1; i < argc; i++) {
         const char *a = argv[i], *val = NULL, *val2 = NULL, *eq;
         const opt_def *d;
@@ -446,6 +455,15 @@ static int check_combinations(options *o, char **pos, int npos)
     if (o->plug.spec && (o->regions || o->map_file || o->plot_file))
         return usage_error("--%s needs the built-in map, not --plugin",
                            o->regions ? "regions" : o->map_file ? "map" : "plot");
+    if (o->jobs > 1 && o->quat)
+        return usage_error("-j with --rotations quat: each frame's angles are chosen near the "
+                           "frame before, so the frames cannot be made apart (use -j 1)");
+    if (o->jobs > 1 && o->plug.spec)
+        return usage_error("-j is for the built-in map, not --plugin");
+    if (o->range.set && o->quat)
+        return usage_error("--range with --rotations quat: each frame's angles are chosen "
+                           "near the frame before, so a range cannot start on its own (use "
+                           "--rotations euler)");
     if (o->range.set && (o->plug.spec || o->regions || o->map_file || o->plot_file))
         return usage_error("--range writes part of the output; --%s is about the whole run",
                            o->plug.spec ? "plugin" : o->regions ? "regions"

@@ -13,6 +13,7 @@
 #define MAX_LENGTH (1LL << 50)     /* frames: positions stay exact below 2^53 */
 #define MAX_DURATION 1e9           /* seconds */
 #define MAX_INPUTS 100000          /* inputs of one batch (-o DIR)            */
+#define MAX_JOBS 256              /* -j                                     */
 #define MAX_COMPANIONS 4           /* --retime-labels and --retime-times      */
 
 typedef struct options {
@@ -38,6 +39,7 @@ typedef struct options {
     double duration;
     int keep_ends, regions, progress, list_plugins;
     int tape;              /* --tape: the level follows the speed below 1 */
+    int jobs;              /* -j N: threads for one run (1: the stream) */
     struct {
         int set;               /* --range A:B given                      */
         double a, b;           /* its ends; b < 0: to the output's end   */
@@ -56,7 +58,7 @@ typedef enum {
     OPT_TIME_COLUMN, OPT_UNWRAP, OPT_ROTATIONS, OPT_OUTPUT_DIR, OPT_REGIONS, OPT_MAP,
     OPT_PLOT, OPT_PLOT_CHANNEL, OPT_RETIME_LABELS, OPT_RETIME_TIMES, OPT_PLUGIN, OPT_PARAM,
     OPT_LIST_PLUGINS, OPT_FORCE, OPT_PROGRESS, OPT_QUIET, OPT_HELP, OPT_VERSION,
-    OPT_SEMITONES, OPT_CENTS, OPT_TAPE, OPT_RANGE
+    OPT_SEMITONES, OPT_CENTS, OPT_TAPE, OPT_RANGE, OPT_JOBS
 } opt_id;
 
 /* One option: its names, its value ("KERNEL"; NULL for a flag) and how

@@ -45,6 +45,10 @@ static const opt_def table[] = {
       "write only output frames A to B-1 (s after a\n"
       "number: seconds of output; no B: to the end):\n"
       "the ranges of one run join into its bytes" },
+    { OPT_JOBS, 'j', "--jobs", "N", 1,
+      "threads for one run, 1 to 256 (default 1: it\n"
+      "streams; more spool the input to a temporary\n"
+      "file, as output mode does): the same bytes" },
     { OPT_BLOCK_SIZE, 0, "--block-size", "FRAMES", 1,
       "processing block, 1 to 1048576 (any: same bytes)" },
     { OPT_TYPE, 't', "--type", "TYPE", 1,

@@ -67,8 +67,9 @@ int spool_input(reader *in, spool *sp, long block)
     return 0;
 }
 
-/* The renderer's reader: frames from the spool. */
-static int read_spool(void *user, long long first, size_t count, void *frames)
+/* The renderer's reader: frames from the spool (pread: the threads of -j
+ * share the descriptor). */
+int spool_read(void *user, long long first, size_t count, void *frames)
 {
     const spool *sp = user;
     char *dst = frames;
@@ -88,14 +89,16 @@ static int read_spool(void *user, long long first, size_t count, void *frames)
 }
 
 int render_run(reader *in, const rp_map *map, rp_kernel kernel, spool *sp, writer *w,
-               long block, int progress, long long k0, long long k1)
+               long block, int progress, long long k0, long long k1, int threads)
 {
     pump_bufs b;
     rp_render *r;
     long long done = 0;
     int err, rc = RP_OK, result = -1;
+    if (threads > 1 && w)
+        return render_jobs(in, map, kernel, sp, w, block, progress, k0, k1, threads);
     r = rp_render_new(map, sp->frames, pump_channels(in), kernel,
-                      sp->use_double ? RP_SAMPLE_DOUBLE : RP_SAMPLE_FLOAT, read_spool, sp,
+                      sp->use_double ? RP_SAMPLE_DOUBLE : RP_SAMPLE_FLOAT, spool_read, sp,
                       &err);
     if (!r) {
         cli_error("%s: %s", in->name, rp_strerror(err));

@@ -788,6 +788,7 @@ expect 1 "--range starts at output frame 99999, past the output's end" -- -v 1 -
 expect 2 "--range '5:2': the end comes before the start" -- -v 1 --range 5:2 in3.wav o.wav
 expect 2 "--range 'x': give A:B" -- -v 1 --range x in3.wav o.wav
 expect 2 "--range writes part of the output; --plot is about the whole run" -- -v 1 --range 0:5 --plot p.svg in3.wav o.wav
+expect 2 "--range with --rotations quat" -- -v 1 --range 0:5 --rotations quat in3.wav o.wav
 [ ! -e o.wav ] && ok || bad "a refused --range left o.wav"
 # --duration or --length alone: the constant speed that fits
 rp --duration 0.15 -q linear in3.wav st-f.wav && [ "$(soxi -s st-f.wav)" = 7200 ] && ok || bad "--duration alone: $(soxi -s st-f.wav)"

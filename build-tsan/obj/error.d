@@ -1,0 +1,3 @@
+build-tsan/obj/error.o: src/error.c include/reparam.h
+
+include/reparam.h:
