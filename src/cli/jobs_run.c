@@ -1,9 +1,10 @@
 /*
  * jobs_run.c - -j N: one run's output made by N threads (doc/DESIGN.md,
- * "Threads"). Output frame k is a function of k alone, so the output is
- * cut into chunks of JOB frames, chunk c made by thread c mod N with its
- * own renderer over the spooled input (rp_render_seek to the chunk's
- * first frame; pread on one descriptor is safe from many threads), and
+ * "Threads and ranges"). Output frame k is a function of k alone, so the
+ * output is cut into chunks (at most JOB_BYTES, JOB_FRAMES_MAX frames),
+ * chunk c made by thread c mod N with its own renderer over the spooled
+ * input (rp_render_seek to the chunk's first frame; pread on one
+ * descriptor is safe from many threads), and
  * the main thread hands the chunks on in order, through the pump's output
  * side (angles wrapped back, --tape, the finite clamp) to the writer, as
  * render_run does for one thread: the same bytes as -j 1.
