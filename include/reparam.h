@@ -31,7 +31,7 @@ extern "C" {
 #endif
 
 #define RP_VERSION_MAJOR 0
-#define RP_VERSION_MINOR 6
+#define RP_VERSION_MINOR 7
 #define RP_VERSION_PATCH 0
 #define RP_VERSION_STRING "0.7.0"
 
@@ -368,6 +368,66 @@ int rp_render_seek(rp_render *render, long long frame);
 long long rp_render_length(const rp_render *render);
 long long rp_render_frames_out(const rp_render *render);
 size_t rp_render_memory(const rp_render *render);
+
+/* ------------------------------------------------------------------ */
+/* The live stream                                                      */
+
+/* Varispeed whose output keeps pace with its input, as a host's plugin
+ * runs it: each call takes n input frames and gives n output frames,
+ * read by a head that moves through a buffer of past input at a speed set
+ * while running (doc/DESIGN.md, "The live stream"). The speed is over
+ * output time (1: pace, 0.5: half speed, 0: stopped, < 0: backwards) and
+ * changes by ramps: rp_live_set_speed from the next frame on; a built-in
+ * LFO adds to it (wow, vibrato). The head's position is the exact
+ * integral of that speed (closed forms, in long double: no drift however
+ * long it runs), held between the newest frame the kernel can use and the
+ * oldest the buffer keeps (max_lag frames behind the input): above speed
+ * 1 the head eats the lag, below it builds lag up to max_lag, and there it
+ * waits at pace. Frames before the first input are silence. The same
+ * control events at the same frames give the same bytes for any split of
+ * the input into calls. The kernel widens with |speed| above 1 (up to
+ * RP_LIVE_MAX_SPEED), as the stream's does. */
+typedef struct rp_live rp_live;
+
+#define RP_LIVE_MAX_SPEED 4.0
+
+/* A live stream of `channels` interleaved float channels through `kernel`
+ * (RP_KERNEL_DEFAULT: by `rate`, as rp_kernel_default), its head starting
+ * `latency` frames behind the input (raised to the kernel's least, see
+ * rp_live_latency), the buffer keeping max_lag frames (>= latency; the
+ * memory is about max_lag x channels doubles). NULL with *error =
+ * RP_ERR_ARG (channels, rate <= 0, latency < 0, max_lag < latency or past
+ * 2^31 frames) or RP_ERR_NOMEM. */
+rp_live *rp_live_new(int channels, rp_kernel kernel, double rate, long long latency,
+                     long long max_lag, int *error);
+void rp_live_free(rp_live *live);
+
+/* From the next frame on, ramp the speed linearly to `speed` (in
+ * [-RP_LIVE_MAX_SPEED, RP_LIVE_MAX_SPEED]) over `ramp` frames (0: at
+ * once), from the speed it has there. RP_OK or RP_ERR_ARG. */
+int rp_live_set_speed(rp_live *live, double speed, long long ramp);
+/* The LFO: speed + depth sin(2 pi hz t), t in seconds from the stream's
+ * first frame (0 <= hz <= rate / 4, 0 <= depth <= 1; depth 0: off); from
+ * the next frame on. RP_OK or RP_ERR_ARG. */
+int rp_live_set_lfo(rp_live *live, double hz, double depth);
+/* on: the output's level follows the speed below 1 (min(1, |speed|)), as
+ * a tape's does, so that a stop ends in silence, not in a held sample. */
+int rp_live_set_tape(rp_live *live, int on);
+
+/* n frames of `in` in, n frames into `out` (interleaved; out may be in).
+ * RP_OK or RP_ERR_ARG. */
+int rp_live_process(rp_live *live, const float *in, float *out, size_t n);
+
+/* The head's lag at pace (frames): what a host reports as the plugin's
+ * latency. The head's position for the next output frame (in input frames,
+ * 0 the first input frame; before it is held at an end of the buffer), as
+ * a double, and exactly: its whole frame and the fraction in [0, 1)
+ * (RP_OK or RP_ERR_ARG); the speed there; the bytes it holds. */
+long long rp_live_latency(const rp_live *live);
+double rp_live_position(const rp_live *live);
+int rp_live_head(const rp_live *live, long long *frame, double *fraction);
+double rp_live_speed(const rp_live *live);
+size_t rp_live_memory(const rp_live *live);
 
 /* ------------------------------------------------------------------ */
 /* Batch helpers for whole arrays in memory                            */

@@ -267,6 +267,9 @@ int main(void)
 {
     Suite *s = suite_create("kernel");
     TCase *tc = tcase_create("kernel");
+    /* the tables against the long-double formula take seconds under the
+     * sanitizers on a busy machine: Check's default of 4 s is too short */
+    tcase_set_timeout(tc, 300);
     tcase_add_test(tc, tent_and_keys_values);
     tcase_add_test(tc, partition_of_unity);
     tcase_add_test(tc, names_and_supports);
