@@ -73,6 +73,11 @@ CLI_SRC = src/cli/main.c src/cli/velocity_arg.c src/cli/batch_run.c src/cli/opti
 CLI_OBJ = $(CLI_SRC:src/cli/%.c=$(B)/obj/cli/%.o) $(B)/obj/host.o
 PLUGINDIR ?= $(LIBDIR)/reparam/plugins
 PLUGIN  = $(B)/plugins/reparam.so
+# the live stream for LADSPA hosts (sox, ffmpeg, Audacity, Ardour): built
+# where Debian's ladspa-sdk gives ladspa.h (make check installs it)
+LADSPA_PLUGIN = $(B)/plugins/reparam-ladspa.so
+LADSPA_H = $(wildcard /usr/include/ladspa.h)
+LADSPADIR ?= $(LIBDIR)/ladspa
 HOST_EXAMPLE = $(B)/examples/host
 CLI     = $(B)/reparam
 SNDFILE_FLAGS = $(shell pkg-config --cflags sndfile 2>/dev/null)
@@ -90,7 +95,7 @@ lib: $(STATIC) $(SHARED)
 
 cli: $(CLI)
 
-plugin: $(PLUGIN)
+plugin: $(PLUGIN) $(if $(LADSPA_H),$(LADSPA_PLUGIN))
 
 $(B)/obj/cli/%.o: src/cli/%.c src/cli/cli.h src/cli/sample.h src/cli/bvh.h src/cli/options.h src/cli/quat.h plugins/host.h include/reparam.h \
                   include/reparam_plugin.h
@@ -111,6 +116,12 @@ $(PLUGIN): plugins/reparam.c plugins/reparam_plugin.map include/reparam_plugin.h
 	@mkdir -p $(dir $@)
 	$(CC) $(BASEFLAGS) -fPIC -fvisibility=hidden $(CFLAGS) -shared \
 	    -Wl,--version-script=plugins/reparam_plugin.map -o $@ plugins/reparam.c \
+	    $(LIB_OBJ) $(LDFLAGS) $(LDLIBS)
+
+$(LADSPA_PLUGIN): plugins/ladspa.c plugins/ladspa.map include/reparam.h $(LIB_OBJ)
+	@mkdir -p $(dir $@)
+	$(CC) $(BASEFLAGS) -fPIC -fvisibility=hidden $(CFLAGS) -shared \
+	    -Wl,--version-script=plugins/ladspa.map -o $@ plugins/ladspa.c \
 	    $(LIB_OBJ) $(LDFLAGS) $(LDLIBS)
 
 $(HOST_EXAMPLE): examples/host.c include/reparam_plugin.h
@@ -164,7 +175,7 @@ $(SHARED): $(LIB_OBJ) src/libreparam.map
 
 # sox is a test dependency: the CLI tests run real pipelines through it
 deps:
-	@tools/deps.sh sox parallel librsvg2-bin libxml2-utils
+	@tools/deps.sh sox parallel librsvg2-bin libxml2-utils ladspa-sdk ffmpeg
 
 # ---- demo -------------------------------------------------------------
 
@@ -212,13 +223,15 @@ $(B)/maxrss: tests/cli/maxrss.c
 	$(CC) $(WARN) $(CFLAGS) $< -o $@
 
 check-run: $(TEST_BIN) $(B)/embed $(CLI) $(PLUGIN) $(HOST_EXAMPLE) $(B)/mkwalk $(B)/maxrss \
-           $(BAD_RUNNING_SO)
+           $(BAD_RUNNING_SO) $(if $(LADSPA_H),$(LADSPA_PLUGIN) $(SHARED))
 	@fail=0; for t in $(TEST_BIN); do $(RUN) $$t || fail=1; done; \
 	RUN="$(RUN)" B="$(B)" SANITIZED="$$SANITIZED" tests/cli/run.sh || fail=1; \
 	RUN="$(RUN)" B="$(B)" tests/cli/bvh.sh || fail=1; \
 	RUN="$(RUN)" B="$(B)" tests/cli/companion.sh || fail=1; \
 	RUN="$(RUN)" B="$(B)" tests/cli/output.sh || fail=1; \
 	RUN="$(RUN)" B="$(B)" tests/cli/jobs.sh || fail=1; \
+	if [ -z "$(RUN)" ] && [ -z "$$SANITIZED" ]; then \
+	    B="$(B)" tests/cli/ladspa.sh || fail=1; fi; \
 	RUN="$(RUN)" B="$(B)" SANITIZED="$$SANITIZED" tests/cli/plot.sh || fail=1; \
 	$(RUN) $(B)/embed > $(B)/embed.out 2>&1 && tests/embed_example.sh verify README.md $(B)/embed.out \
 	    || { echo "embed example: FAILED"; fail=1; }; \
@@ -335,6 +348,8 @@ install: lib cli plugin $(B)/reparam.pc
 	    $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(PLUGINDIR)
 	install -m 644 include/reparam_plugin.h $(DESTDIR)$(INCLUDEDIR)/
 	install -m 755 $(PLUGIN) $(DESTDIR)$(PLUGINDIR)/
+	$(if $(LADSPA_H),install -d $(DESTDIR)$(LADSPADIR) && \
+	    install -m 755 $(LADSPA_PLUGIN) $(DESTDIR)$(LADSPADIR)/)
 	install -m 755 $(CLI) $(DESTDIR)$(BINDIR)/
 	install -m 644 doc/reparam.1 $(DESTDIR)$(MANDIR)/man1/
 	install -m 644 include/reparam.h $(DESTDIR)$(INCLUDEDIR)/
@@ -348,9 +363,9 @@ uninstall:
 	rm -f $(DESTDIR)$(BINDIR)/reparam $(DESTDIR)$(MANDIR)/man1/reparam.1
 	rm -f $(DESTDIR)$(INCLUDEDIR)/reparam.h $(DESTDIR)$(INCLUDEDIR)/reparam_plugin.h \
 	      $(DESTDIR)$(PLUGINDIR)/reparam.so $(DESTDIR)$(LIBDIR)/libreparam.* \
-	      $(DESTDIR)$(LIBDIR)/pkgconfig/reparam.pc
+	      $(DESTDIR)$(LIBDIR)/pkgconfig/reparam.pc $(DESTDIR)$(LADSPADIR)/reparam-ladspa.so
 
 clean:
-	rm -rf build build-asan build-valgrind build-fuzz build-ci
+	rm -rf build build-asan build-valgrind build-fuzz build-ci build-tsan
 
 -include $(wildcard $(B)/obj/*.d $(B)/obj/cli/*.d)

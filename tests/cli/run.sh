@@ -883,6 +883,10 @@ if [ -z "$RUN" ] && [ -z "${SANITIZED:-}" ]; then
                  lib/reparam/plugins/reparam.so; do
             [ -e "$D/usr/local/$f" ] && ok || bad "make install did not install $f"
         done
+        if [ -e /usr/include/ladspa.h ]; then
+            [ -e "$D/usr/local/lib/ladspa/reparam-ladspa.so" ] && ok ||
+                bad "make install did not put the LADSPA plugin where hosts look (lib/ladspa)"
+        fi
         cat > use.c <<'EOF'
 #include <stdio.h>
 #include <reparam.h>
