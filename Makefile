@@ -78,6 +78,10 @@ PLUGIN  = $(B)/plugins/reparam.so
 LADSPA_PLUGIN = $(B)/plugins/reparam-ladspa.so
 LADSPA_H = $(wildcard /usr/include/ladspa.h)
 LADSPADIR ?= $(LIBDIR)/ladspa
+# the same as an LV2 bundle, where Debian's lv2-dev gives lv2/core/lv2.h
+LV2_BUNDLE = $(B)/lv2/reparam-live.lv2
+LV2_H = $(wildcard /usr/include/lv2/core/lv2.h)
+LV2DIR ?= $(LIBDIR)/lv2
 HOST_EXAMPLE = $(B)/examples/host
 CLI     = $(B)/reparam
 SNDFILE_FLAGS = $(shell pkg-config --cflags sndfile 2>/dev/null)
@@ -95,7 +99,7 @@ lib: $(STATIC) $(SHARED)
 
 cli: $(CLI)
 
-plugin: $(PLUGIN) $(if $(LADSPA_H),$(LADSPA_PLUGIN))
+plugin: $(PLUGIN) $(if $(LADSPA_H),$(LADSPA_PLUGIN)) $(if $(LV2_H),$(LV2_BUNDLE)/reparam-live.so)
 
 $(B)/obj/cli/%.o: src/cli/%.c src/cli/cli.h src/cli/sample.h src/cli/bvh.h src/cli/options.h src/cli/quat.h plugins/host.h include/reparam.h \
                   include/reparam_plugin.h
@@ -118,10 +122,20 @@ $(PLUGIN): plugins/reparam.c plugins/reparam_plugin.map include/reparam_plugin.h
 	    -Wl,--version-script=plugins/reparam_plugin.map -o $@ plugins/reparam.c \
 	    $(LIB_OBJ) $(LDFLAGS) $(LDLIBS)
 
-$(LADSPA_PLUGIN): plugins/ladspa.c plugins/ladspa.map include/reparam.h $(LIB_OBJ)
+$(LADSPA_PLUGIN): plugins/ladspa.c plugins/live_ports.c plugins/live_ports.h plugins/ladspa.map \
+                  include/reparam.h $(LIB_OBJ)
 	@mkdir -p $(dir $@)
 	$(CC) $(BASEFLAGS) -fPIC -fvisibility=hidden $(CFLAGS) -shared \
-	    -Wl,--version-script=plugins/ladspa.map -o $@ plugins/ladspa.c \
+	    -Wl,--version-script=plugins/ladspa.map -o $@ plugins/ladspa.c plugins/live_ports.c \
+	    $(LIB_OBJ) $(LDFLAGS) $(LDLIBS)
+
+$(LV2_BUNDLE)/reparam-live.so: plugins/lv2.c plugins/live_ports.c plugins/live_ports.h \
+                               plugins/lv2.map plugins/lv2/manifest.ttl plugins/lv2/reparam-live.ttl \
+                               include/reparam.h $(LIB_OBJ)
+	@mkdir -p $(LV2_BUNDLE)
+	cp plugins/lv2/manifest.ttl plugins/lv2/reparam-live.ttl $(LV2_BUNDLE)/
+	$(CC) $(BASEFLAGS) -fPIC -fvisibility=hidden $(CFLAGS) -shared \
+	    -Wl,--version-script=plugins/lv2.map -o $@ plugins/lv2.c plugins/live_ports.c \
 	    $(LIB_OBJ) $(LDFLAGS) $(LDLIBS)
 
 $(HOST_EXAMPLE): examples/host.c include/reparam_plugin.h
@@ -175,7 +189,7 @@ $(SHARED): $(LIB_OBJ) src/libreparam.map
 
 # sox is a test dependency: the CLI tests run real pipelines through it
 deps:
-	@tools/deps.sh sox parallel librsvg2-bin libxml2-utils ladspa-sdk ffmpeg
+	@tools/deps.sh sox parallel librsvg2-bin libxml2-utils ladspa-sdk ffmpeg lv2-dev lilv-utils
 
 # ---- demo -------------------------------------------------------------
 
@@ -223,7 +237,8 @@ $(B)/maxrss: tests/cli/maxrss.c
 	$(CC) $(WARN) $(CFLAGS) $< -o $@
 
 check-run: $(TEST_BIN) $(B)/embed $(CLI) $(PLUGIN) $(HOST_EXAMPLE) $(B)/mkwalk $(B)/maxrss \
-           $(BAD_RUNNING_SO) $(if $(LADSPA_H),$(LADSPA_PLUGIN) $(SHARED))
+           $(BAD_RUNNING_SO) $(if $(LADSPA_H),$(LADSPA_PLUGIN) $(SHARED)) \
+           $(if $(LV2_H),$(LV2_BUNDLE)/reparam-live.so)
 	@fail=0; for t in $(TEST_BIN); do $(RUN) $$t || fail=1; done; \
 	RUN="$(RUN)" B="$(B)" SANITIZED="$$SANITIZED" tests/cli/run.sh || fail=1; \
 	RUN="$(RUN)" B="$(B)" tests/cli/bvh.sh || fail=1; \
@@ -231,7 +246,7 @@ check-run: $(TEST_BIN) $(B)/embed $(CLI) $(PLUGIN) $(HOST_EXAMPLE) $(B)/mkwalk $
 	RUN="$(RUN)" B="$(B)" tests/cli/output.sh || fail=1; \
 	RUN="$(RUN)" B="$(B)" tests/cli/jobs.sh || fail=1; \
 	if [ -z "$(RUN)" ] && [ -z "$$SANITIZED" ]; then \
-	    B="$(B)" tests/cli/ladspa.sh || fail=1; fi; \
+	    B="$(B)" tests/cli/hosts.sh || fail=1; fi; \
 	RUN="$(RUN)" B="$(B)" SANITIZED="$$SANITIZED" tests/cli/plot.sh || fail=1; \
 	$(RUN) $(B)/embed > $(B)/embed.out 2>&1 && tests/embed_example.sh verify README.md $(B)/embed.out \
 	    || { echo "embed example: FAILED"; fail=1; }; \
@@ -350,6 +365,10 @@ install: lib cli plugin $(B)/reparam.pc
 	install -m 755 $(PLUGIN) $(DESTDIR)$(PLUGINDIR)/
 	$(if $(LADSPA_H),install -d $(DESTDIR)$(LADSPADIR) && \
 	    install -m 755 $(LADSPA_PLUGIN) $(DESTDIR)$(LADSPADIR)/)
+	$(if $(LV2_H),install -d $(DESTDIR)$(LV2DIR)/reparam-live.lv2 && \
+	    install -m 644 $(LV2_BUNDLE)/manifest.ttl $(LV2_BUNDLE)/reparam-live.ttl \
+	        $(DESTDIR)$(LV2DIR)/reparam-live.lv2/ && \
+	    install -m 755 $(LV2_BUNDLE)/reparam-live.so $(DESTDIR)$(LV2DIR)/reparam-live.lv2/)
 	install -m 755 $(CLI) $(DESTDIR)$(BINDIR)/
 	install -m 644 doc/reparam.1 $(DESTDIR)$(MANDIR)/man1/
 	install -m 644 include/reparam.h $(DESTDIR)$(INCLUDEDIR)/
@@ -364,6 +383,7 @@ uninstall:
 	rm -f $(DESTDIR)$(INCLUDEDIR)/reparam.h $(DESTDIR)$(INCLUDEDIR)/reparam_plugin.h \
 	      $(DESTDIR)$(PLUGINDIR)/reparam.so $(DESTDIR)$(LIBDIR)/libreparam.* \
 	      $(DESTDIR)$(LIBDIR)/pkgconfig/reparam.pc $(DESTDIR)$(LADSPADIR)/reparam-ladspa.so
+	rm -rf $(DESTDIR)$(LV2DIR)/reparam-live.lv2
 
 clean:
 	rm -rf build build-asan build-valgrind build-fuzz build-ci build-tsan

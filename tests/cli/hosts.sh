@@ -1,16 +1,18 @@
 #!/bin/sh
-# tests/cli/ladspa.sh - the LADSPA plugin (plugins/ladspa.c) in real hosts:
+# tests/cli/hosts.sh - the LADSPA and LV2 plugins (plugins/ladspa.c,
+# plugins/lv2.c, over plugins/live_ports.c) in real hosts. LADSPA:
 # analyseplugin lists its labels and ports with their ranges and
 # defaults; sox's ladspa effect gives the library's live stream's samples
 # (tests/cli/live_ref.py, through ctypes) for mono and stereo, cubic and
 # sinc, and so does ffmpeg's -af ladspa; its latency port is the delay
 # (sox -l compensates it exactly at pace); a stop with the tape level ends
 # in silence; it exports only ladspa_descriptor; the README's host lines
-# run as written.
+# run as written. LV2: lv2info lists the bundle's ports and its latency
+# port; lv2apply and ffmpeg's -af lv2 give the library's samples.
 #
-#   B=build RUN="" tests/cli/ladspa.sh
+#   B=build RUN="" tests/cli/hosts.sh
 set -u
-NAME=ladspa
+NAME=hosts
 . tests/cli/common.sh
 SO="$ROOT/$B/plugins/reparam-ladspa.so"
 LIB="$ROOT/$B/libreparam.so"
@@ -19,28 +21,7 @@ sox() { command sox -V1 "$@"; }
 cd "$T" || exit 1
 if [ ! -e "$SO" ]; then
     bad "no $SO (Debian's ladspa-sdk gives ladspa.h: make check installs it)"
-    # ffmpeg's -af ladspa: the same samples (controls by number: c0 speed, c1 ramp, c7 kernel)
-if command -v ffmpeg >/dev/null; then
-    ff() { ffmpeg -hide_banner -loglevel error -nostdin -y "$@"; }
-    ff -i m.wav -af "ladspa=file=reparam-ladspa:plugin=reparam_live_mono:controls=c0=0.5|c1=0|c7=0" \
-        -c:a pcm_f32le ffm.wav && f32 ffm.wav ffm.f32 && close ref-half.f32 ffm.f32 1e-6 > d.txt && ok ||
-        bad "ffmpeg -af ladspa mono, cubic, 0.5: $(cat d.txt 2>/dev/null) off the library"
-    ff -i s.wav -af "ladspa=file=reparam-ladspa:plugin=reparam_live_stereo:controls=c0=0.8|c1=0|c7=1" \
-        -c:a pcm_f32le ffs.wav && f32 ffs.wav ffs.f32 && close ref-st.f32 ffs.f32 1e-6 > d.txt && ok ||
-        bad "ffmpeg -af ladspa stereo, sinc, 0.8: $(cat d.txt 2>/dev/null) off the library"
-else
-    bad "ffmpeg is missing (apt-get install ffmpeg): its -af ladspa is one of the hosts tested"
-fi
-# the README's host lines, each as it is written there
-sox -n -r 48000 -c 2 -b 16 in.wav synth 1 sine 440 sine 660 gain -9
-awk '/^<!-- ladspa-recipes -->$/ { on = 1; next } /^<!-- \/ladspa-recipes -->$/ { on = 0 }
-     on && !/^```/ && NF' "$ROOT/README.md" > lines
-[ "$(wc -l < lines)" -ge 3 ] && ok || bad "README has no ladspa-recipes block"
-while IFS= read -r line; do
-    if sh -ec "$line" > out.txt 2> err.txt; then ok
-    else bad "README host line failed: $line: $(head -c 300 err.txt)"; fi
-done < lines
-summary
+    summary
     exit 1
 fi
 # the float samples of a file, and two sets compared within TOL
@@ -96,13 +77,39 @@ if command -v ffmpeg >/dev/null; then
 else
     bad "ffmpeg is missing (apt-get install ffmpeg): its -af ladspa is one of the hosts tested"
 fi
+# LV2: the bundle in $B/lv2, found through LV2_PATH
+export LV2_PATH="$ROOT/$B/lv2"
+if [ -e "$ROOT/$B/lv2/reparam-live.lv2/reparam-live.so" ] && command -v lv2info >/dev/null; then
+    lv2info urn:reparam:live-stereo > li.txt 2>&1 && ok || bad "lv2info: $(head -3 li.txt)"
+    for want in "Has latency:       yes, reported by port 9" "Symbol:      speed" \
+                "Symbol:      max_lag" "Symbol:      in_r" "Default:     10.000000"; do
+        grep -qF -- "$want" li.txt && ok || bad "lv2info lacks: $want"
+    done
+    nm -D --defined-only "$ROOT/$B/lv2/reparam-live.lv2/reparam-live.so" | awk '$2 == "T" { print $3 }' > syms.txt
+    [ "$(cat syms.txt)" = lv2_descriptor ] && ok || bad "the LV2 library exports more than lv2_descriptor"
+    # lv2apply writes its input's format: float in, float out
+    sox m.wav -e float -b 32 mf.wav && sox s.wav -e float -b 32 sf.wav
+    lv2apply -i mf.wav -o lvm.wav -c speed 0.5 -c ramp 0 -c kernel 0 urn:reparam:live-mono &&
+        f32 lvm.wav lvm.f32 && close ref-half.f32 lvm.f32 1e-6 > d.txt && ok ||
+        bad "lv2apply mono, cubic, 0.5: $(cat d.txt 2>/dev/null) off the library"
+    lv2apply -i sf.wav -o lvs.wav -c speed 0.8 -c ramp 0 -c kernel 1 urn:reparam:live-stereo &&
+        f32 lvs.wav lvs.f32 && close ref-st.f32 lvs.f32 1e-6 > d.txt && ok ||
+        bad "lv2apply stereo, sinc, 0.8: $(cat d.txt 2>/dev/null) off the library"
+    if command -v ffmpeg >/dev/null; then
+        ff -i m.wav -af 'lv2=p=urn\\:reparam\\:live-mono:c=speed=0.5|ramp=0|kernel=0' \
+            -c:a pcm_f32le ffl.wav && f32 ffl.wav ffl.f32 && close ref-half.f32 ffl.f32 1e-6 > d.txt && ok ||
+            bad "ffmpeg -af lv2 mono, cubic, 0.5: $(cat d.txt 2>/dev/null) off the library"
+    fi
+else
+    bad "no LV2 bundle in $B/lv2 or no lv2info (Debian's lv2-dev and lilv-utils: make check installs them)"
+fi
 # the README's host lines, each as it is written there
 sox -n -r 48000 -c 2 -b 16 in.wav synth 1 sine 440 sine 660 gain -9
 awk '/^<!-- ladspa-recipes -->$/ { on = 1; next } /^<!-- \/ladspa-recipes -->$/ { on = 0 }
      on && !/^```/ && NF' "$ROOT/README.md" > lines
 [ "$(wc -l < lines)" -ge 3 ] && ok || bad "README has no ladspa-recipes block"
 while IFS= read -r line; do
-    if sh -ec "$line" > out.txt 2> err.txt; then ok
+    if sh -ec "$line" > out.txt 2> err.txt < /dev/null; then ok
     else bad "README host line failed: $line: $(head -c 300 err.txt)"; fi
 done < lines
 summary
