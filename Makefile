@@ -189,7 +189,8 @@ $(SHARED): $(LIB_OBJ) src/libreparam.map
 
 # sox is a test dependency: the CLI tests run real pipelines through it
 deps:
-	@tools/deps.sh sox parallel librsvg2-bin libxml2-utils ladspa-sdk ffmpeg lv2-dev lilv-utils
+	@tools/deps.sh sox parallel librsvg2-bin libxml2-utils ladspa-sdk ffmpeg lv2-dev lilv-utils \
+	    python3-numpy python3-pytest
 
 # ---- demo -------------------------------------------------------------
 
@@ -237,7 +238,7 @@ $(B)/maxrss: tests/cli/maxrss.c
 	$(CC) $(WARN) $(CFLAGS) $< -o $@
 
 check-run: $(TEST_BIN) $(B)/embed $(CLI) $(PLUGIN) $(HOST_EXAMPLE) $(B)/mkwalk $(B)/maxrss \
-           $(BAD_RUNNING_SO) $(if $(LADSPA_H),$(LADSPA_PLUGIN) $(SHARED)) \
+           $(BAD_RUNNING_SO) $(SHARED) $(if $(LADSPA_H),$(LADSPA_PLUGIN)) \
            $(if $(LV2_H),$(LV2_BUNDLE)/reparam-live.so)
 	@fail=0; for t in $(TEST_BIN); do $(RUN) $$t || fail=1; done; \
 	RUN="$(RUN)" B="$(B)" SANITIZED="$$SANITIZED" tests/cli/run.sh || fail=1; \
@@ -246,11 +247,17 @@ check-run: $(TEST_BIN) $(B)/embed $(CLI) $(PLUGIN) $(HOST_EXAMPLE) $(B)/mkwalk $
 	RUN="$(RUN)" B="$(B)" tests/cli/output.sh || fail=1; \
 	RUN="$(RUN)" B="$(B)" tests/cli/jobs.sh || fail=1; \
 	if [ -z "$(RUN)" ] && [ -z "$$SANITIZED" ]; then \
-	    B="$(B)" tests/cli/hosts.sh || fail=1; fi; \
+	    B="$(B)" tests/cli/hosts.sh || fail=1; \
+	    REPARAM_LIB=$(B)/libreparam.so REPARAM_CLI=$(B)/reparam PYTHONPATH=python \
+	        $(PYTHON) -m pytest -q -p no:cacheprovider tests/python || fail=1; fi; \
 	RUN="$(RUN)" B="$(B)" SANITIZED="$$SANITIZED" tests/cli/plot.sh || fail=1; \
 	$(RUN) $(B)/embed > $(B)/embed.out 2>&1 && tests/embed_example.sh verify README.md $(B)/embed.out \
 	    || { echo "embed example: FAILED"; fail=1; }; \
 	exit $$fail
+
+# the Python module's tests: Debian's python3, with python3-numpy and
+# python3-pytest (make check installs them)
+PYTHON ?= /usr/bin/python3
 
 ASAN = -O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
 

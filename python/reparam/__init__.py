@@ -1,0 +1,356 @@
+"""reparam: retime sampled signals by a velocity curve, over the C library.
+
+    import reparam
+    y = reparam.retime(x, 48000, 0.5)            # half speed: twice the frames
+
+``x`` is a float32 or float64 array of shape (frames,) or (frames,
+channels); the result has the same dtype and channel count. The velocity
+is a number (a constant speed), a path to a velocity file, velocity-file
+text ("TIME VELOCITY" lines), or a pair of arrays (times in seconds,
+velocities). Errors raise ValueError with the library's message (FILE:LINE
+for a velocity file). The C code runs without the GIL (ctypes releases
+it), so threads overlap.
+
+Also here: Map (the time map: output length, positions, source time <->
+output time, the regions) and Stream (chunked input). The library's rules
+are in the repository's doc/guide.md and doc/DESIGN.md.
+"""
+from __future__ import annotations
+
+import ctypes
+import ctypes.util
+import os
+from typing import Optional, Sequence, Tuple, Union
+
+import numpy as np
+
+__all__ = ["retime", "Map", "Stream", "version"]
+
+# ---- the library ----------------------------------------------------------
+
+
+def _find_library() -> str:
+    """The shared library: REPARAM_LIB, then the package's own copy (pip
+    install), then the repository's build/ (a checkout)."""
+    env = os.environ.get("REPARAM_LIB")
+    if env:
+        return env
+    here = os.path.dirname(os.path.abspath(__file__))
+    for cand in (os.path.join(here, "libreparam.so"),
+                 os.path.join(here, "..", "..", "build", "libreparam.so")):
+        if os.path.exists(cand):
+            return cand
+    found = ctypes.util.find_library("reparam")
+    if found:
+        return found
+    raise ImportError("reparam: libreparam.so not found (pip install . from the "
+                      "repository, make lib, or set REPARAM_LIB)")
+
+
+_lib = ctypes.CDLL(_find_library())
+
+_c_int_p = ctypes.POINTER(ctypes.c_int)
+_c_double_p = ctypes.POINTER(ctypes.c_double)
+_c_size_p = ctypes.POINTER(ctypes.c_size_t)
+
+
+class _Config(ctypes.Structure):
+    _fields_ = [("struct_size", ctypes.c_size_t), ("mode", ctypes.c_int),
+                ("curve", ctypes.c_int), ("rate", ctypes.c_double),
+                ("frames", ctypes.c_longlong), ("rescale", ctypes.c_int),
+                ("length", ctypes.c_longlong)]
+
+
+class _Region(ctypes.Structure):
+    _fields_ = [("start", ctypes.c_double), ("end", ctypes.c_double),
+                ("frames_in", ctypes.c_longlong), ("delta_c", ctypes.c_double),
+                ("delta_n", ctypes.c_double), ("delta_r", ctypes.c_double),
+                ("out_frames", ctypes.c_double), ("out_source", ctypes.c_double),
+                ("out_paper", ctypes.c_double)]
+
+
+def _fn(name, res, *args):
+    f = getattr(_lib, name)
+    f.restype = res
+    f.argtypes = list(args)
+    return f
+
+
+_vp = ctypes.c_void_p
+_version = _fn("rp_version", ctypes.c_char_p)
+_strerror = _fn("rp_strerror", ctypes.c_char_p, ctypes.c_int)
+_config_init = _fn("rp_map_config_init", None, ctypes.POINTER(_Config))
+_map_new = _fn("rp_map_new", _vp, ctypes.POINTER(_Config), _c_int_p)
+_map_free = _fn("rp_map_free", None, _vp)
+_map_load_file = _fn("rp_map_load_file", ctypes.c_int, _vp, ctypes.c_char_p)
+_map_load_string = _fn("rp_map_load_string", ctypes.c_int, _vp, ctypes.c_char_p,
+                       ctypes.c_char_p)
+_map_set_points = _fn("rp_map_set_points", ctypes.c_int, _vp, _c_double_p, _c_double_p,
+                      ctypes.c_size_t)
+_map_error = _fn("rp_map_error", ctypes.c_char_p, _vp)
+_map_output_length = _fn("rp_map_output_length", ctypes.c_longlong, _vp, ctypes.c_longlong)
+_map_positions = _fn("rp_map_positions", None, _vp, ctypes.c_longlong, ctypes.c_size_t,
+                     _c_double_p, _c_double_p)
+_map_to_output = _fn("rp_map_to_output", ctypes.c_int, _vp, _c_double_p, ctypes.c_size_t,
+                     _c_double_p, ctypes.c_int)
+_map_to_source = _fn("rp_map_to_source", ctypes.c_int, _vp, _c_double_p, ctypes.c_size_t,
+                     _c_double_p, ctypes.c_int)
+_region_count = _fn("rp_map_region_count", ctypes.c_size_t, _vp)
+_region = _fn("rp_map_region", ctypes.c_int, _vp, ctypes.c_size_t, ctypes.POINTER(_Region))
+_kernel_from_name = _fn("rp_kernel_from_name", ctypes.c_int, ctypes.c_char_p, _c_int_p)
+_retime = {np.dtype(np.float32): _fn("rp_retime", ctypes.c_int, _vp, ctypes.c_int, ctypes.c_int,
+                                     _vp, ctypes.c_size_t, _vp, ctypes.c_size_t, _c_size_p),
+           np.dtype(np.float64): _fn("rp_retime_double", ctypes.c_int, _vp, ctypes.c_int,
+                                     ctypes.c_int, _vp, ctypes.c_size_t, _vp, ctypes.c_size_t,
+                                     _c_size_p)}
+_stream_new = _fn("rp_stream_new", _vp, _vp, ctypes.c_int, ctypes.c_int, ctypes.c_int, _c_int_p)
+_stream_free = _fn("rp_stream_free", None, _vp)
+_stream_process = {
+    np.dtype(np.float32): _fn("rp_stream_process", ctypes.c_int, _vp, _vp, ctypes.c_size_t,
+                              _c_size_p, _vp, ctypes.c_size_t, _c_size_p, ctypes.c_int),
+    np.dtype(np.float64): _fn("rp_stream_process_double", ctypes.c_int, _vp, _vp,
+                              ctypes.c_size_t, _c_size_p, _vp, ctypes.c_size_t, _c_size_p,
+                              ctypes.c_int)}
+
+_MODES = {"source": 0, "output": 1, "paper": 2}
+_CURVES = {"linear": 0, "smooth": 1}
+_KERNEL_DEFAULT = -1
+_SAMPLE = {np.dtype(np.float32): 0, np.dtype(np.float64): 1}
+_UNIT_SECONDS = 1
+
+
+def version() -> str:
+    """The library's version."""
+    return _version().decode()
+
+
+def _err(code: int) -> str:
+    return _strerror(code).decode()
+
+
+def _kernel(kernel: Optional[str]) -> int:
+    if kernel is None:
+        return _KERNEL_DEFAULT
+    k = ctypes.c_int()
+    if _kernel_from_name(kernel.encode(), ctypes.byref(k)) != 0:
+        raise ValueError(f"kernel {kernel!r}: use linear, cubic, lanczos3, sinc or sinc-best")
+    return k.value
+
+
+Velocity = Union[float, int, str, "os.PathLike[str]", Tuple[Sequence[float], Sequence[float]]]
+
+# ---- the map --------------------------------------------------------------
+
+
+class Map:
+    """The time map of a velocity curve over an input of `frames` frames
+    at `rate` Hz (frames may be None: unknown; then % times and the
+    rescales are refused, as in the library).
+
+    mode: "source" (the curve over the source timeline), "output" (over
+    the output's time: 0 holds a frame, < 0 plays backwards) or "paper";
+    curve: "linear" or "smooth"; keep_ends: the output's last frame on the
+    input's last; length (frames) or duration (seconds): scale the map to
+    that output length.
+    """
+
+    def __init__(self, rate: float, velocity: Velocity, frames: Optional[int] = None, *,
+                 mode: str = "source", curve: str = "linear", keep_ends: bool = False,
+                 length: Optional[int] = None, duration: Optional[float] = None) -> None:
+        if mode not in _MODES:
+            raise ValueError(f"mode {mode!r}: use source, output or paper")
+        if curve not in _CURVES:
+            raise ValueError(f"curve {curve!r}: use linear or smooth")
+        if length is not None and duration is not None:
+            raise ValueError("give length or duration, not both")
+        cfg = _Config()
+        _config_init(ctypes.byref(cfg))
+        cfg.mode = _MODES[mode]
+        cfg.curve = _CURVES[curve]
+        cfg.rate = float(rate)
+        cfg.frames = -1 if frames is None else int(frames)
+        if duration is not None:
+            length = int(round(float(duration) * float(rate)))
+        if keep_ends:
+            cfg.rescale = 2
+            cfg.length = 0 if length is None else int(length)
+        elif length is not None:
+            cfg.rescale = 1
+            cfg.length = int(length)
+        err = ctypes.c_int()
+        self._m = _map_new(ctypes.byref(cfg), ctypes.byref(err))
+        if not self._m:
+            raise ValueError(f"map: {_err(err.value)}")
+        self.rate = float(rate)
+        self.frames = frames
+        self._load(velocity)
+
+    def _load(self, velocity: Velocity) -> None:
+        if isinstance(velocity, tuple) and len(velocity) == 2:
+            t = np.ascontiguousarray(velocity[0], dtype=np.float64) * self.rate
+            v = np.ascontiguousarray(velocity[1], dtype=np.float64)
+            if t.shape != v.shape or t.ndim != 1:
+                raise ValueError("velocity arrays: times and velocities of one length")
+            rc = _map_set_points(self._m, t.ctypes.data_as(_c_double_p),
+                                 v.ctypes.data_as(_c_double_p), t.size)
+        elif isinstance(velocity, (int, float)) and not isinstance(velocity, bool):
+            rc = _map_load_string(self._m, f"0 {float(velocity)!r}\n".encode(), b"velocity")
+        elif isinstance(velocity, (str, os.PathLike)):
+            text = os.fspath(velocity)
+            try:
+                rc = _map_load_string(self._m, f"0 {float(text)!r}\n".encode(), b"velocity")
+            except ValueError:
+                if "\n" not in text and os.path.exists(text):
+                    rc = _map_load_file(self._m, text.encode())
+                else:
+                    rc = _map_load_string(self._m, text.encode(), b"<string>")
+        else:
+            raise ValueError("velocity: a number, a path, velocity-file text, or "
+                             "(times, velocities)")
+        if rc != 0:
+            msg = _map_error(self._m).decode() or _err(rc)
+            raise ValueError(msg)
+
+    def __del__(self) -> None:
+        m = getattr(self, "_m", None)
+        if m:
+            _map_free(m)
+            self._m = None
+
+    def output_length(self, frames: Optional[int] = None) -> int:
+        """The output frames for an input of `frames` (default: the map's)."""
+        n = self.frames if frames is None else frames
+        if n is None:
+            raise ValueError("output_length needs the input's frames")
+        m = _map_output_length(self._m, int(n))
+        if m < 0:
+            raise ValueError("the output length does not fit 2^63 frames")
+        return int(m)
+
+    def positions(self, first: int = 0, count: Optional[int] = None
+                  ) -> Tuple[np.ndarray, np.ndarray]:
+        """p(k) and h(k) = p'(k) for output frames first .. first + count - 1
+        (count default: to the output's end), in input frames."""
+        if count is None:
+            count = self.output_length() - first
+        p = np.empty(max(count, 0))
+        h = np.empty(max(count, 0))
+        if count > 0:
+            _map_positions(self._m, int(first), int(count), p.ctypes.data_as(_c_double_p),
+                           h.ctypes.data_as(_c_double_p))
+        return p, h
+
+    def _convert(self, f, times) -> np.ndarray:
+        t = np.array(times, dtype=np.float64, ndmin=1, copy=True)
+        rc = f(self._m, t.ctypes.data_as(_c_double_p), t.size, t.ctypes.data_as(_c_double_p),
+               _UNIT_SECONDS)
+        if rc != 0:
+            raise ValueError(_err(rc))
+        return t if np.ndim(times) else t[0]
+
+    def tau(self, source_seconds):
+        """Output time (s) of source time(s) (s): where an event lands."""
+        return self._convert(_map_to_output, source_seconds)
+
+    def source(self, output_seconds):
+        """Source time (s) of output time(s) (s): tau's inverse."""
+        return self._convert(_map_to_source, output_seconds)
+
+    def regions(self) -> list:
+        """The region table of `reparam --regions`: one dict a region."""
+        out = []
+        r = _Region()
+        for i in range(_region_count(self._m)):
+            _region(self._m, i, ctypes.byref(r))
+            out.append({name: getattr(r, name) for name, _ in _Region._fields_})
+        return out
+
+
+# ---- whole arrays and streams ----------------------------------------------
+
+
+def _frames_channels(x: np.ndarray) -> Tuple[np.ndarray, int]:
+    if x.dtype not in _SAMPLE:
+        raise ValueError(f"samples of {x.dtype}: give float32 or float64")
+    if x.ndim == 1:
+        return np.ascontiguousarray(x), 1
+    if x.ndim == 2:
+        return np.ascontiguousarray(x), x.shape[1]
+    raise ValueError("samples of shape (frames,) or (frames, channels)")
+
+
+def retime(x: np.ndarray, rate: float, velocity: Velocity, *, mode: str = "source",
+           kernel: Optional[str] = None, curve: str = "linear", keep_ends: bool = False,
+           length: Optional[int] = None, duration: Optional[float] = None) -> np.ndarray:
+    """Retime x (float32 or float64, (frames,) or (frames, channels)) at
+    `rate` Hz by `velocity`: a number, a path, velocity-file text, or
+    (times in s, velocities). kernel: linear, cubic, lanczos3, sinc or
+    sinc-best (default: sinc at 8 kHz and above, cubic below). Returns a
+    new array of the same dtype: the command line's bytes for the same job.
+    """
+    x = np.asarray(x)
+    a, ch = _frames_channels(x)
+    n = a.shape[0]
+    m = Map(rate, velocity, n, mode=mode, curve=curve, keep_ends=keep_ends, length=length,
+            duration=duration)
+    M = m.output_length()
+    y = np.empty((M, ch) if x.ndim == 2 else (M,), dtype=a.dtype)
+    made = ctypes.c_size_t()
+    rc = _retime[a.dtype](m._m, ch, _kernel(kernel), a.ctypes.data, n, y.ctypes.data, M,
+                          ctypes.byref(made))
+    if rc != 0:
+        raise ValueError(f"retime: {_err(rc)}")
+    return y
+
+
+class Stream:
+    """A retiming of input that comes in chunks: process(chunk) returns the
+    output frames it completes, process(last_chunk, last=True) the rest.
+    The concatenated outputs equal retime's on the whole input."""
+
+    def __init__(self, map: Map, channels: int = 1, kernel: Optional[str] = None,
+                 dtype=np.float32) -> None:
+        self.dtype = np.dtype(dtype)
+        if self.dtype not in _SAMPLE:
+            raise ValueError("Stream dtype: float32 or float64")
+        self._map = map
+        self.channels = int(channels)
+        err = ctypes.c_int()
+        self._s = _stream_new(map._m, self.channels, _kernel(kernel), _SAMPLE[self.dtype],
+                              ctypes.byref(err))
+        if not self._s:
+            raise ValueError(f"stream: {_err(err.value)}")
+        self._done = False
+
+    def __del__(self) -> None:
+        s = getattr(self, "_s", None)
+        if s:
+            _stream_free(s)
+            self._s = None
+
+    def process(self, chunk: np.ndarray, last: bool = False) -> np.ndarray:
+        """The output frames chunk completes (all of the rest with last)."""
+        a = np.ascontiguousarray(chunk, dtype=self.dtype)
+        n = a.shape[0] if a.ndim else 0
+        if a.ndim == 2 and a.shape[1] != self.channels or a.ndim > 2 or \
+           (a.ndim == 1 and self.channels != 1 and n):
+            raise ValueError(f"chunk of shape {a.shape} for {self.channels} channels")
+        pieces = []
+        pos = 0
+        cap = 8192
+        fn = _stream_process[self.dtype]
+        size = self.dtype.itemsize * self.channels
+        while True:
+            out = np.empty((cap, self.channels), dtype=self.dtype)
+            used = ctypes.c_size_t()
+            made = ctypes.c_size_t()
+            rc = fn(self._s, a.ctypes.data + pos * size if n else None, n - pos,
+                    ctypes.byref(used), out.ctypes.data, cap, ctypes.byref(made), int(last))
+            if rc < 0:
+                raise ValueError(f"stream: {_err(rc)}")
+            pos += used.value
+            pieces.append(out[:made.value])
+            if rc == 1 or (pos >= n and made.value < cap):
+                break
+        y = np.concatenate(pieces) if pieces else np.empty((0, self.channels), self.dtype)
+        return y[:, 0].copy() if a.ndim == 1 else y

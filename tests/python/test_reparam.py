@@ -1,0 +1,137 @@
+"""tests/python/test_reparam.py - the Python module (python/reparam) against
+the command line and the library: retime gives the CLI's bytes for the
+same job, Map.positions is --map, tau and its inverse round-trip, a bad
+velocity file raises with FILE:LINE, a chunked Stream equals one call,
+two threads at once give the same arrays.
+
+    REPARAM_LIB=build/libreparam.so PYTHONPATH=python REPARAM_CLI=build/reparam \\
+        python3 -m pytest tests/python
+"""
+import os
+import subprocess
+import threading
+
+import numpy as np
+import pytest
+
+import reparam
+
+CLI = os.environ.get("REPARAM_CLI", "build/reparam")
+RATE = 48000
+RAMP = "0 1\n0.05 1\n0.1 2\n0.15 0.5\n0.2 1\n"
+
+
+def signal(frames, channels, dtype):
+    t = np.arange(frames)[:, None] * (1 + np.arange(channels))[None, :]
+    return (0.5 * np.sin(2 * np.pi * 440 * t / RATE)).astype(dtype)
+
+
+def cli(tmp_path, args, x, raw):
+    src = tmp_path / ("in." + raw)
+    out = tmp_path / ("out." + raw)
+    x.tofile(src)
+    subprocess.run([CLI, "--quiet", "--raw", raw, "--rate", str(RATE), "--channels",
+                    str(x.shape[1]), *args, str(src), "-t", raw, str(out)], check=True)
+    return np.fromfile(out, dtype=x.dtype).reshape(-1, x.shape[1])
+
+
+@pytest.mark.parametrize("dtype,raw", [(np.float32, "f32"), (np.float64, "f64")])
+@pytest.mark.parametrize("kernel", ["cubic", "sinc"])
+def test_retime_is_the_cli(tmp_path, dtype, raw, kernel):
+    vel = tmp_path / "ramp.vel"
+    vel.write_text(RAMP)
+    x = signal(12000, 2, dtype)
+    y = reparam.retime(x, RATE, str(vel), kernel=kernel)
+    want = cli(tmp_path, ["-q", kernel, "-v", str(vel)], x, raw)
+    assert y.dtype == x.dtype and y.shape == want.shape
+    assert y.tobytes() == want.tobytes()
+
+
+def test_output_mode_and_constants(tmp_path):
+    x = signal(9600, 1, np.float32)
+    y = reparam.retime(x[:, 0], RATE, "0 1\n0.05 0\n0.08 0\n0.08 -1\n0.12 1\n", mode="output")
+    vel = tmp_path / "o.vel"
+    vel.write_text("0 1\n0.05 0\n0.08 0\n0.08 -1\n0.12 1\n")
+    want = cli(tmp_path, ["-m", "output", "-v", str(vel)], x, "f32")
+    assert y.shape == (want.shape[0],) and y.tobytes() == want[:, 0].tobytes()
+    half = reparam.retime(x, RATE, 0.5)
+    assert half.shape == (19200, 1)
+    assert reparam.retime(x, RATE, "0.5").tobytes() == half.tobytes()
+    pts = reparam.retime(x, RATE, ([0.0, 0.1], [0.5, 0.5]))
+    assert pts.tobytes() == half.tobytes()
+
+
+def test_positions_are_the_map_file(tmp_path):
+    vel = tmp_path / "ramp.vel"
+    vel.write_text(RAMP)
+    x = signal(12000, 1, np.float32)
+    src = tmp_path / "in.f32"
+    x.tofile(src)
+    mapfile = tmp_path / "map.csv"
+    subprocess.run([CLI, "--quiet", "--raw", "f32", "--rate", str(RATE), "--channels", "1",
+                    "-v", str(vel), "--map", str(mapfile), str(src)], check=True)
+    rows = np.loadtxt(mapfile, delimiter=",", skiprows=1)
+    m = reparam.Map(RATE, str(vel), 12000)
+    p, h = m.positions()
+    assert m.output_length() == rows.shape[0]
+    assert np.array_equal(p, rows[:, 1]) and np.array_equal(h, rows[:, 2])
+
+
+def test_tau_round_trip():
+    m = reparam.Map(RATE, RAMP, 48000)
+    s = np.linspace(0, 0.99, 500)
+    back = m.source(m.tau(s))
+    assert np.max(np.abs(back - s)) < 1e-9
+    assert abs(m.source(m.tau(0.123)) - 0.123) < 1e-9
+    regions = m.regions()
+    assert regions and {"start", "end", "delta_r", "out_frames"} <= set(regions[0])
+
+
+def test_errors_name_the_place(tmp_path):
+    bad = tmp_path / "bad.vel"
+    bad.write_text("0 1\n0.1 -3\n")
+    with pytest.raises(ValueError, match=r"bad\.vel:2: velocity -3 is out of range"):
+        reparam.retime(signal(100, 1, np.float32), RATE, str(bad))
+    with pytest.raises(ValueError, match="float32 or float64"):
+        reparam.retime(np.zeros(10, dtype=np.int16), RATE, 1)
+    with pytest.raises(ValueError, match="kernel 'best'"):
+        reparam.retime(signal(100, 1, np.float32), RATE, 1, kernel="best")
+    with pytest.raises(ValueError, match="mode"):
+        reparam.Map(RATE, 1, 10, mode="sideways")
+
+
+def test_stream_in_chunks_is_one_call():
+    x = signal(30000, 3, np.float64)
+    m = reparam.Map(RATE, RAMP, 30000)
+    whole = reparam.retime(x, RATE, RAMP, kernel="sinc")
+    s = reparam.Stream(m, 3, kernel="sinc", dtype=np.float64)
+    rng = np.random.default_rng(7)
+    pieces, pos = [], 0
+    while pos < 30000:
+        n = int(rng.integers(1, 5000))
+        chunk = x[pos:pos + n]
+        pos += chunk.shape[0]
+        pieces.append(s.process(chunk, last=pos >= 30000))
+    y = np.concatenate(pieces)
+    assert y.tobytes() == whole.tobytes()
+
+
+def test_threads_give_the_same_arrays():
+    x = signal(96000, 2, np.float32)
+    want = reparam.retime(x, RATE, RAMP, kernel="sinc")
+    got = [None, None]
+
+    def job(i):
+        got[i] = reparam.retime(x, RATE, RAMP, kernel="sinc")
+
+    threads = [threading.Thread(target=job, args=(i,)) for i in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert all(g.tobytes() == want.tobytes() for g in got)
+
+
+def test_help_answers():
+    assert "velocity" in reparam.retime.__doc__ and "float32" in reparam.retime.__doc__
+    assert reparam.version().count(".") == 2
