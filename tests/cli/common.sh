@@ -7,6 +7,8 @@
 #   rp ARGS         reparam under RUN
 #   ok, bad TEXT    count a check (bad says what failed)
 #   same A B WHAT   A and B have the same bytes
+#   expect CODE MSG -- ARGS   reparam ARGS exits CODE with MSG in stderr
+#   no_temp DIR WHAT          no temporary file of ours left in DIR
 #   summary         "NAME: N passed, M failed", and the exit status
 B=${B:-build}
 RUN=${RUN:-}
@@ -23,4 +25,22 @@ same() { if cmp -s "$1" "$2"; then ok; else bad "$3: $1 and $2 differ"; fi; }
 summary() {
     echo "$NAME: $pass passed, $fail failed"
     [ "$fail" = 0 ]
+}
+# expect CODE 'stderr substring' -- args...: run reparam, check both
+expect() {
+    code=$1 msg=$2
+    shift 3
+    rp "$@" > "$T/out.txt" 2> "$T/err.txt"
+    got=$?
+    if [ "$got" -ne "$code" ]; then
+        bad "reparam $* -> exit $got, expected $code: $(head -c 300 "$T/err.txt")"
+    elif [ -n "$msg" ] && ! grep -qF -- "$msg" "$T/err.txt"; then
+        bad "reparam $* -> stderr lacks '$msg': $(head -c 300 "$T/err.txt")"
+    else
+        ok
+    fi
+}
+
+no_temp() { # no temporary file left in a directory
+    if ls -a "$1" | grep -q 'reparam-'; then bad "$2: a temporary file was left"; else ok; fi
 }

@@ -16,25 +16,6 @@ NAME=cli
 sox() { command sox -V1 "$@"; }
 soxi() { command soxi "$@" 2>/dev/null; }
 
-# expect CODE 'stderr substring' -- args...: run reparam, check both
-expect() {
-    code=$1 msg=$2
-    shift 3
-    rp "$@" > "$T/out.txt" 2> "$T/err.txt"
-    got=$?
-    if [ "$got" -ne "$code" ]; then
-        bad "reparam $* -> exit $got, expected $code: $(head -c 300 "$T/err.txt")"
-    elif [ -n "$msg" ] && ! grep -qF -- "$msg" "$T/err.txt"; then
-        bad "reparam $* -> stderr lacks '$msg': $(head -c 300 "$T/err.txt")"
-    else
-        ok
-    fi
-}
-
-no_temp() { # no temporary file left in a directory
-    if ls -a "$1" | grep -q 'reparam-'; then bad "$2: a temporary file was left"; else ok; fi
-}
-
 cd "$T" || exit 1
 cp "$ROOT/examples/fig3.vel" fig3.vel
 printf '0 1\n0.05 1\n0.1 2\n0.15 0.5\n0.2 1\n' > ramp.vel
