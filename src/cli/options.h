@@ -39,6 +39,7 @@ typedef struct options {
     double duration;
     int keep_ends, regions, progress, list_plugins;
     int tape;              /* --tape: the level follows the speed below 1 */
+    int stdout_closed;     /* stdout was closed when the program started  */
     int jobs;              /* -j N: threads for one run (1: the stream) */
     struct {
         int set;               /* --range A:B given                      */
@@ -87,7 +88,7 @@ const char *opt_nearest(const char *name);
  * options are moved to the front of argv: o->inputs points there. */
 int options_parse(int argc, char **argv, options *o);
 
-/* ---- the runs (main.c, velocity_arg.c, batch_run.c) ------------------------ */
+/* ---- the runs (run_one.c, velocity_arg.c, batch_run.c) --------------------- */
 
 /* The map of -v for input `in` (mode, curve, rescale from o). NULL after a
  * message. */

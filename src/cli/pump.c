@@ -1,7 +1,7 @@
 /*
  * pump.c - the one pass of every run: read a block, hand it to the
  * processor (the library's stream, or a plugin), write what it made, until
- * the processor says the output is complete. The built-in path (main.c)
+ * the processor says the output is complete. The built-in path (run_one.c)
  * and the plugin path (plugin_run.c) are two processors of this loop.
  * The reader's channel plan (chan_plan.c) applies on both sides, whatever
  * the processor: angles unwrapped as they come in and wrapped back as they

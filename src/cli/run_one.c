@@ -1,9 +1,10 @@
 /*
- * main.c - the `reparam` command: the options (options.c), then one run
- * per input: reader -> stream -> writer, through the pump. The map from
- * -v is made in velocity_arg.c, the batch form (-o DIR) is batch_run.c.
- * Exit 0 when done, 1 for a failure while running (bad data, I/O; in a
- * batch, any input), 2 for a usage error.
+ * run_one.c - one run of the `reparam` command, INPUT into OUTPUT
+ * (entry.c calls it, and batch_run.c once per input): reader -> stream
+ * (or renderer, for output mode, --range and -j) -> writer, through the
+ * pump. The map from -v is made in velocity_arg.c. Its result: 0 when
+ * done, 1 (EXIT_RUN) for a failure while running (bad data, I/O), 2
+ * (EXIT_USAGE) for a usage error found on the open input.
  */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
@@ -81,9 +82,6 @@ static int run(const options *o, reader *in, const rp_map *map, writer *w,
     rp_stream_free(sp.st);
     return rc;
 }
-
-/* stdout was closed when the program started (hold_closed_std_streams) */
-static int stdout_closed;
 
 /* Every file the run reads and writes, checked before anything is opened:
  * no file written may be one read or another written. */
@@ -355,7 +353,7 @@ int run_one(const options *base, const char *input, const char *output)
         result = 0;
         goto done;
     }
-    if (o.output && !strcmp(o.output, "-") && stdout_closed) {
+    if (o.output && !strcmp(o.output, "-") && o.stdout_closed) {
         cli_error("stdout is closed: give an OUTPUT file, or redirect stdout (> out.wav, "
                   "| sox ...)");
         goto fail;
@@ -440,36 +438,4 @@ done:
         free(cout[i]);
     }
     return result;
-}
-
-/* Standard streams closed by the caller (>&-) are held by /dev/null, so
- * that the first file opened does not become "stdout" and take the
- * signal; a run that was to write to the closed stdout is refused. */
-static void hold_closed_std_streams(void)
-{
-    int fd;
-    for (fd = 0; fd <= 2; fd++)
-        if (fcntl(fd, F_GETFD) < 0 && errno == EBADF) {
-            if (fd == STDOUT_FILENO)
-                stdout_closed = 1;
-            if (open("/dev/null", fd == 0 ? O_RDONLY : O_WRONLY) != fd)
-                break;   /* nothing better to do: the checks below still hold */
-        }
-}
-
-int main(int argc, char **argv)
-{
-    options o;
-    int rc;
-    hold_closed_std_streams();
-    rc = options_parse(argc, argv, &o);
-    if (rc)
-        return rc < 0 ? 0 : rc;
-    if (o.list_plugins)
-        rc = plugin_list() < 0 ? EXIT_RUN : 0;
-    else if (o.out_dir)
-        rc = batch(&o);
-    else
-        rc = run_one(&o, o.input, o.output);
-    return rc;
 }
