@@ -307,6 +307,9 @@ $(BF)/fuzz_velocity: tests/fuzz/fuzz_velocity.c $(FUZZ_LIB)
 $(BF)/fuzz_stream: tests/fuzz/fuzz_stream.c $(FUZZ_LIB)
 	$(FUZZ_CC) $(FUZZ_FLAGS) $(FUZZ_SAN) -fsanitize=fuzzer $< $(FUZZ_LIB) -o $@ -lm
 
+$(BF)/fuzz_live: tests/fuzz/fuzz_live.c $(FUZZ_LIB)
+	$(FUZZ_CC) $(FUZZ_FLAGS) $(FUZZ_SAN) -fsanitize=fuzzer $< $(FUZZ_LIB) -o $@ -lm
+
 # the readers of the command line: any bytes as a file or a pipe
 FUZZ_READERS = $(BF)/fuzz_text $(BF)/fuzz_bvh $(BF)/fuzz_pipe $(BF)/fuzz_raw $(BF)/fuzz_labels
 $(FUZZ_READERS): $(BF)/fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/fuzz_file.h $(FUZZ_CLI) $(FUZZ_LIB) \
@@ -316,9 +319,10 @@ $(FUZZ_READERS): $(BF)/fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/fuzz_file.h $(FUZZ
 
 # Each target runs FUZZ_SECONDS from the seeds; new inputs stay in
 # build-fuzz/corpus-*. A crash stops make with the input saved in build-fuzz.
-fuzz: $(BF)/fuzz_velocity $(BF)/fuzz_stream $(FUZZ_READERS)
+fuzz: $(BF)/fuzz_velocity $(BF)/fuzz_stream $(BF)/fuzz_live $(FUZZ_READERS)
 	@cd $(BF) && for t in velocity:4096:"../tests/data/good ../tests/data/bad ../tests/fuzz/seeds/velocity" \
-	        stream:512:../tests/fuzz/seeds/stream text:4096:../tests/fuzz/seeds/text \
+	        stream:512:../tests/fuzz/seeds/stream live:512:../tests/fuzz/seeds/live \
+	        text:4096:../tests/fuzz/seeds/text \
 	        bvh:4096:"../tests/data/mocap/good ../tests/data/mocap/bad" \
 	        pipe:4096:../tests/fuzz/seeds/pipe raw:1024:../tests/fuzz/seeds/raw \
 	        labels:2048:../tests/fuzz/seeds/labels; do \
@@ -326,7 +330,7 @@ fuzz: $(BF)/fuzz_velocity $(BF)/fuzz_stream $(FUZZ_READERS)
 	    mkdir -p corpus-$$name; \
 	    echo "== fuzz_$$name, $(FUZZ_SECONDS) s"; \
 	    ./fuzz_$$name -max_total_time=$(FUZZ_SECONDS) -max_len=$$len -print_final_stats=1 \
-	        $$( [ $$name != velocity ] && [ $$name != stream ] && echo -close_fd_mask=2 ) \
+	        $$( [ $$name != velocity ] && [ $$name != stream ] && [ $$name != live ] && echo -close_fd_mask=2 ) \
 	        corpus-$$name $$seeds \
 	        > fuzz_$$name.log 2>&1; st=$$?; \
 	    grep -E '^(Done|stat::(number_of_executed_units|new_units_added|peak_rss_mb))' \

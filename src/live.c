@@ -232,6 +232,11 @@ static void one_frame(rp_live *L, float *out)
     inv_w = w == 1.0 ? 1.0 : 1.0 / w;
     i0 = floor_ll(p);
     f = (double)(p - (long double)i0);
+    if (f >= 1.0) {
+        /* a fraction just under 1 in long double rounds to 1 in double */
+        i0++;
+        f = 0.0;
+    }
     lo = i0 - r;
     for (c = 0; c < ch; c++)
         L->acc[c] = -0.0;
@@ -287,6 +292,11 @@ int rp_live_head(const rp_live *L, long long *frame, double *fraction)
     f = floorl(p);
     *frame = (long long)f;
     *fraction = (double)(p - f);
+    if (*fraction >= 1.0) {
+        /* just under 1 in long double, 1 in double: the next frame */
+        (*frame)++;
+        *fraction = 0.0;
+    }
     return RP_OK;
 }
 
