@@ -101,10 +101,13 @@ START_TEST(blocks_do_not_matter)
     size_t ki;
     for (ki = 0; ki < rp_kernel_count(); ki++) {
         rp_kernel k = tu_kernel_at(ki);
-        float *x = tone(n, ch, 700), *a = malloc(n * ch * sizeof *a), *b = malloc(n * ch * sizeof *b);
+        float *x, *a, *b;
         int err, t;
         if (tu_light() && k == RP_KERNEL_SINC_BEST)
-            continue;
+            continue; /* valgrind: the sinc kernels once */
+        x = tone(n, ch, 700);
+        a = malloc(n * ch * sizeof *a);
+        b = malloc(n * ch * sizeof *b);
         for (t = 0; t < 3; t++) {
             rp_live *L = rp_live_new(ch, k, RATE, 4000, 30000, &err);
             ck_assert_ptr_nonnull(L);
