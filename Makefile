@@ -361,6 +361,7 @@ bench:
 	$(B)/bench bench/ramp.vel
 	$(B)/bench-sinc bench/ramp.vel $(B)/bench-sinc.csv
 	$(B)/bench-speeds
+	B=$(B) bench/jobs.sh
 
 # ---- install ------------------------------------------------------------
 
