@@ -1,6 +1,0 @@
-build-tsan/obj/cli/progress.o: src/cli/progress.c src/cli/cli.h \
-  include/reparam.h
-
-src/cli/cli.h:
-
-include/reparam.h:

@@ -1,3 +1,0 @@
-build-tsan/obj/cli/quat.o: src/cli/quat.c src/cli/quat.h
-
-src/cli/quat.h:

@@ -1,5 +1,0 @@
-build-tsan/obj/cli/text.o: src/cli/text.c src/cli/cli.h include/reparam.h
-
-src/cli/cli.h:
-
-include/reparam.h:
