@@ -86,10 +86,29 @@ static RPI_INLINE void wset_sums(wset *e)
             s[q] += wt[j + q];
     for (q = 0; j < n; j++, q++)
         s[q] += wt[j];
-    for (q = 0; q < LANES; q++) {
+    for (q = 0; q < LANES; q++)
         e->s[q] = s[q];
+}
+
+/* A set's new weights w[0 .. n) in place, for the outputs of fraction f
+ * and width 1 / inv_w whose first tap is floor(p) + first_off; its lanes'
+ * sums (e->s) are the caller's. The taps' distances i - p, hence their
+ * weights, depend on f and the width alone where they are exact:
+ * p >= r + 2 (an unusable set is one no output passes). */
+static RPI_INLINE void wset_keep(wset *e, const double *w, long long n, double f, double inv_w,
+                                 long long first_off, long long i0, long long r)
+{
+    size_t q;
+    e->w = w;
+    e->n = n;
+    e->doubled = 0;
+    for (q = 0; q < LANES; q++)
         e->sum_at[q] = NAN;
-    }
+    e->f = f;
+    e->inv_w = inv_w;
+    e->first_off = first_off;
+    e->reuse_from = (double)i0 >= (double)r + 2.0 && i0 < 4503599627370496LL ? (double)r + 2.0
+                                                                             : HUGE_VAL;
 }
 
 /* The weights' sum of an output whose first tap is at rotation rot: it
@@ -165,7 +184,11 @@ static RPI_INLINE void sinc_loop(const rp_stream *st, pos_chunk *pos, void *out,
     while (m < cap && k < st->m_bound) {
         double p, h, w, inv_w, f;
         long long i0, r, lo, hi, first;
-        const double *x;
+        const double *x, *cell;
+        size_t cell_T;
+        double cell_t;
+        long long cell_ua, cell_n;
+        int cell_rc;
         wset *use = NULL;
         if (k < pos->k0 || k >= pos->k0 + (long long)pos->n)
             pos_fill(st->map, pos, k);
@@ -195,53 +218,25 @@ static RPI_INLINE void sinc_loop(const rp_stream *st, pos_chunk *pos, void *out,
             first = i0 + use->first_off;
             if (ch == 2 && !use->doubled)
                 wset_double(use);
-        } else if (ch <= 2 && (inv_w == 1.0 ? phase_exact(kn, i0)
-                                             : rpi_phase_serves(kn, inv_w, i0 - lo))) {
+        } else if (ch <= 2 && (cell_rc = shared_cell(kn, p, inv_w, i0, lo, &cell, &cell_T,
+                                                      &cell_t, &cell_ua, &cell_n)) != 0) {
             /* rows of cubics shared by all taps (the table at w = 1, the
              * phase table wider): weights and sums in one pass
-             * (fast_sinc_phase.h), the weights kept as any set's */
-            double t;
-            const double *cell;
-            long long ua, ub;
-            size_t rot, T;
-            if (inv_w == 1.0) {
-                /* as weights() at w = 1: p > i0: taps lo + 1 .. lo + 2S,
-                 * p == i0: lo .. lo + 2S - 1 */
-                long long f0 = p > (double)i0 ? lo + 1 : lo;
-                double q = (((double)f0 - p) * inv_w + kn->half) * kn->scale;
-                long long j = (long long)q;
-                t = q - (double)j;
-                T = kn->units;
-                cell = kn->table + (size_t)j * 4 * T;
-                ua = f0 - lo;
-                ub = ua + (long long)T - 1;
-            } else {
-                T = kn->ptaps;
-                cell = rpi_phase_cell(kn, f, &t);
-                rpi_phase_span(kn, f, &ua, &ub);
-                if (ua > ub)
-                    break;
-                cell += ua; /* the rows from the first tap that weighs */
-            }
+             * (fast_sinc_phase.h), the weights kept as any set's (one and
+             * two channels never batch: no waiting output holds a set) */
+            size_t rot;
+            if (cell_rc < 0)
+                break;
             use = (size_t)(hi - lo + 1) <= st->wset_len ? &set[next] : &set[RPI_SINC_SETS];
             use->f = NAN;
-            first = lo + ua;
+            first = lo + cell_ua;
             rot = (size_t)(first & (LANES - 1));
             x = st->buf + (size_t)(first - st->buf_first) * ch;
-            if (!phase_one_pass(cell, T, ub - ua + 1, t, x, ch, rot, use->wd, use->s, acc))
+            if (!phase_one_pass(cell, cell_T, cell_n, cell_t, x, ch, rot, use->wd, use->s, acc))
                 break;
             if (use != &set[RPI_SINC_SETS])
                 next = (next + 1) % RPI_SINC_SETS;
-            use->w = use->wd;
-            use->n = ub - ua + 1;
-            use->doubled = 0;
-            for (e = 0; e < LANES; e++)
-                use->sum_at[e] = NAN;
-            use->f = f;
-            use->inv_w = inv_w;
-            use->first_off = first - i0;
-            use->reuse_from = (double)i0 >= (double)r + 2.0 && i0 < 4503599627370496LL
-                                  ? (double)r + 2.0 : HUGE_VAL;
+            wset_keep(use, use->wd, cell_n, f, inv_w, first - i0, i0, r);
             rpi_put(st, out, m, acc, wset_sum_at(use, rot));
             m++;
             k++;
@@ -261,18 +256,8 @@ static RPI_INLINE void sinc_loop(const rp_stream *st, pos_chunk *pos, void *out,
                 break;
             if (use != &set[RPI_SINC_SETS])
                 next = (next + 1) % RPI_SINC_SETS;
-            use->w = use->wd + off;
-            use->n = n;
-            use->doubled = 0;
+            wset_keep(use, use->wd + off, n, f, inv_w, first - i0, i0, r);
             wset_sums(use);
-            /* the taps' distances i - p, hence their weights, depend on f
-             * and the width alone where they are exact: p >= r + 2 (an
-             * unusable set is one no output passes) */
-            use->f = f;
-            use->inv_w = inv_w;
-            use->first_off = first - i0;
-            use->reuse_from = (double)i0 >= (double)r + 2.0 && i0 < 4503599627370496LL
-                                  ? (double)r + 2.0 : HUGE_VAL;
         }
         x = st->buf + (size_t)(first - st->buf_first) * ch;
 #ifdef SINC_BATCH

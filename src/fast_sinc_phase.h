@@ -17,7 +17,10 @@
 #ifndef RPI_FAST_SINC_PHASE_H
 #define RPI_FAST_SINC_PHASE_H
 
-/* The weight of tap j from the rows c0 .. c3 (already at the first tap). */
+/* The weight of tap j from the rows c0 .. c3 (already at the first tap):
+ * rpi_phase_weight's expression, from four restrict row pointers that stay
+ * in registers (rpi_phase_weight's c + k T indexing in the tail loop
+ * measured 5 % slower on two-channel sinc at v = 1.0595). */
 static inline double phase_w(const double *restrict c0, const double *restrict c1,
                              const double *restrict c2, const double *restrict c3, long long j,
                              double t)

@@ -142,6 +142,45 @@ static inline int wide_weights8(const double *tab, double base, double p, double
 }
 #endif
 
+/* Where all of an output's taps share one cell of a table of cubics, its
+ * weights are a Horner step over that cell's four contiguous rows
+ * (rpi_phase_weight): at w = 1 where phase_exact holds (the table, every
+ * tap at the same t), and at the phase table's width (kernel.h). Returns 1
+ * with *c the rows at the first tap that weighs (T apart), t, that tap's
+ * place ua from lo and the taps' count n; 0 where no such cell serves the
+ * output; -1 where one does but no tap weighs (the generic path takes it). */
+static RPI_INLINE int shared_cell(const kernel *k, double p, double inv_w, long long i0,
+                              long long lo, const double **c, size_t *T, double *t,
+                              long long *ua, long long *n)
+{
+    if (inv_w == 1.0 && phase_exact(k, i0)) {
+        /* p > i0: tap lo is left of the support, lo + 1 .. lo + 2S weigh;
+         * p == i0: lo .. lo + 2S - 1 */
+        long long f0 = p > (double)i0 ? lo + 1 : lo;
+        double q = (((double)f0 - p) * inv_w + k->half) * k->scale;
+        long long j = (long long)q;
+        *t = q - (double)j;
+        *T = k->units;
+        *c = k->table + (size_t)j * 4 * k->units;
+        *ua = f0 - lo;
+        *n = (long long)k->units;
+        return 1;
+    }
+    if (rpi_phase_serves(k, inv_w, i0 - lo)) {
+        long long ub;
+        double f = p - (double)i0;
+        const double *cell = rpi_phase_cell(k, f, t);
+        rpi_phase_span(k, f, ua, &ub);
+        if (*ua > ub)
+            return -1;
+        *T = k->ptaps;
+        *c = cell + *ua;
+        *n = ub - *ua + 1;
+        return 1;
+    }
+    return 0;
+}
+
 /* The weights of the output at p (width 1 / inv_w) over candidates lo..hi,
  * into wt[0 .. hi - lo] (jj: scratch of as many ints): *first and *n give
  * the taps that weigh anything, wt[off .. off + n) their weights. 0 when a
@@ -151,47 +190,26 @@ static RPI_INLINE int weights(const kernel *k, double p, double inv_w, long long
                           long long hi, double *restrict wt, int *restrict jj, long long *first,
                           long long *n, long long *off)
 {
-    const size_t U = k->units;
     long long a, b, j, zeros = 0; /* 64 bits, as the weights: the test vectorizes */
-    if (inv_w == 1.0 && phase_exact(k, i0)) {
-        /* p > i0: tap lo is left of the support, lo + 1 .. lo + 2S weigh;
-         * p == i0: lo .. lo + 2S - 1 */
-        long long f0 = p > (double)i0 ? lo + 1 : lo;
-        double q = (((double)f0 - p) * inv_w + k->half) * k->scale, t;
+    {
         const double *c;
-        size_t u;
-        j = (long long)q;
-        t = q - (double)j;
-        c = k->table + (size_t)j * 4 * U;
-        for (u = 0; u < U; u++) {
-            double w = c[u] + t * (c[U + u] + t * (c[2 * U + u] + t * c[3 * U + u]));
-            wt[u] = w;
-            zeros |= (long long)(w == 0.0);
-        }
-        *first = f0;
-        *n = (long long)U;
-        *off = 0;
-        return !zeros;
-    }
-    if (rpi_phase_serves(k, inv_w, i0 - lo)) {
-        /* the phase table (kernel.h): candidates ua .. ub of the cell of
-         * f, a Horner step over contiguous rows, as at w = 1 */
-        const size_t T = k->ptaps;
-        double f = p - (double)i0, t;
-        const double *c = rpi_phase_cell(k, f, &t);
-        long long ua, ub, u;
-        rpi_phase_span(k, f, &ua, &ub);
-        if (ua > ub)
+        size_t T;
+        double t;
+        long long ua, u, cn;
+        int rc = shared_cell(k, p, inv_w, i0, lo, &c, &T, &t, &ua, &cn);
+        if (rc < 0)
             return 0;
-        for (u = ua; u <= ub; u++) {
-            double w = rpi_phase_weight(c, T, u, t);
-            wt[u - ua] = w;
-            zeros |= (long long)(w == 0.0);
+        if (rc > 0) {
+            for (u = 0; u < cn; u++) {
+                double w = rpi_phase_weight(c, T, u, t);
+                wt[u] = w;
+                zeros |= (long long)(w == 0.0);
+            }
+            *first = lo + ua;
+            *n = cn;
+            *off = 0;
+            return !zeros;
         }
-        *first = lo + ua;
-        *n = ub - ua + 1;
-        *off = 0;
-        return !zeros;
     }
     {
         /* each tap its own piece of the table (wide_where, wide_weight):

@@ -97,7 +97,10 @@ struct kernel {
      * 1 / w is phase_inv_w and whose r is phase_r (rpi_phase_serves):
      * a rule on the output alone, so the bytes do not depend on blocks. */
     double *phase;
-    double phase_w;     /* the width it was built for                       */
+    double phase_w;     /* the width it was built for (its 8 bytes also keep */
+                        /* rp_stream's layout: without them two-channel sinc */
+                        /* at v = 2.3 measured 5 % slower, see DESIGN "Fast  */
+                        /* paths" on placement)                             */
     double phase_inv_w; /* 1 / phase_w                                      */
     long long phase_r;  /* ceil(S phase_w): the candidates i0 - r .. i0 + r + 1 */
     size_t ptaps;       /* 2 r + 2                                          */

@@ -213,7 +213,8 @@ START_TEST(phase_tables_match_kaiser)
             ck_assert_int_eq(rpi_kernel_phase(&kn, w), RP_OK);
             S = kn.d->support;
             peak = (double)kaiser_sinc_ref(0, S, designs[d].beta, designs[d].fc);
-            ck_assert(kn.phase_r == (long long)ceil(S * w) && kn.ptaps == 2 * (size_t)kn.phase_r + 2);
+            ck_assert(kn.phase_w == w && kn.phase_r == (long long)ceil(S * kn.phase_w) &&
+                      kn.ptaps == 2 * (size_t)kn.phase_r + 2);
             ck_assert(rpi_phase_serves(&kn, 1.0 / w, kn.phase_r));
             ck_assert(!rpi_phase_serves(&kn, 1.0 / w, kn.phase_r + 1));
             /* a cell is no wider in x than the base table's sub-interval */
