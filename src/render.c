@@ -194,7 +194,8 @@ static int ensure(rp_render *r, long long lo, long long hi)
 }
 
 /* Output k's parameters, as the stream's next_params() makes them; in
- * output mode the kernel as wide as |h| (backwards as forwards). */
+ * output mode the kernel as wide as |h| (backwards as forwards: pos_fill
+ * gives |h| there). */
 static void params(rp_render *r, long long k, slot *s)
 {
     rp_stream *st = &r->st;
@@ -206,8 +207,6 @@ static void params(rp_render *r, long long k, slot *s)
     j = (size_t)(k - st->pos.k0);
     p = st->pos.p[j];
     h = st->pos.h[j];
-    if (st->map->config.mode == RP_MODE_OUTPUT)
-        h = fabs(h);
     w = h > 1.0 ? h : 1.0;
     i0 = (long long)floor(p);
     rr = w == 1.0 ? st->r1 : (long long)ceil(st->support * w);
