@@ -1,10 +1,13 @@
 /*
  * batch_run.c - the batch form, reparam -o DIR INPUT...: each input into
  * DIR under its own name, the whole run's files checked against each
- * other before the first write, and a bad input failing alone.
+ * other before the first write, and a bad input failing alone. With -j N
+ * the clips run side by side, min(N, clips) at once (doc/DESIGN.md,
+ * "Threads and ranges").
  */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -75,6 +78,68 @@ end:
     return rc;
 }
 
+/* The clips of a batch over threads: each thread takes the next clip not
+ * yet begun, so a long clip holds one thread while the others go on. */
+typedef struct clip_pool {
+    pthread_mutex_t mu;
+    const options *o;   /* each clip's options: its share of -j, no bar */
+    char *const *out;
+    int next, done, failed;
+    progress_bar bar;   /* clips done, of all */
+} clip_pool;
+
+static void *clip_worker(void *arg)
+{
+    clip_pool *P = arg;
+    for (;;) {
+        int i, rc;
+        pthread_mutex_lock(&P->mu);
+        i = P->next < P->o->n_inputs ? P->next++ : -1;
+        pthread_mutex_unlock(&P->mu);
+        if (i < 0)
+            return NULL;
+        rc = run_one(P->o, P->o->inputs[i], P->out[i]);
+        pthread_mutex_lock(&P->mu);
+        if (rc == 0)
+            P->done++;
+        else
+            P->failed++;
+        progress_update(&P->bar, P->done + P->failed);
+        pthread_mutex_unlock(&P->mu);
+    }
+}
+
+/* The clips, `threads` at once, each with `per` threads of its own. The
+ * clips' counts into *done and *failed. */
+static void run_clips(const options *o, char *const *out, int threads, int per, int *done,
+                      int *failed)
+{
+    options each = *o;
+    clip_pool P;
+    pthread_t *t = calloc((size_t)threads, sizeof *t);
+    int i, started = 0;
+    each.jobs = per;
+    each.progress = -1;
+    memset(&P, 0, sizeof P);
+    pthread_mutex_init(&P.mu, NULL);
+    P.o = &each;
+    P.out = out;
+    progress_start(&P.bar, o->progress, cli_quiet, o->n_inputs);
+    for (i = 0; t && i < threads; i++, started++)
+        if (pthread_create(&t[i], NULL, clip_worker, &P) != 0)
+            break;
+    if (started == 0)
+        clip_worker(&P);   /* no thread to be had: the clips in turn, here */
+    for (i = 0; i < started; i++)
+        pthread_join(t[i], NULL);
+    progress_done(&P.bar, P.done + P.failed);
+    progress_end(&P.bar);
+    pthread_mutex_destroy(&P.mu);
+    free(t);
+    *done = P.done;
+    *failed = P.failed;
+}
+
 /* reparam -o DIR INPUT...: each input on its own, into DIR; a bad one is
  * reported and the others still run. 0 when all were done. */
 int batch(const options *o)
@@ -108,11 +173,18 @@ int batch(const options *o)
         cli_error("nothing done");
         goto end;
     }
-    for (i = 0; i < o->n_inputs; i++) {
-        if (run_one(o, o->inputs[i], out[i]) == 0)
-            done++;
-        else
-            failed++;
+    if (o->jobs > 1 && o->n_inputs > 1) {
+        /* clips side by side; a clip's own threads only where -j is more
+         * than the clips (quat rotations: none, their frames go in turn) */
+        int threads = o->jobs < o->n_inputs ? o->jobs : o->n_inputs;
+        run_clips(o, out, threads, o->quat ? 1 : o->jobs / threads, &done, &failed);
+    } else {
+        for (i = 0; i < o->n_inputs; i++) {
+            if (run_one(o, o->inputs[i], out[i]) == 0)
+                done++;
+            else
+                failed++;
+        }
     }
     if (failed || !cli_quiet)
         fprintf(stderr, "reparam: %d done, %d failed\n", done, failed);
@@ -123,4 +195,3 @@ end:
     free(out);
     return rc;
 }
-

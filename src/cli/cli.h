@@ -480,10 +480,19 @@ int output_format(const char *output, const char *type, const reader *in, fmt_sp
 
 /* ---- progress ------------------------------------------------------- */
 
-void progress_start(int force, int quiet, long long total_frames);
-void progress_update(long long frames_done);
+/* One bar, owned by the run that draws it (a batch over threads has one
+ * for its clips, and its clips none). force: 1 always (--progress), 0
+ * when stderr is a terminal, -1 never. */
+typedef struct progress_bar {
+    int on, shown;
+    long long total;
+    double start, last;
+} progress_bar;
+
+void progress_start(progress_bar *pg, int force, int quiet, long long total);
+void progress_update(progress_bar *pg, long long done);
 /* The run is complete: a bar shown is drawn once more, full. */
-void progress_done(long long frames_done);
-void progress_end(void);
+void progress_done(progress_bar *pg, long long done);
+void progress_end(progress_bar *pg);
 
 #endif

@@ -109,7 +109,7 @@ static void put_label(pass *p, double a, double b, const char *text, const char 
  * ends; a frozen or reversed stretch inside it stays inside). */
 static void output_label(pass *p, const double *t, const char *text, const char *eol)
 {
-    static double cut[2 * MAX_PASSES + 2];
+    double cut[2 * MAX_PASSES + 2];   /* on the stack: clips run side by side */
     double r = rp_map_get_config(p->map)->rate, end;
     long long M = rp_map_output_length(p->map, rp_map_get_config(p->map)->frames);
     size_t n, i, j;
@@ -250,7 +250,7 @@ static int time_line(pass *p, const char *s, long line, const char *eol)
     t *= scale;
     if (p->output_mode) {
         /* one line for every time the output shows it */
-        static double ts[MAX_PASSES];
+        double ts[MAX_PASSES];
         size_t k, n = passes(p, t, ts, MAX_PASSES);
         for (k = 0; k < n; k++)
             fprintf(p->out, "%.*s%.*f%s%s%s", (int)(a - s), s, d > 6 ? d : 6, ts[k] / scale,

@@ -1,7 +1,10 @@
 /*
  * diag.c - diagnostics on stderr: "reparam: " + message. stdout never
- * carries them, since it may carry the signal.
+ * carries them, since it may carry the signal. A message is one locked
+ * write, so the clips of a batch run side by side (-j with -o) never
+ * cut into each other's lines.
  */
+#define _POSIX_C_SOURCE 200809L   /* flockfile */
 #include <errno.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -33,11 +36,13 @@ const char *cli_strerror(int e)
 void cli_error(const char *fmt, ...)
 {
     va_list ap;
+    flockfile(stderr);
     fputs("reparam: ", stderr);
     va_start(ap, fmt);
     vfprintf(stderr, fmt, ap);
     va_end(ap);
     fputc('\n', stderr);
+    funlockfile(stderr);
 }
 
 void cli_note(const char *fmt, ...)
@@ -45,9 +50,11 @@ void cli_note(const char *fmt, ...)
     va_list ap;
     if (cli_quiet)
         return;
+    flockfile(stderr);
     fputs("reparam: ", stderr);
     va_start(ap, fmt);
     vfprintf(stderr, fmt, ap);
     va_end(ap);
     fputc('\n', stderr);
+    funlockfile(stderr);
 }

@@ -137,6 +137,7 @@ int render_jobs(reader *in, const rp_map *map, rp_kernel kernel, spool *sp, writ
 {
     jobs J;
     pump_bufs b;
+    progress_bar bar;
     long long c, done = 0, M;
     int i, err, result = -1;
     memset(&J, 0, sizeof J);
@@ -194,7 +195,7 @@ int render_jobs(reader *in, const rp_map *map, rp_kernel kernel, spool *sp, writ
         }
         J.w[i].started = 1;
     }
-    progress_start(progress, cli_quiet, k1 - k0);
+    progress_start(&bar, progress, cli_quiet, k1 - k0);
     /* the chunks in order: chunk c from thread c mod n, its slot (c / n)
      * mod 2 */
     for (c = 0; k0 + c * J.chunk < k1; c++) {
@@ -218,16 +219,16 @@ int render_jobs(reader *in, const rp_map *map, rp_kernel kernel, spool *sp, writ
                 goto done;
         }
         done += s->n;
-        progress_update(done);
+        progress_update(&bar, done);
         pthread_mutex_lock(&J.mu);
         s->state = SLOT_EMPTY;
         pthread_cond_broadcast(&J.cv);
         pthread_mutex_unlock(&J.mu);
     }
-    progress_done(done);
+    progress_done(&bar, done);
     result = 0;
 done:
-    progress_end();
+    progress_end(&bar);
     jobs_stop(&J);
     pump_bufs_free(&b);
     jobs_free(&J);

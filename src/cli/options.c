@@ -455,9 +455,10 @@ static int check_combinations(options *o, char **pos, int npos)
     if (o->plug.spec && (o->regions || o->map_file || o->plot_file))
         return usage_error("--%s needs the built-in map, not --plugin",
                            o->regions ? "regions" : o->map_file ? "map" : "plot");
-    if (o->jobs > 1 && o->quat)
+    if (o->jobs > 1 && o->quat && !(o->out_dir && npos > 1))
         return usage_error("-j with --rotations quat: each frame's angles are chosen near the "
-                           "frame before, so the frames cannot be made apart (use -j 1)");
+                           "frame before, so the frames cannot be made apart (use -j 1; "
+                           "with -o DIR and several clips, -j runs the clips side by side)");
     if (o->jobs > 1 && o->plug.spec)
         return usage_error("-j is for the built-in map, not --plugin");
     if (o->range.set && o->quat)

@@ -48,7 +48,8 @@ static const opt_def table[] = {
     { OPT_JOBS, 'j', "--jobs", "N", 1,
       "threads for one run, 1 to 256 (default 1: it\n"
       "streams; more spool the input to a temporary\n"
-      "file, as output mode does): the same bytes" },
+      "file, as output mode does): the same bytes;\n"
+      "with -o, N clips side by side" },
     { OPT_BLOCK_SIZE, 0, "--block-size", "FRAMES", 1,
       "processing block, 1 to 1048576 (any: same bytes)" },
     { OPT_TYPE, 't', "--type", "TYPE", 1,

@@ -18,6 +18,7 @@
 #define _GNU_SOURCE   /* O_TMPFILE, linkat's AT_SYMLINK_FOLLOW: Linux, tested for below */
 #include <errno.h>
 #include <fcntl.h>
+#include <pthread.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -29,18 +30,36 @@
 
 /* The temporary files of this process (the outputs, the --map file, a
  * spooled stdin and its directory), for the signal handler: slot by slot,
- * so a spool file (registered first) goes before its directory. */
-#define SLOTS 10
+ * so a spool file (registered first) goes before its directory. Clips of
+ * a batch run side by side (-j with -o), so a slot is claimed under a
+ * lock, held (HELD: the handler passes it by) while its path is written,
+ * and only then marked a file or a directory. */
+#define SLOTS 64
+enum { FREE, A_FILE, A_DIR, HELD };
 static char temp_path[SLOTS][4096];
-static volatile sig_atomic_t have_temp[SLOTS];   /* 1: a file, 2: a directory */
+static volatile sig_atomic_t have_temp[SLOTS];
+static pthread_mutex_t slot_lock = PTHREAD_MUTEX_INITIALIZER;
+
+/* A free slot, now HELD; SLOTS when all are taken. */
+static int slot_claim(void)
+{
+    int i;
+    pthread_mutex_lock(&slot_lock);
+    for (i = 0; i < SLOTS && have_temp[i] != FREE; i++)
+        ;
+    if (i < SLOTS)
+        have_temp[i] = HELD;
+    pthread_mutex_unlock(&slot_lock);
+    return i;
+}
 
 static void on_signal(int sig)
 {
     int i;
     for (i = 0; i < SLOTS; i++) {
-        if (have_temp[i] == 1)
+        if (have_temp[i] == A_FILE)
             unlink(temp_path[i]);
-        else if (have_temp[i] == 2)
+        else if (have_temp[i] == A_DIR)
             rmdir(temp_path[i]);
     }
     signal(sig, SIG_DFL);
@@ -107,12 +126,7 @@ int outfile_open(outfile *o, const char *target)
     o->fd = -1;
     o->unnamed = 0;
     o->real[0] = '\0';
-    for (o->slot = 0; o->slot < SLOTS && have_temp[o->slot]; o->slot++)
-        ;
-    if (o->slot == SLOTS) {
-        cli_error("%s: too many output files", target);
-        return -1;
-    }
+    o->slot = SLOTS;   /* none until a named temporary needs one */
     if (strcmp(target, "-") == 0) {
         o->slot = SLOTS;   /* nothing to rename: no slot */
         o->fd = STDOUT_FILENO;
@@ -129,7 +143,6 @@ int outfile_open(outfile *o, const char *target)
             return -1;
         }
         if (!S_ISREG(st.st_mode)) {
-            o->slot = SLOTS;
             o->fd = open(o->real, O_WRONLY);
             if (o->fd < 0) {
                 cli_error("%s: %s", target, cli_strerror(errno));
@@ -146,33 +159,37 @@ int outfile_open(outfile *o, const char *target)
     }
     slash = strrchr(o->real, '/');
     dirlen = slash ? (size_t)(slash - o->real) + 1 : 0;
-    if (strlen(o->real) + 24 > sizeof temp_path[0]) {
+    if (strlen(o->real) + 24 > sizeof o->link_name) {
         cli_error("%s: the path is too long", target);
         return -1;
     }
-    memcpy(temp_path[o->slot], o->real, dirlen);
-    snprintf(temp_path[o->slot] + dirlen, sizeof temp_path[0] - dirlen, ".%s.reparam-XXXXXX",
+    memcpy(o->link_name, o->real, dirlen);
+    snprintf(o->link_name + dirlen, sizeof o->link_name - dirlen, ".%s.reparam-XXXXXX",
              o->real + dirlen);
     catch_signals();
     o->fd = open_unnamed(o->real, mode);
     o->unnamed = o->fd >= 0;
     if (o->unnamed) {
-        /* the name it gets at the commit, kept in the outfile: the slot
-         * stays free until then */
-        snprintf(o->link_name, sizeof o->link_name, "%s", temp_path[o->slot]);
-        temp_path[o->slot][0] = '\0';
-        o->slot = SLOTS;
+        /* link_name is the name it gets at the commit; it needs a slot
+         * only then */
         fchmod(o->fd, mode);
         o->seekable = 1;
         return 0;
     }
+    o->slot = slot_claim();
+    if (o->slot == SLOTS) {
+        cli_error("%s: too many output files at once", target);
+        return -1;
+    }
+    strcpy(temp_path[o->slot], o->link_name);
     o->fd = mkstemp(temp_path[o->slot]);
     if (o->fd < 0) {
         cli_error("%s: cannot create a file beside it: %s", target, cli_strerror(errno));
-        temp_path[o->slot][0] = '\0';
+        have_temp[o->slot] = FREE;
+        o->slot = SLOTS;
         return -1;
     }
-    have_temp[o->slot] = 1;
+    have_temp[o->slot] = A_FILE;
     fchmod(o->fd, mode);
     o->seekable = 1;
     return 0;
@@ -187,7 +204,7 @@ static int settle(outfile *o)
         o->fd = -1;
         return 0;
     }
-    if (((o->slot < SLOTS && have_temp[o->slot]) || o->unnamed) && fsync(o->fd) != 0) {
+    if (((o->slot < SLOTS && have_temp[o->slot] == A_FILE) || o->unnamed) && fsync(o->fd) != 0) {
         cli_error("%s: %s", o->target, cli_strerror(errno));
         rc = -1;
     }
@@ -257,7 +274,7 @@ int outfile_commit_all(outfile *const *o, int n)
             o[i]->unnamed = 0;
             continue;
         }
-        if (!o[i] || o[i]->slot >= SLOTS || !have_temp[o[i]->slot])
+        if (!o[i] || o[i]->slot >= SLOTS || have_temp[o[i]->slot] != A_FILE)
             continue;
         if (rc == 0 && rename(temp_path[o[i]->slot], o[i]->real) != 0) {
             cli_error("%s: %s", o[i]->target, cli_strerror(errno));
@@ -265,7 +282,8 @@ int outfile_commit_all(outfile *const *o, int n)
         }
         if (rc != 0)
             unlink(temp_path[o[i]->slot]);
-        have_temp[o[i]->slot] = 0;
+        have_temp[o[i]->slot] = FREE;
+        o[i]->slot = SLOTS;
     }
     return rc;
 }
@@ -281,27 +299,26 @@ void outfile_discard(outfile *o)
         close(o->fd);   /* an unnamed one is gone with it */
     o->fd = -1;
     o->unnamed = 0;
-    if (o->slot < SLOTS && have_temp[o->slot]) {
+    if (o->slot < SLOTS && have_temp[o->slot] == A_FILE) {
         unlink(temp_path[o->slot]);
-        have_temp[o->slot] = 0;
+        have_temp[o->slot] = FREE;
+        o->slot = SLOTS;
     }
 }
 
 int cli_temp_add(const char *path, int is_dir)
 {
     int i;
-    for (i = 0; i < SLOTS && have_temp[i]; i++)
-        ;
-    if (i == SLOTS || strlen(path) >= sizeof temp_path[0])
+    if (strlen(path) >= sizeof temp_path[0] || (i = slot_claim()) == SLOTS)
         return -1;
     strcpy(temp_path[i], path);
     catch_signals();
-    have_temp[i] = is_dir ? 2 : 1;
+    have_temp[i] = is_dir ? A_DIR : A_FILE;
     return i;
 }
 
 void cli_temp_forget(int slot)
 {
     if (slot >= 0 && slot < SLOTS)
-        have_temp[slot] = 0;
+        have_temp[slot] = FREE;
 }

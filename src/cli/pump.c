@@ -176,12 +176,13 @@ int pump(reader *in, const processor *p, writer *w, long block, int progress,
     size_t isz = p->in_double ? sizeof(double) : sizeof(float);
     size_t pch = (size_t)pump_channels(in);
     pump_bufs b;
+    progress_bar bar;
     long have = 0, at = 0;
     long long total = 0;
     int eof = 0, rc = 0, result = -1;
     if (pump_bufs_init(&b, in, p->in_double, p->out_double, block) < 0)
         return -1;
-    progress_start(progress, cli_quiet, in->frames);
+    progress_start(&bar, progress, cli_quiet, in->frames);
     while (rc == 0) {
         size_t used = 0, made = 0;
         if (at == have && !eof) {
@@ -191,7 +192,7 @@ int pump(reader *in, const processor *p, writer *w, long block, int progress,
             at = 0;
             total += have;
             eof = have == 0;
-            progress_update(total);
+            progress_update(&bar, total);
         }
         rc = p->process(p->self, b.ibuf + (size_t)at * pch * isz, (size_t)(have - at), &used,
                         b.obuf, (size_t)block, &made, eof);
@@ -203,10 +204,10 @@ int pump(reader *in, const processor *p, writer *w, long block, int progress,
     }
     if (frames_in)
         *frames_in = total;
-    progress_done(total);
+    progress_done(&bar, total);
     result = 0;
 done:
-    progress_end();
+    progress_end(&bar);
     pump_bufs_free(&b);
     return result;
 }

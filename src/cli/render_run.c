@@ -92,6 +92,7 @@ int render_run(reader *in, const rp_map *map, rp_kernel kernel, spool *sp, write
                long block, int progress, long long k0, long long k1, int threads)
 {
     pump_bufs b;
+    progress_bar bar;
     rp_render *r;
     long long done = 0;
     int err, rc = RP_OK, result = -1;
@@ -116,7 +117,7 @@ int render_run(reader *in, const rp_map *map, rp_kernel kernel, spool *sp, write
      * same bytes as in the whole run), the pump counting from there */
     rp_render_seek(r, k0);
     b.emitted = k0;
-    progress_start(progress, cli_quiet, k1 - k0);
+    progress_start(&bar, progress, cli_quiet, k1 - k0);
     while (rc == RP_OK && done < k1 - k0) {
         size_t made = 0, want = k1 - k0 - done < block ? (size_t)(k1 - k0 - done) : (size_t)block;
         rc = rp_render_process(r, b.obuf, want, &made);
@@ -129,12 +130,12 @@ int render_run(reader *in, const rp_map *map, rp_kernel kernel, spool *sp, write
         if (pump_emit(in, &b, (long)made, w) < 0)
             goto done;
         done += (long long)made;
-        progress_update(done);
+        progress_update(&bar, done);
     }
-    progress_done(done);
+    progress_done(&bar, done);
     result = 0;
 done:
-    progress_end();
+    progress_end(&bar);
     pump_bufs_free(&b);
     rp_render_free(r);
     return result;

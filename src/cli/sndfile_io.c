@@ -12,6 +12,7 @@
 #include <float.h>
 #include <errno.h>
 #include <math.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -24,6 +25,35 @@
 
 #include "cli.h"
 #include "sample.h"
+
+/* libsndfile keeps the error of a failed open or close in one global
+ * (read by sf_strerror(NULL)), and the clips of a batch run side by side
+ * (-j with -o): opens and closes go one at a time, each failure's message
+ * copied out before the next. */
+static pthread_mutex_t sf_global = PTHREAD_MUTEX_INITIALIZER;
+
+static SNDFILE *open_sf(int fd, const char *path, int mode, SF_INFO *info, char *why,
+                        size_t n)
+{
+    SNDFILE *sf;
+    pthread_mutex_lock(&sf_global);
+    sf = fd >= 0 ? sf_open_fd(fd, mode, info, 0) : sf_open(path, mode, info);
+    if (!sf)
+        snprintf(why, n, "%s", sf_strerror(NULL));
+    pthread_mutex_unlock(&sf_global);
+    return sf;
+}
+
+static int close_sf(SNDFILE *sf, char *why, size_t n)
+{
+    int rc;
+    pthread_mutex_lock(&sf_global);
+    rc = sf_close(sf);
+    if (rc != 0)
+        snprintf(why, n, "%s", sf_strerror(NULL));
+    pthread_mutex_unlock(&sf_global);
+    return rc;
+}
 
 typedef struct sf_reader {
     SNDFILE *sf;
@@ -146,6 +176,7 @@ static void sf_fail(const char *name, const char *text)
 
 int sndfile_reader_open(reader *r, const char *path, int fd)
 {
+    char why[256];
     struct stat sb;
     SF_INFO info;
     sf_reader *s;
@@ -155,14 +186,14 @@ int sndfile_reader_open(reader *r, const char *path, int fd)
         cli_error("out of memory");
         return -1;
     }
-    s->sf = fd >= 0 ? sf_open_fd(fd, SFM_READ, &info, 0) : sf_open(path, SFM_READ, &info);
+    s->sf = open_sf(fd, path, SFM_READ, &info, why, sizeof why);
     if (!s->sf) {
         /* libsndfile says "System error : ..." for a file it cannot open */
         FILE *f = fd < 0 ? fopen(path, "rb") : NULL;
         if (fd < 0 && !f)
             cli_error("%s: %s", r->name, cli_strerror(errno));
         else
-            sf_fail(r->name, sf_strerror(NULL));
+            sf_fail(r->name, why);
         if (f)
             fclose(f);
         free(s);
@@ -256,10 +287,11 @@ static void sf_wfree(writer *w)
 static int sf_finish(writer *w)
 {
     sf_writer *s = w->impl;
+    char why[256];
     int rc = 0;
     sf_write_sync(s->sf);
-    if (sf_close(s->sf) != 0) {
-        sf_fail(w->name, sf_strerror(NULL));
+    if (close_sf(s->sf, why, sizeof why) != 0) {
+        sf_fail(w->name, why);
         rc = -1;
     }
     s->sf = NULL;
@@ -338,6 +370,7 @@ int sndfile_writer_open(writer *w, const char *name, int fd, int major, int sub,
                         const reader *in, long long frames)
 {
     SF_INFO info;
+    char why[256];
     sf_writer *s;
     int rf64, rate = sample_audio_rate(name, in->rate);
     memset(&info, 0, sizeof info);
@@ -376,10 +409,10 @@ int sndfile_writer_open(writer *w, const char *name, int fd, int major, int sub,
     s->tmp_frames = 4096;
     s->tmp = malloc((size_t)s->tmp_frames * (size_t)in->channels * sizeof(double));
     errno = 0;
-    s->sf = s->tmp ? sf_open_fd(fd, SFM_WRITE, &info, 0) : NULL;
+    s->sf = s->tmp ? open_sf(fd, NULL, SFM_WRITE, &info, why, sizeof why) : NULL;
     if (!s->sf) {
         if (s->tmp)
-            sf_fail(name, sf_strerror(NULL));
+            sf_fail(name, why);
         else
             cli_error("out of memory");
         free(s->tmp);

@@ -43,5 +43,30 @@ if [ -w /dev/full ]; then
 fi
 mkdir -p jdir/out && cp jin.wav jdir/ && rp -j 2 --quiet -q sinc -v 1.0595 -o jdir/out jdir/jin.wav &&
     rp -q sinc -v 1.0595 jin.wav jone.wav && same jone.wav jdir/out/jin.wav "-j 2 -o DIR" || bad "-j 2 -o DIR"
+# the batch form with several clips: the clips side by side (-j 2, -j 3;
+# -j 5 over 4 clips gives one clip 1 thread each, -j 8 two), a bad clip
+# failing alone, every line of stderr whole, the bytes of -j 1
+mkdir -p bat/in bat/o1 bat/on && cp jin.wav bat/in/a.wav &&
+    sox -n -r 44100 -c 1 bat/in/b.flac synth 0.7 sine 300 &&
+    cp "$ROOT/tests/data/mocap/cmu_131_01.bvh" bat/in/c.bvh && echo garbage > bat/in/d.wav
+rp -q sinc -v 0.8 -o bat/o1 bat/in/a.wav bat/in/b.flac bat/in/c.bvh bat/in/d.wav 2>bat/e1
+[ $? -eq 1 ] || bad "a batch with a bad clip: exit 1"
+for j in 2 3 5 8; do
+    rm -f bat/on/*
+    rp -j $j -q sinc -v 0.8 -o bat/on bat/in/a.wav bat/in/b.flac bat/in/c.bvh bat/in/d.wav 2>bat/en
+    [ $? -eq 1 ] || bad "-j $j batch with a bad clip: exit 1"
+    for f in a.wav b.flac c.bvh; do
+        same bat/o1/$f bat/on/$f "-j $j -o DIR, clip $f" || bad "-j $j -o DIR, clip $f"
+    done
+    [ ! -e bat/on/d.wav ] || bad "-j $j batch wrote the bad clip"
+    sort bat/e1 > bat/s1 && sort bat/en > bat/sn && cmp -s bat/s1 bat/sn ||
+        bad "-j $j batch: its messages are -j 1's, whole lines"
+done
+# quaternion rotations: frames in turn, but clips side by side
+rp --quiet --rotations quat -v 0.5 -o bat/o1 bat/in/c.bvh && cp bat/in/c.bvh bat/in/e.bvh &&
+    rp -j 2 --quiet --rotations quat -v 0.5 -o bat/on bat/in/c.bvh bat/in/e.bvh &&
+    same bat/o1/c.bvh bat/on/c.bvh "-j 2 --rotations quat -o DIR" &&
+    same bat/o1/c.bvh bat/on/e.bvh "-j 2 --rotations quat -o DIR, second clip" ||
+    bad "-j 2 --rotations quat -o DIR"
 no_temp . "-j runs"
 summary
