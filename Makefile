@@ -237,7 +237,11 @@ $(B)/maxrss: tests/cli/maxrss.c
 	@mkdir -p $(B)
 	$(CC) $(WARN) $(CFLAGS) $< -o $@
 
-check-run: $(TEST_BIN) $(B)/embed $(CLI) $(PLUGIN) $(HOST_EXAMPLE) $(B)/mkwalk $(B)/maxrss \
+$(B)/chanmap: tests/cli/chanmap.c
+	@mkdir -p $(B)
+	$(CC) $(WARN) $(SNDFILE_FLAGS) $(CFLAGS) $< -o $@ $(SNDFILE_LIBS)
+
+check-run: $(TEST_BIN) $(B)/embed $(CLI) $(PLUGIN) $(HOST_EXAMPLE) $(B)/mkwalk $(B)/maxrss $(B)/chanmap \
            $(BAD_RUNNING_SO) $(SHARED) $(if $(LADSPA_H),$(LADSPA_PLUGIN)) \
            $(if $(LV2_H),$(LV2_BUNDLE)/reparam-live.so)
 	@fail=0; for t in $(TEST_BIN); do $(RUN) $$t || fail=1; done; \
@@ -246,6 +250,7 @@ check-run: $(TEST_BIN) $(B)/embed $(CLI) $(PLUGIN) $(HOST_EXAMPLE) $(B)/mkwalk $
 	RUN="$(RUN)" B="$(B)" tests/cli/companion.sh || fail=1; \
 	RUN="$(RUN)" B="$(B)" tests/cli/output.sh || fail=1; \
 	RUN="$(RUN)" B="$(B)" tests/cli/jobs.sh || fail=1; \
+	RUN="$(RUN)" B="$(B)" PYTHON="$(PYTHON)" tests/cli/audio.sh || fail=1; \
 	if [ -z "$(RUN)" ] && [ -z "$$SANITIZED" ]; then \
 	    B="$(B)" tests/cli/hosts.sh || fail=1; \
 	    REPARAM_LIB=$(B)/libreparam.so REPARAM_CLI=$(B)/reparam PYTHONPATH=python \

@@ -51,14 +51,25 @@ typedef enum {
 
 typedef enum { RAW_F32 = 1, RAW_F64, RAW_S16 } raw_type;
 
+/* -b BITS, -e ENCODING and --no-dither: the samples an audio output is
+ * asked to hold (0 and ENC_ANY: the writer's own choice, from the input). */
+typedef enum { ENC_ANY = 0, ENC_SIGNED, ENC_UNSIGNED, ENC_FLOAT } sample_enc;
+typedef struct sample_choice {
+    int bits;          /* 8, 16, 24, 32, 64, or 0                   */
+    sample_enc enc;
+    int no_dither;     /* --no-dither: plain rounding to <= 16 bits */
+} sample_choice;
+
 /* What a user asked for by extension or -t: kind, and for libsndfile its
- * major format, for text its delimiter, for raw its sample type. */
+ * major format, for text its delimiter, for raw its sample type; with
+ * the samples -b and -e ask for. */
 typedef struct fmt_spec {
     fmt_kind kind;
     int sf_major;      /* SF_FORMAT_WAV ... (FMT_SNDFILE)           */
     int sf_sub;        /* the codec the name means (.opus), or 0    */
     char delim;        /* ',' '\t' or ' ' (FMT_TEXT)                */
     raw_type raw;      /* FMT_RAW                                   */
+    sample_choice want;
 } fmt_spec;
 
 /* Format of a name by extension ("x.wav"), or of a type name ("wav",
@@ -183,6 +194,9 @@ struct reader {
                            /* -32768..32767), 0 for normalized floats   */
     fmt_spec fmt;          /* what it is, for the default output format */
     int sf_format;         /* libsndfile's full format, if FMT_SNDFILE  */
+    const int *channel_map; /* the speaker of each channel (SF_CHANNEL_MAP_*:
+                            * a WAVE extensible's mask, CAF's layout), or
+                            * NULL where the file names none            */
     const text_meta *text; /* what a text input had (header, time        */
                            /* column, decimals), else NULL               */
     const bvh_meta *bvh;   /* what a BVH input had, else NULL            */
@@ -246,6 +260,9 @@ typedef struct writer writer;
 struct writer {
     const char *name;
     long long clipped;     /* samples clipped to the format's range     */
+    long long frame;       /* the output frame the next write begins at
+                            * (--range starts it there): the dither is a
+                            * function of the frame, not of the blocks  */
     double finite_max;     /* the largest magnitude the format holds:
                             * DBL_MAX, FLT_MAX for float32 (writer_open
                             * sets DBL_MAX; a writer lowers it)          */
@@ -267,9 +284,9 @@ int writer_open(writer *w, const char *name, int fd, int seekable, const fmt_spe
                 const reader *in, long long frames);
 
 int sndfile_writer_open(writer *w, const char *name, int fd, int major, int sub,
+                        const sample_choice *want, const reader *in, long long frames);
+int wavpipe_writer_open(writer *w, const char *name, int fd, const sample_choice *want,
                         const reader *in, long long frames);
-int wavpipe_writer_open(writer *w, const char *name, int fd, const reader *in,
-                        long long frames);
 /* A number written as text at its column's precision reads back as a
  * number: near the largest double, rounding to fewer digits can pass it
  * (DBL_MAX at 11 digits reads back as an infinity). Where it would, s is
@@ -280,7 +297,8 @@ int sample_bytes(int sf_format);
 /* Whether `bytes` of sample data overflow a RIFF WAV's 32-bit sizes. */
 int wav_too_big(long long bytes);
 int text_writer_open(writer *w, const char *name, int fd, const reader *in);
-int raw_writer_open(writer *w, const char *name, int fd, raw_type t, const reader *in);
+int raw_writer_open(writer *w, const char *name, int fd, raw_type t, const sample_choice *want,
+                    const reader *in);
 /* BVH needs a BVH input: the hierarchy comes from it. */
 int bvh_writer_open(writer *w, const char *name, int fd, const reader *in, long long frames);
 
@@ -470,13 +488,17 @@ typedef struct plugin_args {
 
 /* Run INPUT through the plugin into OUTPUT (safe output as the built-in
  * path). 0 or -1 after a message. */
-int plugin_main(const plugin_args *a, reader *in, const char *output, const char *type);
+int plugin_main(const plugin_args *a, reader *in, const char *output, const char *type,
+                const sample_choice *want);
 /* --list-plugins on stdout. 0 or -1. */
 int plugin_list(void);
 
 /* The output format for OUTPUT: -t, the extension, or the input's (io.c,
  * beside the format table). */
 int output_format(const char *output, const char *type, const reader *in, fmt_spec *spec);
+/* -b/-e/--no-dither into spec: 0, or -1 after a message where the
+ * output's kind has no such choice (text, BVH; raw takes its type). */
+int output_choice(const char *output, const sample_choice *want, fmt_spec *spec);
 
 /* ---- progress ------------------------------------------------------- */
 

@@ -12,9 +12,9 @@
 
 #include "cli.h"
 
-/* Names libsndfile's table lacks or spells otherwise (its Ogg is "oga"),
- * and the codec a name means inside a container: .ogg and .oga are Ogg
- * Vorbis, .opus is Ogg Opus. */
+/* Names libsndfile's table lacks or spells otherwise (its Ogg is "oga",
+ * its MPEG audio "m1a"), and the codec a name means inside a container:
+ * .ogg and .oga are Ogg Vorbis, .opus is Ogg Opus, .mp3 is Layer III. */
 static const struct {
     const char *name;
     int major, sub;
@@ -23,6 +23,7 @@ static const struct {
     { "snd", SF_FORMAT_AU, 0 },            { "wave", SF_FORMAT_WAV, 0 },
     { "ogg", SF_FORMAT_OGG, SF_FORMAT_VORBIS }, { "oga", SF_FORMAT_OGG, SF_FORMAT_VORBIS },
     { "opus", SF_FORMAT_OGG, SF_FORMAT_OPUS },
+    { "mp3", SF_FORMAT_MPEG, SF_FORMAT_MPEG_LAYER_III },
 };
 
 int fmt_from_type(const char *type, fmt_spec *spec)

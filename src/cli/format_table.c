@@ -43,7 +43,7 @@ static int raw_out(writer *w, const char *name, int fd, int seekable, const fmt_
                    const reader *in, long long frames)
 {
     (void)seekable, (void)frames;
-    return raw_writer_open(w, name, fd, spec->raw, in);
+    return raw_writer_open(w, name, fd, spec->raw, &spec->want, in);
 }
 
 static int sndfile_out(writer *w, const char *name, int fd, int seekable,
@@ -52,8 +52,9 @@ static int sndfile_out(writer *w, const char *name, int fd, int seekable,
     /* WAVEX (what sox writes for 24-bit or many channels) streams as plain
      * WAV, which every reader takes */
     if (!seekable && (spec->sf_major == SF_FORMAT_WAV || spec->sf_major == SF_FORMAT_WAVEX))
-        return wavpipe_writer_open(w, name, fd, in, frames);
-    return sndfile_writer_open(w, name, fd, spec->sf_major, spec->sf_sub, in, frames);
+        return wavpipe_writer_open(w, name, fd, &spec->want, in, frames);
+    return sndfile_writer_open(w, name, fd, spec->sf_major, spec->sf_sub, &spec->want, in,
+                               frames);
 }
 
 static int bvh_out(writer *w, const char *name, int fd, int seekable, const fmt_spec *spec,

@@ -105,6 +105,24 @@ int output_format(const char *output, const char *type, const reader *in, fmt_sp
     return spec->kind == FMT_NONE ? -1 : 0;
 }
 
+int output_choice(const char *output, const sample_choice *want, fmt_spec *spec)
+{
+    spec->want = *want;
+    if (!want->bits && want->enc == ENC_ANY)
+        return 0;
+    if (spec->kind == FMT_RAW) {
+        cli_error("%s: -b and -e are for audio files; raw samples take their type from -t "
+                  "(s16, f32, f64)", output);
+        return -1;
+    }
+    if (spec->kind != FMT_SNDFILE) {
+        cli_error("%s: -b and -e are for audio files; %s is written as numbers", output,
+                  spec->kind == FMT_BVH ? "BVH" : "text");
+        return -1;
+    }
+    return 0;
+}
+
 int output_finish(writer *w, outfile *o, outfile *const *also, int n_also)
 {
     outfile *all[1 + FILE_USES_MAX];

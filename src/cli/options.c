@@ -312,6 +312,26 @@ static int apply(options *o, const opt_def *d, const char *val, const char *val2
     case OPT_TAPE:
         o->tape = 1;
         return 0;
+    case OPT_BITS: {
+        long long b;
+        if (!parse_whole(val, 8, 64, &b) || (b != 8 && b != 16 && b != 24 && b != 32 && b != 64))
+            return usage_error("-b '%s': give 8, 16, 24, 32 or 64 bits a sample", val);
+        o->want.bits = (int)b;
+        return 0;
+    }
+    case OPT_ENCODING:
+        if (!strcmp(val, "signed") || !strcmp(val, "signed-integer"))
+            o->want.enc = ENC_SIGNED;
+        else if (!strcmp(val, "unsigned") || !strcmp(val, "unsigned-integer"))
+            o->want.enc = ENC_UNSIGNED;
+        else if (!strcmp(val, "float") || !strcmp(val, "floating-point"))
+            o->want.enc = ENC_FLOAT;
+        else
+            return usage_error("-e '%s': give signed, unsigned or float", val);
+        return 0;
+    case OPT_NO_DITHER:
+        o->want.no_dither = 1;
+        return 0;
     case OPT_BLOCK_SIZE: {
         long long b;
         if (!parse_whole(val, 1, MAX_BLOCK, &b))
@@ -459,6 +479,13 @@ static int check_combinations(options *o, char **pos, int npos)
         return usage_error("-j with --rotations quat: each frame's angles are chosen near the "
                            "frame before, so the frames cannot be made apart (use -j 1; "
                            "with -o DIR and several clips, -j runs the clips side by side)");
+    if (o->want.enc == ENC_FLOAT && o->want.bits && o->want.bits != 32 && o->want.bits != 64)
+        return usage_error("-e float -b %d: float samples are 32 or 64 bits", o->want.bits);
+    if (o->want.enc == ENC_UNSIGNED && o->want.bits && o->want.bits != 8)
+        return usage_error("-e unsigned -b %d: unsigned samples are 8 bits (libsndfile's only "
+                           "unsigned type)", o->want.bits);
+    if (o->want.enc == ENC_SIGNED && o->want.bits == 64)
+        return usage_error("-e signed -b 64: signed samples are 8 to 32 bits; 64 are float");
     if (o->jobs > 1 && o->plug.spec)
         return usage_error("-j is for the built-in map, not --plugin");
     if (o->range.set && o->quat)

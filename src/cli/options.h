@@ -47,6 +47,7 @@ typedef struct options {
         int a_sec, b_sec;      /* whether each is in seconds (s)         */
     } range;
     long block;
+    sample_choice want;    /* -b, -e, --no-dither                       */
     read_opts ro;
     plugin_args plug;      /* --plugin and the values it is given       */
 } options;
@@ -59,7 +60,8 @@ typedef enum {
     OPT_TIME_COLUMN, OPT_UNWRAP, OPT_ROTATIONS, OPT_OUTPUT_DIR, OPT_REGIONS, OPT_MAP,
     OPT_PLOT, OPT_PLOT_CHANNEL, OPT_RETIME_LABELS, OPT_RETIME_TIMES, OPT_PLUGIN, OPT_PARAM,
     OPT_LIST_PLUGINS, OPT_FORCE, OPT_PROGRESS, OPT_QUIET, OPT_HELP, OPT_VERSION,
-    OPT_SEMITONES, OPT_CENTS, OPT_TAPE, OPT_RANGE, OPT_JOBS
+    OPT_SEMITONES, OPT_CENTS, OPT_TAPE, OPT_RANGE, OPT_JOBS, OPT_BITS, OPT_ENCODING,
+    OPT_NO_DITHER
 } opt_id;
 
 /* One option: its names, its value ("KERNEL"; NULL for a flag) and how

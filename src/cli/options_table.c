@@ -56,6 +56,17 @@ static const opt_def table[] = {
       "output format when the name does not say: wav,\n"
       "flac, aiff, au, caf, ogg, opus, ..., csv, tsv,\n"
       "txt, f32, f64, s16" },
+    { OPT_BITS, 'b', "--bits", "BITS", 1,
+      "audio output: 8, 16, 24, 32 or 64 bits a sample\n"
+      "(default: the input's, where the format has it)" },
+    { OPT_ENCODING, 'e', "--encoding", "ENC", 1,
+      "audio output: signed, unsigned or float (sox's\n"
+      "signed-integer ... taken); -b 32 alone keeps a\n"
+      "float input float" },
+    { OPT_NO_DITHER, 0, "--no-dither", NULL, 0,
+      "round to 16 bits or fewer plainly: without it\n"
+      "TPDF dither is added (not to a sample already\n"
+      "on the grid: v = 1, linear stays bit for bit)" },
     { OPT_RAW, 0, "--raw", "f32|f64|s16", 1,
       "the input is headerless samples (with --rate and\n"
       "--channels), native byte order" },

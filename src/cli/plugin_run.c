@@ -188,7 +188,8 @@ static int pass(session *s, const plugin_args *a, reader *in, writer *w)
     return pump(in, &p, w, a->block, a->progress, NULL);
 }
 
-int plugin_main(const plugin_args *a, reader *in, const char *output, const char *type)
+int plugin_main(const plugin_args *a, reader *in, const char *output, const char *type,
+                const sample_choice *want)
 {
     session s;
     char err[1024];
@@ -252,6 +253,8 @@ int plugin_main(const plugin_args *a, reader *in, const char *output, const char
         cli_error("%s: cannot tell the output format from the name: give -t TYPE", output);
         goto done;
     }
+    if (output_choice(output, want, &spec) < 0)
+        goto done;
     if (size_guard(output, &spec, &as_float, fo.frames,
                    a->force) < 0)
         goto done;

@@ -173,7 +173,7 @@ static int raw_write(writer *w, const void *buf, long n)
     while (n > 0) {
         long m = n < RAW_BLOCK ? n : RAW_BLOCK;
         size_t count = (size_t)m * (size_t)s->conv.channels, i;
-        const void *src = sample_convert(&s->conv, buf, m, s->tmp, &w->clipped);
+        const void *src = sample_convert(&s->conv, buf, m, s->tmp, &w->clipped, w->frame);
         size_t put;
         if (s->type == RAW_S16) {
             for (i = 0; i < count; i++)
@@ -187,6 +187,7 @@ static int raw_write(writer *w, const void *buf, long n)
             return -1;
         }
         buf = (const char *)buf + count * s->conv.in_size;
+        w->frame += m;
         n -= m;
     }
     return 0;
@@ -214,7 +215,8 @@ static int raw_finish(writer *w)
     return rc;
 }
 
-int raw_writer_open(writer *w, const char *name, int fd, raw_type t, const reader *in)
+int raw_writer_open(writer *w, const char *name, int fd, raw_type t, const sample_choice *want,
+                    const reader *in)
 {
     raw_writer *s = calloc(1, sizeof *s);
     /* the conversion's target: s16 values, or plain floats of the type */
@@ -229,6 +231,7 @@ int raw_writer_open(writer *w, const char *name, int fd, raw_type t, const reade
     s->conv.out_int_bits = out_bits;
     s->conv.factor = (out_bits ? 32768.0 : 1.0) /
                      (in->int_bits ? (double)(1LL << (in->int_bits - 1)) : 1.0);
+    sample_conv_dither(&s->conv, want);
     s->tmp = malloc((size_t)RAW_BLOCK * (size_t)in->channels * sizeof(double));
     s->s16 = t == RAW_S16 ? malloc((size_t)RAW_BLOCK * (size_t)in->channels * 2) : NULL;
     s->f = fdopen(dup(fd), "wb");   /* the outfile keeps fd itself */

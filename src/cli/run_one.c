@@ -283,7 +283,7 @@ int run_one(const options *base, const char *input, const char *output)
     }
     if (o.plug.spec) {
         plugin_args_of(&o);
-        result = plugin_main(&o.plug, &in, o.output, o.type) < 0 ? EXIT_RUN : 0;
+        result = plugin_main(&o.plug, &in, o.output, o.type, &o.want) < 0 ? EXIT_RUN : 0;
         goto done;
     }
     if (o.plot_file) {
@@ -366,6 +366,8 @@ int run_one(const options *base, const char *input, const char *output)
         cli_error("%s: cannot tell the output format from the name: give -t TYPE", o.output);
         goto fail;
     }
+    if (o.output && output_choice(o.output, &o.want, &spec) < 0)
+        goto fail;
     if (o.range.set && range_frames(&o, &in, map, &k0, &k1) < 0)
         goto fail;
     out_len = o.range.set ? k1 - k0 : rp_map_output_length(map, in.frames);
@@ -388,6 +390,7 @@ int run_one(const options *base, const char *input, const char *output)
         if (writer_open(&w, strcmp(o.output, "-") ? o.output : "stdout", out.fd, out.seekable,
                         &spec, &in, out_len) < 0)
             goto fail;
+        w.frame = k0;   /* the dither follows the frame's place in the whole run */
         have_writer = 1;
     }
     if (run(&o, &in, map, have_writer ? &w : NULL, &frames_in, have_spool ? &sp : NULL, k0,

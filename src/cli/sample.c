@@ -54,6 +54,7 @@ int sample_wants_double(int f)
 void sample_conv_init(sample_conv *c, const reader *in, int out_format)
 {
     double in_full = in->int_bits ? ldexp(1.0, in->int_bits - 1) : 1.0, out_full;
+    c->dither = 0;
     c->in_double = in->use_double;
     c->in_size = in->use_double ? sizeof(double) : sizeof(float);
     c->channels = in->channels;
@@ -69,9 +70,28 @@ void sample_conv_init(sample_conv *c, const reader *in, int out_format)
     c->factor = out_full / in_full;
 }
 
-const void *sample_convert(const sample_conv *c, const void *buf, long n, void *tmp,
-                           long long *clipped)
+void sample_conv_dither(sample_conv *c, const sample_choice *want)
 {
+    c->dither = !want->no_dither && c->out_int_bits > 0 && c->out_int_bits <= 16;
+}
+
+/* TPDF noise in (-1, 1) output steps for sample i of the output (frame x
+ * channels + channel): the sum of two uniforms from a hash of i
+ * (splitmix64's finalizer), so that it depends on the sample's place
+ * alone: the same bytes for any block size, -j, and --range pieces. */
+static double tpdf(unsigned long long i)
+{
+    unsigned long long z = (i + 1) * 0x9E3779B97F4A7C15ULL;
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+    z ^= z >> 31;
+    return (double)(z >> 32) * 0x1p-32 + (double)(z & 0xFFFFFFFFULL) * 0x1p-32 - 1.0;
+}
+
+const void *sample_convert(const sample_conv *c, const void *buf, long n, void *tmp,
+                           long long *clipped, long long frame)
+{
+    unsigned long long at = (unsigned long long)frame * (unsigned long long)c->channels;
     size_t i, count = (size_t)n * (size_t)c->channels;
     double hi, lo;
     long long clip = 0;
@@ -84,7 +104,12 @@ const void *sample_convert(const sample_conv *c, const void *buf, long n, void *
         x *= c->factor;
         if (c->out_int_bits) {
             /* round here: libsndfile's own rounding of unnormalized
-             * values differs between subtypes */
+             * values differs between subtypes. A sample already on the
+             * output's grid is not dithered: a run that changes nothing
+             * (v = 1, linear) stays bit for bit, and digital silence
+             * stays silent */
+            if (c->dither && x != nearbyint(x))
+                x += tpdf(at + i);
             x = nearbyint(x);
             if (x > hi) {
                 x = hi;
@@ -101,6 +126,54 @@ const void *sample_convert(const sample_conv *c, const void *buf, long n, void *
     }
     *clipped += clip;
     return tmp;
+}
+
+int sample_choice_sub(const sample_choice *want, const reader *in)
+{
+    int bits = want->bits;
+    if (!bits && want->enc == ENC_ANY)
+        return 0;
+    if (want->enc == ENC_FLOAT)
+        return bits == 64 ? SF_FORMAT_DOUBLE : SF_FORMAT_FLOAT;  /* -b checked: 32 or 64 */
+    if (want->enc == ENC_UNSIGNED)
+        return SF_FORMAT_PCM_U8;                                  /* -b checked: 8 */
+    if (!bits)   /* -e signed alone: the input's depth, 24 from floats */
+        bits = in->int_bits >= 16 ? in->int_bits : 24;
+    switch (bits) {
+    case 8:
+        return SF_FORMAT_PCM_S8;
+    case 16:
+        return SF_FORMAT_PCM_16;
+    case 24:
+        return SF_FORMAT_PCM_24;
+    case 32:
+        /* -b 32 alone keeps floats float, as sox does */
+        return want->enc == ENC_ANY && !in->int_bits ? SF_FORMAT_FLOAT : SF_FORMAT_PCM_32;
+    default:
+        return SF_FORMAT_DOUBLE;                                  /* -b 64 */
+    }
+}
+
+const char *sample_sub_name(int sub)
+{
+    switch (sub & SF_FORMAT_SUBMASK) {
+    case SF_FORMAT_PCM_S8:
+        return "8-bit signed";
+    case SF_FORMAT_PCM_U8:
+        return "8-bit unsigned";
+    case SF_FORMAT_PCM_16:
+        return "16-bit signed";
+    case SF_FORMAT_PCM_24:
+        return "24-bit signed";
+    case SF_FORMAT_PCM_32:
+        return "32-bit signed";
+    case SF_FORMAT_FLOAT:
+        return "32-bit float";
+    case SF_FORMAT_DOUBLE:
+        return "64-bit float";
+    default:
+        return "these";
+    }
 }
 
 void text_number_fits(char *s, size_t size, double v)

@@ -22,17 +22,29 @@ typedef struct sample_conv {
     int out_double;
     int out_int_bits;     /* clip to this integer range, 0 for none     */
     double factor;        /* output value per input value               */
+    int dither;           /* TPDF dither before rounding (<= 16 bits)   */
 } sample_conv;
 
 /* For a writer of libsndfile format `out_format` (0: the same scale and
  * type as the reader, no clipping). */
 void sample_conv_init(sample_conv *c, const reader *in, int out_format);
 
-/* Convert n frames of buf for the writer: returns buf itself when nothing
- * changes, else tmp (which holds n frames of doubles). Adds the samples
- * clipped to *clipped. */
+/* Dither on for a conversion to 16 bits or fewer, unless --no-dither
+ * (doc/DESIGN.md, "Output samples"). */
+void sample_conv_dither(sample_conv *c, const sample_choice *want);
+
+/* Convert n frames of buf, the first of them output frame `frame`, for
+ * the writer: returns buf itself when nothing changes, else tmp (which
+ * holds n frames of doubles). Adds the samples clipped to *clipped. */
 const void *sample_convert(const sample_conv *c, const void *buf, long n, void *tmp,
-                           long long *clipped);
+                           long long *clipped, long long frame);
+
+/* The libsndfile subtype -b and -e ask for (0: they ask nothing), before
+ * a format is checked for it: an 8-bit choice without -e is signed, and
+ * the caller tries unsigned where the format holds only that (WAV). */
+int sample_choice_sub(const sample_choice *want, const reader *in);
+/* "16-bit signed" for a subtype, in a message. */
+const char *sample_sub_name(int sub);
 
 /* The whole rate in Hz an audio file of `name` is written with: rate
  * rounded, refused (with the limits) where audio files cannot hold it.

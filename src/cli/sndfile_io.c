@@ -61,6 +61,7 @@ typedef struct sf_reader {
     int is_float;       /* float or double samples: NaN and Inf possible */
     int own_fd;         /* a pipe of ours to close, or -1                */
     int feeder;         /* the process that feeds it, to reap, or 0      */
+    int *map;           /* the file's channel map, or NULL               */
 } sf_reader;
 
 static long sf_read(reader *r, void *buf, long n)
@@ -119,6 +120,7 @@ static void sf_rclose(reader *r)
             close(s->own_fd);
         if (s->feeder > 0)
             waitpid(s->feeder, NULL, 0);
+        free(s->map);
         free(s);
     }
     r->impl = NULL;
@@ -224,6 +226,14 @@ int sndfile_reader_open(reader *r, const char *path, int fd)
         sf_command(s->sf, SFC_SET_NORM_FLOAT, NULL, SF_FALSE);
         sf_command(s->sf, SFC_SET_NORM_DOUBLE, NULL, SF_FALSE);
     }
+    /* a layout the file names (5.1 in a WAVE extensible) goes to the output */
+    s->map = malloc((size_t)info.channels * sizeof *s->map);
+    if (s->map && sf_command(s->sf, SFC_GET_CHANNEL_MAP_INFO, s->map,
+                             (int)((size_t)info.channels * sizeof *s->map)) != SF_TRUE) {
+        free(s->map);
+        s->map = NULL;
+    }
+    r->channel_map = s->map;
     s->own_fd = -1;
     r->read = sf_read;
     r->range = fd < 0 ? sf_range : NULL;
@@ -259,7 +269,7 @@ static int sf_write(writer *w, const void *buf, long n)
     }
     while (n > 0) {
         long m = n < s->tmp_frames ? n : s->tmp_frames;
-        const void *src = sample_convert(&s->conv, buf, m, s->tmp, &w->clipped);
+        const void *src = sample_convert(&s->conv, buf, m, s->tmp, &w->clipped, w->frame);
         put = s->conv.out_double ? sf_writef_double(s->sf, src, m)
                                  : sf_writef_float(s->sf, src, m);
         if (put != m) {
@@ -267,6 +277,7 @@ static int sf_write(writer *w, const void *buf, long n)
             return -1;
         }
         buf = (const char *)buf + (size_t)m * (size_t)s->channels * s->conv.in_size;
+        w->frame += m;
         n -= m;
     }
     return 0;
@@ -299,6 +310,12 @@ static int sf_finish(writer *w)
     return rc;
 }
 
+static int is_lossy(int sub)
+{
+    return sub == SF_FORMAT_VORBIS || sub == SF_FORMAT_OPUS || sub == SF_FORMAT_MPEG_LAYER_I ||
+           sub == SF_FORMAT_MPEG_LAYER_II || sub == SF_FORMAT_MPEG_LAYER_III;
+}
+
 /* The subtype for `major`: the one the name asked for (.opus), else the
  * input's if the major takes it, else the nearest one it does take. */
 static int pick_subtype(int major, int want, const reader *in, int channels, int rate)
@@ -317,7 +334,10 @@ static int pick_subtype(int major, int want, const reader *in, int channels, int
         t.format = major | want;
         return sf_format_check(&t) ? t.format : 0;
     }
-    if (sub) {
+    /* a lossy codec is kept only in its own container (MP3 to MP3): into
+     * another (MP3 to WAV, which libsndfile's check allows but cannot
+     * write) the samples go as float, decoded */
+    if (sub && !(is_lossy(sub) && (in->sf_format & SF_FORMAT_TYPEMASK) != major)) {
         t.format = major | sub;
         if (sf_format_check(&t))
             return t.format;
@@ -366,8 +386,48 @@ static int wav_or_rf64(SF_INFO *info, const char *name, long long frames)
     return 1;
 }
 
+/* What -b/-e ask of `major`, checked: the subtype, 0 when they ask
+ * nothing, -1 after a message (what the format holds instead). */
+static int chosen_subtype(int major, int codec, const sample_choice *want, const reader *in,
+                          int rate, const char *name)
+{
+    static const int all[] = { SF_FORMAT_PCM_U8, SF_FORMAT_PCM_S8, SF_FORMAT_PCM_16,
+                               SF_FORMAT_PCM_24, SF_FORMAT_PCM_32, SF_FORMAT_FLOAT,
+                               SF_FORMAT_DOUBLE };
+    char holds[200] = "";
+    SF_INFO t;
+    size_t i;
+    int sub = sample_choice_sub(want, in);
+    if (!sub)
+        return 0;
+    memset(&t, 0, sizeof t);
+    t.channels = in->channels;
+    t.samplerate = rate;
+    if (!codec) {
+        t.format = major | sub;
+        if (sf_format_check(&t))
+            return t.format;
+        t.format = major | SF_FORMAT_PCM_U8;   /* 8 bits in WAV are unsigned */
+        if (sub == SF_FORMAT_PCM_S8 && want->enc == ENC_ANY && sf_format_check(&t))
+            return t.format;
+    }
+    for (i = 0; i < sizeof all / sizeof all[0]; i++) {
+        t.format = major | all[i];
+        if (!codec && sf_format_check(&t))
+            snprintf(holds + strlen(holds), sizeof holds - strlen(holds), "%s%s",
+                     *holds ? ", " : "", sample_sub_name(all[i]));
+    }
+    if (*holds)
+        cli_error("%s: this format cannot hold %s samples (-b/-e); it holds %s", name,
+                  sample_sub_name(sub), holds);
+    else
+        cli_error("%s: this format is a lossy codec with no sample depth to choose: -b and -e "
+                  "are for PCM and float formats (WAV, FLAC, AIFF ...)", name);
+    return -1;
+}
+
 int sndfile_writer_open(writer *w, const char *name, int fd, int major, int sub,
-                        const reader *in, long long frames)
+                        const sample_choice *want, const reader *in, long long frames)
 {
     SF_INFO info;
     char why[256];
@@ -387,7 +447,14 @@ int sndfile_writer_open(writer *w, const char *name, int fd, int major, int sub,
     }
     info.channels = in->channels;
     info.samplerate = rate;
-    info.format = pick_subtype(major, sub, in, in->channels, rate);
+    /* WAV names speakers only in its extensible form */
+    if (major == SF_FORMAT_WAV && in->channel_map)
+        major = SF_FORMAT_WAVEX;
+    info.format = chosen_subtype(major, sub, want, in, rate, name);
+    if (info.format < 0)
+        return -1;
+    if (!info.format)
+        info.format = pick_subtype(major, sub, in, in->channels, rate);
     if (!info.format) {
         cli_error("%s: this format cannot hold %d channels at %d Hz%s", name, in->channels,
                   rate, sub == SF_FORMAT_OPUS ? " (Opus takes 8, 12, 16, 24 or 48 kHz)" : "");
@@ -406,6 +473,7 @@ int sndfile_writer_open(writer *w, const char *name, int fd, int major, int sub,
          (info.format & SF_FORMAT_TYPEMASK) == SF_FORMAT_WAVEX))
         s->room = (0xFFFFFFFFLL - 4096) / (sample_bytes(info.format) * in->channels);
     sample_conv_init(&s->conv, in, info.format);
+    sample_conv_dither(&s->conv, want);
     s->tmp_frames = 4096;
     s->tmp = malloc((size_t)s->tmp_frames * (size_t)in->channels * sizeof(double));
     errno = 0;
@@ -422,6 +490,11 @@ int sndfile_writer_open(writer *w, const char *name, int fd, int major, int sub,
     /* the PEAK chunk holds the time of writing: without it the same input
      * gives the same bytes on every run */
     sf_command(s->sf, SFC_SET_ADD_PEAK_CHUNK, NULL, SF_FALSE);
+    /* the input's speakers, where the format names them (WAVE extensible,
+     * RF64, CAF); others have no place for them */
+    if (in->channel_map)
+        sf_command(s->sf, SFC_SET_CHANNEL_MAP_INFO, (void *)in->channel_map,
+                   (int)((size_t)in->channels * sizeof *in->channel_map));
     if (rf64 == 2)
         sf_command(s->sf, SFC_RF64_AUTO_DOWNGRADE, NULL, SF_TRUE);
     if (s->conv.out_int_bits) {

@@ -63,7 +63,7 @@ static int wp_write(writer *w, const void *buf, long n)
     while (n > 0) {
         long m = n < BLOCK ? n : BLOCK;
         size_t i, count = (size_t)m * (size_t)p->channels;
-        const void *src = sample_convert(&p->conv, buf, m, p->tmp, &w->clipped);
+        const void *src = sample_convert(&p->conv, buf, m, p->tmp, &w->clipped, w->frame);
         unsigned char *o = p->bytes_out;
         for (i = 0; i < count; i++, o += p->bytes) {
             double x = p->conv.out_double ? ((const double *)src)[i]
@@ -86,6 +86,7 @@ static int wp_write(writer *w, const void *buf, long n)
         if (put_all(p, w->name, p->bytes_out, count * (size_t)p->bytes) < 0)
             return -1;
         buf = (const char *)buf + count * p->conv.in_size;
+        w->frame += m;
         n -= m;
     }
     return 0;
@@ -108,20 +109,72 @@ static int wp_finish(writer *w)
     return 0;
 }
 
-int wavpipe_writer_open(writer *w, const char *name, int fd, const reader *in,
-                        long long frames)
+/* The WAVE extensible channel mask of libsndfile's channel map, or 0 where
+ * a channel has no speaker bit or the bits do not rise channel by channel
+ * (WAVE's rule): then the header is a plain one. */
+static uint32_t channel_mask(const int *map, int channels)
+{
+    static const struct {
+        int speaker;
+        uint32_t bit;
+    } bits[] = {
+        { SF_CHANNEL_MAP_MONO, 0x4 },          { SF_CHANNEL_MAP_LEFT, 0x1 },
+        { SF_CHANNEL_MAP_RIGHT, 0x2 },         { SF_CHANNEL_MAP_CENTER, 0x4 },
+        { SF_CHANNEL_MAP_FRONT_LEFT, 0x1 },    { SF_CHANNEL_MAP_FRONT_RIGHT, 0x2 },
+        { SF_CHANNEL_MAP_FRONT_CENTER, 0x4 },  { SF_CHANNEL_MAP_LFE, 0x8 },
+        { SF_CHANNEL_MAP_REAR_LEFT, 0x10 },    { SF_CHANNEL_MAP_REAR_RIGHT, 0x20 },
+        { SF_CHANNEL_MAP_FRONT_LEFT_OF_CENTER, 0x40 },
+        { SF_CHANNEL_MAP_FRONT_RIGHT_OF_CENTER, 0x80 },
+        { SF_CHANNEL_MAP_REAR_CENTER, 0x100 }, { SF_CHANNEL_MAP_SIDE_LEFT, 0x200 },
+        { SF_CHANNEL_MAP_SIDE_RIGHT, 0x400 },  { SF_CHANNEL_MAP_TOP_CENTER, 0x800 },
+        { SF_CHANNEL_MAP_TOP_FRONT_LEFT, 0x1000 }, { SF_CHANNEL_MAP_TOP_FRONT_CENTER, 0x2000 },
+        { SF_CHANNEL_MAP_TOP_FRONT_RIGHT, 0x4000 }, { SF_CHANNEL_MAP_TOP_REAR_LEFT, 0x8000 },
+        { SF_CHANNEL_MAP_TOP_REAR_CENTER, 0x10000 }, { SF_CHANNEL_MAP_TOP_REAR_RIGHT, 0x20000 },
+    };
+    uint32_t mask = 0, last = 0;
+    int c;
+    size_t i;
+    if (!map || channels > 18)
+        return 0;
+    for (c = 0; c < channels; c++) {
+        uint32_t b = 0;
+        for (i = 0; i < sizeof bits / sizeof bits[0]; i++)
+            if (bits[i].speaker == map[c])
+                b = bits[i].bit;
+        if (!b || b <= last)
+            return 0;
+        mask |= b;
+        last = b;
+    }
+    return mask;
+}
+
+int wavpipe_writer_open(writer *w, const char *name, int fd, const sample_choice *want,
+                        const reader *in, long long frames)
 {
     unsigned char h[128];
     size_t hn, ds = 0;
     uint64_t data = UNKNOWN_DATA;
+    uint32_t mask;
     int rf64 = 0;
     wavpipe *p;
     int sub = in->fmt.kind == FMT_SNDFILE ? in->sf_format & SF_FORMAT_SUBMASK : 0;
     int format, rate = sample_audio_rate(name, in->rate);
+    /* what -b/-e ask (WAV's 8 bits are unsigned), else the input's sample
+     * format where WAV has it */
+    int asked = sample_choice_sub(want, in);
+    if (asked == SF_FORMAT_PCM_S8 && want->enc == ENC_ANY)
+        asked = SF_FORMAT_PCM_U8;
     if (rate < 0)
         return -1;
-    /* keep the input's sample format where WAV has it */
-    if (sub == SF_FORMAT_PCM_U8 || sub == SF_FORMAT_PCM_16 || sub == SF_FORMAT_PCM_24 ||
+    if (asked) {
+        if (asked == SF_FORMAT_PCM_S8) {
+            cli_error("%s: WAV cannot hold 8-bit signed samples (-b/-e); its 8 bits are "
+                      "unsigned (-e unsigned)", name);
+            return -1;
+        }
+        format = SF_FORMAT_WAV | asked;
+    } else if (sub == SF_FORMAT_PCM_U8 || sub == SF_FORMAT_PCM_16 || sub == SF_FORMAT_PCM_24 ||
         sub == SF_FORMAT_PCM_32 || sub == SF_FORMAT_FLOAT || sub == SF_FORMAT_DOUBLE)
         format = SF_FORMAT_WAV | sub;
     else if (sub == SF_FORMAT_PCM_S8)
@@ -136,6 +189,7 @@ int wavpipe_writer_open(writer *w, const char *name, int fd, const reader *in,
     p->fd = fd;
     p->channels = in->channels;
     sample_conv_init(&p->conv, in, format);
+    sample_conv_dither(&p->conv, want);
     sub = format & SF_FORMAT_SUBMASK;
     p->is_float = sub == SF_FORMAT_FLOAT || sub == SF_FORMAT_DOUBLE;
     p->bytes = sub == SF_FORMAT_DOUBLE ? 8 : sub == SF_FORMAT_FLOAT ? 4
@@ -166,22 +220,38 @@ int wavpipe_writer_open(writer *w, const char *name, int fd, const reader *in,
         le(h + 44, 0, 4);   /* no table of other big chunks */
         hn = 48;
     }
+    mask = channel_mask(in->channel_map, in->channels);
     memcpy(h + hn, "fmt ", 4);
-    le(h + hn + 4, p->is_float ? 18 : 16, 4);
-    le(h + hn + 8, p->is_float ? 3 : 1, 2);
+    le(h + hn + 4, mask ? 40 : p->is_float ? 18 : 16, 4);
+    le(h + hn + 8, mask ? 0xFFFE : p->is_float ? 3 : 1, 2);
     le(h + hn + 10, (uint64_t)in->channels, 2);
     le(h + hn + 12, (uint64_t)rate, 4);
     le(h + hn + 16, (uint64_t)rate * (uint64_t)in->channels * (uint64_t)p->bytes, 4);
     le(h + hn + 20, (uint64_t)in->channels * (uint64_t)p->bytes, 2);
     le(h + hn + 22, (uint64_t)p->bytes * 8, 2);
     hn += 24;
+    if (mask) {
+        /* WAVE_FORMAT_EXTENSIBLE: valid bits, the speakers, and the
+         * subformat GUID (PCM 1 or IEEE float 3, then KSDATAFORMAT's tail) */
+        static const unsigned char tail[14] = { 0x00, 0x00, 0x00, 0x00, 0x10, 0x00, 0x80,
+                                                0x00, 0x00, 0xAA, 0x00, 0x38, 0x9B, 0x71 };
+        le(h + hn, 22, 2);
+        le(h + hn + 2, (uint64_t)p->bytes * 8, 2);
+        le(h + hn + 4, mask, 4);
+        le(h + hn + 8, p->is_float ? 3 : 1, 2);
+        memcpy(h + hn + 10, tail, sizeof tail);
+        hn += 24;
+    }
     if (p->is_float) {
-        le(h + hn, 0, 2);
-        memcpy(h + hn + 2, "fact", 4);
-        le(h + hn + 6, 4, 4);
-        le(h + hn + 10, rf64 ? 0xFFFFFFFFu : UNKNOWN_DATA / (uint64_t)(in->channels * p->bytes),
+        if (!mask) {
+            le(h + hn, 0, 2);
+            hn += 2;
+        }
+        memcpy(h + hn, "fact", 4);
+        le(h + hn + 4, 4, 4);
+        le(h + hn + 8, rf64 ? 0xFFFFFFFFu : UNKNOWN_DATA / (uint64_t)(in->channels * p->bytes),
            4);
-        hn += 14;
+        hn += 12;
     }
     memcpy(h + hn, "data", 4);
     le(h + hn + 4, rf64 ? 0xFFFFFFFFu : data, 4);

@@ -1,0 +1,98 @@
+#!/bin/sh
+# tests/cli/audio.sh - audio outputs as audio people ask for them (issue
+# 21): -b and -e, TPDF dither (measured by dither_check.py: noise power,
+# flatness, no truncation distortion), the same dithered bytes for any
+# block size, -j and --range pieces, the identity kept; WAVE extensible
+# channel masks kept (read back by libsndfile, tests/cli/chanmap.c), on a
+# pipe too; MP3 to WAV and FLAC. Each row was refused, or lost, before.
+#
+#   B=build RUN="" PYTHON=/usr/bin/python3 tests/cli/audio.sh
+set -u
+NAME=audio
+. tests/cli/common.sh
+PYTHON=${PYTHON:-python3}
+sox() { command sox -V1 "$@"; }
+enc() { soxi "$1" 2>/dev/null | sed -n 's/^Sample Encoding: //p'; }
+cd "$T" || exit 1
+sox -n -r 48000 -c 2 -b 24 in24.wav synth 1 sine 440 sine 1000 gain -3
+sox -n -r 48000 -c 2 -b 16 in16.wav synth 1 sine 440 sine 1000 gain -3
+sox -n -r 48000 -c 2 -e float -b 32 inf.wav synth 1 sine 440 sine 1000 gain -3
+
+# ---- -b and -e ------------------------------------------------------------
+rp --quiet -v 1.1 -b 16 in24.wav b16.wav && [ "$(enc b16.wav)" = "16-bit Signed Integer PCM" ] && ok ||
+    bad "-b 16: $(enc b16.wav)"
+rp --quiet -v 1.1 -b 24 inf.wav b24.flac && [ "$(enc b24.flac)" = "24-bit FLAC" ] && ok ||
+    bad "-b 24 to FLAC: $(enc b24.flac)"
+rp --quiet -v 1.1 -e float in16.wav ef.wav && [ "$(enc ef.wav)" = "32-bit Floating Point PCM" ] && ok ||
+    bad "-e float: $(enc ef.wav)"
+rp --quiet -v 1.1 -b 32 inf.wav b32f.wav && [ "$(enc b32f.wav)" = "32-bit Floating Point PCM" ] && ok ||
+    bad "-b 32 keeps a float input float: $(enc b32f.wav)"
+rp --quiet -v 1.1 -b 32 in16.wav b32i.wav && [ "$(enc b32i.wav)" = "32-bit Signed Integer PCM" ] && ok ||
+    bad "-b 32 from 16-bit: $(enc b32i.wav)"
+rp --quiet -v 1.1 -e signed-integer inf.wav es.wav && [ "$(enc es.wav)" = "24-bit Signed Integer PCM" ] && ok ||
+    bad "-e signed-integer from float: $(enc es.wav)"
+rp --quiet -v 1.1 -b 8 in16.wav b8.wav && [ "$(enc b8.wav)" = "8-bit Unsigned Integer PCM" ] && ok ||
+    bad "-b 8 in WAV: $(enc b8.wav)"
+rp --quiet -v 1.1 -b 16 in24.wav - | sox -t wav - -t wav pipe16.wav && [ "$(enc pipe16.wav)" = "16-bit Signed Integer PCM" ] &&
+    sox b16.wav -t s16 f.s16 && sox pipe16.wav -t s16 p.s16 && same f.s16 p.s16 "-b 16 onto a pipe" ||
+    bad "-b 16 onto a pipe"
+expect 1 "this format cannot hold 32-bit float samples (-b/-e); it holds 8-bit signed, 16-bit signed, 24-bit signed" -- -v 1.1 -e float in16.wav o.flac
+expect 1 "cannot hold 8-bit signed samples" -- -v 1.1 -e signed -b 8 in16.wav o8.wav
+rp -v 1.1 -e signed -b 8 in16.wav - 2> err.txt | cat > /dev/null; grep -qF "WAV cannot hold 8-bit signed samples" err.txt && ok || bad "-e signed -b 8 onto a pipe: $(cat err.txt)"
+expect 1 "a lossy codec with no sample depth" -- -v 1.1 -b 16 in16.wav o.opus
+expect 1 "-b and -e are for audio files; text is written as numbers" -- -v 1.1 -b 16 in16.wav o.csv
+expect 1 "raw samples take their type from -t" -- -v 1.1 -e float in16.wav o.f32
+expect 2 "-b '12': give 8, 16, 24, 32 or 64 bits" -- -v 1.1 -b 12 in16.wav o.wav
+expect 2 "-e 'ulaw': give signed, unsigned or float" -- -v 1.1 -e ulaw in16.wav o.wav
+expect 2 "-e float -b 16: float samples are 32 or 64 bits" -- -v 1.1 -e float -b 16 in16.wav o.wav
+expect 2 "-e unsigned -b 16" -- -v 1.1 -e unsigned -b 16 in16.wav o.wav
+[ -e o.flac ] || [ -e o.wav ] && bad "a refused run wrote its output" || ok
+
+# ---- dither ---------------------------------------------------------------
+if [ -z "$RUN" ] && "$PYTHON" -c 'import numpy' 2> /dev/null; then
+    "$PYTHON" "$ROOT/tests/cli/dither_check.py" "$BIN" "$T" > dither.txt 2>&1 && ok ||
+        bad "dither measured: $(cat dither.txt)"
+elif [ -z "$RUN" ]; then
+    bad "numpy is missing for $PYTHON: the dither is not measured (apt-get install python3-numpy)"
+fi
+rp --quiet -v 1.1 -b 16 --no-dither in24.wav nd.wav && ! cmp -s nd.wav b16.wav && ok ||
+    bad "--no-dither gives the dithered bytes"
+rp --quiet -v 1.1 -b 16 in24.wav b16-again.wav && same b16.wav b16-again.wav "the dither, run twice"
+rp --quiet -v 1.1 -b 16 --block-size 77 in24.wav b16-blk.wav && same b16.wav b16-blk.wav "the dither, blocks of 77"
+rp --quiet -j 2 -v 1.1 -b 16 in24.wav b16-j.wav && same b16.wav b16-j.wav "the dither, -j 2"
+rp --quiet -v 1.1 -b 16 --range 0:20000 in24.wav r1.wav && rp --quiet -v 1.1 -b 16 --range 20000: in24.wav r2.wav &&
+    sox r1.wav r2.wav rj.wav && sox rj.wav -t s16 rj.s16 && same f.s16 rj.s16 "the dither, --range pieces joined" ||
+    bad "dithered --range pieces"
+rp -v 1 -q linear in16.wav id16.wav && same in16.wav id16.wav "v = 1 linear on 16 bits, dither on: the identity"
+rp -v 1 -q cubic -t s16 in16.wav id16.s16 && sox in16.wav -t s16 in16.s16 && same in16.s16 id16.s16 "v = 1 cubic to raw s16: the identity"
+sox -D -n -r 48000 -c 1 -b 16 zero.wav trim 0 0.2   # -D: sox would dither its own silence
+rp --quiet -v 1.3 zero.wav zero-out.wav && [ "$(sox zero-out.wav -n stat 2>&1 | sed -n 's/^Maximum amplitude: *//p')" = 0.000000 ] && ok ||
+    bad "digital silence gets dither noise"
+
+# ---- channel masks ----------------------------------------------------------
+sox -n -r 48000 -c 6 -b 24 s51.wav synth 0.3 sine 300 gain -6
+want=$("$ROOT/$B/chanmap" s51.wav)
+case "$want" in *none) bad "sox wrote no channel mask: $want" ;; esac
+rp --quiet -v 1.1 s51.wav o51.wav && [ "$("$ROOT/$B/chanmap" o51.wav)" = "$want" ] && ok ||
+    bad "5.1 WAV: the mask read back is '$("$ROOT/$B/chanmap" o51.wav)', not '$want'"
+rp --quiet -v 1.1 s51.wav - > p51.wav && [ "$("$ROOT/$B/chanmap" p51.wav)" = "$want" ] && ok ||
+    bad "5.1 WAV onto a pipe: '$("$ROOT/$B/chanmap" p51.wav)', not '$want'"
+rp --quiet -v 1.1 -e float s51.wav - > pf51.wav && [ "$("$ROOT/$B/chanmap" pf51.wav)" = "$want" ] && ok ||
+    bad "5.1 float WAV onto a pipe: '$("$ROOT/$B/chanmap" pf51.wav)'"
+sox o51.wav -t f32 o51.f32 && sox p51.wav -t f32 p51.f32 && same o51.f32 p51.f32 "5.1: file and pipe samples"
+rp --quiet -v 1.1 in16.wav plain.wav && [ "$("$ROOT/$B/chanmap" plain.wav)" = "10000 none" ] && ok ||
+    bad "a plain WAV came out extensible: $("$ROOT/$B/chanmap" plain.wav)"
+
+# ---- lossy inputs -------------------------------------------------------------
+if rp --quiet -v 1 -q linear in16.wav s.mp3 2> err.txt; then
+    rp --quiet -v 1.1 s.mp3 mp3.wav && [ "$(enc mp3.wav)" = "32-bit Floating Point PCM" ] && ok ||
+        bad "MP3 to WAV: $(enc mp3.wav)"
+    rp --quiet -v 1.1 s.mp3 mp3.flac && [ "$(enc mp3.flac)" = "24-bit FLAC" ] && ok || bad "MP3 to FLAC: $(enc mp3.flac)"
+    rp --quiet -v 1.1 -b 16 s.mp3 mp3-16.wav && [ "$(enc mp3-16.wav)" = "16-bit Signed Integer PCM" ] && ok ||
+        bad "MP3 to 16-bit WAV"
+    cat s.mp3 | rp --quiet -v 1.1 - mp3p.wav && same mp3.wav mp3p.wav "MP3 on a pipe to WAV"
+else
+    bad "this libsndfile writes no MP3: $(cat err.txt)"
+fi
+no_temp . "audio runs"
+summary
