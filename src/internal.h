@@ -17,6 +17,8 @@ typedef enum { RPI_UNIT_SECONDS, RPI_UNIT_MS, RPI_UNIT_FRAMES, RPI_UNIT_PERCENT 
 typedef struct rpi_point {
     double time;           /* in `unit`                                  */
     rpi_unit unit;
+    int from_end;          /* "end-2s": `time` before the end (the input's;
+                            * in output mode the output's, if known)   */
     double velocity;
     long line;             /* 1-based; for arrays, the point's index + 1 */
     char time_text[32];

@@ -59,12 +59,44 @@ int rpi_map_set_error(char *err, size_t size, int code, const char *name, long l
     return code;
 }
 
+/* The end a percentage or an end-relative time counts from, in frames:
+ * the input's length, or in output mode (times are output times) the
+ * output's, known only where a length is given. 0, or -1 with *rc and the
+ * message. */
+static int end_of(const rp_map_config *cfg, const rpi_point *pt, const char *name,
+                  const char *what, double *end, char *err, size_t err_size, int *rc)
+{
+    char msg[256];
+    if (cfg->mode == RP_MODE_OUTPUT) {
+        if (cfg->rescale == RP_RESCALE_LENGTH) {
+            *end = (double)cfg->length;
+            return 0;
+        }
+        snprintf(msg, sizeof msg,
+                 "time %s is %s: in output mode times are output times, and the output's "
+                 "length is known only when given (--length or --duration; or give s, ms "
+                 "or f)", pt->time_text, what);
+        *rc = rpi_map_set_error(err, err_size, RP_ERR_VALUE, name, pt->line, msg);
+        return -1;
+    }
+    if (cfg->frames < 0) {
+        snprintf(msg, sizeof msg, "time %s is %s: the input length is needed", pt->time_text,
+                 what);
+        *rc = rpi_map_set_error(err, err_size, RP_ERR_NEEDS_LENGTH, name, pt->line, msg);
+        return -1;
+    }
+    *end = (double)cfg->frames;
+    return 0;
+}
+
 /* Resolve units and check values and order. t[], v[] get frames and v. */
 int rpi_map_resolve(const rp_map_config *cfg, const rpi_point *pts, size_t n, const char *name,
                     double *t, double *v, char *err, size_t err_size)
 {
     size_t j;
     char msg[256];
+    double end;
+    int rc;
     for (j = 0; j < n; j++) {
         const rpi_point *pt = &pts[j];
         switch (pt->unit) {
@@ -81,21 +113,15 @@ int rpi_map_resolve(const rp_map_config *cfg, const rpi_point *pts, size_t n, co
             t[j] = pt->time;
             break;
         case RPI_UNIT_PERCENT:
-            if (cfg->mode == RP_MODE_OUTPUT) {
-                snprintf(msg, sizeof msg,
-                         "time %s is a percentage: in output mode times are output "
-                         "times, and the output's length is not known in advance (give "
-                         "s, ms or f)", pt->time_text);
-                return rpi_map_set_error(err, err_size, RP_ERR_VALUE, name, pt->line, msg);
-            }
-            if (cfg->frames < 0) {
-                snprintf(msg, sizeof msg,
-                         "time %s is a percentage: the input length is needed",
-                         pt->time_text);
-                return rpi_map_set_error(err, err_size, RP_ERR_NEEDS_LENGTH, name, pt->line, msg);
-            }
-            t[j] = pt->time * (double)cfg->frames / 100.0;
+            if (end_of(cfg, pt, name, "a percentage", &end, err, err_size, &rc) < 0)
+                return rc;
+            t[j] = pt->time * end / 100.0;
             break;
+        }
+        if (pt->from_end) {
+            if (end_of(cfg, pt, name, "counted from the end", &end, err, err_size, &rc) < 0)
+                return rc;
+            t[j] = end - t[j];
         }
         if (!(fabs(t[j]) <= T_MAX)) {
             snprintf(msg, sizeof msg, "time %s is out of range", pt->time_text);

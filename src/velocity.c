@@ -4,7 +4,9 @@
  *   file     = [BOM] { line }            LF or CRLF line ends
  *   line     = [ TIME SEP VELOCITY ] [ "#" comment ]
  *   SEP      = blanks | [blanks] "," [blanks]      blanks: spaces, tabs
- *   TIME     = number [ "s" | "ms" | "f" | "%" ]
+ *   TIME     = "end" | [ "end-" ] ( number [ "s" | "ms" | "f" | "%" ] | clock )
+ *              ("end" alone: the end; "end-2s": 2 s before it)
+ *   clock    = [ digits ":" ] digits ":" digits [ "." digits ]   h:mm:ss.s, m:ss.s
  *   VELOCITY = number
  *   number   = [+-] ( digits ["." digits] | "." digits ) [ (e|E) [+-] digits ]
  *
@@ -110,13 +112,76 @@ static int to_double(const char *s, size_t len, double *out)
     return 0;
 }
 
+/* A clock time, [h:]m:ss[.s], in seconds: the digits and colons of s[0
+ * .. len) (1 or 2 colons; minutes and seconds below 60 after the first
+ * field). 1 and *sec, 0 when it is not one, -1 when a field is 60 or
+ * more. */
+static int clock_time(const char *s, size_t len, double *sec)
+{
+    double field[3] = { 0, 0, 0 }, frac = 0, scale = 0.1;
+    size_t i = 0;
+    int nf = 0, digits = 0;
+    for (; i < len && (s[i] >= '0' && s[i] <= '9'); i++)
+        field[0] = field[0] * 10 + (s[i] - '0'), digits++;
+    while (i < len && s[i] == ':' && nf < 2 && digits > 0) {
+        nf++;
+        i++;
+        digits = 0;
+        for (; i < len && s[i] >= '0' && s[i] <= '9'; i++)
+            field[nf] = field[nf] * 10 + (s[i] - '0'), digits++;
+        if (digits != 2)
+            return 0;
+    }
+    if (nf == 0 || digits == 0)
+        return 0;
+    if (i < len && s[i] == '.')
+        for (i++; i < len && s[i] >= '0' && s[i] <= '9'; i++, scale /= 10)
+            frac += scale * (s[i] - '0');
+    if (i != len)
+        return 0;
+    if (field[nf] >= 60 || (nf == 2 && field[1] >= 60))
+        return -1;
+    *sec = nf == 1 ? field[0] * 60 + field[1] + frac
+                   : field[0] * 3600 + field[1] * 60 + field[2] + frac;
+    return 1;
+}
+
 static int parse_time(parser *ps, const char *s, size_t len, rpi_point *pt)
 {
     char q[40], u[40];
-    size_t n = scan_number(s, len);
-    const char *unit = s + n;
-    size_t ulen = len - n;
+    const char *s0 = s;
+    size_t len0 = len, n, ulen;
+    const char *unit;
+    int clock;
     quote(q, sizeof q, s, len);
+    pt->from_end = 0;
+    if (len >= 3 && !strncmp(s, "end", 3)) {
+        pt->from_end = 1;
+        s += 3, len -= 3;
+        if (len == 0) {   /* "end" alone */
+            pt->unit = RPI_UNIT_FRAMES;
+            pt->time = 0;
+            quote(pt->time_text, sizeof pt->time_text, s0, len0);
+            return RP_OK;
+        }
+        if (s[0] != '-')
+            return fail(ps, "time '%s': after 'end' comes '-' and a time (end-2s)", q, NULL);
+        s++, len--;
+    }
+    clock = clock_time(s, len, &pt->time);
+    if (clock < 0)
+        return fail(ps, "time '%s': minutes and seconds of a clock time go up to 59", q, NULL);
+    if (clock == 0 && memchr(s, ':', len))
+        return fail(ps, "time '%s' is not a clock time: give m:ss or h:mm:ss (two digits after "
+                    "each colon)", q, NULL);
+    if (clock > 0) {
+        pt->unit = RPI_UNIT_SECONDS;
+        quote(pt->time_text, sizeof pt->time_text, s0, len0);
+        return RP_OK;
+    }
+    n = scan_number(s, len);
+    unit = s + n;
+    ulen = len - n;
     if (n == 0)
         return fail(ps, "time '%s' is not a number", q, NULL);
     if (ulen == 0 || (ulen == 1 && unit[0] == 's'))
@@ -136,7 +201,9 @@ static int parse_time(parser *ps, const char *s, size_t len, rpi_point *pt)
         return fail(ps, "time '%s' is too long", q, NULL);
     if (!isfinite(pt->time))
         return fail(ps, "time '%s' is out of range", q, NULL);
-    quote(pt->time_text, sizeof pt->time_text, s, len);
+    if (pt->from_end && (s[0] == '-' || s[0] == '+'))
+        return fail(ps, "time '%s': give end-2s, not a signed time after 'end'", q, NULL);
+    quote(pt->time_text, sizeof pt->time_text, s0, len0);
     return RP_OK;
 }
 

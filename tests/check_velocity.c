@@ -196,7 +196,11 @@ START_TEST(units_resolve_to_frames)
      * below is the same curve, flat 1 then a step to 2 at frame 100 */
     const char *same[] = { "0 1\n1 1\n1 2\n", "0 1\n1000ms 1\n1000ms 2\n",
                            "0 1\n100f 1\n100f 2\n", "0% 1\n10% 1\n10% 2\n",
-                           "0,1\n1s,1\n1e2f,2\n" };
+                           "0,1\n1s,1\n1e2f,2\n",
+                           /* clock times, and times counted back from the
+                            * end (N = 1000 frames = 10 s) */
+                           "0 1\n0:01 1\n0:00:01.0 2\n", "0 1\nend-9s 1\nend-900f 2\n",
+                           "0 1\nend-90% 1\nend-0:09 2\n" };
     size_t i;
     for (i = 0; i < sizeof same / sizeof same[0]; i++) {
         rp_map *map = tu_map(same[i], RP_MODE_SOURCE, RATE, FRAMES);
@@ -206,6 +210,39 @@ START_TEST(units_resolve_to_frames)
         ck_assert(rp_map_velocity(map, 100.0) == 2.0);
         rp_map_free(map);
     }
+}
+END_TEST
+
+/* In output mode % and end- count in the output's length, which only a
+ * given length (RP_RESCALE_LENGTH) makes known. */
+START_TEST(output_mode_counts_in_the_given_length)
+{
+    const char *same[] = { "0 1\n500f 1\n500f 2\n", "0 1\n50% 1\n50% 2\n",
+                           "0 1\nend-500f 1\nend-50% 2\n" };
+    rp_map_config cfg;
+    size_t i;
+    int err;
+    rp_map *map;
+    rp_map_config_init(&cfg);
+    cfg.mode = RP_MODE_OUTPUT;
+    cfg.rate = RATE;
+    cfg.frames = FRAMES;
+    cfg.rescale = RP_RESCALE_LENGTH;
+    cfg.length = 1000;
+    for (i = 0; i < sizeof same / sizeof same[0]; i++) {
+        map = tu_map_cfg(&cfg, same[i]);
+        /* 500 output frames at 1, then 100 at 2 */
+        ck_assert(rp_map_position(map, 600.0) == 700.0);
+        rp_map_free(map);
+    }
+    cfg.rescale = RP_RESCALE_NONE;
+    map = rp_map_new(&cfg, &err);
+    ck_assert_int_eq(rp_map_load_string(map, "0 1\nend-1s 2\n", "v"), RP_ERR_VALUE);
+    ck_assert_str_eq(rp_map_error(map),
+                     "v:2: time end-1s is counted from the end: in output mode times are output "
+                     "times, and the output's length is known only when given (--length or "
+                     "--duration; or give s, ms or f)");
+    rp_map_free(map);
 }
 END_TEST
 
@@ -252,6 +289,7 @@ int main(void)
     tcase_add_test(tc, error_codes_by_kind);
     tcase_add_test(tc, units_need_rate_and_length);
     tcase_add_test(tc, units_resolve_to_frames);
+    tcase_add_test(tc, output_mode_counts_in_the_given_length);
     tcase_add_test(tc, set_points_checks_like_files);
     tcase_add_test(tc, comma_locale_does_not_matter);
     suite_add_tcase(s, tc);

@@ -143,12 +143,70 @@ static int unknown_option(const char *a, const char *name)
     return usage_error("unknown option '%s'", a);
 }
 
+/* A clock time [h:]m:ss[.s] in seconds: minutes and seconds two digits
+ * each, below 60. 1, or 0 if it is not one. */
+static int clock_seconds(const char *s, double *v)
+{
+    double field[3] = { 0, 0, 0 };
+    int n = 0, digits = 0;
+    const char *p = s;
+    for (; *p >= '0' && *p <= '9'; p++, digits++)
+        field[0] = field[0] * 10 + (*p - '0');
+    while (*p == ':' && n < 2 && digits > 0) {
+        for (n++, p++, digits = 0; *p >= '0' && *p <= '9'; p++, digits++)
+            field[n] = field[n] * 10 + (*p - '0');
+        if (digits != 2 || field[n] >= 60)
+            return 0;
+    }
+    if (n == 0)
+        return 0;
+    if (*p == '.') {
+        double scale = 0.1;
+        for (p++; *p >= '0' && *p <= '9'; p++, scale /= 10)
+            field[n] += scale * (*p - '0');
+    }
+    if (*p)
+        return 0;
+    *v = n == 1 ? field[0] * 60 + field[1] : field[0] * 3600 + field[1] * 60 + field[2];
+    return 1;
+}
+
+/* Seconds as a number, with an optional s, or as a clock time [h:]m:ss[.s]
+ * (3:25.5), as the velocity file takes them. 1, or 0 if it is neither. */
+int parse_seconds(const char *s, double *v)
+{
+    char buf[64];
+    size_t len = strlen(s);
+    if (len > 0 && len < sizeof buf && s[len - 1] == 's' && !strchr(s, ':')) {
+        memcpy(buf, s, len - 1);
+        buf[len - 1] = '\0';
+        return parse_real(buf, v);
+    }
+    if (!strchr(s, ':'))
+        return parse_real(s, v);
+    return clock_seconds(s, v);
+}
+
 /* One end of --range: a whole number of frames, or seconds with an s
- * (0.5s). 1, or 0 if it is neither. */
-static int range_end(const char *text, size_t len, double *v, int *sec)
+ * (0.5s), either counted back from the output's end after "end-" or "-"
+ * ("end" alone: the end). 1, or 0 if it is neither. */
+static int range_end(const char *text, size_t len, double *v, int *sec, int *from_end)
 {
     char buf[64];
     long long f;
+    *from_end = 0;
+    if (len >= 3 && !strncmp(text, "end", 3)) {
+        *from_end = 1;
+        *sec = 0;
+        *v = 0;
+        if (len == 3)
+            return 1;
+        text += 3, len -= 3;
+        if (text[0] != '-')
+            return 0;
+    }
+    if (len > 0 && text[0] == '-')
+        *from_end = 1, text++, len--;
     if (len == 0 || len >= sizeof buf)
         return 0;
     memcpy(buf, text, len);
@@ -168,15 +226,20 @@ static int range_end(const char *text, size_t len, double *v, int *sec)
 static int parse_range(options *o, const char *val)
 {
     const char *colon = strchr(val, ':');
-    if (!colon || !range_end(val, (size_t)(colon - val), &o->range.a, &o->range.a_sec))
+    if (!colon || !range_end(val, (size_t)(colon - val), &o->range.a, &o->range.a_sec,
+                             &o->range.a_end))
         return usage_error("--range '%s': give A:B, output frames A to B-1 (1000:2000), or "
-                           "seconds with s (10s:20s); no B: to the end (10s:)", val);
+                           "seconds with s (10s:20s); no B: to the end (10s:); end-A or -A "
+                           "counts back from the end (-10s:)", val);
     o->range.b = -1.0;
-    o->range.b_sec = 0;
-    if (colon[1] && !range_end(colon + 1, strlen(colon + 1), &o->range.b, &o->range.b_sec))
+    o->range.b_sec = o->range.b_end = 0;
+    if (colon[1] && !range_end(colon + 1, strlen(colon + 1), &o->range.b, &o->range.b_sec,
+                               &o->range.b_end))
         return usage_error("--range '%s': '%s' is not a number of frames or of seconds (s)",
                            val, colon + 1);
-    if (o->range.b >= 0 && o->range.a_sec == o->range.b_sec && o->range.b < o->range.a)
+    if (o->range.b >= 0 && o->range.a_sec == o->range.b_sec &&
+        o->range.a_end == o->range.b_end &&
+        (o->range.a_end ? o->range.b > o->range.a : o->range.b < o->range.a))
         return usage_error("--range '%s': the end comes before the start", val);
     o->range.set = 1;
     return 0;
@@ -290,11 +353,13 @@ static int apply(options *o, const opt_def *d, const char *val, const char *val2
     case OPT_LENGTH:
         return parse_length(o, val);
     case OPT_DURATION:
-        if (parse_real(val, &o->duration) && (!(o->duration > 0) || o->duration > MAX_DURATION))
+        if (parse_seconds(val, &o->duration) &&
+            (!(o->duration > 0) || o->duration > MAX_DURATION))
             return usage_error("--duration %s: give more than 0 and at most %.0f seconds (30 "
                                "years)", val, MAX_DURATION);
-        if (!parse_real(val, &o->duration) || o->duration < 0)
-            return usage_error("--duration '%s' is not a number of seconds >= 0", val);
+        if (!parse_seconds(val, &o->duration) || o->duration < 0)
+            return usage_error("--duration '%s' is not a time: seconds (9.5, 9.5s) or m:ss "
+                               "(3:25.5)", val);
         return 0;
     case OPT_KEEP_ENDS:
         o->keep_ends = 1;

@@ -45,6 +45,7 @@ typedef struct options {
         int set;               /* --range A:B given                      */
         double a, b;           /* its ends; b < 0: to the output's end   */
         int a_sec, b_sec;      /* whether each is in seconds (s)         */
+        int a_end, b_end;      /* whether each counts back from the end  */
     } range;
     long block;
     sample_choice want;    /* -b, -e, --no-dither                       */
@@ -105,5 +106,6 @@ int batch(const options *o);
 /* A finite decimal number filling all of s (blanks around it allowed), or
  * a ratio of two, A/B (45/33.3333: 33 1/3 to 45 rpm). */
 int parse_real(const char *s, double *v);
+int parse_seconds(const char *s, double *v);
 
 #endif

@@ -39,12 +39,15 @@ static const opt_def table[] = {
     { OPT_LENGTH, 0, "--length", "FRAMES", 1,
       "scale the map to this many output frames (output\n"
       "mode: cut or hold the output at this length)" },
-    { OPT_DURATION, 0, "--duration", "SECONDS", 1, "scale the map to this duration" },
+    { OPT_DURATION, 0, "--duration", "SECONDS", 1,
+      "scale the map to this duration (9.5, 9.5s or\n"
+      "m:ss.s)" },
     { OPT_KEEP_ENDS, 0, "--keep-ends", NULL, 0, "output's last frame on the input's last (poses)" },
     { OPT_RANGE, 0, "--range", "A:B", 1,
       "write only output frames A to B-1 (s after a\n"
-      "number: seconds of output; no B: to the end):\n"
-      "the ranges of one run join into its bytes" },
+      "number: seconds of output; no B: to the end;\n"
+      "end-A or -A: from the end): the ranges of one\n"
+      "run join into its bytes" },
     { OPT_JOBS, 'j', "--jobs", "N", 1,
       "threads for one run, 1 to 256 (default 1: it\n"
       "streams; more spool the input to a temporary\n"

@@ -215,6 +215,11 @@ static int range_frames(const options *o, const reader *in, const rp_map *map,
     double a = o->range.a_sec ? floor(o->range.a * in->rate + 0.5) : o->range.a;
     double b = o->range.b < 0 ? (double)M
                : o->range.b_sec ? floor(o->range.b * in->rate + 0.5) : o->range.b;
+    /* end-10s: from the output's end, and never before its start */
+    if (o->range.a_end)
+        a = a > (double)M ? 0 : (double)M - a;
+    if (o->range.b_end && o->range.b >= 0)
+        b = b > (double)M ? 0 : (double)M - b;
     if (b > (double)M)
         b = (double)M;
     if (a > (double)M) {

@@ -94,5 +94,37 @@ if rp --quiet -v 1 -q linear in16.wav s.mp3 2> err.txt; then
 else
     bad "this libsndfile writes no MP3: $(cat err.txt)"
 fi
+# ---- time as people say it: end-relative, clock times, % in output mode ---------
+# in16.wav is 1 s at 48 kHz: end-0.25s is 0.75 s, 0:00.75 too
+printf '0 1\n0.75 1\n1 0.25\n' > abs.vel
+printf '0 1\nend-0.25s 1\nend 0.25\n' > end.vel
+printf '0 1\n0:00.75 1\n0:00:01 0.25\n' > clock.vel
+printf '0 1\n75%% 1\n100%% 0.25\n' > pct.vel
+rp -q linear -v abs.vel in16.wav -t f32 t-abs.f32 || bad "absolute times"
+for f in end clock pct; do
+    rp -q linear -v $f.vel in16.wav -t f32 t-$f.f32 && same t-abs.f32 t-$f.f32 "$f.vel = abs.vel" || bad "$f.vel"
+done
+# output mode: % and end- in the length --length gives
+printf '0 1\n24000f 1\n24000f 0.5\n' > o-abs.vel
+printf '0 1\n50%% 1\n50%% 0.5\n' > o-pct.vel
+printf '0 1\nend-0.5s 1\nend-24000f 0.5\n' > o-end.vel
+rp -m output --length 48000 -q linear -v o-abs.vel in16.wav -t f32 o-abs.f32 || bad "output mode, frames"
+for f in o-pct o-end; do
+    rp -m output --length 48000 -q linear -v $f.vel in16.wav -t f32 $f.f32 && same o-abs.f32 $f.f32 "$f.vel = o-abs.vel" || bad "$f.vel"
+done
+expect 1 "o-pct.vel:2: time 50% is a percentage: in output mode times are output times, and the output's length is known only when given" -- -m output -v o-pct.vel in16.wav o.wav
+expect 1 "clock time go up to 59" -- -v "$ROOT/tests/data/bad/clock-60.vel" in16.wav o.wav
+# --range from the end, --duration as a clock time
+rp -v 1.1 in16.wav -t f32 whole.f32 && rp -v 1.1 --range -0.1s: in16.wav -t f32 last.f32 &&
+    rp -v 1.1 --range end-4800: in16.wav -t f32 last2.f32 && same last.f32 last2.f32 "--range -0.1s: and end-4800:" &&
+    tail -c "$(wc -c < last.f32)" whole.f32 > tail.f32 && same tail.f32 last.f32 "--range -0.1s: is the run's last 0.1 s" ||
+    bad "--range from the end"
+[ "$(wc -c < last.f32)" -eq $((4800 * 8)) ] && ok || bad "--range -0.1s: wrote $(wc -c < last.f32) bytes"
+rp -v 1.1 --range 0:end-4800 in16.wav -t f32 head.f32 && cat head.f32 last.f32 | cmp -s - whole.f32 && ok ||
+    bad "--range 0:end-4800 and -0.1s: do not join into the run"
+rp --duration 0:01.5 -q linear in16.wav -t f32 d1.f32 && rp --duration 1.5 -q linear in16.wav -t f32 d2.f32 &&
+    same d1.f32 d2.f32 "--duration 0:01.5 and 1.5" || bad "--duration 0:01.5"
+expect 2 "--duration '1:5' is not a time" -- --duration 1:5 in16.wav o.wav
+expect 2 "--range '-5:-9': the end comes before the start" -- -v 1 --range -5:-9 in16.wav o.wav
 no_temp . "audio runs"
 summary
