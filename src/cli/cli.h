@@ -499,6 +499,8 @@ int output_format(const char *output, const char *type, const reader *in, fmt_sp
 /* -b/-e/--no-dither into spec: 0, or -1 after a message where the
  * output's kind has no such choice (text, BVH; raw takes its type). */
 int output_choice(const char *output, const sample_choice *want, fmt_spec *spec);
+/* Why -b/-e cannot be for an output of spec's kind, or NULL. */
+const char *output_choice_refusal(const sample_choice *want, const fmt_spec *spec);
 
 /* ---- progress ------------------------------------------------------- */
 

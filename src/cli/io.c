@@ -105,19 +105,26 @@ int output_format(const char *output, const char *type, const reader *in, fmt_sp
     return spec->kind == FMT_NONE ? -1 : 0;
 }
 
+const char *output_choice_refusal(const sample_choice *want, const fmt_spec *spec)
+{
+    if (!want->bits && want->enc == ENC_ANY)
+        return NULL;
+    if (spec->kind == FMT_RAW)
+        return "-b and -e are for audio files; raw samples take their type from -t (s16, "
+               "f32, f64)";
+    if (spec->kind == FMT_BVH)
+        return "-b and -e are for audio files; BVH is written as numbers";
+    if (spec->kind == FMT_TEXT)
+        return "-b and -e are for audio files; text is written as numbers";
+    return NULL;
+}
+
 int output_choice(const char *output, const sample_choice *want, fmt_spec *spec)
 {
+    const char *why = output_choice_refusal(want, spec);
     spec->want = *want;
-    if (!want->bits && want->enc == ENC_ANY)
-        return 0;
-    if (spec->kind == FMT_RAW) {
-        cli_error("%s: -b and -e are for audio files; raw samples take their type from -t "
-                  "(s16, f32, f64)", output);
-        return -1;
-    }
-    if (spec->kind != FMT_SNDFILE) {
-        cli_error("%s: -b and -e are for audio files; %s is written as numbers", output,
-                  spec->kind == FMT_BVH ? "BVH" : "text");
+    if (why) {
+        cli_error("%s: %s", output, why);
         return -1;
     }
     return 0;

@@ -535,6 +535,13 @@ static int check_combinations(options *o, char **pos, int npos)
     if (!o->velocity && !o->plug.spec)
         return usage_error("no velocity: give -v FILE or -v NUMBER (or --semitones N, or "
                            "--duration alone)");
+    if (o->velocity) {
+        /* a bad number is a usage error (exit 2); a missing file waits for
+         * the run, as a missing input does */
+        char msg[512];
+        if (velocity_arg_check(o->velocity, o->mode, msg, sizeof msg) < 0)
+            return usage_error("%s", msg);
+    }
     if (o->plug.n_params && !o->plug.spec)
         return usage_error("--param is for --plugin");
     if (o->plug.spec && (o->regions || o->map_file || o->plot_file))
@@ -616,5 +623,18 @@ static int check_combinations(options *o, char **pos, int npos)
         return usage_error("--channels is for raw input (--raw)");
     if (o->ro.raw && (o->ro.rate <= 0 || o->ro.channels <= 0))
         return usage_error("--raw needs --rate and --channels");
+    if ((o->output && strcmp(o->output, "-")) || o->type) {
+        /* what the name or -t says is known now: a usage error if wrong */
+        fmt_spec spec;
+        const char *why;
+        const char *name = o->output ? o->output : o->type;
+        if (!o->type && fmt_from_name(o->output, &spec) < 0)
+            return usage_error("%s: cannot tell the output format from the name: give -t TYPE",
+                               o->output);
+        if (o->type)
+            fmt_from_type(o->type, &spec);
+        if ((why = output_choice_refusal(&o->want, &spec)))
+            return usage_error("%s: %s", name, why);
+    }
     return 0;
 }

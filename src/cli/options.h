@@ -107,5 +107,10 @@ int batch(const options *o);
  * a ratio of two, A/B (45/33.3333: 33 1/3 to 45 rpm). */
 int parse_real(const char *s, double *v);
 int parse_seconds(const char *s, double *v);
+/* -v V checked before the run (velocity_arg.c): 0 for a file that exists
+ * or a velocity in range; -1 with the reason in msg for a usage error (a
+ * number out of range, a ratio over 0, hexadecimal, stdin); 1 with it for
+ * a name that is no file (missing, as an input can be: a run error). */
+int velocity_arg_check(const char *v, rp_mode mode, char *msg, size_t size);
 
 #endif

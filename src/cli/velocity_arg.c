@@ -13,48 +13,67 @@
 
 #include "options.h"
 
+int velocity_arg_check(const char *v, rp_mode mode, char *msg, size_t size)
+{
+    struct stat sb;
+    char *end;
+    double x, y;
+    /* decimal only, as in velocity files (strtod would take 0x1p-1) */
+    int number = parse_real(v, &x) && !strpbrk(v, "xX");
+    if (stat(v, &sb) == 0)
+        return 0;
+    if (number) {
+        if (mode == RP_MODE_OUTPUT && !(fabs(x) <= RP_VELOCITY_MAX)) {
+            snprintf(msg, size, "-v %s: in output mode a velocity must be in [-1e6, 1e6]", v);
+            return -1;
+        }
+        if (mode != RP_MODE_OUTPUT && !(x >= RP_VELOCITY_MIN && x <= RP_VELOCITY_MAX)) {
+            snprintf(msg, size, "-v %s: a velocity must be in [1e-6, 1e6]%s", v,
+                     x <= 0 ? " (0 and below hold or reverse: --mode output)" : "");
+            return -1;
+        }
+        return 0;
+    }
+    /* neither a file nor a number: say which of the two it resembles */
+    y = strtod(v, &end);
+    if (!strcmp(v, "-"))
+        snprintf(msg, size, "-v -: the velocity cannot come from stdin: give a file or a number");
+    else if (strpbrk(v, "xX") && end != v && !*end)
+        snprintf(msg, size, "-v %s: no such file, and not a decimal number (hexadecimal is not "
+                 "taken, as in velocity files)", v);
+    else if (strchr(v, '/') && end != v)
+        snprintf(msg, size, "-v %s: no such file, and not a ratio A/B of two numbers (B not 0)",
+                 v);
+    else if (end != v && !isfinite(y) && !*end)
+        snprintf(msg, size, "-v %s: no such file, and a velocity must be a finite number", v);
+    else if (end != v)
+        snprintf(msg, size, "-v %s: no such file, and not a number ('%s' after %.*s; units "
+                 "belong in a velocity file's TIME column)", v, end, (int)(end - v), v);
+    else {
+        snprintf(msg, size, "-v %s: no such file, and not a number (give a velocity file or "
+                 "a number such as 0.5)", v);
+        return 1;   /* a name: the file is missing, as an input can be */
+    }
+    return -1;
+}
+
 /* A velocity argument that is not a file but a number is a constant: one
  * breakpoint at frame 0, through rp_map_set_points (the velocity's range
- * checked here, so that the message names -v and the value as given). */
+ * checked by velocity_arg_check, so that the message names -v and the
+ * value as given). */
 static int load_velocity(rp_map *map, const char *v, rp_mode mode)
 {
     struct stat sb;
+    char msg[512];
     double x;
     int rc;
-    /* decimal only, as in velocity files (strtod would take 0x1p-1) */
-    int number = parse_real(v, &x) && !strpbrk(v, "xX");
-    if (stat(v, &sb) != 0 && !number) {
-        /* neither a file nor a number: say which of the two it resembles */
-        char *end;
-        double y = strtod(v, &end);
-        if (!strcmp(v, "-"))
-            cli_error("-v -: the velocity cannot come from stdin: give a file or a number");
-        else if (strpbrk(v, "xX") && end != v && !*end)
-            cli_error("-v %s: no such file, and not a decimal number (hexadecimal is not "
-                      "taken, as in velocity files)", v);
-        else if (strchr(v, '/') && end != v)
-            cli_error("-v %s: no such file, and not a ratio A/B of two numbers (B not 0)", v);
-        else if (end != v && !isfinite(y) && !*end)
-            cli_error("-v %s: no such file, and a velocity must be a finite number", v);
-        else if (end != v)
-            cli_error("-v %s: no such file, and not a number ('%s' after %.*s; units "
-                      "belong in a velocity file's TIME column)", v, end, (int)(end - v), v);
-        else
-            cli_error("-v %s: no such file, and not a number (give a velocity file or a "
-                      "number such as 0.5)", v);
+    if (velocity_arg_check(v, mode, msg, sizeof msg) != 0) {
+        cli_error("%s", msg);
         return -1;
     }
     if (stat(v, &sb) != 0) {
         double t0 = 0.0;
-        if (mode == RP_MODE_OUTPUT && !(fabs(x) <= RP_VELOCITY_MAX)) {
-            cli_error("-v %s: in output mode a velocity must be in [-1e6, 1e6]", v);
-            return -1;
-        }
-        if (mode != RP_MODE_OUTPUT && !(x >= RP_VELOCITY_MIN && x <= RP_VELOCITY_MAX)) {
-            cli_error("-v %s: a velocity must be in [1e-6, 1e6]%s", v,
-                      x <= 0 ? " (0 and below hold or reverse: --mode output)" : "");
-            return -1;
-        }
+        parse_real(v, &x);
         rc = rp_map_set_points(map, &t0, &x, 1);
     } else {
         rc = rp_map_load_file(map, v);

@@ -40,8 +40,8 @@ expect 1 "this format cannot hold 32-bit float samples (-b/-e); it holds 8-bit s
 expect 1 "cannot hold 8-bit signed samples" -- -v 1.1 -e signed -b 8 in16.wav o8.wav
 rp -v 1.1 -e signed -b 8 in16.wav - 2> err.txt | cat > /dev/null; grep -qF "WAV cannot hold 8-bit signed samples" err.txt && ok || bad "-e signed -b 8 onto a pipe: $(cat err.txt)"
 expect 1 "a lossy codec with no sample depth" -- -v 1.1 -b 16 in16.wav o.opus
-expect 1 "-b and -e are for audio files; text is written as numbers" -- -v 1.1 -b 16 in16.wav o.csv
-expect 1 "raw samples take their type from -t" -- -v 1.1 -e float in16.wav o.f32
+expect 2 "-b and -e are for audio files; text is written as numbers" -- -v 1.1 -b 16 in16.wav o.csv
+expect 2 "raw samples take their type from -t" -- -v 1.1 -e float in16.wav o.f32
 expect 2 "-b '12': give 8, 16, 24, 32 or 64 bits" -- -v 1.1 -b 12 in16.wav o.wav
 expect 2 "-e 'ulaw': give signed, unsigned or float" -- -v 1.1 -e ulaw in16.wav o.wav
 expect 2 "-e float -b 16: float samples are 32 or 64 bits" -- -v 1.1 -e float -b 16 in16.wav o.wav

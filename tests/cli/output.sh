@@ -137,7 +137,7 @@ printf '0 1\n50%% 0\n' > pct.vel
 expect 1 "pct.vel:2: time 50% is a percentage: in output mode" -- -m output -v pct.vel tone.wav x.wav
 [ -e x.wav ] && bad "a failed run left x.wav" || ok
 expect 2 "--keep-ends is for source and paper mode" -- -m output --keep-ends -v 1 tone.wav x.wav
-expect 1 "-v -1: a velocity must be in [1e-6, 1e6] (0 and below hold or reverse: --mode output)" \
+expect 2 "-v -1: a velocity must be in [1e-6, 1e6] (0 and below hold or reverse: --mode output)" \
     -- -v -1 tone.wav x.wav
 # the smooth curve: a constant stays the identity; a ramp gives other positions
 expect 0 "" -- --curve smooth -q cubic -v 1 tone.wav smooth1.wav
@@ -147,7 +147,7 @@ expect 0 "" -- --curve smooth --map sm.csv -v "$ROOT/examples/fig3.vel" "$BVH"
 expect 0 "" -- --map lin.csv -v "$ROOT/examples/fig3.vel" "$BVH"
 cmp -s sm.csv lin.csv && bad "--curve smooth gave the linear curve's map" || ok
 expect 2 "--mode 'backwards': use source, output or paper" -- -m backwards -v 1 tone.wav x.wav
-expect 1 "in output mode a velocity must be in [-1e6, 1e6]" -- -m output -v 2e6 tone.wav x.wav
+expect 2 "in output mode a velocity must be in [-1e6, 1e6]" -- -m output -v 2e6 tone.wav x.wav
 rm -f x.wav
 expect 1 "the output would have no frames: the curve never takes the input to its end" -- -m output -v 0 tone.wav x.wav
 [ ! -e x.wav ] && ok || bad "-m output -v 0 wrote a file of no frames"

@@ -102,14 +102,14 @@ expect 2 "--map - and OUTPUT - both" -- --map - -v 1 in16.wav -
 # ---- failures while running: exit 1, file[:line]: message ------------------
 expect 1 "reparam: nope.wav: No such file or directory" -- -v 1 nope.wav o.wav
 expect 1 "reparam: -v nope.vel: no such file, and not a number" -- -v nope.vel in16.wav o.wav
-expect 1 "-v nan: no such file, and a velocity must be a finite number" -- -v nan in16.wav o.wav
-expect 1 "-v inf: no such file, and a velocity must be a finite number" -- -v inf in16.wav o.wav
-expect 1 "-v 0.5x: no such file, and not a number ('x' after 0.5" -- -v 0.5x in16.wav o.wav
-expect 1 "-v 50%: no such file, and not a number ('%' after 50" -- -v 50% in16.wav o.wav
-expect 1 "-v 0.5 x: no such file, and not a number (' x' after 0.5" -- -v '0.5 x' in16.wav o.wav
-expect 1 "-v -: the velocity cannot come from stdin" -- -v - in16.wav o.wav
-expect 1 "-v 0x1p-1: no such file, and not a decimal number" -- -v 0x1p-1 in16.wav o.wav
-expect 1 "reparam: -v 1e-7: a velocity must be in [1e-6, 1e6]" -- -v 1e-7 in16.wav o.wav
+expect 2 "-v nan: no such file, and a velocity must be a finite number" -- -v nan in16.wav o.wav
+expect 2 "-v inf: no such file, and a velocity must be a finite number" -- -v inf in16.wav o.wav
+expect 2 "-v 0.5x: no such file, and not a number ('x' after 0.5" -- -v 0.5x in16.wav o.wav
+expect 2 "-v 50%: no such file, and not a number ('%' after 50" -- -v 50% in16.wav o.wav
+expect 2 "-v 0.5 x: no such file, and not a number (' x' after 0.5" -- -v '0.5 x' in16.wav o.wav
+expect 2 "-v -: the velocity cannot come from stdin" -- -v - in16.wav o.wav
+expect 2 "-v 0x1p-1: no such file, and not a decimal number" -- -v 0x1p-1 in16.wav o.wav
+expect 2 "reparam: -v 1e-7: a velocity must be in [1e-6, 1e6]" -- -v 1e-7 in16.wav o.wav
 # a velocity file is text: refused at the first NUL byte, not read whole
 expect 1 "reparam: /dev/zero:1: NUL byte in the text" -- -v /dev/zero in16.wav o.wav
 # (random bytes may open with a newline or a '#': the error's line varies)
@@ -121,7 +121,7 @@ if [ -z "$RUN" ]; then
     expect 1 "big.vel: larger than 64 MiB: not a velocity file" -- -v big.vel in16.wav o.wav
     rm -f big.vel
 fi
-expect 1 "reparam: -v 2e6: a velocity must be in [1e-6, 1e6]" -- -v 2e6 in16.wav o.wav
+expect 2 "reparam: -v 2e6: a velocity must be in [1e-6, 1e6]" -- -v 2e6 in16.wav o.wav
 printf '0 1\n0.1 x\n' > bad.vel
 expect 1 "reparam: bad.vel:2: velocity 'x' is not a number" -- -v bad.vel in16.wav o.wav
 printf '0 1\n0.2 1\n0.1 1\n' > back.vel
@@ -147,7 +147,7 @@ expect 0 "" -- -v 1 --time-column time bom.csv bom-out.csv
 [ "$(head -1 bom-out.csv)" = "time,x" ] && ok || bad "the BOM was kept: $(head -1 bom-out.csv | od -c | head -1)"
 printf 't,x\n0,1\n1,2\n2,3\n6,4\n' > jumpy.csv
 expect 1 "jumpy.csv:5: time column: 6 is off the uniform steps of 1" -- --time-column t -v 1 jumpy.csv o.csv
-expect 1 "cannot tell the output format" -- -v 1 in16.wav noext
+expect 2 "cannot tell the output format" -- -v 1 in16.wav noext
 printf 'not audio at all\n' > junk.wav
 expect 1 "reparam: junk.wav: " -- -v 1 junk.wav o.wav
 # libsndfile's words explained (hardening item 21)
@@ -732,7 +732,7 @@ rp --cents 100 -q linear in3.wav -t f32 st-c.f32 && same st-a.f32 st-c.f32 "--ce
 rp --semitones -12 -q linear in3.wav st-d.wav && [ "$(soxi -s st-d.wav)" = 28800 ] && ok || bad "--semitones -12: $(soxi -s st-d.wav)"
 rp -v 45/33.3333 -q linear in3.wav st-e.wav && [ "$(soxi -s st-e.wav)" = "$(python3 -c "print(int(14400 / (45 / 33.3333) + 0.5))")" ] && ok ||
     bad "-v 45/33.3333: $(soxi -s st-e.wav)"
-expect 1 "not a ratio A/B of two numbers (B not 0)" -- -v 1/0 in3.wav o.wav
+expect 2 "not a ratio A/B of two numbers (B not 0)" -- -v 1/0 in3.wav o.wav
 expect 2 "-v and --semitones/--cents both give the speed" -- -v 1 --semitones 2 in3.wav o.wav
 expect 2 "--semitones 'up' is not a number" -- --semitones up in3.wav o.wav
 # ---- --range: output frames A to B-1, ranges of one run join into its bytes ----
