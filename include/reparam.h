@@ -31,9 +31,9 @@ extern "C" {
 #endif
 
 #define RP_VERSION_MAJOR 0
-#define RP_VERSION_MINOR 7
+#define RP_VERSION_MINOR 8
 #define RP_VERSION_PATCH 0
-#define RP_VERSION_STRING "0.7.0"
+#define RP_VERSION_STRING "0.8.0"
 
 /* The library's version as a string, e.g. "0.1.0" (may differ from the
  * header's RP_VERSION_STRING when linked against another build). */
@@ -156,6 +156,21 @@ double rp_map_velocity(const rp_map *map, double s);
  * same values rp_map_position/step give. h may be NULL. */
 void rp_map_positions(const rp_map *map, long long first, size_t count,
                       double *p, double *h);
+
+/* An LFO added to the velocity (vibrato, wow, flutter): the step becomes
+ * h(k) + depth * shape(2 pi hz t), t = k / rate the output time in seconds
+ * from output frame 0 (a sine or a triangle, both rising from 0), and
+ * p(k) gains its integral in closed form (sine: depth (1 - cos(2 pi hz
+ * t)) / (2 pi hz / rate)), exact to 1e-9 frames over hours. rp_map_position,
+ * _step, _positions, the stream and the renderer see it; tau, the regions
+ * and the companion times follow the curve alone, and a load removes it.
+ * depth 0: off. In source and paper modes depth must stay below the
+ * curve's slowest step (the playback never stops or turns back); output
+ * mode takes any. RP_OK, RP_ERR_ARG (NULL), RP_ERR_NEEDS_RATE (the config
+ * has no rate), RP_ERR_VALUE (hz not in (0, rate / 2], depth past 1e6 or
+ * too deep; rp_map_error says which). */
+typedef enum { RP_LFO_SINE = 0, RP_LFO_TRIANGLE = 1 } rp_lfo_shape;
+int rp_map_set_lfo(rp_map *map, double hz, double depth, rp_lfo_shape shape);
 
 /* The output length M for an input of `frames` frames (the length rule
  * M = floor(tau(N) + 1/2), or the rescale's; in output mode floor(T) + 1

@@ -107,6 +107,12 @@ struct rp_map {
     long long length;      /* M for config.frames, -1 if unknown         */
     double h_max;          /* largest step h anywhere on [0, N)          */
     double h_change;       /* largest h where h changes (ramps, steps)   */
+    double h_max_curve, h_change_curve; /* the same for the curve alone  */
+    double h_min_curve;    /* its smallest step (source and paper modes)  */
+    /* the LFO (map_lfo.c): h + lfo_depth * shape(2 pi lfo_hz k / rate),
+     * k the output frame; depth 0: none */
+    double lfo_hz, lfo_depth;
+    rp_lfo_shape lfo_shape;
     double last_point;     /* the last breakpoint, source frames         */
     int simd;              /* the copy of the loops it runs: RPI_SIMD_*  */
     char error[512];
@@ -119,6 +125,15 @@ double rpi_map_tau0(const rpi_piece *pcs, size_t n, const double *tab, double s)
  * that does not know its length yet: rp_map_output_length(map, n), or
  * LLONG_MAX where that passes a long long (no bound yet). */
 long long rpi_bound_of(const rp_map *map, long long n);
+
+/* ---- map_lfo.c: the LFO ------------------------------------------------ */
+
+/* Add the LFO to p (and to h, which may be NULL) at output frame k; over
+ * the frames first .. first+count-1. */
+void rpi_lfo_at(const rp_map *map, double k, double *p, double *h);
+void rpi_lfo_run(const rp_map *map, long long first, size_t count, double *p, double *h);
+/* h_max and h_change from the curve's and the LFO's depth. */
+void rpi_lfo_widen(rp_map *map);
 
 /* ---- map_points.c: the breakpoints ----------------------------------- */
 

@@ -48,7 +48,7 @@ typedef struct built {
     size_t n_pieces;
     rp_region *regions;
     size_t n_regions;
-    double c, inv_c, h_max, h_change;
+    double c, inv_c, h_max, h_change, h_min;
     long long length;
 } built;
 
@@ -247,6 +247,7 @@ static void finish(const rp_map_config *cfg, built *b)
     b->inv_c = 1.0 / b->c;
     b->h_max = 0.0;
     b->h_change = 0.0;
+    b->h_min = INFINITY;
     for (j = 0; j < b->n_regions; j++)
         b->regions[j].out_frames *= b->c;
     for (j = 0; j < b->n_pieces; j++) {
@@ -256,6 +257,8 @@ static void finish(const rp_map_config *cfg, built *b)
         double hm = hs > he ? hs : he;
         if (pc->a < n_clip && hm > b->h_max)
             b->h_max = hm;
+        if (pc->a < n_clip && (hs < b->h_min || he < b->h_min))
+            b->h_min = hs < he ? hs : he;
         /* in the merged list every boundary is a change of h */
         if (b->n_pieces > 1 && hm > b->h_change)
             b->h_change = hm;
@@ -327,8 +330,11 @@ static int build(rp_map *map, const rpi_point *pts, size_t n, const char *name)
     map->c = b.c;
     map->inv_c = b.inv_c;
     map->length = b.length;
-    map->h_max = b.h_max;
-    map->h_change = b.h_change;
+    map->h_max_curve = b.h_max;
+    map->h_change_curve = b.h_change;
+    map->h_min_curve = isfinite(b.h_min) ? b.h_min : b.h_max;
+    map->lfo_depth = map->lfo_hz = 0;   /* a new curve: set the LFO again */
+    rpi_lfo_widen(map);
     map->error[0] = '\0';
     return RP_OK;
 }

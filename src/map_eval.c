@@ -62,6 +62,8 @@ static void eval_at(const rp_map *map, double k, size_t *hint, double *p, double
     const rpi_piece *pc;
     if (map->config.mode == RP_MODE_OUTPUT) {
         rpi_output_eval(map, k, hint, p, h);
+        if (map->lfo_depth > 0)
+            rpi_lfo_at(map, k, p, h);
         return;
     }
     kk = map->c == 1.0 ? k : k * map->inv_c;
@@ -78,6 +80,8 @@ static void eval_at(const rp_map *map, double k, size_t *hint, double *p, double
     *p = pc->a + d;
     if (h)
         *h = rpi_piece_v(pc, d) * pc->scale * map->inv_c;
+    if (map->lfo_depth > 0)
+        rpi_lfo_at(map, k, p, h);
     /* keep-ends: the last output frame is the last input frame, exactly */
     if (map->config.rescale == RP_RESCALE_KEEP_ENDS && map->length > 1 &&
         k == (double)(map->length - 1))
@@ -151,6 +155,8 @@ void rpi_map_eval_run(const rp_map *map, long long first, size_t count, size_t *
         /* a polynomial per piece: nothing to hoist but the lookup */
         for (i = 0; i < count; i++)
             rpi_output_eval(map, (double)(first + (long long)i), hint, p + i, h + i);
+        if (map->lfo_depth > 0)
+            rpi_lfo_run(map, first, count, p, h);
         return;
     }
     while (i < count) {
@@ -177,6 +183,8 @@ void rpi_map_eval_run(const rp_map *map, long long first, size_t count, size_t *
         }
         i += n;
     }
+    if (map->lfo_depth > 0)
+        rpi_lfo_run(map, first, count, p, h);
     if (keep_last >= first && keep_last - first < (long long)count)
         p[keep_last - first] = (double)(map->config.frames - 1);
     *hint = j;
@@ -195,6 +203,10 @@ double rpi_map_flat_step(const rp_map *map, double h_lo, double h_hi, double *sp
 {
     double best = 0.0, best_span = 0.0;
     size_t j;
+    if (map->lfo_depth > 0) {
+        *span = 0.0;   /* an LFO changes the step at every output */
+        return 0.0;
+    }
     if (map->config.mode == RP_MODE_OUTPUT) {
         for (j = 0; j < map->n_opieces; j++) {
             const rpi_opiece *pc = &map->opieces[j];

@@ -276,8 +276,10 @@ int rpi_output_build(rp_map *map, const double *t, const double *v, size_t n)
     map->n_regions = nr;
     map->c = map->inv_c = 1.0;
     map->length = M;
-    map->h_max = h_max;
-    map->h_change = h_max;
+    map->h_max_curve = map->h_change_curve = h_max;
+    map->h_min_curve = 0;   /* output mode may stop and turn back */
+    map->lfo_depth = map->lfo_hz = 0;
+    rpi_lfo_widen(map);
     return RP_OK;
 }
 

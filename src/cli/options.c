@@ -222,6 +222,49 @@ static int range_end(const char *text, size_t len, double *v, int *sec, int *fro
     return 1;
 }
 
+/* --lfo HZ:DEPTH[:SHAPE]: DEPTH a speed (0.01), a percentage of speed 1
+ * (1%) or cents (20c: 2^(20/1200) - 1). */
+static int parse_lfo(options *o, const char *val)
+{
+    char buf[128], *depth, *shape, *end;
+    size_t n;
+    double x;
+    if (strlen(val) >= sizeof buf)
+        return usage_error("--lfo '%s' is too long", val);
+    strcpy(buf, val);
+    depth = strchr(buf, ':');
+    if (!depth)
+        return usage_error("--lfo '%s': give HZ:DEPTH[:SHAPE], such as 5:20c (vibrato) or "
+                           "0.5:0.2%% (wow)", val);
+    *depth++ = '\0';
+    shape = strchr(depth, ':');
+    if (shape)
+        *shape++ = '\0';
+    if (!parse_real(buf, &o->lfo.hz) || !(o->lfo.hz > 0))
+        return usage_error("--lfo '%s': the rate '%s' is not a number of Hz above 0", val, buf);
+    n = strlen(depth);
+    x = 0;
+    end = n > 1 && (depth[n - 1] == '%' || depth[n - 1] == 'c') ? depth + n - 1 : NULL;
+    if (end) {
+        char unit = *end;
+        *end = '\0';
+        if (!parse_real(depth, &x) || !(x >= 0))
+            return usage_error("--lfo '%s': the depth '%s%c' is not a number >= 0", val, depth,
+                               unit);
+        x = unit == '%' ? x / 100.0 : pow(2.0, x / 1200.0) - 1.0;
+    } else if (!parse_real(depth, &x) || !(x >= 0)) {
+        return usage_error("--lfo '%s': the depth '%s' is not a speed >= 0 (0.01), N%% or "
+                           "N cents (20c)", val, depth);
+    }
+    o->lfo.depth = x;
+    o->lfo.shape = RP_LFO_SINE;
+    if (shape && !strcmp(shape, "triangle"))
+        o->lfo.shape = RP_LFO_TRIANGLE;
+    else if (shape && strcmp(shape, "sine"))
+        return usage_error("--lfo '%s': the shape '%s' is sine or triangle", val, shape);
+    return 0;
+}
+
 /* --range A:B (B may be left out: to the end). */
 static int parse_range(options *o, const char *val)
 {
@@ -394,6 +437,8 @@ static int apply(options *o, const opt_def *d, const char *val, const char *val2
         else
             return usage_error("-e '%s': give signed, unsigned or float", val);
         return 0;
+    case OPT_LFO:
+        return parse_lfo(o, val);
     case OPT_NO_DITHER:
         o->want.no_dither = 1;
         return 0;
@@ -544,6 +589,12 @@ static int check_combinations(options *o, char **pos, int npos)
     }
     if (o->plug.n_params && !o->plug.spec)
         return usage_error("--param is for --plugin");
+    if (o->lfo.depth > 0 && o->plug.spec)
+        return usage_error("--lfo is for the built-in map, not --plugin");
+    if (o->lfo.depth > 0 && o->n_companions)
+        return usage_error("--retime-%s with --lfo: companion times follow the curve, not the "
+                           "LFO's wobble (run them without --lfo)",
+                           o->companions[0].labels ? "labels" : "times");
     if (o->plug.spec && (o->regions || o->map_file || o->plot_file))
         return usage_error("--%s needs the built-in map, not --plugin",
                            o->regions ? "regions" : o->map_file ? "map" : "plot");

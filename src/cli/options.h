@@ -39,6 +39,10 @@ typedef struct options {
     double duration;
     int keep_ends, regions, progress, list_plugins;
     int tape;              /* --tape: the level follows the speed below 1 */
+    struct {
+        double hz, depth;      /* --lfo RATE:DEPTH[:SHAPE]; depth 0: none */
+        rp_lfo_shape shape;
+    } lfo;
     int stdout_closed;     /* stdout was closed when the program started  */
     int jobs;              /* -j N: threads for one run (1: the stream) */
     struct {
@@ -62,7 +66,7 @@ typedef enum {
     OPT_PLOT, OPT_PLOT_CHANNEL, OPT_RETIME_LABELS, OPT_RETIME_TIMES, OPT_PLUGIN, OPT_PARAM,
     OPT_LIST_PLUGINS, OPT_FORCE, OPT_PROGRESS, OPT_QUIET, OPT_HELP, OPT_VERSION,
     OPT_SEMITONES, OPT_CENTS, OPT_TAPE, OPT_RANGE, OPT_JOBS, OPT_BITS, OPT_ENCODING,
-    OPT_NO_DITHER
+    OPT_NO_DITHER, OPT_LFO
 } opt_id;
 
 /* One option: its names, its value ("KERNEL"; NULL for a flag) and how

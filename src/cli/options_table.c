@@ -33,6 +33,11 @@ static const opt_def table[] = {
     { OPT_CURVE, 0, "--curve", "linear|smooth", 1,
       "velocity linear between breakpoints (default), or\n"
       "a monotone cubic through them (no overshoot)" },
+    { OPT_LFO, 0, "--lfo", "HZ:DEPTH[:SHAPE]", 1,
+      "add an LFO to the speed (vibrato 5:20c, wow\n"
+      "0.5:0.2%, flutter 12:0.05%): DEPTH a speed,\n"
+      "N% of 1 or Nc cents; SHAPE sine (default) or\n"
+      "triangle; the exact integral" },
     { OPT_TAPE, 0, "--tape", NULL, 0,
       "audio: the level follows the speed below 1, as a\n"
       "tape's does, so a tape stop ends in silence" },

@@ -156,6 +156,15 @@ rp_map *make_map(const options *o, const reader *in)
         rp_map_free(map);
         return NULL;
     }
+    if (o->lfo.depth > 0) {
+        int rc = rp_map_set_lfo(map, o->lfo.hz, o->lfo.depth, o->lfo.shape);
+        if (rc != RP_OK) {
+            cli_error("%s: %s%s", in->name, rp_map_error(map),
+                      rc == RP_ERR_NEEDS_RATE ? " (give --rate)" : "");
+            rp_map_free(map);
+            return NULL;
+        }
+    }
     notes_on_times(o, in, map);
     return map;
 }

@@ -126,5 +126,38 @@ rp --duration 0:01.5 -q linear in16.wav -t f32 d1.f32 && rp --duration 1.5 -q li
     same d1.f32 d2.f32 "--duration 0:01.5 and 1.5" || bad "--duration 0:01.5"
 expect 2 "--duration '1:5' is not a time" -- --duration 1:5 in16.wav o.wav
 expect 2 "--range '-5:-9': the end comes before the start" -- -v 1 --range -5:-9 in16.wav o.wav
+# ---- the LFO: vibrato, wow, flutter ---------------------------------------------
+rp --quiet --lfo 5:20c -v 1 in16.wav vib.wav && [ "$(soxi -s vib.wav)" = 48000 ] && ok || bad "--lfo 5:20c"
+rp --lfo 5:20c -v 1 --map vib.csv in16.wav 2> /dev/null
+if [ -z "$RUN" ] && "$PYTHON" -c 'import numpy' 2> /dev/null; then
+    # the positions against the closed form: depth 2^(20/1200) - 1
+    "$PYTHON" - vib.csv << 'PY' > lfo.txt 2>&1 && ok || bad "--lfo positions: $(cat lfo.txt)"
+import math, sys
+d, c = 2 ** (20 / 1200) - 1, 5 / 48000
+worst = 0.0
+with open(sys.argv[1]) as f:
+    next(f)
+    for line in f:
+        k, p, h = (float(x) for x in line.split(","))
+        want = k + d * (1 - math.cos(2 * math.pi * ((k * c) % 1))) / (2 * math.pi * c)
+        worst = max(worst, abs(p - want), abs(h - (1 + d * math.sin(2 * math.pi * ((k * c) % 1)))))
+print(f"worst {worst:.3g}")
+sys.exit(0 if worst < 1e-9 else 1)
+PY
+fi
+# (a pipe's WAV header differs: its length was not known; the samples not)
+cat in16.wav | rp --quiet --lfo 0.5:0.2%:triangle -v 1.1 - -t f32 wow-p.f32 &&
+    rp --quiet --lfo 0.5:0.2%:triangle -v 1.1 in16.wav -t f32 wow.f32 &&
+    same wow.f32 wow-p.f32 "--lfo from a pipe" || bad "--lfo from a pipe"
+rp --quiet --lfo 0.5:0.2%:triangle -v 1.1 in16.wav wow.wav
+rp --quiet -j 2 --lfo 0.5:0.2%:triangle -v 1.1 in16.wav wow-j.wav && same wow.wav wow-j.wav "--lfo at -j 2"
+rp --quiet -v 1.1 in16.wav flat.wav && ! cmp -s flat.wav wow.wav && ok || bad "--lfo changed nothing"
+rp --quiet -m output --lfo 2:1.5 -v 1 in16.wav deep.wav && ok || bad "output mode takes an LFO past the speed"
+expect 1 "an LFO of depth 1.5 would stop or reverse the playback where the curve runs at 1, its slowest" -- --lfo 2:1.5 -v 1 in16.wav o.wav
+expect 2 "--lfo '5': give HZ:DEPTH[:SHAPE]" -- --lfo 5 -v 1 in16.wav o.wav
+expect 2 "the shape 'square' is sine or triangle" -- --lfo 5:20c:square -v 1 in16.wav o.wav
+expect 2 "the depth 'x' is not a speed" -- --lfo 5:x -v 1 in16.wav o.wav
+printf '0.1\tone\n' > lab.txt
+expect 2 "--retime-labels with --lfo" -- --lfo 5:20c --retime-labels lab.txt lab2.txt -v 1 in16.wav o.wav
 no_temp . "audio runs"
 summary
