@@ -126,6 +126,16 @@ rp --duration 0:01.5 -q linear in16.wav -t f32 d1.f32 && rp --duration 1.5 -q li
     same d1.f32 d2.f32 "--duration 0:01.5 and 1.5" || bad "--duration 0:01.5"
 expect 2 "--duration '1:5' is not a time" -- --duration 1:5 in16.wav o.wav
 expect 2 "--range '-5:-9': the end comes before the start" -- -v 1 --range -5:-9 in16.wav o.wav
+# ---- a tape stop at the end of a song: end-relative, the level falling to silence
+printf '0 1\nend-0.3s 1\nend 0.001\n' > stop.vel
+rp --quiet --tape -v stop.vel -q cubic in16.wav -t f32 stop.f32 &&
+    "$PYTHON" -c '
+import struct, sys
+d = open(sys.argv[1], "rb").read()
+x = struct.unpack("<%df" % (len(d) // 4), d)
+last = max(abs(v) for v in x[-200:])
+sys.exit(0 if last < 0.003 * max(abs(v) for v in x) else 1)' stop.f32 && ok ||
+    bad "a tape stop at the end does not end near silence"
 # ---- the LFO: vibrato, wow, flutter ---------------------------------------------
 rp --quiet --lfo 5:20c -v 1 in16.wav vib.wav && [ "$(soxi -s vib.wav)" = 48000 ] && ok || bad "--lfo 5:20c"
 rp --lfo 5:20c -v 1 --map vib.csv in16.wav 2> /dev/null
