@@ -90,7 +90,7 @@ SNDFILE_LIBS  = $(shell pkg-config --libs sndfile 2>/dev/null)
 CHECK_FLAGS = $(shell pkg-config --cflags check 2>/dev/null)
 CHECK_LIBS  = $(shell pkg-config --libs check 2>/dev/null)
 
-.PHONY: fuzz all lib cli plugin demo demo-run check check-run check-asan check-tsan check-valgrind bench install \
+.PHONY: fuzz blender-addon check-blender all lib cli plugin demo demo-run check check-run check-asan check-tsan check-valgrind bench install \
         uninstall clean deps embed-example
 
 all: lib cli plugin $(HOST_EXAMPLE)
@@ -236,6 +236,29 @@ check: deps
 $(B)/maxrss: tests/cli/maxrss.c
 	@mkdir -p $(B)
 	$(CC) $(WARN) $(CFLAGS) $< -o $@
+
+# The Blender add-on as a zip that Blender's preferences install, with
+# the Python module and the shared library inside (it needs nothing else).
+ADDON_ZIP = $(B)/reparam_retime.zip
+blender-addon: $(ADDON_ZIP)
+
+$(ADDON_ZIP): blender/reparam_retime/__init__.py blender/reparam_retime/retime.py \
+              python/reparam/__init__.py $(SHARED)
+	rm -rf $(B)/addon && mkdir -p $(B)/addon/reparam_retime/reparam
+	cp blender/reparam_retime/*.py $(B)/addon/reparam_retime/
+	cp python/reparam/__init__.py python/reparam/py.typed $(B)/addon/reparam_retime/reparam/
+	cp $(SHARED) $(B)/addon/reparam_retime/reparam/libreparam.so
+	rm -f $@ && cd $(B)/addon && $(PYTHON) -m zipfile -c ../reparam_retime.zip reparam_retime
+
+# Blender headless on the add-on (Debian's blender 3.4, its Python 3.11 and
+# python3-numpy); not part of make check (Blender is a large install): CI
+# runs it after installing blender.
+check-blender: $(ADDON_ZIP)
+	@command -v blender > /dev/null || { echo "check-blender: blender is not installed (Debian: apt-get install blender)"; exit 1; }
+	@d=$$(mktemp -d) && BLENDER_USER_SCRIPTS=$$d/scripts BLENDER_USER_CONFIG=$$d/config \
+	    blender -b --factory-startup --python-exit-code 1 --python tests/blender/test_addon.py \
+	    -- $(ADDON_ZIP) tests/data/mocap/cmu_131_01.bvh examples/fig3.vel > $$d/log 2>&1; \
+	    rc=$$?; grep -E '^(blender|FAIL|Traceback|  File|[A-Za-z]*Error)' $$d/log; rm -rf $$d; exit $$rc
 
 $(B)/chanmap: tests/cli/chanmap.c
 	@mkdir -p $(B)

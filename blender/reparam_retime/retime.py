@@ -1,0 +1,179 @@
+"""The work of the add-on over Blender's data, apart from its interface.
+
+bake():  every channel of an action sampled at its whole frames, retimed
+         through the library (reparam.retime), one key an output frame.
+move_keys(): the keys themselves moved through the map: each key's time
+         to its output time (tau), its handles' time offsets scaled by the
+         local speed there, values kept.
+Both write a new action; the original is left as it was.
+
+Rotations, as the command line takes them (doc/guide.md of the
+repository, "Angles and held channels" and "Quaternion rotations"):
+Euler channels are unwrapped (no 2 pi jump for the kernel to smear) and
+retimed per channel; quaternion channels are put on one hemisphere frame
+to frame, retimed, and normalized; with rotations="QUATERNION" an Euler
+triple goes through quaternions and back, each frame's angles chosen
+near the frame before's.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+
+def reparam_module():
+    """The reparam module: the copy in the add-on's zip (make
+    blender-addon puts the module and libreparam.so there), else one
+    installed for Blender's Python (pip install of the repository)."""
+    try:
+        from . import reparam  # type: ignore
+        return reparam
+    except ImportError:
+        pass
+    try:
+        import reparam  # type: ignore
+        return reparam
+    except ImportError as e:
+        raise RuntimeError(
+            "the reparam Python module is not found: install the add-on zip that "
+            "'make blender-addon' builds (it carries the module), or pip install the "
+            "repository for the Python that Blender runs") from e
+
+
+def _owner(obj, data_path):
+    """The struct a channel animates (the object, or a pose bone)."""
+    head = data_path.rsplit(".", 1)[0] if "." in data_path else ""
+    if not head:
+        return obj
+    try:
+        return obj.path_resolve(head)
+    except ValueError:
+        return None
+
+
+def _groups(action):
+    """The action's F-curves as channels: (data_path, [fcurves by index])."""
+    by_path = {}
+    for fc in action.fcurves:
+        by_path.setdefault(fc.data_path, []).append(fc)
+    return [(p, sorted(fcs, key=lambda f: f.array_index)) for p, fcs in by_path.items()]
+
+
+def _hemisphere(q):
+    """Quaternions (frames, 4) with each on the side of the one before."""
+    q = q.copy()
+    for i in range(1, len(q)):
+        if np.dot(q[i], q[i - 1]) < 0:
+            q[i] = -q[i]
+    return q
+
+
+def _normalize(q):
+    n = np.linalg.norm(q, axis=1, keepdims=True)
+    n[n == 0] = 1
+    return q / n
+
+
+def bake(obj, action, velocity, *, rate, mode="source", kernel="cubic", curve="linear",
+         keep_ends=False, rotations="EULER", name=None):
+    """The retimed copy of `action` (of object `obj`), baked: a key at every
+    output frame. Returns the new action."""
+    import bpy
+    from mathutils import Euler, Quaternion
+
+    rp = reparam_module()
+    f0, f1 = (int(round(v)) for v in action.frame_range)
+    frames = np.arange(f0, f1 + 1, dtype=np.float64)
+    cols, plan = [], []   # plan: (data_path, fcurves, kind, columns, euler order)
+    for path, fcs in _groups(action):
+        owner = _owner(obj, path)
+        order = getattr(owner, "rotation_mode", "XYZ") if owner is not None else "XYZ"
+        vals = np.array([[fc.evaluate(f) for f in frames] for fc in fcs]).T  # (n, c)
+        kind = "plain"
+        if path.endswith("rotation_quaternion") and len(fcs) == 4:
+            kind = "quat"
+            vals = _hemisphere(vals)
+        elif path.endswith("rotation_euler") and len(fcs) == 3:
+            if rotations == "QUATERNION" and order in ("XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"):
+                kind = "euler-quat"
+                vals = _hemisphere(np.array(
+                    [list(Euler(v, order).to_quaternion()) for v in vals]))
+            else:
+                kind = "euler"
+                vals = np.unwrap(vals, axis=0)
+        plan.append((path, fcs, kind, len(cols), vals.shape[1], order))
+        cols.extend(vals.T)
+    if not cols:
+        raise ValueError(f"{action.name}: no channels to retime")
+    x = np.ascontiguousarray(np.array(cols).T)          # (n, channels)
+    y = rp.retime(x, rate, velocity, mode=mode, kernel=kernel, curve=curve,
+                  keep_ends=keep_ends)
+    m = y.shape[0]
+    new = bpy.data.actions.new(name or f"{action.name}.retimed")
+    out_frames = np.arange(f0, f0 + m, dtype=np.float64)
+    for path, fcs, kind, at, width, order in plan:
+        v = y[:, at:at + width]
+        if kind == "quat":
+            v = _normalize(v)
+        elif kind == "euler-quat":
+            q = _normalize(v)
+            e, prev = np.empty((m, 3)), None
+            for i in range(m):
+                eu = Quaternion(q[i]).to_euler(order, prev) if prev else \
+                    Quaternion(q[i]).to_euler(order)
+                e[i] = eu[:]
+                prev = eu
+            v = e
+        for j, fc in enumerate(fcs):
+            nf = new.fcurves.new(fc.data_path, index=fc.array_index,
+                                 action_group=fc.group.name if fc.group else "")
+            nf.keyframe_points.add(m)
+            co = np.empty(2 * m)
+            co[0::2] = out_frames
+            co[1::2] = v[:, j]
+            nf.keyframe_points.foreach_set("co", co)
+            for kp in nf.keyframe_points:
+                kp.interpolation = "LINEAR"
+            nf.update()
+    return new
+
+
+def move_keys(obj, action, velocity, *, rate, curve="linear", keep_ends=False, name=None):
+    """The retimed copy of `action` with its own keys moved through the map:
+    for sparse keyframed animation. Source mode only (an output-mode curve
+    may pass a time twice: bake that)."""
+    import bpy
+
+    rp = reparam_module()
+    f0, f1 = (int(round(v)) for v in action.frame_range)
+    n = f1 - f0 + 1
+    m = rp.Map(rate, velocity, n, mode="source", curve=curve, keep_ends=keep_ends)
+    eps = 1e-4  # seconds: the local speed as tau's slope
+    new = bpy.data.actions.new(name or f"{action.name}.retimed")
+
+    def out_frame(x):
+        return f0 + float(m.tau((x - f0) / rate)) * rate
+
+    def slope(x):
+        t = (x - f0) / rate
+        return float(m.tau(t + eps) - m.tau(t - eps)) / (2 * eps)
+
+    for fc in action.fcurves:
+        nf = new.fcurves.new(fc.data_path, index=fc.array_index,
+                             action_group=fc.group.name if fc.group else "")
+        nf.keyframe_points.add(len(fc.keyframe_points))
+        for kp, nk in zip(fc.keyframe_points, nf.keyframe_points):
+            x, val = kp.co
+            g = slope(x)
+            nx = out_frame(x)
+            nk.co = (nx, val)
+            nk.interpolation = kp.interpolation
+            # handles the user set are scaled by the local speed; automatic
+            # ones Blender computes again from the moved keys
+            nk.handle_left_type = kp.handle_left_type
+            nk.handle_right_type = kp.handle_right_type
+            if kp.handle_left_type in ("FREE", "ALIGNED"):
+                nk.handle_left = (nx + (kp.handle_left[0] - x) * g, kp.handle_left[1])
+            if kp.handle_right_type in ("FREE", "ALIGNED"):
+                nk.handle_right = (nx + (kp.handle_right[0] - x) * g, kp.handle_right[1])
+        nf.update()
+    return new

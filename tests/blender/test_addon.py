@@ -1,0 +1,213 @@
+"""tests/blender/test_addon.py - the Blender add-on, headless (make check-blender).
+
+    blender -b --factory-startup --python-exit-code 1 \\
+        --python tests/blender/test_addon.py -- ADDON.zip CLIP.bvh VELOCITY.vel
+
+Installs the add-on from its zip (into BLENDER_USER_SCRIPTS, a temporary
+directory make gives), builds actions from a real BVH clip by script
+(Blender 3.4's own BVH importer fails on Python 3.11: open(..., 'rU')),
+runs the operator, and checks the new actions' keys against the
+library's retime of the same channels, computed here:
+
+  - bake, Euler: every key at its output frame equals reparam.retime of the
+    unwrapped channels (float32 keys: within 2e-5 relative), the key count
+    is the map's output length, the original action is kept;
+  - bake, quaternions: unit quaternions equal to the retimed, normalized,
+    hemisphere-aligned channels; Euler through quaternions: the same
+    rotations as the retimed quaternions;
+  - move keys: sparse keys land on tau of their times, free handles scaled
+    by the local speed, values kept;
+  - errors: a bad velocity file reports FILE:LINE; moving keys in output
+    mode is refused.
+"""
+import math
+import sys
+
+import bpy
+import numpy as np
+from mathutils import Euler, Quaternion
+
+args = sys.argv[sys.argv.index("--") + 1:]
+ZIP, CLIP, VEL = args[0], args[1], args[2]
+fails, passes = [], 0
+
+
+def check(cond, what):
+    global passes
+    if cond:
+        passes += 1
+    else:
+        fails.append(what)
+        print("FAIL:", what)
+
+
+bpy.ops.preferences.addon_install(filepath=ZIP, overwrite=True)
+bpy.ops.preferences.addon_enable(module="reparam_retime")
+from reparam_retime import retime as addon  # noqa: E402
+
+rp = addon.reparam_module()
+print("blender: reparam module from", rp.__file__)
+
+
+def read_bvh(path):
+    """The first joint's channel names and the MOTION rows (frames, cols)."""
+    with open(path) as f:
+        text = f.read()
+    head, motion = text.split("MOTION", 1)
+    names = next(line.split()[2:] for line in head.splitlines() if "CHANNELS" in line)
+    lines = motion.strip().splitlines()
+    frame_time = float(lines[1].split(":")[1])
+    rows = np.array([[float(v) for v in line.split()] for line in lines[2:] if line.strip()])
+    return names, rows, frame_time
+
+
+names, rows, frame_time = read_bvh(CLIP)
+n = rows.shape[0]
+scene = bpy.context.scene
+scene.render.fps, scene.render.fps_base = round(1 / frame_time), 1.0
+rate = scene.render.fps
+# the rotation column (beyond the root's six) with the largest jump: an
+# Euler flip, where unwrapping matters
+rot = rows[:, 6:]
+flip = 6 + int(np.argmax(np.abs(np.diff(rot, axis=0)).max(axis=0)))
+flip_triple = 6 + 3 * ((flip - 6) // 3)
+print(f"blender: {n} frames at {rate} Hz; columns {flip_triple}..{flip_triple + 2} "
+      f"(largest jump {np.abs(np.diff(rows[:, flip])).max():.1f} degrees)")
+
+
+def make_object(name, rotation_mode):
+    obj = bpy.data.objects.new(name, None)
+    scene.collection.objects.link(obj)
+    obj.rotation_mode = rotation_mode
+    obj.animation_data_create()
+    act = bpy.data.actions.new(name + "Action")
+    obj.animation_data.action = act
+    return obj, act
+
+
+def fill(act, path, values):
+    """values (frames, c) as keys at frames 1 .. n, LINEAR."""
+    for j in range(values.shape[1]):
+        fc = act.fcurves.new(path, index=j, action_group="Hips")
+        fc.keyframe_points.add(values.shape[0])
+        co = np.empty(2 * values.shape[0])
+        co[0::2] = np.arange(1, values.shape[0] + 1)
+        co[1::2] = values[:, j]
+        fc.keyframe_points.foreach_set("co", co)
+        for kp in fc.keyframe_points:
+            kp.interpolation = "LINEAR"
+        fc.update()
+
+
+def keys(act, path, width):
+    """The action's keys of path: frames (m,), values (m, width)."""
+    fcs = sorted([fc for fc in act.fcurves if fc.data_path == path], key=lambda f: f.array_index)
+    co = []
+    for fc in fcs:
+        c = np.empty(2 * len(fc.keyframe_points))
+        fc.keyframe_points.foreach_get("co", c)
+        co.append(c)
+    return co[0][0::2], np.array([c[1::2] for c in co]).T
+
+
+def run_op(obj, **kw):
+    bpy.context.view_layer.objects.active = obj
+    return bpy.ops.anim.reparam_retime(**kw)
+
+
+# ---- bake, Euler --------------------------------------------------------------
+euler_cols = np.radians(rows[:, flip_triple:flip_triple + 3])
+loc = rows[:, 0:3]
+obj, act = make_object("Walker", "ZXY")
+fill(act, "location", loc)
+fill(act, "rotation_euler", euler_cols)
+res = run_op(obj, velocity_kind="FILE", velocity_file=VEL, kernel="cubic")
+check(res == {"FINISHED"}, f"bake: {res}")
+new = obj.animation_data.action
+check(new is not act and new.name == "WalkerAction.retimed", f"the new action: {new.name}")
+check(act.name in bpy.data.actions and act.use_fake_user, "the original action is kept")
+want = rp.retime(np.ascontiguousarray(np.hstack([loc, np.unwrap(euler_cols, axis=0)])), rate,
+                 VEL, kernel="cubic")
+M = rp.Map(rate, VEL, n).output_length()
+fr, lv = keys(new, "location", 3)
+_, ev = keys(new, "rotation_euler", 3)
+check(len(fr) == M and want.shape[0] == M, f"bake: {len(fr)} keys, the map says {M}")
+check(fr[0] == 1 and fr[-1] == M, f"bake: keys from frame {fr[0]} to {fr[-1]}")
+got = np.hstack([lv, ev])
+err = np.abs(got - want).max() / max(1.0, np.abs(want).max())
+check(err < 2e-5, f"bake: keys vs reparam.retime: {err:.3g}")
+for k in (0, 1, M // 3, M - 1):
+    v = new.fcurves.find("location", index=1).evaluate(1 + k)
+    check(abs(v - want[k, 1]) < 2e-5 * max(1, abs(want[k, 1])), f"bake: frame {k}: {v} vs {want[k, 1]}")
+# unwrapped: no 2 pi jump (the 339-degree one) survives; an Euler flip (a
+# jump below pi, the same rotation written otherwise) is the quaternion
+# mode's to remove
+jump, wrapped = np.abs(np.diff(ev, axis=0)).max(), np.abs(np.diff(euler_cols, axis=0)).max()
+check(jump < math.pi and wrapped > math.pi,
+      f"bake: the rotation jumps {jump:.2f} rad between frames (the input {wrapped:.2f})")
+print(f"blender: bake {M} frames, worst {err:.2g}")
+
+# ---- bake, quaternions (and Euler through quaternions) ------------------------
+order = "ZXY"
+quats = np.array([list(Euler(e, order).to_quaternion()) for e in euler_cols])
+qobj, qact = make_object("QWalker", "QUATERNION")
+fill(qact, "rotation_quaternion", quats)
+res = run_op(qobj, velocity_kind="CONSTANT", velocity=0.5, kernel="cubic")
+check(res == {"FINISHED"}, f"bake quaternions: {res}")
+_, qv = keys(qobj.animation_data.action, "rotation_quaternion", 4)
+aligned = quats.copy()
+for i in range(1, len(aligned)):
+    if np.dot(aligned[i], aligned[i - 1]) < 0:
+        aligned[i] = -aligned[i]
+wq = rp.retime(np.ascontiguousarray(aligned), rate, 0.5, kernel="cubic")
+wq /= np.linalg.norm(wq, axis=1, keepdims=True)
+check(np.abs(np.linalg.norm(qv, axis=1) - 1).max() < 1e-5, "quaternion keys are unit")
+check(np.abs(qv - wq).max() < 2e-5, f"quaternion keys vs retime: {np.abs(qv - wq).max():.3g}")
+eobj, eact = make_object("EQWalker", order)
+fill(eact, "rotation_euler", euler_cols)
+res = run_op(eobj, velocity_kind="CONSTANT", velocity=0.5, kernel="cubic", rotations="QUATERNION")
+check(res == {"FINISHED"}, f"bake Euler through quaternions: {res}")
+_, eqv = keys(eobj.animation_data.action, "rotation_euler", 3)
+worst = 0.0
+for i in range(0, len(eqv), 7):
+    q = Euler(eqv[i], order).to_quaternion()
+    worst = max(worst, 1 - abs(q.dot(Quaternion(wq[i]))))
+check(len(eqv) == len(wq) and worst < 1e-6, f"Euler through quaternions: {worst:.3g}")
+
+# ---- move sparse keys ---------------------------------------------------------
+sobj, sact = make_object("Bounce", "XYZ")
+fc = sact.fcurves.new("location", index=2)
+for x, y in ((1, 0.0), (25, 3.0), (60, 0.0), (100, 2.0)):
+    kp = fc.keyframe_points.insert(x, y)
+    kp.handle_left_type = kp.handle_right_type = "FREE"
+    kp.handle_left = (x - 5, y + 0.5)
+    kp.handle_right = (x + 4, y - 0.5)
+fc.update()
+res = run_op(sobj, velocity_kind="CONSTANT", velocity=0.5, method="MOVE")
+check(res == {"FINISHED"}, f"move keys: {res}")
+nf = sobj.animation_data.action.fcurves.find("location", index=2)
+m = rp.Map(rate, 0.5, 100)
+for kp, (x, y) in zip(nf.keyframe_points, ((1, 0.0), (25, 3.0), (60, 0.0), (100, 2.0))):
+    want_x = 1 + float(m.tau((x - 1) / rate)) * rate
+    check(abs(kp.co[0] - want_x) < 1e-3 and kp.co[1] == y, f"move: key {x} -> {tuple(kp.co)}, want {want_x}")
+    check(abs((kp.handle_left[0] - kp.co[0]) - (-10)) < 1e-3 and
+          abs((kp.handle_right[0] - kp.co[0]) - 8) < 1e-3, f"move: handles of key {x} not scaled by 2")
+
+# ---- errors -------------------------------------------------------------------
+bad = bpy.app.tempdir + "bad.vel"
+with open(bad, "w") as f:
+    f.write("0 1\n0.5 x\n")
+try:
+    run_op(obj, velocity_kind="FILE", velocity_file=bad)
+    check(False, "a bad velocity file was taken")
+except RuntimeError as e:
+    check("bad.vel:2" in str(e), f"a bad velocity file: {e}")
+try:
+    run_op(sobj, velocity_kind="CONSTANT", velocity=0.5, method="MOVE", mode="output")
+    check(False, "moving keys in output mode was taken")
+except RuntimeError as e:
+    check("moving keys needs the source mode" in str(e), f"move in output mode: {e}")
+
+print(f"blender: {passes} passed, {len(fails)} failed")
+if fails:
+    raise SystemExit(1)
