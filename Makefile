@@ -39,7 +39,7 @@ LIB_SRC = src/simd.c src/error.c src/velocity.c src/curve.c src/map.c src/map_po
           src/kernel_lanczos.c \
           src/stream.c src/stream_new.c src/stream_sum.c src/fast.c src/fast_plain.c src/fast_avx2.c src/fast_avx512.c \
           src/fast_sinc_plain.c src/fast_sinc_avx2.c src/fast_sinc_avx512.c \
-          src/batch.c src/map_times.c src/map_output.c src/map_lfo.c src/smooth.c src/map_smooth.c src/render.c \
+          src/batch.c src/map_times.c src/map_output.c src/map_lfo.c src/map_warp.c src/smooth.c src/map_smooth.c src/render.c \
           src/live.c
 LIB_OBJ = $(LIB_SRC:src/%.c=$(B)/obj/%.o)
 LIB_HDR = include/reparam.h src/simd.h src/internal.h src/kernel.h src/sum.h src/expm1.h \
@@ -58,7 +58,7 @@ STATIC  = $(B)/libreparam.a
 SHARED  = $(B)/libreparam.so.$(VERSION)
 SONAME  = libreparam.so.$(SOVERSION)
 
-TESTS   = velocity map kernel stream batch quality output smooth plugin live lfo
+TESTS   = velocity map kernel stream batch quality output smooth plugin live lfo warp
 TEST_BIN= $(TESTS:%=$(B)/tests/check_%)
 
 CLI_SRC = src/cli/entry.c src/cli/run_one.c src/cli/velocity_arg.c src/cli/batch_run.c src/cli/options.c src/cli/options_table.c src/cli/io.c src/cli/format_table.c \
@@ -274,6 +274,7 @@ check-run: $(TEST_BIN) $(B)/embed $(CLI) $(PLUGIN) $(HOST_EXAMPLE) $(B)/mkwalk $
 	RUN="$(RUN)" B="$(B)" tests/cli/output.sh || fail=1; \
 	RUN="$(RUN)" B="$(B)" tests/cli/jobs.sh || fail=1; \
 	RUN="$(RUN)" B="$(B)" PYTHON="$(PYTHON)" tests/cli/audio.sh || fail=1; \
+	RUN="$(RUN)" B="$(B)" PYTHON="$(PYTHON)" tests/cli/warp.sh || fail=1; \
 	if [ -z "$(RUN)" ] && [ -z "$$SANITIZED" ]; then \
 	    B="$(B)" tests/cli/hosts.sh || fail=1; \
 	    REPARAM_LIB=$(B)/libreparam.so REPARAM_CLI=$(B)/reparam PYTHONPATH=python \

@@ -136,6 +136,25 @@ int rp_map_set_points(rp_map *map, const double *times, const double *velocity,
 /* The detail text of the last failed call on this map ("" if none). */
 const char *rp_map_error(const rp_map *map);
 
+/* Warp keys instead of a velocity curve, for a map made in output mode:
+ * "OUTPUT_TIME SOURCE_TIME" lines (both times with the velocity file's
+ * units: s, ms, f, %, end-, m:ss; output times rise), or arrays in frames.
+ * The position is a straight line between keys, or with RP_CURVE_SMOOTH a
+ * monotone cubic (it rises, falls and holds as the keys do and never
+ * overshoots one); at a key's frame it is the key's source frame exactly;
+ * the first source frame is held before the first key, the last after
+ * the last; the last key is the last output frame (the length floor(t) +
+ * 1, or the config's); positions are clamped into [0, N-1] as output
+ * mode's are. A --map table (its "k,position,step" header, in frames)
+ * reads as keys, each key's slope the table's step, and replays its
+ * positions and steps bit for bit (inside the input). The step h is the
+ * warp's slope. Errors as for the velocity loaders, and
+ * RP_ERR_ARG for a map not in output mode. */
+int rp_map_load_warp_file(rp_map *map, const char *path);
+int rp_map_load_warp_string(rp_map *map, const char *text, const char *name);
+int rp_map_set_warp(rp_map *map, const double *out_frames, const double *src_frames,
+                    size_t n);
+
 /* The config the map was made with (struct_size as at creation). */
 const rp_map_config *rp_map_get_config(const rp_map *map);
 

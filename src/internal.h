@@ -19,7 +19,12 @@ typedef struct rpi_point {
     rpi_unit unit;
     int from_end;          /* "end-2s": `time` before the end (the input's;
                             * in output mode the output's, if known)   */
-    double velocity;
+    double velocity;       /* the second column: a velocity, or (warp
+                            * keys) a source time in src_unit           */
+    rpi_unit src_unit;
+    int src_from_end;
+    double step;           /* a --map table's third column, when has_step */
+    int has_step;
     long line;             /* 1-based; for arrays, the point's index + 1 */
     char time_text[32];
     char velocity_text[32];
@@ -31,6 +36,12 @@ typedef struct rpi_point {
 int rpi_velocity_parse(const char *text, size_t len, const char *name,
                       rpi_point **points, size_t *count, char *err,
                       size_t err_size);
+/* The same for warp keys, "OUT_TIME SOURCE_TIME" lines (both times, with
+ * units): the second column's time goes into velocity and src_unit. The
+ * --map table reads as keys too: its header "k,position,step" makes the
+ * columns frames, and its third column (the step) is kept. */
+int rpi_keys_parse(const char *text, size_t len, const char *name, rpi_point **points,
+                   size_t *count, char *err, size_t err_size);
 
 /* ---- curve.c: integrals of a linear velocity segment ---------------- */
 
@@ -113,6 +124,9 @@ struct rp_map {
      * k the output frame; depth 0: none */
     double lfo_hz, lfo_depth;
     rp_lfo_shape lfo_shape;
+    long long warp_length; /* warp keys (map_warp.c): the output's length
+                            * they give, the last key's frame + 1; -1 for
+                            * a velocity curve                           */
     double last_point;     /* the last breakpoint, source frames         */
     int simd;              /* the copy of the loops it runs: RPI_SIMD_*  */
     char error[512];
@@ -135,11 +149,23 @@ void rpi_lfo_run(const rp_map *map, long long first, size_t count, double *p, do
 /* h_max and h_change from the curve's and the LFO's depth. */
 void rpi_lfo_widen(rp_map *map);
 
+/* ---- map_warp.c: warp keys -------------------------------------------- */
+
+/* An output-mode map from warp keys: t[] output frames (rising), s[]
+ * source frames, h[] the step after each key (a --map table's), or NULL
+ * for the slopes the keys give. RP_OK, RP_ERR_NOMEM. */
+int rpi_warp_build(rp_map *map, const double *t, const double *s, const double *h,
+                   size_t n);
+
 /* ---- map_points.c: the breakpoints ----------------------------------- */
 
 /* "NAME:LINE: msg" (or "NAME: msg" for line 0) into err; returns code. */
 int rpi_map_set_error(char *err, size_t size, int code, const char *name, long line,
                       const char *msg);
+/* Warp keys: t[] gets output frames (rising), s[] source frames. RP_OK,
+ * or an error code with its message in err. */
+int rpi_map_resolve_keys(const rp_map_config *cfg, const rpi_point *pts, size_t n,
+                         const char *name, double *t, double *s, char *err, size_t err_size);
 /* Resolve units and check values and order: t[] gets frames, v[] the
  * velocities. RP_OK, or an error code with its message in err. */
 int rpi_map_resolve(const rp_map_config *cfg, const rpi_point *pts, size_t n, const char *name,
@@ -180,6 +206,10 @@ void rpi_smooth_coeffs(const double *t, const double *v, size_t n, double a, dou
  * breakpoints (output frames, velocities), into map. RP_OK, RP_ERR_NOMEM,
  * RP_ERR_VALUE (an output past 4e15 frames). */
 int rpi_output_build(rp_map *map, const double *t, const double *v, size_t n);
+/* The rest of an output-mode map once its pieces are made (pcs is taken
+ * over): regions cut at t[0 .. n), h_max, and length M (-1 unknown). */
+int rpi_output_finish(rp_map *map, rpi_opiece *pcs, size_t np, const double *t, size_t n,
+                      long long M);
 /* p and h at output time t: raw (unclamped, h = v), and as the map gives
  * them (clamped into [0, N-1], h = 0 where held). */
 void rpi_output_eval_raw(const rpi_opiece *pcs, size_t n, double t, size_t *hint, double *p,

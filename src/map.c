@@ -334,7 +334,53 @@ static int build(rp_map *map, const rpi_point *pts, size_t n, const char *name)
     map->h_change_curve = b.h_change;
     map->h_min_curve = isfinite(b.h_min) ? b.h_min : b.h_max;
     map->lfo_depth = map->lfo_hz = 0;   /* a new curve: set the LFO again */
+    map->warp_length = -1;
     rpi_lfo_widen(map);
+    map->error[0] = '\0';
+    return RP_OK;
+}
+
+/* Warp keys into an output-mode map; the kept breakpoints are the keys'
+ * output times and the warp's slope after each (a velocity to draw). */
+static int build_keys(rp_map *map, const rpi_point *pts, size_t n, const char *name)
+{
+    double *tv, *s;
+    size_t j;
+    int rc;
+    if (map->config.mode != RP_MODE_OUTPUT)
+        return rpi_map_set_error(map->error, sizeof map->error, RP_ERR_ARG, name, 0,
+                                 "warp keys make an output-mode map: create it in output "
+                                 "mode");
+    tv = malloc(2 * n * sizeof *tv);
+    s = malloc(n * sizeof *s);
+    if (!tv || !s) {
+        free(tv);
+        free(s);
+        return rpi_map_set_error(map->error, sizeof map->error, RP_ERR_NOMEM, name, 0,
+                                 "out of memory");
+    }
+    rc = rpi_map_resolve_keys(&map->config, pts, n, name, tv, s, map->error,
+                              sizeof map->error);
+    for (j = 0; j < n && pts[j].has_step; j++)
+        ;
+    if (rc == RP_OK) {
+        double *h = j == n ? malloc(n * sizeof *h) : NULL;
+        for (j = 0; h && j < n; j++)
+            h[j] = pts[j].step;
+        rc = j == n && !h ? RP_ERR_NOMEM : rpi_warp_build(map, tv, s, h, n);
+        free(h);
+        if (rc != RP_OK)
+            rpi_map_set_error(map->error, sizeof map->error, rc, name, 0, "out of memory");
+    }
+    if (rc != RP_OK) {
+        free(tv);
+        free(s);
+        return rc;
+    }
+    for (j = 0; j < n; j++)
+        tv[n + j] = j + 1 < n ? (s[j + 1] - s[j]) / (tv[j + 1] - tv[j]) : 0.0;
+    free(s);
+    keep_points(map, tv, n);
     map->error[0] = '\0';
     return RP_OK;
 }
@@ -447,11 +493,10 @@ rp_map *rpi_map_clone(const rp_map *map, int *error)
     return copy;
 }
 
+static int load_text(rp_map *map, const char *text, size_t len, const char *name, int keys);
+
 int rp_map_load_string(rp_map *map, const char *text, const char *name)
 {
-    rpi_point *pts;
-    size_t n;
-    int rc;
     if (!map)
         return RP_ERR_ARG;
     if (!name)
@@ -460,25 +505,16 @@ int rp_map_load_string(rp_map *map, const char *text, const char *name)
         rpi_map_set_error(map->error, sizeof map->error, RP_ERR_ARG, name, 0, "no text");
         return RP_ERR_ARG;
     }
-    rc = rpi_velocity_parse(text, strlen(text), name, &pts, &n, map->error,
-                           sizeof map->error);
-    if (rc != RP_OK)
-        return rc;
-    rc = build(map, pts, n, name);
-    free(pts);
-    return rc;
+    return load_text(map, text, strlen(text), name, 0);
 }
 
-int rp_map_load_file(rp_map *map, const char *path)
+/* A velocity or warp file's text, whole (stopping at a NUL byte), into
+ * *text and *len. RP_OK, or an error with its message in the map. */
+static int read_text(rp_map *map, const char *path, char **out, size_t *out_len)
 {
     FILE *f;
     char *text = NULL;
     size_t len = 0, cap = 0;
-    rpi_point *pts;
-    size_t n;
-    int rc;
-    if (!map)
-        return RP_ERR_ARG;
     if (!path) {
         rpi_map_set_error(map->error, sizeof map->error, RP_ERR_ARG, "(null)", 0, "no path");
         return RP_ERR_ARG;
@@ -531,13 +567,61 @@ int rp_map_load_file(rp_map *map, const char *path)
         return RP_ERR_IO;
     }
     fclose(f);
-    rc = rpi_velocity_parse(text, len, path, &pts, &n, map->error, sizeof map->error);
-    free(text);
+    *out = text;
+    *out_len = len;
+    return RP_OK;
+}
+
+/* Parse and build: a velocity curve, or (keys) warp keys. */
+static int load_text(rp_map *map, const char *text, size_t len, const char *name, int keys)
+{
+    rpi_point *pts;
+    size_t n;
+    int rc = (keys ? rpi_keys_parse : rpi_velocity_parse)(text, len, name, &pts, &n,
+                                                          map->error, sizeof map->error);
     if (rc != RP_OK)
         return rc;
-    rc = build(map, pts, n, path);
+    rc = keys ? build_keys(map, pts, n, name) : build(map, pts, n, name);
     free(pts);
     return rc;
+}
+
+static int load_file(rp_map *map, const char *path, int keys)
+{
+    char *text;
+    size_t len;
+    int rc;
+    if (!map)
+        return RP_ERR_ARG;
+    rc = read_text(map, path, &text, &len);
+    if (rc != RP_OK)
+        return rc;
+    rc = load_text(map, text, len, path, keys);
+    free(text);
+    return rc;
+}
+
+int rp_map_load_file(rp_map *map, const char *path)
+{
+    return load_file(map, path, 0);
+}
+
+int rp_map_load_warp_file(rp_map *map, const char *path)
+{
+    return load_file(map, path, 1);
+}
+
+int rp_map_load_warp_string(rp_map *map, const char *text, const char *name)
+{
+    if (!map)
+        return RP_ERR_ARG;
+    if (!name)
+        name = "<string>";
+    if (!text) {
+        rpi_map_set_error(map->error, sizeof map->error, RP_ERR_ARG, name, 0, "no text");
+        return RP_ERR_ARG;
+    }
+    return load_text(map, text, strlen(text), name, 1);
 }
 
 /* x in the fewest digits that read back as x (1e-07, not
@@ -553,8 +637,23 @@ static void shortest(char *buf, size_t size, double x)
     snprintf(buf, size, "%.17g", x);
 }
 
+static int set_points(rp_map *map, const double *times, const double *velocity, size_t n,
+                      int keys);
+
 int rp_map_set_points(rp_map *map, const double *times, const double *velocity,
                       size_t n)
+{
+    return set_points(map, times, velocity, n, 0);
+}
+
+int rp_map_set_warp(rp_map *map, const double *out_frames, const double *src_frames, size_t n)
+{
+    return set_points(map, out_frames, src_frames, n, 1);
+}
+
+/* Points from arrays, in frames: breakpoints, or (keys) warp keys. */
+static int set_points(rp_map *map, const double *times, const double *velocity, size_t n,
+                      int keys)
 {
     rpi_point *pts;
     size_t j;
@@ -573,7 +672,7 @@ int rp_map_set_points(rp_map *map, const double *times, const double *velocity,
     }
     for (j = 0; j < n; j++) {
         pts[j].time = times[j];
-        pts[j].unit = RPI_UNIT_FRAMES;
+        pts[j].unit = pts[j].src_unit = RPI_UNIT_FRAMES;
         pts[j].velocity = velocity[j];
         pts[j].line = (long)j + 1;
         shortest(pts[j].time_text, sizeof pts[j].time_text, times[j]);
@@ -585,7 +684,7 @@ int rp_map_set_points(rp_map *map, const double *times, const double *velocity,
             return rpi_map_set_error(map->error, sizeof map->error, RP_ERR_VALUE, "points", 0, msg);
         }
     }
-    rc = build(map, pts, n, "points");
+    rc = keys ? build_keys(map, pts, n, "keys") : build(map, pts, n, "points");
     free(pts);
     return rc;
 }

@@ -238,11 +238,9 @@ static int make_regions(const rpi_opiece *pcs, size_t np, const double *t, size_
 int rpi_output_build(rp_map *map, const double *t, const double *v, size_t n)
 {
     rpi_opiece *pcs;
-    rp_region *rg;
-    size_t np, nr, j;
+    size_t np;
     long long M = -1, N = map->config.frames;
     int too_long = 0, rc = make_pieces(&map->config, t, v, n, &pcs, &np);
-    double end = INFINITY, h_max = 0.0;
     if (rc != RP_OK)
         return rc;
     if (N >= 0) {
@@ -253,19 +251,42 @@ int rpi_output_build(rp_map *map, const double *t, const double *v, size_t n)
         }
         if (map->config.rescale == RP_RESCALE_LENGTH)
             M = map->config.length;
-        end = (double)M;
     }
+    map->warp_length = -1;
+    return rpi_output_finish(map, pcs, np, t, n, M);
+}
+
+/* The largest |v| on a piece over [0, len): at its ends, and where a
+ * quadratic v turns inside (warp keys' cubics). */
+static double piece_v_max(const rpi_opiece *pc, double len)
+{
+    double vm = fabs(pc->w[0]);
+    if (isfinite(len)) {
+        double ve = fabs(piece_v(pc, len));
+        vm = vm > ve ? vm : ve;
+        if (pc->w[3] == 0.0 && pc->w[2] != 0.0) {
+            double u = -pc->w[1] / (2.0 * pc->w[2]);
+            if (u > 0 && u < len && fabs(piece_v(pc, u)) > vm)
+                vm = fabs(piece_v(pc, u));
+        }
+    }
+    return vm;
+}
+
+int rpi_output_finish(rp_map *map, rpi_opiece *pcs, size_t np, const double *t, size_t n,
+                      long long M)
+{
+    rp_region *rg;
+    size_t nr, j;
+    int rc;
+    double end = M >= 0 ? (double)M : INFINITY, h_max = 0.0;
     rc = make_regions(pcs, np, t, n, end, &rg, &nr);
     if (rc != RP_OK) {
         free(pcs);
         return rc;
     }
     for (j = 0; j < np; j++) {
-        double vm = fabs(pcs[j].w[0]);
-        if (j + 1 < np) {
-            double ve = fabs(piece_v(&pcs[j], pcs[j + 1].ta - pcs[j].ta));
-            vm = vm > ve ? vm : ve;
-        }
+        double vm = piece_v_max(&pcs[j], j + 1 < np ? pcs[j + 1].ta - pcs[j].ta : INFINITY);
         h_max = h_max > vm ? h_max : vm;
     }
     free(map->opieces);
@@ -348,6 +369,8 @@ long long rpi_output_length(const rp_map *map, long long frames)
         return map->length;
     if (map->config.rescale == RP_RESCALE_LENGTH)
         return frames == 0 ? 0 : map->config.length;
+    if (map->warp_length >= 0)   /* warp keys: the last key ends it */
+        return frames == 0 ? 0 : map->warp_length;
     return length_for(map->opieces, map->n_opieces, map->last_point, frames, &too_long);
 }
 

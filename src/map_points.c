@@ -7,6 +7,7 @@
  */
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
 
 #include "internal.h"
 
@@ -157,3 +158,77 @@ int rpi_map_resolve(const rp_map_config *cfg, const rpi_point *pts, size_t n, co
     return RP_OK;
 }
 
+/* One time of a key into frames: an output time (the output's rules, as
+ * a velocity file's times in output mode) or a source time (seconds,
+ * percent and end- of the input). */
+static int key_time(const rp_map_config *cfg, const rpi_point *pt, int source, double *f,
+                    const char *name, char *err, size_t err_size)
+{
+    rpi_point q = *pt;
+    rp_map_config c = *cfg;
+    double end;
+    int rc;
+    char msg[256];
+    if (source) {
+        q.time = pt->velocity;
+        q.unit = pt->src_unit;
+        q.from_end = pt->src_from_end;
+        memcpy(q.time_text, pt->velocity_text, sizeof q.time_text);
+        c.mode = RP_MODE_SOURCE;   /* %, end-: the input's */
+    }
+    switch (q.unit) {
+    case RPI_UNIT_SECONDS:
+    case RPI_UNIT_MS:
+        if (!(c.rate > 0)) {
+            snprintf(msg, sizeof msg, "time %s is in %s: the sample rate is needed",
+                     q.time_text, q.unit == RPI_UNIT_MS ? "ms" : "seconds");
+            return rpi_map_set_error(err, err_size, RP_ERR_NEEDS_RATE, name, q.line, msg);
+        }
+        *f = q.time * c.rate / (q.unit == RPI_UNIT_MS ? 1000.0 : 1.0);
+        break;
+    case RPI_UNIT_FRAMES:
+        *f = q.time;
+        break;
+    case RPI_UNIT_PERCENT:
+        if (end_of(&c, &q, name, "a percentage", &end, err, err_size, &rc) < 0)
+            return rc;
+        *f = q.time * end / 100.0;
+        break;
+    }
+    if (q.from_end) {
+        if (end_of(&c, &q, name, "counted from the end", &end, err, err_size, &rc) < 0)
+            return rc;
+        *f = end - *f;
+    }
+    if (!(fabs(*f) <= T_MAX)) {
+        snprintf(msg, sizeof msg, "time %s is out of range", q.time_text);
+        return rpi_map_set_error(err, err_size, RP_ERR_VALUE, name, q.line, msg);
+    }
+    return RP_OK;
+}
+
+int rpi_map_resolve_keys(const rp_map_config *cfg, const rpi_point *pts, size_t n,
+                         const char *name, double *t, double *s, char *err, size_t err_size)
+{
+    size_t j;
+    char msg[256];
+    int rc;
+    for (j = 0; j < n; j++) {
+        if ((rc = key_time(cfg, &pts[j], 0, &t[j], name, err, err_size)) != RP_OK ||
+            (rc = key_time(cfg, &pts[j], 1, &s[j], name, err, err_size)) != RP_OK)
+            return rc;
+        if (t[j] < 0) {
+            snprintf(msg, sizeof msg, "output time %s is before the output's start",
+                     pts[j].time_text);
+            return rpi_map_set_error(err, err_size, RP_ERR_VALUE, name, pts[j].line, msg);
+        }
+        if (j > 0 && !(t[j] > t[j - 1])) {
+            snprintf(msg, sizeof msg,
+                     "output time %s is not after the key before (%s): a warp's output "
+                     "times rise (a hold is two keys of one source time)",
+                     pts[j].time_text, pts[j - 1].time_text);
+            return rpi_map_set_error(err, err_size, RP_ERR_VALUE, name, pts[j].line, msg);
+        }
+    }
+    return RP_OK;
+}

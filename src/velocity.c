@@ -8,6 +8,10 @@
  *              ("end" alone: the end; "end-2s": 2 s before it)
  *   clock    = [ digits ":" ] digits ":" digits [ "." digits ]   h:mm:ss.s, m:ss.s
  *   VELOCITY = number
+ *
+ * Warp keys (rpi_keys_parse) are "OUT_TIME SOURCE_TIME" lines, both TIME;
+ * the --map table ("k,position,step", then k,p,h rows) reads as keys in
+ * frames.
  *   number   = [+-] ( digits ["." digits] | "." digits ) [ (e|E) [+-] digits ]
  *
  * Only the syntax is checked here; units are resolved, and ranges and the
@@ -25,6 +29,8 @@
 typedef struct parser {
     const char *name;
     long line;
+    int keys;          /* warp keys: the second column is a time too   */
+    int map_table;     /* keys from a --map table: frames, 3 columns   */
     char *err;
     size_t err_size;
 } parser;
@@ -264,7 +270,8 @@ static int parse_line(parser *ps, const char *s, size_t len, rpi_point *pt,
         quote(q, sizeof q, s + start, tlen);
         if (parse_time(ps, s + start, tlen, pt) != RP_OK)
             return RP_ERR_SYNTAX;
-        return fail(ps, "missing velocity after time '%s'", q, NULL);
+        return fail(ps, ps->keys ? "missing source time after output time '%s'"
+                              : "missing velocity after time '%s'", q, NULL);
     }
     vstart = i;
     while (i < len && !is_blank(s[i]) && s[i] != ',')
@@ -272,32 +279,62 @@ static int parse_line(parser *ps, const char *s, size_t len, rpi_point *pt,
     vlen = i - vstart;
     if (parse_time(ps, s + start, tlen, pt) != RP_OK)
         return RP_ERR_SYNTAX;
-    if (parse_velocity(ps, s + vstart, vlen, pt) != RP_OK)
+    if (ps->keys) {
+        rpi_point src;
+        memset(&src, 0, sizeof src);
+        if (parse_time(ps, s + vstart, vlen, &src) != RP_OK)
+            return RP_ERR_SYNTAX;
+        pt->velocity = src.time;
+        pt->src_unit = src.unit;
+        pt->src_from_end = src.from_end;
+        memcpy(pt->velocity_text, src.time_text, sizeof pt->velocity_text);
+        if (ps->map_table) {
+            /* the table's columns are frames, and its third the step */
+            size_t hs, hl;
+            pt->unit = pt->src_unit = RPI_UNIT_FRAMES;
+            while (i < len && (is_blank(s[i]) || s[i] == ','))
+                i++;
+            hs = i;
+            while (i < len && !is_blank(s[i]) && s[i] != ',')
+                i++;
+            hl = i - hs;
+            if (hl == 0 || scan_number(s + hs, hl) != hl || to_double(s + hs, hl, &pt->step) != 0 ||
+                !isfinite(pt->step)) {
+                quote(q, sizeof q, s + hs, hl);
+                return fail(ps, "the --map table's step '%s' is not a number", q, NULL);
+            }
+            pt->has_step = 1;
+        }
+    } else if (parse_velocity(ps, s + vstart, vlen, pt) != RP_OK) {
         return RP_ERR_SYNTAX;
+    }
     while (i < len && is_blank(s[i]))
         i++;
     if (i < len) {
         quote(q, sizeof q, s + i, len - i);
-        return fail(ps, "unexpected '%s' after the velocity", q, NULL);
+        return fail(ps, ps->keys ? "unexpected '%s' after the source time"
+                              : "unexpected '%s' after the velocity", q, NULL);
     }
     pt->line = ps->line;
     *has_point = 1;
     return RP_OK;
 }
 
-int rpi_velocity_parse(const char *text, size_t len, const char *name,
-                      rpi_point **points, size_t *count, char *err,
-                      size_t err_size)
+static int parse_text(const char *text, size_t len, const char *name, int keys,
+                      rpi_point **points, size_t *count, char *err, size_t err_size)
 {
     parser ps;
     rpi_point *pts = NULL, pt;
     size_t n = 0, cap = 0, pos = 0;
     int rc = RP_OK;
+    static const char table[] = "k,position,step";
 
     ps.name = name;
     ps.line = 0;
     ps.err = err;
     ps.err_size = err_size;
+    ps.keys = keys;
+    ps.map_table = 0;
     *points = NULL;
     *count = 0;
 
@@ -312,6 +349,12 @@ int rpi_velocity_parse(const char *text, size_t len, const char *name,
         if (line_len > 0 && text[end - 1] == '\r' && nl)
             line_len--;
         memset(&pt, 0, sizeof pt);
+        if (keys && ps.line == 1 && line_len == sizeof table - 1 &&
+            !memcmp(text + pos, table, line_len)) {
+            ps.map_table = 1;   /* --map's header: frames from here on */
+            pos = nl ? end + 1 : len;
+            continue;
+        }
         rc = parse_line(&ps, text + pos, line_len, &pt, &has_point);
         if (rc != RP_OK)
             break;
@@ -333,7 +376,8 @@ int rpi_velocity_parse(const char *text, size_t len, const char *name,
     }
     if (rc == RP_OK && n == 0) {
         ps.line = 0;
-        rc = fail(&ps, "no breakpoints (expected lines of TIME VELOCITY)", NULL, NULL);
+        rc = fail(&ps, keys ? "no keys (expected lines of OUTPUT_TIME SOURCE_TIME)"
+                            : "no breakpoints (expected lines of TIME VELOCITY)", NULL, NULL);
     }
     if (rc != RP_OK) {
         free(pts);
@@ -342,4 +386,17 @@ int rpi_velocity_parse(const char *text, size_t len, const char *name,
     *points = pts;
     *count = n;
     return RP_OK;
+}
+
+int rpi_velocity_parse(const char *text, size_t len, const char *name,
+                      rpi_point **points, size_t *count, char *err,
+                      size_t err_size)
+{
+    return parse_text(text, len, name, 0, points, count, err, err_size);
+}
+
+int rpi_keys_parse(const char *text, size_t len, const char *name, rpi_point **points,
+                   size_t *count, char *err, size_t err_size)
+{
+    return parse_text(text, len, name, 1, points, count, err, err_size);
 }

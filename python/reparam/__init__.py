@@ -83,6 +83,11 @@ _config_init = _fn("rp_map_config_init", None, ctypes.POINTER(_Config))
 _map_new = _fn("rp_map_new", _vp, ctypes.POINTER(_Config), _c_int_p)
 _map_free = _fn("rp_map_free", None, _vp)
 _map_load_file = _fn("rp_map_load_file", ctypes.c_int, _vp, ctypes.c_char_p)
+_warp_load_file = _fn("rp_map_load_warp_file", ctypes.c_int, _vp, ctypes.c_char_p)
+_warp_load_string = _fn("rp_map_load_warp_string", ctypes.c_int, _vp, ctypes.c_char_p,
+                        ctypes.c_char_p)
+_warp_set = _fn("rp_map_set_warp", ctypes.c_int, _vp, _c_double_p, _c_double_p,
+                ctypes.c_size_t)
 _map_load_string = _fn("rp_map_load_string", ctypes.c_int, _vp, ctypes.c_char_p,
                        ctypes.c_char_p)
 _map_set_points = _fn("rp_map_set_points", ctypes.c_int, _vp, _c_double_p, _c_double_p,
@@ -112,7 +117,7 @@ _stream_process = {
                               ctypes.c_size_t, _c_size_p, _vp, ctypes.c_size_t, _c_size_p,
                               ctypes.c_int)}
 
-_MODES = {"source": 0, "output": 1, "paper": 2}
+_MODES = {"source": 0, "output": 1, "paper": 2, "warp": 1}  # warp keys: an output-mode map
 _CURVES = {"linear": 0, "smooth": 1}
 _KERNEL_DEFAULT = -1
 _SAMPLE = {np.dtype(np.float32): 0, np.dtype(np.float64): 1}
@@ -148,7 +153,10 @@ class Map:
     rescales are refused, as in the library).
 
     mode: "source" (the curve over the source timeline), "output" (over
-    the output's time: 0 holds a frame, < 0 plays backwards) or "paper";
+    the output's time: 0 holds a frame, < 0 plays backwards), "paper", or
+    "warp": the velocity is warp keys instead, output time -> source time
+    (a path, "OUTPUT_TIME SOURCE_TIME" text, or a pair of arrays in
+    seconds: output times, source times);
     curve: "linear" or "smooth"; keep_ends: the output's last frame on the
     input's last; length (frames) or duration (seconds): scale the map to
     that output length.
@@ -158,7 +166,7 @@ class Map:
                  mode: str = "source", curve: str = "linear", keep_ends: bool = False,
                  length: Optional[int] = None, duration: Optional[float] = None) -> None:
         if mode not in _MODES:
-            raise ValueError(f"mode {mode!r}: use source, output or paper")
+            raise ValueError(f"mode {mode!r}: use source, output, paper or warp")
         if curve not in _CURVES:
             raise ValueError(f"curve {curve!r}: use linear or smooth")
         if length is not None and duration is not None:
@@ -183,9 +191,13 @@ class Map:
             raise ValueError(f"map: {_err(err.value)}")
         self.rate = float(rate)
         self.frames = frames
+        self.warp = mode == "warp"
         self._load(velocity)
 
     def _load(self, velocity: Velocity) -> None:
+        if self.warp:
+            self._load_warp(velocity)
+            return
         if isinstance(velocity, tuple) and len(velocity) == 2:
             t = np.ascontiguousarray(velocity[0], dtype=np.float64) * self.rate
             v = np.ascontiguousarray(velocity[1], dtype=np.float64)
@@ -210,6 +222,26 @@ class Map:
         if rc != 0:
             msg = _map_error(self._m).decode() or _err(rc)
             raise ValueError(msg)
+
+    def _load_warp(self, keys) -> None:
+        if isinstance(keys, tuple) and len(keys) == 2:
+            t = np.ascontiguousarray(keys[0], dtype=np.float64) * self.rate
+            s = np.ascontiguousarray(keys[1], dtype=np.float64) * self.rate
+            if t.shape != s.shape or t.ndim != 1:
+                raise ValueError("warp keys: output times and source times of one length")
+            rc = _warp_set(self._m, t.ctypes.data_as(_c_double_p),
+                           s.ctypes.data_as(_c_double_p), t.size)
+        elif isinstance(keys, (str, os.PathLike)):
+            text = os.fspath(keys)
+            if "\n" not in text and os.path.exists(text):
+                rc = _warp_load_file(self._m, text.encode())
+            else:
+                rc = _warp_load_string(self._m, text.encode(), b"<string>")
+        else:
+            raise ValueError("warp keys: a path, OUTPUT_TIME SOURCE_TIME text, or "
+                             "(output times, source times)")
+        if rc != 0:
+            raise ValueError(_map_error(self._m).decode() or _err(rc))
 
     def __del__(self) -> None:
         m = getattr(self, "_m", None)

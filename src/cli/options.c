@@ -10,6 +10,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include <sndfile.h>
 
@@ -375,8 +376,12 @@ static int apply(options *o, const opt_def *d, const char *val, const char *val2
             o->mode = RP_MODE_PAPER;
         else if (!strcmp(val, "output"))
             o->mode = RP_MODE_OUTPUT;
+        else if (!strcmp(val, "warp"))
+            o->mode = RP_MODE_OUTPUT, o->warp = 1;   /* keys make an output-mode map */
         else
-            return usage_error("--mode '%s': use source, output or paper", val);
+            return usage_error("--mode '%s': use source, output, paper or warp", val);
+        if (strcmp(val, "warp"))
+            o->warp = 0;
         return 0;
     case OPT_QUALITY:
         o->plug.kernel_set = 1;
@@ -580,6 +585,12 @@ static int check_combinations(options *o, char **pos, int npos)
     if (!o->velocity && !o->plug.spec)
         return usage_error("no velocity: give -v FILE or -v NUMBER (or --semitones N, or "
                            "--duration alone)");
+    if (o->warp && o->velocity && parse_real(o->velocity, &(double){ 0 }) &&
+        access(o->velocity, F_OK) != 0)
+        return usage_error("-m warp takes a file of warp keys (OUTPUT_TIME SOURCE_TIME "
+                           "lines), not a number: -v %s is a speed (-m output)", o->velocity);
+    if (o->warp && o->keep_ends)
+        return usage_error("--keep-ends with -m warp: the keys say where the output ends");
     if (o->velocity) {
         /* a bad number is a usage error (exit 2); a missing file waits for
          * the run, as a missing input does */

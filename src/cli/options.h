@@ -33,6 +33,7 @@ typedef struct options {
     char **inputs;         /* the inputs of a batch (in argv itself)     */
     int n_inputs;
     rp_mode mode;
+    int warp;              /* -m warp: -v FILE holds warp keys (output mode) */
     rp_curve curve;
     rp_kernel kernel;
     long long length;

@@ -25,7 +25,10 @@ static const opt_def table[] = {
       "source: the curve over the source timeline\n"
       "(default); output: over the output's time, where\n"
       "0 holds a frame and < 0 plays backwards; paper:\n"
-      "the paper's per-region rule" },
+      "the paper's per-region rule; warp: -v FILE\n"
+      "holds warp keys, OUTPUT_TIME SOURCE_TIME lines\n"
+      "(the last key the last frame; --curve smooth: a\n"
+      "monotone cubic; a --map table reads as keys)" },
     { OPT_QUALITY, 'q', "--quality", "KERNEL", 1,
       "the resampling kernel (\"Kernels\" below); default:\n"
       "sinc at 8 kHz and above, cubic below (motion\n"

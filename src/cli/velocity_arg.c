@@ -61,7 +61,7 @@ int velocity_arg_check(const char *v, rp_mode mode, char *msg, size_t size)
  * breakpoint at frame 0, through rp_map_set_points (the velocity's range
  * checked by velocity_arg_check, so that the message names -v and the
  * value as given). */
-static int load_velocity(rp_map *map, const char *v, rp_mode mode)
+static int load_velocity(rp_map *map, const char *v, rp_mode mode, int warp)
 {
     struct stat sb;
     char msg[512];
@@ -76,7 +76,7 @@ static int load_velocity(rp_map *map, const char *v, rp_mode mode)
         parse_real(v, &x);
         rc = rp_map_set_points(map, &t0, &x, 1);
     } else {
-        rc = rp_map_load_file(map, v);
+        rc = warp ? rp_map_load_warp_file(map, v) : rp_map_load_file(map, v);
     }
     if (rc != RP_OK) {
         const char *hint = rc == RP_ERR_NEEDS_RATE    ? " (give --rate or --time-column)"
@@ -95,8 +95,8 @@ static void notes_on_times(const options *o, const reader *in, const rp_map *map
 {
     struct stat sb;
     double last = rp_map_last_breakpoint(map);
-    if (stat(o->velocity, &sb) != 0)
-        return;   /* a constant */
+    if (stat(o->velocity, &sb) != 0 || o->warp)
+        return;   /* a constant; or warp keys, whose times are the output's */
     if (in->text && in->text->time_col >= 0 && in->text->t0 != 0)
         cli_note("%s: its times count from the first frame (0 s), not from the time "
                  "column's first value (%g s)", o->velocity, in->text->t0);
@@ -152,7 +152,7 @@ rp_map *make_map(const options *o, const reader *in)
         cli_error("%s: %s", in->name, rp_strerror(err));
         return NULL;
     }
-    if (load_velocity(map, o->velocity, o->mode) < 0) {
+    if (load_velocity(map, o->velocity, o->mode, o->warp) < 0) {
         rp_map_free(map);
         return NULL;
     }

@@ -146,7 +146,7 @@ same a.f32 b.f32 "--curve smooth at v = 1"
 expect 0 "" -- --curve smooth --map sm.csv -v "$ROOT/examples/fig3.vel" "$BVH"
 expect 0 "" -- --map lin.csv -v "$ROOT/examples/fig3.vel" "$BVH"
 cmp -s sm.csv lin.csv && bad "--curve smooth gave the linear curve's map" || ok
-expect 2 "--mode 'backwards': use source, output or paper" -- -m backwards -v 1 tone.wav x.wav
+expect 2 "--mode 'backwards': use source, output, paper or warp" -- -m backwards -v 1 tone.wav x.wav
 expect 2 "in output mode a velocity must be in [-1e6, 1e6]" -- -m output -v 2e6 tone.wav x.wav
 rm -f x.wav
 expect 1 "the output would have no frames: the curve never takes the input to its end" -- -m output -v 0 tone.wav x.wav

@@ -67,7 +67,7 @@ expect 2 "too many arguments" -- -v 1 in16.wav o.wav extra
 expect 2 "--block-size '0' is not a whole number" -- --block-size 0 -v 1 in16.wav o.wav
 expect 2 "--block-size 'x7' is not a whole number" -- --block-size x7 -v 1 in16.wav o.wav
 expect 2 "--block-size needs a value" -- -v 1 in16.wav o.wav --block-size
-expect 2 "--mode 'fast': use source, output or paper" -- -m fast -v 1 in16.wav o.wav
+expect 2 "--mode 'fast': use source, output, paper or warp" -- -m fast -v 1 in16.wav o.wav
 expect 2 "--curve 'cubic': use linear or smooth" -- --curve cubic -v 1 in16.wav o.wav
 expect 2 "--param is for --plugin" -- -P speed=2 -v 1 in16.wav o.wav
 expect 2 "--param 'speed': use ID=VALUE" -- --plugin x.so -P speed in16.wav o.wav

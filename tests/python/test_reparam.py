@@ -77,6 +77,23 @@ def test_positions_are_the_map_file(tmp_path):
     assert np.array_equal(p, rows[:, 1]) and np.array_equal(h, rows[:, 2])
 
 
+def test_warp_keys_are_the_cli(tmp_path):
+    keys = "0 0\n0.1 0.05\n0.15 0.05\n0.25 0.2\n"
+    path = tmp_path / "w.keys"
+    path.write_text(keys)
+    x = signal(12000, 2, np.float64)
+    y = reparam.retime(x, RATE, str(path), mode="warp", kernel="sinc")
+    want = cli(tmp_path, ["-m", "warp", "-q", "sinc", "-v", str(path)], x, "f64")
+    assert y.tobytes() == want.tobytes()
+    m = reparam.Map(RATE, keys, 12000, mode="warp")
+    assert m.output_length() == int(0.25 * RATE) + 1
+    p, _ = m.positions()
+    arrays = reparam.Map(RATE, ([0, 0.1, 0.15, 0.25], [0, 0.05, 0.05, 0.2]), 12000, mode="warp")
+    assert np.array_equal(arrays.positions()[0], p)
+    with pytest.raises(ValueError, match="not after the key before"):
+        reparam.Map(RATE, "0 0\n1 1\n1 2\n", 12000, mode="warp")
+
+
 def test_tau_round_trip():
     m = reparam.Map(RATE, RAMP, 48000)
     s = np.linspace(0, 0.99, 500)
