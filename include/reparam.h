@@ -193,8 +193,10 @@ int rp_map_set_lfo(rp_map *map, double hz, double depth, rp_lfo_shape shape);
 
 /* The output length M for an input of `frames` frames (the length rule
  * M = floor(tau(N) + 1/2), or the rescale's; in output mode floor(T) + 1
- * for the first T where p reaches N-1, else the last breakpoint rounded, or
- * the config's length). -1 if frames < 0 or map is NULL; RP_ERR_VALUE when
+ * for the first T where p reaches N-1 if the curve never turns back after
+ * it, else for the T where the held end velocity takes p to 0 (or to N-1),
+ * else the last breakpoint rounded, or the config's length; for warp keys
+ * the last key's frame + 1). -1 if frames < 0 or map is NULL; RP_ERR_VALUE when
  * M would not fit a long long (2^63 frames and more: -v 1e-6 over 1e13
  * frames). Never any other negative value. */
 long long rp_map_output_length(const rp_map *map, long long frames);

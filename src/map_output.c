@@ -107,8 +107,45 @@ static double first_time(const rpi_opiece *pcs, size_t n, double target)
     return NAN;
 }
 
+/* Whether the curve plays backwards anywhere from output time t on. */
+static int turns_back_after(const rpi_opiece *pcs, size_t n, double t)
+{
+    size_t j;
+    for (j = 0; j < n; j++) {
+        double len = j + 1 < n ? pcs[j + 1].ta - pcs[j].ta : INFINITY;
+        double from = t > pcs[j].ta ? t - pcs[j].ta : 0.0;
+        if (from >= len)
+            continue;
+        if (piece_v(&pcs[j], from) < 0.0 ||
+            (isfinite(len) ? piece_v(&pcs[j], len) : pcs[j].w[0]) < 0.0)
+            return 1;
+    }
+    return 0;
+}
+
+/* Where a curve that plays on past its last breakpoint ends: the held
+ * end velocity takes the position on to the first frame (backwards) or
+ * to the last (forwards) from where the last breakpoint left it; NaN
+ * where it holds there, or is there already. */
+static double played_out(const rpi_opiece *pcs, size_t n, double last_point, long long N)
+{
+    const rpi_opiece *pc = &pcs[n - 1];
+    double v = pc->w[0], p;
+    if (pc->w[1] != 0.0 || pc->w[2] != 0.0 || pc->w[3] != 0.0 || v == 0.0)
+        return NAN;
+    p = piece_p(pc, last_point - pc->ta);
+    if (v < 0.0 && p > 0.0)
+        return last_point + p / -v;
+    if (v > 0.0 && p < (double)(N - 1))
+        return last_point + ((double)(N - 1) - p) / v;
+    return NAN;
+}
+
 /* The output length for N input frames: frames 0 .. floor(T) where p
- * first reaches N-1 at T, else up to the last breakpoint. */
+ * first reaches N-1 at T, unless the curve turns back after that; else
+ * (and then) as far as the curve plays: past its last breakpoint, until
+ * its held end velocity takes the position to the first frame (or, going
+ * forwards, to the last), else up to the last breakpoint. */
 static long long length_for(const rpi_opiece *pcs, size_t n, double last_point, long long N,
                             int *too_long)
 {
@@ -117,6 +154,10 @@ static long long length_for(const rpi_opiece *pcs, size_t n, double last_point, 
     if (N <= 0)
         return 0;
     T = first_time(pcs, n, (double)(N - 1));
+    if (!isnan(T) && turns_back_after(pcs, n, T))
+        T = NAN;   /* it reaches the end, and plays on backwards */
+    if (isnan(T) && (T = played_out(pcs, n, last_point, N), !isnan(T)) && T < last_point)
+        T = NAN;
     if (!isnan(T)) {
         if (!(T < T_OUT_MAX)) {
             *too_long = 1;

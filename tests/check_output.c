@@ -95,6 +95,10 @@ START_TEST(length_rule)
         { "0 1\n20f 1\n20f 0\n60f 0\n60f 1\n", 100, 140 }, /* 40 frozen        */
         { "0 -1\n10f -1\n", 100, 10 },   /* held at 0, up to the last point     */
         { "0 1\n100f 1\n100f -1\n300f -1\n", 1000, 300 },
+        /* a curve that ends running backwards plays on until the first
+         * frame: from the end of the input, and from inside it */
+        { "0 1\n1000f 1\n1000f -1\n", 1000, 2001 },
+        { "0 1\n100f 1\n100f -1\n", 1000, 201 },
         { "0 0\n", 100, 0 },
         { "0 3", 1, 1 },                 /* N-1 = 0 is reached at once          */
         { "0 3", 0, 0 },

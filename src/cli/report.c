@@ -10,7 +10,10 @@
 #include "cli.h"
 
 /* Output mode: the curve's pieces over output time, and where each takes
- * the source (positions clamped into the input, as the output shows). */
+ * the source (positions clamped into the input, as the output shows);
+ * mean_v is the curve's own mean speed over the interval (its travel
+ * unclamped, over its span: 1 for a stretch at v = 1, even where the
+ * clamp at the last frame shortens what the output shows). */
 static int output_regions(FILE *f, const rp_map *map)
 {
     size_t i, n = rp_map_region_count(map);
@@ -28,7 +31,7 @@ static int output_regions(FILE *f, const rp_map *map)
         pe = rp_map_position(map, r.end);
         fprintf(f, "  %-6zu %12.3f %12.3f %12.4f %12.3f %12.3f %12.4f %10.6f\n", i + 1,
                 r.start, r.end, r.out_frames, ps, pe, pe - ps,
-                r.out_frames > 0 ? (pe - ps) / r.out_frames : 0.0);
+                r.delta_c > 0 ? r.delta_n / r.delta_c : 0.0);
         if (i == 0)
             first = ps;
         last = pe;

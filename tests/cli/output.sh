@@ -197,4 +197,15 @@ expect_code() { rp "$@" > /dev/null 2> err.txt; echo $?; }
 [ "$(expect_code --tape -v 1 "$ROOT/tests/data/mocap/good/lf.bvh" x.bvh)" = 2 ] &&
     grep -qF -- "--tape is for audio" err.txt && ok || bad "--tape on a BVH clip: $(cat err.txt)"
 
+# a curve whose last piece runs backwards plays until the first frame (3 s
+# forwards to the end, 3 s back), and --regions gives each region the
+# curve's own mean speed (1, then -1: not 143999 / 144000)
+printf '0 1\n3 1\n3 -1\n' > back.vel
+rp -m output -q linear -v back.vel tone.wav -t f32 back.f32 &&
+    [ "$(wc -c < back.f32)" -eq $(( (2 * 144000 + 1) * 4 )) ] && ok ||
+    bad "a curve that ends backwards: $(wc -c < back.f32) bytes, not $(( (2 * 144000 + 1) * 4 ))"
+rp -m output -v back.vel --regions tone.wav > back.txt &&
+    awk '$1 == 1 && $8 == "1.000000" { a = 1 } $1 == 2 && $8 == "-1.000000" { b = 1 } END { exit !(a && b) }' back.txt &&
+    ok || bad "--regions mean speeds: $(cat back.txt)"
+
 summary
