@@ -88,8 +88,9 @@ static const opt_def table[] = {
       "gives the rate when --rate is absent" },
     { OPT_UNWRAP, 0, "--unwrap", "LIST[:PERIOD]", 1,
       "these channels are angles (numbers as columns or\n"
-      "channels count, N-M, or names); PERIOD 360\n"
-      "unless given (BVH rotations are angles anyway)" },
+      "channels count, N-M, names, or patterns such as\n"
+      "'*rotation'); PERIOD 360 unless given (BVH\n"
+      "rotations are angles anyway)" },
     { OPT_ROTATIONS, 0, "--rotations", "euler|quat", 1,
       "BVH: resample each unwrapped angle (default), or\n"
       "each joint's rotation as a quaternion" },

@@ -14,6 +14,7 @@
  */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
+#include <fnmatch.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -72,6 +73,28 @@ static int named_channel(const reader *r, const char *name, char *matches, size_
             }
         }
     return more ? -3 : found;
+}
+
+/* A pattern ('*rotation', 'LeftArm.*', 'Hips.?position'): every channel
+ * whose name it matches (fnmatch: * ? and [...]) into want; how many. */
+static int glob_channels(const reader *r, const char *pat, unsigned char *want)
+{
+    int c, n = 0;
+    long col;
+    if (r->bvh) {
+        for (c = 0; c < r->bvh->channels; c++)
+            if (fnmatch(pat, r->bvh->names[c], 0) == 0)
+                want[c] = 1, n++;
+        return n;
+    }
+    if (r->text && r->text->header)
+        for (col = 0; col < r->text->cols; col++) {
+            char field[256];
+            header_field(r, col, field, sizeof field);
+            if (fnmatch(pat, field, 0) == 0 && column_channel(r, col) >= 0)
+                want[column_channel(r, col)] = 1, n++;
+        }
+    return n;
 }
 
 /* The message for a name that named_channel found more than once. */
@@ -199,6 +222,15 @@ int unwrap_option(reader *r, const char *spec)
                     goto out;
                 }
                 want[ch] = 1;
+            }
+            continue;
+        }
+        if (strpbrk(item, "*?[")) {
+            if (glob_channels(r, item, want) == 0) {
+                cli_error("--unwrap %s: '%s' matches no channel of %s%s", spec, item, r->name,
+                          r->bvh ? " (BVH channels are JOINT.Xrotation ...)" : "");
+                rc = -2;
+                goto out;
             }
             continue;
         }

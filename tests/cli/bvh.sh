@@ -158,6 +158,12 @@ print('%.4f %.4f %.4f' % (max(abs((v[k] - v[k - 1] + 180) % 360 - 180) for k in 
 rp -q linear -v 0.5 --time-column time --unwrap heading heading.csv hu.csv &&
     [ "$(steps hu.csv 1)" = "3.5000 -180.5000 179.0000" ] && ok || bad "--unwrap heading: $(steps hu.csv 1)"
 rp -q linear -v 0.5 --time-column time --unwrap 2 heading.csv hu2.csv && same hu.csv hu2.csv "--unwrap by number"
+rp -q linear -v 0.5 --time-column time --unwrap 'head*' heading.csv hu3.csv && same hu.csv hu3.csv "--unwrap by a pattern"
+expect 2 "'yaw*' matches no channel of heading.csv" -- -q linear -v 0.5 --time-column time --unwrap 'yaw*' heading.csv o.csv
+# on BVH a pattern names channels as JOINT.Xrotation: '*rotation' is what
+# the default unwraps; a joint's rotations alone differ from none
+rp -v 0.5 --unwrap '*rotation' "$DATA/cmu_131_01.bvh" ug.bvh && rp -v 0.5 "$DATA/cmu_131_01.bvh" ud.bvh &&
+    same ud.bvh ug.bvh "--unwrap '*rotation' on BVH" || bad "--unwrap '*rotation'"
 rp -q linear -v 0.5 --time-column time heading.csv hn.csv
 s=$(steps hn.csv 1)
 [ "${s%% *}" != 3.5000 ] && ok || bad "without --unwrap the heading should spin through the seam"
