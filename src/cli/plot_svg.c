@@ -153,9 +153,14 @@ static void panel_begin(FILE *f, const char *id, const char *title, const axis *
                 a->y0, x, a->y0 + 5);
         snprintf(buf, sizeof buf, "%g", fabs(t) < step * 1e-9 ? 0.0 : t);
         label(f, x, a->y0 + 18, "middle", "tick-label", buf);
+        if (a->rate > 0) {
+            /* the frame there, as timing editors count */
+            snprintf(buf, sizeof buf, "%.0f", fabs(t) < step * 1e-9 ? 0.0 : t * per);
+            label(f, x, a->y0 + 31, "middle", "tick-frame", buf);
+        }
     }
-    label(f, a->x1, a->y0 + 34, "end", "axis-label",
-          a->rate > 0 ? "time (s)" : "time (frames)");
+    label(f, a->x1, a->y0 + 45, "end", "axis-label",
+          a->rate > 0 ? "time (s), and frame below it" : "time (frames)");
     for (v = ceil(a->v0 / vstep) * vstep, count = 0; isfinite(v) && v <= a->v1 + vstep * 1e-9 &&
          count < MAX_TICKS; v = v + vstep > v ? v + vstep : INFINITY, count++) {
         double y = ax_y(a, v);
@@ -246,6 +251,23 @@ static void signal(FILE *f, const axis *a, const envelope *e)
             /* at least a pixel tall, so that a flat stretch shows */
             fprintf(f, "M%.2f %.2fV%.2f", x, ax_y(a, lo) + 0.5, ax_y(a, hi) - 0.5);
         }
+    }
+    fputs("\"/>\n", f);
+}
+
+/* The time warp: the source frame each output frame shows (as the map
+ * gives it: clamped into the input in output mode), and beside it v = 1
+ * from the start, dashed: the curve every timing editor draws. */
+static void warp(FILE *f, const axis *a, const rp_map *map, double M)
+{
+    int c, n = (int)PW;
+    if (a->v1 >= a->f0)
+        fprintf(f, "<line x1=\"%.2f\" y1=\"%.2f\" x2=\"%.2f\" y2=\"%.2f\" class=\"unit\"/>\n",
+                ax_x(a, 0), ax_y(a, 0), ax_x(a, fmin(M, a->v1)), ax_y(a, fmin(M, a->v1)));
+    fputs("<path class=\"warp\" d=\"", f);
+    for (c = 0; c <= n; c++) {
+        double k = M * c / n;
+        fprintf(f, "%s%.2f %.2f", c ? "L" : "M", ax_x(a, k), ax_y(a, rp_map_position(map, k)));
     }
     fputs("\"/>\n", f);
 }
@@ -369,9 +391,10 @@ int plot_write(plot *p, FILE *f, const rp_map *map, const plot_info *in)
     fprintf(f, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
                "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.0f\" height=\"%.0f\" "
                "viewBox=\"0 0 %.0f %.0f\" font-family=\"sans-serif\">\n",
-            WIDTH, TOP + 3 * BLOCK, WIDTH, TOP + 3 * BLOCK);
+            WIDTH, TOP + 4 * BLOCK + 20, WIDTH, TOP + 4 * BLOCK + 20);
     fputs("<style>.frame{fill:none;stroke:#555;stroke-width:1}"
           ".tick{stroke:#555}.grid{stroke:#e4e4e4}.tick-label{font-size:12px;fill:#333}"
+          ".tick-frame{font-size:10px;fill:#777}.warp{fill:none;stroke:#2a7a3b;stroke-width:2}"
           ".axis-label{font-size:12px;fill:#555}.panel-title{font-size:14px;fill:#111}"
           ".title{font-size:17px;font-weight:bold}.subtitle{font-size:13px;fill:#444}"
           ".region-label{font-size:12px;fill:#345}"
@@ -425,6 +448,16 @@ int plot_write(plot *p, FILE *f, const rp_map *map, const plot_info *in)
     panel_begin(f, "output", title, &a);
     regions(f, &a, map, 1);
     signal(f, &a, &p->out);
+    panel_end(f, &a);
+    if (ferror(f))
+        goto end;
+
+    /* the time warp: source frame against output frame */
+    set_axis(&a, 3, M, 0, N > 1 ? N - 1 : 1, in->rate);
+    panel_begin(f, "warp", "Time warp: the source frame each output frame shows (dashed: "
+                "v = 1)", &a);
+    regions(f, &a, map, 1);
+    warp(f, &a, map, M);
     panel_end(f, &a);
     fputs("</svg>\n", f);
 end:

@@ -13,6 +13,7 @@
  * pass of their own); on a pipe they go into [-PERIOD/2, PERIOD/2).
  */
 #define _POSIX_C_SOURCE 200809L
+#include <ctype.h>
 #include <errno.h>
 #include <fnmatch.h>
 #include <math.h>
@@ -47,14 +48,49 @@ static void list_add(char *list, size_t cap, long n)
  * called Hips, two columns called a): `matches` then lists their numbers
  * (BVH channels, or text columns, 1-based), and which one was meant is not
  * ours to guess. */
+/* A BVH channel name without its joint's namespace: "mixamorig:Hips.Yposition"
+ * is "Hips.Yposition" (Mixamo, MotionBuilder and Maya prefix joints so). */
+static const char *without_namespace(const char *name)
+{
+    const char *dot = strchr(name, '.'), *s, *after = name;
+    for (s = name; *s && (!dot || s < dot); s++)
+        if (*s == ':')
+            after = s + 1;
+    return after;
+}
+
+/* Whether channel name `full` (JOINT.Channel) is of joint `joint`, its
+ * namespace or not. */
+static int of_joint(const char *full, const char *joint)
+{
+    const char *j = without_namespace(full), *dot = strchr(full, '.');
+    size_t n = strlen(joint);
+    if (!dot)
+        return 0;
+    return ((size_t)(dot - full) == n && !strncmp(full, joint, n)) ||
+           ((size_t)(dot - j) == n && !strncmp(j, joint, n));
+}
+
 static int named_channel(const reader *r, const char *name, char *matches, size_t cap)
 {
-    int c, found = -1, more = 0;
+    int c, found = -1, more = 0, pass;
     long col;
     matches[0] = '\0';
     if (r->bvh) {
-        for (c = 0; c < r->bvh->channels; c++)
-            if (!strcmp(r->bvh->names[c], name)) {
+        /* the name as it is; then without the joints' namespaces; then a
+         * joint's name alone, which is its first channel */
+        for (pass = 0; pass < 3 && found < 0; pass++)
+            for (c = 0; c < r->bvh->channels; c++) {
+                const char *cn = r->bvh->names[c];
+                int hit = pass == 0   ? !strcmp(cn, name)
+                          : pass == 1 ? !strcmp(without_namespace(cn), without_namespace(name))
+                                      : !strchr(name, '.') && of_joint(cn, name);
+                if (!hit)
+                    continue;
+                if (pass == 2) {
+                    found = c;
+                    break;
+                }
                 list_add(matches, cap, c + 1);
                 more += found >= 0;
                 found = found < 0 ? c : found;
@@ -95,6 +131,36 @@ static int glob_channels(const reader *r, const char *pat, unsigned char *want)
                 want[column_channel(r, col)] = 1, n++;
         }
     return n;
+}
+
+/* Up to six channel names that hold `name` (its part after a namespace,
+ * or its joint), any case, for a message: " (close: a, b)" or "". */
+static void close_names(const reader *r, const char *name, char *buf, size_t cap)
+{
+    char want[128], *dot;
+    int c, n = 0;
+    buf[0] = '\0';
+    if (!r->bvh)
+        return;
+    snprintf(want, sizeof want, "%s", without_namespace(name));
+    dot = strchr(want, '.');
+    for (c = 0; c < r->bvh->channels && n < 6; c++) {
+        const char *cn = r->bvh->names[c];
+        int hit = 0;
+        size_t i, k, lw = dot ? (size_t)(dot - want) : strlen(want);
+        /* the joint part, or the whole name, appears in the channel's */
+        for (i = 0; cn[i] && !hit; i++) {
+            for (k = 0; k < lw && cn[i + k] &&
+                        tolower((unsigned char)cn[i + k]) == tolower((unsigned char)want[k]);
+                 k++)
+                ;
+            hit = lw > 0 && k == lw;
+        }
+        if (hit)
+            snprintf(buf + strlen(buf), cap - strlen(buf), "%s%s", n++ ? ", " : " (close: ", cn);
+    }
+    if (n)
+        snprintf(buf + strlen(buf), cap - strlen(buf), ")");
 }
 
 /* The message for a name that named_channel found more than once. */
@@ -245,9 +311,11 @@ int unwrap_option(reader *r, const char *spec)
             goto out;
         }
         if (c < 0) {
-            cli_error("--unwrap %s: %s has no channel named '%s'%s", spec, r->name, item,
+            char close[512];
+            close_names(r, item, close, sizeof close);
+            cli_error("--unwrap %s: %s has no channel named '%s'%s%s", spec, r->name, item,
                       r->bvh || (r->text && r->text->header) ? "" : " (it has no names: give "
-                                                                   "numbers)");
+                                                                   "numbers)", close);
             goto out;
         }
         want[c] = 1;
@@ -363,9 +431,12 @@ int reader_channel(const reader *r, const char *item, const char *opt)
         cli_error("%s %s: %s is the time column", opt, item, item);
         return -1;
     }
-    if (c < 0)
-        cli_error("%s %s: %s has no channel named '%s'%s", opt, item, r->name, item,
+    if (c < 0) {
+        char close[512];
+        close_names(r, item, close, sizeof close);
+        cli_error("%s %s: %s has no channel named '%s'%s%s", opt, item, r->name, item,
                   r->bvh || (r->text && r->text->header) ? "" : " (it has no names: give "
-                                                               "a number)");
+                                                               "a number)", close);
+    }
     return c;
 }

@@ -42,7 +42,7 @@ svg, regions, mapcsv, vel, N = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4
 ns = {'s': 'http://www.w3.org/2000/svg'}
 root = ET.parse(svg).getroot()
 panels = {g.get('id'): g for g in root.iter('{http://www.w3.org/2000/svg}g') if g.get('class') == 'panel'}
-assert set(panels) == {'input', 'velocity', 'output'}, panels.keys()
+assert set(panels) == {'input', 'velocity', 'output', 'warp'}, panels.keys()
 def axis(p):
     return [float(p.get(k)) for k in ('data-f0', 'data-f1', 'data-x0', 'data-x1',
                                       'data-v0', 'data-v1', 'data-y0', 'data-y1')]
@@ -63,6 +63,20 @@ def tau(s):
         if p[k] <= s <= p[k + 1]:
             return k + (s - p[k]) / (p[k + 1] - p[k]) if p[k + 1] > p[k] else k
     return float(len(p))
+# the time warp: its path's points are the map's positions at their frames
+wp = [e for e in panels['warp'].iter('{http://www.w3.org/2000/svg}path') if e.get('class') == 'warp'][0]
+import re
+pts = [(float(a), float(b)) for a, b in re.findall(r'[ML]([-0-9.]+) ([-0-9.]+)', wp.get('d'))]
+f0, f1, x0, x1, v0, v1, y0, y1 = axis(panels['warp'])
+assert len(pts) > 500 and v0 == 0 and v1 == N - 1, (len(pts), v0, v1)
+for x, y in pts[::50]:
+    k = f0 + (x - x0) / (x1 - x0) * (f1 - f0)
+    kk = min(int(round(k)), len(p) - 1)
+    if abs(k - kk) < 0.02:
+        assert abs(y - y_of(panels['warp'], p[kk])) < 0.05, (k, y, y_of(panels['warp'], p[kk]))
+# frame numbers under the seconds where there is a rate
+frames = [t.text for t in panels['input'].iter('{http://www.w3.org/2000/svg}text') if t.get('class') == 'tick-frame']
+assert frames[:3] == ['0', '120', '240'], frames[:3]
 for name, through in (('input', False), ('output', True), ('velocity', False)):
     rects = [r for r in panels[name].iter('{http://www.w3.org/2000/svg}rect') if r.get('class') == 'region']
     assert len(rects) == len(spans), (name, len(rects), len(spans))
@@ -106,6 +120,13 @@ same regions.txt regions2.txt "--regions beside --plot"
 # a BVH channel by name, a text column by name and by number
 rp --plot knee.svg --plot-channel LeftKnee.Xrotation -v "$FIG3" "$BVH" knee.bvh 2>/dev/null
 grep -q 'Input: LeftKnee.Xrotation' knee.svg && ok || bad "--plot-channel LeftKnee.Xrotation"
+# names as animators type them: without a rig's namespace, a joint alone
+rp --plot ns.svg --plot-channel Hips.Yposition -v 0.5 "$ROOT/tests/data/mocap/good/names.bvh" ns.bvh 2>/dev/null &&
+    grep -q 'Input: mixamorig:Hips.Yposition' ns.svg && ok || bad "--plot-channel Hips.Yposition on mixamorig:Hips"
+rp --plot toe.svg --plot-channel RightToe -v "$FIG3" "$BVH" toe.bvh 2>/dev/null &&
+    grep -q 'Input: RightToe.Zrotation' toe.svg && ok || bad "--plot-channel RightToe: its first channel"
+rp --plot k.svg --plot-channel Knee -v "$FIG3" "$BVH" k.bvh 2> err.txt
+grep -qF "has no channel named 'Knee' (close: LeftKnee.Zrotation" err.txt && ok || bad "close names: $(cat err.txt)"
 cmp -s walk.svg knee.svg && bad "another channel drew the same picture" || ok
 python3 -c "
 import math
