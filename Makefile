@@ -228,6 +228,11 @@ $(B)/embed: tests/embed_example.sh README.md $(STATIC)
 	tests/embed_example.sh extract README.md $(B)/embed.c
 	$(CC) $(BASEFLAGS) $(CFLAGS) $(B)/embed.c -o $@ $(STATIC) $(LDFLAGS) $(LDLIBS)
 
+$(B)/embed-stream: tests/embed_example.sh doc/guide.md $(STATIC)
+	@mkdir -p $(B)
+	tests/embed_example.sh extract doc/guide.md $(B)/embed-stream.c embed-stream
+	$(CC) $(BASEFLAGS) $(CFLAGS) $(B)/embed-stream.c -o $@ $(STATIC) $(LDFLAGS) $(LDLIBS)
+
 # check installs what is missing first, then builds and runs in a sub-make
 # so that pkg-config sees the freshly installed Check.
 check: deps
@@ -264,7 +269,7 @@ $(B)/chanmap: tests/cli/chanmap.c
 	@mkdir -p $(B)
 	$(CC) $(WARN) $(SNDFILE_FLAGS) $(CFLAGS) $< -o $@ $(SNDFILE_LIBS)
 
-check-run: $(TEST_BIN) $(B)/embed $(CLI) $(PLUGIN) $(HOST_EXAMPLE) $(B)/mkwalk $(B)/maxrss $(B)/chanmap \
+check-run: $(TEST_BIN) $(B)/embed $(B)/embed-stream $(CLI) $(PLUGIN) $(HOST_EXAMPLE) $(B)/mkwalk $(B)/maxrss $(B)/chanmap \
            $(BAD_RUNNING_SO) $(SHARED) $(if $(LADSPA_H),$(LADSPA_PLUGIN)) \
            $(if $(LV2_H),$(LV2_BUNDLE)/reparam-live.so)
 	@fail=0; for t in $(TEST_BIN); do $(RUN) $$t || fail=1; done; \
@@ -282,6 +287,9 @@ check-run: $(TEST_BIN) $(B)/embed $(CLI) $(PLUGIN) $(HOST_EXAMPLE) $(B)/mkwalk $
 	RUN="$(RUN)" B="$(B)" SANITIZED="$$SANITIZED" tests/cli/plot.sh || fail=1; \
 	$(RUN) $(B)/embed > $(B)/embed.out 2>&1 && tests/embed_example.sh verify README.md $(B)/embed.out \
 	    || { echo "embed example: FAILED"; fail=1; }; \
+	$(RUN) $(B)/embed-stream > $(B)/embed-stream.out 2>&1 && \
+	    tests/embed_example.sh verify doc/guide.md $(B)/embed-stream.out embed-stream \
+	    || { echo "the guide's stream example: FAILED"; fail=1; }; \
 	exit $$fail
 
 # the Python module's tests: Debian's python3, with python3-numpy and
