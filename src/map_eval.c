@@ -61,9 +61,7 @@ static void eval_at(const rp_map *map, double k, size_t *hint, double *p, double
     size_t j;
     const rpi_piece *pc;
     if (map->config.mode == RP_MODE_OUTPUT) {
-        rpi_output_eval(map, k, hint, p, h);
-        if (map->lfo_depth > 0)
-            rpi_lfo_at(map, k, p, h);
+        rpi_output_eval(map, k, hint, p, h);   /* with the LFO, before the clamp */
         return;
     }
     kk = map->c == 1.0 ? k : k * map->inv_c;
@@ -155,8 +153,6 @@ void rpi_map_eval_run(const rp_map *map, long long first, size_t count, size_t *
         /* a polynomial per piece: nothing to hoist but the lookup */
         for (i = 0; i < count; i++)
             rpi_output_eval(map, (double)(first + (long long)i), hint, p + i, h + i);
-        if (map->lfo_depth > 0)
-            rpi_lfo_run(map, first, count, p, h);
         return;
     }
     while (i < count) {

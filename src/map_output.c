@@ -386,6 +386,9 @@ void rpi_output_eval(const rp_map *map, double t, size_t *hint, double *p, doubl
     double hh;
     long long N = map->config.frames;
     rpi_output_eval_raw(map->opieces, map->n_opieces, t, hint, p, &hh);
+    /* the LFO rides on the curve; the clamp is on what they make */
+    if (map->lfo_depth > 0)
+        rpi_lfo_at(map, t, p, &hh);
     /* clamped into the input; where it is held the kernel is narrow */
     if (*p < 0.0) {
         *p = 0.0;

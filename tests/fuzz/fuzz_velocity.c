@@ -1,6 +1,7 @@
 /*
  * fuzz_velocity.c - libFuzzer target: any bytes as a velocity file, in
- * source, paper and output mode, with the linear and the smooth curve. A
+ * source, paper and output mode, with the linear and the smooth curve, and
+ * as warp keys (linear, smooth), with an LFO on what loads. A
  * load either fails with a FILE:LINE message or gives a map whose queries
  * are finite and monotone (output mode: inside the input, the times that
  * show a position ascending); no crash, no leak, no undefined behaviour
@@ -23,21 +24,28 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         return 0;
     memcpy(text, data, size);
     text[size] = '\0';
-    /* source, paper, output; then the three again with the smooth curve */
-    for (mode = 0; mode < 6; mode++) {
+    /* source, paper, output; then the three again with the smooth curve;
+     * then warp keys, linear and smooth (output-mode maps) */
+    for (mode = 0; mode < 8; mode++) {
         rp_map_config cfg;
         rp_map *map;
-        int err, rc, out = mode % 3 == 2;
+        int err, rc, keys = mode >= 6, out = mode % 3 == 2 || keys;
         rp_map_config_init(&cfg);
-        cfg.mode = mode % 3 == 0 ? RP_MODE_SOURCE : mode % 3 == 1 ? RP_MODE_PAPER
-                                                                  : RP_MODE_OUTPUT;
-        cfg.curve = mode >= 3 ? RP_CURVE_SMOOTH : RP_CURVE_LINEAR;
+        cfg.mode = keys ? RP_MODE_OUTPUT : mode % 3 == 0 ? RP_MODE_SOURCE
+                   : mode % 3 == 1 ? RP_MODE_PAPER : RP_MODE_OUTPUT;
+        cfg.curve = (mode >= 3 && mode < 6) || mode == 7 ? RP_CURVE_SMOOTH : RP_CURVE_LINEAR;
         cfg.rate = 120;
         cfg.frames = 1000;
         map = rp_map_new(&cfg, &err);
         if (!map)
             abort();
-        rc = rp_map_load_string(map, text, "fuzz");
+        rc = keys ? rp_map_load_warp_string(map, text, "fuzz")
+                  : rp_map_load_string(map, text, "fuzz");
+        /* an LFO on half the maps: shallow enough for any source curve
+         * whose slowest speed it stays under, else refused with a message */
+        if (rc == RP_OK && (size & 1) && rp_map_set_lfo(map, 5, 1e-7, RP_LFO_SINE) != RP_OK &&
+            strncmp(rp_map_error(map), "LFO:", 4) != 0)
+            abort();
         if (rc == RP_OK) {
             double prev = -1, p[64], h[64];
             long long M = rp_map_output_length(map, 1000), k;
