@@ -495,7 +495,8 @@ rp_map *rpi_map_clone(const rp_map *map, int *error)
 
 static int load_text(rp_map *map, const char *text, size_t len, const char *name, int keys);
 
-int rp_map_load_string(rp_map *map, const char *text, const char *name)
+/* A text given whole: the checks of both string loaders. */
+static int load_string(rp_map *map, const char *text, const char *name, int keys)
 {
     if (!map)
         return RP_ERR_ARG;
@@ -505,7 +506,17 @@ int rp_map_load_string(rp_map *map, const char *text, const char *name)
         rpi_map_set_error(map->error, sizeof map->error, RP_ERR_ARG, name, 0, "no text");
         return RP_ERR_ARG;
     }
-    return load_text(map, text, strlen(text), name, 0);
+    return load_text(map, text, strlen(text), name, keys);
+}
+
+int rp_map_load_string(rp_map *map, const char *text, const char *name)
+{
+    return load_string(map, text, name, 0);
+}
+
+int rp_map_load_warp_string(rp_map *map, const char *text, const char *name)
+{
+    return load_string(map, text, name, 1);
 }
 
 /* A velocity or warp file's text, whole (stopping at a NUL byte), into
@@ -611,18 +622,6 @@ int rp_map_load_warp_file(rp_map *map, const char *path)
     return load_file(map, path, 1);
 }
 
-int rp_map_load_warp_string(rp_map *map, const char *text, const char *name)
-{
-    if (!map)
-        return RP_ERR_ARG;
-    if (!name)
-        name = "<string>";
-    if (!text) {
-        rpi_map_set_error(map->error, sizeof map->error, RP_ERR_ARG, name, 0, "no text");
-        return RP_ERR_ARG;
-    }
-    return load_text(map, text, strlen(text), name, 1);
-}
 
 /* x in the fewest digits that read back as x (1e-07, not
  * 9.9999999999999995e-08), for messages that quote the point. */
