@@ -280,6 +280,7 @@ check-run: $(TEST_BIN) $(B)/embed $(B)/embed-stream $(CLI) $(PLUGIN) $(HOST_EXAM
 	RUN="$(RUN)" B="$(B)" tests/cli/jobs.sh || fail=1; \
 	RUN="$(RUN)" B="$(B)" PYTHON="$(PYTHON)" tests/cli/audio.sh || fail=1; \
 	RUN="$(RUN)" B="$(B)" PYTHON="$(PYTHON)" tests/cli/warp.sh || fail=1; \
+	RUN="$(RUN)" B="$(B)" PYTHON="$(PYTHON)" tests/cli/rate.sh || fail=1; \
 	if [ -z "$(RUN)" ] && [ -z "$$SANITIZED" ]; then \
 	    B="$(B)" tests/cli/hosts.sh || fail=1; \
 	    REPARAM_LIB=$(B)/libreparam.so REPARAM_CLI=$(B)/reparam PYTHONPATH=python \

@@ -176,6 +176,17 @@ double rp_map_velocity(const rp_map *map, double s);
 void rp_map_positions(const rp_map *map, long long first, size_t count,
                       double *p, double *h);
 
+/* A new output frame rate, in one pass with the retime (a 120 Hz capture
+ * to a 30 fps clip; 48 kHz a semitone up into 44.1 kHz): output frame k
+ * is at time k / out_rate, so p(k) and h(k) are the input-rate map's at
+ * k * rate / out_rate (the kernel widens where the rate falls: it is
+ * anti-aliased), and the length floor(tau(N) out_rate / rate + 1/2) (a
+ * rescale's length is in output frames at out_rate). Call it before a
+ * load; loads keep it. Source and paper modes. RP_OK, RP_ERR_ARG (NULL),
+ * RP_ERR_NEEDS_RATE (no rate), RP_ERR_VALUE (out_rate not in (0, 1e9],
+ * or output mode). */
+int rp_map_set_output_rate(rp_map *map, double out_rate);
+
 /* An LFO added to the velocity (vibrato, wow, flutter): the step becomes
  * h(k) + depth * shape(2 pi hz t), t = k / rate the output time in seconds
  * from output frame 0 (a sine or a triangle, both rising from 0), and

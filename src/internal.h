@@ -124,6 +124,9 @@ struct rp_map {
      * k the output frame; depth 0: none */
     double lfo_hz, lfo_depth;
     rp_lfo_shape lfo_shape;
+    double rate_f;         /* rp_map_set_output_rate: out_rate / rate, the
+                            * output's frames per input frame of time; 0:
+                            * the input's rate                           */
     long long warp_length; /* warp keys (map_warp.c): the output's length
                             * they give, the last key's frame + 1; -1 for
                             * a velocity curve                           */

@@ -197,11 +197,15 @@ static void merge_flat(built *b)
     b->n_pieces = n;
 }
 
-static int rescale(const rp_map_config *cfg, built *b, char *err,
+/* The rescale c (tau = c tau0) and the length. f is the output rate's
+ * factor (rp_map_set_output_rate: out_rate / rate), which scales the
+ * output's frames where no length is given; a given length is in the
+ * output's own frames already. */
+static int rescale(const rp_map_config *cfg, double f, built *b, char *err,
                    size_t err_size, const char *name)
 {
     long long N = cfg->frames, M;
-    b->c = 1.0;
+    b->c = f;
     b->length = -1;
     if (N < 0)
         return RP_OK;
@@ -215,7 +219,7 @@ static int rescale(const rp_map_config *cfg, built *b, char *err,
             return rpi_map_set_error(err, err_size, RP_ERR_VALUE, name, 0,
                              "the output would be longer than 4e15 frames");
         }
-        M = cfg->length > 0 ? cfg->length : (long long)floor(last + 0.5) + 1;
+        M = cfg->length > 0 ? cfg->length : (long long)floor(last * f + 0.5) + 1;
         if (last > 0 && M > 1)
             b->c = (double)(M - 1) / last;
     } else if (cfg->rescale == RP_RESCALE_LENGTH) {
@@ -227,7 +231,7 @@ static int rescale(const rp_map_config *cfg, built *b, char *err,
         }
         b->c = (double)M / T;
     } else {
-        double T = rpi_map_tau0(b->pieces, b->n_pieces, b->tab, (double)N);
+        double T = rpi_map_tau0(b->pieces, b->n_pieces, b->tab, (double)N) * f;
         if (!(T < 4.0e15)) {
             return rpi_map_set_error(err, err_size, RP_ERR_VALUE, name, 0,
                              "the output would be longer than 4e15 frames");
@@ -309,7 +313,8 @@ static int build(rp_map *map, const rpi_point *pts, size_t n, const char *name)
     }
     if (rc == RP_OK) {
         merge_flat(&b);
-        rc = rescale(&map->config, &b, map->error, sizeof map->error, name);
+        rc = rescale(&map->config, map->rate_f > 0 ? map->rate_f : 1.0, &b, map->error,
+                     sizeof map->error, name);
     }
     if (rc != RP_OK) {
         free(tv);
@@ -696,4 +701,22 @@ const char *rp_map_error(const rp_map *map)
 const rp_map_config *rp_map_get_config(const rp_map *map)
 {
     return map ? &map->config : NULL;
+}
+
+int rp_map_set_output_rate(rp_map *map, double out_rate)
+{
+    if (!map)
+        return RP_ERR_ARG;
+    if (!(map->config.rate > 0))
+        return rpi_map_set_error(map->error, sizeof map->error, RP_ERR_NEEDS_RATE, "rate", 0,
+                                 "a new output rate needs the input's rate");
+    if (!(out_rate > 0 && out_rate <= 1e9))
+        return rpi_map_set_error(map->error, sizeof map->error, RP_ERR_VALUE, "rate", 0,
+                                 "the output rate must be above 0 and at most 1e9");
+    if (map->config.mode == RP_MODE_OUTPUT)
+        return rpi_map_set_error(map->error, sizeof map->error, RP_ERR_VALUE, "rate", 0,
+                                 "a new output rate is for source and paper mode (an output-"
+                                 "mode curve is drawn over the output's own frames)");
+    map->rate_f = out_rate / map->config.rate;
+    return RP_OK;
 }

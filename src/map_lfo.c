@@ -18,12 +18,18 @@
 
 #define TWO_PI_L 6.283185307179586476925286766559L
 
+/* The output's frames a second: the input's, or rp_map_set_output_rate's. */
+static long double out_rate(const rp_map *map)
+{
+    return (long double)map->config.rate * (map->rate_f > 0 ? (long double)map->rate_f : 1.0L);
+}
+
 /* The phase of output frame k in cycles, in [0, 1): hz k / rate in long
  * double (not k times a rounded hz / rate, which after hours would be
  * 1e-11 cycles off). */
 static long double phase(const rp_map *map, double k)
 {
-    long double u = (long double)map->lfo_hz * (long double)k / (long double)map->config.rate;
+    long double u = (long double)map->lfo_hz * (long double)k / out_rate(map);
     return u - floorl(u);
 }
 
@@ -46,7 +52,7 @@ static long double tri_integral(long double u)
 void rpi_lfo_at(const rp_map *map, double k, double *p, double *h)
 {
     long double u = phase(map, k);
-    long double c = (long double)map->lfo_hz / (long double)map->config.rate;
+    long double c = (long double)map->lfo_hz / out_rate(map);
     long double d = (long double)map->lfo_depth;
     if (map->lfo_shape == RP_LFO_TRIANGLE) {
         *p = (double)((long double)*p + d * tri_integral(u) / c);

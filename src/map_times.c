@@ -26,7 +26,8 @@ static int unit_scale(const rp_map *map, rp_unit unit, double *per_frame)
     return RP_OK;
 }
 
-/* The checks both directions share; *r gets frames per unit. */
+/* The checks both directions share; *r gets frames per unit (source
+ * frames; the output's are *r times the output rate's factor). */
 static int check(const rp_map *map, const double *x, size_t n, const double *y,
                  rp_unit unit, double *r)
 {
@@ -44,29 +45,31 @@ static int check(const rp_map *map, const double *x, size_t n, const double *y,
 
 int rp_map_to_output(const rp_map *map, const double *src, size_t n, double *out, rp_unit unit)
 {
-    double r, h0;
+    double r, ro, h0;
     size_t i;
     int rc = check(map, src, n, out, unit, &r);
     if (rc != RP_OK)
         return rc;
     h0 = rp_map_step(map, 0.0);
+    ro = unit == RP_UNIT_SECONDS && map->rate_f > 0 ? r * map->rate_f : r;
     for (i = 0; i < n; i++) {
         double s = src[i] * r;
         double t = s >= 0 ? rp_map_tau(map, s) : s / h0;
-        out[i] = t / r;
+        out[i] = t / ro;
     }
     return RP_OK;
 }
 
 int rp_map_to_source(const rp_map *map, const double *out, size_t n, double *src, rp_unit unit)
 {
-    double r;
+    double r, ro;
     size_t i;
     int rc = check(map, out, n, src, unit, &r);
     if (rc != RP_OK)
         return rc;
+    ro = unit == RP_UNIT_SECONDS && map->rate_f > 0 ? r * map->rate_f : r;
     for (i = 0; i < n; i++)
-        src[i] = rp_map_position(map, out[i] * r) / r;
+        src[i] = rp_map_position(map, out[i] * ro) / r;
     return RP_OK;
 }
 

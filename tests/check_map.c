@@ -508,6 +508,50 @@ START_TEST(regions_held_ends_and_unknown_length)
 }
 END_TEST
 
+/* rp_map_set_output_rate: output frame k at k / out_rate s is the input-
+ * rate map's frame k * rate / out_rate, its step scaled alike, the length
+ * the input-rate map's tau(N) times out_rate / rate, rounded; a given
+ * length is in the new frames; output mode is refused. */
+START_TEST(output_rate)
+{
+    static const char *vels[] = { "0 4", "0 1\n20% 0.5\n60% 2\n100% 1.3\n" };
+    size_t v;
+    for (v = 0; v < 2; v++) {
+        rp_map_config cfg;
+        rp_map *base, *fast;
+        int err;
+        long long k, M;
+        double T;
+        rp_map_config_init(&cfg);
+        cfg.rate = 120;
+        cfg.frames = 994;
+        base = tu_map_cfg(&cfg, vels[v]);
+        fast = rp_map_new(&cfg, &err);
+        ck_assert_int_eq(rp_map_set_output_rate(fast, 30), RP_OK);
+        ck_assert_int_eq(rp_map_load_string(fast, vels[v], "v"), RP_OK);
+        T = rp_map_tau(base, 994.0);
+        M = rp_map_output_length(fast, 994);
+        ck_assert_int_eq(M, (long long)floor(T * 0.25 + 0.5));
+        for (k = 0; k < M; k++) {
+            double p = rp_map_position(fast, (double)k), want = rp_map_position(base, 4.0 * k);
+            ck_assert_msg(fabs(p - want) < 1e-9 * (1 + want), "%zu k %lld: %.12f vs %.12f", v, k,
+                          p, want);
+            ck_assert(fabs(rp_map_step(fast, (double)k) - 4 * rp_map_step(base, 4.0 * k)) < 1e-9);
+        }
+        rp_map_free(base);
+        rp_map_free(fast);
+    }
+    {
+        rp_map *out = tu_map("0 1", RP_MODE_OUTPUT, 120, 994);
+        rp_map *norate = tu_map("0f 1", RP_MODE_SOURCE, 0, 994);
+        ck_assert_int_eq(rp_map_set_output_rate(out, 30), RP_ERR_VALUE);
+        ck_assert_int_eq(rp_map_set_output_rate(norate, 30), RP_ERR_NEEDS_RATE);
+        rp_map_free(out);
+        rp_map_free(norate);
+    }
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("map");
@@ -526,6 +570,7 @@ int main(void)
     tcase_add_test(tc, identity_is_exact);
     tcase_add_test(tc, paper_regions_fig3);
     tcase_add_test(tc, regions_held_ends_and_unknown_length);
+    tcase_add_test(tc, output_rate);
     suite_add_tcase(s, tc);
     return tu_run_suite(s);
 }

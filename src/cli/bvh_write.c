@@ -1,7 +1,8 @@
 /*
  * bvh_write.c - a BVH file from what the BVH reader kept (doc/DESIGN.md,
  * "BVH"): the input's hierarchy byte for byte, the Frames: count of the
- * output, the Frame Time line as written (the rate does not change), and
+ * output, the Frame Time line as written (or, with --out-rate, its time
+ * one over the new rate), and
  * each value in its channel's own format, rows laid out as the input's
  * were. At v = 1 the output is the input, byte for byte.
  *
@@ -25,6 +26,7 @@ typedef struct bvh_writer {
     int is_double;
     long long announced;   /* the count written, -1 until the end        */
     long long k;           /* frames written                             */
+    double out_rate;       /* --out-rate: the Frame Time is 1 / this     */
 } bvh_writer;
 
 /* One value as its channel was written; a tiny negative that rounds to
@@ -101,12 +103,33 @@ static void bvh_wfree(writer *w)
     w->impl = NULL;
 }
 
+/* The part after the count as written, or with --out-rate its Frame
+ * Time's number replaced by one over the new rate (7 decimals, as
+ * exporters write 0.0333333). */
+static void put_mid(bvh_writer *b)
+{
+    const bvh_meta *m = b->m;
+    size_t i, j;
+    for (i = 0; b->out_rate > 0 && i + 5 <= m->mid_len; i++)
+        if (!memcmp(m->mid + i, "Time:", 5)) {
+            for (i += 5; i < m->mid_len && (m->mid[i] == ' ' || m->mid[i] == '\t'); i++)
+                ;
+            for (j = i; j < m->mid_len && strchr("0123456789.eE+-", m->mid[j]); j++)
+                ;
+            fwrite(m->mid, 1, i, b->f);
+            fprintf(b->f, "%.7f", 1.0 / b->out_rate);
+            fwrite(m->mid + j, 1, m->mid_len - j, b->f);
+            return;
+        }
+    fwrite(m->mid, 1, m->mid_len, b->f);
+}
+
 static int put_header(bvh_writer *b, long long frames)
 {
     const bvh_meta *m = b->m;
     fwrite(m->head, 1, m->head_len, b->f);
     fprintf(b->f, "%lld", frames);
-    fwrite(m->mid, 1, m->mid_len, b->f);
+    put_mid(b);
     b->announced = frames;
     return ferror(b->f) ? -1 : 0;
 }
@@ -158,6 +181,7 @@ int bvh_writer_open(writer *w, const char *name, int fd, const reader *in, long 
         return -1;
     }
     b->m = in->bvh;
+    b->out_rate = in->out_rate;
     b->is_double = in->use_double;
     b->announced = -1;
     b->f = fdopen(dup(fd), "w");

@@ -204,6 +204,7 @@ struct reader {
                            /* and out (plot.h), or NULL                  */
     const rp_map *tape;    /* --tape: the level of output frame k follows */
                            /* the speed there, min(1, |h(k)|), or NULL    */
+    double out_rate;       /* --out-rate: the output's rate (0: the input's) */
     long long out_first;   /* --range: the output frame the writer's first */
                            /* frame is (a regenerated time column starts   */
                            /* there), else 0                               */

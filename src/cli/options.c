@@ -379,6 +379,11 @@ static int apply(options *o, const opt_def *d, const char *val, const char *val2
         return 0;
     case OPT_LFO:
         return parse_lfo(o, val);
+    case OPT_OUT_RATE:
+        if (!parse_real(val, &o->out_rate) || !(o->out_rate > 0 && o->out_rate <= 1e9))
+            return usage_error("--out-rate '%s': give a rate in Hz above 0 and at most 1e9",
+                               val);
+        return 0;
     case OPT_NO_DITHER:
         o->want.no_dither = 1;
         return 0;
@@ -535,6 +540,12 @@ static int check_combinations(options *o, char **pos, int npos)
     }
     if (o->plug.n_params && !o->plug.spec)
         return usage_error("--param is for --plugin");
+    if (o->out_rate > 0 && o->plot_file)
+        return usage_error("--plot with --out-rate: the picture's axes are the input's rate");
+    if (o->out_rate > 0 && (o->mode == RP_MODE_OUTPUT || o->plug.spec))
+        return usage_error("--out-rate is for source and paper mode%s", o->plug.spec
+                           ? ", not --plugin" : ": an output-mode curve or warp is drawn over "
+                           "the output's own time");
     if (o->lfo.depth > 0 && o->plug.spec)
         return usage_error("--lfo is for the built-in map, not --plugin");
     if (o->lfo.depth > 0 && o->n_companions)

@@ -78,6 +78,10 @@ static const opt_def table[] = {
       "round to 16 bits or fewer plainly: without it\n"
       "TPDF dither is added (not to a sample already\n"
       "on the grid: v = 1, linear stays bit for bit)" },
+    { OPT_OUT_RATE, 'r', "--out-rate", "HZ", 1,
+      "the output at this rate, in the same pass (120 Hz\n"
+      "mocap to 30 fps, 48 kHz to 44.1 kHz; anti-\n"
+      "aliased); --rate is the input's, for raw input" },
     { OPT_RAW, 0, "--raw", "f32|f64|s16", 1,
       "the input is headerless samples (with --rate and\n"
       "--channels), native byte order" },

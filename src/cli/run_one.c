@@ -377,6 +377,7 @@ int run_one(const options *base, const char *input, const char *output)
         goto fail;
     out_len = o.range.set ? k1 - k0 : rp_map_output_length(map, in.frames);
     in.out_first = k0;
+    in.out_rate = o.out_rate;
     if (o.output && size_guard(o.output, &spec, &in, out_len, o.force) < 0)
         goto fail;
     /* every output is opened before the first sample, so that one that

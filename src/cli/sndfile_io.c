@@ -432,7 +432,7 @@ int sndfile_writer_open(writer *w, const char *name, int fd, int major, int sub,
     SF_INFO info;
     char why[256];
     sf_writer *s;
-    int rf64, rate = sample_audio_rate(name, in->rate);
+    int rf64, rate = sample_audio_rate(name, in->out_rate > 0 ? in->out_rate : in->rate);
     memset(&info, 0, sizeof info);
     if (rate < 0)
         return -1;

@@ -133,7 +133,7 @@ int text_writer_open(writer *w, const char *name, int fd, const reader *in)
         t->from_text = 1;
         if (spec.kind == FMT_TEXT && spec.delim != in->text->delim)
             t->meta.delim = spec.delim;
-        t->out_dt = t->meta.dt;
+        t->out_dt = in->out_rate > 0 && t->meta.dt > 0 ? 1.0 / in->out_rate : t->meta.dt;
     } else {
         t->meta.delim = spec.kind == FMT_TEXT ? spec.delim : ',';
         t->meta.cols = in->channels;

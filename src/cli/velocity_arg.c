@@ -152,6 +152,12 @@ rp_map *make_map(const options *o, const reader *in)
         cli_error("%s: %s", in->name, rp_strerror(err));
         return NULL;
     }
+    if (o->out_rate > 0 && rp_map_set_output_rate(map, o->out_rate) != RP_OK) {
+        cli_error("%s: --out-rate: %s%s", in->name, rp_map_error(map),
+                  in->rate > 0 ? "" : " (give --rate)");
+        rp_map_free(map);
+        return NULL;
+    }
     if (load_velocity(map, o->velocity, o->mode, o->warp) < 0) {
         rp_map_free(map);
         return NULL;

@@ -1,0 +1,47 @@
+#!/bin/sh
+# tests/cli/rate.sh - --out-rate: a new output frame rate in the retime's
+# pass. Frame counts against the test's own integral, BVH's Frame Time,
+# a 1 Hz sine sampled at 120 Hz coming out at 30 fps within the cubic
+# kernel's error, its time column at 1/30 s, audio rates, errors.
+#
+#   B=build RUN="" PYTHON=/usr/bin/python3 tests/cli/rate.sh
+set -u
+NAME=rate
+. tests/cli/common.sh
+PYTHON=${PYTHON:-python3}
+CLIP="$ROOT/tests/data/mocap/cmu_131_01.bvh"   # 994 frames at 120 Hz
+cd "$T" || exit 1
+# 120 Hz at v = 4 to 30 fps: tau(N) = 994 / 4 input-rate frames, x 30/120
+rp -v 4 --out-rate 30 "$CLIP" g30.bvh && grep -q '^Frames: 62$' g30.bvh && grep -q '^Frame Time: 0.0333333$' g30.bvh &&
+    ok || bad "120 Hz at -v 4 to 30 fps: $(grep -A1 Frames: g30.bvh | tr '\n' ' ')"
+rp -v 0.5 --keep-ends --out-rate 60 "$CLIP" k60.bvh && grep -q '^Frames: 994$' k60.bvh && ok ||
+    bad "--keep-ends at 60 fps: $(grep Frames: k60.bvh)"
+# a 1 Hz sine at 120 Hz, 4 s, to 30 fps at v = 1: the sine at k / 30
+"$PYTHON" -c "
+import math
+print('time,s')
+for k in range(480):
+    print('%.6f,%.9f' % (k / 120, math.sin(2 * math.pi * k / 120)))" > sine.csv
+rp -q cubic -v 1 --time-column time --out-rate 30 sine.csv s30.csv || bad "sine to 30 fps"
+"$PYTHON" - s30.csv << 'PY' > sine.txt 2>&1 && ok || bad "the sine at 30 fps: $(cat sine.txt)"
+import math, sys
+rows = [l.split(',') for l in open(sys.argv[1]).read().split()[1:]]
+assert len(rows) == 120, len(rows)
+worst = dt = 0.0
+for k, (t, s) in enumerate(rows[2:-2], 2):
+    worst = max(worst, abs(float(s) - math.sin(2 * math.pi * k / 30)))
+    dt = max(dt, abs(float(t) - k / 30))
+print(f"worst {worst:.3g}, time column off by {dt:.3g} s")
+sys.exit(0 if worst < 1e-3 and dt < 1e-6 else 1)
+PY
+# audio: 48 kHz a semitone up into 44.1 kHz
+sox -V1 -n -r 48000 -c 2 in.wav synth 1 sine 440
+rp --quiet --semitones 1 --out-rate 44100 in.wav o.wav && [ "$(soxi -r o.wav)" = 44100 ] &&
+    [ "$(soxi -s o.wav)" = "$("$PYTHON" -c 'print(int(48000 / 2 ** (1 / 12) * 44100 / 48000 + 0.5))')" ] && ok ||
+    bad "a semitone up into 44.1 kHz: $(soxi -r o.wav) Hz, $(soxi -s o.wav) frames"
+rp --quiet --semitones 1 --out-rate 44100 in.wav - | sox -V1 -t wav - p.wav && [ "$(soxi -r p.wav)" = 44100 ] && ok ||
+    bad "--out-rate onto a pipe"
+expect 2 "--out-rate is for source and paper mode" -- -m output --out-rate 30 -v 1 in.wav o.wav
+expect 2 "--out-rate '0': give a rate in Hz" -- --out-rate 0 -v 1 in.wav o.wav
+no_temp . "rate runs"
+summary
