@@ -83,6 +83,7 @@ _config_init = _fn("rp_map_config_init", None, ctypes.POINTER(_Config))
 _map_new = _fn("rp_map_new", _vp, ctypes.POINTER(_Config), _c_int_p)
 _map_free = _fn("rp_map_free", None, _vp)
 _map_load_file = _fn("rp_map_load_file", ctypes.c_int, _vp, ctypes.c_char_p)
+_set_output_rate = _fn("rp_map_set_output_rate", ctypes.c_int, _vp, ctypes.c_double)
 _warp_load_file = _fn("rp_map_load_warp_file", ctypes.c_int, _vp, ctypes.c_char_p)
 _warp_load_string = _fn("rp_map_load_warp_string", ctypes.c_int, _vp, ctypes.c_char_p,
                         ctypes.c_char_p)
@@ -159,12 +160,14 @@ class Map:
     seconds: output times, source times);
     curve: "linear" or "smooth"; keep_ends: the output's last frame on the
     input's last; length (frames) or duration (seconds): scale the map to
-    that output length.
+    that output length; out_rate: the output at that frame rate (source
+    and paper mode; the command line's --out-rate).
     """
 
     def __init__(self, rate: float, velocity: Velocity, frames: Optional[int] = None, *,
                  mode: str = "source", curve: str = "linear", keep_ends: bool = False,
-                 length: Optional[int] = None, duration: Optional[float] = None) -> None:
+                 length: Optional[int] = None, duration: Optional[float] = None,
+                 out_rate: Optional[float] = None) -> None:
         if mode not in _MODES:
             raise ValueError(f"mode {mode!r}: use source, output, paper or warp")
         if curve not in _CURVES:
@@ -192,6 +195,8 @@ class Map:
         self.rate = float(rate)
         self.frames = frames
         self.warp = mode == "warp"
+        if out_rate is not None and _set_output_rate(self._m, float(out_rate)) != 0:
+            raise ValueError(_map_error(self._m).decode())
         self._load(velocity)
 
     def _load(self, velocity: Velocity) -> None:
@@ -313,7 +318,8 @@ def _frames_channels(x: np.ndarray) -> Tuple[np.ndarray, int]:
 
 def retime(x: np.ndarray, rate: float, velocity: Velocity, *, mode: str = "source",
            kernel: Optional[str] = None, curve: str = "linear", keep_ends: bool = False,
-           length: Optional[int] = None, duration: Optional[float] = None) -> np.ndarray:
+           length: Optional[int] = None, duration: Optional[float] = None,
+           out_rate: Optional[float] = None) -> np.ndarray:
     """Retime x (float32 or float64, (frames,) or (frames, channels)) at
     `rate` Hz by `velocity`: a number, a path, velocity-file text, or
     (times in s, velocities). kernel: linear, cubic, lanczos3, sinc or
@@ -324,7 +330,7 @@ def retime(x: np.ndarray, rate: float, velocity: Velocity, *, mode: str = "sourc
     a, ch = _frames_channels(x)
     n = a.shape[0]
     m = Map(rate, velocity, n, mode=mode, curve=curve, keep_ends=keep_ends, length=length,
-            duration=duration)
+            duration=duration, out_rate=out_rate)
     M = m.output_length()
     y = np.empty((M, ch) if x.ndim == 2 else (M,), dtype=a.dtype)
     made = ctypes.c_size_t()

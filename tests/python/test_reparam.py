@@ -94,6 +94,15 @@ def test_warp_keys_are_the_cli(tmp_path):
         reparam.Map(RATE, "0 0\n1 1\n1 2\n", 12000, mode="warp")
 
 
+def test_out_rate_is_the_cli(tmp_path):
+    x = signal(12000, 2, np.float32)
+    y = reparam.retime(x, RATE, 1.0595, kernel="sinc", out_rate=44100)
+    want = cli(tmp_path, ["-q", "sinc", "-v", "1.0595", "--out-rate", "44100"], x, "f32")
+    assert y.tobytes() == want.tobytes()
+    with pytest.raises(ValueError, match="source and paper mode"):
+        reparam.Map(RATE, 1.0, 100, mode="output", out_rate=44100)
+
+
 def test_tau_round_trip():
     m = reparam.Map(RATE, RAMP, 48000)
     s = np.linspace(0, 0.99, 500)
