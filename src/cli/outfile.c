@@ -40,6 +40,15 @@ static char temp_path[SLOTS][4096];
 static volatile sig_atomic_t have_temp[SLOTS];
 static pthread_mutex_t slot_lock = PTHREAD_MUTEX_INITIALIZER;
 
+/* A slot back to FREE, under the lock too: the next thread to claim it
+ * writes its path where this one wrote (the lock orders the two). */
+static void slot_release(int i)
+{
+    pthread_mutex_lock(&slot_lock);
+    have_temp[i] = FREE;
+    pthread_mutex_unlock(&slot_lock);
+}
+
 /* A free slot, now HELD; SLOTS when all are taken. */
 static int slot_claim(void)
 {
@@ -185,7 +194,7 @@ int outfile_open(outfile *o, const char *target)
     o->fd = mkstemp(temp_path[o->slot]);
     if (o->fd < 0) {
         cli_error("%s: cannot create a file beside it: %s", target, cli_strerror(errno));
-        have_temp[o->slot] = FREE;
+        slot_release(o->slot);
         o->slot = SLOTS;
         return -1;
     }
@@ -282,7 +291,7 @@ int outfile_commit_all(outfile *const *o, int n)
         }
         if (rc != 0)
             unlink(temp_path[o[i]->slot]);
-        have_temp[o[i]->slot] = FREE;
+        slot_release(o[i]->slot);
         o[i]->slot = SLOTS;
     }
     return rc;
@@ -301,7 +310,7 @@ void outfile_discard(outfile *o)
     o->unnamed = 0;
     if (o->slot < SLOTS && have_temp[o->slot] == A_FILE) {
         unlink(temp_path[o->slot]);
-        have_temp[o->slot] = FREE;
+        slot_release(o->slot);
         o->slot = SLOTS;
     }
 }
@@ -320,5 +329,5 @@ int cli_temp_add(const char *path, int is_dir)
 void cli_temp_forget(int slot)
 {
     if (slot >= 0 && slot < SLOTS)
-        have_temp[slot] = FREE;
+        slot_release(slot);
 }
