@@ -123,6 +123,7 @@ struct rp_map {
     /* the LFO (map_lfo.c): h + lfo_depth * shape(2 pi lfo_hz k / rate),
      * k the output frame; depth 0: none */
     double lfo_hz, lfo_depth;
+    long double lfo_c;     /* hz / the output's rate, cycles a frame     */
     rp_lfo_shape lfo_shape;
     double rate_f;         /* rp_map_set_output_rate: out_rate / rate, the
                             * output's frames per input frame of time; 0:

@@ -24,12 +24,13 @@ static long double out_rate(const rp_map *map)
     return (long double)map->config.rate * (map->rate_f > 0 ? (long double)map->rate_f : 1.0L);
 }
 
-/* The phase of output frame k in cycles, in [0, 1): hz k / rate in long
- * double (not k times a rounded hz / rate, which after hours would be
- * 1e-11 cycles off). */
+/* The phase of output frame k in cycles, in [0, 1): k times hz / rate,
+ * both in long double (hz / rate rounded to a double would be 1e-11
+ * cycles off after hours); the sine of it in double is then exact enough
+ * (2e-16 of a cycle), and a tenth of sinl's cost. */
 static long double phase(const rp_map *map, double k)
 {
-    long double u = (long double)map->lfo_hz * (long double)k / out_rate(map);
+    long double u = map->lfo_c * (long double)k;
     return u - floorl(u);
 }
 
@@ -51,17 +52,17 @@ static long double tri_integral(long double u)
 
 void rpi_lfo_at(const rp_map *map, double k, double *p, double *h)
 {
-    long double u = phase(map, k);
-    long double c = (long double)map->lfo_hz / out_rate(map);
+    long double u = phase(map, k), c = map->lfo_c;
     long double d = (long double)map->lfo_depth;
     if (map->lfo_shape == RP_LFO_TRIANGLE) {
         *p = (double)((long double)*p + d * tri_integral(u) / c);
         if (h)
             *h += map->lfo_depth * tri(u);
     } else {
-        *p = (double)((long double)*p + d * (1 - cosl(TWO_PI_L * u)) / (TWO_PI_L * c));
+        double a = (double)(TWO_PI_L * u);
+        *p = (double)((long double)*p + d * (long double)(1 - cos(a)) / (TWO_PI_L * c));
         if (h)
-            *h += map->lfo_depth * (double)sinl(TWO_PI_L * u);
+            *h += map->lfo_depth * sin(a);
     }
 }
 
@@ -110,6 +111,7 @@ int rp_map_set_lfo(rp_map *map, double hz, double depth, rp_lfo_shape shape)
         return rpi_map_set_error(map->error, sizeof map->error, RP_ERR_VALUE, "LFO", 0, msg);
     }
     map->lfo_hz = hz;
+    map->lfo_c = (long double)hz / out_rate(map);
     map->lfo_depth = depth;
     map->lfo_shape = shape;
     rpi_lfo_widen(map);
