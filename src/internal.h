@@ -120,9 +120,9 @@ struct rp_map {
     double h_change;       /* largest h where h changes (ramps, steps)   */
     double h_max_curve, h_change_curve; /* the same for the curve alone  */
     double h_min_curve;    /* its smallest step (source and paper modes)  */
-    /* the LFO (map_lfo.c): h + lfo_depth * shape(2 pi lfo_hz k / rate),
-     * k the output frame; depth 0: none */
-    double lfo_hz, lfo_depth;
+    /* the LFO (map_lfo.c): h + lfo_depth * shape(2 pi lfo_c k), k the
+     * output frame; depth 0: none */
+    double lfo_depth;
     long double lfo_c;     /* hz / the output's rate, cycles a frame     */
     rp_lfo_shape lfo_shape;
     double rate_f;         /* rp_map_set_output_rate: out_rate / rate, the

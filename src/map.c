@@ -338,7 +338,7 @@ static int build(rp_map *map, const rpi_point *pts, size_t n, const char *name)
     map->h_max_curve = b.h_max;
     map->h_change_curve = b.h_change;
     map->h_min_curve = isfinite(b.h_min) ? b.h_min : b.h_max;
-    map->lfo_depth = map->lfo_hz = 0;   /* a new curve: set the LFO again */
+    map->lfo_depth = 0;   /* a new curve: set the LFO again */
     map->warp_length = -1;
     rpi_lfo_widen(map);
     map->error[0] = '\0';

@@ -89,7 +89,7 @@ int rp_map_set_lfo(rp_map *map, double hz, double depth, rp_lfo_shape shape)
         return rpi_map_set_error(map->error, sizeof map->error, RP_ERR_NEEDS_RATE, "LFO", 0,
                                  "an LFO's rate is in Hz: the sample rate is needed");
     if (depth == 0) {
-        map->lfo_depth = map->lfo_hz = 0;
+        map->lfo_depth = 0;
         rpi_lfo_widen(map);
         return RP_OK;
     }
@@ -110,7 +110,6 @@ int rp_map_set_lfo(rp_map *map, double hz, double depth, rp_lfo_shape shape)
                  depth, map->h_min_curve);
         return rpi_map_set_error(map->error, sizeof map->error, RP_ERR_VALUE, "LFO", 0, msg);
     }
-    map->lfo_hz = hz;
     map->lfo_c = (long double)hz / out_rate(map);
     map->lfo_depth = depth;
     map->lfo_shape = shape;

@@ -340,7 +340,7 @@ int rpi_output_finish(rp_map *map, rpi_opiece *pcs, size_t np, const double *t, 
     map->length = M;
     map->h_max_curve = map->h_change_curve = h_max;
     map->h_min_curve = 0;   /* output mode may stop and turn back */
-    map->lfo_depth = map->lfo_hz = 0;
+    map->lfo_depth = 0;
     rpi_lfo_widen(map);
     return RP_OK;
 }
