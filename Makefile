@@ -39,7 +39,7 @@ LIB_SRC = src/simd.c src/error.c src/velocity.c src/curve.c src/map.c src/map_po
           src/kernel_lanczos.c \
           src/stream.c src/stream_new.c src/stream_sum.c src/fast.c src/fast_plain.c src/fast_avx2.c src/fast_avx512.c \
           src/fast_sinc_plain.c src/fast_sinc_avx2.c src/fast_sinc_avx512.c \
-          src/batch.c src/map_times.c src/map_output.c src/map_lfo.c src/map_warp.c src/smooth.c src/map_smooth.c src/render.c \
+          src/batch.c src/map_times.c src/map_load.c src/map_output.c src/map_lfo.c src/map_warp.c src/smooth.c src/map_smooth.c src/render.c \
           src/live.c
 LIB_OBJ = $(LIB_SRC:src/%.c=$(B)/obj/%.o)
 LIB_HDR = include/reparam.h src/simd.h src/internal.h src/kernel.h src/sum.h src/expm1.h \

@@ -153,6 +153,13 @@ void rpi_lfo_run(const rp_map *map, long long first, size_t count, double *p, do
 /* h_max and h_change from the curve's and the LFO's depth. */
 void rpi_lfo_widen(rp_map *map);
 
+/* ---- map.c: the builders map_load.c hands parsed points to ----------- */
+
+/* A velocity curve, or (keys) warp keys, into map: RP_OK, or an error with
+ * its message in the map, which is then as it was. */
+int rpi_map_build(rp_map *map, const rpi_point *pts, size_t n, const char *name);
+int rpi_map_build_keys(rp_map *map, const rpi_point *pts, size_t n, const char *name);
+
 /* ---- map_warp.c: warp keys -------------------------------------------- */
 
 /* An output-mode map from warp keys: t[] output frames (rising), s[]
