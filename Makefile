@@ -37,7 +37,7 @@ LIB_SRC = src/simd.c src/error.c src/velocity.c src/curve.c src/map.c src/map_po
           src/map_loops_avx2.c src/kernel.c \
           src/kernel_sinc.c \
           src/kernel_lanczos.c \
-          src/stream.c src/stream_new.c src/stream_sum.c src/fast.c src/fast_plain.c src/fast_avx2.c src/fast_avx512.c \
+          src/stream.c src/stream_new.c src/stream_ends.c src/stream_sum.c src/fast.c src/fast_plain.c src/fast_avx2.c src/fast_avx512.c \
           src/fast_sinc_plain.c src/fast_sinc_avx2.c src/fast_sinc_avx512.c \
           src/batch.c src/map_times.c src/map_load.c src/map_output.c src/map_lfo.c src/map_warp.c src/smooth.c src/map_smooth.c src/render.c \
           src/live.c
@@ -58,7 +58,7 @@ STATIC  = $(B)/libreparam.a
 SHARED  = $(B)/libreparam.so.$(VERSION)
 SONAME  = libreparam.so.$(SOVERSION)
 
-TESTS   = velocity map kernel stream batch quality output smooth plugin live lfo warp
+TESTS   = velocity map kernel stream batch quality output smooth plugin live lfo warp ends
 TEST_BIN= $(TESTS:%=$(B)/tests/check_%)
 
 CLI_SRC = src/cli/entry.c src/cli/run_one.c src/cli/velocity_arg.c src/cli/batch_run.c src/cli/options.c src/cli/numbers.c src/cli/options_table.c src/cli/io.c src/cli/format_table.c \

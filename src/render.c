@@ -96,6 +96,7 @@ rp_render *rp_render_new(const rp_map *map, long long frames, int channels, rp_k
     }
     st->buf_first = st->n_recv = 0; /* the window: frames [buf_first, n_recv) */
     st->m_bound = st->M;            /* for the fast loop: every output exists */
+    rpi_ends_find(st);
     rpi_stream_use_simd(st, rpi_simd_wanted());
     r->read = read;
     r->user = user;
@@ -252,7 +253,7 @@ static int one(rp_render *r, long long k, void *out, size_t at)
     return RP_OK;
 }
 
-int rp_render_process(rp_render *r, void *out, size_t capacity, size_t *made)
+static int render_outputs(rp_render *r, void *out, size_t capacity, size_t *made)
 {
     rp_stream *st;
     int rc;
@@ -299,4 +300,14 @@ int rp_render_process(rp_render *r, void *out, size_t capacity, size_t *made)
         (*made)++;
     }
     return r->k >= r->M ? RP_END : RP_OK;
+}
+
+/* render_outputs, then the held end over what it made (stream_ends.c) */
+int rp_render_process(rp_render *r, void *out, size_t capacity, size_t *made)
+{
+    long long first = r ? r->k : 0;
+    int rc = render_outputs(r, out, capacity, made);
+    if (r && made && *made > 0)
+        rpi_ends_apply(&r->st, out, first, *made);
+    return rc;
 }

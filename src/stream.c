@@ -365,6 +365,7 @@ static int finish_input(rp_stream *st)
     st->N = st->n_recv;
     st->M = rp_map_output_length(st->map, st->N);
     st->m_bound = st->M;
+    rpi_ends_find(st);
     st->ended = 1;
     feed_slots(st);
     return RP_OK;
@@ -372,8 +373,8 @@ static int finish_input(rp_stream *st)
 
 /* ---- process ------------------------------------------------------------ */
 
-static int process(rp_stream *st, rp_sample type, const void *in, size_t in_frames,
-                   size_t *used, void *out, size_t out_cap, size_t *made, int eoi)
+static int process_blocks(rp_stream *st, rp_sample type, const void *in, size_t in_frames,
+                          size_t *used, void *out, size_t out_cap, size_t *made, int eoi)
 {
     size_t ch;
     if (used)
@@ -452,6 +453,16 @@ static int process(rp_stream *st, rp_sample type, const void *in, size_t in_fram
             return RP_ERR_INTERNAL; /* nothing left to wait for */
         return RP_OK;
     }
+}
+
+/* process_blocks, then the held end over what it made (stream_ends.c) */
+static int process(rp_stream *st, rp_sample type, const void *in, size_t in_frames,
+                   size_t *used, void *out, size_t out_cap, size_t *made, int eoi)
+{
+    int rc = process_blocks(st, type, in, in_frames, used, out, out_cap, made, eoi);
+    if (st && made && *made > 0)
+        rpi_ends_apply(st, out, st->k_out - (long long)*made, *made);
+    return rc;
 }
 
 int rp_stream_process(rp_stream *st, const float *in, size_t in_frames, size_t *used,

@@ -71,6 +71,9 @@ struct rp_stream {
     long long N;        /* input length, -1 until known                   */
     long long M;        /* output length, -1 until known                  */
     long long m_bound;  /* outputs below this are known to exist          */
+    long long head_to;  /* outputs below this are the first frame, and   */
+    long long hold_from;/* from this on the last (-1: not known yet;      */
+                        /* stream_ends.c)                                 */
     int ended;
     int error;
 
@@ -135,6 +138,13 @@ int rpi_core_init(rp_stream *st, const rp_map *map, int channels, rp_kernel kern
 int rpi_core_buffers(rp_stream *st, long long buf_cap);
 void rpi_core_free(rp_stream *st);
 size_t rpi_core_memory(const rp_stream *st);
+
+/* The ends (stream_ends.c): rpi_ends_find sets head_to and hold_from
+ * once N and M are known (hold_from -1 before); rpi_ends_apply
+ * overwrites those of the n outputs first .. first+n-1 at out that are
+ * held with the end frame. */
+void rpi_ends_find(rp_stream *st);
+void rpi_ends_apply(rp_stream *st, void *out, long long first, size_t n);
 
 void rpi_add_taps(const rp_stream *st, slot *s, long long from, long long to);
 void rpi_slot_clear(const rp_stream *st, slot *s);

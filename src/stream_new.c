@@ -29,6 +29,7 @@ static void reset_state(rp_stream *st)
     st->N = st->map->config.frames;
     st->M = st->N >= 0 ? rp_map_output_length(st->map, st->N) : -1;
     st->m_bound = st->M >= 0 ? st->M : 0;
+    rpi_ends_find(st);
     st->ended = 0;
     st->eoi_said = 0;
     st->error = RP_OK;

@@ -431,7 +431,9 @@ START_TEST(block_invariance_sinc)
 }
 END_TEST
 
-/* y[k] by the formula, naively: all taps, ends held, in long double. */
+/* y[k] by the formula, naively: all taps, ends held, in long double; an
+ * output at or before the first frame is that frame, one at or past the
+ * last the last frame (doc/DESIGN.md, "The ends"). */
 static void naive(const rp_map *map, rp_kernel kern, const double *x, size_t n, int ch,
                   double *y, size_t M)
 {
@@ -444,6 +446,12 @@ static void naive(const rp_map *map, rp_kernel kern, const double *x, size_t n, 
         long long lo = (long long)floor(p - S * w) - 1, hi = (long long)ceil(p + S * w) + 1, i;
         long double ws = 0, acc[8] = { 0 };
         int c;
+        if (p <= 0 || p >= (double)(n - 1)) {
+            size_t e = p <= 0 ? 0 : n - 1;
+            for (c = 0; c < ch; c++)
+                y[k * (size_t)ch + (size_t)c] = x[e * (size_t)ch + (size_t)c];
+            continue;
+        }
         for (i = lo; i <= hi; i++) {
             long long ii = i < 0 ? 0 : (i >= (long long)n ? (long long)n - 1 : i);
             double wt = kern_w(&kn, ((double)i - p) / w);

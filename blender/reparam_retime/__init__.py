@@ -61,8 +61,9 @@ class ANIM_OT_reparam_retime(bpy.types.Operator):
         name="Rotations", default="EULER",
         items=[("EULER", "Euler (unwrapped)", "each angle on its own, without 2 pi jumps"),
                ("QUATERNION", "Quaternion", "Euler triples through quaternions and back")])
-    keep_ends: BoolProperty(name="Keep ends", default=False,
-                            description="the last output frame on the last pose")
+    keep_ends: BoolProperty(name="Keep ends", default=True,
+                            description="the last output frame on the last pose (as reparam "
+                                        "does for BVH); off: the speed alone gives the length")
 
     @classmethod
     def poll(cls, context):

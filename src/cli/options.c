@@ -347,6 +347,9 @@ static int apply(options *o, const opt_def *d, const char *val, const char *val2
     case OPT_KEEP_ENDS:
         o->keep_ends = 1;
         return 0;
+    case OPT_NO_KEEP_ENDS:
+        o->no_keep_ends = 1;
+        return 0;
     case OPT_RANGE:
         return parse_range(o, val);
     case OPT_JOBS: {
@@ -622,6 +625,8 @@ static int check_combinations(options *o, char **pos, int npos)
         if (o->map_file && o->output && !strcmp(o->map_file, "-") && !strcmp(o->output, "-"))
             return usage_error("--map - and OUTPUT - both go to stdout: choose one");
     }
+    if (o->keep_ends && o->no_keep_ends)
+        return usage_error("--keep-ends and --no-keep-ends: choose one");
     if (o->mode == RP_MODE_OUTPUT && o->keep_ends)
         return usage_error("--keep-ends is for source and paper mode: in output mode the curve "
                            "says where the output ends (or --length does)");

@@ -50,7 +50,12 @@ static const opt_def table[] = {
     { OPT_DURATION, 0, "--duration", "SECONDS", 1,
       "scale the map to this duration (9.5, 9.5s or\n"
       "m:ss.s)" },
-    { OPT_KEEP_ENDS, 0, "--keep-ends", NULL, 0, "output's last frame on the input's last (poses)" },
+    { OPT_KEEP_ENDS, 0, "--keep-ends", NULL, 0,
+      "output's last frame on the input's last: first and\n"
+      "last poses kept (the default for BVH)" },
+    { OPT_NO_KEEP_ENDS, 0, "--no-keep-ends", NULL, 0,
+      "BVH: the length of the speed alone (N / v, as\n"
+      "audio), frames past the last pose holding it" },
     { OPT_RANGE, 0, "--range", "A:B", 1,
       "write only output frames A to B-1 (s after a\n"
       "number: seconds of output; no B: to the end;\n"

@@ -275,6 +275,11 @@ int run_one(const options *base, const char *input, const char *output)
         result = rc;
         goto fail;
     }
+    /* a BVH clip ends on its last pose unless the length is given another
+     * way: its frames past the end would all hold that pose */
+    if (in.bvh && !o.keep_ends && !o.no_keep_ends && o.mode != RP_MODE_OUTPUT && !o.warp &&
+        o.length < 0 && o.duration < 0 && in.frames >= 0)
+        o.keep_ends = 1;
     if (o.tape && (in.bvh || in.text)) {
         cli_error("%s: --tape is for audio: a level that follows the speed has no meaning "
                   "for %s", in.name, in.bvh ? "poses" : "text columns");

@@ -126,14 +126,17 @@ check(res == {"FINISHED"}, f"bake: {res}")
 new = obj.animation_data.action
 check(new is not act and new.name == "WalkerAction.retimed", f"the new action: {new.name}")
 check(act.name in bpy.data.actions and act.use_fake_user, "the original action is kept")
+# the operator keeps the ends by default, as the command line does for BVH
 want = rp.retime(np.ascontiguousarray(np.hstack([loc, np.unwrap(euler_cols, axis=0)])), rate,
-                 VEL, kernel="cubic")
-M = rp.Map(rate, VEL, n).output_length()
+                 VEL, kernel="cubic", keep_ends=True)
+M = rp.Map(rate, VEL, n, keep_ends=True).output_length()
 fr, lv = keys(new, "location", 3)
 _, ev = keys(new, "rotation_euler", 3)
 check(len(fr) == M and want.shape[0] == M, f"bake: {len(fr)} keys, the map says {M}")
 check(fr[0] == 1 and fr[-1] == M, f"bake: keys from frame {fr[0]} to {fr[-1]}")
 got = np.hstack([lv, ev])
+check(np.abs(lv[-1] - loc[-1]).max() < 1e-5 and np.abs(lv[0] - loc[0]).max() < 1e-5,
+      f"bake: the first and last keys are not the first and last poses: {lv[-1]} vs {loc[-1]}")
 err = np.abs(got - want).max() / max(1.0, np.abs(want).max())
 check(err < 2e-5, f"bake: keys vs reparam.retime: {err:.3g}")
 for k in (0, 1, M // 3, M - 1):
@@ -159,7 +162,7 @@ aligned = quats.copy()
 for i in range(1, len(aligned)):
     if np.dot(aligned[i], aligned[i - 1]) < 0:
         aligned[i] = -aligned[i]
-wq = rp.retime(np.ascontiguousarray(aligned), rate, 0.5, kernel="cubic")
+wq = rp.retime(np.ascontiguousarray(aligned), rate, 0.5, kernel="cubic", keep_ends=True)
 wq /= np.linalg.norm(wq, axis=1, keepdims=True)
 check(np.abs(np.linalg.norm(qv, axis=1) - 1).max() < 1e-5, "quaternion keys are unit")
 check(np.abs(qv - wq).max() < 2e-5, f"quaternion keys vs retime: {np.abs(qv - wq).max():.3g}")

@@ -126,6 +126,40 @@ rp --regions -v sec.vel "$CMU" > regions.txt && grep -q '^  1  *0.000  *240.000'
 rp -v fig3.vel --length 500 "$CMU" l.bvh && [ "$(frames l.bvh)" = 500 ] && ok || bad "--length 500 on BVH"
 rp -v fig3.vel --keep-ends "$CMU" k.bvh
 if [ "$(tail -n 1 k.bvh | cut -d' ' -f1-3)" = "$(tail -n 1 "$CMU" | cut -d' ' -f1-3)" ]; then ok; else bad "--keep-ends: the last frame is not the input's"; fi
+
+# ---- clean ends: a BVH clip ends on its last pose; frames past it hold it ----
+# a spin written 0 -> 720 degrees (not wrapped): -v 0.5 gives 2(N-1)+1
+# frames ending on 720 (no Keys overshoot, no wrap back to 0.45)
+python3 -c "
+h = ['HIERARCHY', 'ROOT Hips', '{', '\tOFFSET 0 0 0',
+     '\tCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation',
+     '\tEnd Site', '\t{', '\t\tOFFSET 0 1 0', '\t}', '}', 'MOTION', 'Frames: 100',
+     'Frame Time: 0.033333']
+rows = ['%.4f 10.0000 0.0000 %.4f 0.0000 0.0000' % (0.01 * k, 720.0 * k / 99) for k in range(100)]
+open('spin720.bvh', 'w').write('\n'.join(h + rows) + '\n')"
+last_in=$(tail -n 1 spin720.bvh)
+rp -v 0.5 spin720.bvh s5.bvh && [ "$(frames s5.bvh)" = 199 ] && [ "$(tail -n 1 s5.bvh)" = "$last_in" ] &&
+    ok || bad "spin 0 -> 720 at -v 0.5: $(frames s5.bvh) frames, last $(tail -n 1 s5.bvh)"
+# --no-keep-ends: N / v = 200 frames, the last (at 99.5) holding the pose
+rp -v 0.5 --no-keep-ends spin720.bvh s5n.bvh && [ "$(frames s5n.bvh)" = 200 ] &&
+    [ "$(tail -n 2 s5n.bvh | sort -u)" = "$last_in" ] && ok ||
+    bad "--no-keep-ends: $(frames s5n.bvh) frames, last $(tail -n 2 s5n.bvh | tr '\n' '|')"
+# the CMU clip at -v 0.25: 3973 frames ending on its last pose; without
+# keep-ends 3976 = 4 N, whose last four (positions 993 .. 993.75) are it;
+# the sinc kernel too (its weights are not 0 at the integers)
+last_cmu=$(tail -n 1 "$CMU" | tr -d '\r')
+for q in cubic sinc; do
+    rp -q $q -v 0.25 "$CMU" c25.bvh && [ "$(frames c25.bvh)" = 3973 ] &&
+        [ "$(tail -n 1 c25.bvh | tr -d '\r')" = "$last_cmu" ] && [ "$(sed -n '/^Frame Time/{n;p;q}' c25.bvh | tr -d '\r')" = "$(sed -n '/^Frame Time/{n;p;q}' "$CMU" | tr -d '\r')" ] &&
+        ok || bad "CMU -v 0.25 -q $q: $(frames c25.bvh) frames, not on the first and last poses"
+    rp -q $q -v 0.25 --no-keep-ends "$CMU" c25n.bvh && [ "$(frames c25n.bvh)" = 3976 ] &&
+        [ "$(tail -n 4 c25n.bvh | tr -d '\r' | sort -u)" = "$last_cmu" ] && ok ||
+        bad "CMU -v 0.25 --no-keep-ends -q $q: $(frames c25n.bvh) frames, the last four not the last pose"
+done
+# --length or --duration give the length another way; output mode its own
+rp -v 0.25 --length 4000 "$CMU" l4.bvh && [ "$(frames l4.bvh)" = 4000 ] && ok || bad "--length with the BVH default"
+rp -v 0.25 --keep-ends --no-keep-ends "$CMU" x.bvh 2> err.txt; [ $? -eq 2 ] && grep -q 'choose one' err.txt && ok ||
+    bad "--keep-ends --no-keep-ends: $(cat err.txt)"
 PLUGIN="$ROOT/$B/plugins/reparam.so"
 rp --plugin "$PLUGIN" -v fig3.vel "$CMU" p.bvh && [ "$(frames p.bvh)" = "$(frames cmu-fig3.bvh)" ] &&
     same head-in "$(head -c "$(grep -b -m1 '^Frames:' p.bvh | cut -d: -f1)" p.bvh > head-p; echo head-p)" "hierarchy through the plugin" ||

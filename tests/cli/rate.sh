@@ -11,9 +11,15 @@ NAME=rate
 PYTHON=${PYTHON:-python3}
 CLIP="$ROOT/tests/data/mocap/cmu_131_01.bvh"   # 994 frames at 120 Hz
 cd "$T" || exit 1
-# 120 Hz at v = 4 to 30 fps: tau(N) = 994 / 4 input-rate frames, x 30/120
-rp -v 4 --out-rate 30 "$CLIP" g30.bvh && grep -q '^Frames: 62$' g30.bvh && grep -q '^Frame Time: 0.0333333$' g30.bvh &&
+# 120 Hz at v = 4 to 30 fps: a BVH clip ends on its last pose, tau(N-1) =
+# 993 / 4 input-rate frames, x 30/120 = 62.06: 63 frames, the last one the
+# input's last pose; without that, tau(N) = 994 / 4 x 30/120: 62
+rp -v 4 --out-rate 30 "$CLIP" g30.bvh && grep -q '^Frames: 63$' g30.bvh && grep -q '^Frame Time: 0.0333333$' g30.bvh &&
     ok || bad "120 Hz at -v 4 to 30 fps: $(grep -A1 Frames: g30.bvh | tr '\n' ' ')"
+[ "$(tail -n 1 g30.bvh | tr -d '\r')" = "$(tail -n 1 "$CLIP" | tr -d '\r')" ] && ok ||
+    bad "at 30 fps the last frame is not the last pose: $(tail -n 1 g30.bvh)"
+rp -v 4 --no-keep-ends --out-rate 30 "$CLIP" n30.bvh && grep -q '^Frames: 62$' n30.bvh && ok ||
+    bad "--no-keep-ends at 30 fps: $(grep Frames: n30.bvh)"
 rp -v 0.5 --keep-ends --out-rate 60 "$CLIP" k60.bvh && grep -q '^Frames: 994$' k60.bvh && ok ||
     bad "--keep-ends at 60 fps: $(grep Frames: k60.bvh)"
 # a 1 Hz sine at 120 Hz, 4 s, to 30 fps at v = 1: the sine at k / 30
