@@ -175,9 +175,9 @@ int batch(const options *o)
     }
     if (o->jobs > 1 && o->n_inputs > 1) {
         /* clips side by side; a clip's own threads only where -j is more
-         * than the clips (quat rotations: none, their frames go in turn) */
+         * than the clips */
         int threads = o->jobs < o->n_inputs ? o->jobs : o->n_inputs;
-        run_clips(o, out, threads, o->quat ? 1 : o->jobs / threads, &done, &failed);
+        run_clips(o, out, threads, o->jobs / threads, &done, &failed);
     } else {
         for (i = 0; i < o->n_inputs; i++) {
             if (run_one(o, o->inputs[i], out[i]) == 0)

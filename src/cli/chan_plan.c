@@ -66,7 +66,6 @@ void chan_plan_free(chan_plan *a)
     free(a->q_idx);
     free(a->q_axes);
     free(a->q_in);
-    free(a->q_near);
     free(a);
 }
 
@@ -150,9 +149,8 @@ int chan_plan_quat(chan_plan *a, int joints, const int *idx, const char *axes)
     a->q_idx = malloc(3 * n * sizeof *a->q_idx);
     a->q_axes = malloc(3 * n);
     a->q_in = calloc(4 * n, sizeof *a->q_in);
-    a->q_near = calloc(3 * n, sizeof *a->q_near);
     int j, m, k = 0;
-    if (!a->q_idx || !a->q_axes || !a->q_in || !a->q_near)
+    if (!a->q_idx || !a->q_axes || !a->q_in)
         return -1;
     for (j = 0; j < joints; j++) {
         const int *c = idx + 3 * j;
@@ -198,9 +196,6 @@ void chan_plan_expand(chan_plan *a, const double *src, double *dst, long n)
             if (a->q_in_started && dot < 0)
                 for (m = 0; m < 4; m++)
                     q[m] = -q[m];
-            if (!a->q_in_started)
-                /* the output starts on the input's own branch of angles */
-                memcpy(a->q_near + 3 * j, e, sizeof e);
             memcpy(prev, q, sizeof q);
             memcpy(o + C + 4 * (size_t)j, q, sizeof q);
         }
@@ -208,7 +203,13 @@ void chan_plan_expand(chan_plan *a, const double *src, double *dst, long n)
     }
 }
 
-void chan_plan_reduce(chan_plan *a, const void *src, void *dst, long n, int is_double)
+/* Where the blended quaternion and the blended angles are one rotation
+ * within 1e-7 rad (|q . q_e| >= 1 - 1e-15), the angles are kept as they
+ * are: between two frames of one axis's turn, and on every frame of a
+ * v = 1 run, whose angles are then the input's, bit for bit. */
+#define SAME_ROTATION (1.0 - 1e-15)
+
+void chan_plan_reduce(const chan_plan *a, const void *src, void *dst, long n, int is_double)
 {
     size_t C = (size_t)a->channels, P = (size_t)chan_plan_proc_channels(a), i, sz;
     int j, m;
@@ -218,22 +219,30 @@ void chan_plan_reduce(chan_plan *a, const void *src, void *dst, long n, int is_d
         char *o = (char *)dst + i * C * sz;
         memcpy(o, f, C * sz);
         for (j = 0; j < a->quats; j++) {
-            double q[4], norm = 0, e[3], *near = a->q_near + 3 * j;
+            double q[4], qe[4], norm = 0, e[3], near[3], dot = 0;
+            /* the angles blended on their own (unwrapped): the output's
+             * branch is the one nearest them, a function of the frame
+             * alone, so ranges and threads give the same angles */
+            for (m = 0; m < 3; m++) {
+                size_t at = (size_t)a->q_idx[3 * j + m];
+                near[m] = is_double ? ((const double *)f)[at] : ((const float *)f)[at];
+            }
             for (m = 0; m < 4; m++) {
                 size_t at = C + 4 * (size_t)j + (size_t)m;
                 q[m] = is_double ? ((const double *)f)[at] : ((const float *)f)[at];
                 norm += q[m] * q[m];
             }
             norm = sqrt(norm);
-            if (norm > 0 && isfinite(norm)) {
-                for (m = 0; m < 4; m++)
-                    q[m] /= norm;
-                euler_from_quat(q, a->q_axes + 3 * j, near, e);
-            } else {
-                /* a blend of opposite rotations has no direction: hold */
-                memcpy(e, near, sizeof e);
-            }
-            memcpy(near, e, sizeof e);
+            if (!(norm > 0 && isfinite(norm)))
+                continue;   /* opposite rotations blended: no direction; the angles' own */
+            for (m = 0; m < 4; m++)
+                q[m] /= norm;
+            quat_from_euler(near, a->q_axes + 3 * j, qe);
+            for (m = 0; m < 4; m++)
+                dot += q[m] * qe[m];
+            if (fabs(dot) >= SAME_ROTATION)
+                continue;
+            euler_from_quat(q, a->q_axes + 3 * j, near, e);
             for (m = 0; m < 3; m++) {
                 size_t at = (size_t)a->q_idx[3 * j + m];
                 if (is_double)

@@ -148,7 +148,6 @@ typedef struct chan_plan {
     int *q_idx;            /* each joint's three channels                */
     char *q_axes;          /* and their axes                             */
     double *q_in;          /* the last quaternion read (4 a joint)       */
-    double *q_near;        /* the last angles written (3 a joint)        */
     int q_in_started;
 } chan_plan;
 
@@ -172,11 +171,13 @@ void chan_plan_in(chan_plan *a, void *buf, long n, int is_double);
 void chan_plan_out(const chan_plan *a, void *buf, long n, int is_double);
 /* Quaternion joints: n frames of the reader's channels (doubles) to the
  * processor's, each joint's quaternion on the same hemisphere as the one
- * before; and back, each joint's angles from its renormalized quaternion,
- * the solution nearest the angles written before (src of the processor's
- * type, dst of the same type with the reader's channels). */
+ * before (in read order); and back, each joint's angles from its
+ * renormalized quaternion, the solution nearest the joint's angles blended
+ * on their own, or those angles where both are one rotation (src of the
+ * processor's type, dst of the same type with the reader's channels): a
+ * function of the frame alone. */
 void chan_plan_expand(chan_plan *a, const double *src, double *dst, long n);
-void chan_plan_reduce(chan_plan *a, const void *src, void *dst, long n, int is_double);
+void chan_plan_reduce(const chan_plan *a, const void *src, void *dst, long n, int is_double);
 
 /* Split line into at most TEXT_MAX_COLS fields in place, at `delim` (' ':
  * runs of blanks); the count, TEXT_MAX_COLS + 1 when there are more. */

@@ -463,6 +463,7 @@ int options_parse(int argc, char **argv, options *o)
     o->mode = RP_MODE_SOURCE;
     o->kernel = RP_KERNEL_DEFAULT;   /* by the input's rate (rp_kernel_default) */
     o->length = -1;
+    o->quat = -1;   /* BVH: quaternions; elsewhere there are no joints */
     o->duration = -1;
     o->block = 4096;
     o->jobs = 1;
@@ -558,10 +559,6 @@ static int check_combinations(options *o, char **pos, int npos)
     if (o->plug.spec && (o->regions || o->map_file || o->plot_file))
         return usage_error("--%s needs the built-in map, not --plugin",
                            o->regions ? "regions" : o->map_file ? "map" : "plot");
-    if (o->jobs > 1 && o->quat && !(o->out_dir && npos > 1))
-        return usage_error("-j with --rotations quat: each frame's angles are chosen near the "
-                           "frame before, so the frames cannot be made apart (use -j 1; "
-                           "with -o DIR and several clips, -j runs the clips side by side)");
     if (o->want.enc == ENC_FLOAT && o->want.bits && o->want.bits != 32 && o->want.bits != 64)
         return usage_error("-e float -b %d: float samples are 32 or 64 bits", o->want.bits);
     if (o->want.enc == ENC_UNSIGNED && o->want.bits && o->want.bits != 8)
@@ -571,10 +568,6 @@ static int check_combinations(options *o, char **pos, int npos)
         return usage_error("-e signed -b 64: signed samples are 8 to 32 bits; 64 are float");
     if (o->jobs > 1 && o->plug.spec)
         return usage_error("-j is for the built-in map, not --plugin");
-    if (o->range.set && o->quat)
-        return usage_error("--range with --rotations quat: each frame's angles are chosen "
-                           "near the frame before, so a range cannot start on its own (use "
-                           "--rotations euler)");
     if (o->range.set && (o->plug.spec || o->regions || o->map_file || o->plot_file))
         return usage_error("--range writes part of the output; --%s is about the whole run",
                            o->plug.spec ? "plugin" : o->regions ? "regions"

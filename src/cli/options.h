@@ -23,7 +23,7 @@ typedef struct options {
     const char *unwrap;    /* --unwrap LIST[:PERIOD]                     */
     const char *plot_file; /* --plot FILE.svg                            */
     const char *plot_channel; /* --plot-channel N|NAME, or NULL: the first */
-    int quat;              /* --rotations quat                           */
+    int quat;              /* --rotations quat 1, euler 0; -1: BVH's default (quat) */
     int force;             /* --force: write an output however large     */
     struct {
         const char *in, *out;  /* "{}" is the input's name (batch)       */

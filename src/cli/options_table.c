@@ -101,8 +101,8 @@ static const opt_def table[] = {
       "'*rotation'); PERIOD 360 unless given (BVH\n"
       "rotations are angles anyway)" },
     { OPT_ROTATIONS, 0, "--rotations", "euler|quat", 1,
-      "BVH: resample each unwrapped angle (default), or\n"
-      "each joint's rotation as a quaternion" },
+      "BVH: each joint's rotation as a quaternion (quat,\n"
+      "the default), or each unwrapped angle (euler)" },
     { OPT_OUTPUT_DIR, 'o', "--output-dir", "DIR", 1,
       "each INPUT into DIR under its own name (with -t,\n"
       "its extension); a bad one is reported, the\n"

@@ -144,8 +144,8 @@ static int channel_options(const options *o, reader *in)
     int rc;
     if (o->unwrap && (rc = unwrap_option(in, o->unwrap)) < 0)
         return rc == -2 ? EXIT_USAGE : EXIT_RUN;
-    if (!o->quat)
-        return 0;
+    if (!o->quat || (o->quat < 0 && !in->bvh))
+        return 0;   /* Euler asked for; or no joints, and none asked for */
     if (!in->bvh) {
         cli_error("%s: --rotations quat is for BVH input (its joints say which angles "
                   "make one rotation)", in->name);

@@ -64,16 +64,24 @@ for f in "$DATA"/bad/*.bvh; do
 done
 
 # ---- retimed values ---------------------------------------------------------
-# linear kernel, h <= 1: the tent between the unwrapped neighbours, at the
-# map's own positions, within half a unit of the column's last decimal
-rp -q linear -v slow.vel --map slow.csv "$CMU" slow.bvh && check "CMU slow, linear" interp "$CMU" slow.bvh slow.csv
+# --rotations euler, linear kernel, h <= 1: the tent between the unwrapped
+# neighbours, at the map's own positions, within half a unit of the
+# column's last decimal
+rp -q linear -v slow.vel --rotations euler --map slow.csv "$CMU" slow.bvh &&
+    check "CMU slow, linear" interp "$CMU" slow.bvh slow.csv
 $CHECK spinclip spin.bvh
-rp -q linear -v slow.vel --map spin-slow.csv spin.bvh spin-slow.bvh &&
+rp -q linear -v slow.vel --rotations euler --map spin-slow.csv spin.bvh spin-slow.bvh &&
     check "spinning clip, linear" interp spin.bvh spin-slow.bvh spin-slow.csv
-# the paper's curve, default kernel (cubic at 30 and 120 Hz): no spin
-# through the seam, the turns kept, constant joints untouched
-rp -v fig3.vel spin.bvh spin-fig3.bvh && check "spinning clip, fig3" spin spin.bvh spin-fig3.bvh
-rp -v fig3.vel "$CMU" cmu-fig3.bvh && check "CMU, fig3" spin "$CMU" cmu-fig3.bvh
+# the paper's curve, default kernel (cubic at 30 and 120 Hz), Euler angles:
+# no spin through the seam, the turns kept, constant joints untouched
+rp -v fig3.vel --rotations euler spin.bvh spin-fig3.bvh && check "spinning clip, fig3" spin spin.bvh spin-fig3.bvh
+rp -v fig3.vel --rotations euler "$CMU" cmu-fig3e.bvh && check "CMU, fig3" spin "$CMU" cmu-fig3e.bvh
+# BVH's default is quaternions: the same bytes as --rotations quat; the
+# spinning clip's turns kept (one axis at a time: its angles are blended
+# as they are); still joints untouched
+rp -v fig3.vel "$CMU" cmu-fig3.bvh && rp -v fig3.vel --rotations quat "$CMU" cmu-fig3q.bvh &&
+    same cmu-fig3.bvh cmu-fig3q.bvh "BVH's rotations default to quaternions"
+rp -v fig3.vel spin.bvh spin-fig3q.bvh && check "spinning clip, fig3, quaternions" spin spin.bvh spin-fig3q.bvh
 check "CMU, fig3, still joints" still "$CMU" cmu-fig3.bvh
 if heavy; then
     rp -q sinc -v fig3.vel "$CMU" cmu-sinc.bvh && check "CMU, sinc, still joints" still "$CMU" cmu-sinc.bvh
@@ -156,6 +164,19 @@ for q in cubic sinc; do
         [ "$(tail -n 4 c25n.bvh | tr -d '\r' | sort -u)" = "$last_cmu" ] && ok ||
         bad "CMU -v 0.25 --no-keep-ends -q $q: $(frames c25n.bvh) frames, the last four not the last pose"
 done
+# the second real clip (cgspeed's conversion, ZYX): ends on its last pose;
+# at v = 1 every value comes back (the T-pose's whole numbers are written
+# in the column's decimals, and its LF row end as the others' CRLF: one
+# format a channel, one row end a file)
+CMU12="$DATA/cmu_12_01.bvh"
+rp -v 0.25 "$CMU12" c12.bvh && [ "$(frames c12.bvh)" = 2093 ] &&
+    [ "$(tail -n 1 c12.bvh)" = "$(tail -n 1 "$CMU12")" ] && ok || bad "cmu_12_01 at -v 0.25: $(frames c12.bvh) frames"
+rp -v 1 "$CMU12" c12v1.bvh && python3 -c "
+import sys
+a, b = (open(f).read().split('Frame Time')[1].split()[1:] for f in sys.argv[1:])
+assert len(a) == len(b) and all(float(x) == float(y) for x, y in zip(a, b))" "$CMU12" c12v1.bvh &&
+    ok || bad "cmu_12_01 at v = 1: values changed"
+rp -q linear -v slow.vel --map slow12.csv "$CMU12" c12q.bvh && check "cmu_12_01 quaternions, linear" quat "$CMU12" c12q.bvh slow12.csv 1e-5 4
 # --length or --duration give the length another way; output mode its own
 rp -v 0.25 --length 4000 "$CMU" l4.bvh && [ "$(frames l4.bvh)" = 4000 ] && ok || bad "--length with the BVH default"
 rp -v 0.25 --keep-ends --no-keep-ends "$CMU" x.bvh 2> err.txt; [ $? -eq 2 ] && grep -q 'choose one' err.txt && ok ||

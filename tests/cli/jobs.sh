@@ -37,7 +37,11 @@ rp -j 2 -v 0.5 "$ROOT/tests/data/mocap/cmu_131_01.bvh" j2.bvh && rp -v 0.5 "$ROO
     same j1.bvh j2.bvh "-j 2 on BVH" || bad "-j 2 on BVH"
 expect 2 "-j '0' is not a whole number of threads from 1 to 256" -- -j 0 -v 1 jin.wav o.wav
 expect 2 "-j 'x' is not a whole number" -- --jobs x -v 1 jin.wav o.wav
-expect 2 "-j with --rotations quat" -- -j 2 --rotations quat -v 1 jin.wav o.wav
+# quaternion rotations (BVH's default): each frame's angles are a function
+# of the frame, so threads give the same bytes
+rp -j 2 -v fig3.vel --rotations quat "$ROOT/tests/data/mocap/cmu_131_01.bvh" jq2.bvh &&
+    rp -v fig3.vel --rotations quat "$ROOT/tests/data/mocap/cmu_131_01.bvh" jq1.bvh &&
+    same jq1.bvh jq2.bvh "-j 2 --rotations quat on BVH" || bad "-j 2 --rotations quat on BVH"
 if [ -w /dev/full ]; then
     expect 1 "" -- -j 2 -v 1.0595 jin.wav -t f32 /dev/full
 fi
@@ -62,7 +66,7 @@ for j in 2 3 5 8; do
     sort bat/e1 > bat/s1 && sort bat/en > bat/sn && cmp -s bat/s1 bat/sn ||
         bad "-j $j batch: its messages are -j 1's, whole lines"
 done
-# quaternion rotations: frames in turn, but clips side by side
+# quaternion rotations, clips side by side
 rp --quiet --rotations quat -v 0.5 -o bat/o1 bat/in/c.bvh && cp bat/in/c.bvh bat/in/e.bvh &&
     rp -j 2 --quiet --rotations quat -v 0.5 -o bat/on bat/in/c.bvh bat/in/e.bvh &&
     same bat/o1/c.bvh bat/on/c.bvh "-j 2 --rotations quat -o DIR" &&

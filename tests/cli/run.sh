@@ -769,7 +769,11 @@ expect 1 "--range starts at output frame 99999, past the output's end" -- -v 1 -
 expect 2 "--range '5:2': the end comes before the start" -- -v 1 --range 5:2 in3.wav o.wav
 expect 2 "--range 'x': give A:B" -- -v 1 --range x in3.wav o.wav
 expect 2 "--range writes part of the output; --plot is about the whole run" -- -v 1 --range 0:5 --plot p.svg in3.wav o.wav
-expect 2 "--range with --rotations quat" -- -v 1 --range 0:5 --rotations quat in3.wav o.wav
+# BVH's quaternion rotations: ranges join into the whole run's bytes
+CMU="$ROOT/tests/data/mocap/cmu_131_01.bvh"
+rp -v 0.5 "$CMU" rq.bvh && rp -v 0.5 --range 0:700 "$CMU" rq1.bvh && rp -v 0.5 --range 700: "$CMU" rq2.bvh &&
+    [ "$(sed -n '/^Frame Time/,$p' rq.bvh | tail -n +2)" = "$(sed -n '/^Frame Time/,$p' rq1.bvh | tail -n +2; sed -n '/^Frame Time/,$p' rq2.bvh | tail -n +2)" ] &&
+    ok || bad "--range pieces of a BVH (quaternion rotations) are not the whole run's frames"
 [ ! -e o.wav ] && ok || bad "a refused --range left o.wav"
 # --duration or --length alone: the constant speed that fits
 rp --duration 0.15 -q linear in3.wav st-f.wav && [ "$(soxi -s st-f.wav)" = 7200 ] && ok || bad "--duration alone: $(soxi -s st-f.wav)"
