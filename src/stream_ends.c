@@ -83,7 +83,7 @@ static void put_frame(const rp_stream *st, void *out, size_t i, const double *fr
     }
 }
 
-void rpi_ends_apply(rp_stream *st, void *out, long long first, size_t n)
+void rpi_ends_apply(const rp_stream *st, void *out, long long first, size_t n)
 {
     size_t i;
     double last = (double)(st->N - 1);
@@ -93,11 +93,7 @@ void rpi_ends_apply(rp_stream *st, void *out, long long first, size_t n)
         if (st->hold_from < 0)
             return;
         for (i = 0; i < n; i++) {
-            long long k = first + (long long)i;
-            double p;
-            if (k < st->pos.k0 || k >= st->pos.k0 + (long long)st->pos.n)
-                pos_fill(st->map, &st->pos, k);
-            p = st->pos.p[k - st->pos.k0];
+            double p = position(st->map, first + (long long)i);
             if (p <= 0.0)
                 put_frame(st, out, i, st->x0);
             else if (p >= last)

@@ -144,7 +144,7 @@ size_t rpi_core_memory(const rp_stream *st);
  * overwrites those of the n outputs first .. first+n-1 at out that are
  * held with the end frame. */
 void rpi_ends_find(rp_stream *st);
-void rpi_ends_apply(rp_stream *st, void *out, long long first, size_t n);
+void rpi_ends_apply(const rp_stream *st, void *out, long long first, size_t n);
 
 void rpi_add_taps(const rp_stream *st, slot *s, long long from, long long to);
 void rpi_slot_clear(const rp_stream *st, slot *s);

@@ -3,7 +3,8 @@
  * ends"): an output whose position lies past the last frame is that frame
  * bit for bit, for every kernel, in doubles and floats, whether the length
  * was known from the start or only at the end (a pipe), for any blocks,
- * and through the pull renderer as through the stream.
+ * and through the pull renderer as through the stream; in output mode a
+ * freeze on the first frame and a hold on the last.
  */
 #include "testutil.h"
 
@@ -142,6 +143,32 @@ START_TEST(keep_ends_last_pose)
 }
 END_TEST
 
+/* Output mode (the renderer): a freeze on the first frame and a hold on
+ * the last are those frames bit for bit, for every kernel. */
+START_TEST(output_mode_holds)
+{
+    static double x[N * CH], y[3 * N * CH];
+    static float xf[N * CH];
+    rp_kernel k = tu_kernel_at((size_t)_i);
+    /* 100 outputs frozen at 0, then forwards at 2, held at the end */
+    rp_map *map = tu_map("0 0\n100f 0\n100f 2\n", RP_MODE_OUTPUT, 120, N);
+    size_t i, M, at_ends = 0;
+    signal(x, xf);
+    M = render_all(map, k, x, y, 3 * N);
+    ck_assert_uint_ge(M, 100 + (N - 1) / 2);
+    for (i = 0; i < M; i++) {
+        double p = rp_map_position(map, (double)i);
+        if (p <= 0 || p >= N - 1) {
+            at_ends++;
+            ck_assert_msg(!memcmp(y + i * CH, x + (p <= 0 ? 0 : (N - 1) * CH), CH * sizeof *y),
+                          "%s: output %zu at %g is not the end frame", rp_kernel_name(k), i, p);
+        }
+    }
+    ck_assert_uint_ge(at_ends, 101);
+    rp_map_free(map);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("ends");
@@ -151,6 +178,7 @@ int main(void)
     tcase_add_loop_test(tc, held_past_the_end, 0, kernels);
     tcase_add_loop_test(tc, one_frame, 0, kernels);
     tcase_add_test(tc, keep_ends_last_pose);
+    tcase_add_loop_test(tc, output_mode_holds, 0, kernels);
     suite_add_tcase(s, tc);
     return tu_run_suite(s);
 }

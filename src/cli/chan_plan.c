@@ -23,7 +23,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli.h"
+#include "chan_plan.h"
 #include "quat.h"
 
 chan_plan *chan_plan_new(int channels)

@@ -27,7 +27,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "cli.h"
+#include "run.h"
 
 #define MAX_BYTES (64L << 20)
 

@@ -9,7 +9,7 @@
 #include <stdio.h>
 #include <unistd.h>
 
-#include "cli.h"
+#include "diag.h"
 
 int fd_write_all(int fd, const void *data, size_t n)
 {

@@ -26,7 +26,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "cli.h"
+#include "outfile.h"
 
 /* The temporary files of this process (the outputs, the --map file, a
  * spooled stdin and its directory), for the signal handler: slot by slot,

@@ -14,7 +14,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "cli.h"
+#include "outfile.h"
 
 #define MAX_LINKS 40   /* as the kernel's own limit (ELOOP) */
 

@@ -7,7 +7,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "cli.h"
+#include "run.h"
 
 /* Output mode: the curve's pieces over output time, and where each takes
  * the source (positions clamped into the input, as the output shows);

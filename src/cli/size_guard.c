@@ -24,7 +24,7 @@
 
 #include <sndfile.h>
 
-#include "cli.h"
+#include "outfile.h"
 
 #define NOTE_ABOVE (1LL << 30)         /* bytes: say the size above 1 GiB     */
 #define LIMIT (1LL << 40)              /* bytes: refuse above 1 TiB          */

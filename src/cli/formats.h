@@ -1,0 +1,258 @@
+/*
+ * formats.h - the reader and writer interfaces that each format implements,
+ * the format table's kinds, what a text or BVH reader saw for its writer,
+ * and the output format a name or -t chooses.
+ *
+ * Data flows one way: a reader gives interleaved frames (float or double),
+ * the library's stream retimes them, a writer stores them. Readers and
+ * writers report failures through cli_error() and a -1 return; the caller
+ * decides the exit status.
+ */
+#ifndef RPI_CLI_FORMATS_H
+#define RPI_CLI_FORMATS_H
+
+#include <stdio.h>
+
+#include "reparam.h"
+#include "chan_plan.h"
+#include "diag.h"
+
+
+/* Channels of one input: 8192 is about 2700 BVH joints (a dense facial
+ * rig), or 8192 text columns; the library takes RP_MAX_CHANNELS (65536),
+ * but a text row's columns and their formats live in fixed tables here
+ * (doc/guide.md, "The command line": Limits). */
+#define CLI_MAX_CHANNELS 8192
+
+
+/* ---- formats -------------------------------------------------------- */
+
+typedef enum {
+    FMT_NONE = 0,
+    FMT_SNDFILE,   /* anything libsndfile reads or writes              */
+    FMT_TEXT,      /* delimited columns: .csv .tsv .txt                */
+    FMT_RAW,       /* headerless f32 / f64 / s16, native byte order    */
+    FMT_BVH        /* motion capture: hierarchy and frames (bvh_read.c) */
+} fmt_kind;
+
+typedef enum { RAW_F32 = 1, RAW_F64, RAW_S16 } raw_type;
+
+/* -b BITS, -e ENCODING and --no-dither: the samples an audio output is
+ * asked to hold (0 and ENC_ANY: the writer's own choice, from the input). */
+typedef enum { ENC_ANY = 0, ENC_SIGNED, ENC_UNSIGNED, ENC_FLOAT } sample_enc;
+typedef struct sample_choice {
+    int bits;          /* 8, 16, 24, 32, 64, or 0                   */
+    sample_enc enc;
+    int no_dither;     /* --no-dither: plain rounding to <= 16 bits */
+} sample_choice;
+
+/* What a user asked for by extension or -t: kind, and for libsndfile its
+ * major format, for text its delimiter, for raw its sample type; with
+ * the samples -b and -e ask for. */
+typedef struct fmt_spec {
+    fmt_kind kind;
+    int sf_major;      /* SF_FORMAT_WAV ... (FMT_SNDFILE)           */
+    int sf_sub;        /* the codec the name means (.opus), or 0    */
+    char delim;        /* ',' '\t' or ' ' (FMT_TEXT)                */
+    raw_type raw;      /* FMT_RAW                                   */
+    sample_choice want;
+} fmt_spec;
+
+/* Format of a name by extension ("x.wav"), or of a type name ("wav",
+ * "csv", "f32"). 0 when known, -1 (kind FMT_NONE) when not. */
+int fmt_from_name(const char *path, fmt_spec *spec);
+int fmt_from_type(const char *type, fmt_spec *spec);
+/* What the first bytes of a stream are: FMT_BVH, FMT_TEXT, or FMT_SNDFILE
+ * for anything else (libsndfile tells what it is, or refuses it). */
+fmt_kind fmt_probe(const unsigned char *head, size_t n);
+
+/* ---- readers -------------------------------------------------------- */
+
+/* What a text reader saw (text.c), for the writers: typed metadata on the
+ * reader, so that no writer reaches into a reader's own state. */
+#define TEXT_MAX_COLS (CLI_MAX_CHANNELS + 1)
+typedef struct text_meta {
+    char delim;            /* ',' '\t', or ' ' for runs of blanks        */
+    char *header;          /* the header line without its end, or NULL   */
+    const char *eol;       /* "\n" or "\r\n", as the input had it        */
+    int cols;
+    int time_col;          /* 0-based, -1 for none                       */
+    int decimals[TEXT_MAX_COLS];
+    int exponent[TEXT_MAX_COLS]; /* the column used exponents: 1 'e', 2 'E' */
+    int sig[TEXT_MAX_COLS];      /* its most significant digits          */
+    double lo[TEXT_MAX_COLS], hi[TEXT_MAX_COLS]; /* each column's range  */
+    double t0, dt;         /* the time column's start and step           */
+} text_meta;
+
+/* What a BVH reader saw (bvh_read.c), for the BVH writer: the file's own
+ * bytes around the frames, so that v = 1 gives the input back byte for
+ * byte, and how each channel's values were written. */
+typedef struct bvh_meta {
+    char *head;            /* from the start to the Frames: count        */
+    size_t head_len;
+    char *mid;             /* after the count to the first value: the    */
+    size_t mid_len;        /* Frame Time line, as written                */
+    char *sep;             /* between two values of a frame              */
+    char *row_end;         /* from a frame's last value to the next's    */
+    char *tail;            /* after the last value, to the end           */
+    int channels;
+    char **names;          /* "Hips.Xrotation", for messages and headers */
+    int triples;           /* joints with three rotation channels        */
+    int *triple;           /* their channels, 3 a joint, in file order   */
+    char *axes;            /* and their axes, 'X' 'Y' 'Z', 3 a joint     */
+    char *style;           /* 'f' fixed decimals, 't' the same with the  */
+                           /* trailing zeros taken off, 'e'/'E' exponent, */
+                           /* 'g'/'G' significant digits                 */
+    int *digits;           /* decimals ('f', 't', 'e') or significant    */
+    int *keep;             /* 't': the decimals always kept ("0.0")      */
+    char *neg_zero;        /* the column has "-0.0000": a tiny negative  */
+                           /* keeps its sign, as its writer did          */
+} bvh_meta;
+
+
+/* Split line into at most TEXT_MAX_COLS fields in place, at `delim` (' ':
+ * runs of blanks); the count, TEXT_MAX_COLS + 1 when there are more. */
+int text_split(char *line, char delim, char **field);
+
+struct plot;
+typedef struct reader reader;
+struct reader {
+    const char *name;      /* for messages: the path, or "stdin"        */
+    int channels;
+    double rate;           /* 0 if the format has none (text, no time)  */
+    long long frames;      /* -1 if unknown (pipes)                     */
+    int use_double;        /* frames come as double                     */
+    int int_bits;          /* integer PCM values at this depth (16 ->   */
+                           /* -32768..32767), 0 for normalized floats   */
+    fmt_spec fmt;          /* what it is, for the default output format */
+    int sf_format;         /* libsndfile's full format, if FMT_SNDFILE  */
+    const int *channel_map; /* the speaker of each channel (SF_CHANNEL_MAP_*:
+                            * a WAVE extensible's mask, CAF's layout), or
+                            * NULL where the file names none            */
+    const text_meta *text; /* what a text input had (header, time        */
+                           /* column, decimals), else NULL               */
+    const bvh_meta *bvh;   /* what a BVH input had, else NULL            */
+    struct plot *plot;     /* --plot: the pump shows it every frame in   */
+                           /* and out (plot.h), or NULL                  */
+    const rp_map *tape;    /* --tape: the level of output frame k follows */
+                           /* the speed there, min(1, |h(k)|), or NULL    */
+    double out_rate;       /* --out-rate: the output's rate (0: the input's) */
+    long long out_first;   /* --range: the output frame the writer's first */
+                           /* frame is (a regenerated time column starts   */
+                           /* there), else 0                               */
+    chan_plan *plan;       /* what the pump does to its channels, else   */
+                           /* NULL (reader_close frees it)               */
+    /* read up to n frames into buf: frames read, 0 at the end, -1 error */
+    long (*read)(reader *r, void *buf, long n);
+    /* each channel's range over the whole input into lo[], hi[] (before
+     * the first read): 0, -1 after a message; NULL where the reader cannot
+     * tell (a pipe) */
+    int (*range)(reader *r, double *lo, double *hi);
+    void (*close)(reader *r);
+    void *impl;
+};
+
+/* Options that readers need. */
+typedef struct read_opts {
+    raw_type raw;          /* --raw, 0 if not given                     */
+    double rate;           /* --rate, 0 if not given                    */
+    int channels;          /* --channels, 0 if not given                */
+    const char *time_column; /* --time-column, NULL if not given        */
+} read_opts;
+
+/* Open INPUT ("-" for stdin). 0 or -1 after a message. */
+int reader_open(reader *r, const char *path, const read_opts *o);
+/* --unwrap LIST[:PERIOD] (unwrap.c): mark the channels LIST names as angles
+ * of PERIOD (360 by default), on r's plan (made if r has none). 0; -2
+ * after a message about a channel r does not have, or names twice (a
+ * usage error); -1 after another. */
+int unwrap_option(reader *r, const char *spec);
+/* The shape of an --unwrap LIST[:PERIOD], before any input: 0, or -1
+ * after a message. */
+int unwrap_syntax(const char *spec);
+/* Close r and free its channel plan; r may be closed already. */
+void reader_close(reader *r);
+/* Open the regular file path as a `kind` input (the format table). */
+int fmt_open_reader(fmt_kind kind, reader *r, const char *path, const read_opts *o);
+
+int sndfile_reader_open(reader *r, const char *path, int fd);
+/* The open sndfile reader r reads our pipe fd, fed by process feeder:
+ * closing r closes fd and reaps feeder. */
+void sndfile_reader_adopt(reader *r, int fd, int feeder);
+/* stdin: audio through libsndfile, or text columns, by its first bytes */
+int stdin_reader_open(reader *r, const read_opts *o);
+/* The same for any descriptor that cannot seek (a FIFO given by name). */
+int stream_reader_open(reader *r, int fd, const read_opts *o);
+int text_reader_open(reader *r, const char *path, const read_opts *o);
+int raw_reader_open(reader *r, const char *path, int fd, const read_opts *o);
+int bvh_reader_open(reader *r, const char *path, const read_opts *o);
+
+/* ---- writers -------------------------------------------------------- */
+
+typedef struct writer writer;
+struct writer {
+    const char *name;
+    long long clipped;     /* samples clipped to the format's range     */
+    long long frame;       /* the output frame the next write begins at
+                            * (--range starts it there): the dither is a
+                            * function of the frame, not of the blocks  */
+    double finite_max;     /* the largest magnitude the format holds:
+                            * DBL_MAX, FLT_MAX for float32 (writer_open
+                            * sets DBL_MAX; a writer lowers it)          */
+    int (*write)(writer *w, const void *buf, long n);   /* 0 or -1      */
+    int (*finish)(writer *w);                           /* 0 or -1      */
+    void (*discard)(writer *w);     /* free everything, write nothing more */
+    void *impl;
+};
+
+/* A writer of spec's kind onto fd (format_table.c; writer_open clears w
+ * first). 0 or -1 after a message. */
+int fmt_open_writer(writer *w, const char *name, int fd, int seekable, const fmt_spec *spec,
+                    const reader *in, long long frames);
+/* Open a writer of `spec` onto the open descriptor fd (already the
+ * temporary file, or stdout). `seekable` says whether fd can seek;
+ * `frames` is the output length when known, else -1 (a WAV that it would
+ * take past 4 GiB is written as RF64). */
+int writer_open(writer *w, const char *name, int fd, int seekable, const fmt_spec *spec,
+                const reader *in, long long frames);
+
+int sndfile_writer_open(writer *w, const char *name, int fd, int major, int sub,
+                        const sample_choice *want, const reader *in, long long frames);
+int wavpipe_writer_open(writer *w, const char *name, int fd, const sample_choice *want,
+                        const reader *in, long long frames);
+/* A number written as text at its column's precision reads back as a
+ * number: near the largest double, rounding to fewer digits can pass it
+ * (DBL_MAX at 11 digits reads back as an infinity). Where it would, s is
+ * rewritten with the 17 digits that read back exactly. */
+void text_number_fits(char *s, size_t size, double v);
+/* The bytes per sample of a libsndfile PCM or float subtype, 0 for others. */
+int sample_bytes(int sf_format);
+/* Whether `bytes` of sample data overflow a RIFF WAV's 32-bit sizes. */
+int wav_too_big(long long bytes);
+int text_writer_open(writer *w, const char *name, int fd, const reader *in);
+int raw_writer_open(writer *w, const char *name, int fd, raw_type t, const sample_choice *want,
+                    const reader *in);
+/* BVH needs a BVH input: the hierarchy comes from it. */
+int bvh_writer_open(writer *w, const char *name, int fd, const reader *in, long long frames);
+
+/* ---- channels by number or name (unwrap.c) ----------------------------- */
+
+/* The 0-based channel ITEM names (a 1-based number: the column of a text
+ * file as --time-column counts, or the channel; or a header field or BVH
+ * channel name); -1 after a message that names OPT. */
+int reader_channel(const reader *r, const char *item, const char *opt);
+/* Channel c's name: the BVH channel, the header field, or "channel N". */
+void channel_name(const reader *r, int c, char *buf, size_t cap);
+
+/* ---- the output's format (io.c, beside the format table) -------------- */
+
+/* The output format for OUTPUT: -t, the extension, or the input's (io.c,
+ * beside the format table). */
+int output_format(const char *output, const char *type, const reader *in, fmt_spec *spec);
+/* -b/-e/--no-dither into spec: 0, or -1 after a message where the
+ * output's kind has no such choice (text, BVH; raw takes its type). */
+int output_choice(const char *output, const sample_choice *want, fmt_spec *spec);
+/* Why -b/-e cannot be for an output of spec's kind, or NULL. */
+const char *output_choice_refusal(const sample_choice *want, const fmt_spec *spec);
+
+#endif
