@@ -44,9 +44,11 @@
  * It stops at the first output that is not such a case and leaves it to
  * produce(). */
 
-/* The loop for 3 channels and more, written once; the entry points call
- * it with constant LINEAR and IS_FLOAT so that the compiler makes one lean
- * copy per case (1 and 2 channels go to small_loop). */
+/* The loop for 3 channels and more (and 1 or 2 of doubles), written once;
+ * the entry points call it with constant LINEAR and SRC_FLOAT so that the
+ * compiler makes one lean copy per case; IS_FLOAT, the output's type, is
+ * a branch a frame (doc/DESIGN.md, "Fast paths": a copy each measured no
+ * faster). 1 and 2 float channels go to small_loop. */
 static RPI_SPECIALIZE void fast_loop(const rp_stream *st, pos_chunk *pos, void *out, size_t cap, size_t *made,
                                     const src_view *v, const int LINEAR, const int IS_FLOAT,
                                     const int SRC_FLOAT)
@@ -343,44 +345,36 @@ void FAST_NAME(direct)(const rp_stream *st, pos_chunk *pos, void *out, size_t ca
                        size_t *made, const src_view *v);
 void FAST_NAME(widen)(double *restrict dst, const float *restrict src, size_t n);
 
-/* One copy of the loops per kernel, sample type and channel shape. */
+/* The loops for the stream's kernel, sample type and channel shape. */
 void FAST_NAME(run)(const rp_stream *st, pos_chunk *pos, void *out, size_t cap, size_t *made)
 {
     int lin = st->kern.d->family == RPI_FAMILY_TENT, fl = st->sample == RP_SAMPLE_FLOAT;
     src_view v;
 #ifndef FAST_MANY_ONLY
-    if (st->ch == 2) {
-        if (lin && fl)
+    /* one or two channels of floats (audio) have loops of their own; of
+     * doubles (a text column, a BVH joint) they take the loop of many:
+     * their own copies cost build time and bought nothing measurable */
+    if (st->ch == 2 && fl) {
+        if (lin)
             small_loop(st, pos, out, cap, made, 1, 1, 2);
-        else if (lin)
-            small_loop(st, pos, out, cap, made, 1, 0, 2);
-        else if (fl)
-            small_loop(st, pos, out, cap, made, 0, 1, 2);
         else
-            small_loop(st, pos, out, cap, made, 0, 0, 2);
+            small_loop(st, pos, out, cap, made, 0, 1, 2);
         return;
     }
-    if (st->ch == 1) {
-        if (lin && fl)
+    if (st->ch == 1 && fl) {
+        if (lin)
             small_loop(st, pos, out, cap, made, 1, 1, 1);
-        else if (lin)
-            small_loop(st, pos, out, cap, made, 1, 0, 1);
-        else if (fl)
-            small_loop(st, pos, out, cap, made, 0, 1, 1);
         else
-            small_loop(st, pos, out, cap, made, 0, 0, 1);
+            small_loop(st, pos, out, cap, made, 0, 1, 1);
         return;
     }
 #endif
     v = window_view(st);
-    if (lin && fl)
-        fast_loop(st, pos, out, cap, made, &v, 1, 1, 0);
-    else if (fl)
-        fast_loop(st, pos, out, cap, made, &v, 0, 1, 0);
-    else if (lin)
-        fast_loop(st, pos, out, cap, made, &v, 1, 0, 0);
+    /* the output's type is a store an output: a branch, not a copy */
+    if (lin)
+        fast_loop(st, pos, out, cap, made, &v, 1, fl, 0);
     else
-        fast_loop(st, pos, out, cap, made, &v, 0, 0, 0);
+        fast_loop(st, pos, out, cap, made, &v, 0, fl, 0);
 }
 
 /* The in-place loops for the stream's kernel and channel shape. */
