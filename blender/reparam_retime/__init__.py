@@ -58,9 +58,10 @@ class ANIM_OT_reparam_retime(bpy.types.Operator):
                ("MOVE", "Move the keys", "the action's own keys moved through the map")])
     kernel: EnumProperty(name="Kernel", items=KERNELS, default="cubic")
     rotations: EnumProperty(
-        name="Rotations", default="EULER",
-        items=[("EULER", "Euler (unwrapped)", "each angle on its own, without 2 pi jumps"),
-               ("QUATERNION", "Quaternion", "Euler triples through quaternions and back")])
+        name="Rotations", default="QUATERNION",
+        items=[("QUATERNION", "Quaternion", "Euler triples through quaternions and back (as "
+                "reparam does for BVH: the short way where the angles flip)"),
+               ("EULER", "Euler (unwrapped)", "each angle on its own, without 2 pi jumps")])
     keep_ends: BoolProperty(name="Keep ends", default=True,
                             description="the last output frame on the last pose (as reparam "
                                         "does for BVH); off: the speed alone gives the length")

@@ -121,7 +121,7 @@ loc = rows[:, 0:3]
 obj, act = make_object("Walker", "ZXY")
 fill(act, "location", loc)
 fill(act, "rotation_euler", euler_cols)
-res = run_op(obj, velocity_kind="FILE", velocity_file=VEL, kernel="cubic")
+res = run_op(obj, velocity_kind="FILE", velocity_file=VEL, kernel="cubic", rotations="EULER")
 check(res == {"FINISHED"}, f"bake: {res}")
 new = obj.animation_data.action
 check(new is not act and new.name == "WalkerAction.retimed", f"the new action: {new.name}")
@@ -176,6 +176,11 @@ for i in range(0, len(eqv), 7):
     q = Euler(eqv[i], order).to_quaternion()
     worst = max(worst, 1 - abs(q.dot(Quaternion(wq[i]))))
 check(len(eqv) == len(wq) and worst < 1e-6, f"Euler through quaternions: {worst:.3g}")
+dobj, dact = make_object("DWalker", order)
+fill(dact, "rotation_euler", euler_cols)
+run_op(dobj, velocity_kind="CONSTANT", velocity=0.5, kernel="cubic")
+_, dv = keys(dobj.animation_data.action, "rotation_euler", 3)
+check(np.array_equal(dv, eqv), "the default rotations are not quaternions (as for BVH)")
 
 # ---- move sparse keys ---------------------------------------------------------
 sobj, sact = make_object("Bounce", "XYZ")
