@@ -98,6 +98,22 @@ const char *opt_nearest(const char *name);
  * options are moved to the front of argv: o->inputs points there. */
 int options_parse(int argc, char **argv, options *o);
 
+/* The pieces options_parse is made of, each returning 0 or EXIT_USAGE
+ * after a message: the message and the usage lines (options.c); the
+ * values with a grammar of their own (options_values.c); the options
+ * together, argv's other arguments in pos (options_check.c). */
+int options_usage_error(const char *fmt, ...)
+#ifdef __GNUC__
+    __attribute__((format(printf, 1, 2)))
+#endif
+    ;
+/* s a whole number in [lo, hi] (into *v): 1, else 0 (no message) */
+int options_parse_whole(const char *s, long long lo, long long hi, long long *v);
+int options_parse_length(options *o, const char *val);
+int options_parse_lfo(options *o, const char *val);
+int options_parse_range(options *o, const char *val);
+int options_check_combinations(options *o, char **pos, int npos);
+
 /* ---- the runs (run_one.c, velocity_arg.c, batch_run.c) --------------------- */
 
 /* The map of -v for input `in` (mode, curve, rescale from o). NULL after a
