@@ -61,7 +61,7 @@ SONAME  = libreparam.so.$(SOVERSION)
 TESTS   = velocity map kernel stream batch quality output smooth plugin live lfo warp ends
 TEST_BIN= $(TESTS:%=$(B)/tests/check_%)
 
-CLI_SRC = src/cli/entry.c src/cli/run_one.c src/cli/velocity_arg.c src/cli/batch_run.c src/cli/options.c src/cli/options_values.c src/cli/options_check.c src/cli/numbers.c src/cli/options_table.c src/cli/io.c src/cli/format_table.c \
+CLI_SRC = src/cli/entry.c src/cli/run_one.c src/cli/velocity_arg.c src/cli/batch_run.c src/cli/options.c src/cli/options_values.c src/cli/options_check.c src/cli/usage.c src/cli/numbers.c src/cli/options_table.c src/cli/io.c src/cli/format_table.c \
           src/cli/fileio.c src/cli/format.c src/cli/sample.c \
           src/cli/sndfile_io.c src/cli/wavpipe.c src/cli/raw.c src/cli/text.c \
           src/cli/text_write.c src/cli/outfile.c src/cli/report.c src/cli/progress.c \

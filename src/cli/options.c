@@ -18,14 +18,6 @@
 
 #include "options.h"
 
-static const char *usage_text =
-    "usage: reparam [options] -v VELOCITY INPUT OUTPUT\n"
-    "       reparam [options] -v VELOCITY -o DIR INPUT...\n"
-    "       reparam --regions -v VELOCITY INPUT\n"
-    "       reparam --map FILE -v VELOCITY INPUT [OUTPUT]\n"
-    "       reparam --plot FILE.svg -v VELOCITY INPUT [OUTPUT]\n"
-    "       reparam --retime-labels IN OUT -v VELOCITY INPUT [OUTPUT]\n";
-
 static const char *help_more =
     "INPUT and OUTPUT may be '-' for stdin and stdout (WAV streams to a pipe).\n"
     "Formats: everything libsndfile reads and writes, by extension or content;\n"
@@ -67,17 +59,6 @@ static const char *kernel_names(char *buf, size_t cap)
     return buf;
 }
 
-int options_usage_error(const char *fmt, ...)
-{
-    va_list ap;
-    fputs("reparam: ", stderr);
-    va_start(ap, fmt);
-    vfprintf(stderr, fmt, ap);
-    va_end(ap);
-    fprintf(stderr, "\n%sTry 'reparam --help'.\n", usage_text);
-    return EXIT_USAGE;
-}
-
 /* What an unknown option was likely meant to be, or what to use instead. */
 static int unknown_option(const char *a, const char *name)
 {
@@ -101,7 +82,7 @@ static int apply(options *o, const opt_def *d, const char *val, const char *val2
 {
     switch (d->id) {
     case OPT_HELP:
-        fputs(usage_text, stdout);
+        fputs(options_usage_text, stdout);
         fputs("\nRetime a sampled signal by a velocity curve: v > 1 plays faster (fewer\n"
               "frames), v < 1 is slow motion; the sample rate stays the same.\n\n", stdout);
         opt_print_help(stdout);

@@ -99,9 +99,10 @@ const char *opt_nearest(const char *name);
 int options_parse(int argc, char **argv, options *o);
 
 /* The pieces options_parse is made of, each returning 0 or EXIT_USAGE
- * after a message: the message and the usage lines (options.c); the
+ * after a message: the message and the usage lines (usage.c); the
  * values with a grammar of their own (options_values.c); the options
  * together, argv's other arguments in pos (options_check.c). */
+extern const char *const options_usage_text;   /* the usage lines (usage.c) */
 int options_usage_error(const char *fmt, ...)
 #ifdef __GNUC__
     __attribute__((format(printf, 1, 2)))
