@@ -10,7 +10,7 @@
 #   make install         PREFIX (/usr/local) and DESTDIR honoured
 #   make clean
 
-VERSION    = 0.8.0
+VERSION    = 0.9.0
 SOVERSION  = 1
 PREFIX    ?= /usr/local
 LIBDIR    ?= $(PREFIX)/lib

@@ -31,9 +31,9 @@ extern "C" {
 #endif
 
 #define RP_VERSION_MAJOR 0
-#define RP_VERSION_MINOR 8
+#define RP_VERSION_MINOR 9
 #define RP_VERSION_PATCH 0
-#define RP_VERSION_STRING "0.8.0"
+#define RP_VERSION_STRING "0.9.0"
 
 /* The library's version as a string, e.g. "0.1.0" (may differ from the
  * header's RP_VERSION_STRING when linked against another build). */
@@ -274,6 +274,14 @@ int rp_map_region(const rp_map *map, size_t index, rp_region *region);
 
 /* ------------------------------------------------------------------ */
 /* The stream                                                          */
+/*
+ * Output frame k is the kernel's normalized weighted sum of the input
+ * around p(k), frames beyond the ends repeating the end frames; except
+ * that an output whose position is at or before the first frame is that
+ * frame, and one at or past the last frame N-1 is the last frame, bit for
+ * bit (no extrapolation, for every kernel). The same holds for rp_render
+ * and rp_retime.
+ */
 
 /* The kernels. rp_kernel_count and rp_kernel_info list them (a host
  * builds its menus from that list, not from these values); a new kernel

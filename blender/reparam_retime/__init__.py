@@ -11,7 +11,7 @@ repository's README ("In Blender") and doc/guide.md.
 bl_info = {
     "name": "reparam: retime by velocity",
     "author": "the reparam developers",
-    "version": (0, 8, 0),
+    "version": (0, 9, 0),
     "blender": (3, 4, 0),
     "location": "Graph Editor / Dope Sheet > Key > Retime by Velocity (reparam)",
     "description": "Slow motion and accelerated time for an action, by a velocity curve",
