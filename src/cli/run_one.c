@@ -239,6 +239,48 @@ static int range_frames(const options *o, const reader *in, const rp_map *map,
 
 /* One run: INPUT (and the map) into OUTPUT. 0, or EXIT_RUN after a
  * message. */
+/* What the open input decides: a BVH clip ends on its last pose unless
+ * the length is given another way (its frames past the end would all hold
+ * that pose); --tape is for audio through the built-in map. 0, or
+ * EXIT_USAGE after a message. */
+static int input_choices(options *o, const reader *in)
+{
+    if (in->bvh && !o->keep_ends && !o->no_keep_ends && o->mode != RP_MODE_OUTPUT &&
+        !o->warp && o->length < 0 && o->duration < 0 && in->frames >= 0)
+        o->keep_ends = 1;
+    if (o->tape && (in->bvh || in->text)) {
+        cli_error("%s: --tape is for audio: a level that follows the speed has no meaning "
+                  "for %s", in->name, in->bvh ? "poses" : "text columns");
+        return EXIT_USAGE;
+    }
+    if (o->tape && o->plug.spec) {
+        cli_error("--tape needs the built-in map, not --plugin");
+        return EXIT_USAGE;
+    }
+    return 0;
+}
+
+/* Where OUTPUT goes and in what format: stdout open and no terminal, the
+ * format from -t, the name or the input, -b/-e/--no-dither into spec. 0,
+ * or -1 after a message. */
+static int output_target(const options *o, const reader *in, fmt_spec *spec)
+{
+    if (!strcmp(o->output, "-") && o->stdout_closed) {
+        cli_error("stdout is closed: give an OUTPUT file, or redirect stdout (> out.wav, "
+                  "| sox ...)");
+        return -1;
+    }
+    if (!strcmp(o->output, "-") && isatty(STDOUT_FILENO)) {
+        cli_error("stdout is a terminal: redirect it, or give an OUTPUT file");
+        return -1;
+    }
+    if (output_format(o->output, o->type, in, spec) < 0) {
+        cli_error("%s: cannot tell the output format from the name: give -t TYPE", o->output);
+        return -1;
+    }
+    return output_choice(o->output, &o->want, spec);
+}
+
 int run_one(const options *base, const char *input, const char *output)
 {
     options o = *base;
@@ -275,20 +317,8 @@ int run_one(const options *base, const char *input, const char *output)
         result = rc;
         goto fail;
     }
-    /* a BVH clip ends on its last pose unless the length is given another
-     * way: its frames past the end would all hold that pose */
-    if (in.bvh && !o.keep_ends && !o.no_keep_ends && o.mode != RP_MODE_OUTPUT && !o.warp &&
-        o.length < 0 && o.duration < 0 && in.frames >= 0)
-        o.keep_ends = 1;
-    if (o.tape && (in.bvh || in.text)) {
-        cli_error("%s: --tape is for audio: a level that follows the speed has no meaning "
-                  "for %s", in.name, in.bvh ? "poses" : "text columns");
-        result = EXIT_USAGE;
-        goto fail;
-    }
-    if (o.tape && o.plug.spec) {
-        cli_error("--tape needs the built-in map, not --plugin");
-        result = EXIT_USAGE;
+    if ((rc = input_choices(&o, &in)) != 0) {
+        result = rc;
         goto fail;
     }
     if (o.plug.spec) {
@@ -363,20 +393,7 @@ int run_one(const options *base, const char *input, const char *output)
         result = 0;
         goto done;
     }
-    if (o.output && !strcmp(o.output, "-") && o.stdout_closed) {
-        cli_error("stdout is closed: give an OUTPUT file, or redirect stdout (> out.wav, "
-                  "| sox ...)");
-        goto fail;
-    }
-    if (o.output && !strcmp(o.output, "-") && isatty(STDOUT_FILENO)) {
-        cli_error("stdout is a terminal: redirect it, or give an OUTPUT file");
-        goto fail;
-    }
-    if (o.output && output_format(o.output, o.type, &in, &spec) < 0) {
-        cli_error("%s: cannot tell the output format from the name: give -t TYPE", o.output);
-        goto fail;
-    }
-    if (o.output && output_choice(o.output, &o.want, &spec) < 0)
+    if (o.output && output_target(&o, &in, &spec) < 0)
         goto fail;
     if (o.range.set && range_frames(&o, &in, map, &k0, &k1) < 0)
         goto fail;
