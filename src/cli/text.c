@@ -303,6 +303,94 @@ static int find_time_column(const char *spec, const char *header, char delim, in
     return -2;
 }
 
+/* The first line that counts: a header if any field is not a number
+ * (then 0: the data after it decides the count), else the first data
+ * line, which sets the columns, the row and the time column (1). -1 after
+ * a message. */
+static int first_line_that_counts(text_reader *t, const char *name, const read_opts *o)
+{
+    char *copy = strdup(t->line), *field[MAX_COLS + 1];
+    int n, c, is_header = 0;
+    if (!copy) {
+        cli_error("out of memory");
+        return -1;
+    }
+    n = text_split(copy, t->meta.delim, field);
+    for (c = 0; c < n && c < MAX_COLS; c++) {
+        double v;
+        int d, e;
+        if (!number(field[c], &v, &d, &e, NULL))
+            is_header = 1;
+    }
+    free(copy);
+    if (n > MAX_COLS) {
+        cli_error("%s:%ld: more than %d columns", name, t->lineno, MAX_COLS);
+        return -1;
+    }
+    /* after a header every line is data: its own message says what is
+     * wrong with it (parse_row) */
+    if (is_header && !t->meta.header) {
+        t->meta.header = strdup(t->line);
+        if (!t->meta.header) {
+            cli_error("out of memory");
+            return -1;
+        }
+        return 0;
+    }
+    t->meta.cols = n;
+    t->row = calloc((size_t)n, sizeof *t->row);
+    if (!t->row) {
+        cli_error("out of memory");
+        return -1;
+    }
+    if (o->time_column) {
+        t->meta.time_col = find_time_column(o->time_column, t->meta.header, t->meta.delim, n,
+                                            name);
+        if (t->meta.time_col < -1)
+            return -1;
+    }
+    return 1;
+}
+
+/* Time tv of data line `frames` (from 1) after t_first .. t_prev: it
+ * rises, and (from the third) lies within 2 units of its last decimal of
+ * the line through the times so far. 0, or -1 after a message. */
+static int time_follows(const text_reader *t, const char *name, double tv, double t_first,
+                        double t_prev, long long frames)
+{
+    if (!(tv > t_prev)) {
+        cli_error("%s:%ld: time column: %.*f does not follow %.*f", name, t->lineno,
+                  dec_of(t), tv, dec_of(t), t_prev);
+        return -1;
+    }
+    if (frames >= 2) {
+        double dt = (t_prev - t_first) / (double)(frames - 1);
+        double u = t->meta.exponent[t->meta.time_col] ? 1e-9 * fabs(tv) : pow(10, -dec_of(t));
+        if (fabs(tv - (t_first + (double)frames * dt)) > 2 * u + 1e-9 * fabs(tv)) {
+            cli_error("%s:%ld: time column: %.*f is off the uniform steps of %.*g", name,
+                      t->lineno, dec_of(t), tv, 6, dt);
+            return -1;
+        }
+    }
+    return 0;
+}
+
+/* The time column's step over `frames` lines. Times are rounded to their
+ * decimals: if a whole rate in Hz fits within that rounding, it is the
+ * rate (120 Hz, not 119.95). */
+static double time_step(const text_reader *t, double t_first, double t_last, long long frames)
+{
+    int c = t->meta.time_col;
+    double dt = (t_last - t_first) / (double)(frames - 1);
+    if (!t->meta.exponent[c]) {
+        double tol = pow(10, -t->meta.decimals[c]) / (double)(frames - 1);
+        double hz = floor(1.0 / dt + 0.5);
+        if (hz >= 1 && fabs(1.0 / hz - dt) <= tol)
+            dt = 1.0 / hz;
+    }
+    return dt;
+}
+
 int text_reader_open(reader *r, const char *path, const read_opts *o)
 {
     text_reader *t;
@@ -339,54 +427,11 @@ int text_reader_open(reader *r, const char *path, const read_opts *o)
         if (skip(t->line))
             continue;
         if (t->meta.cols == 0) {
-            /* the first line that counts: a header if any field is not a number */
-            char *copy = strdup(t->line), *field[MAX_COLS + 1];
-            int n, c, is_header = 0;
-            if (!copy) {
-                cli_error("out of memory");
-                rc = -1;
+            rc = first_line_that_counts(t, r->name, o);
+            if (rc < 0)
                 break;
-            }
-            n = text_split(copy, t->meta.delim, field);
-            for (c = 0; c < n && c < MAX_COLS; c++) {
-                double v;
-                int d, e;
-                if (!number(field[c], &v, &d, &e, NULL))
-                    is_header = 1;
-            }
-            free(copy);
-            if (n > MAX_COLS) {
-                cli_error("%s:%ld: more than %d columns", r->name, t->lineno, MAX_COLS);
-                rc = -1;
-                break;
-            }
-            t->meta.cols = n;
-            /* after a header every line is data: its own message says what
-             * is wrong with it (parse_row below) */
-            if (is_header && !t->meta.header) {
-                t->meta.header = strdup(t->line);
-                t->meta.cols = 0; /* the data decides the count */
-                if (!t->meta.header) {
-                    cli_error("out of memory");
-                    rc = -1;
-                    break;
-                }
-                continue;
-            }
-            t->row = calloc((size_t)n, sizeof *t->row);
-            if (!t->row) {
-                cli_error("out of memory");
-                rc = -1;
-                break;
-            }
-            if (o->time_column) {
-                t->meta.time_col = find_time_column(o->time_column, t->meta.header,
-                                                    t->meta.delim, n, r->name);
-                if (t->meta.time_col < -1) {
-                    rc = -1;
-                    break;
-                }
-            }
+            if (rc == 0)
+                continue;   /* a header */
             data_start = here;
             first_line = t->lineno - 1;
         }
@@ -396,25 +441,11 @@ int text_reader_open(reader *r, const char *path, const read_opts *o)
         }
         if (t->meta.time_col >= 0) {
             double tv = t->row[t->meta.time_col];
-            if (frames == 0) {
+            if (frames == 0)
                 t_first = tv;
-            } else if (!(tv > t_prev)) {
-                cli_error("%s:%ld: time column: %.*f does not follow %.*f", r->name,
-                          t->lineno, dec_of(t), tv, dec_of(t), t_prev);
+            else if (time_follows(t, r->name, tv, t_first, t_prev, frames) < 0) {
                 rc = -1;
                 break;
-            } else if (frames >= 2) {
-                /* each time is rounded to its decimals (one unit u): it must
-                 * lie within 2u of the line through the times so far */
-                double dt = (t_prev - t_first) / (double)(frames - 1);
-                double u = t->meta.exponent[t->meta.time_col] ? 1e-9 * fabs(tv)
-                                                              : pow(10, -dec_of(t));
-                if (fabs(tv - (t_first + (double)frames * dt)) > 2 * u + 1e-9 * fabs(tv)) {
-                    cli_error("%s:%ld: time column: %.*f is off the uniform steps of %.*g",
-                              r->name, t->lineno, dec_of(t), tv, 6, dt);
-                    rc = -1;
-                    break;
-                }
             }
             t_prev = t_last = tv;
         }
@@ -436,18 +467,8 @@ int text_reader_open(reader *r, const char *path, const read_opts *o)
     }
     t->meta.eol = first_crlf == 1 ? "\r\n" : "\n";
     t->meta.t0 = t_first;
-    if (t->meta.time_col >= 0 && frames > 1) {
-        int c = t->meta.time_col;
-        t->meta.dt = (t_last - t_first) / (double)(frames - 1);
-        /* times are rounded to their decimals: if a whole rate in Hz fits
-         * within that rounding, it is the rate (120 Hz, not 119.95) */
-        if (!t->meta.exponent[c]) {
-            double tol = pow(10, -t->meta.decimals[c]) / (double)(frames - 1);
-            double hz = floor(1.0 / t->meta.dt + 0.5);
-            if (hz >= 1 && fabs(1.0 / hz - t->meta.dt) <= tol)
-                t->meta.dt = 1.0 / hz;
-        }
-    }
+    if (t->meta.time_col >= 0 && frames > 1)
+        t->meta.dt = time_step(t, t_first, t_last, frames);
     /* a rate given and a time column that says another: the output's
      * times would not be the rate it was retimed at */
     if (o->rate > 0 && t->meta.time_col >= 0 && frames > 1 &&
