@@ -87,6 +87,7 @@ START_TEST(held_past_the_end)
     ck_assert_uint_eq(tu_run(known, CH, k, RP_SAMPLE_FLOAT, xf, N, yf, 4 * N + 1, big), M);
     for (i = M - 4; i < M; i++)
         ck_assert(!memcmp(yf + i * CH, xf + (N - 1) * CH, CH * sizeof *yf));
+    ck_assert(!memcmp(yf, xf, CH * sizeof *yf));
     rp_map_free(known);
     rp_map_free(pipe);
 }
