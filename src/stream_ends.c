@@ -12,22 +12,21 @@
  * from the first k whose position reaches N-1: found once N is known, by
  * bisection on the same positions the sums use. An output-mode map may
  * turn (only the renderer takes one); its positions are looked at one by
- * one. Each output is overwritten after it is made, whatever path made
- * it: the rule depends on k alone, so the bytes do not depend on the
+ * one where they come near an end. Each output
+ * is overwritten after it is made, whatever path made it: the rule
+ * depends on k alone, so the bytes do not depend on the
  * blocks, on whether N was known from the start or only at the end of a
  * pipe, or on the renderer against the stream. An output at N-1 or past
  * it needs frame N-1, so no stream makes one before it has the last frame.
  */
+#include <math.h>
 #include <string.h>
 
 #include "stream_impl.h"
 
 static double position(const rp_map *map, long long k)
 {
-    size_t hint = 0;
-    double p, h;
-    rpi_map_eval_run(map, k, 1, &hint, &p, &h);
-    return p;
+    return rp_map_position(map, (double)k);
 }
 
 /* The first k in [lo, hi] with position(k) >= at (strict: > at), on
@@ -92,12 +91,24 @@ void rpi_ends_apply(const rp_stream *st, void *out, long long first, size_t n)
     if (st->map->config.mode == RP_MODE_OUTPUT) {
         if (st->hold_from < 0)
             return;
+        /* a position d frames inside the input cannot reach an end within
+         * d / h_max outputs (h_max bounds |p'|, the LFO's depth included;
+         * the clamp only slows p): those are skipped, so that the map is
+         * evaluated again only near the ends, not once an output */
+        double H = st->map->h_max * (1 + 1e-9) + 1e-12;
+        size_t hint = 0;
         for (i = 0; i < n; i++) {
-            double p = position(st->map, first + (long long)i);
+            double p, h, d;
+            rpi_map_eval_run(st->map, first + (long long)i, 1, &hint, &p, &h);
             if (p <= 0.0)
                 put_frame(st, out, i, st->x0);
             else if (p >= last)
                 put_frame(st, out, i, st->xlast);
+            d = p < last - p ? p : last - p;
+            if (d > H && d / H < (double)n)
+                i += (size_t)ceil(d / H) - 1;
+            else if (d > H)
+                break;
         }
         return;
     }

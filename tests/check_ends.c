@@ -151,22 +151,29 @@ START_TEST(output_mode_holds)
     static double x[N * CH], y[3 * N * CH];
     static float xf[N * CH];
     rp_kernel k = tu_kernel_at((size_t)_i);
-    /* 100 outputs frozen at 0, then forwards at 2, held at the end */
-    rp_map *map = tu_map("0 0\n100f 0\n100f 2\n", RP_MODE_OUTPUT, 120, N);
-    size_t i, M, at_ends = 0;
+    /* 100 outputs frozen at 0, then forwards at 2, held at the end; and
+     * forwards, back past the start (held there) with an LFO on top, whose
+     * wobble brings the position back to 0 again and again */
+    const char *curves[] = { "0 0\n100f 0\n100f 2\n", "0 1\n400f 1\n400f -1\n1200f -1\n" };
+    size_t i, c, M, at_ends;
     signal(x, xf);
-    M = render_all(map, k, x, y, 3 * N);
-    ck_assert_uint_ge(M, 100 + (N - 1) / 2);
-    for (i = 0; i < M; i++) {
-        double p = rp_map_position(map, (double)i);
-        if (p <= 0 || p >= N - 1) {
-            at_ends++;
-            ck_assert_msg(!memcmp(y + i * CH, x + (p <= 0 ? 0 : (N - 1) * CH), CH * sizeof *y),
-                          "%s: output %zu at %g is not the end frame", rp_kernel_name(k), i, p);
+    for (c = 0; c < 2; c++) {
+        rp_map *map = tu_map(curves[c], RP_MODE_OUTPUT, 120, N);
+        if (c == 1)
+            ck_assert_int_eq(rp_map_set_lfo(map, 3.0, 0.9, RP_LFO_SINE), RP_OK);
+        M = render_all(map, k, x, y, 3 * N);
+        ck_assert_uint_ge(M, c ? 1200 : 100 + (N - 1) / 2);
+        for (i = 0, at_ends = 0; i < M; i++) {
+            double p = rp_map_position(map, (double)i);
+            if (p <= 0 || p >= N - 1) {
+                at_ends++;
+                ck_assert_msg(!memcmp(y + i * CH, x + (p <= 0 ? 0 : (N - 1) * CH), CH * sizeof *y),
+                              "%s: output %zu at %g is not the end frame", rp_kernel_name(k), i, p);
+            }
         }
+        ck_assert_uint_ge(at_ends, c ? 300 : 101);
+        rp_map_free(map);
     }
-    ck_assert_uint_ge(at_ends, 101);
-    rp_map_free(map);
 }
 END_TEST
 
