@@ -49,6 +49,15 @@ static void slot_release(int i)
     pthread_mutex_unlock(&slot_lock);
 }
 
+/* A held slot marked a file or a directory once its path is written:
+ * under the lock too, since another thread's claim reads every slot. */
+static void slot_mark(int i, int kind)
+{
+    pthread_mutex_lock(&slot_lock);
+    have_temp[i] = kind;
+    pthread_mutex_unlock(&slot_lock);
+}
+
 /* A free slot, now HELD; SLOTS when all are taken. */
 static int slot_claim(void)
 {
@@ -198,7 +207,7 @@ int outfile_open(outfile *o, const char *target)
         o->slot = SLOTS;
         return -1;
     }
-    have_temp[o->slot] = A_FILE;
+    slot_mark(o->slot, A_FILE);
     fchmod(o->fd, mode);
     o->seekable = 1;
     return 0;
@@ -322,7 +331,7 @@ int cli_temp_add(const char *path, int is_dir)
         return -1;
     strcpy(temp_path[i], path);
     catch_signals();
-    have_temp[i] = is_dir ? A_DIR : A_FILE;
+    slot_mark(i, is_dir ? A_DIR : A_FILE);
     return i;
 }
 

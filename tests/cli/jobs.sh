@@ -72,5 +72,15 @@ rp --quiet --rotations quat -v 0.5 -o bat/o1 bat/in/c.bvh && cp bat/in/c.bvh bat
     same bat/o1/c.bvh bat/on/c.bvh "-j 2 --rotations quat -o DIR" &&
     same bat/o1/c.bvh bat/on/e.bvh "-j 2 --rotations quat -o DIR, second clip" ||
     bad "-j 2 --rotations quat -o DIR"
+# many short clips side by side: the threads claim and free the temporary
+# files' slots (src/cli/outfile.c) over and over, so ThreadSanitizer sees
+# any access to them outside the lock
+small="$ROOT/tests/data/mocap/good/channels.bvh"
+mkdir -p many/in many/o1 many/on && rp --quiet -v 0.5 -o many/o1 "$small" &&
+    for i in $(seq 1 100); do cp "$small" many/in/c$i.bvh; done &&
+    rp -j 2 --quiet -v 0.5 -o many/on many/in/*.bvh || bad "-j 2 over 100 short clips"
+n=0
+for i in $(seq 1 100); do cmp -s many/o1/channels.bvh many/on/c$i.bvh || n=$((n + 1)); done
+[ $n -eq 0 ] && ok || bad "-j 2 over 100 short clips: $n differ from -j 1's"
 no_temp . "-j runs"
 summary
