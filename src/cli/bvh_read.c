@@ -278,6 +278,10 @@ static int scan_frames(bvh_reader *b, double *lo, double *hi, learned *l)
     long long f = 1;
     long line = b->s.line, row_line = 0, last_line = b->s.line;
     int k = 0, nl, rc, result = -1;
+    /* the rows' end: the first row's, or another that more rows use (a
+     * file of CRLF rows whose first row, added by hand, ends in LF) */
+    char *other_end = NULL;
+    long long n_first_end = 0, n_other_end = 0;
     for (;;) {
         bvh_buf *g = f == 1 && k == 0 ? &mid : &gap;
         double v;
@@ -301,6 +305,11 @@ static int scan_frames(bvh_reader *b, double *lo, double *hi, learned *l)
                 cli_error("%s:%ld: the file ends after %lld frames, but Frames: says %lld",
                           b->s.name, last_line, f - 1, b->frames);
                 goto out;
+            }
+            if (n_other_end > n_first_end) {
+                free(b->meta.row_end);
+                b->meta.row_end = other_end;
+                other_end = NULL;
             }
             /* what follows the last value: its line end, if any */
             free(b->meta.tail);
@@ -327,6 +336,18 @@ static int scan_frames(bvh_reader *b, double *lo, double *hi, learned *l)
                 b->meta.row_end = strdup(gap.p ? gap.p : "");
                 if (!b->meta.row_end)
                     goto nomem;
+                n_first_end = 1;
+            } else if (f > 2) {
+                const char *end = gap.p ? gap.p : "";
+                if (!strcmp(end, b->meta.row_end))
+                    n_first_end++;
+                else if (other_end && !strcmp(end, other_end))
+                    n_other_end++;
+                else if (!other_end) {
+                    if (!(other_end = strdup(end)))
+                        goto nomem;
+                    n_other_end = 1;
+                }
             }
             row_line = line;
         } else if (nl) {
@@ -367,6 +388,7 @@ out:
     b->meta.mid = mid.p;
     b->meta.mid_len = mid.n;
     free(gap.p);
+    free(other_end);
     return result;
 }
 

@@ -176,6 +176,11 @@ import sys
 a, b = (open(f).read().split('Frame Time')[1].split()[1:] for f in sys.argv[1:])
 assert len(a) == len(b) and all(float(x) == float(y) for x, y in zip(a, b))" "$CMU12" c12v1.bvh &&
     ok || bad "cmu_12_01 at v = 1: values changed"
+n=$(grep -n '^MOTION' "$CMU12" | cut -d: -f1)
+tail -n +$((n + 4)) "$CMU12" > c12rows && tail -n +$((n + 4)) c12v1.bvh > c12v1rows &&
+    same c12rows c12v1rows "cmu_12_01 at v = 1: rows 2 on, byte for byte (CRLF)"
+[ "$(sed -n "$((n + 3))p" c12v1.bvh | od -An -c | tr -d ' \n' | tail -c 4)" = '\r\n' ] && ok ||
+    bad "cmu_12_01 at v = 1: the first row's end is not the other rows' CRLF"
 rp -q linear -v slow.vel --map slow12.csv "$CMU12" c12q.bvh && check "cmu_12_01 quaternions, linear" quat "$CMU12" c12q.bvh slow12.csv 1e-5 4
 # --length or --duration give the length another way; output mode its own
 rp -v 0.25 --length 4000 "$CMU" l4.bvh && [ "$(frames l4.bvh)" = 4000 ] && ok || bad "--length with the BVH default"
