@@ -5,6 +5,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "options.h"
@@ -125,6 +126,12 @@ int options_check_combinations(options *o, char **pos, int npos)
         return options_usage_error("--channels is for raw input (--raw)");
     if (o->ro.raw && (o->ro.rate <= 0 || o->ro.channels <= 0))
         return options_usage_error("--raw needs --rate and --channels");
+    if (o->output && strcmp(o->output, "-")) {
+        struct stat st;
+        if (stat(o->output, &st) == 0 && S_ISDIR(st.st_mode))
+            return options_usage_error("%s is a directory: name the output file, or give -o DIR "
+                                       "to write each input there under its own name", o->output);
+    }
     if ((o->output && strcmp(o->output, "-")) || o->type) {
         /* what the name or -t says is known now: a usage error if wrong */
         fmt_spec spec;

@@ -148,6 +148,8 @@ expect 0 "" -- -v 1 --time-column time bom.csv bom-out.csv
 printf 't,x\n0,1\n1,2\n2,3\n6,4\n' > jumpy.csv
 expect 1 "jumpy.csv:5: time column: 6 is off the uniform steps of 1" -- --time-column t -v 1 jumpy.csv o.csv
 expect 2 "cannot tell the output format" -- -v 1 in16.wav noext
+mkdir -p adir && expect 2 "adir is a directory: name the output file, or give -o DIR" -- -v 1 in16.wav adir &&
+    expect 2 "adir is a directory" -- -t wav -v 1 in16.wav adir
 printf 'not audio at all\n' > junk.wav
 expect 1 "reparam: junk.wav: " -- -v 1 junk.wav o.wav
 # libsndfile's words explained (hardening item 21)
