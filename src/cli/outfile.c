@@ -33,7 +33,8 @@
  * so a spool file (registered first) goes before its directory. Clips of
  * a batch run side by side (-j with -o), so a slot is claimed under a
  * lock, held (HELD: the handler passes it by) while its path is written,
- * and only then marked a file or a directory. */
+ * and only then marked a file or a directory, under the lock again: every
+ * write to the table is, so that a claim's scan never races a mark. */
 #define SLOTS 64
 enum { FREE, A_FILE, A_DIR, HELD };
 static char temp_path[SLOTS][4096];
