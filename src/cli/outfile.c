@@ -34,7 +34,7 @@
  * a batch run side by side (-j with -o), so a slot is claimed under a
  * lock, held (HELD: the handler passes it by) while its path is written,
  * and only then marked a file or a directory, under the lock again: every
- * write to the table is, so that a claim's scan never races a mark. */
+ * change of a slot's state is, so that a claim's scan never races one. */
 #define SLOTS 64
 enum { FREE, A_FILE, A_DIR, HELD };
 static char temp_path[SLOTS][4096];
