@@ -400,6 +400,7 @@ bench:
 	$(B)/bench-sinc bench/ramp.vel $(B)/bench-sinc.csv
 	$(B)/bench-speeds
 	B=$(B) bench/jobs.sh
+	B=$(B) bench/peers.sh
 	$(PYTHON) bench/rotations.py $(CLI) tests/data/mocap/cmu_131_01.bvh tests/data/mocap/cmu_12_01.bvh
 
 # ---- install ------------------------------------------------------------

@@ -17,19 +17,7 @@ trap 'rm -rf "$T"' EXIT
 cores=$(nproc 2>/dev/null || echo 2)
 sox -V1 -n -r 48000 -c 2 -b 16 "$T/stereo.wav" synth 60 sine 440 sine 1000 gain -3
 sox -V1 -n -r 48000 -c 64 -e float -b 32 "$T/ch64.wav" synth 10 sine 300 gain -3
-# best wall and its CPU (user + sys) of 3 runs: "wall cpu"
-best() {
-    b=""
-    for i in 1 2 3; do
-        /usr/bin/time -f "%e %U %S" -o "$T/t" "$@" >/dev/null 2>&1 || { echo "failed: $*" >&2; exit 1; }
-        set -- "$@"
-        line=$(awk '{ printf "%.3f %.3f\n", $1, $2 + $3 }' "$T/t")
-        if [ -z "$b" ] || awk -v a="$line" -v b="$b" 'BEGIN { split(a, x, " "); split(b, y, " "); exit !(x[1] < y[1]) }'; then
-            b=$line
-        fi
-    done
-    echo "$b"
-}
+. bench/common.sh
 echo "reparam $("$R" --version | cut -d' ' -f2) -j scaling, whole process, $cores cores: wall s (cpu s), best of 3"
 for job in "sinc-best stereo.wav 60 s of 48 kHz stereo" "sinc ch64.wav 10 s of 48 kHz x 64"; do
     set -- $job
