@@ -36,7 +36,7 @@ B         ?= build
 LIB_SRC = src/simd.c src/error.c src/velocity.c src/curve.c src/map.c src/map_points.c src/map_eval.c src/map_loops_plain.c \
           src/map_loops_avx2.c src/kernel.c \
           src/kernel_sinc.c \
-          src/kernel_lanczos.c \
+          src/kernel_lanczos.c src/kernel_run.c \
           src/stream.c src/stream_new.c src/stream_ends.c src/stream_sum.c src/fast.c src/fast_plain.c src/fast_avx2.c src/fast_avx512.c \
           src/fast_sinc_plain.c src/fast_sinc_avx2.c src/fast_sinc_avx512.c \
           src/batch.c src/map_times.c src/map_load.c src/map_output.c src/map_lfo.c src/map_warp.c src/smooth.c src/map_smooth.c src/render.c \
@@ -323,6 +323,9 @@ check-valgrind: deps
 # ---- fuzzing (doc/guide.md, "Tests, sanitizers, benchmark"): libFuzzer targets for the parsers and the stream ---
 
 FUZZ_SECONDS ?= 30
+# one input slower than this is a failure (libFuzzer's -timeout): a curve
+# whose outputs cost without bound is found, not waited on
+FUZZ_TIMEOUT ?= 10
 FUZZ_CC   ?= clang
 BF         = build-fuzz
 FUZZ_SAN   = -fsanitize=address,undefined -fno-sanitize-recover=all
@@ -367,11 +370,12 @@ fuzz: $(BF)/fuzz_velocity $(BF)/fuzz_stream $(BF)/fuzz_live $(FUZZ_READERS)
 	    name=$${t%%:*}; rest=$${t#*:}; len=$${rest%%:*}; seeds=$${rest#*:}; \
 	    mkdir -p corpus-$$name; \
 	    echo "== fuzz_$$name, $(FUZZ_SECONDS) s"; \
-	    ./fuzz_$$name -max_total_time=$(FUZZ_SECONDS) -max_len=$$len -print_final_stats=1 \
+	    ./fuzz_$$name -max_total_time=$(FUZZ_SECONDS) -timeout=$(FUZZ_TIMEOUT) -max_len=$$len \
+	        -print_final_stats=1 \
 	        $$( [ $$name != velocity ] && [ $$name != stream ] && [ $$name != live ] && echo -close_fd_mask=2 ) \
 	        corpus-$$name $$seeds \
 	        > fuzz_$$name.log 2>&1; st=$$?; \
-	    grep -E '^(Done|stat::(number_of_executed_units|new_units_added|peak_rss_mb))' \
+	    grep -E '^(Done|stat::(number_of_executed_units|new_units_added|slowest_unit_time_sec|peak_rss_mb))' \
 	        fuzz_$$name.log; \
 	    if [ $$st -ne 0 ]; then tail -40 fuzz_$$name.log; exit $$st; fi; \
 	done

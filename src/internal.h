@@ -261,6 +261,8 @@ void rpi_stream_generic_only(rp_stream *st, int on);
 /* The same for a renderer (render.c): its generic path alone, or its
  * loops' copy at `level` (returns the level taken). */
 void rpi_render_generic_only(rp_render *r, int on);
+/* Tests: the renderer's stream core (its kernel, its window). */
+rp_stream *rpi_render_core(rp_render *r);
 int rpi_render_use_simd(rp_render *r, int level);
 
 #endif

@@ -74,9 +74,11 @@ const kernel_desc *rpi_kernel_find(rp_kernel id)
 
 int rpi_kernel_init(kernel *k, const kernel_desc *d)
 {
+    int rc;
     memset(k, 0, sizeof *k);
     k->d = d;
-    return d->init ? d->init(k) : RP_OK;
+    rc = d->init ? d->init(k) : RP_OK;
+    return rc == RP_OK ? rpi_kernel_run_table(k) : rc;
 }
 
 void rpi_kernel_fini(kernel *k)

@@ -78,7 +78,10 @@ struct kernel {
      * four together at by_sub[4 j .. 4 j + 3]: the taps of one output at
      * w > 1 fall in scattered sub-intervals, and read one line each. One
      * more piece past the end, j = units * sub, is all zeros: a tap outside
-     * the support reads it and weighs +0 with no test after the lookup */
+     * the support reads it and weighs +0 with no test after the lookup.
+     * Every kernel has it: for those without a table kernel_run.c builds
+     * it from the weight function (units, sub, half, scale and limit then
+     * describe it), and the run sums read it */
     double *by_sub;
     size_t units;       /* 2S                                               */
     int sub;            /* sub-intervals per unit, a power of 2             */
@@ -119,6 +122,18 @@ void rpi_kernel_fini(kernel *k);
 /* Build k's phase table for width w (1 < w <= GATHER_W) where its
  * descriptor has one; RP_OK (also when it has none) or RP_ERR_NOMEM. */
 int rpi_kernel_phase(kernel *k, double w);
+
+/* The cubic through v[0 .. 3] at t = 0, 1/3, 2/3, 1, as c0 + t (c1 +
+ * t (c2 + t c3)), each coefficient `stride` apart in c (kernel_run.c). */
+void rpi_cubic_through(const double *v, double *c, size_t stride);
+/* The by-piece table (by_sub) of a kernel that has none from its init;
+ * RP_OK, RP_ERR_NOMEM, or RP_ERR_INTERNAL for a support that is not a
+ * whole number of units (kernel_run.c). */
+int rpi_kernel_run_table(kernel *k);
+/* The total weight sum_{m=0}^{n-1} K(x0 + m dx), dx > 0, in steps of K's
+ * pieces, not of taps (kernel_run.c, doc/DESIGN.md "Held ends"): within
+ * rounding of the tap-by-tap sum, at a cost bounded by the kernel. */
+double rpi_kernel_run_sum(const kernel *k, double x0, double dx, long long n);
 
 /* Bytes of the tables init built (for rp_stream_memory, rp_render_memory). */
 size_t rpi_kernel_memory(const kernel *k);

@@ -91,20 +91,6 @@ static double kaiser_sinc(const sinc_design *d, double x, double i0_beta, const 
     return kaiser_eval(d, x, i0_beta, inv_k2, 0);
 }
 
-/* The cubic through v[0 .. 3] at t = 0, 1/3, 2/3, 1, as c0 + t (c1 +
- * t (c2 + t c3)), each coefficient `stride` apart in c: Newton's forward
- * differences in 3t, then powers of t, in long double. */
-static void cubic_through(const double *v, double *c, size_t stride)
-{
-    long double d1 = (long double)v[1] - v[0];
-    long double d2 = (long double)v[2] - 2.0L * v[1] + v[0];
-    long double d3 = (long double)v[3] - 3.0L * v[2] + 3.0L * v[1] - v[0];
-    c[0] = v[0];
-    c[stride] = (double)(3.0L * (d1 - d2 / 2.0L + d3 / 3.0L));
-    c[2 * stride] = (double)(9.0L * (d2 / 2.0L - d3 / 2.0L));
-    c[3 * stride] = (double)(27.0L * (d3 / 6.0L));
-}
-
 static void inverse_squares(double *inv_k2)
 {
     int g;
@@ -144,7 +130,7 @@ static int sinc_build(kernel *k, const sinc_design *d)
     for (u = 0; u < units; u++)
         for (s = 0; s < sub; s++) {
             double *c = k->table + (s * 4) * units + u;
-            cubic_through(y + 3 * (u * sub + s), c, units);
+            rpi_cubic_through(y + 3 * (u * sub + s), c, units);
             for (g = 0; g < 4; g++)
                 k->by_sub[4 * (u * sub + s) + g] = c[g * units];
         }
@@ -198,7 +184,7 @@ static int sinc_phase(kernel *k, const sinc_design *d, double w)
             y[g] = kaiser_eval(d, (((double)u - (double)r) - f) / w, i0_beta, inv_k2, 1);
         }
         for (s = 0; s < P; s++)
-            cubic_through(y + 3 * s, k->phase + s * 4 * T + u, T);
+            rpi_cubic_through(y + 3 * s, k->phase + s * 4 * T + u, T);
     }
     free(y);
     k->phase_w = w;

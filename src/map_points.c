@@ -229,6 +229,17 @@ int rpi_map_resolve_keys(const rp_map_config *cfg, const rpi_point *pts, size_t 
                      pts[j].time_text, pts[j - 1].time_text);
             return rpi_map_set_error(err, err_size, RP_ERR_VALUE, name, pts[j].line, msg);
         }
+        /* the warp's slope is its velocity: the range of output mode's,
+         * so that no output's kernel is wider than a velocity file can
+         * make it (a --map table's own step, or the secant between keys) */
+        if (pts[j].has_step ? !(fabs(pts[j].step) <= V_MAX)
+                            : j > 0 && !(fabs(s[j] - s[j - 1]) <= V_MAX * (t[j] - t[j - 1]))) {
+            snprintf(msg, sizeof msg,
+                     "the warp's slope %.6g source frames an output frame is out of range "
+                     "(a velocity: it must be in [-1e6, 1e6])",
+                     pts[j].has_step ? pts[j].step : (s[j] - s[j - 1]) / (t[j] - t[j - 1]));
+            return rpi_map_set_error(err, err_size, RP_ERR_VALUE, name, pts[j].line, msg);
+        }
     }
     return RP_OK;
 }

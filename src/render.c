@@ -110,6 +110,11 @@ void rpi_render_generic_only(rp_render *r, int on)
     rpi_stream_generic_only(&r->st, on);
 }
 
+rp_stream *rpi_render_core(rp_render *r)
+{
+    return &r->st;
+}
+
 int rpi_render_use_simd(rp_render *r, int level)
 {
     return rpi_stream_use_simd(&r->st, level);
@@ -236,18 +241,26 @@ static int one(rp_render *r, long long k, void *out, size_t at)
         return RP_OK;
     }
     /* wider: the taps in order, a window at a time, as a scatter slot
-     * takes them */
+     * takes them; the held runs before frame 0 and past N-1 each in one
+     * call, as the stream adds them (stream_sum.c: their weight in one
+     * step, whatever their length), needing no window */
     rpi_slot_clear(st, &s);
     {
-        long long from = s.lo;
-        while (from <= s.hi) {
-            long long to = from + st->buf_cap - 1 < s.hi ? from + st->buf_cap - 1 : s.hi;
-            rc = ensure(r, from, to); /* the held ends need no window */
+        long long from = s.lo, last = s.hi < st->N - 1 ? s.hi : st->N - 1;
+        if (from < 0) {
+            rpi_add_taps(st, &s, from, s.hi < -1 ? s.hi : -1);
+            from = 0;
+        }
+        while (from <= last) {
+            long long to = from + st->buf_cap - 1 < last ? from + st->buf_cap - 1 : last;
+            rc = ensure(r, from, to);
             if (rc != RP_OK)
                 return rc;
             rpi_add_taps(st, &s, from, to);
             from = to + 1;
         }
+        if (from <= s.hi)
+            rpi_add_taps(st, &s, from, s.hi);
     }
     rpi_put(st, out, at, s.acc, s.wsum);
     return RP_OK;

@@ -20,11 +20,10 @@ static inline const double *frame(const rp_stream *st, long long i)
     return st->buf + (size_t)(i - st->buf_first) * (size_t)st->ch;
 }
 
-/* The one-lane sum: taps [from, to] of the output at p (width 1 / inv_w)
- * added into acc and *wsum, ascending, zero weights left out. The scatter
- * slots call it as frames arrive, the gather once from -0.0. */
-static void add_range(const rp_stream *st, double p, double inv_w, long long from,
-                      long long to, double *acc, double *wsum)
+/* The taps [from, to] of the output at p (width 1 / inv_w), one by one,
+ * ascending, zero weights left out. */
+static void add_taps(const rp_stream *st, double p, double inv_w, long long from,
+                     long long to, double *acc, double *wsum)
 {
     long long i;
     int c, ch = st->ch;
@@ -38,6 +37,62 @@ static void add_range(const rp_stream *st, double p, double inv_w, long long fro
         for (c = 0; c < ch; c++)
             acc[c] += wt * x[c];
     }
+}
+
+/* A held run: taps [from, to], all past one end, all the frame x
+ * (doc/DESIGN.md, "Held ends"). Up to RUN_TAPS taps inside the support
+ * are added one by one, as any other; a longer run, which only a wide
+ * output has, adds its total weight once, from kernel_run.c's sum over
+ * K's pieces: the cost is bounded by the kernel, not by the width. */
+#define RUN_TAPS 8192
+static void add_held(const rp_stream *st, double p, double inv_w, long long from,
+                     long long to, double *acc, double *wsum)
+{
+    const kernel *kn = &st->kern;
+    const double S = kn->d->support;
+    const double *x;
+    double xa = ((double)from - p) * inv_w, wt, m;
+    long long a = from, b = to;
+    int c, ch = st->ch;
+    /* the taps that can weigh anything, one more on each side */
+    m = ceil((-S - xa) / inv_w) - 1.0;
+    if (m > 0.0)
+        a = m > (double)(to - from) ? to + 1 : from + (long long)m;
+    m = floor((S - xa) / inv_w) + 1.0;
+    if (m < (double)(to - from))
+        b = m < 0.0 ? from - 1 : from + (long long)m;
+    if (b - a < RUN_TAPS) {
+        add_taps(st, p, inv_w, a, b, acc, wsum);
+        return;
+    }
+    wt = rpi_kernel_run_sum(kn, ((double)a - p) * inv_w, inv_w, b - a + 1);
+    if (wt == 0.0)
+        return;
+    x = frame(st, a);
+    *wsum += wt;
+    for (c = 0; c < ch; c++)
+        acc[c] += wt * x[c];
+}
+
+/* The one-lane sum: taps [from, to] of the output at p (width 1 / inv_w)
+ * added into acc and *wsum, ascending: the taps before frame 0 as one held
+ * run, the real frames, the taps past frame N-1 as one held run. The
+ * scatter slots call it as frames arrive (the taps past N-1 always in one
+ * call, once N is known), the renderer with the runs whole, the gather
+ * once from -0.0. */
+static void add_range(const rp_stream *st, double p, double inv_w, long long from,
+                      long long to, double *acc, double *wsum)
+{
+    if (from < 0) {
+        add_held(st, p, inv_w, from, to < -1 ? to : -1, acc, wsum);
+        from = 0;
+    }
+    if (st->N >= 0 && to >= st->N) {
+        add_taps(st, p, inv_w, from, st->N - 1, acc, wsum);
+        add_held(st, p, inv_w, from > st->N ? from : st->N, to, acc, wsum);
+        return;
+    }
+    add_taps(st, p, inv_w, from, to, acc, wsum);
 }
 
 /* Add taps [from, to] of output s into its accumulators, ascending. */

@@ -264,6 +264,49 @@ START_TEST(phase_tables_match_kaiser)
 }
 END_TEST
 
+/* The weight of a long run in one step (kernel_run.c) against the sum
+ * tap by tap, in long double, for every kernel of the list: runs that
+ * start before, inside and past the support, at widths up to 1e7. The
+ * tent's and Keys' pieces are exact, the sinc kernels' are their own
+ * table, Lanczos-3's within 2e-10 of its formula. */
+START_TEST(run_sums_match_taps)
+{
+    static const double widths[] = { 3.0, 17.5, 1000.0, 123456.7, 1e7 };
+    uint64_t seed = 7;
+    size_t ki, wi;
+    for (ki = 0; ki < rp_kernel_count(); ki++) {
+        kernel kn;
+        double S, tol;
+        ck_assert_int_eq(rpi_kernel_init(&kn, rpi_kernel_find(tu_kernel_at(ki))), RP_OK);
+        ck_assert_ptr_nonnull(kn.by_sub);
+        S = kn.d->support;
+        tol = kn.d->family == RPI_FAMILY_TABLE && !kn.table ? 1e-9 : 1e-12;
+        for (wi = 0; wi < sizeof widths / sizeof widths[0]; wi++) {
+            int rep;
+            double dx = 1.0 / widths[wi];
+            for (rep = 0; rep < (tu_light() ? 2 : 6); rep++) {
+                double x0 = -S - 1.0 + (2.0 * S + 1.5) * tu_uniform(&seed);
+                long long n = (long long)((2.0 * S + 2.0) * widths[wi] * tu_uniform(&seed)) + 1, m;
+                long double ref = 0;
+                double got;
+                if (n > (tu_light() ? 200000 : 2000000))
+                    n = tu_light() ? 200000 : 2000000; /* the reference's cost */
+                for (m = 0; m < n; m++)
+                    ref += kernel_weight(&kn, x0 + (double)m * dx);
+                got = rpi_kernel_run_sum(&kn, x0, dx, n);
+                ck_assert_msg(fabs(got - (double)ref) <= tol * (fabs((double)ref) + widths[wi]),
+                              "%s at w = %g, x0 = %.17g, n = %lld: %.17g, taps %.17g", kn.d->name,
+                              widths[wi], x0, n, got, (double)ref);
+            }
+        }
+        /* nothing inside the support weighs nothing */
+        ck_assert(rpi_kernel_run_sum(&kn, S, 0.01, 1000) == 0.0);
+        ck_assert(rpi_kernel_run_sum(&kn, -S - 20.0, 0.01, 1000) == 0.0);
+        rpi_kernel_fini(&kn);
+    }
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("kernel");
@@ -278,6 +321,7 @@ int main(void)
     tcase_add_test(tc, lanczos3_weights);
     tcase_add_test(tc, sinc_tables_match_kaiser);
     tcase_add_test(tc, phase_tables_match_kaiser);
+    tcase_add_test(tc, run_sums_match_taps);
     suite_add_tcase(s, tc);
     return tu_run_suite(s);
 }

@@ -241,6 +241,25 @@ START_TEST(render_equals_stream)
             rp_map_free(map);
         }
     free(x);
+    /* a jump to v = 30000 half a frame in: outputs far wider than the
+     * input, whose taps before frame 0 and past the last are held runs of
+     * 10^4 to 10^7 taps (stream_sum.c: weighed in one step), added by the
+     * stream as frames come and by the renderer in its own pieces */
+    n = 100000;
+    x = noise(n, ch, 6);
+    for (ki = 0; ki < rp_kernel_count() && (k = tu_kernel_at(ki), 1); ki++) {
+        rp_map *map = tu_map("0 1\n0.5f 1\n0.5f 30000\n", RP_MODE_SOURCE, 100, n);
+        size_t M = (size_t)rp_map_output_length(map, n), made;
+        double a[8 * 3], b[8 * 3];
+        ck_assert_uint_le(M, 8);
+        ck_assert_int_eq(rp_retime_double(map, ch, (rp_kernel)k, x, (size_t)n, a, M, &made),
+                         RP_OK);
+        ck_assert_uint_eq(render(map, (rp_kernel)k, x, n, ch, b, M, 0), M);
+        ck_assert_msg(memcmp(a, b, M * (size_t)ch * sizeof *a) == 0, "steep: %s",
+                      rp_kernel_name((rp_kernel)k));
+        rp_map_free(map);
+    }
+    free(x);
 }
 END_TEST
 

@@ -672,8 +672,126 @@ START_TEST(extreme_compression_is_exact)
 {
     /* v = 1e5 over 400000 frames: 4 output frames, each the weighted mean
      * of ~4e5 inputs, streamed through a few slots */
+    size_t ki;
     check_naive("0 1e5", 400000, RP_KERNEL_LINEAR, 1e-12);
     check_naive("0 1e5", 400000, RP_KERNEL_CUBIC, 1e-12);
+    /* a jump to v = 30000 half a frame in: every kernel's outputs reach
+     * 10^4 to 10^7 taps before frame 0 and past the last, each run weighed
+     * in one step (stream_sum.c); Lanczos-3's pieces are cubics within
+     * 2e-10 of its formula, the others' are its own */
+    for (ki = 0; ki < rp_kernel_count(); ki++) {
+        rp_kernel k = tu_kernel_at(ki);
+        if (tu_light() && tu_long_kernel(k))
+            continue; /* valgrind: the naive sums take minutes */
+        check_naive("0 1\n0.5f 1\n0.5f 30000\n", 100000, k,
+                    k == RP_KERNEL_LANCZOS3 ? 1e-9 : 1e-12);
+    }
+}
+END_TEST
+
+/* No output costs more than its taps inside the input, plus a bound of
+ * the kernel's, whatever its width (doc/DESIGN.md, "Held ends"): the
+ * weights are counted, through a copy of Keys' descriptor whose weight
+ * function counts its calls (no fast loop: every tap by the generic
+ * path). At w = 1e6 one output has four million candidate taps, nearly
+ * all of them past the ends; 0.9.0 weighed each. */
+static long long n_weights;
+
+static double counted_keys(const kernel *k, double x)
+{
+    (void)k;
+    n_weights++;
+    return rpi_keys(x);
+}
+
+static void count_weights(rp_stream *st, kernel_desc *copy)
+{
+    *copy = *st->kern.d;
+    copy->family = RPI_FAMILY_TABLE; /* kernel_weight calls `weight` */
+    copy->weight = counted_keys;
+    copy->fast = NULL;
+    copy->direct = 0;
+    st->kern.d = copy;
+    n_weights = 0;
+}
+
+/* The candidate taps of the map's outputs inside [0, n), each output
+ * allowed two held runs tap by tap (at most 8192 each, stream_sum.c). */
+static long long taps_inside(const rp_map *map, long long n, long long M)
+{
+    long long k, sum = 0;
+    for (k = 0; k < M; k++) {
+        double p = rp_map_position(map, (double)k), h = fabs(rp_map_step(map, (double)k));
+        double w = h > 1.0 ? h : 1.0;
+        long long i0 = (long long)floor(p), r = (long long)ceil(2.0 * w);
+        long long lo = i0 - r < 0 ? 0 : i0 - r, hi = i0 + r + 1 > n - 1 ? n - 1 : i0 + r + 1;
+        sum += (hi >= lo ? hi - lo + 1 : 0) + 2 * (8192 + 4);
+    }
+    return sum;
+}
+
+static int read_doubles(void *user, long long first, size_t count, void *frames)
+{
+    memcpy(frames, (const double *)user + first, count * sizeof(double));
+    return 0;
+}
+
+START_TEST(wide_outputs_cost_their_taps_inside)
+{
+    /* source mode: a jump to v = 1e6 half a frame in, over 1.5e6 frames */
+    long long n = 1500000, M, i;
+    double *x = malloc((size_t)n * sizeof *x), y[16];
+    rp_map *map = tu_map("0 1\n0.5f 1\n0.5f 1e6\n", RP_MODE_SOURCE, 100, n);
+    rp_map_config cfg;
+    kernel_desc copy;
+    int err, rc = RP_OK;
+    size_t used = 0, made = 0;
+    rp_stream *st = rp_stream_new(map, 1, RP_KERNEL_CUBIC, RP_SAMPLE_DOUBLE, &err);
+    rp_render *r;
+    for (i = 0; i < n; i++)
+        x[i] = sin(1e-5 * (double)i);
+    M = rp_map_output_length(map, n);
+    ck_assert(M >= 2 && M <= 16);
+    count_weights(st, &copy);
+    while (rc != RP_END) {
+        size_t u = 0, m = 0;
+        rc = rp_stream_process_double(st, x + used, (size_t)n - used, &u, y + made,
+                                      16 - made, &m, 1);
+        ck_assert_int_ge(rc, 0);
+        used += u;
+        made += m;
+    }
+    ck_assert_int_eq((long long)made, M);
+    ck_assert_msg(n_weights <= taps_inside(map, n, M), "stream: %lld weights for %lld outputs",
+                  n_weights, M);
+    rp_stream_free(st);
+    rp_map_free(map);
+    /* output mode through the renderer: 1e6 and -1e6 in turn, a frame
+     * each, over 1000 frames, cut to 8 outputs */
+    rp_map_config_init(&cfg);
+    cfg.mode = RP_MODE_OUTPUT;
+    cfg.rate = 100;
+    cfg.frames = 1000;
+    cfg.rescale = RP_RESCALE_LENGTH;
+    cfg.length = 8;
+    map = tu_map_cfg(&cfg, "0f 1e6\n1f 1e6\n1f -1e6\n2f -1e6\n2f 1e6\n3f 1e6\n3f -1e6\n");
+    r = rp_render_new(map, 1000, 1, RP_KERNEL_CUBIC, RP_SAMPLE_DOUBLE, read_doubles, x, &err);
+    ck_assert_ptr_nonnull(r);
+    count_weights(rpi_render_core(r), &copy);
+    rpi_render_generic_only(r, 1);
+    made = 0;
+    rc = RP_OK;
+    while (rc != RP_END) {
+        size_t m = 0;
+        rc = rp_render_process(r, y + made, 16 - made, &m);
+        ck_assert_int_ge(rc, 0);
+        made += m;
+    }
+    ck_assert_uint_eq(made, 8);
+    ck_assert_msg(n_weights <= taps_inside(map, 1000, 8), "renderer: %lld weights", n_weights);
+    rp_render_free(r);
+    rp_map_free(map);
+    free(x);
 }
 END_TEST
 
@@ -824,6 +942,7 @@ int main(void)
     tcase_add_test(tc, block_invariance_wild_and_unknown_length);
     tcase_add_test(tc, block_invariance_sinc);
     tcase_add_test(tc, formula_against_naive);
+    tcase_add_test(tc, wide_outputs_cost_their_taps_inside);
     tcase_add_test(tc, ramp_signal_gives_positions);
     tcase_add_test(tc, constant_stays_constant);
     tcase_add_test(tc, lengths_follow_the_map);

@@ -203,6 +203,23 @@ START_TEST(errors)
     ck_assert_str_eq(rp_map_error(out), "w: no keys (expected lines of OUTPUT_TIME SOURCE_TIME)");
     /* a failed load leaves the map as it was: v = 1 */
     ck_assert(rp_map_position(out, 10.0) == 10.0);
+    /* a slope is a velocity: past 1e6 source frames an output frame it is
+     * refused where the key is (an unbounded kernel width otherwise) */
+    ck_assert_int_eq(rp_map_load_warp_string(out, "0f 0f\n1f 1000000f\n", "w"), RP_OK);
+    ck_assert_int_eq(rp_map_load_warp_string(out, "0f 0f\n1f 1000001f\n", "w"), RP_ERR_VALUE);
+    ck_assert_str_eq(rp_map_error(out), "w:2: the warp's slope 1e+06 source frames an output "
+                                        "frame is out of range (a velocity: it must be in "
+                                        "[-1e6, 1e6])");
+    ck_assert_int_eq(rp_map_load_warp_string(out, "0 0\n0.5 0\n0.500000001 0.9\n1 1\n", "w"),
+                     RP_ERR_VALUE);
+    ck_assert(strncmp(rp_map_error(out), "w:3: the warp's slope", 21) == 0);
+    ck_assert_int_eq(rp_map_load_warp_string(out, "0f 5000000f\n2f 0f\n", "w"), RP_ERR_VALUE);
+    ck_assert_int_eq(rp_map_load_warp_string(out, "k,position,step\n0,0,2e6\n1,1,1\n", "w"),
+                     RP_ERR_VALUE);
+    {
+        static const double t[] = { 0, 1e-12 * RATE }, s[] = { 0, RATE };
+        ck_assert_int_eq(rp_map_set_warp(out, t, s, 2), RP_ERR_VALUE);
+    }
     rp_map_free(src);
     rp_map_free(out);
 }

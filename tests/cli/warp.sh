@@ -58,5 +58,11 @@ expect 2 "-m warp takes a file of warp keys" -- -m warp -v 0.5 in.wav o.wav
 expect 2 "--keep-ends with -m warp" -- -m warp --keep-ends -v a.keys in.wav o.wav
 printf '0 0\n1 1\n0.5 2\n' > back.keys
 expect 1 "back.keys:3: output time 0.5 is not after the key before (1)" -- -m warp -v back.keys in.wav o.wav
+# a slope past 1e6 (a jump cut a nanosecond wide) is refused where it is:
+# it made one output's kernel 10^11 taps wide, a run that did not end
+printf '0 0\n0.5 0\n0.500000001 0.9\n1 1\n' > cut.keys
+expect 1 "cut.keys:3: the warp's slope 9e+08 source frames an output frame is out of range" -- \
+    -m warp -v cut.keys in.wav o.wav
+[ -e o.wav ] && bad "a refused warp wrote o.wav" || ok
 no_temp . "warp runs"
 summary

@@ -92,6 +92,10 @@ def test_warp_keys_are_the_cli(tmp_path):
     assert np.array_equal(arrays.positions()[0], p)
     with pytest.raises(ValueError, match="not after the key before"):
         reparam.Map(RATE, "0 0\n1 1\n1 2\n", 12000, mode="warp")
+    # a slope is a velocity: one past 1e6 is refused (it made a kernel
+    # a billion frames wide, and a run that did not end)
+    with pytest.raises(ValueError, match="warp's slope 1e\\+12 .* out of range"):
+        reparam.Map(RATE, ([0, 1e-12], [0, 1.0]), 12000, mode="warp")
 
 
 def test_out_rate_is_the_cli(tmp_path):
