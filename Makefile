@@ -261,7 +261,7 @@ $(ADDON_ZIP): blender/reparam_retime/__init__.py blender/reparam_retime/retime.p
 check-blender: $(ADDON_ZIP)
 	@command -v blender > /dev/null || { echo "check-blender: blender is not installed (Debian: apt-get install blender)"; exit 1; }
 	@d=$$(mktemp -d) && BLENDER_USER_SCRIPTS=$$d/scripts BLENDER_USER_CONFIG=$$d/config \
-	    blender -b --factory-startup --python-exit-code 1 --python tests/blender/test_addon.py \
+	    tests/limit.sh 1800 check-blender blender -b --factory-startup --python-exit-code 1 --python tests/blender/test_addon.py \
 	    -- $(ADDON_ZIP) tests/data/mocap/cmu_131_01.bvh examples/fig3.vel > $$d/log 2>&1; \
 	    rc=$$?; grep -E '^(blender|FAIL|Traceback|  File|[A-Za-z]*Error)' $$d/log; rm -rf $$d; exit $$rc
 
@@ -272,26 +272,27 @@ $(B)/chanmap: tests/cli/chanmap.c
 check-run: $(TEST_BIN) $(B)/embed $(B)/embed-stream $(CLI) $(PLUGIN) $(HOST_EXAMPLE) $(B)/mkwalk $(B)/maxrss $(B)/chanmap \
            $(BAD_RUNNING_SO) $(SHARED) $(if $(LADSPA_H),$(LADSPA_PLUGIN)) \
            $(if $(LV2_H),$(LV2_BUNDLE)/reparam-live.so)
-	@fail=0; for t in $(TEST_BIN); do $(RUN) $$t || fail=1; done; \
-	RUN="$(RUN)" B="$(B)" SANITIZED="$$SANITIZED" tests/cli/run.sh || fail=1; \
-	RUN="$(RUN)" B="$(B)" tests/cli/bvh.sh || fail=1; \
-	RUN="$(RUN)" B="$(B)" tests/cli/companion.sh || fail=1; \
-	RUN="$(RUN)" B="$(B)" tests/cli/output.sh || fail=1; \
-	RUN="$(RUN)" B="$(B)" tests/cli/jobs.sh || fail=1; \
-	RUN="$(RUN)" B="$(B)" PYTHON="$(PYTHON)" tests/cli/audio.sh || fail=1; \
-	RUN="$(RUN)" B="$(B)" PYTHON="$(PYTHON)" tests/cli/warp.sh || fail=1; \
-	RUN="$(RUN)" B="$(B)" PYTHON="$(PYTHON)" tests/cli/rate.sh || fail=1; \
+	@fail=0; for t in $(TEST_BIN); do $(LIMIT) $$t $(RUN) $$t || fail=1; done; \
+	for n in run bvh companion output jobs audio warp rate; do \
+	    RUN="$(RUN)" B="$(B)" SANITIZED="$$SANITIZED" PYTHON="$(PYTHON)" \
+	        $(LIMIT) tests/cli/$$n.sh tests/cli/$$n.sh || fail=1; done; \
 	if [ -z "$(RUN)" ] && [ -z "$$SANITIZED" ]; then \
-	    B="$(B)" tests/cli/hosts.sh || fail=1; \
+	    B="$(B)" $(LIMIT) tests/cli/hosts.sh tests/cli/hosts.sh || fail=1; \
 	    REPARAM_LIB=$(B)/libreparam.so REPARAM_CLI=$(B)/reparam PYTHONPATH=python \
-	        $(PYTHON) -m pytest -q -p no:cacheprovider tests/python || fail=1; fi; \
-	RUN="$(RUN)" B="$(B)" SANITIZED="$$SANITIZED" tests/cli/plot.sh || fail=1; \
-	$(RUN) $(B)/embed > $(B)/embed.out 2>&1 && tests/embed_example.sh verify README.md $(B)/embed.out \
+	        $(LIMIT) tests/python $(PYTHON) -m pytest -q -p no:cacheprovider tests/python || fail=1; fi; \
+	RUN="$(RUN)" B="$(B)" SANITIZED="$$SANITIZED" $(LIMIT) tests/cli/plot.sh tests/cli/plot.sh || fail=1; \
+	$(LIMIT) embed $(RUN) $(B)/embed > $(B)/embed.out 2>&1 && tests/embed_example.sh verify README.md $(B)/embed.out \
 	    || { echo "embed example: FAILED"; fail=1; }; \
-	$(RUN) $(B)/embed-stream > $(B)/embed-stream.out 2>&1 && \
+	$(LIMIT) embed-stream $(RUN) $(B)/embed-stream > $(B)/embed-stream.out 2>&1 && \
 	    tests/embed_example.sh verify doc/guide.md $(B)/embed-stream.out embed-stream \
 	    || { echo "the guide's stream example: FAILED"; fail=1; }; \
 	exit $$fail
+
+# Every test runs under a time limit (tests/limit.sh): one that hangs fails
+# with a message instead of holding CI. TEST_LIMIT seconds a suite or
+# script; the sanitizers' and valgrind's runs are slower and get more.
+TEST_LIMIT ?= 900
+LIMIT = tests/limit.sh $(TEST_LIMIT)
 
 # the Python module's tests: Debian's python3, with python3-numpy and
 # python3-pytest (make check installs them)
@@ -301,7 +302,7 @@ ASAN = -O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize
 
 check-asan: deps
 	@SANITIZED=1 $(MAKE) --no-print-directory B=build-asan CFLAGS="$(ASAN)" \
-	    LDFLAGS="-fsanitize=address,undefined" check-run
+	    LDFLAGS="-fsanitize=address,undefined" TEST_LIMIT=1800 check-run
 
 # ThreadSanitizer on the one part that has threads: the command line's -j
 # (tests/cli/jobs.sh), built with clang. The library has none.
@@ -310,7 +311,8 @@ check-tsan: deps
 	@command -v clang >/dev/null || { echo "clang is missing: apt-get install clang"; exit 1; }
 	@$(MAKE) --no-print-directory B=build-tsan CC=clang CFLAGS="$(TSAN)" \
 	    LDFLAGS="-fsanitize=thread" build-tsan/reparam
-	@TSAN_OPTIONS="halt_on_error=1 exitcode=66" B=build-tsan RUN="" tests/cli/jobs.sh
+	@TSAN_OPTIONS="halt_on_error=1 exitcode=66" B=build-tsan RUN="" \
+	    $(LIMIT) tests/cli/jobs.sh tests/cli/jobs.sh
 
 VALGRIND = valgrind -q --error-exitcode=99 --leak-check=full --show-leak-kinds=all \
            --errors-for-leak-kinds=all
@@ -318,7 +320,7 @@ VALGRIND = valgrind -q --error-exitcode=99 --leak-check=full --show-leak-kinds=a
 check-valgrind: deps
 	@command -v valgrind >/dev/null || { echo "valgrind is missing: apt-get install valgrind"; exit 1; }
 	@CK_FORK=no REPARAM_TEST_LIGHT=1 $(MAKE) --no-print-directory B=build-valgrind \
-	    CFLAGS="-O1 -g" RUN="$(VALGRIND)" check-run
+	    CFLAGS="-O1 -g" RUN="$(VALGRIND)" TEST_LIMIT=3600 check-run
 
 # ---- fuzzing (doc/guide.md, "Tests, sanitizers, benchmark"): libFuzzer targets for the parsers and the stream ---
 

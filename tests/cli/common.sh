@@ -44,3 +44,20 @@ expect() {
 no_temp() { # no temporary file left in a directory
     if ls -a "$1" | grep -q 'reparam-'; then bad "$2: a temporary file was left"; else ok; fi
 }
+
+# wait_for WHAT CMD...: until CMD succeeds, for another process to be
+# ready (a file it makes, a line it writes), polling, never longer than
+# WAIT_LIMIT seconds (60): then a FAIL naming WHAT and false. A test waits
+# for the thing itself, not for a sleep that a busy machine outlasts.
+wait_for() {
+    what=$1
+    shift
+    deadline=$(( $(date +%s) + ${WAIT_LIMIT:-60} ))
+    until "$@"; do
+        if [ "$(date +%s)" -ge "$deadline" ]; then
+            bad "waited ${WAIT_LIMIT:-60} s for $what"
+            return 1
+        fi
+        sleep 0.05 # one poll; the deadline above is the time limit
+    done
+}

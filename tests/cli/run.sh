@@ -408,6 +408,7 @@ expect 0 "" -- --duration 2.5 -v fig3.vel --time-column time walk.csv d.csv
 
 # ---- the progress bar: on with --progress for a long run, never otherwise ----------
 if [ -z "$RUN" ]; then
+    # a run of over half a second: the input stays open a second
     (sox in16.wav -t wav -; sleep 1) | rp --progress -v 0.5 - prog.wav 2> prog.err
     grep -q 'reparam: \[\|reparam: [0-9]* frames' prog.err && ok || bad "--progress showed nothing"
     (sox in16.wav -t wav -; sleep 1) | rp -v 0.5 - prog.wav 2> prog.err
@@ -549,8 +550,7 @@ os.execv(sys.argv[1], sys.argv[1:])'
         rpid=$!
         exec 3> sig$sig.fifo
         sox in16.wav -t wav - >&3
-        sleep 1
-        has_temp "$(pwd)/sig$sig" $rpid && ok || bad "no temporary file while running"
+        wait_for "a temporary file while running (SIG$sig)" has_temp "$(pwd)/sig$sig" $rpid && ok
         # SIGKILL, which no handler sees, leaves nothing only where the
         # temporary has no name (issue 25, item 14)
         unnamed=0
@@ -561,9 +561,8 @@ os.execv(sys.argv[1], sys.argv[1:])'
             kill -9 $rpid; wait $rpid; exec 3>&-; rm -f sig$sig/.*reparam-*; continue
         fi
         kill -$sig $rpid
-        n=0
-        while kill -0 $rpid 2>/dev/null && [ $n -lt 50 ]; do sleep 0.1; n=$((n + 1)); done
-        kill -9 $rpid 2>/dev/null && bad "SIG$sig did not end reparam"
+        gone() { ! kill -0 $rpid 2>/dev/null; }
+        WAIT_LIMIT=30 wait_for "SIG$sig to end reparam" gone || kill -9 $rpid 2>/dev/null
         wait $rpid
         st=$?
         exec 3>&-
@@ -582,7 +581,6 @@ if [ -z "$RUN" ]; then
     mkdir -p sigpipe
     (sox in16.wav -t wav -; sleep 2) | rp --progress -v 0.5 - sigpipe/out.wav 2>&1 >/dev/null |
         true
-    sleep 0.5
     no_temp sigpipe "SIGPIPE on stderr"
     [ -e sigpipe/out.wav ] && bad "SIGPIPE left an output" || ok
     # SIGINT while text from stdin is being spooled
@@ -593,14 +591,26 @@ if [ -z "$RUN" ]; then
     rpid=$!
     exec 3> spool.fifo
     cat walk.csv >&3
-    sleep 1
-    [ -n "$(ls spooltmp)" ] && ok || bad "no spool directory while spooling"
+    # the signal once the spool is there; then the FIFO's end closed before
+    # the wait, so that a run the signal missed ends too (it waited for
+    # more input, the test for it to end: a deadlock)
+    spooling() { [ -n "$(ls spooltmp)" ]; }
+    wait_for "a spool directory while spooling" spooling && ok
     kill -INT $rpid
-    wait $rpid
     exec 3>&-
+    wait $rpid
+    st=$?
+    [ $st -gt 128 ] && ok || bad "SIGINT while spooling: exit status $st, expected death by the signal"
     [ -z "$(ls -A spooltmp)" ] && ok || bad "SIGINT while spooling left $(ls -A spooltmp)"
     rm -f spool.fifo
 fi
+
+# the time limit every test runs under (tests/limit.sh): a run that never
+# ends is stopped, with its children, and fails with a message
+out=$("$ROOT/tests/limit.sh" 1 "a hang" sh -c 'tail -f /dev/null; echo not stopped')
+st=$?
+[ $st -eq 1 ] && [ "$out" = "FAIL: a hang: still running after 1 s (the time limit): stopped" ] && ok \
+    || bad "tests/limit.sh on a hang: exit $st, '$out'"
 
 # ---- plugins: the built-in path and plugins/reparam.so give the same bytes ---------
 PLUG="$ROOT/$B/plugins/reparam.so"
