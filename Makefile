@@ -33,18 +33,23 @@ DEPFLAGS   = -MMD -MP
 LDLIBS     = -lm
 B         ?= build
 
-LIB_SRC = src/simd.c src/error.c src/velocity.c src/curve.c src/map.c src/map_points.c src/map_eval.c src/map_loops_plain.c \
-          src/map_loops_avx2.c src/kernel.c \
-          src/kernel_sinc.c \
-          src/kernel_lanczos.c src/kernel_run.c \
-          src/stream.c src/stream_new.c src/stream_ends.c src/stream_sum.c src/fast.c src/fast_plain.c src/fast_avx2.c src/fast_avx512.c \
-          src/fast_sinc_plain.c src/fast_sinc_avx2.c src/fast_sinc_avx512.c \
-          src/batch.c src/map_times.c src/map_load.c src/map_output.c src/map_lfo.c src/map_warp.c src/smooth.c src/map_smooth.c src/render.c \
-          src/live.c
-LIB_OBJ = $(LIB_SRC:src/%.c=$(B)/obj/%.o)
-LIB_HDR = include/reparam.h src/simd.h src/internal.h src/kernel.h src/sum.h src/expm1.h \
-          src/stream_impl.h src/fast_core.h src/fast_common.h src/fast_batch.h src/fast_sinc_core.h src/map_ramp.h \
-          src/map_loops_core.h
+# The three parts (README, "Layout"), their sources by folder: the library
+# (lib/: the instruction-set table, the map, the kernels, the stream), the
+# command line (cli/) and the plugins (plugins/). Each part sees the public
+# headers (include/) and its own folder; the library's folders see those
+# below them (doc/DESIGN.md, "Module map"): simd, then map and kernel, then
+# stream. So the build, not habit, keeps the CLI and the plugins on the
+# public API.
+LIB_DIRS = lib lib/simd lib/map lib/kernel lib/stream
+LIB_SRC  = $(foreach d,$(LIB_DIRS),$(wildcard $(d)/*.c))
+LIB_OBJ  = $(LIB_SRC:%.c=$(B)/obj/%.o)
+LIB_HDR  = include/reparam.h $(foreach d,$(LIB_DIRS),$(wildcard $(d)/*.h))
+lib_inc  = $(if $(findstring lib/stream/,$(1)),-Ilib/stream -Ilib/kernel -Ilib/map -Ilib/simd,\
+           $(if $(findstring lib/map/,$(1)),-Ilib/map -Ilib/simd,\
+           $(if $(findstring lib/kernel/,$(1)),-Ilib/kernel,\
+           $(if $(findstring lib/simd/,$(1)),-Ilib/simd))))
+# what the tests and fuzzers that look inside the library see
+LIB_INC  = -Ilib/stream -Ilib/kernel -Ilib/map -Ilib/simd
 
 # One core compiled per instruction set (doc/DESIGN.md, "Fast paths"): the
 # files of the AVX2 and AVX-512 copies get their -m flags here, on x86-64.
@@ -61,16 +66,9 @@ SONAME  = libreparam.so.$(SOVERSION)
 TESTS   = velocity map kernel stream batch quality output smooth plugin live lfo warp ends
 TEST_BIN= $(TESTS:%=$(B)/tests/check_%)
 
-CLI_SRC = src/cli/entry.c src/cli/run_one.c src/cli/velocity_arg.c src/cli/batch_run.c src/cli/options.c src/cli/options_values.c src/cli/options_check.c src/cli/usage.c src/cli/numbers.c src/cli/options_table.c src/cli/io.c src/cli/format_table.c \
-          src/cli/fileio.c src/cli/format.c src/cli/sample.c \
-          src/cli/sndfile_io.c src/cli/wavpipe.c src/cli/raw.c src/cli/text.c \
-          src/cli/text_write.c src/cli/outfile.c src/cli/report.c src/cli/progress.c \
-          src/cli/plugin_run.c \
-          src/cli/diag.c src/cli/stdin_sniff.c src/cli/paths.c src/cli/pump.c \
-          src/cli/chan_plan.c src/cli/quat.c src/cli/unwrap.c src/cli/size_guard.c src/cli/companion.c \
-          src/cli/bvh_hier.c src/cli/bvh_read.c src/cli/bvh_write.c src/cli/render_run.c \
-          src/cli/jobs_run.c src/cli/plot.c src/cli/plot_svg.c
-CLI_OBJ = $(CLI_SRC:src/cli/%.c=$(B)/obj/cli/%.o) $(B)/obj/host.o
+CLI_SRC = $(wildcard cli/*.c)
+CLI_OBJ = $(CLI_SRC:%.c=$(B)/obj/%.o)
+CLI_HDR = include/reparam.h include/reparam_plugin.h $(wildcard cli/*.h)
 PLUGINDIR ?= $(LIBDIR)/reparam/plugins
 PLUGIN  = $(B)/plugins/reparam.so
 # the live stream for LADSPA hosts (sox, ffmpeg, Audacity, Ardour): built
@@ -101,15 +99,12 @@ cli: $(CLI)
 
 plugin: $(PLUGIN) $(if $(LADSPA_H),$(LADSPA_PLUGIN)) $(if $(LV2_H),$(LV2_BUNDLE)/reparam-live.so)
 
-$(B)/obj/cli/%.o: src/cli/%.c src/cli/cli.h src/cli/sample.h src/cli/bvh.h src/cli/options.h src/cli/quat.h plugins/host.h include/reparam.h \
-                  include/reparam_plugin.h
+$(B)/obj/cli/%.o: cli/%.c $(CLI_HDR)
 	@mkdir -p $(dir $@)
-	$(CC) $(BASEFLAGS) $(DEPFLAGS) -pthread -Isrc -Iplugins $(SNDFILE_FLAGS) $(CFLAGS) -c $< -o $@
+	$(CC) $(BASEFLAGS) $(DEPFLAGS) -pthread -Icli $(SNDFILE_FLAGS) $(CLI_DEFS) $(CFLAGS) -c $< -o $@
 
-# the loader: part of the CLI (and of the plugin tests), not of libreparam
-$(B)/obj/host.o: plugins/host.c plugins/host.h include/reparam_plugin.h
-	@mkdir -p $(dir $@)
-	$(CC) $(BASEFLAGS) -fPIC -DRPI_PLUGIN_DIR='"$(PLUGINDIR)"' $(CFLAGS) -c $< -o $@
+# the loader's default search folder, the one installed plugin's
+$(B)/obj/cli/plugin_host.o: CLI_DEFS = -DRPI_PLUGIN_DIR='"$(PLUGINDIR)"'
 
 $(CLI): $(CLI_OBJ) $(STATIC)
 	$(CC) $(CFLAGS) $(LDFLAGS) -pthread -o $@ $(CLI_OBJ) $(STATIC) $(SNDFILE_LIBS) -ldl $(LDLIBS)
@@ -164,24 +159,24 @@ $(B)/tests/no_symbol.so: tests/bad_plugin.c
 	@mkdir -p $(dir $@)
 	$(CC) $(BASEFLAGS) -fPIC -DNO_SYMBOL $(CFLAGS) -shared -o $@ $< $(LDFLAGS)
 
-$(B)/tests/check_plugin: tests/check_plugin.c tests/testutil.h $(STATIC) $(B)/obj/host.o \
+$(B)/tests/check_plugin: tests/check_plugin.c tests/testutil.h $(STATIC) $(B)/obj/cli/plugin_host.o \
                          $(PLUGIN) $(B)/tests/bad_major.so $(B)/tests/bad_size.so \
                          $(B)/tests/no_symbol.so
 	@mkdir -p $(dir $@)
-	$(CC) $(BASEFLAGS) -Isrc -Iplugins $(CHECK_FLAGS) $(CFLAGS) -DTEST_DATA='"tests/data"' \
-	    -DPLUGIN_FILE='"$(PLUGIN)"' -DBAD_DIR='"$(B)/tests"' $< -o $@ $(B)/obj/host.o \
+	$(CC) $(BASEFLAGS) $(LIB_INC) -Icli $(CHECK_FLAGS) $(CFLAGS) -DTEST_DATA='"tests/data"' \
+	    -DPLUGIN_FILE='"$(PLUGIN)"' -DBAD_DIR='"$(B)/tests"' $< -o $@ $(B)/obj/cli/plugin_host.o \
 	    $(STATIC) $(CHECK_LIBS) $(LDFLAGS) -ldl $(LDLIBS)
 
-$(B)/obj/%.o: src/%.c $(LIB_HDR)
+$(B)/obj/lib/%.o: lib/%.c $(LIB_HDR)
 	@mkdir -p $(dir $@)
-	$(CC) $(BASEFLAGS) $(DEPFLAGS) -fPIC $(CFLAGS) $(call isa_flags,$<) -c $< -o $@
+	$(CC) $(BASEFLAGS) $(DEPFLAGS) $(call lib_inc,$<) -fPIC $(CFLAGS) $(call isa_flags,$<) -c $< -o $@
 
 $(STATIC): $(LIB_OBJ)
 	@rm -f $@
 	ar rcs $@ $^
 
-$(SHARED): $(LIB_OBJ) src/libreparam.map
-	$(CC) -shared -Wl,-soname,$(SONAME) -Wl,--version-script=src/libreparam.map $(CFLAGS) $(LDFLAGS) -o $@ $(LIB_OBJ) $(LDLIBS)
+$(SHARED): $(LIB_OBJ) lib/libreparam.map
+	$(CC) -shared -Wl,-soname,$(SONAME) -Wl,--version-script=lib/libreparam.map $(CFLAGS) $(LDFLAGS) -o $@ $(LIB_OBJ) $(LDLIBS)
 	ln -sf libreparam.so.$(VERSION) $(B)/$(SONAME)
 	ln -sf $(SONAME) $(B)/libreparam.so
 
@@ -220,7 +215,7 @@ demo-run: $(CLI)
 
 $(B)/tests/check_%: tests/check_%.c tests/testutil.h $(STATIC)
 	@mkdir -p $(dir $@)
-	$(CC) $(BASEFLAGS) -Isrc $(CHECK_FLAGS) $(CFLAGS) -DTEST_DATA='"tests/data"' $< -o $@ \
+	$(CC) $(BASEFLAGS) $(LIB_INC) $(CHECK_FLAGS) $(CFLAGS) -DTEST_DATA='"tests/data"' $< -o $@ \
 	    $(STATIC) $(CHECK_LIBS) $(LDFLAGS) $(LDLIBS)
 
 $(B)/embed: tests/embed_example.sh README.md $(STATIC)
@@ -331,16 +326,16 @@ FUZZ_TIMEOUT ?= 10
 FUZZ_CC   ?= clang
 BF         = build-fuzz
 FUZZ_SAN   = -fsanitize=address,undefined -fno-sanitize-recover=all
-FUZZ_FLAGS = -std=c99 -g -O1 -ffp-contract=off -fno-trapping-math -Iinclude -Isrc -Isrc/cli
-FUZZ_CLI   = src/cli/io.c src/cli/format_table.c src/cli/fileio.c src/cli/format.c src/cli/sample.c src/cli/sndfile_io.c \
-             src/cli/wavpipe.c src/cli/raw.c src/cli/text.c src/cli/text_write.c src/cli/diag.c \
-             src/cli/outfile.c \
-             src/cli/stdin_sniff.c src/cli/paths.c src/cli/chan_plan.c src/cli/quat.c \
-             src/cli/bvh_hier.c src/cli/bvh_read.c src/cli/bvh_write.c src/cli/companion.c
+FUZZ_FLAGS = -std=c99 -g -O1 -ffp-contract=off -fno-trapping-math -Iinclude $(LIB_INC) -Icli
+FUZZ_CLI   = cli/io.c cli/format_table.c cli/fileio.c cli/format.c cli/sample.c cli/sndfile_io.c \
+             cli/wavpipe.c cli/raw.c cli/text.c cli/text_write.c cli/diag.c \
+             cli/outfile.c \
+             cli/stdin_sniff.c cli/paths.c cli/chan_plan.c cli/quat.c \
+             cli/bvh_hier.c cli/bvh_read.c cli/bvh_write.c cli/companion.c
 # the library once for every target (stream.c alone takes ~30 s here)
-FUZZ_LIB   = $(LIB_SRC:src/%.c=$(BF)/obj/%.o)
+FUZZ_LIB   = $(LIB_SRC:%.c=$(BF)/obj/%.o)
 
-$(BF)/obj/%.o: src/%.c $(LIB_HDR)
+$(BF)/obj/lib/%.o: lib/%.c $(LIB_HDR)
 	@mkdir -p $(dir $@)
 	$(FUZZ_CC) $(FUZZ_FLAGS) $(FUZZ_SAN) -fsanitize=fuzzer-no-link $(call isa_flags,$<) -c $< -o $@
 
@@ -356,7 +351,7 @@ $(BF)/fuzz_live: tests/fuzz/fuzz_live.c $(FUZZ_LIB)
 # the readers of the command line: any bytes as a file or a pipe
 FUZZ_READERS = $(BF)/fuzz_text $(BF)/fuzz_bvh $(BF)/fuzz_pipe $(BF)/fuzz_raw $(BF)/fuzz_labels
 $(FUZZ_READERS): $(BF)/fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/fuzz_file.h $(FUZZ_CLI) $(FUZZ_LIB) \
-                 src/cli/cli.h
+                 cli/cli.h
 	$(FUZZ_CC) $(FUZZ_FLAGS) $(FUZZ_SAN) -fsanitize=fuzzer $(SNDFILE_FLAGS) $< $(FUZZ_CLI) \
 	    $(FUZZ_LIB) -o $@ $(SNDFILE_LIBS) -lm
 
@@ -446,4 +441,4 @@ uninstall:
 clean:
 	rm -rf build build-asan build-valgrind build-fuzz build-ci build-tsan
 
--include $(wildcard $(B)/obj/*.d $(B)/obj/cli/*.d)
+-include $(wildcard $(B)/obj/lib/*.d $(B)/obj/lib/*/*.d $(B)/obj/cli/*.d)

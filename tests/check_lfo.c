@@ -1,12 +1,13 @@
 /*
- * check_lfo.c - the LFO a map carries (rp_map_set_lfo, src/map_lfo.c):
+ * check_lfo.c - the LFO a map carries (rp_map_set_lfo, lib/map/map_lfo.c):
  * its positions against an integral the test makes itself (the closed
  * form on an exact phase where the period is whole frames, a numerical
  * integral of the speed where it is not), its step at hours of output,
  * over ramps in source and output mode; the stream, the renderer and the
  * positions call give one set of values for any blocks; its errors.
  */
-#include "internal.h"
+#include "map_impl.h"
+#include "stream_impl.h"
 #include "simd.h"
 #include "testutil.h"
 

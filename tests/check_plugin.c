@@ -1,6 +1,6 @@
 /*
  * check_plugin.c - plugins/reparam.so through the ABI of
- * include/reparam_plugin.h, and the loader of plugins/host.c: discovery and
+ * include/reparam_plugin.h, and the loader of cli/plugin_host.c: discovery and
  * its checks, the refusal of broken plugins, bit-exactness against the
  * library, misuse, and the `speed` label.
  */
@@ -8,7 +8,7 @@
 #include <dlfcn.h>
 #include <stdlib.h>
 
-#include "host.h"
+#include "plugin_host.h"
 #include "testutil.h"
 
 static rph_plugin plug;

@@ -8,7 +8,7 @@
 #include <dirent.h>
 #include <locale.h>
 
-#include "internal.h"
+#include "map_impl.h"
 #include "testutil.h"
 
 #define RATE 100.0

@@ -1,11 +1,11 @@
 /*
  * check_warp.c - warp keys (rp_map_load_warp_*, rp_map_set_warp;
- * src/map_warp.c): the positions against the test's own models (a
+ * lib/map/map_warp.c): the positions against the test's own models (a
  * straight line and a monotone cubic between keys), the last key the last
  * frame, holds and reverses, no overshoot, a --map table replayed bit for
  * bit (positions, steps, samples), the units, the errors.
  */
-#include "internal.h"
+#include "map_impl.h"
 #include "testutil.h"
 
 #define RATE 100.0

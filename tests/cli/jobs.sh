@@ -1,6 +1,6 @@
 #!/bin/sh
 # tests/cli/jobs.sh - -j N, one run's output made by N threads
-# (src/cli/jobs_run.c): the same bytes as -j 1 for every kernel and mode
+# (cli/jobs_run.c): the same bytes as -j 1 for every kernel and mode
 # (output mode with a hold and a reverse), from a file and a pipe, with
 # --range, on BVH and in the batch form; its usage errors; a failed write
 # leaves nothing behind. make check-tsan runs it under ThreadSanitizer.
@@ -73,7 +73,7 @@ rp --quiet --rotations quat -v 0.5 -o bat/o1 bat/in/c.bvh && cp bat/in/c.bvh bat
     same bat/o1/c.bvh bat/on/e.bvh "-j 2 --rotations quat -o DIR, second clip" ||
     bad "-j 2 --rotations quat -o DIR"
 # many short clips side by side: the threads claim and free the temporary
-# files' slots (src/cli/outfile.c) over and over, so ThreadSanitizer sees
+# files' slots (cli/outfile.c) over and over, so ThreadSanitizer sees
 # any access to them outside the lock
 small="$ROOT/tests/data/mocap/good/channels.bvh"
 mkdir -p many/in many/o1 many/on && rp --quiet -v 0.5 -o many/o1 "$small" &&

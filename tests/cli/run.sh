@@ -32,7 +32,7 @@ for opt in --velocity --mode --quality --curve --length --duration --keep-ends \
 done
 rp --help > help.txt; grep -q "Example" help.txt && ok || bad "--help has no example"
 # the man page and the manual's table document every option --help lists
-# (--help is printed from the options table, src/cli/options_table.c)
+# (--help is printed from the options table, cli/options_table.c)
 for opt in $(grep -o -- '--[a-z][a-z-]*' help.txt | sort -u); do
     sed 's/\\-/-/g' "$ROOT/doc/reparam.1" | grep -q -- "$opt" || bad "doc/reparam.1 lacks $opt"
     grep -q -- "$opt" "$ROOT/doc/guide.md" || bad "doc/guide.md lacks $opt"

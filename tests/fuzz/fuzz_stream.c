@@ -13,7 +13,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "internal.h"
+#include "map_impl.h"
+#include "stream_impl.h"
 #include "reparam.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);

@@ -1,0 +1,248 @@
+/*
+ * kernel.h - the resampling kernels (doc/DESIGN.md, "Kernels").
+ *
+ * A kernel is a descriptor: its name, its support S (half-width in units
+ * of w), how its gathered sum is ordered (lanes), a scalar weight K(x), and
+ * the tables it builds for one stream. K is evaluated at x = (i - p) / w
+ * with w = max(1, h): the kernel widens where the signal is compressed.
+ * The stream's generic path uses only the descriptor and is the reference
+ * every kernel runs on; the fast loops are specializations of it that give
+ * the same bytes (tested). The tent and Keys are also inline functions
+ * here, for the fast loops of loops.c.
+ */
+#ifndef RPI_KERNEL_H
+#define RPI_KERNEL_H
+
+#include <math.h>
+#include <stddef.h>
+#include "reparam.h"
+
+typedef struct kernel kernel;
+struct pos_chunk;   /* the stream's positions cache (stream_impl.h) */
+
+#define KERNEL_MAX_LANES 16
+
+/* What the loops know of a kernel beyond its weight function: the tent and
+ * Keys have inline weights (and closed forms at w = 1) that the fast loops
+ * and kernel_weight use; any other kernel goes through its descriptor. */
+typedef enum {
+    RPI_FAMILY_TENT,
+    RPI_FAMILY_KEYS,
+    RPI_FAMILY_TABLE    /* K through `weight` (a table, or a formula)        */
+} rpi_family;
+
+/* The one place a kernel is described: everything else (the stream, the
+ * fast loops, the CLI's -q and --help, the plugin's choices, the tests)
+ * learns a kernel from here. */
+typedef struct kernel_desc {
+    rp_kernel id;
+    const char *name;
+    const char *summary; /* one line for --help and rp_kernel_info          */
+    rpi_family family;
+    double support;     /* half-width of K's support in units of w, > 0     */
+    /* The gathered sum of one output runs in `lanes` partial sums, tap i
+     * into lane i mod lanes, combined pairwise at the end: 1 for the short
+     * kernels (one sum, taps ascending), 16 for the sinc kernels (their
+     * long sums vectorize). A power of 2, at most KERNEL_MAX_LANES. */
+    int lanes;
+    /* Build the tables of one instance; RP_OK or RP_ERR_NOMEM. NULL when
+     * the kernel has none. */
+    int (*init)(kernel *k);
+    /* K(x); 0 outside (-support, support). */
+    double (*weight)(const kernel *k, double x);
+    /* The fast loops: compute what they can from output k_act on, giving
+     * the generic path's bytes, and stop at the first output they cannot
+     * take (the stream then computes it the generic way). They read the
+     * stream and move none of its counters (stream_impl.h). NULL: the
+     * generic path does all (a new kernel starts so). */
+    void (*fast)(const rp_stream *st, struct pos_chunk *pos, void *out, size_t cap,
+                 size_t *made);
+    /* Whether loops.c's loops that read a float block in place apply (the
+     * tent and Keys families only). */
+    int direct;
+    /* Build the phase table of one width w > 1 (below, "The phase
+     * table"); RP_OK or RP_ERR_NOMEM. NULL: the kernel has none, and every
+     * output's weights come from `weight`. */
+    int (*phase)(kernel *k, double w);
+} kernel_desc;
+
+/* One stream's kernel: the descriptor and what init built. */
+struct kernel {
+    const kernel_desc *d;
+    /* kernel_sinc.c: K as a cubic in t on each of `sub` sub-intervals of
+     * the 2S unit intervals of x + S, coefficient c of sub-interval s of
+     * unit u at table[(s * 4 + c) * units + u] (units contiguous, so that
+     * the taps of one output at w = 1 read them in a row) */
+    double *table;
+    /* the same coefficients by sub-interval j = floor((x + S) * sub), all
+     * four together at by_sub[4 j .. 4 j + 3]: the taps of one output at
+     * w > 1 fall in scattered sub-intervals, and read one line each. One
+     * more piece past the end, j = units * sub, is all zeros: a tap outside
+     * the support reads it and weighs +0 with no test after the lookup.
+     * Every kernel has it: for those without a table kernel_run.c builds
+     * it from the weight function (units, sub, half, scale and limit then
+     * describe it), and the run sums read it */
+    double *by_sub;
+    size_t units;       /* 2S                                               */
+    int sub;            /* sub-intervals per unit, a power of 2             */
+    int sub_shift;      /* log2(sub)                                        */
+    double half;        /* S                                                */
+    double scale;       /* sub, as a double: (x + S) * scale indexes        */
+    double limit;       /* units * sub: the end of the table                */
+
+    /* The phase table (doc/DESIGN.md, "The phase table"): at one width
+     * w > 1, chosen for the stream from its map (the longest piece of
+     * constant speed), the weight of candidate tap u = i - (i0 - r) of an
+     * output at p = i0 + f is a cubic in f on each of psub cells of
+     * [0, 1), not a lookup per tap: coefficient c of cell s of tap u at
+     * phase[(s * 4 + c) * ptaps + u] (taps contiguous, as `table` at
+     * w = 1). NULL when there is none. It serves every output whose
+     * 1 / w is phase_inv_w and whose r is phase_r (rpi_phase_serves):
+     * a rule on the output alone, so the bytes do not depend on blocks. */
+    double *phase;
+    double phase_w;     /* the width it was built for (its 8 bytes also keep */
+                        /* rp_stream's layout: without them two-channel sinc */
+                        /* at v = 2.3 measured 5 % slower, see DESIGN "Fast  */
+                        /* paths" on placement)                             */
+    double phase_inv_w; /* 1 / phase_w                                      */
+    long long phase_r;  /* ceil(S phase_w): the candidates i0 - r .. i0 + r + 1 */
+    size_t ptaps;       /* 2 r + 2                                          */
+    int psub;           /* cells per unit of f, a power of 2                */
+    double pscale;      /* psub, as a double                                */
+};
+
+/* The descriptor of a kernel id, NULL if unknown; the list, by index. */
+const kernel_desc *rpi_kernel_find(rp_kernel id);
+const kernel_desc *rpi_kernel_at(size_t index);
+/* Build k for descriptor d; RP_OK or RP_ERR_NOMEM. rpi_kernel_fini frees what
+ * rpi_kernel_init built (and accepts a kernel that was never built). */
+int rpi_kernel_init(kernel *k, const kernel_desc *d);
+void rpi_kernel_fini(kernel *k);
+
+/* Build k's phase table for width w (1 < w <= GATHER_W) where its
+ * descriptor has one; RP_OK (also when it has none) or RP_ERR_NOMEM. */
+int rpi_kernel_phase(kernel *k, double w);
+
+/* The cubic through v[0 .. 3] at t = 0, 1/3, 2/3, 1, as c0 + t (c1 +
+ * t (c2 + t c3)), each coefficient `stride` apart in c (kernel_run.c). */
+void rpi_cubic_through(const double *v, double *c, size_t stride);
+/* The by-piece table (by_sub) of a kernel that has none from its init;
+ * RP_OK, RP_ERR_NOMEM, or RP_ERR_INTERNAL for a support that is not a
+ * whole number of units (kernel_run.c). */
+int rpi_kernel_run_table(kernel *k);
+/* The total weight sum_{m=0}^{n-1} K(x0 + m dx), dx > 0, in steps of K's
+ * pieces, not of taps (kernel_run.c, doc/DESIGN.md "Held ends"): within
+ * rounding of the tap-by-tap sum, at a cost bounded by the kernel. */
+double rpi_kernel_run_sum(const kernel *k, double x0, double dx, long long n);
+
+/* Bytes of the tables init built (for rp_stream_memory, rp_render_memory). */
+size_t rpi_kernel_memory(const kernel *k);
+/* The most candidate taps an output at width w can have: the frames
+ * i0 - ceil(S w) .. i0 + ceil(S w) + 1 around i0 = floor(p). */
+long long rpi_kernel_max_taps(const kernel_desc *d, double w);
+
+/* The sinc family (kernel_sinc.c), and the fast loops of each family:
+ * loops.c for the tent and Keys, fast_sinc_*.c for the sinc kernels. */
+void rpi_fast_run(const rp_stream *st, struct pos_chunk *pos, void *out, size_t cap,
+                  size_t *made);
+void rpi_sinc_run(const rp_stream *st, struct pos_chunk *pos, void *out, size_t cap,
+                  size_t *made);
+
+/* The tent: linear interpolation at w = 1, the paper's method. */
+static inline double rpi_tent(double x)
+{
+    double ax = fabs(x);
+    return ax < 1.0 ? 1.0 - ax : 0.0;
+}
+
+/* Keys' cubic convolution kernel with a = -0.5 (Catmull-Rom at w = 1):
+ * K(0) = 1 and K(+-1) = K(+-2) = 0 exactly, so integer positions give the
+ * input sample itself. */
+static inline double rpi_keys(double x)
+{
+    double ax = fabs(x);
+    if (ax < 1.0)
+        return (1.5 * ax - 2.5) * ax * ax + 1.0;
+    if (ax < 2.0)
+        return ((-0.5 * ax + 2.5) * ax - 4.0) * ax + 2.0;
+    return 0.0;
+}
+
+/* Keys' four weights at w = 1 for p in [i0, i0 + 1), i0 >= 3: the values
+ * rpi_keys((double)i - p) has for i = i0-1 .. i0+2, without its branches.
+ * For i0 >= 3 each i - p is exact (Sterbenz), so the outer two distances
+ * lie in [1, 2] and the inner two in [0, 1], where rpi_keys takes these
+ * branches (at the ends 1 and 2 both branches give exactly 0). Returns 0
+ * when some weight is 0: the caller then takes the general loop, which
+ * leaves zeros out of the sum. */
+static inline int rpi_keys4(double p, long long i0, double *w)
+{
+    double a0 = fabs((double)(i0 - 1) - p), a1 = fabs((double)i0 - p);
+    double a2 = fabs((double)(i0 + 1) - p), a3 = fabs((double)(i0 + 2) - p);
+    w[0] = ((-0.5 * a0 + 2.5) * a0 - 4.0) * a0 + 2.0;
+    w[1] = (1.5 * a1 - 2.5) * a1 * a1 + 1.0;
+    w[2] = (1.5 * a2 - 2.5) * a2 * a2 + 1.0;
+    w[3] = ((-0.5 * a3 + 2.5) * a3 - 4.0) * a3 + 2.0;
+    return (w[0] != 0.0) & (w[1] != 0.0) & (w[2] != 0.0) & (w[3] != 0.0);
+}
+
+#define RPI_KEYS4_MAX_I0 4503599627370496LL /* 2^52: i0 and p stay exact */
+
+/* K(x) of a stream's kernel: the short kernels inline, others through the
+ * descriptor. */
+static inline double kernel_weight(const kernel *k, double x)
+{
+    if (k->d->family == RPI_FAMILY_TENT)
+        return rpi_tent(x);
+    if (k->d->family == RPI_FAMILY_KEYS)
+        return rpi_keys(x);
+    return k->d->weight(k, x);
+}
+
+/* Whether the phase table gives the weights of an output of width
+ * 1 / inv_w with candidates i0 - r .. i0 + r + 1. */
+static inline int rpi_phase_serves(const kernel *k, double inv_w, long long r)
+{
+    return k->phase && inv_w == k->phase_inv_w && r == k->phase_r;
+}
+
+/* Whether candidate u of an output at fraction f = p - floor(p) lies
+ * inside the support: |(u - r) - f| / w < S, in this one expression on
+ * every path. */
+static inline int rpi_phase_inside(const kernel *k, long long u, double f)
+{
+    return fabs(((double)(u - k->phase_r) - f) * k->phase_inv_w) < k->half;
+}
+
+/* The candidates inside the support at fraction f: ua .. ub (u = 0 and
+ * u = 2r + 1 never are; the distances grow with u, so the inside is one
+ * run). */
+static inline void rpi_phase_span(const kernel *k, double f, long long *ua, long long *ub)
+{
+    long long a = 1, b = (long long)k->ptaps - 2;
+    while (a <= b && !rpi_phase_inside(k, a, f))
+        a++;
+    while (b >= a && !rpi_phase_inside(k, b, f))
+        b--;
+    *ua = a;
+    *ub = b;
+}
+
+/* The cell of f and the place in it: s = floor(f psub), t = f psub - s,
+ * both exact (psub is a power of 2, 0 <= f < 1). */
+static inline const double *rpi_phase_cell(const kernel *k, double f, double *t)
+{
+    double q = f * k->pscale;
+    int s = (int)q;
+    *t = q - (double)s;
+    return k->phase + (size_t)s * 4 * k->ptaps;
+}
+
+/* The weight of candidate u from its cell's rows c (rpi_phase_cell): the
+ * expression every path computes. */
+static inline double rpi_phase_weight(const double *c, size_t T, long long u, double t)
+{
+    return c[u] + t * (c[T + u] + t * (c[2 * T + u] + t * c[3 * T + u]));
+}
+
+#endif

@@ -1,0 +1,46 @@
+/*
+ * loops.c - the stream's entry points into its loops: each call takes the
+ * copy of the stream's level from simd.c's one table (simd.h), the tent
+ * and Keys loops (fast_core.h) or the sinc kernels' (fast_sinc_core.h).
+ * All copies give the same bytes.
+ */
+#include "map_impl.h"
+#include "kernel.h"
+#include "stream_impl.h"
+
+/* The row of the stream's level; where that row's tent and Keys loops take
+ * 3 channels and more only, one and two take the row below. */
+static const rpi_simd_ops *row_for(const rp_stream *st, int tent_or_keys)
+{
+    const rpi_simd_ops *row = rpi_simd_row(st->simd);
+    if (tent_or_keys && row->fast_many_only && st->ch <= 2)
+        row = rpi_simd_row(st->simd - 1);
+    return row;
+}
+
+void rpi_fast_run(const rp_stream *st, pos_chunk *pos, void *out, size_t cap, size_t *made)
+{
+    row_for(st, 1)->fast_run(st, pos, out, cap, made);
+}
+
+void rpi_fast_direct(const rp_stream *st, pos_chunk *pos, void *out, size_t cap,
+                     size_t *made, const src_view *v)
+{
+    row_for(st, 1)->fast_direct(st, pos, out, cap, made, v);
+}
+
+void rpi_widen(const rp_stream *st, double *dst, const float *src, size_t n)
+{
+    row_for(st, 1)->widen(dst, src, n);
+}
+
+void rpi_sinc_run(const rp_stream *st, pos_chunk *pos, void *out, size_t cap, size_t *made)
+{
+    row_for(st, 0)->sinc_run(st, pos, out, cap, made);
+}
+
+int rpi_stream_use_simd(rp_stream *st, int level)
+{
+    return st->simd = rpi_simd_best(level);
+}
+

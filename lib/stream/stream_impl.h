@@ -1,0 +1,210 @@
+/*
+ * stream_impl.h - the stream's state, shared by stream.c (the state
+ * machine, the slow paths, the input side) and loops.c (the fast loops).
+ * Private to the library.
+ */
+#ifndef RPI_STREAM_IMPL_H
+#define RPI_STREAM_IMPL_H
+
+#include <math.h>
+#include <stddef.h>
+
+#include "map_impl.h"
+#include "kernel.h"
+
+#define GATHER_W 16.0   /* widest kernel computed by gather               */
+#define RPI_SINC_SETS 4 /* sets of recent weights the sinc loops keep     */
+#define RPI_SINC_BATCH 8 /* outputs the sinc loops sum together (8+ ch)  */
+#define RPI_SINC_BATCH_TAPS 400 /* the most taps of an output in a batch  */
+#define RPI_PHASE_MIN_SPAN 32768.0 /* outputs a phase table must serve  */
+#define POS_CHUNK 256   /* positions are computed this many at a time     */
+
+/* The positions of outputs [k0, k0 + n), computed POS_CHUNK at a time
+ * from the map (every path fills it the same way: p(k) is a function of k
+ * alone). A cache, not a counter: the fast loops refill it. */
+typedef struct pos_chunk {
+    long long k0;
+    size_t n, hint;     /* hint: the map's piece of the last run           */
+    double p[POS_CHUNK], h[POS_CHUNK];
+} pos_chunk;
+
+static inline void pos_fill(const rp_map *map, pos_chunk *pc, long long k)
+{
+    pc->k0 = k;
+    pc->n = POS_CHUNK;
+    rpi_map_eval_run(map, k, POS_CHUNK, &pc->hint, pc->p, pc->h);
+    if (map->config.mode == RP_MODE_OUTPUT) {
+        /* played backwards the kernel is as wide as forwards: |h| (the
+         * renderer's rule; no stream takes an output-mode map) */
+        size_t i;
+        for (i = 0; i < POS_CHUNK; i++)
+            pc->h[i] = fabs(pc->h[i]);
+    }
+}
+
+typedef struct slot {
+    double p, inv_w;
+    long long lo, hi;   /* candidate taps, inclusive                      */
+    long long next;     /* next tap to add                                */
+    double wsum;
+    double *acc;        /* one accumulator per channel                    */
+    int done;
+} slot;
+
+struct rp_stream {
+    rp_map *map;
+    int ch;
+    rp_kernel kernel;
+    rp_sample sample;
+    kernel kern;        /* the kernel's descriptor and tables             */
+    double support;     /* kernel half-width in units of w               */
+    long long r1;       /* candidate half-range at w = 1                  */
+
+    /* input window: frames [buf_first, n_recv) at buf */
+    double *buf;
+    long long buf_cap;
+    long long buf_first;
+    long long n_recv;
+    double *x0, *xlast; /* the first and the last frame, for the edges    */
+    long long margin;   /* how far later outputs may reach back           */
+
+    long long N;        /* input length, -1 until known                   */
+    long long M;        /* output length, -1 until known                  */
+    long long m_bound;  /* outputs below this are known to exist          */
+    long long head_to;  /* outputs below this are the first frame, and   */
+    long long hold_from;/* from this on the last (-1: not known yet;      */
+                        /* stream_ends.c)                                 */
+    int ended;
+    int error;
+
+    /* outputs */
+    long long k_act;    /* next output to compute or give a slot          */
+    long long k_out;    /* frames produced                                */
+    slot *q;
+    size_t q_cap, q_head, q_len;
+    double *q_mem;
+
+    pos_chunk pos;      /* positions of the outputs around k_act          */
+
+    /* the next output's parameters, for k_act */
+    int nx_valid;
+    int eoi_said;       /* a call passed end_of_input = 1: latched (here, in */
+                        /* nx_valid's padding: the struct keeps its size)   */
+    slot nx;
+
+    double *scratch;    /* ch accumulators for direct gathers             */
+    double *lane_acc;   /* lanes x ch partial sums (kernels with lanes)   */
+    double *wbuf;       /* the sinc loops' sets of weights: one of any    */
+                        /* width (wbuf_taps), RPI_SINC_SETS of w <= 2     */
+                        /* (wset_len each), their doubled copies for two  */
+                        /* channels; rpi_wbuf_doubles in all; then, for 8 */
+                        /* channels and more, tbuf (rpi_tbuf_doubles):    */
+                        /* no field of its own (see rpi_tbuf)             */
+    int *wjbuf;         /* their table pieces of one output (wbuf_taps)   */
+    size_t wbuf_taps;
+    size_t wset_len;    /* doubles of one set of w <= 2                   */
+    int simd;           /* which copy of the fast loops: RPI_SIMD_*       */
+    int no_fast;        /* tests: every output by the generic path        */
+    long long direct_head; /* frames of a block that go through the window */
+};
+
+/* Where the fast loops read frames: the window (doubles), or a float
+ * stream's input block itself (see direct()). Frames first .. last are
+ * there, base pointing at `first`; outputs below m_bound exist. */
+typedef struct src_view {
+    const char *base;
+    long long first, last;
+    long long m_bound;
+} src_view;
+
+/* The generic path's sums (stream_sum.c): the reference. */
+/* Taps [from, to] of slot s into its accumulators, ascending. */
+/* The core of a stream that rp_stream_new and rp_render_new share
+ * (stream_new.c), in this order:
+ * - rpi_core_args: the checks of both (map, channels, sample) and the
+ *   kernel (RP_KERNEL_DEFAULT resolved by the map's rate): its
+ *   descriptor, or NULL for RP_ERR_ARG;
+ * - rpi_core_init: the map's copy, the kernel's tables, the fields they
+ *   set; RP_OK or an RP_ERR_* code;
+ * - rpi_core_buffers: the window of buf_cap frames, the accumulators and
+ *   the sinc loops' sets of weights; RP_OK or RP_ERR_NOMEM;
+ * rpi_core_free frees what they made (on a zeroed struct too);
+ * rpi_core_memory is their bytes, for rp_stream_memory and
+ * rp_render_memory. */
+const kernel_desc *rpi_core_args(const rp_map *map, int channels, rp_kernel *kernel,
+                                 rp_sample sample);
+int rpi_core_init(rp_stream *st, const rp_map *map, int channels, rp_kernel kernel,
+                  const kernel_desc *kd, rp_sample sample);
+int rpi_core_buffers(rp_stream *st, long long buf_cap);
+void rpi_core_free(rp_stream *st);
+size_t rpi_core_memory(const rp_stream *st);
+
+/* The ends (stream_ends.c): rpi_ends_find sets head_to and hold_from
+ * once N and M are known (hold_from -1 before); rpi_ends_apply
+ * overwrites those of the n outputs first .. first+n-1 at out that are
+ * held with the end frame. */
+void rpi_ends_find(rp_stream *st);
+void rpi_ends_apply(const rp_stream *st, void *out, long long first, size_t n);
+
+void rpi_add_taps(const rp_stream *st, slot *s, long long from, long long to);
+void rpi_slot_clear(const rp_stream *st, slot *s);
+/* The gathered sum of an output whose frames are all present. */
+void rpi_gather(const rp_stream *st, const slot *s, double *acc, double *wsum);
+/* acc * (1 / wsum) as output frame `at`. */
+void rpi_put(const rp_stream *st, void *out, size_t at, const double *acc, double wsum);
+
+/* The same from a float block read in place (stream.c's direct()). The
+ * fast loops read the stream (const) and the positions cache, write
+ * outputs k_act, k_act + 1, ... from out + *made on and advance *made;
+ * stream.c moves the stream's counters by what they made. */
+void rpi_fast_direct(const rp_stream *st, pos_chunk *pos, void *out, size_t cap,
+                     size_t *made, const src_view *v);
+
+/* n float samples into the double window, exactly. */
+void rpi_widen(const rp_stream *st, double *dst, const float *src, size_t n);
+
+/* The doubles of the sinc loops' sets (wbuf): one of any width, then
+ * RPI_SINC_SETS of w <= 2; for two channels as much twice over again, for
+ * each set's weights doubled (w0 w0 w1 w1 ...) once it is reused. */
+static inline size_t rpi_wbuf_doubles(const rp_stream *st)
+{
+    return (st->wbuf_taps + RPI_SINC_SETS * st->wset_len) * (st->ch == 2 ? 3 : 1);
+}
+
+/* The doubles of tbuf: 8 channels of the frames of RPI_SINC_BATCH
+ * outputs of w <= 2 (each at most RPI_SINC_BATCH_TAPS taps, each a step of
+ * at most 2 frames from the last; the loop ends a batch early rather than
+ * pass it). */
+static inline size_t rpi_tbuf_doubles(const rp_stream *st)
+{
+    size_t taps = st->wset_len < RPI_SINC_BATCH_TAPS ? st->wset_len : RPI_SINC_BATCH_TAPS;
+    return st->ch >= 8 ? (taps + 2 * RPI_SINC_BATCH + 2) * 8 : 0;
+}
+
+/* tbuf: a block of 8 channels of the frames a batch of the sinc loop
+ * reads, contiguous. It follows the sets in wbuf rather than having a
+ * field: one more field in this struct made two-channel sinc at v = 2
+ * 1.3x slower on an AVX2 machine (heap placement; measured, not
+ * understood), so the struct keeps its size. */
+static inline double *rpi_tbuf(const rp_stream *st)
+{
+    return st->wbuf + rpi_wbuf_doubles(st);
+}
+
+
+/* Which level of the loops' copies (simd.h) a stream takes: by default
+ * the best the CPU has, at most what REPARAM_SIMD allows. All give the
+ * same bytes; the tests compare them. It asks for `level`, takes the best
+ * the CPU has up to it, and returns the level taken. */
+int rpi_stream_use_simd(rp_stream *st, int level);
+/* Tests: with on = 1 every output takes the generic path (the reference
+ * the fast loops are compared with, byte for byte). */
+void rpi_stream_generic_only(rp_stream *st, int on);
+/* The same for a renderer (render.c): its generic path alone, or its
+ * loops' copy at `level` (returns the level taken); and its stream core
+ * (its kernel, its window). */
+void rpi_render_generic_only(rp_render *r, int on);
+int rpi_render_use_simd(rp_render *r, int level);
+rp_stream *rpi_render_core(rp_render *r);
+
+#endif
