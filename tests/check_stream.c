@@ -692,8 +692,8 @@ END_TEST
 /* No output costs more than its taps inside the input, plus a bound of
  * the kernel's, whatever its width (doc/DESIGN.md, "Held ends"): the
  * weights are counted, through a copy of Keys' descriptor whose weight
- * function counts its calls (no fast loop: every tap by the generic
- * path). At w = 1e6 one output has four million candidate taps, nearly
+ * function counts its calls (the table family: no loop is picked for it,
+ * every tap by the generic path). At w = 1e6 one output has four million candidate taps, nearly
  * all of them past the ends; 0.9.0 weighed each. */
 static long long n_weights;
 
@@ -709,8 +709,6 @@ static void count_weights(rp_stream *st, kernel_desc *copy)
     *copy = *st->kern.d;
     copy->family = RPI_FAMILY_TABLE; /* kernel_weight calls `weight` */
     copy->weight = counted_keys;
-    copy->fast = NULL;
-    copy->direct = 0;
     st->kern.d = copy;
     n_weights = 0;
 }

@@ -18,7 +18,6 @@
 #include "reparam.h"
 
 typedef struct kernel kernel;
-struct pos_chunk;   /* the stream's positions cache (stream_impl.h) */
 
 #define KERNEL_MAX_LANES 16
 
@@ -50,16 +49,6 @@ typedef struct kernel_desc {
     int (*init)(kernel *k);
     /* K(x); 0 outside (-support, support). */
     double (*weight)(const kernel *k, double x);
-    /* The fast loops: compute what they can from output k_act on, giving
-     * the generic path's bytes, and stop at the first output they cannot
-     * take (the stream then computes it the generic way). They read the
-     * stream and move none of its counters (stream_impl.h). NULL: the
-     * generic path does all (a new kernel starts so). */
-    void (*fast)(const rp_stream *st, struct pos_chunk *pos, void *out, size_t cap,
-                 size_t *made);
-    /* Whether loops.c's loops that read a float block in place apply (the
-     * tent and Keys families only). */
-    int direct;
     /* Build the phase table of one width w > 1 (below, "The phase
      * table"); RP_OK or RP_ERR_NOMEM. NULL: the kernel has none, and every
      * output's weights come from `weight`. */
@@ -140,13 +129,6 @@ size_t rpi_kernel_memory(const kernel *k);
 /* The most candidate taps an output at width w can have: the frames
  * i0 - ceil(S w) .. i0 + ceil(S w) + 1 around i0 = floor(p). */
 long long rpi_kernel_max_taps(const kernel_desc *d, double w);
-
-/* The sinc family (kernel_sinc.c), and the fast loops of each family:
- * loops.c for the tent and Keys, fast_sinc_*.c for the sinc kernels. */
-void rpi_fast_run(const rp_stream *st, struct pos_chunk *pos, void *out, size_t cap,
-                  size_t *made);
-void rpi_sinc_run(const rp_stream *st, struct pos_chunk *pos, void *out, size_t cap,
-                  size_t *made);
 
 /* The tent: linear interpolation at w = 1, the paper's method. */
 static inline double rpi_tent(double x)

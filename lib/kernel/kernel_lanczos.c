@@ -48,5 +48,5 @@ static double lanczos_weight(const kernel *k, double x)
 }
 
 const kernel_desc rpi_kernel_lanczos3 = {
-    RP_KERNEL_LANCZOS3, "lanczos3", "Lanczos-3, 6 taps: sharper than cubic in the upper band", RPI_FAMILY_TABLE, LOBES, 1, NULL, lanczos_weight, NULL, 0, NULL
+    RP_KERNEL_LANCZOS3, "lanczos3", "Lanczos-3, 6 taps: sharper than cubic in the upper band", RPI_FAMILY_TABLE, LOBES, 1, NULL, lanczos_weight, NULL
 };

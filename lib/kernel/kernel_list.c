@@ -26,11 +26,11 @@ static double keys_weight(const kernel *k, double x)
 
 static const kernel_desc kernel_tent = {
     RP_KERNEL_LINEAR, "linear", "the paper's tent: linear interpolation, widened where "
-    "compressed", RPI_FAMILY_TENT, 1.0, 1, NULL, tent_weight, rpi_fast_run, 1, NULL
+    "compressed", RPI_FAMILY_TENT, 1.0, 1, NULL, tent_weight, NULL
 };
 static const kernel_desc kernel_keys = {
     RP_KERNEL_CUBIC, "cubic", "Keys' cubic (Catmull-Rom at speed <= 1): smooth, for motion",
-    RPI_FAMILY_KEYS, 2.0, 1, NULL, keys_weight, rpi_fast_run, 1, NULL
+    RPI_FAMILY_KEYS, 2.0, 1, NULL, keys_weight, NULL
 };
 
 /* The list, in the order --help and the plugin's menu show it. */

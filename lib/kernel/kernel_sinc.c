@@ -222,9 +222,9 @@ static double sinc_weight(const kernel *k, double x)
 
 const kernel_desc rpi_kernel_sinc = {
     RP_KERNEL_SINC, "sinc", "Kaiser sinc, 164 taps, passband to 0.9 of Nyquist: audio", RPI_FAMILY_TABLE, 82.0, 16, init_sinc, sinc_weight,
-    rpi_sinc_run, 0, phase_sinc
+    phase_sinc
 };
 const kernel_desc rpi_kernel_sinc_best = {
     RP_KERNEL_SINC_BEST, "sinc-best", "Kaiser sinc, 384 taps, passband to 0.95: mastering",
-    RPI_FAMILY_TABLE, 192.0, 16, init_best, sinc_weight, rpi_sinc_run, 0, phase_best
+    RPI_FAMILY_TABLE, 192.0, 16, init_best, sinc_weight, phase_best
 };

@@ -287,8 +287,9 @@ static int render_outputs(rp_render *r, void *out, size_t capacity, size_t *made
         r->started = 1;
     }
     while (*made < capacity && r->k < r->M) {
-        if (st->kern.d->lanes > 1 && !st->no_fast) {
-            /* the sinc kernels' fast loop, as the stream runs it, for as
+        rpi_loop loop = rpi_loop_pick(st, 1);
+        if (loop) {
+            /* the loop of a window (the sinc kernels'), as the stream runs it, for as
              * many outputs as the window holds the taps of (it stops at
              * the first it cannot take, which one() then makes, moving
              * the window): the same bytes (stream.c, tested) */
@@ -301,7 +302,7 @@ static int render_outputs(rp_render *r, void *out, size_t capacity, size_t *made
                     return r->error = rc;
             }
             st->k_act = r->k;
-            st->kern.d->fast(st, &st->pos, out, capacity, made);
+            loop(st, &st->pos, out, capacity, made);
             r->k += (long long)(*made - before);
             if (*made > before)
                 continue;

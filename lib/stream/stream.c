@@ -109,10 +109,11 @@ static int produce(rp_stream *st, void *out, size_t cap, size_t *made)
         if (st->k_act >= st->m_bound || st->n_recv == 0)
             return NEED_INPUT;
         if (st->q_len == 0 && !st->nx_valid) {
-            if (!st->no_fast && st->kern.d->fast) {
+            rpi_loop loop = rpi_loop_pick(st, 0);
+            if (loop) {
                 size_t before = *made;
                 st->nx_valid = 0;
-                st->kern.d->fast(st, &st->pos, out, cap, made);
+                loop(st, &st->pos, out, cap, made);
                 advance(st, *made - before);
             }
             if (st->M >= 0 && st->k_out >= st->M)
@@ -266,7 +267,7 @@ static int direct_ok(rp_stream *st, size_t frames)
         frames < DIRECT_MIN + (size_t)st->direct_head ||
         (st->N >= 0 && st->n_recv + (long long)frames > st->N))
         return 0;
-    if (!st->kern.d->direct || st->no_fast)
+    if (!rpi_loop_reads_floats(st))
         return 0;
     if (st->ch > 2)
         return 1;

@@ -153,10 +153,31 @@ void rpi_gather(const rp_stream *st, const slot *s, double *acc, double *wsum);
 /* acc * (1 / wsum) as output frame `at`. */
 void rpi_put(const rp_stream *st, void *out, size_t at, const double *acc, double wsum);
 
-/* The same from a float block read in place (stream.c's direct()). The
- * fast loops read the stream (const) and the positions cache, write
- * outputs k_act, k_act + 1, ... from out + *made on and advance *made;
- * stream.c moves the stream's counters by what they made. */
+/* ---- the loops (loops.c, doc/DESIGN.md "Fast paths") ----------------
+ *
+ * A loop computes what it can from output k_act on, giving the generic
+ * path's bytes, and stops at the first output it cannot take (the stream
+ * or the renderer then makes it the generic way). It reads the stream
+ * (const) and the positions cache, writes outputs k_act, k_act + 1, ...
+ * from out + *made on and advances *made; stream.c moves the stream's
+ * counters by what it made. */
+typedef void (*rpi_loop)(const rp_stream *st, pos_chunk *pos, void *out, size_t cap,
+                         size_t *made);
+/* The one place a stream's loop is chosen, from what its kernel is (the
+ * descriptor's family and lanes, the tables init built): the tent and Keys
+ * loop (fast_core.h) for those families, the sinc loop (fast_sinc_core.h)
+ * for a kernel of 16 lanes with the sinc kernels' tables, NULL (the
+ * generic path does all: a new kernel starts so) otherwise, or when the
+ * tests ask for the generic path. `renderer`: for the pull renderer, which
+ * runs only a loop that reads a window of any place (the sinc loop). */
+rpi_loop rpi_loop_pick(const rp_stream *st, int renderer);
+/* Whether the stream's loop also reads a float block in place
+ * (stream.c's direct(): the tent and Keys loop). */
+int rpi_loop_reads_floats(const rp_stream *st);
+/* The loops by name (loops.c: each takes its copy from simd.c's table). */
+void rpi_fast_run(const rp_stream *st, pos_chunk *pos, void *out, size_t cap, size_t *made);
+void rpi_sinc_run(const rp_stream *st, pos_chunk *pos, void *out, size_t cap, size_t *made);
+/* The tent and Keys loop from a float block read in place. */
 void rpi_fast_direct(const rp_stream *st, pos_chunk *pos, void *out, size_t cap,
                      size_t *made, const src_view *v);
 
