@@ -461,10 +461,11 @@ void rp_live_free(rp_live *live);
  * [-RP_LIVE_MAX_SPEED, RP_LIVE_MAX_SPEED]) over `ramp` frames (0: at
  * once), from the speed it has there. RP_OK or RP_ERR_ARG. */
 int rp_live_set_speed(rp_live *live, double speed, long long ramp);
-/* The LFO: speed + depth sin(2 pi hz t), t in seconds from the stream's
- * first frame (0 <= hz <= rate / 4, 0 <= depth <= 1; depth 0: off); from
- * the next frame on. RP_OK or RP_ERR_ARG. */
-int rp_live_set_lfo(rp_live *live, double hz, double depth);
+/* The LFO: speed + depth shape(hz t), t in seconds from the stream's
+ * first frame, shape the map's (rp_map_set_lfo: a sine, or a triangle
+ * rising from 0 as the sine does); 0 <= hz <= rate / 4, 0 <= depth <= 1
+ * (depth 0: off); from the next frame on. RP_OK or RP_ERR_ARG. */
+int rp_live_set_lfo(rp_live *live, double hz, double depth, rp_lfo_shape shape);
 /* on: the output's level follows the speed below 1 (min(1, |speed|)), as
  * a tape's does, so that a stop ends in silence, not in a held sample. */
 int rp_live_set_tape(rp_live *live, int on);

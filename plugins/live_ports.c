@@ -89,7 +89,7 @@ static void apply_controls(live_ports *in)
         in->ramp_frames = ramp;
     }
     if (lr != in->lfo_rate || ld != in->lfo_depth) {
-        if (rp_live_set_lfo(in->live, lr, ld) == RP_OK) {
+        if (rp_live_set_lfo(in->live, lr, ld, RP_LFO_SINE) == RP_OK) {
             in->lfo_rate = lr;
             in->lfo_depth = ld;
         }

@@ -81,7 +81,7 @@ static void run_events(rp_live *L, const float *x, float *y, size_t n, int ch, s
         if (e < sizeof ev / sizeof ev[0] && pos == ev[e].at) {
             ck_assert_int_eq(rp_live_set_speed(L, ev[e].speed, ev[e].ramp), RP_OK);
             if (e == 3)
-                ck_assert_int_eq(rp_live_set_lfo(L, 5.5, 0.05), RP_OK);
+                ck_assert_int_eq(rp_live_set_lfo(L, 5.5, 0.05, RP_LFO_SINE), RP_OK);
             e++;
         }
         if (e < sizeof ev / sizeof ev[0] && pos + b > ev[e].at)
@@ -146,7 +146,7 @@ START_TEST(position_is_the_integral)
     ck_assert_int_eq(rp_live_process(L, x, y, 500), RP_OK);
     ck_assert_double_eq_tol(rp_live_position(L), -100.0 + 750.0 + 250.0, 1e-9);
     /* the LFO at 2 Hz, depth 0.1: + 0.1 (1 - cos(2 pi 2 t / R)) / (2 pi 2 / R) */
-    ck_assert_int_eq(rp_live_set_lfo(L, 2.0, 0.1), RP_OK);
+    ck_assert_int_eq(rp_live_set_lfo(L, 2.0, 0.1, RP_LFO_SINE), RP_OK);
     {
         long double base = rp_live_position(L);
         long long t0 = 1500, t = 1500 + 3000, q;
@@ -185,6 +185,39 @@ END_TEST
 /* Slowed down the head falls behind until the buffer's far end, then is
  * pulled along at pace (max_lag behind); sped up it eats the lag and
  * waits at the newest frame. The memory is fixed at creation. */
+/* The live stream's LFO is the map's (map_lfo.c): a live head at pace
+ * under an LFO moves as a map at v = 1 under the same LFO places its
+ * outputs, sine and triangle, to 1e-9 frames over a minute. */
+START_TEST(lfo_is_the_maps)
+{
+    static const rp_lfo_shape shapes[] = { RP_LFO_SINE, RP_LFO_TRIANGLE };
+    size_t i;
+    for (i = 0; i < 2; i++) {
+        int err;
+        /* a latency the LFO's swing (206 frames) stays inside */
+        rp_live *L = rp_live_new(1, RP_KERNEL_LINEAR, RATE, 1000, 1 << 20, &err);
+        rp_map *map = tu_map("0 1", RP_MODE_SOURCE, RATE, -1);
+        float x[4800], y[4800];
+        double p0;
+        long long t;
+        memset(x, 0, sizeof x);
+        ck_assert_ptr_nonnull(L);
+        ck_assert_int_eq(rp_live_set_lfo(L, 3.7, 0.05, shapes[i]), RP_OK);
+        ck_assert_int_eq(rp_map_set_lfo(map, 3.7, 0.05, shapes[i]), RP_OK);
+        p0 = rp_live_position(L);
+        for (t = 4800; t <= 60 * (long long)RATE; t += 4800) {
+            ck_assert_int_eq(rp_live_process(L, x, y, 4800), RP_OK);
+            ck_assert_msg(fabs((rp_live_position(L) - p0) - rp_map_position(map, (double)t)) <=
+                              1e-9, "shape %d at frame %lld: live %.12f, map %.12f", (int)i, t,
+                          rp_live_position(L) - p0, rp_map_position(map, (double)t));
+        }
+        ck_assert_int_eq(rp_live_set_lfo(L, 3.7, 0.05, (rp_lfo_shape)7), RP_ERR_ARG);
+        rp_live_free(L);
+        rp_map_free(map);
+    }
+}
+END_TEST
+
 START_TEST(held_between_the_ends)
 {
     int err;
@@ -275,8 +308,8 @@ START_TEST(bad_arguments)
     ck_assert_int_eq(rp_live_set_speed(L, 4.5, 0), RP_ERR_ARG);
     ck_assert_int_eq(rp_live_set_speed(L, NAN, 0), RP_ERR_ARG);
     ck_assert_int_eq(rp_live_set_speed(L, 1, -1), RP_ERR_ARG);
-    ck_assert_int_eq(rp_live_set_lfo(L, -1, 0.1), RP_ERR_ARG);
-    ck_assert_int_eq(rp_live_set_lfo(L, 5, 1.5), RP_ERR_ARG);
+    ck_assert_int_eq(rp_live_set_lfo(L, -1, 0.1, RP_LFO_SINE), RP_ERR_ARG);
+    ck_assert_int_eq(rp_live_set_lfo(L, 5, 1.5, RP_LFO_SINE), RP_ERR_ARG);
     ck_assert_int_eq(rp_live_process(L, NULL, f, 1), RP_ERR_ARG);
     ck_assert_int_eq(rp_live_process(L, NULL, NULL, 0), RP_OK);
     ck_assert_int_eq(rp_live_process(NULL, f, f, 1), RP_ERR_ARG);
@@ -294,6 +327,7 @@ int main(void)
     tcase_add_test(tc, pace_is_a_delay);
     tcase_add_test(tc, blocks_do_not_matter);
     tcase_add_test(tc, position_is_the_integral);
+    tcase_add_test(tc, lfo_is_the_maps);
     tcase_add_test(tc, held_between_the_ends);
     tcase_add_test(tc, ramps_do_not_click);
     tcase_add_test(tc, bad_arguments);

@@ -514,8 +514,20 @@ START_TEST(speed_lengths_and_bad_values)
     ck_assert_int_eq(param(d, in, "speed", 2e6, NULL), RPP_ERR_PARAM);
     ck_assert_int_eq(param(d, in, "speed", NAN, NULL), RPP_ERR_PARAM);
     ck_assert_int_eq(param(d, in, "quality", 0, "sinc-fast"), RPP_ERR_PARAM);
-    ck_assert_str_eq(d->error_detail(in),
-                     "quality 'sinc-fast': use linear, cubic, lanczos3, sinc, sinc-best or auto");
+    {
+        /* the names of the library's list, then auto */
+        char want[512] = "quality 'sinc-fast': use ";
+        size_t i;
+        for (i = 0; i < rp_kernel_count(); i++) {
+            rp_kernel_info k;
+            ck_assert_int_eq(rp_kernel_info_at(i, &k), RP_OK);
+            if (i > 0)
+                strcat(want, ", ");
+            strcat(want, k.name);
+        }
+        strcat(want, " or auto");
+        ck_assert_str_eq(d->error_detail(in), want);
+    }
     d->destroy(in);
     rph_close(&plug);
 }

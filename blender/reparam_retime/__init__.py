@@ -25,13 +25,17 @@ from bpy.props import BoolProperty, EnumProperty, FloatProperty, StringProperty
 
 from . import retime
 
-KERNELS = [
-    ("cubic", "Cubic", "Keys cubic: the motion-capture default"),
-    ("linear", "Linear", "straight lines between frames"),
-    ("lanczos3", "Lanczos-3", "a windowed sinc over 3 frames each side"),
-    ("sinc", "Sinc", "band-limited, 140 dB"),
-    ("sinc-best", "Sinc (best)", "band-limited, 158 dB"),
-]
+def _kernel_items():
+    """The menu of kernels: the library's own list (reparam.kernels()), in
+    its order; without the module, cubic alone (the operator then says
+    what is missing)."""
+    try:
+        return [(name, name, summary) for name, summary in retime.reparam_module().kernels()]
+    except RuntimeError:
+        return [("cubic", "cubic", "Keys' cubic")]
+
+
+KERNELS = _kernel_items()
 
 
 class ANIM_OT_reparam_retime(bpy.types.Operator):

@@ -135,8 +135,14 @@ long long rpi_bound_of(const rp_map *map, long long n);
 
 /* ---- map_lfo.c: the LFO ------------------------------------------------ */
 
-/* Add the LFO to p (and to h, which may be NULL) at output frame k; over
- * the frames first .. first+count-1. */
+/* The one LFO (the map's and the live stream's): at frame k of an LFO
+ * of c cycles a frame, its offset to the position (depth times the
+ * shape's integral from the cycle's start; 0 at k = 0) and its speed
+ * (depth times the shape, which rises from 0 at k = 0). */
+void rpi_lfo_shape_at(rp_lfo_shape shape, long double c, double depth, long double k,
+                      long double *offset, double *speed);
+/* Add the map's LFO to p (and to h, which may be NULL) at output frame
+ * k; over the frames first .. first+count-1. */
 void rpi_lfo_at(const rp_map *map, double k, double *p, double *h);
 void rpi_lfo_run(const rp_map *map, long long first, size_t count, double *p, double *h);
 /* h_max and h_change from the curve's and the LFO's depth. */

@@ -24,15 +24,6 @@ static long double out_rate(const rp_map *map)
     return (long double)map->config.rate * (map->rate_f > 0 ? (long double)map->rate_f : 1.0L);
 }
 
-/* The phase of output frame k in cycles, in [0, 1): k times hz / rate,
- * both in long double (hz / rate rounded to a double would be 1e-11
- * cycles off after hours); the sine of it in double is then exact enough
- * (2e-16 of a cycle), and a tenth of sinl's cost. */
-static long double phase(const rp_map *map, double k)
-{
-    long double u = map->lfo_c * (long double)k;
-    return u - floorl(u);
-}
 
 /* The triangle in [-1, 1], rising from 0 as the sine does, and its
  * integral from 0 to u (0 again after a whole cycle). */
@@ -50,20 +41,34 @@ static long double tri_integral(long double u)
     return 0.125L + 2 * (u * u - 0.5625L) - 4 * (u - 0.75L);
 }
 
-void rpi_lfo_at(const rp_map *map, double k, double *p, double *h)
+void rpi_lfo_shape_at(rp_lfo_shape shape, long double c, double depth, long double k,
+                      long double *offset, double *speed)
 {
-    long double u = phase(map, k), c = map->lfo_c;
-    long double d = (long double)map->lfo_depth;
-    if (map->lfo_shape == RP_LFO_TRIANGLE) {
-        *p = (double)((long double)*p + d * tri_integral(u) / c);
-        if (h)
-            *h += map->lfo_depth * tri(u);
+    /* the phase of frame k in cycles, in [0, 1): k times hz / rate, both
+     * in long double (hz / rate rounded to a double would be 1e-11 cycles
+     * off after hours); the sine of it in double is then exact enough
+     * (2e-16 of a cycle), and a tenth of sinl's cost */
+    long double u = c * k, d = (long double)depth;
+    u -= floorl(u);
+    if (shape == RP_LFO_TRIANGLE) {
+        *offset = d * tri_integral(u) / c;
+        *speed = depth * tri(u);
     } else {
         double a = (double)(TWO_PI_L * u);
-        *p = (double)((long double)*p + d * (long double)(1 - cos(a)) / (TWO_PI_L * c));
-        if (h)
-            *h += map->lfo_depth * sin(a);
+        *offset = d * (long double)(1 - cos(a)) / (TWO_PI_L * c);
+        *speed = depth * sin(a);
     }
+}
+
+void rpi_lfo_at(const rp_map *map, double k, double *p, double *h)
+{
+    long double offset;
+    double speed;
+    rpi_lfo_shape_at(map->lfo_shape, map->lfo_c, map->lfo_depth, (long double)k, &offset,
+                     &speed);
+    *p = (double)((long double)*p + offset);
+    if (h)
+        *h += speed;
 }
 
 void rpi_lfo_run(const rp_map *map, long long first, size_t count, double *p, double *h)

@@ -20,9 +20,9 @@
 #include <string.h>
 
 #include "kernel.h"
+#include "map_impl.h"
 #include "reparam.h"
 
-#define PI_L 3.141592653589793238462643383279502884L
 #define WIDEST (RP_LIVE_MAX_SPEED + 1.0) /* the widest kernel (speed + LFO) */
 #define MAX_LAG_LIMIT (1LL << 31)
 
@@ -42,8 +42,11 @@ struct rp_live {
     /* the control: from frame e, v0 -> v1 over R frames, then v1 */
     long long e, R;
     double v0, v1;
-    /* the LFO: depth sin(2 pi c t), c in cycles per frame */
-    double lfo_c, lfo_depth;
+    /* the LFO (map_lfo.c's): depth times its shape at c t, c in cycles a
+     * frame */
+    long double lfo_c;
+    double lfo_depth;
+    rp_lfo_shape lfo_shape;
     int tape;
 };
 
@@ -72,29 +75,26 @@ static double ctrl_speed(const rp_live *L, long long t)
     return L->v1;
 }
 
-/* sin or cos of 2 pi c t, the turns c t reduced exactly enough in long
- * double for any t a stream reaches. */
-static long double lfo_turns(const rp_live *L, long long t)
-{
-    long double ct = (long double)L->lfo_c * (long double)t;
-    return ct - (long double)floor_ll(ct);
-}
-
-/* The integral of the LFO's speed up to frame t (from an arbitrary
- * constant: only differences are used). */
+/* The integral of the LFO's speed up to frame t, and its speed there:
+ * the map's LFO (map_lfo.c), the same closed forms for both shapes. */
 static long double lfo_integral(const rp_live *L, long long t)
 {
-    if (L->lfo_depth == 0.0 || L->lfo_c == 0.0)
+    long double offset;
+    double speed;
+    if (L->lfo_depth == 0.0 || L->lfo_c == 0.0L)
         return 0.0L;
-    return -(long double)L->lfo_depth * cosl(2.0L * PI_L * lfo_turns(L, t)) /
-           (2.0L * PI_L * (long double)L->lfo_c);
+    rpi_lfo_shape_at(L->lfo_shape, L->lfo_c, L->lfo_depth, (long double)t, &offset, &speed);
+    return offset;
 }
 
 static double lfo_speed(const rp_live *L, long long t)
 {
-    if (L->lfo_depth == 0.0 || L->lfo_c == 0.0)
+    long double offset;
+    double speed;
+    if (L->lfo_depth == 0.0 || L->lfo_c == 0.0L)
         return 0.0;
-    return L->lfo_depth * (double)sinl(2.0L * PI_L * lfo_turns(L, t));
+    rpi_lfo_shape_at(L->lfo_shape, L->lfo_c, L->lfo_depth, (long double)t, &offset, &speed);
+    return speed;
 }
 
 static long double position(const rp_live *L, long long t)
@@ -186,14 +186,16 @@ int rp_live_set_speed(rp_live *L, double speed, long long ramp)
     return RP_OK;
 }
 
-int rp_live_set_lfo(rp_live *L, double hz, double depth)
+int rp_live_set_lfo(rp_live *L, double hz, double depth, rp_lfo_shape shape)
 {
     long double p;
-    if (!L || !(hz >= 0 && hz <= L->rate / 4) || !(depth >= 0 && depth <= 1))
+    if (!L || !(hz >= 0 && hz <= L->rate / 4) || !(depth >= 0 && depth <= 1) ||
+        (shape != RP_LFO_SINE && shape != RP_LFO_TRIANGLE))
         return RP_ERR_ARG;
     p = position(L, L->k);
-    L->lfo_c = hz / L->rate;
+    L->lfo_c = (long double)hz / (long double)L->rate;
     L->lfo_depth = depth;
+    L->lfo_shape = shape;
     anchor(L, L->k, p);
     return RP_OK;
 }

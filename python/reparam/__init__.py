@@ -24,7 +24,7 @@ from typing import Optional, Sequence, Tuple, Union
 
 import numpy as np
 
-__all__ = ["retime", "Map", "Stream", "version"]
+__all__ = ["retime", "Map", "Stream", "kernels", "version"]
 
 # ---- the library ----------------------------------------------------------
 
@@ -59,6 +59,11 @@ class _Config(ctypes.Structure):
                 ("curve", ctypes.c_int), ("rate", ctypes.c_double),
                 ("frames", ctypes.c_longlong), ("rescale", ctypes.c_int),
                 ("length", ctypes.c_longlong)]
+
+
+class _KernelInfo(ctypes.Structure):
+    _fields_ = [("id", ctypes.c_int), ("name", ctypes.c_char_p), ("summary", ctypes.c_char_p),
+                ("support", ctypes.c_double)]
 
 
 class _Region(ctypes.Structure):
@@ -104,6 +109,9 @@ _map_to_source = _fn("rp_map_to_source", ctypes.c_int, _vp, _c_double_p, ctypes.
 _region_count = _fn("rp_map_region_count", ctypes.c_size_t, _vp)
 _region = _fn("rp_map_region", ctypes.c_int, _vp, ctypes.c_size_t, ctypes.POINTER(_Region))
 _kernel_from_name = _fn("rp_kernel_from_name", ctypes.c_int, ctypes.c_char_p, _c_int_p)
+_kernel_count = _fn("rp_kernel_count", ctypes.c_size_t)
+_kernel_info_at = _fn("rp_kernel_info_at", ctypes.c_int, ctypes.c_size_t,
+                      ctypes.POINTER(_KernelInfo))
 _retime = {np.dtype(np.float32): _fn("rp_retime", ctypes.c_int, _vp, ctypes.c_int, ctypes.c_int,
                                      _vp, ctypes.c_size_t, _vp, ctypes.c_size_t, _c_size_p),
            np.dtype(np.float64): _fn("rp_retime_double", ctypes.c_int, _vp, ctypes.c_int,
@@ -134,12 +142,24 @@ def _err(code: int) -> str:
     return _strerror(code).decode()
 
 
+def kernels() -> list:
+    """The library's kernels, in its order: a list of (name, summary)
+    pairs, the names that ``kernel=`` takes (the command line's -q)."""
+    out = []
+    info = _KernelInfo()
+    for i in range(_kernel_count()):
+        if _kernel_info_at(i, ctypes.byref(info)) == 0:
+            out.append((info.name.decode(), info.summary.decode()))
+    return out
+
+
 def _kernel(kernel: Optional[str]) -> int:
     if kernel is None:
         return _KERNEL_DEFAULT
     k = ctypes.c_int()
-    if _kernel_from_name(kernel.encode(), ctypes.byref(k)) != 0:
-        raise ValueError(f"kernel {kernel!r}: use linear, cubic, lanczos3, sinc or sinc-best")
+    if not isinstance(kernel, str) or _kernel_from_name(kernel.encode(), ctypes.byref(k)) != 0:
+        names = [n for n, _ in kernels()]
+        raise ValueError(f"kernel {kernel!r}: use {', '.join(names[:-1])} or {names[-1]}")
     return k.value
 
 

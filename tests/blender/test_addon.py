@@ -47,6 +47,10 @@ from reparam_retime import retime as addon  # noqa: E402
 
 rp = addon.reparam_module()
 print("blender: reparam module from", rp.__file__)
+import reparam_retime  # noqa: E402
+
+check([item[0] for item in reparam_retime.KERNELS] == [name for name, _ in rp.kernels()],
+      "the kernel menu is the library's list")
 
 
 def read_bvh(path):

@@ -14,7 +14,10 @@ cd "$T" || exit 1
 cp "$ROOT/examples/fig3.vel" fig3.vel
 printf '0 1\n0.05 1\n0.08 0\n0.1 0\n0.1 -1\n0.15 -1\n0.2 1\n' > rg-out.vel
 sox -n -r 48000 -c 2 -e float -b 32 jin.wav synth 1.2 sine 440 sine 1000 gain -3
-JQ="linear cubic lanczos3 sinc sinc-best" JM="source output paper" JN="2 3 8"
+# every kernel of the library's list (--help's)
+JQ=$("$BIN" --help | sed -n '/^Kernels (-q):$/,/^$/p' | awk 'NF && !/^Kernels/ { print $1 }')
+[ "$(echo $JQ | wc -w)" -ge 5 ] && ok || bad "--help lists the kernels: $JQ"
+JM="source output paper" JN="2 3 8"
 [ -n "$RUN" ] && JQ="cubic sinc" JM="source output" JN=2   # valgrind: each path once
 for q in $JQ; do
     for m in $JM; do

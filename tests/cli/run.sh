@@ -278,7 +278,9 @@ expect 0 "" -- -q sinc-best -v 0.7 in3.wav best.wav
 expect 0 "" -- -v 0.7 --time-column time walk.csv def.csv
 expect 0 "" -- -q cubic -v 0.7 --time-column time walk.csv cub.csv
 same def.csv cub.csv "the default kernel at 120 Hz is cubic"
-expect 2 "--quality 'best': use linear, cubic, lanczos3, sinc or sinc-best" -- -q best -v 1 in16.wav o.wav
+# the names in the message are the list's (kernels.txt, from --help)
+names=$(awk '{ a[NR] = $1 } END { for (i = 1; i <= NR; i++) printf "%s%s", a[i], i == NR ? "" : i == NR - 1 ? " or " : ", " }' kernels.txt)
+expect 2 "--quality 'best': use $names" -- -q best -v 1 in16.wav o.wav
 
 # ---- the same bytes for every block size -------------------------------------
 expect 0 "" -- -v ramp.vel in3.wav ref.wav

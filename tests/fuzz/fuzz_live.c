@@ -35,7 +35,7 @@ static size_t play(const uint8_t *p, size_t n, int ch, rp_kernel k, long long la
         size_t blk = 1 + (size_t)(p[i] >> 2) * 7, j;
         if (op == 0 && rp_live_set_speed(L, ((double)a - 128.0) / 32.0, (long long)b * 13) != RP_OK)
             abort();
-        if (op == 1 && rp_live_set_lfo(L, (double)a / 10.0, (double)b / 1024.0) != RP_OK)
+        if (op == 1 && rp_live_set_lfo(L, (double)a / 10.0, (double)b / 1024.0, (rp_lfo_shape)(a & 1)) != RP_OK)
             abort();
         if (op == 2)
             rp_live_set_tape(L, a & 1);

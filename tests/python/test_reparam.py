@@ -36,7 +36,7 @@ def cli(tmp_path, args, x, raw):
 
 
 @pytest.mark.parametrize("dtype,raw", [(np.float32, "f32"), (np.float64, "f64")])
-@pytest.mark.parametrize("kernel", ["cubic", "sinc"])
+@pytest.mark.parametrize("kernel", [name for name, _ in reparam.kernels()])
 def test_retime_is_the_cli(tmp_path, dtype, raw, kernel):
     vel = tmp_path / "ramp.vel"
     vel.write_text(RAMP)
@@ -124,7 +124,9 @@ def test_errors_name_the_place(tmp_path):
         reparam.retime(signal(100, 1, np.float32), RATE, str(bad))
     with pytest.raises(ValueError, match="float32 or float64"):
         reparam.retime(np.zeros(10, dtype=np.int16), RATE, 1)
-    with pytest.raises(ValueError, match="kernel 'best'"):
+    names = [name for name, _ in reparam.kernels()]
+    with pytest.raises(ValueError, match="kernel 'best': use " + ", ".join(names[:-1]) +
+                       " or " + names[-1]):
         reparam.retime(signal(100, 1, np.float32), RATE, 1, kernel="best")
     with pytest.raises(ValueError, match="mode"):
         reparam.Map(RATE, 1, 10, mode="sideways")
@@ -160,6 +162,14 @@ def test_threads_give_the_same_arrays():
     for t in threads:
         t.join()
     assert all(g.tobytes() == want.tobytes() for g in got)
+
+
+def test_kernels_are_the_cli_list():
+    # the library's list, as the command line's --help shows it
+    help_text = subprocess.run([CLI, "--help"], capture_output=True, text=True).stdout
+    listed = help_text.split("Kernels (-q):\n", 1)[1].split("\n\n", 1)[0].splitlines()
+    assert [line.split()[0] for line in listed] == [name for name, _ in reparam.kernels()]
+    assert all(summary for _, summary in reparam.kernels())
 
 
 def test_help_answers():
