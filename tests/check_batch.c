@@ -217,14 +217,12 @@ END_TEST
 
 int main(void)
 {
-    Suite *s = suite_create("batch");
-    TCase *tc = tcase_create("batch");
-    tcase_set_timeout(tc, 120);
-    tcase_add_test(tc, identity_is_bit_exact);
-    tcase_add_test(tc, batch_equals_stream);
-    tcase_add_test(tc, half_speed_doubles_the_clip);
-    tcase_add_test(tc, keep_ends_keeps_the_poses);
-    tcase_add_test(tc, bad_arguments);
-    suite_add_tcase(s, tc);
-    return tu_run_suite(s);
+    const tu_test tests[] = {
+        { identity_is_bit_exact, 0 },
+        { batch_equals_stream, 0 },
+        { half_speed_doubles_the_clip, 0 },
+        { keep_ends_keeps_the_poses, 0 },
+        { bad_arguments, 0 }
+    };
+    return tu_main("batch", 120, TU_TESTS(tests));
 }

@@ -179,14 +179,12 @@ END_TEST
 
 int main(void)
 {
-    Suite *s = suite_create("ends");
-    TCase *tc = tcase_create("ends");
     int kernels = (int)rp_kernel_count();
-    tcase_set_timeout(tc, 120);
-    tcase_add_loop_test(tc, held_past_the_end, 0, kernels);
-    tcase_add_loop_test(tc, one_frame, 0, kernels);
-    tcase_add_test(tc, keep_ends_last_pose);
-    tcase_add_loop_test(tc, output_mode_holds, 0, kernels);
-    suite_add_tcase(s, tc);
-    return tu_run_suite(s);
+    const tu_test tests[] = {
+        { held_past_the_end, kernels },
+        { one_frame, kernels },
+        { keep_ends_last_pose, 0 },
+        { output_mode_holds, kernels }
+    };
+    return tu_main("ends", 120, TU_TESTS(tests));
 }

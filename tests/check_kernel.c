@@ -309,19 +309,15 @@ END_TEST
 
 int main(void)
 {
-    Suite *s = suite_create("kernel");
-    TCase *tc = tcase_create("kernel");
-    /* the tables against the long-double formula take seconds under the
-     * sanitizers on a busy machine: Check's default of 4 s is too short */
-    tcase_set_timeout(tc, 300);
-    tcase_add_test(tc, tent_and_keys_values);
-    tcase_add_test(tc, partition_of_unity);
-    tcase_add_test(tc, names_and_supports);
-    tcase_add_test(tc, the_list_of_kernels);
-    tcase_add_test(tc, lanczos3_weights);
-    tcase_add_test(tc, sinc_tables_match_kaiser);
-    tcase_add_test(tc, phase_tables_match_kaiser);
-    tcase_add_test(tc, run_sums_match_taps);
-    suite_add_tcase(s, tc);
-    return tu_run_suite(s);
+    const tu_test tests[] = {
+        { tent_and_keys_values, 0 },
+        { partition_of_unity, 0 },
+        { names_and_supports, 0 },
+        { the_list_of_kernels, 0 },
+        { lanczos3_weights, 0 },
+        { sinc_tables_match_kaiser, 0 },
+        { phase_tables_match_kaiser, 0 },
+        { run_sums_match_taps, 0 }
+    };
+    return tu_main("kernel", 300, TU_TESTS(tests));
 }

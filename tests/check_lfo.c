@@ -271,14 +271,12 @@ END_TEST
 
 int main(void)
 {
-    Suite *s = suite_create("lfo");
-    TCase *tc = tcase_create("core");
-    tcase_set_timeout(tc, 300);
-    tcase_add_test(tc, positions_are_the_closed_form);
-    tcase_add_test(tc, positions_are_the_integral);
-    tcase_add_test(tc, added_to_any_curve);
-    tcase_add_test(tc, stream_and_renderer_agree);
-    tcase_add_test(tc, errors);
-    suite_add_tcase(s, tc);
-    return tu_run_suite(s);
+    const tu_test tests[] = {
+        { positions_are_the_closed_form, 0 },
+        { positions_are_the_integral, 0 },
+        { added_to_any_curve, 0 },
+        { stream_and_renderer_agree, 0 },
+        { errors, 0 }
+    };
+    return tu_main("lfo", 300, TU_TESTS(tests));
 }

@@ -321,16 +321,14 @@ END_TEST
 
 int main(void)
 {
-    Suite *s = suite_create("live");
-    TCase *tc = tcase_create("live");
-    tcase_set_timeout(tc, 600);
-    tcase_add_test(tc, pace_is_a_delay);
-    tcase_add_test(tc, blocks_do_not_matter);
-    tcase_add_test(tc, position_is_the_integral);
-    tcase_add_test(tc, lfo_is_the_maps);
-    tcase_add_test(tc, held_between_the_ends);
-    tcase_add_test(tc, ramps_do_not_click);
-    tcase_add_test(tc, bad_arguments);
-    suite_add_tcase(s, tc);
-    return tu_run_suite(s);
+    const tu_test tests[] = {
+        { pace_is_a_delay, 0 },
+        { blocks_do_not_matter, 0 },
+        { position_is_the_integral, 0 },
+        { lfo_is_the_maps, 0 },
+        { held_between_the_ends, 0 },
+        { ramps_do_not_click, 0 },
+        { bad_arguments, 0 }
+    };
+    return tu_main("live", 600, TU_TESTS(tests));
 }

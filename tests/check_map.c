@@ -554,23 +554,21 @@ END_TEST
 
 int main(void)
 {
-    Suite *s = suite_create("map");
-    TCase *tc = tcase_create("map");
-    tcase_set_timeout(tc, 60);
-    tcase_add_test(tc, lengths_constant_speeds);
-    tcase_add_test(tc, expm1_is_accurate);
-    tcase_add_test(tc, lengths_ramps_steps_held_ends);
-    tcase_add_test(tc, rescale_length_and_keep_ends);
-    tcase_add_test(tc, config_errors);
-    tcase_add_test(tc, last_breakpoint);
-    tcase_add_test(tc, companion_times);
-    tcase_add_test(tc, positions_match_analytic_inverse);
-    tcase_add_test(tc, positions_batch_equals_single);
-    tcase_add_test(tc, loop_copies_agree);
-    tcase_add_test(tc, identity_is_exact);
-    tcase_add_test(tc, paper_regions_fig3);
-    tcase_add_test(tc, regions_held_ends_and_unknown_length);
-    tcase_add_test(tc, output_rate);
-    suite_add_tcase(s, tc);
-    return tu_run_suite(s);
+    const tu_test tests[] = {
+        { lengths_constant_speeds, 0 },
+        { expm1_is_accurate, 0 },
+        { lengths_ramps_steps_held_ends, 0 },
+        { rescale_length_and_keep_ends, 0 },
+        { config_errors, 0 },
+        { last_breakpoint, 0 },
+        { companion_times, 0 },
+        { positions_match_analytic_inverse, 0 },
+        { positions_batch_equals_single, 0 },
+        { loop_copies_agree, 0 },
+        { identity_is_exact, 0 },
+        { paper_regions_fig3, 0 },
+        { regions_held_ends_and_unknown_length, 0 },
+        { output_rate, 0 }
+    };
+    return tu_main("map", 60, TU_TESTS(tests));
 }

@@ -550,30 +550,22 @@ START_TEST(errors)
 }
 END_TEST
 
-Suite *output_suite(void);
-Suite *output_suite(void)
-{
-    Suite *s = suite_create("output");
-    TCase *tc = tcase_create("output");
-    tcase_set_timeout(tc, 120);
-    tcase_add_test(tc, length_rule);
-    tcase_add_test(tc, positions_are_the_integral);
-    tcase_add_test(tc, clamped_into_the_input);
-    tcase_add_test(tc, identity_bit_exact);
-    tcase_add_test(tc, freeze_repeats_one_frame);
-    tcase_add_test(tc, reverse_mirrors_forward);
-    tcase_add_test(tc, render_equals_stream);
-    tcase_add_test(tc, render_fast_equals_generic);
-    tcase_add_test(tc, render_ranges_join);
-    tcase_add_test(tc, float_and_batch_agree);
-    tcase_add_test(tc, reverse_is_anti_aliased);
-    tcase_add_test(tc, output_times_of_a_reversal);
-    tcase_add_test(tc, errors);
-    suite_add_tcase(s, tc);
-    return s;
-}
-
 int main(void)
 {
-    return tu_run_suite(output_suite());
+    const tu_test tests[] = {
+        { length_rule, 0 },
+        { positions_are_the_integral, 0 },
+        { clamped_into_the_input, 0 },
+        { identity_bit_exact, 0 },
+        { freeze_repeats_one_frame, 0 },
+        { reverse_mirrors_forward, 0 },
+        { render_equals_stream, 0 },
+        { render_fast_equals_generic, 0 },
+        { render_ranges_join, 0 },
+        { float_and_batch_agree, 0 },
+        { reverse_is_anti_aliased, 0 },
+        { output_times_of_a_reversal, 0 },
+        { errors, 0 }
+    };
+    return tu_main("output", 120, TU_TESTS(tests));
 }

@@ -535,17 +535,15 @@ END_TEST
 
 int main(void)
 {
-    Suite *s = suite_create("plugin");
-    TCase *tc = tcase_create("plugin");
-    tcase_set_timeout(tc, 120);
-    tcase_add_test(tc, discovery_every_index);
-    tcase_add_test(tc, loader_refuses_broken_plugins);
-    tcase_add_test(tc, loader_search_path);
-    tcase_add_test(tc, plugin_equals_library);
-    tcase_add_test(tc, doubles_are_negotiated);
-    tcase_add_test(tc, output_mode_and_smooth_curve);
-    tcase_add_test(tc, misuse);
-    tcase_add_test(tc, speed_lengths_and_bad_values);
-    suite_add_tcase(s, tc);
-    return tu_run_suite(s);
+    const tu_test tests[] = {
+        { discovery_every_index, 0 },
+        { loader_refuses_broken_plugins, 0 },
+        { loader_search_path, 0 },
+        { plugin_equals_library, 0 },
+        { doubles_are_negotiated, 0 },
+        { output_mode_and_smooth_curve, 0 },
+        { misuse, 0 },
+        { speed_lengths_and_bad_values, 0 }
+    };
+    return tu_main("plugin", 120, TU_TESTS(tests));
 }

@@ -163,15 +163,13 @@ END_TEST
 
 int main(void)
 {
-    Suite *s = suite_create("quality");
-    TCase *tc = tcase_create("tones");
-    tcase_set_timeout(tc, 600);
-    tcase_add_test(tc, ramp_snr);
-    tcase_add_test(tc, expansion_snr);
-    tcase_add_test(tc, passband_edge_snr);
-    tcase_add_test(tc, phase_table_snr);
-    tcase_add_test(tc, fold_back);
-    tcase_add_test(tc, constant_stays_constant);
-    suite_add_tcase(s, tc);
-    return tu_run_suite(s);
+    const tu_test tests[] = {
+        { ramp_snr, 0 },
+        { expansion_snr, 0 },
+        { passband_edge_snr, 0 },
+        { phase_table_snr, 0 },
+        { fold_back, 0 },
+        { constant_stays_constant, 0 }
+    };
+    return tu_main("quality", 600, TU_TESTS(tests));
 }

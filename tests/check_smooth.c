@@ -376,25 +376,17 @@ START_TEST(steep_run_integrates_to_its_end)
 }
 END_TEST
 
-Suite *smooth_suite(void);
-Suite *smooth_suite(void)
-{
-    Suite *s = suite_create("smooth");
-    TCase *tc = tcase_create("smooth");
-    tcase_set_timeout(tc, 120);
-    tcase_add_test(tc, curve_is_the_pchip);
-    tcase_add_test(tc, bounded_and_steps_kept);
-    tcase_add_test(tc, tau_and_positions_exact);
-    tcase_add_test(tc, block_invariance_and_regions);
-    tcase_add_test(tc, paper_and_output_mode);
-    tcase_add_test(tc, breakpoints_closer_than_precision);
-    tcase_add_test(tc, paper_smooth_crawl_stays_monotone);
-    tcase_add_test(tc, steep_run_integrates_to_its_end);
-    suite_add_tcase(s, tc);
-    return s;
-}
-
 int main(void)
 {
-    return tu_run_suite(smooth_suite());
+    const tu_test tests[] = {
+        { curve_is_the_pchip, 0 },
+        { bounded_and_steps_kept, 0 },
+        { tau_and_positions_exact, 0 },
+        { block_invariance_and_regions, 0 },
+        { paper_and_output_mode, 0 },
+        { breakpoints_closer_than_precision, 0 },
+        { paper_smooth_crawl_stays_monotone, 0 },
+        { steep_run_integrates_to_its_end, 0 }
+    };
+    return tu_main("smooth", 120, TU_TESTS(tests));
 }

@@ -928,29 +928,27 @@ END_TEST
 
 int main(void)
 {
-    Suite *s = suite_create("stream");
-    TCase *tc = tcase_create("stream");
-    tcase_set_timeout(tc, 600);
-    tcase_add_test(tc, identity_bit_exact);
-    tcase_add_test(tc, block_invariance_ramped);
-    tcase_add_test(tc, channel_counts_agree);
-    tcase_add_test(tc, simd_copy_agrees);
-    tcase_add_test(tc, phase_table_agrees);
-    tcase_add_test(tc, infinity_stays_in_its_taps);
-    tcase_add_test(tc, block_invariance_wild_and_unknown_length);
-    tcase_add_test(tc, block_invariance_sinc);
-    tcase_add_test(tc, formula_against_naive);
-    tcase_add_test(tc, wide_outputs_cost_their_taps_inside);
-    tcase_add_test(tc, ramp_signal_gives_positions);
-    tcase_add_test(tc, constant_stays_constant);
-    tcase_add_test(tc, lengths_follow_the_map);
-    tcase_add_test(tc, keep_ends_keeps_poses);
-    tcase_add_test(tc, memory_is_bounded);
-    tcase_add_test(tc, extreme_compression_is_exact);
-    tcase_add_test(tc, misuse_gives_errors);
-    tcase_add_test(tc, backpressure_and_map_copy);
-    tcase_add_test(tc, end_of_input_is_latched);
-    tcase_add_test(tc, output_length_past_long_long);
-    suite_add_tcase(s, tc);
-    return tu_run_suite(s);
+    const tu_test tests[] = {
+        { identity_bit_exact, 0 },
+        { block_invariance_ramped, 0 },
+        { channel_counts_agree, 0 },
+        { simd_copy_agrees, 0 },
+        { phase_table_agrees, 0 },
+        { infinity_stays_in_its_taps, 0 },
+        { block_invariance_wild_and_unknown_length, 0 },
+        { block_invariance_sinc, 0 },
+        { formula_against_naive, 0 },
+        { wide_outputs_cost_their_taps_inside, 0 },
+        { ramp_signal_gives_positions, 0 },
+        { constant_stays_constant, 0 },
+        { lengths_follow_the_map, 0 },
+        { keep_ends_keeps_poses, 0 },
+        { memory_is_bounded, 0 },
+        { extreme_compression_is_exact, 0 },
+        { misuse_gives_errors, 0 },
+        { backpressure_and_map_copy, 0 },
+        { end_of_input_is_latched, 0 },
+        { output_length_past_long_long, 0 }
+    };
+    return tu_main("stream", 600, TU_TESTS(tests));
 }

@@ -282,16 +282,15 @@ END_TEST
 
 int main(void)
 {
-    Suite *s = suite_create("velocity");
-    TCase *tc = tcase_create("grammar");
-    tcase_add_test(tc, good_corpus_parses);
-    tcase_add_test(tc, bad_corpus_fails_with_exact_message);
-    tcase_add_test(tc, error_codes_by_kind);
-    tcase_add_test(tc, units_need_rate_and_length);
-    tcase_add_test(tc, units_resolve_to_frames);
-    tcase_add_test(tc, output_mode_counts_in_the_given_length);
-    tcase_add_test(tc, set_points_checks_like_files);
-    tcase_add_test(tc, comma_locale_does_not_matter);
-    suite_add_tcase(s, tc);
-    return tu_run_suite(s);
+    const tu_test tests[] = {
+        { good_corpus_parses, 0 },
+        { bad_corpus_fails_with_exact_message, 0 },
+        { error_codes_by_kind, 0 },
+        { units_need_rate_and_length, 0 },
+        { units_resolve_to_frames, 0 },
+        { output_mode_counts_in_the_given_length, 0 },
+        { set_points_checks_like_files, 0 },
+        { comma_locale_does_not_matter, 0 }
+    };
+    return tu_main("velocity", 60, TU_TESTS(tests));
 }

@@ -227,13 +227,11 @@ END_TEST
 
 int main(void)
 {
-    Suite *s = suite_create("warp");
-    TCase *tc = tcase_create("core");
-    tcase_set_timeout(tc, 300);
-    tcase_add_test(tc, positions_are_the_models);
-    tcase_add_test(tc, map_table_replays);
-    tcase_add_test(tc, units_and_arrays);
-    tcase_add_test(tc, errors);
-    suite_add_tcase(s, tc);
-    return tu_run_suite(s);
+    const tu_test tests[] = {
+        { positions_are_the_models, 0 },
+        { map_table_replays, 0 },
+        { units_and_arrays, 0 },
+        { errors, 0 }
+    };
+    return tu_main("warp", 300, TU_TESTS(tests));
 }

@@ -140,14 +140,39 @@ static inline size_t tu_run(const rp_map *map, int ch, rp_kernel kernel, rp_samp
 }
 
 /* Run a suite; the exit status of a test program. */
-static inline int tu_run_suite(Suite *s)
+/* One test of a suite: a Check test, run once (loop 0) or for each
+ * i in [0, loop) (tcase_add_loop_test: _i in the test). */
+typedef struct tu_test {
+    const TTest *test;
+    int loop;
+} tu_test;
+
+/* The one runner of every suite: the tests of `name` in one case under
+ * a time limit of `timeout` seconds each (Check's default of 4 s is too
+ * short under the sanitizers on a busy machine), run in Check's normal
+ * mode; EXIT_SUCCESS when all passed. */
+static inline int tu_main(const char *name, double timeout, const tu_test *tests, size_t n)
 {
-    SRunner *sr = srunner_create(s);
+    Suite *s = suite_create(name);
+    TCase *tc = tcase_create(name);
+    SRunner *sr;
+    size_t i;
     int failed;
+    tcase_set_timeout(tc, timeout);
+    for (i = 0; i < n; i++) {
+        if (tests[i].loop > 0)
+            tcase_add_loop_test(tc, tests[i].test, 0, tests[i].loop);
+        else
+            tcase_add_test(tc, tests[i].test);
+    }
+    suite_add_tcase(s, tc);
+    sr = srunner_create(s);
     srunner_run_all(sr, CK_NORMAL);
     failed = srunner_ntests_failed(sr);
     srunner_free(sr);
     return failed ? EXIT_FAILURE : EXIT_SUCCESS;
 }
+
+#define TU_TESTS(list) (list), sizeof(list) / sizeof((list)[0])
 
 #endif
