@@ -96,8 +96,6 @@ static void bvh_wfree(writer *w)
     if (b) {
         if (b->rows && b->rows != b->f)
             fclose(b->rows);
-        if (b->f)
-            fclose(b->f);
         free(b);
     }
     w->impl = NULL;
@@ -161,10 +159,6 @@ static int bvh_finish(writer *w)
     if (b->rows != b->f)
         fclose(b->rows);
     b->rows = NULL;
-    if (cli_fclose(b->f, w->name) < 0)
-        rc = -1;
-    b->f = NULL;
-    bvh_wfree(w);
     return rc;
 }
 
@@ -191,6 +185,7 @@ int bvh_writer_open(writer *w, const char *name, int fd, const reader *in, long 
         return -1;
     }
     w->impl = b;
+    w->out = b->f;   /* closed by writer_finish, b->f a name for it */
     w->name = name;
     w->write = bvh_write;
     w->finish = bvh_finish;

@@ -200,10 +200,24 @@ struct writer {
                             * DBL_MAX, FLT_MAX for float32 (writer_open
                             * sets DBL_MAX; a writer lowers it)          */
     int (*write)(writer *w, const void *buf, long n);   /* 0 or -1      */
-    int (*finish)(writer *w);                           /* 0 or -1      */
-    void (*discard)(writer *w);     /* free everything, write nothing more */
+    /* The format's last bytes (a header it could not write before, a
+     * tail, libsndfile's close), or NULL: 0 or -1 after a message. */
+    int (*finish)(writer *w);
+    /* Free the format's own state (impl), or NULL. */
+    void (*discard)(writer *w);
     void *impl;
+    /* The stdio stream of a writer that writes through one (text, raw,
+     * BVH), else NULL: writer_finish closes it (a failed close is a failed
+     * write), writer_discard drops it. */
+    FILE *out;
 };
+
+/* The end of every writer, in this order: the format's finish, the close
+ * of its stream, its state freed. 0, or -1 after a message (and the
+ * writer freed all the same). writer_discard frees all of it and writes
+ * nothing more (after a failure). */
+int writer_finish(writer *w);
+void writer_discard(writer *w);
 
 /* A writer of spec's kind onto fd (format_table.c; writer_open clears w
  * first). 0 or -1 after a message. */

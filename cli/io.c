@@ -130,6 +130,27 @@ int output_choice(const char *output, const sample_choice *want, fmt_spec *spec)
     return 0;
 }
 
+int writer_finish(writer *w)
+{
+    int rc = w->finish ? w->finish(w) : 0;
+    if (w->out && cli_fclose(w->out, w->name) < 0)
+        rc = -1;
+    w->out = NULL;
+    writer_discard(w);
+    return rc;
+}
+
+void writer_discard(writer *w)
+{
+    if (w->out)
+        fclose(w->out);
+    w->out = NULL;
+    if (w->discard)
+        w->discard(w);
+    w->finish = NULL;
+    w->discard = NULL;
+}
+
 int output_finish(writer *w, outfile *o, outfile *const *also, int n_also)
 {
     outfile *all[1 + FILE_USES_MAX];
@@ -139,7 +160,7 @@ int output_finish(writer *w, outfile *o, outfile *const *also, int n_also)
     all[n++] = o;
     for (i = 0; i < n_also && n < (int)(sizeof all / sizeof all[0]); i++)
         all[n++] = also[i];
-    if (w->finish(w) < 0) {
+    if (writer_finish(w) < 0) {
         for (i = 0; i < n; i++)
             if (all[i])
                 outfile_discard(all[i]);

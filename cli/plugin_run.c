@@ -270,7 +270,7 @@ int plugin_main(const plugin_args *a, reader *in, const char *output, const char
         goto done;
     }
     if (pass(&s, a, in, &w) < 0) {
-        w.discard(&w);
+        writer_discard(&w);
         outfile_discard(&out);
         goto done;
     }

@@ -197,8 +197,6 @@ static void raw_wfree(writer *w)
 {
     raw_writer *s = w->impl;
     if (s) {
-        if (s->f)
-            fclose(s->f);
         free(s->tmp);
         free(s->s16);
         free(s);
@@ -206,14 +204,6 @@ static void raw_wfree(writer *w)
     w->impl = NULL;
 }
 
-static int raw_finish(writer *w)
-{
-    raw_writer *s = w->impl;
-    int rc = cli_fclose(s->f, w->name);
-    s->f = NULL;
-    raw_wfree(w);
-    return rc;
-}
 
 int raw_writer_open(writer *w, const char *name, int fd, raw_type t, const sample_choice *want,
                     const reader *in)
@@ -248,8 +238,8 @@ int raw_writer_open(writer *w, const char *name, int fd, raw_type t, const sampl
     if (t != RAW_F64)
         w->finite_max = FLT_MAX;
     w->write = raw_write;
-    w->finish = raw_finish;
     w->discard = raw_wfree;
     w->impl = s;
+    w->out = s->f;   /* closed by writer_finish, s->f a name for it */
     return 0;
 }

@@ -449,7 +449,7 @@ int run_one(const options *base, const char *input, const char *output)
     goto done;
 fail:
     if (have_writer)
-        w.discard(&w);
+        writer_discard(&w);
     if (have_out)
         outfile_discard(&out);
     if (have_map)

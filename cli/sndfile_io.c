@@ -306,7 +306,6 @@ static int sf_finish(writer *w)
         rc = -1;
     }
     s->sf = NULL;
-    sf_wfree(w);
     return rc;
 }
 

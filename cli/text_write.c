@@ -72,23 +72,10 @@ static int text_write(writer *w, const void *buf, long n)
 
 static void text_wfree(writer *w)
 {
-    text_writer *t = w->impl;
-    if (t) {
-        if (t->f)
-            fclose(t->f);
-        free(t);
-    }
+    free(w->impl);
     w->impl = NULL;
 }
 
-static int text_finish(writer *w)
-{
-    text_writer *t = w->impl;
-    int rc = cli_fclose(t->f, w->name);
-    t->f = NULL;
-    text_wfree(w);
-    return rc;
-}
 
 /* The input's header, its fields joined by the output's delimiter (a
  * header of a .tsv written as .csv gets commas, as its rows do). */
@@ -158,9 +145,12 @@ int text_writer_open(writer *w, const char *name, int fd, const reader *in)
         free(t);
         return -1;
     }
+    w->impl = t;
+    w->discard = text_wfree;
+    w->out = t->f;   /* closed by writer_finish, t->f a name for it */
     if (in->text && in->text->header && put_header(t, in->text) < 0) {
         cli_error("out of memory");
-        text_wfree(w);
+        writer_discard(w);
         return -1;
     }
     if (!in->text && in->bvh) {
@@ -181,8 +171,5 @@ int text_writer_open(writer *w, const char *name, int fd, const reader *in)
     }
     w->name = name;
     w->write = text_write;
-    w->finish = text_finish;
-    w->discard = text_wfree;
-    w->impl = t;
     return 0;
 }

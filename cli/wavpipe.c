@@ -103,11 +103,6 @@ static void wp_free(writer *w)
     w->impl = NULL;
 }
 
-static int wp_finish(writer *w)
-{
-    wp_free(w);
-    return 0;
-}
 
 /* The WAVE extensible channel mask of libsndfile's channel map, or 0 where
  * a channel has no speaker bit or the bits do not rise channel by channel
@@ -266,7 +261,6 @@ int wavpipe_writer_open(writer *w, const char *name, int fd, const sample_choice
     if (p->bytes < 8)
         w->finite_max = FLT_MAX;
     w->write = wp_write;
-    w->finish = wp_finish;
     w->discard = wp_free;
     w->impl = p;
     if (put_all(p, name, h, hn) < 0) {
