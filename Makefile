@@ -273,6 +273,7 @@ check-run: $(TEST_BIN) $(B)/embed $(B)/embed-stream $(CLI) $(PLUGIN) $(HOST_EXAM
 	        $(LIMIT) tests/cli/$$n.sh tests/cli/$$n.sh || fail=1; done; \
 	if [ -z "$(RUN)" ] && [ -z "$$SANITIZED" ]; then \
 	    B="$(B)" $(LIMIT) tests/cli/hosts.sh tests/cli/hosts.sh || fail=1; \
+	    PYTHON="$(PYTHON)" $(LIMIT) tests/toy_kernel.sh tests/toy_kernel.sh || fail=1; \
 	    REPARAM_LIB=$(B)/libreparam.so REPARAM_CLI=$(B)/reparam PYTHONPATH=python \
 	        $(LIMIT) tests/python $(PYTHON) -m pytest -q -p no:cacheprovider tests/python || fail=1; fi; \
 	RUN="$(RUN)" B="$(B)" SANITIZED="$$SANITIZED" $(LIMIT) tests/cli/plot.sh tests/cli/plot.sh || fail=1; \

@@ -293,7 +293,7 @@ typedef enum {
     RP_KERNEL_SINC = 2,       /* Kaiser-windowed sinc, 164 taps at w = 1:    */
                               /* passband 0.9, for audio                     */
     RP_KERNEL_SINC_BEST = 3,  /* 384 taps, passband 0.95, mastering grade    */
-    RP_KERNEL_LANCZOS3 = 4    /* sinc(x) sinc(x/3), 6 taps: sharper than     */
+    RP_KERNEL_LANCZOS3 = 4,   /* sinc(x) sinc(x/3), 6 taps: sharper than     */
                               /* Keys for images and smooth signals          */
 } rp_kernel;
 

@@ -33,10 +33,18 @@ static const kernel_desc kernel_keys = {
     RPI_FAMILY_KEYS, 2.0, 1, NULL, keys_weight, NULL
 };
 
-/* The list, in the order --help and the plugin's menu show it. */
-extern const kernel_desc rpi_kernel_sinc, rpi_kernel_sinc_best, rpi_kernel_lanczos3;
+/* The list, in the order --help and the plugin's menu show it; a new
+ * kernel's extern goes with the others and its entry at the end
+ * (CONTRIBUTING.md, "A new kernel"). */
+extern const kernel_desc rpi_kernel_sinc;
+extern const kernel_desc rpi_kernel_sinc_best;
+extern const kernel_desc rpi_kernel_lanczos3;
 static const kernel_desc *const kernels[] = {
-    &kernel_tent, &kernel_keys, &rpi_kernel_lanczos3, &rpi_kernel_sinc, &rpi_kernel_sinc_best,
+    &kernel_tent,
+    &kernel_keys,
+    &rpi_kernel_lanczos3,
+    &rpi_kernel_sinc,
+    &rpi_kernel_sinc_best,
 };
 
 #define N_KERNELS (sizeof kernels / sizeof kernels[0])
