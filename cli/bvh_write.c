@@ -162,7 +162,8 @@ static int bvh_finish(writer *w)
     return rc;
 }
 
-int bvh_writer_open(writer *w, const char *name, int fd, const reader *in, long long frames)
+int bvh_writer_open(writer *w, const char *name, int fd, const fmt_spec *spec,
+                    const reader *in, long long frames)
 {
     bvh_writer *b;
     if (!in->bvh) {
@@ -175,7 +176,7 @@ int bvh_writer_open(writer *w, const char *name, int fd, const reader *in, long 
         return -1;
     }
     b->m = in->bvh;
-    b->out_rate = in->out_rate;
+    b->out_rate = spec->rate;
     b->is_double = in->use_double;
     b->announced = -1;
     b->f = fdopen(dup(fd), "w");

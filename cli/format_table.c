@@ -35,15 +35,15 @@ static int sndfile_by_name(reader *r, const char *path, const read_opts *o)
 static int text_out(writer *w, const char *name, int fd, int seekable, const fmt_spec *spec,
                     const reader *in, long long frames)
 {
-    (void)seekable, (void)spec, (void)frames;
-    return text_writer_open(w, name, fd, in);
+    (void)seekable, (void)frames;
+    return text_writer_open(w, name, fd, spec, in);
 }
 
 static int raw_out(writer *w, const char *name, int fd, int seekable, const fmt_spec *spec,
                    const reader *in, long long frames)
 {
     (void)seekable, (void)frames;
-    return raw_writer_open(w, name, fd, spec->raw, &spec->want, in);
+    return raw_writer_open(w, name, fd, spec, in);
 }
 
 static int sndfile_out(writer *w, const char *name, int fd, int seekable,
@@ -52,16 +52,15 @@ static int sndfile_out(writer *w, const char *name, int fd, int seekable,
     /* WAVEX (what sox writes for 24-bit or many channels) streams as plain
      * WAV, which every reader takes */
     if (!seekable && (spec->sf_major == SF_FORMAT_WAV || spec->sf_major == SF_FORMAT_WAVEX))
-        return wavpipe_writer_open(w, name, fd, &spec->want, in, frames);
-    return sndfile_writer_open(w, name, fd, spec->sf_major, spec->sf_sub, &spec->want, in,
-                               frames);
+        return wavpipe_writer_open(w, name, fd, spec, in, frames);
+    return sndfile_writer_open(w, name, fd, spec, in, frames);
 }
 
 static int bvh_out(writer *w, const char *name, int fd, int seekable, const fmt_spec *spec,
                    const reader *in, long long frames)
 {
-    (void)seekable, (void)spec;
-    return bvh_writer_open(w, name, fd, in, frames);
+    (void)seekable;
+    return bvh_writer_open(w, name, fd, spec, in, frames);
 }
 
 static const struct fmt_ops {

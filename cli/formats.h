@@ -56,6 +56,10 @@ typedef struct fmt_spec {
     char delim;        /* ',' '\t' or ' ' (FMT_TEXT)                */
     raw_type raw;      /* FMT_RAW                                   */
     sample_choice want;
+    double rate;       /* --out-rate: the output's rate (0: the input's) */
+    long long first;   /* --range: the output frame the writer's first */
+                       /* frame is (a regenerated time column starts   */
+                       /* there), else 0                               */
 } fmt_spec;
 
 /* Format of a name by extension ("x.wav"), or of a type name ("wav",
@@ -132,14 +136,6 @@ struct reader {
     const text_meta *text; /* what a text input had (header, time        */
                            /* column, decimals), else NULL               */
     const bvh_meta *bvh;   /* what a BVH input had, else NULL            */
-    struct plot *plot;     /* --plot: the pump shows it every frame in   */
-                           /* and out (plot.h), or NULL                  */
-    const rp_map *tape;    /* --tape: the level of output frame k follows */
-                           /* the speed there, min(1, |h(k)|), or NULL    */
-    double out_rate;       /* --out-rate: the output's rate (0: the input's) */
-    long long out_first;   /* --range: the output frame the writer's first */
-                           /* frame is (a regenerated time column starts   */
-                           /* there), else 0                               */
     chan_plan *plan;       /* what the pump does to its channels, else   */
                            /* NULL (reader_close frees it)               */
     /* read up to n frames into buf: frames read, 0 at the end, -1 error */
@@ -230,9 +226,9 @@ int fmt_open_writer(writer *w, const char *name, int fd, int seekable, const fmt
 int writer_open(writer *w, const char *name, int fd, int seekable, const fmt_spec *spec,
                 const reader *in, long long frames);
 
-int sndfile_writer_open(writer *w, const char *name, int fd, int major, int sub,
-                        const sample_choice *want, const reader *in, long long frames);
-int wavpipe_writer_open(writer *w, const char *name, int fd, const sample_choice *want,
+int sndfile_writer_open(writer *w, const char *name, int fd, const fmt_spec *spec,
+                        const reader *in, long long frames);
+int wavpipe_writer_open(writer *w, const char *name, int fd, const fmt_spec *spec,
                         const reader *in, long long frames);
 /* A number written as text at its column's precision reads back as a
  * number: near the largest double, rounding to fewer digits can pass it
@@ -243,11 +239,13 @@ void text_number_fits(char *s, size_t size, double v);
 int sample_bytes(int sf_format);
 /* Whether `bytes` of sample data overflow a RIFF WAV's 32-bit sizes. */
 int wav_too_big(long long bytes);
-int text_writer_open(writer *w, const char *name, int fd, const reader *in);
-int raw_writer_open(writer *w, const char *name, int fd, raw_type t, const sample_choice *want,
+int text_writer_open(writer *w, const char *name, int fd, const fmt_spec *spec,
+                     const reader *in);
+int raw_writer_open(writer *w, const char *name, int fd, const fmt_spec *spec,
                     const reader *in);
 /* BVH needs a BVH input: the hierarchy comes from it. */
-int bvh_writer_open(writer *w, const char *name, int fd, const reader *in, long long frames);
+int bvh_writer_open(writer *w, const char *name, int fd, const fmt_spec *spec,
+                    const reader *in, long long frames);
 
 /* ---- channels by number or name (unwrap.c) ----------------------------- */
 

@@ -133,7 +133,8 @@ static void jobs_free(jobs *J)
 }
 
 int render_jobs(reader *in, const rp_map *map, rp_kernel kernel, spool *sp, writer *w,
-                long block, int progress, long long k0, long long k1, int threads)
+                long block, int progress, long long k0, long long k1, int threads,
+                const pass_extras *x)
 {
     jobs J;
     pump_bufs b;
@@ -183,7 +184,7 @@ int render_jobs(reader *in, const rp_map *map, rp_kernel kernel, spool *sp, writ
         k0 = k1;
     J.k0 = k0;
     J.k1 = k1;
-    if (pump_bufs_init(&b, in, sp->use_double, sp->use_double, block) < 0) {
+    if (pump_bufs_init(&b, in, sp->use_double, sp->use_double, block, x) < 0) {
         jobs_free(&J);
         return -1;
     }

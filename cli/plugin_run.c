@@ -185,7 +185,7 @@ static int pass(session *s, const plugin_args *a, reader *in, writer *w)
     p.in_double = p.out_double = s->doubles;
     s->input_name = in->name;
     s->stalls = 0;
-    return pump(in, &p, w, a->block, a->progress, NULL);
+    return pump(in, &p, w, a->block, a->progress, NULL, NULL);
 }
 
 int plugin_main(const plugin_args *a, reader *in, const char *output, const char *type,

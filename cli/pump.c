@@ -22,12 +22,15 @@ int pump_channels(const reader *in)
     return in->plan ? chan_plan_proc_channels(in->plan) : in->channels;
 }
 
-int pump_bufs_init(pump_bufs *b, const reader *in, int in_double, int out_double, long block)
+int pump_bufs_init(pump_bufs *b, const reader *in, int in_double, int out_double, long block,
+                   const pass_extras *x)
 {
     size_t isz = in_double ? sizeof(double) : sizeof(float);
     size_t osz = out_double ? sizeof(double) : sizeof(float);
     size_t ch = (size_t)in->channels, pch = (size_t)pump_channels(in), n = (size_t)block;
     memset(b, 0, sizeof *b);
+    if (x)
+        b->x = *x;
     b->in_double = in_double;
     b->out_double = out_double;
     b->expand = pch != ch;
@@ -65,8 +68,8 @@ long pump_read(reader *in, pump_bufs *b, long block)
     long have = in->read(in, b->staged ? (void *)b->rbuf : (void *)b->ibuf, block);
     if (have < 0)
         return -1;
-    if (in->plot) /* as read: angles as the file has them */
-        plot_input(in->plot, b->staged ? (void *)b->rbuf : (void *)b->ibuf, have, in->channels,
+    if (b->x.plot) /* as read: angles as the file has them */
+        plot_input(b->x.plot, b->staged ? (void *)b->rbuf : (void *)b->ibuf, have, in->channels,
                    in->use_double);
     if (in->plan)
         chan_plan_in(in->plan, b->staged ? (void *)b->rbuf : (void *)b->ibuf, have,
@@ -146,7 +149,7 @@ int pump_emit(reader *in, pump_bufs *b, long made, writer *w)
     void *out = b->obuf;
     long long clipped = 0;
     double max;
-    if (made <= 0 || (!w && !in->plot))
+    if (made <= 0 || (!w && !b->x.plot))
         return 0;
     if (b->expand) {
         chan_plan_reduce(in->plan, b->obuf, b->wbuf, made, b->out_double);
@@ -157,21 +160,21 @@ int pump_emit(reader *in, pump_bufs *b, long made, writer *w)
     max = w ? w->finite_max : b->out_double ? DBL_MAX : FLT_MAX;
     if (!b->out_double && max > FLT_MAX)
         max = FLT_MAX;
-    if (in->tape)
-        follow_speed(in->tape, out, made, in->channels, b->out_double, b->emitted);
+    if (b->x.tape)
+        follow_speed(b->x.tape, out, made, in->channels, b->out_double, b->emitted);
     if (make_finite(out, made, in->channels, b->out_double, max, b->emitted,
                     w ? w->name : in->name, &clipped) < 0)
         return -1;
     b->emitted += made;
     if (w)
         w->clipped += clipped;
-    if (in->plot)
-        plot_output(in->plot, out, made, in->channels, b->out_double);
+    if (b->x.plot)
+        plot_output(b->x.plot, out, made, in->channels, b->out_double);
     return w && w->write(w, out, made) < 0 ? -1 : 0;
 }
 
 int pump(reader *in, const processor *p, writer *w, long block, int progress,
-         long long *frames_in)
+         long long *frames_in, const pass_extras *x)
 {
     size_t isz = p->in_double ? sizeof(double) : sizeof(float);
     size_t pch = (size_t)pump_channels(in);
@@ -180,7 +183,7 @@ int pump(reader *in, const processor *p, writer *w, long block, int progress,
     long have = 0, at = 0;
     long long total = 0;
     int eof = 0, rc = 0, result = -1;
-    if (pump_bufs_init(&b, in, p->in_double, p->out_double, block) < 0)
+    if (pump_bufs_init(&b, in, p->in_double, p->out_double, block, x) < 0)
         return -1;
     progress_start(&bar, progress, cli_quiet, in->frames);
     while (rc == 0) {

@@ -205,9 +205,11 @@ static void raw_wfree(writer *w)
 }
 
 
-int raw_writer_open(writer *w, const char *name, int fd, raw_type t, const sample_choice *want,
+int raw_writer_open(writer *w, const char *name, int fd, const fmt_spec *spec,
                     const reader *in)
 {
+    raw_type t = spec->raw;
+    const sample_choice *want = &spec->want;
     raw_writer *s = calloc(1, sizeof *s);
     /* the conversion's target: s16 values, or plain floats of the type */
     int out_bits = t == RAW_S16 ? 16 : 0;

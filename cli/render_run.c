@@ -25,7 +25,7 @@ void spool_close(spool *sp)
     sp->fd = -1;
 }
 
-int spool_input(reader *in, spool *sp, long block)
+int spool_input(reader *in, spool *sp, long block, const pass_extras *x)
 {
     char path[4200];
     const char *tmp = getenv("TMPDIR");
@@ -45,7 +45,7 @@ int spool_input(reader *in, spool *sp, long block)
     }
     /* removed at once: nothing is left behind, whatever stops the run */
     unlink(path);
-    if (pump_bufs_init(&b, in, in->use_double, in->use_double, block) < 0) {
+    if (pump_bufs_init(&b, in, in->use_double, in->use_double, block, x) < 0) {
         spool_close(sp);
         return -1;
     }
@@ -89,7 +89,8 @@ int spool_read(void *user, long long first, size_t count, void *frames)
 }
 
 int render_run(reader *in, const rp_map *map, rp_kernel kernel, spool *sp, writer *w,
-               long block, int progress, long long k0, long long k1, int threads)
+               long block, int progress, long long k0, long long k1, int threads,
+               const pass_extras *x)
 {
     pump_bufs b;
     progress_bar bar;
@@ -97,7 +98,7 @@ int render_run(reader *in, const rp_map *map, rp_kernel kernel, spool *sp, write
     long long done = 0;
     int err, rc = RP_OK, result = -1;
     if (threads > 1 && w)
-        return render_jobs(in, map, kernel, sp, w, block, progress, k0, k1, threads);
+        return render_jobs(in, map, kernel, sp, w, block, progress, k0, k1, threads, x);
     r = rp_render_new(map, sp->frames, pump_channels(in), kernel,
                       sp->use_double ? RP_SAMPLE_DOUBLE : RP_SAMPLE_FLOAT, spool_read, sp,
                       &err);
@@ -105,7 +106,7 @@ int render_run(reader *in, const rp_map *map, rp_kernel kernel, spool *sp, write
         cli_error("%s: %s", in->name, rp_strerror(err));
         return -1;
     }
-    if (pump_bufs_init(&b, in, sp->use_double, sp->use_double, block) < 0) {
+    if (pump_bufs_init(&b, in, sp->use_double, sp->use_double, block, x) < 0) {
         rp_render_free(r);
         return -1;
     }

@@ -22,6 +22,16 @@ typedef struct processor {
     int out_double;    /* its output is double                            */
 } processor;
 
+/* What a pass does beside the processor, set by the run (not the
+ * reader): --plot's picture, shown every frame in and out (plot.h), and
+ * --tape's level, output frame k scaled by min(1, |h(k)|) of this map;
+ * either NULL. */
+struct plot;
+typedef struct pass_extras {
+    struct plot *plot;
+    const rp_map *tape;
+} pass_extras;
+
 /* The channels the processor sees: the reader's, and 4 a quaternion joint
  * of its plan. */
 int pump_channels(const reader *in);
@@ -35,8 +45,10 @@ typedef struct pump_bufs {
     double *rbuf, *xbuf;
     int in_double, out_double, expand, narrow, staged;
     long long emitted;     /* output frames handed on so far            */
+    pass_extras x;         /* the run's picture and tape level          */
 } pump_bufs;
-int pump_bufs_init(pump_bufs *b, const reader *in, int in_double, int out_double, long block);
+int pump_bufs_init(pump_bufs *b, const reader *in, int in_double, int out_double, long block,
+                   const pass_extras *x);
 void pump_bufs_free(pump_bufs *b);
 long pump_read(reader *in, pump_bufs *b, long block);
 int pump_emit(reader *in, pump_bufs *b, long made, writer *w);
@@ -45,7 +57,7 @@ int pump_emit(reader *in, pump_bufs *b, long made, writer *w);
  * only), with the progress bar; *frames_in gets the input's length. 0, or
  * -1 after a message. */
 int pump(reader *in, const processor *p, writer *w, long block, int progress,
-         long long *frames_in);
+         long long *frames_in, const pass_extras *x);
 
 /* ---- output mode (render_run.c) ---------------------------------------- */
 
@@ -59,16 +71,18 @@ typedef struct spool {
 
 /* Read all of `in` through its channel plan into sp; in->frames is then
  * its length. 0, or -1 after a message. */
-int spool_input(reader *in, spool *sp, long block);
+int spool_input(reader *in, spool *sp, long block, const pass_extras *x);
 void spool_close(spool *sp);
 /* Render output frames k0 .. k1 - 1 of map over the spool into w (NULL:
  * nothing written), the outputs through the channel plan on the way out;
  * k1 < 0: to the end; with `threads` > 1 by that many threads
  * (render_jobs, jobs_run.c: the same bytes). 0, or -1 after a message. */
 int render_run(reader *in, const rp_map *map, rp_kernel kernel, spool *sp, writer *w,
-               long block, int progress, long long k0, long long k1, int threads);
+               long block, int progress, long long k0, long long k1, int threads,
+               const pass_extras *x);
 int render_jobs(reader *in, const rp_map *map, rp_kernel kernel, spool *sp, writer *w,
-                long block, int progress, long long k0, long long k1, int threads);
+                long block, int progress, long long k0, long long k1, int threads,
+                const pass_extras *x);
 /* The renderers' reader over the spool (user: the spool): 0 or -1. */
 int spool_read(void *user, long long first, size_t count, void *frames);
 

@@ -46,7 +46,8 @@ static int stream_process(void *self, const void *in, size_t n, size_t *used, vo
 
 /* The pass through the library's stream. 0 or -1 after a message. */
 static int run(const options *o, reader *in, const rp_map *map, writer *w,
-               long long *frames_in, spool *spooled, long long k0, long long k1)
+               long long *frames_in, spool *spooled, long long k0, long long k1,
+               const pass_extras *x)
 {
     stream_proc sp;
     processor p;
@@ -57,9 +58,9 @@ static int run(const options *o, reader *in, const rp_map *map, writer *w,
          * length is all the run needs (known: the input was spooled or is
          * a file) */
         *frames_in = in->frames;
-        return w || in->plot ? render_run(in, map, o->kernel, spooled, w, o->block, o->progress,
-                                          k0, k1, in->plot ? 1 : o->jobs)
-                             : 0;
+        return w || x->plot ? render_run(in, map, o->kernel, spooled, w, o->block, o->progress,
+                                         k0, k1, x->plot ? 1 : o->jobs, x)
+                            : 0;
     }
     sp.name = in->name;
     sp.use_double = in->use_double;
@@ -78,7 +79,7 @@ static int run(const options *o, reader *in, const rp_map *map, writer *w,
     p.process = stream_process;
     p.self = &sp;
     p.in_double = p.out_double = in->use_double;
-    rc = pump(in, &p, w, o->block, o->progress, frames_in);
+    rc = pump(in, &p, w, o->block, o->progress, frames_in, x);
     rp_stream_free(sp.st);
     return rc;
 }
@@ -174,7 +175,7 @@ static void plugin_args_of(options *o)
 
 /* --plot: the plotted channel and its file, before anything is read.
  * 0, or -1 after a message (*pl may then be set: the caller frees it). */
-static int open_plot(const options *o, reader *in, plot **pl, outfile *plotout)
+static int open_plot(const options *o, const reader *in, plot **pl, outfile *plotout)
 {
     int c = o->plot_channel ? reader_channel(in, o->plot_channel, "--plot-channel") : 0;
     char name[128];
@@ -187,7 +188,6 @@ static int open_plot(const options *o, reader *in, plot **pl, outfile *plotout)
     }
     channel_name(in, c, name, sizeof name);
     plot_init(*pl, c, name);
-    in->plot = *pl;
     return outfile_open(plotout, o->plot_file);
 }
 
@@ -289,6 +289,7 @@ int run_one(const options *base, const char *input, const char *output)
     outfile out, mapout, plotout, comp[MAX_COMPANIONS];
     outfile *also[2 + MAX_COMPANIONS];
     plot *pl = NULL;
+    pass_extras x = { NULL, NULL };
     char *cin[MAX_COMPANIONS] = { NULL }, *cout[MAX_COMPANIONS] = { NULL };
     writer w;
     fmt_spec spec;
@@ -329,13 +330,14 @@ int run_one(const options *base, const char *input, const char *output)
     if (o.plot_file) {
         if (open_plot(&o, &in, &pl, &plotout) < 0)
             goto fail;
+        x.plot = pl;
         have_plot = 1;
     }
     /* output mode reads the input out of order: spooled first (which also
      * gives a pipe's length) */
     if ((o.mode == RP_MODE_OUTPUT || o.range.set || o.jobs > 1) &&
         (o.output || o.plot_file || in.frames < 0)) {
-        if (spool_input(&in, &sp, o.block) < 0)
+        if (spool_input(&in, &sp, o.block, &x) < 0)
             goto fail;
         have_spool = 1;
     }
@@ -343,7 +345,7 @@ int run_one(const options *base, const char *input, const char *output)
     if (!map)
         goto fail;
     if (o.tape)
-        in.tape = map;
+        x.tape = map;
     /* output mode with nothing to play (-v 0, a curve that ends at its
      * start): a file of no frames is no result, so the run fails (issue 22) */
     if (o.mode == RP_MODE_OUTPUT && in.frames > 0 && rp_map_output_length(map, in.frames) == 0 &&
@@ -378,7 +380,7 @@ int run_one(const options *base, const char *input, const char *output)
         }
         if (have_plot) {
             /* the picture needs the signal: one pass, nothing written */
-            if (run(&o, &in, map, NULL, &frames_in, have_spool ? &sp : NULL, 0, -1) < 0 ||
+            if (run(&o, &in, map, NULL, &frames_in, have_spool ? &sp : NULL, 0, -1, &x) < 0 ||
                 write_plot(pl, &plotout, map, &o, &in, frames_in) < 0)
                 goto fail;
             also[n_comp] = &plotout;
@@ -398,8 +400,8 @@ int run_one(const options *base, const char *input, const char *output)
     if (o.range.set && range_frames(&o, &in, map, &k0, &k1) < 0)
         goto fail;
     out_len = o.range.set ? k1 - k0 : rp_map_output_length(map, in.frames);
-    in.out_first = k0;
-    in.out_rate = o.out_rate;
+    spec.first = k0;
+    spec.rate = o.out_rate;
     if (o.output && size_guard(o.output, &spec, &in, out_len, o.force) < 0)
         goto fail;
     /* every output is opened before the first sample, so that one that
@@ -422,7 +424,7 @@ int run_one(const options *base, const char *input, const char *output)
         have_writer = 1;
     }
     if (run(&o, &in, map, have_writer ? &w : NULL, &frames_in, have_spool ? &sp : NULL, k0,
-            k1) < 0)
+            k1, &x) < 0)
         goto fail;
     if (have_map && report_map(&mapout, map, frames_in) < 0)
         goto fail;

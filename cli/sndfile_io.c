@@ -425,13 +425,15 @@ static int chosen_subtype(int major, int codec, const sample_choice *want, const
     return -1;
 }
 
-int sndfile_writer_open(writer *w, const char *name, int fd, int major, int sub,
-                        const sample_choice *want, const reader *in, long long frames)
+int sndfile_writer_open(writer *w, const char *name, int fd, const fmt_spec *spec,
+                        const reader *in, long long frames)
 {
     SF_INFO info;
     char why[256];
     sf_writer *s;
-    int rf64, rate = sample_audio_rate(name, in->out_rate > 0 ? in->out_rate : in->rate);
+    const sample_choice *want = &spec->want;
+    int major = spec->sf_major, sub = spec->sf_sub;
+    int rf64, rate = sample_audio_rate(name, spec->rate > 0 ? spec->rate : in->rate);
     memset(&info, 0, sizeof info);
     if (rate < 0)
         return -1;

@@ -102,7 +102,8 @@ static int put_header(text_writer *t, const text_meta *in)
     return 0;
 }
 
-int text_writer_open(writer *w, const char *name, int fd, const reader *in)
+int text_writer_open(writer *w, const char *name, int fd, const fmt_spec *out,
+                     const reader *in)
 {
     text_writer *t = calloc(1, sizeof *t);
     fmt_spec spec;
@@ -112,7 +113,7 @@ int text_writer_open(writer *w, const char *name, int fd, const reader *in)
     }
     t->channels = in->channels;
     t->is_double = in->use_double;
-    t->k = in->out_first;   /* --range: the time column of that frame on */
+    t->k = out->first;   /* --range: the time column of that frame on */
     fmt_from_name(name, &spec);
     if (in->text) {
         t->meta = *in->text;
@@ -120,7 +121,7 @@ int text_writer_open(writer *w, const char *name, int fd, const reader *in)
         t->from_text = 1;
         if (spec.kind == FMT_TEXT && spec.delim != in->text->delim)
             t->meta.delim = spec.delim;
-        t->out_dt = in->out_rate > 0 && t->meta.dt > 0 ? 1.0 / in->out_rate : t->meta.dt;
+        t->out_dt = out->rate > 0 && t->meta.dt > 0 ? 1.0 / out->rate : t->meta.dt;
     } else {
         t->meta.delim = spec.kind == FMT_TEXT ? spec.delim : ',';
         t->meta.cols = in->channels;

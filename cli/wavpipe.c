@@ -144,9 +144,10 @@ static uint32_t channel_mask(const int *map, int channels)
     return mask;
 }
 
-int wavpipe_writer_open(writer *w, const char *name, int fd, const sample_choice *want,
+int wavpipe_writer_open(writer *w, const char *name, int fd, const fmt_spec *spec,
                         const reader *in, long long frames)
 {
+    const sample_choice *want = &spec->want;
     unsigned char h[128];
     size_t hn, ds = 0;
     uint64_t data = UNKNOWN_DATA;
@@ -154,7 +155,7 @@ int wavpipe_writer_open(writer *w, const char *name, int fd, const sample_choice
     int rf64 = 0;
     wavpipe *p;
     int sub = in->fmt.kind == FMT_SNDFILE ? in->sf_format & SF_FORMAT_SUBMASK : 0;
-    int format, rate = sample_audio_rate(name, in->out_rate > 0 ? in->out_rate : in->rate);
+    int format, rate = sample_audio_rate(name, spec->rate > 0 ? spec->rate : in->rate);
     /* what -b/-e ask (WAV's 8 bits are unsigned), else the input's sample
      * format where WAV has it */
     int asked = sample_choice_sub(want, in);
