@@ -328,11 +328,9 @@ FUZZ_CC   ?= clang
 BF         = build-fuzz
 FUZZ_SAN   = -fsanitize=address,undefined -fno-sanitize-recover=all
 FUZZ_FLAGS = -std=c99 -g -O1 -ffp-contract=off -fno-trapping-math -Iinclude $(LIB_INC) -Icli
-FUZZ_CLI   = cli/io.c cli/format_table.c cli/fileio.c cli/format.c cli/sample.c cli/sndfile_io.c \
-             cli/wavpipe.c cli/raw.c cli/text.c cli/text_write.c cli/diag.c \
-             cli/outfile.c \
-             cli/stdin_sniff.c cli/paths.c cli/chan_plan.c cli/quat.c \
-             cli/bvh_hier.c cli/bvh_read.c cli/bvh_write.c cli/companion.c
+# the command line but its entry (libFuzzer has the main): every reader,
+# writer and the format table, with whatever a new format adds
+FUZZ_CLI   = $(filter-out cli/entry.c,$(CLI_SRC))
 # the library once for every target (stream.c alone takes ~30 s here)
 FUZZ_LIB   = $(LIB_SRC:%.c=$(BF)/obj/%.o)
 
@@ -352,9 +350,9 @@ $(BF)/fuzz_live: tests/fuzz/fuzz_live.c $(FUZZ_LIB)
 # the readers of the command line: any bytes as a file or a pipe
 FUZZ_READERS = $(BF)/fuzz_text $(BF)/fuzz_bvh $(BF)/fuzz_pipe $(BF)/fuzz_raw $(BF)/fuzz_labels
 $(FUZZ_READERS): $(BF)/fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/fuzz_file.h $(FUZZ_CLI) $(FUZZ_LIB) \
-                 cli/cli.h
-	$(FUZZ_CC) $(FUZZ_FLAGS) $(FUZZ_SAN) -fsanitize=fuzzer $(SNDFILE_FLAGS) $< $(FUZZ_CLI) \
-	    $(FUZZ_LIB) -o $@ $(SNDFILE_LIBS) -lm
+                 $(CLI_HDR)
+	$(FUZZ_CC) $(FUZZ_FLAGS) $(FUZZ_SAN) -fsanitize=fuzzer -pthread $(SNDFILE_FLAGS) $< $(FUZZ_CLI) \
+	    $(FUZZ_LIB) -o $@ $(SNDFILE_LIBS) -ldl -lm
 
 # Each target runs FUZZ_SECONDS from the seeds; new inputs stay in
 # build-fuzz/corpus-*. A crash stops make with the input saved in build-fuzz.

@@ -45,6 +45,7 @@ typedef struct bvh_reader {
     long long done;       /* frames read in pass 2                      */
     double *first;        /* frame 1, for the held channels            */
     bvh_buf tok;          /* the last token, NUL-terminated             */
+    num_style *style;     /* each channel's numbers (reader.style)      */
 } bvh_reader;
 
 static void meta_free(bvh_meta *m)
@@ -74,6 +75,7 @@ static void bvh_rclose(reader *r)
         if (b->s.f)
             fclose(b->s.f);
         meta_free(&b->meta);
+        free(b->style);
         free(b->first);
         free(b->tok.p);
         free(b);
@@ -546,6 +548,25 @@ int bvh_reader_open(reader *r, const char *path, const read_opts *o)
     r->fmt.kind = FMT_BVH;
     r->bvh = &b->meta;
     r->read = bvh_read;
+    /* the channels as the interface gives them: by joint and channel
+     * name, each written in its own style, rotations in threes */
+    b->style = malloc((size_t)r->channels * sizeof *b->style);
+    if (!b->style) {
+        cli_error("out of memory");
+        goto fail_nofree;
+    }
+    for (c = 0; c < r->channels; c++) {
+        char st = b->meta.style[c];
+        int d = b->meta.digits[c];
+        b->style[c].decimals = d;
+        b->style[c].exponent = st == 'E' || st == 'G' ? 2 : st == 'e' || st == 'g';
+        b->style[c].sig = st == 'e' || st == 'E' ? d + 1 : d;
+    }
+    r->style = b->style;
+    r->names = (const char *const *)b->meta.names;
+    r->joints = b->meta.triples;
+    r->joint_channels = b->meta.triple;
+    r->joint_axes = b->meta.axes;
     return 0;
 nomem:
     cli_error("out of memory");

@@ -12,9 +12,10 @@
 
 #include "cli.h"
 
-/* One row per format: how a named input of it is opened and how an output
- * of it is written. A new format is one row here, its reader and writer in
- * a file of their own, and its names in format.c. */
+/* One row per format: what it is and takes, how a named input of it is
+ * opened and how an output of it is written. A new format is one row
+ * here, its reader and writer in a file of their own, and its names in
+ * format.c (CONTRIBUTING.md, "A new file format"). */
 
 static int raw_by_name(reader *r, const char *path, const read_opts *o)
 {
@@ -63,25 +64,63 @@ static int bvh_out(writer *w, const char *name, int fd, int seekable, const fmt_
     return bvh_writer_open(w, name, fd, spec, in, frames);
 }
 
-static const struct fmt_ops {
-    fmt_kind kind;
-    int (*open_reader)(reader *r, const char *path, const read_opts *o);
-    int (*open_writer)(writer *w, const char *name, int fd, int seekable,
-                       const fmt_spec *spec, const reader *in, long long frames);
-} formats[] = {
-    { FMT_SNDFILE, sndfile_by_name, sndfile_out },
-    { FMT_TEXT, text_reader_open, text_out },
-    { FMT_RAW, raw_by_name, raw_out },
-    { FMT_BVH, bvh_reader_open, bvh_out },
+/* The frame bytes of each (size_guard.c divides the bound by *ratio). */
+#define LOSSLESS_RATIO 4.0   /* FLAC: a lossless coder's best is nearer 2     */
+#define LOSSY_RATIO 50.0     /* Ogg Vorbis, Opus, MP3: 64 kbit/s Opus of 48 kHz */
+                             /* float stereo                                 */
+
+static double numbers_bytes(const fmt_spec *spec, const reader *in, double *ratio)
+{
+    /* a sign, a few digits, the decimals the input wrote, a separator */
+    int c;
+    double per = 2;
+    (void)spec;
+    *ratio = 1;
+    for (c = 0; c < in->channels; c++)
+        per += 6 + (in->style ? in->style[c].decimals : 17);
+    return per;
+}
+
+static double raw_bytes(const fmt_spec *spec, const reader *in, double *ratio)
+{
+    *ratio = 1;
+    return (double)in->channels * (spec->raw == RAW_F64 ? 8 : spec->raw == RAW_F32 ? 4 : 2);
+}
+
+static double sndfile_bytes(const fmt_spec *spec, const reader *in, double *ratio)
+{
+    int per = in->fmt.kind == FMT_SNDFILE ? sample_bytes(in->sf_format) : 0;
+    *ratio = spec->sf_major == SF_FORMAT_FLAC                                ? LOSSLESS_RATIO
+             : spec->sf_major == SF_FORMAT_OGG || spec->sf_major == SF_FORMAT_MPEG ? LOSSY_RATIO
+                                                                             : 1;
+    if (per == 0)
+        per = in->use_double ? 8 : 4;
+    return (double)in->channels * per;
+}
+
+static const fmt_row formats[] = {
+    { FMT_SNDFILE, "audio", "channel", 0,
+      "--rate is for raw and text input: this file has its own rate, %g Hz", NULL, 0, 1, 0,
+      "", sndfile_bytes, sndfile_by_name, sndfile_out },
+    { FMT_TEXT, "text columns", "column", 1, NULL,
+      "-b and -e are for audio files; text is written as numbers", 0, 0, 0, "",
+      numbers_bytes, text_reader_open, text_out },
+    { FMT_RAW, "raw samples", "channel", 0, NULL,
+      "-b and -e are for audio files; raw samples take their type from -t (s16, f32, f64)", 0,
+      1, 0, "", raw_bytes, raw_by_name, raw_out },
+    { FMT_BVH, "poses", "channel", 0,
+      "--rate is for text and raw input: a BVH file's rate is 1 / its Frame Time",
+      "-b and -e are for audio files; BVH is written as numbers", 1, 0, 1,
+      " (BVH channels are JOINT.Xrotation ...)", numbers_bytes, bvh_reader_open, bvh_out },
 };
 
-static const struct fmt_ops *ops_of(fmt_kind kind)
+const fmt_row *fmt_row_of(fmt_kind kind)
 {
     size_t i;
     for (i = 0; i < sizeof formats / sizeof formats[0]; i++)
         if (formats[i].kind == kind)
             return &formats[i];
-    return NULL;
+    return &formats[0];   /* libsndfile tells the rest by their content */
 }
 
 fmt_kind fmt_probe(const unsigned char *head, size_t n)
@@ -101,17 +140,15 @@ fmt_kind fmt_probe(const unsigned char *head, size_t n)
 
 int fmt_open_reader(fmt_kind kind, reader *r, const char *path, const read_opts *o)
 {
-    const struct fmt_ops *f = ops_of(kind);
-    return f ? f->open_reader(r, path, o) : sndfile_by_name(r, path, o);
+    return fmt_row_of(kind)->open_reader(r, path, o);
 }
 
 int fmt_open_writer(writer *w, const char *name, int fd, int seekable, const fmt_spec *spec,
                     const reader *in, long long frames)
 {
-    const struct fmt_ops *f = ops_of(spec->kind);
-    if (!f) {
+    if (spec->kind == FMT_NONE) {
         cli_error("%s: unknown output format", name);
         return -1;
     }
-    return f->open_writer(w, name, fd, seekable, spec, in, frames);
+    return fmt_row_of(spec->kind)->open_writer(w, name, fd, seekable, spec, in, frames);
 }

@@ -118,7 +118,14 @@ typedef struct bvh_meta {
  * runs of blanks); the count, TEXT_MAX_COLS + 1 when there are more. */
 int text_split(char *line, char delim, char **field);
 
-struct plot;
+/* How a channel's numbers were written in a file of numbers (text, BVH),
+ * for a writer of numbers and the size guard. */
+typedef struct num_style {
+    int decimals;          /* digits after the point (of the mantissa)  */
+    int exponent;          /* 0 none, 1 'e', 2 'E'                      */
+    int sig;               /* significant digits, for an exponent or 'g' */
+} num_style;
+
 typedef struct reader reader;
 struct reader {
     const char *name;      /* for messages: the path, or "stdin"        */
@@ -133,11 +140,30 @@ struct reader {
     const int *channel_map; /* the speaker of each channel (SF_CHANNEL_MAP_*:
                             * a WAVE extensible's mask, CAF's layout), or
                             * NULL where the file names none            */
-    const text_meta *text; /* what a text input had (header, time        */
-                           /* column, decimals), else NULL               */
-    const bvh_meta *bvh;   /* what a BVH input had, else NULL            */
-    chan_plan *plan;       /* what the pump does to its channels, else   */
-                           /* NULL (reader_close frees it)               */
+    /* How the file counts, names and writes its channels, for every
+     * option that names a channel (--unwrap, --plot-channel), a writer of
+     * numbers and the size guard, whatever the format (unwrap.c): */
+    int fields;            /* what a user counts in it: a text file's    */
+                           /* columns (its time column too); else 0, the */
+                           /* channels                                   */
+    int time_column;       /* that time column, counted from 1; 0 none   */
+    double t0;             /* its first time (s), where frames carry one */
+    const char *const *names; /* each field's name (NULL entries: none),  */
+                           /* or NULL where the file names none          */
+    const num_style *style; /* each channel's numbers as written, or     */
+                           /* NULL for binary samples (audio, raw)       */
+    int joints;            /* joints whose three angles are one rotation */
+    const int *joint_channels; /* their channels, 3 a joint, file order  */
+    const char *joint_axes;    /* their axes, 'X' 'Y' 'Z', 3 a joint     */
+    /* A format's own, for its own writer alone: a text output of a text
+     * input keeps its header, time column and line ends; a BVH output
+     * takes a BVH input's hierarchy and bytes. */
+    const text_meta *text; /* a text input's, else NULL                  */
+    const bvh_meta *bvh;   /* a BVH input's, else NULL                   */
+    chan_plan *plan;       /* what the pump does to its channels: the    */
+                           /* reader's held and angle channels, what     */
+                           /* --unwrap and --rotations add; else NULL    */
+                           /* (reader_close frees it)                    */
     /* read up to n frames into buf: frames read, 0 at the end, -1 error */
     long (*read)(reader *r, void *buf, long n);
     /* each channel's range over the whole input into lo[], hi[] (before
@@ -214,6 +240,38 @@ struct writer {
  * nothing more (after a failure). */
 int writer_finish(writer *w);
 void writer_discard(writer *w);
+
+/* ---- the table ------------------------------------------------------ */
+
+/* One row of the format table (format_table.c): what a format is and
+ * takes, and how it is read and written. Every question the command line
+ * asks of a format is a column here, not a test of its kind elsewhere. */
+typedef struct fmt_row {
+    fmt_kind kind;
+    const char *frames;    /* its frames in messages: "audio", "poses"   */
+    const char *field;     /* what a user counts in it: "channel", "column" */
+    int time_column;       /* it takes --time-column                     */
+    const char *own_rate;  /* why it refuses --rate, a format of the     */
+                           /* file's own rate (%g Hz), or NULL: takes it */
+    const char *no_samples; /* why an output of it refuses -b and -e, or  */
+                           /* NULL: it takes them                        */
+    int poses;             /* its frames are poses: a run ends on the    */
+                           /* last one unless its length is given        */
+    int audio;             /* a level that follows the speed (--tape)    */
+                           /* has a meaning for it                       */
+    int joints;            /* its channels are JOINT.Channel of joints   */
+                           /* (BVH): named by joint, rotations in threes */
+    const char *names_hint; /* how its channels are named, for a message */
+    /* Bytes an output frame of it takes for input `in` (a bound); *ratio
+     * the compression the bound is divided by (1: exact). */
+    double (*frame_bytes)(const fmt_spec *spec, const reader *in, double *ratio);
+    int (*open_reader)(reader *r, const char *path, const read_opts *o);
+    int (*open_writer)(writer *w, const char *name, int fd, int seekable,
+                       const fmt_spec *spec, const reader *in, long long frames);
+} fmt_row;
+
+/* The row of a kind (FMT_NONE: libsndfile's, which tells by content). */
+const fmt_row *fmt_row_of(fmt_kind kind);
 
 /* A writer of spec's kind onto fd (format_table.c; writer_open clears w
  * first). 0 or -1 after a message. */

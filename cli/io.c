@@ -26,20 +26,19 @@ static int open_any(reader *r, const char *path, const read_opts *o);
 int reader_open(reader *r, const char *path, const read_opts *o)
 {
     int rc = open_any(r, path, o);
+    const fmt_row *row;
     if (rc < 0)
         return rc;
-    if (o->time_column && r->fmt.kind != FMT_TEXT) {
+    row = fmt_row_of(r->fmt.kind);
+    if (o->time_column && !row->time_column) {
         cli_error("%s: --time-column is for text input (.csv .tsv .txt)", r->name);
         reader_close(r);
         return -1;
     }
-    if (o->rate > 0 && (r->fmt.kind == FMT_SNDFILE || r->fmt.kind == FMT_BVH)) {
-        if (r->fmt.kind == FMT_BVH)
-            cli_error("%s: --rate is for text and raw input: a BVH file's rate is 1 / its "
-                      "Frame Time", r->name);
-        else
-            cli_error("%s: --rate is for raw and text input: this file has its own rate, "
-                      "%g Hz", r->name, r->rate);
+    if (o->rate > 0 && row->own_rate) {
+        char why[256];
+        snprintf(why, sizeof why, row->own_rate, r->rate);
+        cli_error("%s: %s", r->name, why);
         reader_close(r);
         return -1;
     }
@@ -109,14 +108,7 @@ const char *output_choice_refusal(const sample_choice *want, const fmt_spec *spe
 {
     if (!want->bits && want->enc == ENC_ANY)
         return NULL;
-    if (spec->kind == FMT_RAW)
-        return "-b and -e are for audio files; raw samples take their type from -t (s16, "
-               "f32, f64)";
-    if (spec->kind == FMT_BVH)
-        return "-b and -e are for audio files; BVH is written as numbers";
-    if (spec->kind == FMT_TEXT)
-        return "-b and -e are for audio files; text is written as numbers";
-    return NULL;
+    return spec->kind == FMT_NONE ? NULL : fmt_row_of(spec->kind)->no_samples;
 }
 
 int output_choice(const char *output, const sample_choice *want, fmt_spec *spec)

@@ -145,14 +145,15 @@ static int channel_options(const options *o, reader *in)
     int rc;
     if (o->unwrap && (rc = unwrap_option(in, o->unwrap)) < 0)
         return rc == -2 ? EXIT_USAGE : EXIT_RUN;
-    if (!o->quat || (o->quat < 0 && !in->bvh))
+    int joints = fmt_row_of(in->fmt.kind)->joints;
+    if (!o->quat || (o->quat < 0 && !joints))
         return 0;   /* Euler asked for; or no joints, and none asked for */
-    if (!in->bvh) {
+    if (!joints) {
         cli_error("%s: --rotations quat is for BVH input (its joints say which angles "
                   "make one rotation)", in->name);
         return EXIT_RUN;
     }
-    if (chan_plan_quat(in->plan, in->bvh->triples, in->bvh->triple, in->bvh->axes) < 0) {
+    if (chan_plan_quat(in->plan, in->joints, in->joint_channels, in->joint_axes) < 0) {
         cli_error("out of memory");
         return EXIT_RUN;
     }
@@ -245,12 +246,13 @@ static int range_frames(const options *o, const reader *in, const rp_map *map,
  * EXIT_USAGE after a message. */
 static int input_choices(options *o, const reader *in)
 {
-    if (in->bvh && !o->keep_ends && !o->no_keep_ends && o->mode != RP_MODE_OUTPUT &&
+    const fmt_row *row = fmt_row_of(in->fmt.kind);
+    if (row->poses && !o->keep_ends && !o->no_keep_ends && o->mode != RP_MODE_OUTPUT &&
         !o->warp && o->length < 0 && o->duration < 0 && in->frames >= 0)
         o->keep_ends = 1;
-    if (o->tape && (in->bvh || in->text)) {
+    if (o->tape && !row->audio) {
         cli_error("%s: --tape is for audio: a level that follows the speed has no meaning "
-                  "for %s", in->name, in->bvh ? "poses" : "text columns");
+                  "for %s", in->name, row->frames);
         return EXIT_USAGE;
     }
     if (o->tape && o->plug.spec) {

@@ -29,39 +29,6 @@
 #define NOTE_ABOVE (1LL << 30)         /* bytes: say the size above 1 GiB     */
 #define LIMIT (1LL << 40)              /* bytes: refuse above 1 TiB          */
 
-#define LOSSLESS_RATIO 4.0   /* FLAC: the bound over this is what is tested */
-#define LOSSY_RATIO 50.0     /* Ogg Vorbis, Opus, MP3                        */
-
-/* Bytes one frame takes in the output. *ratio: 1 for an exact size, else
- * the compression by which the bound is divided before it is refused. */
-static double frame_bytes(const fmt_spec *spec, const reader *in, double *ratio)
-{
-    int c, per = 0;
-    *ratio = 1;
-    switch (spec->kind) {
-    case FMT_RAW:
-        return (double)in->channels * (spec->raw == RAW_F64 ? 8 : spec->raw == RAW_F32 ? 4 : 2);
-    case FMT_TEXT:
-    case FMT_BVH:
-        /* a sign, a few digits, the decimals, a separator */
-        for (c = 0; c < in->channels; c++)
-            per += 6 + (in->bvh ? in->bvh->digits[c]
-                        : in->text && c < in->text->cols ? in->text->decimals[c] : 17);
-        return per + 2;
-    case FMT_SNDFILE:
-        if (spec->sf_major == SF_FORMAT_FLAC)
-            *ratio = LOSSLESS_RATIO;
-        else if (spec->sf_major == SF_FORMAT_OGG || spec->sf_major == SF_FORMAT_MPEG)
-            *ratio = LOSSY_RATIO;
-        per = in->fmt.kind == FMT_SNDFILE ? sample_bytes(in->sf_format) : 0;
-        if (per == 0)
-            per = in->use_double ? 8 : 4;
-        return (double)in->channels * per;
-    default:
-        return (double)in->channels * 8;
-    }
-}
-
 static const char *human(double bytes, char *buf, size_t size)
 {
     static const char *unit[] = { "bytes", "kB", "MB", "GB", "TB", "PB", "EB" };
@@ -110,7 +77,7 @@ int size_guard(const char *output, const fmt_spec *spec, const reader *in, long 
     double bytes, avail, ratio;
     if (frames < 0 || !output)
         return 0;
-    bytes = (double)frames * frame_bytes(spec, in, &ratio);
+    bytes = (double)frames * fmt_row_of(spec->kind)->frame_bytes(spec, in, &ratio);
     if (bytes <= NOTE_ABOVE)
         return 0;
     if (!force && bytes / ratio > (double)LIMIT) {

@@ -34,6 +34,8 @@ typedef struct text_reader {
     long lineno;
     long long rows_learned; /* data rows of pass 1 so far              */
     double *row;
+    char **names;           /* each column's header field (reader.names) */
+    num_style *style;       /* each channel's numbers (reader.style)    */
 } text_reader;
 
 static int dec_of(const text_reader *t)
@@ -237,6 +239,13 @@ static void text_rclose(reader *r)
         free(t->meta.header);
         free(t->line);
         free(t->row);
+        if (t->names) {
+            int c;
+            for (c = 0; c < t->meta.cols; c++)
+                free(t->names[c]);
+            free(t->names);
+        }
+        free(t->style);
         free(t);
     }
     r->impl = NULL;
@@ -391,6 +400,81 @@ static double time_step(const text_reader *t, double t_first, double t_last, lon
     return dt;
 }
 
+/* Field `col` of the header (0-based), without its spaces and quotes,
+ * malloc'd ("" where the header is shorter); NULL out of memory. */
+static char *header_field(const text_meta *m, int col)
+{
+    const char *s = m->header;
+    int k = 0;
+    while (s && *s) {
+        const char *e, *f;
+        size_t len;
+        char *out;
+        if (m->delim == ' ') {
+            while (*s == ' ' || *s == '\t')
+                s++;
+            if (!*s)
+                break;
+            e = s + strcspn(s, " \t");
+        } else {
+            e = strchr(s, m->delim);
+            if (!e)
+                e = s + strlen(s);
+        }
+        if (k++ == col) {
+            f = s;
+            while (f < e && (*f == ' ' || *f == '"'))
+                f++;
+            len = (size_t)(e - f);
+            while (len > 0 && (f[len - 1] == ' ' || f[len - 1] == '"'))
+                len--;
+            out = malloc(len + 1);
+            if (out) {
+                memcpy(out, f, len);
+                out[len] = '\0';
+            }
+            return out;
+        }
+        s = *e ? e + 1 : NULL;
+    }
+    return calloc(1, 1);
+}
+
+/* The columns as the interface gives them (reader.fields, names,
+ * style): a column a field, named by its header, the time column among
+ * them; each channel's numbers as its column wrote them. 0, or -1 out of
+ * memory. */
+static int describe(reader *r, text_reader *t)
+{
+    const text_meta *m = &t->meta;
+    int col, c;
+    r->fields = m->cols;
+    r->time_column = m->time_col + 1;
+    r->t0 = m->time_col >= 0 ? m->t0 : 0.0;
+    if (m->header) {
+        t->names = calloc((size_t)m->cols, sizeof *t->names);
+        if (!t->names)
+            return -1;
+        for (col = 0; col < m->cols; col++)
+            if (!(t->names[col] = header_field(m, col)))
+                return -1;
+        r->names = (const char *const *)t->names;
+    }
+    t->style = malloc((size_t)r->channels * sizeof *t->style);
+    if (!t->style)
+        return -1;
+    for (col = 0, c = 0; col < m->cols; col++) {
+        if (col == m->time_col)
+            continue;
+        t->style[c].decimals = m->decimals[col];
+        t->style[c].exponent = m->exponent[col];
+        t->style[c].sig = m->sig[col];
+        c++;
+    }
+    r->style = t->style;
+    return 0;
+}
+
 int text_reader_open(reader *r, const char *path, const read_opts *o)
 {
     text_reader *t;
@@ -489,6 +573,11 @@ int text_reader_open(reader *r, const char *path, const read_opts *o)
     r->fmt = spec;
     r->read = text_read;
     r->range = text_range;
+    if (describe(r, t) < 0) {
+        cli_error("out of memory");
+        text_rclose(r);
+        return -1;
+    }
     /* pass 2 starts at the first data line */
     if (fseek(t->f, data_start, SEEK_SET) != 0) {
         cli_error("%s: %s", r->name, cli_strerror(errno));

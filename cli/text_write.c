@@ -127,16 +127,15 @@ int text_writer_open(writer *w, const char *name, int fd, const fmt_spec *out,
         t->meta.cols = in->channels;
         t->meta.time_col = -1;
         t->meta.eol = "\n";
-        if (in->bvh) {
-            /* a BVH clip as columns: each channel with its decimals */
+        if (in->style) {
+            /* numbers as columns (a BVH clip): each channel as its input
+             * wrote it */
             int c;
             t->from_text = 1;
             for (c = 0; c < in->channels && c < MAX_COLS; c++) {
-                char st = in->bvh->style[c];
-                t->meta.decimals[c] = in->bvh->digits[c];
-                t->meta.exponent[c] = st == 'E' || st == 'G' ? 2 : st == 'e' || st == 'g';
-                t->meta.sig[c] = st == 'e' || st == 'E' ? in->bvh->digits[c] + 1
-                                                        : in->bvh->digits[c];
+                t->meta.decimals[c] = in->style[c].decimals;
+                t->meta.exponent[c] = in->style[c].exponent;
+                t->meta.sig[c] = in->style[c].sig;
             }
         }
     }
@@ -154,17 +153,20 @@ int text_writer_open(writer *w, const char *name, int fd, const fmt_spec *out,
         writer_discard(w);
         return -1;
     }
-    if (!in->text && in->bvh) {
-        /* the header names each channel by its joint: Hips.Xrotation; a
-         * name that an earlier channel has (two joints called Hips) gets
-         * its count (Hips.Xrotation_2), so that every column can be named */
+    if (!in->text && in->names) {
+        /* the header names each channel as its input does (a BVH joint's:
+         * Hips.Xrotation); a name that an earlier channel has (two joints
+         * called Hips) gets its count (Hips.Xrotation_2), so that every
+         * column can be named (the input has no time column: a text input
+         * is its own) */
         int c, k, seen;
         for (c = 0; c < in->channels; c++) {
+            const char *name = in->names[c] ? in->names[c] : "";
             if (c)
                 fputc(t->meta.delim, t->f);
-            fputs(in->bvh->names[c], t->f);
+            fputs(name, t->f);
             for (k = 0, seen = 0; k < c; k++)
-                seen += !strcmp(in->bvh->names[k], in->bvh->names[c]);
+                seen += in->names[k] && !strcmp(in->names[k], name);
             if (seen)
                 fprintf(t->f, "_%d", seen + 1);
         }

@@ -11,6 +11,11 @@
  * The channels are wrapped back into the range the input used, which the
  * reader tells where it can (text from its first pass, audio files by a
  * pass of their own); on a pipe they go into [-PERIOD/2, PERIOD/2).
+ *
+ * Every format is asked the same way, through the reader (formats.h): the
+ * fields a user counts (a text file's columns, its time column too; else
+ * the channels), their names, and the table's row for what a field is
+ * called and whether names are JOINT.Channel (BVH).
  */
 #define _POSIX_C_SOURCE 200809L
 #include <ctype.h>
@@ -22,16 +27,44 @@
 
 #include "cli.h"
 
-/* The channel a text column is (-1: the time column), 0-based. */
-static int column_channel(const reader *r, long col)
+/* The fields a user counts, and the channel field f is (-1: the time
+ * column), 0-based; the field of channel c. */
+static long n_fields(const reader *r)
 {
-    int tc = r->text ? r->text->time_col : -1;
-    if (tc >= 0 && col == tc)
-        return -1;
-    return (int)(tc >= 0 && col > tc ? col - 1 : col);
+    return r->fields > 0 ? r->fields : r->channels;
 }
 
-static void header_field(const reader *r, long col, char *buf, size_t cap);
+static int field_channel(const reader *r, long f)
+{
+    long tc = r->time_column - 1;
+    if (tc >= 0 && f == tc)
+        return -1;
+    return (int)(tc >= 0 && f > tc ? f - 1 : f);
+}
+
+static long channel_field(const reader *r, int c)
+{
+    long tc = r->time_column - 1;
+    return tc >= 0 && c >= tc ? c + 1 : c;
+}
+
+/* Field f's name, "" where it has none. */
+static const char *field_name(const reader *r, long f)
+{
+    return r->names && r->names[f] ? r->names[f] : "";
+}
+
+/* What a field is called ("channel", "column"), and whether its names are
+ * JOINT.Channel (BVH): the format table's columns. */
+static const char *field_word(const reader *r)
+{
+    return fmt_row_of(r->fmt.kind)->field;
+}
+
+static int joint_names(const reader *r)
+{
+    return fmt_row_of(r->fmt.kind)->joints && r->names;
+}
 
 /* Add number n to a list of matches ("4, 10"), while it has room. */
 static void list_add(char *list, size_t cap, long n)
@@ -73,40 +106,28 @@ static int of_joint(const char *full, const char *joint)
 
 static int named_channel(const reader *r, const char *name, char *matches, size_t cap)
 {
-    int c, found = -1, more = 0, pass;
-    long col;
+    int found = -1, more = 0, pass, passes = joint_names(r) ? 3 : 1;
+    long f;
     matches[0] = '\0';
-    if (r->bvh) {
-        /* the name as it is; then without the joints' namespaces; then a
-         * joint's name alone, which is its first channel */
-        for (pass = 0; pass < 3 && found < 0; pass++)
-            for (c = 0; c < r->bvh->channels; c++) {
-                const char *cn = r->bvh->names[c];
-                int hit = pass == 0   ? !strcmp(cn, name)
-                          : pass == 1 ? !strcmp(without_namespace(cn), without_namespace(name))
-                                      : !strchr(name, '.') && of_joint(cn, name);
-                if (!hit)
-                    continue;
-                if (pass == 2) {
-                    found = c;
-                    break;
-                }
-                list_add(matches, cap, c + 1);
-                more += found >= 0;
-                found = found < 0 ? c : found;
+    /* the name as it is; then, for joints, without the joints' namespaces;
+     * then a joint's name alone, which is its first channel */
+    for (pass = 0; pass < passes && found == -1; pass++)
+        for (f = 0; f < n_fields(r); f++) {
+            const char *cn = field_name(r, f);
+            int hit = pass == 0   ? cn[0] && !strcmp(cn, name)
+                      : pass == 1 ? !strcmp(without_namespace(cn), without_namespace(name))
+                                  : !strchr(name, '.') && of_joint(cn, name);
+            int c = field_channel(r, f);
+            if (!hit)
+                continue;
+            if (pass == 2) {
+                found = c;
+                break;
             }
-        return more ? -3 : found;
-    }
-    if (r->text && r->text->header)
-        for (col = 0; col < r->text->cols; col++) {
-            char field[256];
-            header_field(r, col, field, sizeof field);
-            if (!strcmp(field, name)) {
-                list_add(matches, cap, col + 1);
-                more += found != -1;
-                if (found == -1)
-                    found = column_channel(r, col) >= 0 ? column_channel(r, col) : -2;
-            }
+            list_add(matches, cap, f + 1);
+            more += found != -1;
+            if (found == -1)
+                found = c >= 0 ? c : -2;
         }
     return more ? -3 : found;
 }
@@ -115,21 +136,11 @@ static int named_channel(const reader *r, const char *name, char *matches, size_
  * whose name it matches (fnmatch: * ? and [...]) into want; how many. */
 static int glob_channels(const reader *r, const char *pat, unsigned char *want)
 {
-    int c, n = 0;
-    long col;
-    if (r->bvh) {
-        for (c = 0; c < r->bvh->channels; c++)
-            if (fnmatch(pat, r->bvh->names[c], 0) == 0)
-                want[c] = 1, n++;
-        return n;
-    }
-    if (r->text && r->text->header)
-        for (col = 0; col < r->text->cols; col++) {
-            char field[256];
-            header_field(r, col, field, sizeof field);
-            if (fnmatch(pat, field, 0) == 0 && column_channel(r, col) >= 0)
-                want[column_channel(r, col)] = 1, n++;
-        }
+    int n = 0;
+    long f;
+    for (f = 0; r->names && f < n_fields(r); f++)
+        if (field_channel(r, f) >= 0 && fnmatch(pat, field_name(r, f), 0) == 0)
+            want[field_channel(r, f)] = 1, n++;
     return n;
 }
 
@@ -140,12 +151,12 @@ static void close_names(const reader *r, const char *name, char *buf, size_t cap
     char want[128], *dot;
     int c, n = 0;
     buf[0] = '\0';
-    if (!r->bvh)
+    if (!joint_names(r))
         return;
     snprintf(want, sizeof want, "%s", without_namespace(name));
     dot = strchr(want, '.');
-    for (c = 0; c < r->bvh->channels && n < 6; c++) {
-        const char *cn = r->bvh->names[c];
+    for (c = 0; c < r->channels && n < 6; c++) {
+        const char *cn = field_name(r, channel_field(r, c));
         int hit = 0;
         size_t i, k, lw = dot ? (size_t)(dot - want) : strlen(want);
         /* the joint part, or the whole name, appears in the channel's */
@@ -168,8 +179,7 @@ static void ambiguous(const reader *r, const char *opt, const char *spec, const 
                       const char *matches)
 {
     cli_error("%s %s: '%s' names more than one %s of %s (%s): give the %s's number", opt, spec,
-              name, r->bvh ? "channel" : "column", r->name, matches,
-              r->bvh ? "channel" : "column");
+              name, field_word(r), r->name, matches, field_word(r));
 }
 
 /* The list's shape, before any input is open: items between commas, each
@@ -273,15 +283,15 @@ int unwrap_option(reader *r, const char *spec)
         if (end != item && *end == '-' && end[1])
             b = strtol(end + 1, &end, 10);
         if (end != item && !*end) {
-            long n = r->text ? r->text->cols : r->channels, k;
+            long n = n_fields(r), k;
             if (a < 1 || b < a || b > n) {
-                cli_error("--unwrap %s: '%s': %s has %ld %s", spec, item, r->name, n,
-                          r->text ? "columns" : "channels");
+                cli_error("--unwrap %s: '%s': %s has %ld %ss", spec, item, r->name, n,
+                          field_word(r));
                 rc = -2;
                 goto out;
             }
             for (k = a - 1; k < b; k++) {
-                int ch = r->text ? column_channel(r, k) : (int)k;
+                int ch = field_channel(r, k);
                 if (ch < 0) {
                     cli_error("--unwrap %s: column %ld is the time column", spec, k + 1);
                     rc = -2;
@@ -294,7 +304,7 @@ int unwrap_option(reader *r, const char *spec)
         if (strpbrk(item, "*?[")) {
             if (glob_channels(r, item, want) == 0) {
                 cli_error("--unwrap %s: '%s' matches no channel of %s%s", spec, item, r->name,
-                          r->bvh ? " (BVH channels are JOINT.Xrotation ...)" : "");
+                          fmt_row_of(r->fmt.kind)->names_hint);
                 rc = -2;
                 goto out;
             }
@@ -314,8 +324,7 @@ int unwrap_option(reader *r, const char *spec)
             char close[512];
             close_names(r, item, close, sizeof close);
             cli_error("--unwrap %s: %s has no channel named '%s'%s%s", spec, r->name, item,
-                      r->bvh || (r->text && r->text->header) ? "" : " (it has no names: give "
-                                                                   "numbers)", close);
+                      r->names ? "" : " (it has no names: give numbers)", close);
             goto out;
         }
         want[c] = 1;
@@ -351,56 +360,13 @@ out:
 
 /* ---- one channel by number or name (--plot-channel) ------------------- */
 
-/* The header field of text column col into buf ("" if none), without
- * the blanks and quotes around it. */
-static void header_field(const reader *r, long col, char *buf, size_t cap)
-{
-    const char *s = r->text->header;
-    char delim = r->text->delim;
-    long k = 0;
-    buf[0] = '\0';
-    while (s && *s) {
-        const char *e, *f;
-        size_t len;
-        if (delim == ' ') {
-            while (*s == ' ' || *s == '\t')
-                s++;
-            if (!*s)
-                break;
-            e = s + strcspn(s, " \t");
-        } else {
-            e = strchr(s, delim);
-            if (!e)
-                e = s + strlen(s);
-        }
-        if (k++ == col) {
-            f = s;
-            while (f < e && (*f == ' ' || *f == '"'))
-                f++;
-            len = (size_t)(e - f);
-            while (len > 0 && (f[len - 1] == ' ' || f[len - 1] == '"'))
-                len--;
-            if (len >= cap)
-                len = cap - 1;
-            memcpy(buf, f, len);
-            buf[len] = '\0';
-            return;
-        }
-        s = *e ? e + 1 : NULL;
-    }
-}
 
 void channel_name(const reader *r, int c, char *buf, size_t cap)
 {
-    int tc = r->text ? r->text->time_col : -1;
-    buf[0] = '\0';
-    if (r->bvh && c < r->bvh->channels)
-        snprintf(buf, cap, "%s", r->bvh->names[c]);
-    else if (r->text && r->text->header)
-        header_field(r, tc >= 0 && c >= tc ? c + 1 : c, buf, cap);
+    long f = channel_field(r, c);
+    snprintf(buf, cap, "%s", field_name(r, f));
     if (!buf[0])
-        snprintf(buf, cap, "%s %d", r->text ? "column" : "channel",
-                 r->text && tc >= 0 && c >= tc ? c + 2 : c + 1);
+        snprintf(buf, cap, "%s %ld", field_word(r), f + 1);
 }
 
 int reader_channel(const reader *r, const char *item, const char *opt)
@@ -409,13 +375,12 @@ int reader_channel(const reader *r, const char *item, const char *opt)
     long a = strtol(item, &end, 10);
     int c;
     if (end != item && !*end) {
-        long n = r->text ? r->text->cols : r->channels;
+        long n = n_fields(r);
         if (a < 1 || a > n) {
-            cli_error("%s %s: %s has %ld %s", opt, item, r->name, n,
-                      r->text ? "columns" : "channels");
+            cli_error("%s %s: %s has %ld %ss", opt, item, r->name, n, field_word(r));
             return -1;
         }
-        c = r->text ? column_channel(r, a - 1) : (int)(a - 1);
+        c = field_channel(r, a - 1);
         if (c < 0) {
             cli_error("%s %s: column %ld is the time column", opt, item, a);
             return -1;
@@ -435,8 +400,7 @@ int reader_channel(const reader *r, const char *item, const char *opt)
         char close[512];
         close_names(r, item, close, sizeof close);
         cli_error("%s %s: %s has no channel named '%s'%s%s", opt, item, r->name, item,
-                  r->bvh || (r->text && r->text->header) ? "" : " (it has no names: give "
-                                                               "a number)", close);
+                  r->names ? "" : " (it has no names: give a number)", close);
     }
     return c;
 }

@@ -97,9 +97,9 @@ static void notes_on_times(const options *o, const reader *in, const rp_map *map
     double last = rp_map_last_breakpoint(map);
     if (stat(o->velocity, &sb) != 0 || o->warp)
         return;   /* a constant; or warp keys, whose times are the output's */
-    if (in->text && in->text->time_col >= 0 && in->text->t0 != 0)
+    if (in->time_column && in->t0 != 0)
         cli_note("%s: its times count from the first frame (0 s), not from the time "
-                 "column's first value (%g s)", o->velocity, in->text->t0);
+                 "column's first value (%g s)", o->velocity, in->t0);
     if (in->frames > 0 && last > (double)in->frames * (1 + 1e-12)) {
         if (in->rate > 0)
             cli_note("%s: a breakpoint at %g s is past the input's end (%g s): it changes "
