@@ -111,10 +111,10 @@ $(CLI): $(CLI_OBJ) $(STATIC)
 
 # The plugin carries its own copy of the library, hidden: the version
 # script leaves reparam_plugin_descriptor as its only exported symbol.
-$(PLUGIN): plugins/reparam.c plugins/reparam_plugin.map include/reparam_plugin.h $(LIB_OBJ)
+$(PLUGIN): plugins/offline.c plugins/reparam_plugin.map include/reparam_plugin.h $(LIB_OBJ)
 	@mkdir -p $(dir $@)
 	$(CC) $(BASEFLAGS) -fPIC -fvisibility=hidden $(CFLAGS) -shared \
-	    -Wl,--version-script=plugins/reparam_plugin.map -o $@ plugins/reparam.c \
+	    -Wl,--version-script=plugins/reparam_plugin.map -o $@ plugins/offline.c \
 	    $(LIB_OBJ) $(LDFLAGS) $(LDLIBS)
 
 $(LADSPA_PLUGIN): plugins/ladspa.c plugins/live_ports.c plugins/live_ports.h plugins/ladspa.map \
@@ -268,6 +268,7 @@ check-run: $(TEST_BIN) $(B)/embed $(B)/embed-stream $(CLI) $(PLUGIN) $(HOST_EXAM
            $(BAD_RUNNING_SO) $(SHARED) $(if $(LADSPA_H),$(LADSPA_PLUGIN)) \
            $(if $(LV2_H),$(LV2_BUNDLE)/reparam-live.so)
 	@fail=0; for t in $(TEST_BIN); do $(LIMIT) $$t $(RUN) $$t || fail=1; done; \
+	RUN="$(RUN)" B="$(B)" $(LIMIT) tests/layers.sh tests/layers.sh || fail=1; \
 	for n in run bvh companion output jobs audio warp rate; do \
 	    RUN="$(RUN)" B="$(B)" SANITIZED="$$SANITIZED" PYTHON="$(PYTHON)" \
 	        $(LIMIT) tests/cli/$$n.sh tests/cli/$$n.sh || fail=1; done; \

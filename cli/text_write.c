@@ -145,14 +145,15 @@ int text_writer_open(writer *w, const char *name, int fd, const fmt_spec *out,
         free(t);
         return -1;
     }
+    if (in->text && in->text->header && put_header(t, in->text) < 0) {
+        cli_error("out of memory");
+        fclose(t->f);
+        free(t);
+        return -1;
+    }
     w->impl = t;
     w->discard = text_wfree;
     w->out = t->f;   /* closed by writer_finish, t->f a name for it */
-    if (in->text && in->text->header && put_header(t, in->text) < 0) {
-        cli_error("out of memory");
-        writer_discard(w);
-        return -1;
-    }
     if (!in->text && in->names) {
         /* the header names each channel as its input does (a BVH joint's:
          * Hips.Xrotation); a name that an earlier channel has (two joints

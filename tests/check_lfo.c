@@ -6,7 +6,7 @@
  * over ramps in source and output mode; the stream, the renderer and the
  * positions call give one set of values for any blocks; its errors.
  */
-#include "map_impl.h"
+#include "time_map.h"
 #include "stream_impl.h"
 #include "simd.h"
 #include "testutil.h"

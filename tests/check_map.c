@@ -4,7 +4,7 @@
  * shaped like its Figure 3, the rescales.
  */
 #include "expm1.h"
-#include "map_impl.h"
+#include "time_map.h"
 #include "testutil.h"
 
 static rp_map *map_cfg(const char *text, rp_mode mode, long long frames,

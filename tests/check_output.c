@@ -2,7 +2,7 @@
  * check_output.c - output mode (the curve over output time: freeze and
  * reverse) and the pull renderer that reads the input out of order.
  */
-#include "map_impl.h"
+#include "time_map.h"
 #include "stream_impl.h"
 #include "simd.h"
 #include "testutil.h"

@@ -5,7 +5,7 @@
  */
 #include <limits.h>
 
-#include "map_impl.h"
+#include "time_map.h"
 #include "kernel.h"
 #include "stream_impl.h"
 #include "testutil.h"

@@ -8,7 +8,7 @@
 #include <dirent.h>
 #include <locale.h>
 
-#include "map_impl.h"
+#include "time_map.h"
 #include "testutil.h"
 
 #define RATE 100.0

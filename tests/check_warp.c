@@ -5,7 +5,7 @@
  * frame, holds and reverses, no overshoot, a --map table replayed bit for
  * bit (positions, steps, samples), the units, the errors.
  */
-#include "map_impl.h"
+#include "time_map.h"
 #include "testutil.h"
 
 #define RATE 100.0

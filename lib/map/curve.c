@@ -14,7 +14,7 @@
 #include <math.h>
 
 #include "expm1.h"
-#include "map_impl.h"
+#include "time_map.h"
 
 /* E(y) = expm1(y)/y, 1 at y = 0. Below 1e-300 in magnitude the ratio is 1
  * to double precision and the division could underflow. The exponential

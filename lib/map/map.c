@@ -21,7 +21,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "map_impl.h"
+#include "time_map.h"
 
 void rp_map_config_init(rp_map_config *config)
 {

@@ -13,7 +13,7 @@
 #include <stddef.h>
 
 #include "expm1.h"
-#include "map_impl.h"
+#include "time_map.h"
 #include "map_ramp.h"
 
 /* ---- evaluation ----------------------------------------------------- */

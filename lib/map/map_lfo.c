@@ -14,7 +14,7 @@
 #include <math.h>
 #include <stdio.h>
 
-#include "map_impl.h"
+#include "time_map.h"
 
 #define TWO_PI_L 6.283185307179586476925286766559L
 

@@ -10,7 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "map_impl.h"
+#include "time_map.h"
 
 #define VELOCITY_MAX_BYTES ((size_t)64 << 20)
 

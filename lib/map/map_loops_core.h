@@ -8,7 +8,7 @@
 #include <math.h>
 
 #include "expm1.h"
-#include "map_impl.h"
+#include "time_map.h"
 #include "map_ramp.h"
 
 /* this copy's entry points: rpi_map_flat_avx2 and so on (simd.h) */

@@ -16,7 +16,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "map_impl.h"
+#include "time_map.h"
 
 #define T_OUT_MAX 4.0e15 /* the longest output the length rule gives */
 

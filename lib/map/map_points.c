@@ -9,7 +9,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "map_impl.h"
+#include "time_map.h"
 
 #define V_MIN RP_VELOCITY_MIN
 #define V_MAX RP_VELOCITY_MAX

@@ -8,7 +8,7 @@
 
 #include <math.h>
 
-#include "map_impl.h"
+#include "time_map.h"
 
 /* Ramps: the exponential of output k from that of its anchor.
  *

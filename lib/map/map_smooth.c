@@ -26,7 +26,7 @@
 #include <math.h>
 #include <stdlib.h>
 
-#include "map_impl.h"
+#include "time_map.h"
 
 #define GL_N 8
 #define MAX_DEPTH 48

@@ -10,7 +10,7 @@
  */
 #include <math.h>
 
-#include "map_impl.h"
+#include "time_map.h"
 
 static int unit_scale(const rp_map *map, rp_unit unit, double *per_frame)
 {

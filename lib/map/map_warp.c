@@ -20,7 +20,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "map_impl.h"
+#include "time_map.h"
 
 /* The slope at key j: 0 where the keys turn or stay, the weighted
  * harmonic mean of the two secants inside a rise or a fall (inside the

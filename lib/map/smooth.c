@@ -11,7 +11,7 @@
  */
 #include <math.h>
 
-#include "map_impl.h"
+#include "time_map.h"
 
 /* The slope at breakpoint j of n. A run of the curve ends at the file's
  * ends and at each step (two equal times); its end slopes are 0. Whether

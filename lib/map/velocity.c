@@ -24,7 +24,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "map_impl.h"
+#include "time_map.h"
 
 typedef struct parser {
     const char *name;

@@ -5,7 +5,7 @@
  */
 #include <string.h>
 
-#include "map_impl.h"
+#include "time_map.h"
 
 /* An array in memory as the renderer's reader. */
 typedef struct array_src {

@@ -25,7 +25,7 @@
 #include <stdint.h>
 #include <string.h>
 
-#include "map_impl.h"
+#include "time_map.h"
 #include "kernel.h"
 #include "stream_impl.h"
 #include "sum.h"

@@ -306,8 +306,10 @@ static RPI_INLINE void sinc_loop(const rp_stream *st, pos_chunk *pos, void *out,
     *made = m;
 }
 
-void RPI_ISA_NAME(rpi_sinc_run)(const rp_stream *st, pos_chunk *pos, void *out, size_t cap, size_t *made);
-void RPI_ISA_NAME(rpi_sinc_run)(const rp_stream *st, pos_chunk *pos, void *out, size_t cap, size_t *made)
+/* this copy's entry point, rpi_sinc_run_plain, _avx2 or _avx512 (simd.h) */
+#define SINC_NAME(x) RPI_ISA_NAME(rpi_sinc_##x)
+void SINC_NAME(run)(const rp_stream *st, pos_chunk *pos, void *out, size_t cap, size_t *made);
+void SINC_NAME(run)(const rp_stream *st, pos_chunk *pos, void *out, size_t cap, size_t *made)
 {
 #ifdef SINC_BATCH
     if (st->ch >= 8)

@@ -20,7 +20,7 @@
 #include <string.h>
 
 #include "kernel.h"
-#include "map_impl.h"
+#include "time_map.h"
 #include "reparam.h"
 
 #define WIDEST (RP_LIVE_MAX_SPEED + 1.0) /* the widest kernel (speed + LFO) */

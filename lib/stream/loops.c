@@ -6,7 +6,7 @@
  * (fast_core.h) or the sinc kernels' (fast_sinc_core.h). All copies give
  * the same bytes.
  */
-#include "map_impl.h"
+#include "time_map.h"
 #include "kernel.h"
 #include "stream_impl.h"
 

@@ -32,7 +32,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "map_impl.h"
+#include "time_map.h"
 #include "kernel.h"
 #include "stream_impl.h"
 

@@ -9,7 +9,7 @@
 #include <math.h>
 #include <stddef.h>
 
-#include "map_impl.h"
+#include "time_map.h"
 #include "kernel.h"
 
 #define GATHER_W 16.0   /* widest kernel computed by gather               */

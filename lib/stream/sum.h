@@ -22,7 +22,7 @@
  * call site of every copy of the fast loops they made the library 20
  * times larger, for a call per output that costs nothing next to a sum
  * over 3 channels or more. */
-#include "map_impl.h"
+#include "time_map.h"
 
 /* Tap j's frame as IN_T samples. */
 #define RPI_TAP(IN_T, j) ((const IN_T *)x[j])

@@ -13,7 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "map_impl.h"
+#include "time_map.h"
 #include "stream_impl.h"
 #include "reparam.h"
 

@@ -1,8 +1,12 @@
 /*
- * map_impl.h - what the library's modules share and hosts never see.
+ * time_map.h - the time map's inside (doc/DESIGN.md, "The time map"): the
+ * velocity grammar's points, the pieces and their closed forms, the map
+ * object and what the files of lib/map/ share; the stream reads the map
+ * through it, the LFO's one shape is here for the live stream too. Hosts
+ * never see it.
  */
-#ifndef RPI_INTERNAL_H
-#define RPI_INTERNAL_H
+#ifndef RPI_TIME_MAP_H
+#define RPI_TIME_MAP_H
 
 #include <stddef.h>
 #include "reparam.h"

@@ -1,5 +1,5 @@
 /*
- * plugins/reparam.c - the library as a plugin of include/reparam_plugin.h,
+ * plugins/offline.c - the library as a plugin of include/reparam_plugin.h,
  * with two labels:
  *   reparam  a velocity file (or its text), mode, quality, length, keep-ends,
  *            curve
