@@ -1,5 +1,5 @@
 /*
- * host.c - see host.h.
+ * plugin_host.c - see plugin_host.h.
  */
 #define _POSIX_C_SOURCE 200809L
 #include <dirent.h>

@@ -1,5 +1,5 @@
 /*
- * host.h - the plugin loader that `reparam --plugin` and `--list-plugins`
+ * plugin_host.h - the plugin loader that `reparam --plugin` and `--list-plugins`
  * use: finds a plugin file on the search path, opens it, and checks each
  * descriptor's ABI version and struct size before reading anything else.
  *

@@ -15,9 +15,9 @@
  * (not sin(pi k) rounded), so that integer positions give the input sample
  * itself: v = 1 is the identity, bit for bit, as with the tent and Keys.
  *
- * It is the kernel that shows what a new one costs: this file, one line
- * in kernel_list.c's table, one in the Makefile, its value in rp_kernel. It has
- * no fast loop (fast = NULL): the stream's generic path runs it.
+ * It is the kernel that shows what a new one costs: this file, its line
+ * in kernel_list.c's table and its value in rp_kernel. No loop is picked
+ * for it (loops.c): the stream's generic path runs it.
  */
 #include <math.h>
 
