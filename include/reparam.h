@@ -147,7 +147,9 @@ const char *rp_map_error(const rp_map *map);
  * 1, or the config's); positions are clamped into [0, N-1] as output
  * mode's are. A --map table (its "k,position,step" header, in frames)
  * reads as keys, each key's slope the table's step, and replays its
- * positions and steps bit for bit (inside the input). The step h is the
+ * positions and steps bit for bit (inside the input), and with them the
+ * samples of every kernel of one stage (not the sinc kernels': their
+ * filters follow the curve's constant pieces, which a table lacks). The step h is the
  * warp's slope. Errors as for the velocity loaders, and
  * RP_ERR_ARG for a map not in output mode. */
 int rp_map_load_warp_file(rp_map *map, const char *path);

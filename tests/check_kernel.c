@@ -188,79 +188,91 @@ START_TEST(sinc_tables_match_kaiser)
 }
 END_TEST
 
-/* The phase table of a width (kernel.h, doc/DESIGN.md "The phase
- * table"): at every width it may be built for, each weight inside the
- * support is the analytic kernel at ((u - r) - f) / w within -160 dB of
- * its peak, the inside is the one run rpi_phase_span gives, and the cells
- * join where they meet. */
-START_TEST(phase_tables_match_kaiser)
+/* The two stages' designs (kernel_sinc.c, doc/DESIGN.md "Two stages"):
+ * stage A's taps at every width the stages serve, at both rates, have
+ * each phase summing to 1 and the response the design asks, measured by
+ * their transform in long double: flat to 2e-8 through the passband (0.9
+ * / 0.95 of the output's Nyquist), at or below -150 / -160 dB from the
+ * Nyquist of the output on; stage B's table is the Kaiser sinc within
+ * -150 dB of its peak, and each cell's row sums are its weights' sum. */
+static long double response(const double *taps, long long m, long double f)
 {
-    static const struct {
-        rp_kernel id;
-        double beta, fc;
-    } designs[] = { { RP_KERNEL_SINC, 12.8, 0.475 }, { RP_KERNEL_SINC_BEST, 14.8, 0.4875 } };
-    const double widths[] = { 1.0594630943592953, 1.35, 1.9999999999, 2.0, 3.1, 7.9, 16.0 };
-    double worst_of[2] = { 0, 0 };
+    long double re = 0;
+    long long n;
+    for (n = -m; n <= m; n++)
+        re += taps[n + m] * cosl(2 * 3.14159265358979323846264338L * f * (long double)n);
+    return re;
+}
+
+START_TEST(two_stage_designs)
+{
+    static const rp_kernel ids[] = { RP_KERNEL_SINC, RP_KERNEL_SINC_BEST };
+    static const double widths[] = { 1.0, 1.37, 1.999, 2.0, 3.1, 4.0, 7.9, 8.0 };
     size_t d, wi;
-    for (d = 0; d < 2; d++)
+    for (d = 0; d < 2; d++) {
+        kernel kn;
+        const rpi_two_design *two;
+        double pass_err = 0, stop = 0, b_err = 0, b_peak;
+        uint64_t seed = 3;
+        int s, i;
+        ck_assert_int_eq(rpi_kernel_init(&kn, rpi_kernel_find(ids[d])), RP_OK);
+        two = kn.d->two;
+        ck_assert_ptr_nonnull(two);
         for (wi = 0; wi < sizeof widths / sizeof widths[0]; wi++) {
-            kernel kn;
-            uint64_t seed = 11 + wi;
-            const double w = widths[wi];
-            double S, peak, worst = 0;
-            int n;
-            ck_assert_int_eq(rpi_kernel_init(&kn, rpi_kernel_find(designs[d].id)), RP_OK);
-            ck_assert_int_eq(rpi_kernel_phase(&kn, w), RP_OK);
-            S = kn.d->support;
-            peak = (double)kaiser_sinc_ref(0, S, designs[d].beta, designs[d].fc);
-            ck_assert(kn.phase_w == w && kn.phase_r == (long long)ceil(S * kn.phase_w) &&
-                      kn.ptaps == 2 * (size_t)kn.phase_r + 2);
-            ck_assert(rpi_phase_serves(&kn, 1.0 / w, kn.phase_r));
-            ck_assert(!rpi_phase_serves(&kn, 1.0 / w, kn.phase_r + 1));
-            /* a cell is no wider in x than the base table's sub-interval */
-            ck_assert((double)kn.psub * w >= (double)kn.sub);
-            for (n = 0; n < (tu_light() ? 100 : 1000); n++) {
-                double f = tu_uniform(&seed), t;
-                const double *cell = rpi_phase_cell(&kn, f, &t);
-                long long ua, ub, u, pick[6], wrong = 0;
-                int q;
-                rpi_phase_span(&kn, f, &ua, &ub);
-                ck_assert(ua <= ub);
-                for (u = 0; u < (long long)kn.ptaps; u++)
-                    wrong += rpi_phase_inside(&kn, u, f) != (u >= ua && u <= ub);
-                ck_assert_msg(wrong == 0, "%s at w = %g, f = %.17g: the inside is not ua .. ub",
-                              kn.d->name, w, f);
-                /* the weights at the support's ends, the middle, and three more */
-                pick[0] = ua;
-                pick[1] = ub;
-                pick[2] = kn.phase_r;
-                for (q = 3; q < 6; q++)
-                    pick[q] = ua + (long long)(tu_uniform(&seed) * (double)(ub - ua));
-                for (q = 0; q < 6; q++) {
-                    long double x = ((long double)(pick[q] - kn.phase_r) - f) / w;
-                    double e = fabs(rpi_phase_weight(cell, kn.ptaps, pick[q], t) -
-                                    (double)kaiser_sinc_ref(x, S, designs[d].beta,
-                                                            designs[d].fc));
-                    worst = e > worst ? e : worst;
-                }
+            int up = widths[wi] < 2.0 ? 2 : 1, ph, q;
+            long long m = rpi_two_half(&kn, widths[wi], up), n;
+            double *taps = malloc((size_t)(2 * m + 1) * sizeof *taps);
+            long double nyq = 0.5L / (widths[wi] * up); /* the output's, cycles a sample */
+            ck_assert_int_eq(rpi_two_stage_a(&kn, widths[wi], up, taps), m);
+            for (ph = 0; ph < up; ph++) {
+                long double sum = 0;
+                for (n = -m; n <= m; n++)
+                    if (((n % up) + up) % up == ph)
+                        sum += taps[n + m];
+                ck_assert_msg(fabsl(sum - 1) < 1e-14L, "phase %d sums to %.17Lg", ph, sum);
             }
-            ck_assert_msg(worst <= 1e-8 * peak, "%s at w = %g: worst phase error %.3g of the peak",
-                          kn.d->name, w, worst / peak);
-            /* either side of a cell's boundary */
-            for (n = 1; n < kn.psub; n++) {
-                double f = (double)n / kn.pscale, fb = nextafter(f, 0.0), t, tb;
-                const double *c = rpi_phase_cell(&kn, f, &t), *cb = rpi_phase_cell(&kn, fb, &tb);
-                long long u = kn.phase_r;
-                ck_assert(t == 0.0 && c != cb);
-                ck_assert_double_eq_tol(rpi_phase_weight(c, kn.ptaps, u, t),
-                                        rpi_phase_weight(cb, kn.ptaps, u, tb), 1e-13 * peak);
+            for (q = 0; q < (tu_light() ? 20 : 200); q++) {
+                long double f = nyq * two->a_pass * tu_uniform(&seed);
+                long double e = fabsl(response(taps, m, f) / up - 1);
+                long double fs = nyq + (0.5L / up - nyq) * tu_uniform(&seed);
+                long double st = fabsl(response(taps, m, fs)) / up;
+                pass_err = e > pass_err ? (double)e : pass_err;
+                stop = st > stop ? (double)st : stop;
             }
-            if (worst / peak > worst_of[d])
-                worst_of[d] = worst / peak;
-            rpi_kernel_fini(&kn);
+            free(taps);
         }
-    printf("kernel: phase tables within %.2f (sinc) and %.2f dB (sinc-best) of the Kaiser "
-           "sinc's peak\n", 20 * log10(worst_of[0]), 20 * log10(worst_of[1]));
+        printf("kernel: %s stage A: passband within %.2g, stopband %.1f dB\n", kn.d->name,
+               pass_err, 20 * log10(stop));
+        ck_assert_msg(pass_err < 2e-8, "%s: stage A passband off by %.3g", kn.d->name, pass_err);
+        ck_assert_msg(20 * log10(stop) <= -two->a_db + 15, "%s: stage A stopband %.1f dB",
+                      kn.d->name, 20 * log10(stop));
+        /* stage B: the table against the formula, and its row sums */
+        b_peak = (double)kaiser_sinc_ref(0, two->b_half, 0.1102L * (two->b_db - 8.7L),
+                                         two->b_cutoff);
+        for (s = 0; s < kn.bsub; s++)
+            for (i = 0; i < 8; i++) {
+                double u = (double)i / 8.0, f = ((double)s + u) / kn.bscale, W = 0, Wt;
+                const double *c = kn.btab + (size_t)s * 4 * (size_t)kn.btaps;
+                const double *bs = kn.bsum + (size_t)s * 4;
+                int t, T = kn.btaps;
+                for (t = 0; t < T; t++) {
+                    double wt = c[t] + u * (c[T + t] + u * (c[2 * T + t] + u * c[3 * T + t]));
+                    double ref = (double)kaiser_sinc_ref(f + two->b_half - 1 - t, two->b_half,
+                                                         0.1102L * (two->b_db - 8.7L),
+                                                         two->b_cutoff);
+                    double e = fabs(wt - ref);
+                    b_err = e > b_err ? e : b_err;
+                    W += wt;
+                }
+                Wt = bs[0] + u * (bs[1] + u * (bs[2] + u * bs[3]));
+                ck_assert_double_eq_tol(W, Wt, 1e-14);
+            }
+        printf("kernel: %s stage B table within %.1f dB of its peak\n", kn.d->name,
+               20 * log10(b_err / b_peak));
+        ck_assert_msg(b_err <= 3e-8 * b_peak, "%s: stage B table off by %.3g of its peak",
+                      kn.d->name, b_err / b_peak);
+        rpi_kernel_fini(&kn);
+    }
 }
 END_TEST
 
@@ -316,7 +328,7 @@ int main(void)
         { the_list_of_kernels, 0 },
         { lanczos3_weights, 0 },
         { sinc_tables_match_kaiser, 0 },
-        { phase_tables_match_kaiser, 0 },
+        { two_stage_designs, 0 },
         { run_sums_match_taps, 0 }
     };
     return tu_main("kernel", 300, TU_TESTS(tests));

@@ -327,6 +327,10 @@ START_TEST(render_ranges_join)
           RP_MODE_OUTPUT, 12000 },
         { "0 1\n20% 0.3\n50% 2.5\n70% 0.8\n100% 1.2\n", RP_MODE_SOURCE, 9000 },
         { "0 1.0594630943592953\n", RP_MODE_SOURCE, 36000 },
+        /* a reverse back to near the start, then forward: the two stages'
+         * first block, its frames before 0 held, read again by a range
+         * that starts in the reverse (a window that had moved past frame 1) */
+        { "0 1\n0.05 1\n0.08 0\n0.1 0\n0.1 -1\n0.15 -1\n0.2 1\n", RP_MODE_OUTPUT, 14400 },
     };
     const int ch = 2;
     size_t ci, ki;

@@ -292,19 +292,16 @@ START_TEST(simd_copy_agrees)
 }
 END_TEST
 
-/* The phase table (doc/DESIGN.md, "The phase table"): a constant speed
- * above 1 long enough to have one gives the generic path's bytes on every
- * copy of the loops and for any blocks, with the table built (the memory
- * figure counts it), for one, two and three channels (the one-pass loop
- * and the general sums), and where a ramp runs into the constant piece
- * (outputs of other widths around it keep the table's rule: theirs do not
- * match it). */
-START_TEST(phase_table_agrees)
+/* The two stages (two_stage.c) give the same bytes on every copy of the
+ * loops (the FFT's), for any blocks, with the generic path, for one, two
+ * and three channels (a pair through one transform, and a lone channel),
+ * at constant speeds below and above 2 (the oversampled grid and the
+ * decimated one) and where a ramp runs into a constant piece (the blend of
+ * the grid's filters meets that piece's own). */
+START_TEST(two_stages_agree)
 {
     const char *maps[] = { "0 1.0594630943592953\n", "0 2.3\n",
                            "0 0.7\n2000f 1.35\n" };
-    /* each long enough for 32768 outputs at the constant speed (the
-     * table's least span, stream_impl.h) */
     const size_t lengths[] = { 36000, 78000, 47000 };
     const int chans[] = { 1, 2, 3 };
     size_t mi, ci;
@@ -329,7 +326,7 @@ START_TEST(phase_table_agrees)
                     M = (size_t)rp_map_output_length(map, (long long)n);
                     st = rp_stream_new(map, ch, kern, type, &err);
                     ck_assert_ptr_nonnull(st);
-                    ck_assert_msg(st->kern.phase != NULL, "map %zu: no phase table", mi);
+                    ck_assert_msg(st->two != NULL, "map %zu: no two stages", mi);
                     rp_stream_free(st);
                     xf = noise_f(n, ch, 23 + mi);
                     x = malloc(n * ch * sz);
@@ -364,7 +361,8 @@ END_TEST
 
 /* An infinity reaches only the outputs whose kernel weighs its frame: a
  * zero weight leaves the tap out, it does not multiply it (0 * Inf would be
- * NaN). Checked against the weights worked out here for every output. */
+ * NaN). Checked against the weights worked out here for every output; for
+ * the two stages, no output whose blocks do not hold the frame. */
 START_TEST(infinity_stays_in_its_taps)
 {
     const char *maps[] = { "0 0.5\n", "0 2\n", "0 1.5\n", RAMPED };
@@ -385,16 +383,38 @@ START_TEST(infinity_stays_in_its_taps)
                     x[bad * ch + c] = INFINITY;
                 ck_assert_uint_eq(run_copy(map, ch, kern, RP_SAMPLE_FLOAT, x, n, y, M + 1,
                                            RPI_SIMD_AVX512), M);
-                for (q = 0; q < M; q++) {
-                    double p = rp_map_position(map, (double)q), h = rp_map_step(map, (double)q);
-                    double w = h > 1 ? h : 1, iw = w == 1.0 ? 1.0 : 1.0 / w;
-                    int hits = fabs((double)bad - p) < S * w + 1 &&
-                               kern_w(&kn, ((double)bad - p) * iw) != 0.0;
-                    touched += hits;
-                    for (c = 0; c < ch; c++)
-                        ck_assert_msg(isfinite(y[q * ch + c]) == !hits,
-                                      "map %zu kernel %d: output %zu at p = %.17g %s the "
-                                      "infinity", mi, k, q, p, hits ? "lost" : "caught");
+                {
+                    int err;
+                    rp_stream *st = rp_stream_new(map, ch, kern, RP_SAMPLE_FLOAT, &err);
+                    for (q = 0; q < M; q++) {
+                        double p = rp_map_position(map, (double)q), h = rp_map_step(map, (double)q);
+                        double w = h > 1 ? h : 1, iw = w == 1.0 ? 1.0 : 1.0 / w;
+                        int hits = fabs((double)bad - p) < S * w + 1 &&
+                                   kern_w(&kn, ((double)bad - p) * iw) != 0.0, may = hits;
+                        two_plan pl = { 0, { 0, 0 }, 0 };
+                        if (st->two)
+                            rpi_two_plan(st->two, w, &pl);
+                        if (pl.n > 0) {
+                            /* the two stages: stage A's transform spreads it
+                             * over the blocks that hold it, no further */
+                            long long lo, hi;
+                            rpi_two_span(st->two, &pl, p, &lo, &hi);
+                            may = lo <= (long long)bad && (long long)bad <= hi;
+                            hits = fabs((double)bad - p) < 2.0;
+                        }
+                        touched += hits;
+                        for (c = 0; c < ch; c++) {
+                            if (hits)
+                                ck_assert_msg(!isfinite(y[q * ch + c]),
+                                              "map %zu kernel %d: output %zu at p = %.17g lost "
+                                              "the infinity", mi, k, q, p);
+                            if (!may)
+                                ck_assert_msg(isfinite(y[q * ch + c]),
+                                              "map %zu kernel %d: output %zu at p = %.17g caught "
+                                              "the infinity", mi, k, q, p);
+                        }
+                    }
+                    rp_stream_free(st);
                 }
                 ck_assert_uint_gt(touched, 0);
                 rpi_kernel_fini(&kn);
@@ -431,37 +451,103 @@ START_TEST(block_invariance_sinc)
 }
 END_TEST
 
+/* Frame i of x (n frames of ch), the ends held. */
+static double held(const double *x, size_t n, int ch, long long i, int c)
+{
+    long long ii = i < 0 ? 0 : (i >= (long long)n ? (long long)n - 1 : i);
+    return x[(size_t)ii * (size_t)ch + (size_t)c];
+}
+
+/* The two stages' output at p by filter w, naively (doc/DESIGN.md "Two
+ * stages"): z[m] = sum_q taps[q] x_up[m dec - q] in long double, by
+ * direct convolution, x_up the input at up samples a frame (zero
+ * between), then stage B's weights from the kernel's table over the
+ * 2 b_half taps around p up / dec, normalized by their sum. */
+static long double two_naive(const kernel *kn, double w, const double *x, size_t n, int ch,
+                             int c, double p)
+{
+    int D = 1, up, dec, T = kn->btaps, half = kn->d->two->b_half, t;
+    long long m, j0, q;
+    double zpos, f, u, *taps;
+    long double acc = 0, ws = 0;
+    const double *cell;
+    while (D < 64 && 2.0 * D <= w)
+        D *= 2;
+    up = D == 1 ? 2 : 1;
+    dec = D == 1 ? 1 : D / 2;
+    m = rpi_two_half(kn, w, up);
+    taps = malloc((size_t)(2 * m + 1) * sizeof *taps);
+    rpi_two_stage_a(kn, w, up, taps);
+    zpos = p * up / dec;
+    j0 = (long long)floor(zpos);
+    f = zpos - (double)j0;
+    u = f * kn->bscale;
+    cell = kn->btab + (size_t)(int)u * 4 * (size_t)T;
+    u -= (double)(int)u;
+    for (t = 0; t < T; t++) {
+        long long zm = j0 - half + 1 + t;
+        long double z = 0;
+        double wt = cell[t] + u * (cell[T + t] + u * (cell[2 * T + t] + u * cell[3 * T + t]));
+        for (q = -m; q <= m; q++) {
+            long long at = zm * dec - q;   /* a sample at up a frame */
+            if (((at % up) + up) % up == 0)
+                z += (long double)taps[q + m] * held(x, n, ch, at / up, c);
+        }
+        acc += (long double)wt * z;
+        ws += wt;
+    }
+    free(taps);
+    return acc / ws;
+}
+
 /* y[k] by the formula, naively: all taps, ends held, in long double; an
  * output at or before the first frame is that frame, one at or past the
- * last the last frame (doc/DESIGN.md, "The ends"). */
+ * last the last frame (doc/DESIGN.md, "The ends"). A kernel in two stages
+ * is their model above where they serve the output's width (the plan, the
+ * filters and the blend as the stream's). */
 static void naive(const rp_map *map, rp_kernel kern, const double *x, size_t n, int ch,
                   double *y, size_t M)
 {
     kernel kn = kern_make(kern);
     double S = kn.d->support;
     size_t k;
+    int err;
+    rp_stream *st = rp_stream_new(map, ch, kern, RP_SAMPLE_DOUBLE, &err);
+    ck_assert_ptr_nonnull(st);
     for (k = 0; k < M; k++) {
         double p = rp_map_position(map, (double)k), h = rp_map_step(map, (double)k);
         double w = h > 1 ? h : 1;
         long long lo = (long long)floor(p - S * w) - 1, hi = (long long)ceil(p + S * w) + 1, i;
         long double ws = 0, acc[8] = { 0 };
         int c;
+        two_plan pl = { 0, { 0, 0 }, 0 };
         if (p <= 0 || p >= (double)(n - 1)) {
             size_t e = p <= 0 ? 0 : n - 1;
             for (c = 0; c < ch; c++)
                 y[k * (size_t)ch + (size_t)c] = x[e * (size_t)ch + (size_t)c];
             continue;
         }
+        if (st->two)
+            rpi_two_plan(st->two, w, &pl);
+        if (pl.n > 0) {
+            for (c = 0; c < ch; c++) {
+                long double y0 = two_naive(&kn, pl.w[0], x, n, ch, c, p);
+                if (pl.n == 2 && pl.alpha > 0)
+                    y0 += pl.alpha * (two_naive(&kn, pl.w[1], x, n, ch, c, p) - y0);
+                y[k * (size_t)ch + (size_t)c] = (double)y0;
+            }
+            continue;
+        }
         for (i = lo; i <= hi; i++) {
-            long long ii = i < 0 ? 0 : (i >= (long long)n ? (long long)n - 1 : i);
             double wt = kern_w(&kn, ((double)i - p) / w);
             ws += wt;
             for (c = 0; c < ch; c++)
-                acc[c] += (long double)wt * x[(size_t)ii * (size_t)ch + (size_t)c];
+                acc[c] += (long double)wt * held(x, n, ch, i, c);
         }
         for (c = 0; c < ch; c++)
             y[k * (size_t)ch + (size_t)c] = (double)(acc[c] / ws);
     }
+    rp_stream_free(st);
     rpi_kernel_fini(&kn);
 }
 
@@ -933,7 +1019,7 @@ int main(void)
         { block_invariance_ramped, 0 },
         { channel_counts_agree, 0 },
         { simd_copy_agrees, 0 },
-        { phase_table_agrees, 0 },
+        { two_stages_agree, 0 },
         { infinity_stays_in_its_taps, 0 },
         { block_invariance_wild_and_unknown_length, 0 },
         { block_invariance_sinc, 0 },

@@ -102,7 +102,9 @@ END_TEST
 
 /* A map's --map table (k, p, h at %.17g, under its header) read back as
  * keys gives its positions and steps bit for bit inside the input, and so
- * its samples. */
+ * the samples of a kernel of one stage (the sinc kernels' two stages also
+ * choose their filters by the map's constant pieces, which a table does
+ * not carry: doc/DESIGN.md, "Two stages"). */
 START_TEST(map_table_replays)
 {
     const long long n = 3000;
@@ -140,10 +142,10 @@ START_TEST(map_table_replays)
         uint64_t seed = 5;
         for (k = 0; k < n; k++)
             x[k] = tu_uniform(&seed) - 0.5;
-        ck_assert_int_eq(rp_retime_double(src, 1, RP_KERNEL_SINC, x, (size_t)n, a, (size_t)M, &made),
-                         RP_OK);
-        ck_assert_int_eq(rp_retime_double(w, 1, RP_KERNEL_SINC, x, (size_t)n, b, (size_t)M, &made),
-                         RP_OK);
+        ck_assert_int_eq(rp_retime_double(src, 1, RP_KERNEL_LANCZOS3, x, (size_t)n, a, (size_t)M,
+                                          &made), RP_OK);
+        ck_assert_int_eq(rp_retime_double(w, 1, RP_KERNEL_LANCZOS3, x, (size_t)n, b, (size_t)M,
+                                          &made), RP_OK);
         ck_assert(memcmp(a, b, inside * sizeof *a) == 0);
         free(x);
         free(a);

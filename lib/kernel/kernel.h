@@ -19,6 +19,22 @@
 
 typedef struct kernel kernel;
 
+/* A kernel made in two stages (doc/DESIGN.md, "Two stages"; the sinc
+ * kernels): stage A, a low-pass at the output's Nyquist (the input's at
+ * w <= 1) oversampling the input 2x, or decimating it for wider outputs,
+ * and stage B, a short interpolator that is never stretched. */
+typedef struct rpi_two_design {
+    double a_db;        /* stage A's attenuation                          */
+    double a_pass;      /* its passband edge, a fraction of the output's  */
+                        /* Nyquist (the stopband starts at it)           */
+    int b_half;         /* stage B: 2 b_half taps, in samples of z        */
+    double b_cutoff;    /* its cutoff, cycles a sample of z               */
+    double b_db;        /* its attenuation                                */
+    int b_sub_shift;    /* its table: 2^b_sub_shift cells a sample        */
+    double w_max;       /* the widest output the two stages make; wider   */
+                        /* outputs are the sum over K                     */
+} rpi_two_design;
+
 #define KERNEL_MAX_LANES 16
 
 /* What the loops know of a kernel beyond its weight function: the tent and
@@ -49,10 +65,8 @@ typedef struct kernel_desc {
     int (*init)(kernel *k);
     /* K(x); 0 outside (-support, support). */
     double (*weight)(const kernel *k, double x);
-    /* Build the phase table of one width w > 1 (below, "The phase
-     * table"); RP_OK or RP_ERR_NOMEM. NULL: the kernel has none, and every
-     * output's weights come from `weight`. */
-    int (*phase)(kernel *k, double w);
+    /* The two stages' design, or NULL: every output is the sum over K. */
+    const rpi_two_design *two;
 } kernel_desc;
 
 /* One stream's kernel: the descriptor and what init built. */
@@ -79,25 +93,12 @@ struct kernel {
     double scale;       /* sub, as a double: (x + S) * scale indexes        */
     double limit;       /* units * sub: the end of the table                */
 
-    /* The phase table (doc/DESIGN.md, "The phase table"): at one width
-     * w > 1, chosen for the stream from its map (the longest piece of
-     * constant speed), the weight of candidate tap u = i - (i0 - r) of an
-     * output at p = i0 + f is a cubic in f on each of psub cells of
-     * [0, 1), not a lookup per tap: coefficient c of cell s of tap u at
-     * phase[(s * 4 + c) * ptaps + u] (taps contiguous, as `table` at
-     * w = 1). NULL when there is none. It serves every output whose
-     * 1 / w is phase_inv_w and whose r is phase_r (rpi_phase_serves):
-     * a rule on the output alone, so the bytes do not depend on blocks. */
-    double *phase;
-    double phase_w;     /* the width it was built for (its 8 bytes also keep */
-                        /* rp_stream's layout: without them two-channel sinc */
-                        /* at v = 2.3 measured 5 % slower, see DESIGN "Fast  */
-                        /* paths" on placement)                             */
-    double phase_inv_w; /* 1 / phase_w                                      */
-    long long phase_r;  /* ceil(S phase_w): the candidates i0 - r .. i0 + r + 1 */
-    size_t ptaps;       /* 2 r + 2                                          */
-    int psub;           /* cells per unit of f, a power of 2                */
-    double pscale;      /* psub, as a double                                */
+    /* Stage B's table (kernel_sinc.c's two_build), kernels with `two`:
+     * the cubics of the btaps weights by cell of the fraction, and of
+     * their sum */
+    double *btab, *bsum;
+    int btaps, bsub;
+    double bscale;      /* bsub, as a double                              */
 };
 
 /* The descriptor of a kernel id, NULL if unknown; the list, by index. */
@@ -108,9 +109,12 @@ const kernel_desc *rpi_kernel_at(size_t index);
 int rpi_kernel_init(kernel *k, const kernel_desc *d);
 void rpi_kernel_fini(kernel *k);
 
-/* Build k's phase table for width w (1 < w <= GATHER_W) where its
- * descriptor has one; RP_OK (also when it has none) or RP_ERR_NOMEM. */
-int rpi_kernel_phase(kernel *k, double w);
+/* Stage A of a kernel with two stages, for outputs of width w at `up`
+ * samples an input frame (2: the oversampled grid; 1: the input's): its
+ * half-length m (rpi_two_half), and its 2 m + 1 taps, centred, each of its
+ * `up` phases summing to 1 (rpi_two_stage_a; taps holds 2 m + 1). */
+long long rpi_two_half(const kernel *k, double w, int up);
+long long rpi_two_stage_a(const kernel *k, double w, int up, double *taps);
 
 /* The cubic through v[0 .. 3] at t = 0, 1/3, 2/3, 1, as c0 + t (c1 +
  * t (c2 + t c3)), each coefficient `stride` apart in c (kernel_run.c). */
@@ -179,52 +183,6 @@ static inline double kernel_weight(const kernel *k, double x)
     if (k->d->family == RPI_FAMILY_KEYS)
         return rpi_keys(x);
     return k->d->weight(k, x);
-}
-
-/* Whether the phase table gives the weights of an output of width
- * 1 / inv_w with candidates i0 - r .. i0 + r + 1. */
-static inline int rpi_phase_serves(const kernel *k, double inv_w, long long r)
-{
-    return k->phase && inv_w == k->phase_inv_w && r == k->phase_r;
-}
-
-/* Whether candidate u of an output at fraction f = p - floor(p) lies
- * inside the support: |(u - r) - f| / w < S, in this one expression on
- * every path. */
-static inline int rpi_phase_inside(const kernel *k, long long u, double f)
-{
-    return fabs(((double)(u - k->phase_r) - f) * k->phase_inv_w) < k->half;
-}
-
-/* The candidates inside the support at fraction f: ua .. ub (u = 0 and
- * u = 2r + 1 never are; the distances grow with u, so the inside is one
- * run). */
-static inline void rpi_phase_span(const kernel *k, double f, long long *ua, long long *ub)
-{
-    long long a = 1, b = (long long)k->ptaps - 2;
-    while (a <= b && !rpi_phase_inside(k, a, f))
-        a++;
-    while (b >= a && !rpi_phase_inside(k, b, f))
-        b--;
-    *ua = a;
-    *ub = b;
-}
-
-/* The cell of f and the place in it: s = floor(f psub), t = f psub - s,
- * both exact (psub is a power of 2, 0 <= f < 1). */
-static inline const double *rpi_phase_cell(const kernel *k, double f, double *t)
-{
-    double q = f * k->pscale;
-    int s = (int)q;
-    *t = q - (double)s;
-    return k->phase + (size_t)s * 4 * k->ptaps;
-}
-
-/* The weight of candidate u from its cell's rows c (rpi_phase_cell): the
- * expression every path computes. */
-static inline double rpi_phase_weight(const double *c, size_t T, long long u, double t)
-{
-    return c[u] + t * (c[T + u] + t * (c[2 * T + u] + t * c[3 * T + u]));
 }
 
 #endif

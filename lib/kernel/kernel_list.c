@@ -93,22 +93,20 @@ void rpi_kernel_fini(kernel *k)
 {
     free(k->table);
     free(k->by_sub);
-    free(k->phase);
+    free(k->btab);
+    free(k->bsum);
     k->table = NULL;
     k->by_sub = NULL;
-    k->phase = NULL;
+    k->btab = NULL;
+    k->bsum = NULL;
 }
 
-int rpi_kernel_phase(kernel *k, double w)
-{
-    return k->d->phase ? k->d->phase(k, w) : RP_OK;
-}
 
 size_t rpi_kernel_memory(const kernel *k)
 {
     size_t one = k->units * (size_t)k->sub * 4 * sizeof(double);
     return (k->table ? one : 0) + (k->by_sub ? one + 4 * sizeof(double) : 0) +
-           (k->phase ? k->ptaps * (size_t)k->psub * 4 * sizeof(double) : 0);
+           (k->btab ? (size_t)k->bsub * 4 * ((size_t)k->btaps + 1) * sizeof(double) : 0);
 }
 
 long long rpi_kernel_max_taps(const kernel_desc *d, double w)

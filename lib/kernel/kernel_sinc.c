@@ -1,28 +1,24 @@
 /*
  * kernel_sinc.c - the Kaiser-windowed sinc kernels `sinc` and `sinc-best`
- * (doc/DESIGN.md, "The sinc kernels").
+ * (doc/DESIGN.md, "The sinc kernels" and "Two stages").
+ *
+ * Up to a width of the design's w_max (8) an output is made in two stages
+ * (below, and lib/stream/two_stage.c): this file designs stage A's taps for
+ * a width and builds stage B's table. Wider outputs (a speed above 8) are
+ * the one-stage sum over
  *
  *   K(x) = 2 fc sinc(2 fc x) I0(beta sqrt(1 - (x/S)^2)) / I0(beta),  |x| < S
  *
  * in units of the kernel's x = (i - p) / w: the stopband starts at 0.5
- * cycles per unit, the output's Nyquist (the input's at w = 1), so nothing
- * folds back. The cutoff fc sits in the middle of the transition band
- * between the passband edge (0.45 / 0.475: 0.9 / 0.95 of Nyquist) and 0.5;
- * S and beta were chosen with a double-precision model of the stream's sum
- * (the figures are in doc/DESIGN.md) and are checked by the quality tests.
- *
- * K is not evaluated per tap: each stream builds a table of cubics, one per
- * sub-interval of width 1/sub, through K at t = 0, 1/3, 2/3 and 1 of it
- * (exact at the ends, so the pieces join). Their error (about 0.04 /
- * sub^4 of K's peak) stays below -160 dB: 32 sub-intervals for sinc, 64 for
- * sinc-best (the kernel tests measure it). The weight is then
- * one Horner step from four table entries:
+ * cycles per unit, the output's Nyquist, so nothing folds back; the cutoff
+ * fc sits in the middle of the transition band between the passband edge
+ * (0.45 / 0.475: 0.9 / 0.95 of Nyquist) and 0.5. K is a table of cubics,
+ * one per sub-interval of width 1/sub, through K at t = 0, 1/3, 2/3 and 1
+ * of it (exact at the ends, so the pieces join), within -160 dB of K's
+ * peak (32 sub-intervals for sinc, 64 for sinc-best; the kernel tests
+ * measure it):
  *   pos = (x + S) * sub,  j = floor(pos),  t = pos - j,
  *   K = c0 + t (c1 + t (c2 + t c3))  of sub-interval j mod sub of unit j / sub.
- * That is the weight function every path uses; the fast loops compute the
- * same expression (fast_sinc_core.h). The exception, for the outputs of
- * one width w > 1 a stream chooses: the phase table (sinc_phase below,
- * kernel.h, doc/DESIGN.md "The phase table").
  */
 #include <math.h>
 #include <stdlib.h>
@@ -46,8 +42,7 @@ static const sinc_design design_best = { 192, 14.8, 0.4875, 6 };
 /* I0(z), the modified Bessel function of order 0, by its power series in
  * q = z^2 / 4: sum q^k / (k!)^2. For q >= 0 every term is positive, so
  * no cancellation; 64 terms reach 1e-17 for z <= 30. q < 0 (z imaginary:
- * J0 of |z|, the window continued past its ends, see kaiser_sinc) only
- * occurs for small |q| there, where the terms fall fast. inv_k2[k] =
+ * J0 of |z|) does not occur here. inv_k2[k] =
  * 1 / k^2, so that the loop has no division. */
 static double bessel_i0q(double q, const double *inv_k2)
 {
@@ -65,38 +60,36 @@ static double bessel_i0(double z, const double *inv_k2)
     return bessel_i0q(0.25 * z * z, inv_k2);
 }
 
-/* K(x); with `continued`, the same formula past the support's ends, the
- * window's I0(beta sqrt(1 - r^2)) continued analytically for r^2 > 1 (a
- * smooth function there), where the phase table's cubics need values on
- * both sides of the end (they are cut at the end afterwards). */
-static double kaiser_eval(const sinc_design *d, double x, double i0_beta, const double *inv_k2,
-                          int continued)
-{
-    double r = x / d->half, y = 2.0 * d->cutoff * x, s;
-    double win = 1.0 - r * r;
-    if (win >= 0.0 || !continued) {
-        if (win <= 0.0)
-            win = 0.0;
-        win = bessel_i0(d->beta * sqrt(win), inv_k2) / i0_beta;
-    } else {
-        double z = d->beta * sqrt(-win);
-        win = bessel_i0q(-0.25 * z * z, inv_k2) / i0_beta;
-    }
-    s = y == 0.0 ? 1.0 : sin(PI * y) / (PI * y);
-    return 2.0 * d->cutoff * s * win;
-}
-
-static double kaiser_sinc(const sinc_design *d, double x, double i0_beta, const double *inv_k2)
-{
-    return kaiser_eval(d, x, i0_beta, inv_k2, 0);
-}
-
 static void inverse_squares(double *inv_k2)
 {
     int g;
     for (g = 1; g < I0_TERMS; g++)
         inv_k2[g] = 1.0 / ((double)g * (double)g);
     inv_k2[0] = 0.0;
+}
+
+/* Kaiser's beta for an attenuation of a dB (above 50). */
+static double beta_of(double a)
+{
+    return 0.1102 * (a - 8.7);
+}
+
+/* sinc(x) sin(pi x) / (pi x) times the Kaiser window of half-width m at
+ * x, i0_beta = I0(beta). */
+static double windowed_sinc(double x, double fc, double m, double beta, double i0_beta,
+                            const double *inv_k2)
+{
+    double r = x / m, win = 1.0 - r * r, y = 2.0 * fc * x;
+    if (!(win > 0.0))
+        win = 0.0;
+    win = bessel_i0(beta * sqrt(win), inv_k2) / i0_beta;
+    return 2.0 * fc * (y == 0.0 ? 1.0 : sin(PI * y) / (PI * y)) * win;
+}
+
+/* K(x) of a direct design (the outputs wider than the two stages serve). */
+static double kaiser_sinc(const sinc_design *d, double x, double i0_beta, const double *inv_k2)
+{
+    return windowed_sinc(x, d->cutoff, (double)d->half, d->beta, i0_beta, inv_k2);
 }
 
 static int sinc_build(kernel *k, const sinc_design *d)
@@ -140,70 +133,116 @@ static int sinc_build(kernel *k, const sinc_design *d)
     return RP_OK;
 }
 
+/* The two stages' designs (doc/DESIGN.md, "Two stages": the figures they
+ * were chosen by): stage A 165 / 175 dB with the passband to 0.9 / 0.95
+ * of the output's Nyquist, stage B 24 / 26 taps. */
+static const rpi_two_design two_sinc = { 165.0, 0.9, 12, 0.4875, 165.0, 5, 8.0 };
+static const rpi_two_design two_best = { 175.0, 0.95, 13, 0.5, 175.0, 6, 8.0 };
+
+/* ---- the two stages (doc/DESIGN.md, "Two stages") ---------------------
+ *
+ * Outputs up to the design's w_max are not summed over K at all: stage A
+ * turns the input into a signal z at 2 / D samples an input frame (a
+ * half-band 2x oversampler at w <= 1, and for wider outputs a low-pass at
+ * the output's Nyquist, decimated by D, a power of 2 no larger than w),
+ * and stage B, a short Kaiser sinc of 2 b_half taps that is never
+ * stretched, reads z at the output's exact position. Here: stage A's taps
+ * for a width, and stage B's table. */
+
+typedef struct two_params {
+    rpi_two_design two;
+    double a_beta, b_beta;
+} two_params;
+
+long long rpi_two_half(const kernel *k, double w, int up)
+{
+    const rpi_two_design *d = k->d->two;
+    /* the transition, cycles a sample at `up` samples an input frame:
+     * from the passband edge to the output's Nyquist, 0.5 / w */
+    double delta = (1.0 - d->a_pass) * 0.5 / (w * (double)up);
+    double len = (d->a_db - 8.0) / (2.285 * 2.0 * PI * delta);
+    return (long long)ceil(len / 2.0) + 1;
+}
+
+long long rpi_two_stage_a(const kernel *k, double w, int up, double *taps)
+{
+    const rpi_two_design *d = k->d->two;
+    long long m = rpi_two_half(k, w, up), n;
+    double inv_k2[I0_TERMS], beta = beta_of(d->a_db), i0_beta;
+    double fc = (1.0 + d->a_pass) / 2.0 * 0.5 / (w * (double)up);
+    int ph;
+    inverse_squares(inv_k2);
+    i0_beta = bessel_i0(beta, inv_k2);
+    for (n = -m; n <= m; n++)
+        taps[n + m] = (double)up * windowed_sinc((double)n, fc, (double)m, beta, i0_beta,
+                                                 inv_k2);
+    /* each of the `up` phases sums to 1: a constant stays that constant
+     * through the stage, at every place of the oversampled grid */
+    for (ph = 0; ph < up; ph++) {
+        long double sum = 0;
+        for (n = -m; n <= m; n++)
+            if (((n % up) + up) % up == ph)
+                sum += taps[n + m];
+        for (n = -m; n <= m; n++)
+            if (((n % up) + up) % up == ph)
+                taps[n + m] = (double)((long double)taps[n + m] / sum);
+    }
+    return m;
+}
+
+/* Stage B's table: for the fraction f of an output's place in z, in cell
+ * s = floor(f sub) at u = f sub - s, tap t's weight B(f + S_B - 1 - t) is
+ * the cubic btab[(s * 4 + c) * T + t] in u (c the power), through B at
+ * u = 0, 1/3, 2/3, 1; bsum[s * 4 + c] the same cubic of the cell's sum of
+ * weights (the taps' coefficients summed), so that an output's weight sum
+ * is one more Horner step. RP_OK or RP_ERR_NOMEM. */
+static int two_build(kernel *k)
+{
+    const rpi_two_design *d = k->d->two;
+    size_t T = 2 * (size_t)d->b_half, sub = (size_t)1 << d->b_sub_shift, s, t, g, c;
+    double inv_k2[I0_TERMS], beta = beta_of(d->b_db), i0_beta;
+    inverse_squares(inv_k2);
+    i0_beta = bessel_i0(beta, inv_k2);
+    k->btab = malloc(sub * 4 * T * sizeof(double));
+    k->bsum = malloc(sub * 4 * sizeof(double));
+    if (!k->btab || !k->bsum)
+        return RP_ERR_NOMEM;
+    for (s = 0; s < sub; s++) {
+        for (t = 0; t < T; t++) {
+            double v[4];
+            for (g = 0; g < 4; g++) {
+                double dist = ((double)s + (double)g / 3.0) / (double)sub +
+                              (double)d->b_half - 1.0 - (double)t;
+                v[g] = fabs(dist) < (double)d->b_half
+                           ? windowed_sinc(dist, d->b_cutoff, (double)d->b_half, beta, i0_beta,
+                                           inv_k2)
+                           : 0.0;
+            }
+            rpi_cubic_through(v, k->btab + s * 4 * T + t, T);
+        }
+        for (c = 0; c < 4; c++) {
+            long double sum = 0;
+            for (t = 0; t < T; t++)
+                sum += k->btab[(s * 4 + c) * T + t];
+            k->bsum[s * 4 + c] = (double)sum;
+        }
+    }
+    k->btaps = (int)T;
+    k->bsub = (int)sub;
+    k->bscale = (double)sub;
+    return RP_OK;
+}
+
 static int init_sinc(kernel *k)
 {
-    return sinc_build(k, &design_sinc);
+    int rc = sinc_build(k, &design_sinc);
+    return rc == RP_OK ? two_build(k) : rc;
 }
 
 static int init_best(kernel *k)
 {
-    return sinc_build(k, &design_best);
-}
-
-/* The phase table of width w (kernel.h, doc/DESIGN.md "The phase
- * table"): for candidate u of an output at p = i0 + f, the weight is
- * K(((u - r) - f) / w), a smooth function of f. Its cubics run on psub
- * cells of f through K's values at their thirds, evaluated by the formula
- * (continued past the support's ends, so that a cell the end crosses is
- * still fitted to a smooth function; the end itself is the support test
- * of rpi_phase_inside). psub = sub / 2^floor(log2 w): a cell of f is
- * 1 / (psub w) of x, no wider than the base table's 1 / sub, so its error
- * is no larger, and the table is at most 2 S sub 2 x 4 doubles at any w. */
-static int sinc_phase(kernel *k, const sinc_design *d, double w)
-{
-    long long r = (long long)ceil(k->d->support * w);
-    size_t T = 2 * (size_t)r + 2, P = (size_t)k->sub, G, u, s, g;
-    double inv_k2[I0_TERMS], i0_beta, *y;
-    while (P > 2 && w >= 2.0 * (double)((size_t)k->sub / P))
-        P /= 2;
-    G = 3 * P;
-    inverse_squares(inv_k2);
-    i0_beta = bessel_i0(d->beta, inv_k2);
-    free(k->phase);
-    k->phase = malloc(T * P * 4 * sizeof(double));
-    y = malloc((G + 1) * sizeof *y);
-    if (!k->phase || !y) {
-        free(y);
-        free(k->phase);
-        k->phase = NULL;
-        return RP_ERR_NOMEM;
-    }
-    for (u = 0; u < T; u++) {
-        for (g = 0; g <= G; g++) {
-            double f = (double)g / (double)G;
-            y[g] = kaiser_eval(d, (((double)u - (double)r) - f) / w, i0_beta, inv_k2, 1);
-        }
-        for (s = 0; s < P; s++)
-            rpi_cubic_through(y + 3 * s, k->phase + s * 4 * T + u, T);
-    }
-    free(y);
-    k->phase_w = w;
-    k->phase_inv_w = 1.0 / w;
-    k->phase_r = r;
-    k->ptaps = T;
-    k->psub = (int)P;
-    k->pscale = (double)P;
-    return RP_OK;
-}
-
-static int phase_sinc(kernel *k, double w)
-{
-    return sinc_phase(k, &design_sinc, w);
-}
-
-static int phase_best(kernel *k, double w)
-{
-    return sinc_phase(k, &design_best, w);
+    int rc = sinc_build(k, &design_best);
+    return rc == RP_OK ? two_build(k) : rc;
 }
 
 /* The weight function of both: see the top of this file. */
@@ -221,10 +260,10 @@ static double sinc_weight(const kernel *k, double x)
 }
 
 const kernel_desc rpi_kernel_sinc = {
-    RP_KERNEL_SINC, "sinc", "Kaiser sinc, 164 taps, passband to 0.9 of Nyquist: audio", RPI_FAMILY_TABLE, 82.0, 16, init_sinc, sinc_weight,
-    phase_sinc
+    RP_KERNEL_SINC, "sinc", "Kaiser sinc in two stages, passband to 0.9 of Nyquist: audio",
+    RPI_FAMILY_TABLE, 82.0, 16, init_sinc, sinc_weight, &two_sinc
 };
 const kernel_desc rpi_kernel_sinc_best = {
-    RP_KERNEL_SINC_BEST, "sinc-best", "Kaiser sinc, 384 taps, passband to 0.95: mastering",
-    RPI_FAMILY_TABLE, 192.0, 16, init_best, sinc_weight, phase_best
+    RP_KERNEL_SINC_BEST, "sinc-best", "Kaiser sinc in two stages, passband to 0.95: mastering",
+    RPI_FAMILY_TABLE, 192.0, 16, init_best, sinc_weight, &two_best
 };

@@ -186,52 +186,40 @@ void rpi_map_eval_run(const rp_map *map, long long first, size_t count, size_t *
     *hint = j;
 }
 
-/* Output frames from output time a to b, or to the end of the output
- * where b is infinite. */
-static double span_to(const rp_map *map, double a, double b)
+/* Add h to the first n values of out (cap of them) unless it is there. */
+static size_t add_distinct(double *out, size_t n, size_t cap, double h)
 {
-    if (b == INFINITY)
-        return map->length >= 0 ? (double)map->length - a : HUGE_VAL;
-    return b - a;
+    size_t i;
+    for (i = 0; i < n; i++)
+        if (out[i] == h)
+            return n;
+    if (n < cap)
+        out[n++] = h;
+    return n;
 }
 
-double rpi_map_flat_step(const rp_map *map, double h_lo, double h_hi, double *span)
+size_t rpi_map_flat_steps(const rp_map *map, double h_lo, double h_hi, double *out, size_t cap)
 {
-    double best = 0.0, best_span = 0.0;
-    size_t j;
-    if (map->lfo_depth > 0) {
-        *span = 0.0;   /* an LFO changes the step at every output */
-        return 0.0;
-    }
+    size_t j, n = 0;
+    if (map->lfo_depth > 0)
+        return 0;   /* an LFO changes the step at every output */
     if (map->config.mode == RP_MODE_OUTPUT) {
         for (j = 0; j < map->n_opieces; j++) {
             const rpi_opiece *pc = &map->opieces[j];
-            double len, h = fabs(pc->w[0]); /* the renderer's width: |h| */
-            if (pc->w[1] != 0.0 || pc->w[2] != 0.0 || pc->w[3] != 0.0 || !(h > h_lo && h <= h_hi))
-                continue;
-            len = span_to(map, pc->ta, j + 1 < map->n_opieces ? map->opieces[j + 1].ta : INFINITY);
-            if (len > best_span) {
-                best_span = len;
-                best = h;
-            }
+            double h = fabs(pc->w[0]); /* the renderer's width: |h| */
+            if (pc->w[1] == 0.0 && pc->w[2] == 0.0 && pc->w[3] == 0.0 && h > h_lo && h <= h_hi)
+                n = add_distinct(out, n, cap, h);
         }
     } else {
         for (j = 0; j < map->n_pieces; j++) {
             const rpi_piece *pc = &map->pieces[j];
             /* eval_one's h on a flat piece: v = va at every distance */
-            double len, h = rpi_piece_v(pc, 0.0) * pc->scale * map->inv_c;
-            if (pc->m != 0.0 || pc->nk || !(h > h_lo && h <= h_hi))
-                continue;
-            len = span_to(map, pc->t0 * map->c,
-                          j + 1 < map->n_pieces ? map->pieces[j + 1].t0 * map->c : INFINITY);
-            if (len > best_span) {
-                best_span = len;
-                best = h;
-            }
+            double h = rpi_piece_v(pc, 0.0) * pc->scale * map->inv_c;
+            if (pc->m == 0.0 && !pc->nk && h > h_lo && h <= h_hi)
+                n = add_distinct(out, n, cap, h);
         }
     }
-    *span = best_span;
-    return best;
+    return n;
 }
 
 double rp_map_position(const rp_map *map, double k)

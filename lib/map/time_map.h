@@ -241,12 +241,11 @@ rp_map *rpi_map_clone(const rp_map *map, int *error);
 void rpi_map_eval_run(const rp_map *map, long long first, size_t count, size_t *hint,
                       double *p, double *h);
 
-/* The step h of the piece of constant speed that spans the most output
- * frames among those with h_lo < h <= h_hi (the value rpi_map_eval_run
- * gives on it), and that span in *span (HUGE_VAL for a last piece of a
- * map of unknown length); 0 and *span = 0 when there is none. The phase
- * table's choice (stream_new.c). */
-double rpi_map_flat_step(const rp_map *map, double h_lo, double h_hi, double *span);
+/* The distinct steps h of the map's pieces of constant speed with
+ * h_lo < h <= h_hi (|h| in output mode; none under an LFO), each the value
+ * rpi_map_eval_run gives on it, into out (cap at most); how many. The
+ * two stages' filters of constant speeds (lib/stream/two_stage.c). */
+size_t rpi_map_flat_steps(const rp_map *map, double h_lo, double h_hi, double *out, size_t cap);
 
 /* Which level of the loops' copies (simd.h) a map takes: by default the
  * best the CPU has, at most what REPARAM_SIMD allows; it asks for `level`,

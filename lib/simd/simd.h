@@ -1,8 +1,8 @@
 /*
  * simd.h - the instruction sets the hot loops are built for, and the one
  * table of their copies (doc/DESIGN.md, "Fast paths"), soxr's way: each
- * loop core (fast_core.h: the tent and Keys; fast_sinc_core.h: the sinc
- * kernels; map_loops_core.h: the map's positions) is compiled once per
+ * loop core (fast_core.h: the tent and Keys; fft_core.h: the sinc
+ * kernels' first stage; map_loops_core.h: the map's positions) is compiled once per
  * instruction set from a wrapper file of a few lines, CORE_ISA.c, that
  * defines RPI_ISA and includes simd.h and its core; the Makefile gives
  * each wrapper its -m flags. simd.c detects the CPU, applies REPARAM_SIMD,
@@ -68,9 +68,13 @@ typedef struct rpi_simd_ops {
     int fast_many_only;  /* its tent and Keys loops take 3 channels and    */
                          /* more; fewer run the row below's                 */
     void (*widen)(double *dst, const float *src, size_t n);
-    /* fast_sinc_core.h */
-    void (*sinc_run)(const struct rp_stream *st, struct pos_chunk *pos, void *out, size_t cap,
-                     size_t *made);
+    /* fft_core.h: the two stages' transform (returns the pair holding the
+     * result, re or wre) */
+    double *(*fft)(size_t n, int inverse, double *re, double *im, double *wre, double *wim,
+                   const double *tw_re, const double *tw_im, size_t tw_n);
+    /* two_b_core.h: stage B's weights and sums of one output */
+    void (*two_b)(const double *cell, size_t T, double u, const double *rows, size_t ch,
+                  double inv, double *y);
     /* map_loops_core.h: outputs first .. first + n - 1 on one flat piece or
      * one ramp */
     void (*map_flat)(const struct rp_map *map, const struct rpi_piece *pc, long long first,

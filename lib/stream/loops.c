@@ -3,8 +3,8 @@
  * stream's kernel (rpi_loop_pick, for the stream and the renderer alike),
  * and the entry points into them, each call taking the copy of the
  * stream's level from simd.c's one table (simd.h): the tent and Keys loops
- * (fast_core.h) or the sinc kernels' (fast_sinc_core.h). All copies give
- * the same bytes.
+ * (fast_core.h); the sinc kernels' loop is their two stages'
+ * (two_stage.c). All copies give the same bytes.
  */
 #include "time_map.h"
 #include "kernel.h"
@@ -36,26 +36,13 @@ void rpi_widen(const rp_stream *st, double *dst, const float *src, size_t n)
     row_for(st, 1)->widen(dst, src, n);
 }
 
-void rpi_sinc_run(const rp_stream *st, pos_chunk *pos, void *out, size_t cap, size_t *made)
-{
-    row_for(st, 0)->sinc_run(st, pos, out, cap, made);
-}
-
-/* A kernel with the sinc kernels' layout: the tables the sinc loop reads
- * (kernel_sinc.c builds both, with units, sub and the zero piece) and the
- * 16 lanes its sums are counted in. */
-static int has_sinc_tables(const kernel *k)
-{
-    return k->d->lanes == 16 && k->table && k->by_sub && k->d->family == RPI_FAMILY_TABLE;
-}
-
 rpi_loop rpi_loop_pick(const rp_stream *st, int renderer)
 {
     const kernel *k = &st->kern;
     if (st->no_fast)
         return NULL;
-    if (has_sinc_tables(k))
-        return rpi_sinc_run;
+    if (st->two)
+        return rpi_two_run;
     if (!renderer && (k->d->family == RPI_FAMILY_TENT || k->d->family == RPI_FAMILY_KEYS))
         return rpi_fast_run;
     return NULL;

@@ -83,8 +83,11 @@ rp_render *rp_render_new(const rp_map *map, long long frames, int channels, rp_k
     st->map->config.frames = frames;
     st->N = frames;
     st->M = rp_map_output_length(map, frames);
-    /* a gathered output's taps fit, and reads stay large */
+    /* a gathered output's taps fit (the two stages' span of blocks too),
+     * and reads stay large */
     buf_cap = rpi_kernel_max_taps(kd, GATHER_W) + 16;
+    if (st->two && rpi_two_width(st->two) + 16 > buf_cap)
+        buf_cap = rpi_two_width(st->two) + 16;
     if (buf_cap < 8192 / channels + 64)
         buf_cap = 8192 / channels + 64;
     rc = rpi_core_buffers(st, buf_cap);
@@ -217,10 +220,18 @@ static void params(rp_render *r, long long k, slot *s)
     i0 = (long long)floor(p);
     rr = w == 1.0 ? st->r1 : (long long)ceil(st->support * w);
     s->p = p;
+    s->w = w;
     s->inv_w = w == 1.0 ? 1.0 : 1.0 / w;
     s->lo = i0 - rr;
     s->hi = i0 + rr + 1;
     s->acc = st->scratch;
+    if (st->two) {
+        /* the two stages read the input frames of their filters' blocks */
+        two_plan pl;
+        rpi_two_plan(st->two, w, &pl);
+        if (pl.n > 0)
+            rpi_two_span(st->two, &pl, p, &s->lo, &s->hi);
+    }
 }
 
 /* One output into out[at]. */
@@ -289,7 +300,7 @@ static int render_outputs(rp_render *r, void *out, size_t capacity, size_t *made
     while (*made < capacity && r->k < r->M) {
         rpi_loop loop = rpi_loop_pick(st, 1);
         if (loop) {
-            /* the loop of a window (the sinc kernels'), as the stream runs it, for as
+            /* the loop of a window (the two stages'), as the stream runs it, for as
              * many outputs as the window holds the taps of (it stops at
              * the first it cannot take, which one() then makes, moving
              * the window): the same bytes (stream.c, tested) */

@@ -71,9 +71,22 @@ static void next_params(rp_stream *st)
     i0 = (long long)floor(p);
     r = w == 1.0 ? st->r1 : (long long)ceil(st->support * w);
     st->nx.p = p;
+    st->nx.w = w;
     st->nx.inv_w = w == 1.0 ? 1.0 : 1.0 / w;
     st->nx.lo = i0 - r;
     st->nx.hi = i0 + r + 1;
+    if (st->two) {
+        /* an output of the two stages reads the input frames of its filters'
+         * blocks; the window keeps what a later output's filter may reach
+         * back to */
+        two_plan pl;
+        rpi_two_plan(st->two, w, &pl);
+        if (pl.n > 0) {
+            long long lo;
+            rpi_two_span(st->two, &pl, p, &lo, &st->nx.hi);
+            st->nx.lo = i0 - rpi_two_reach(st->two);
+        }
+    }
     st->nx.next = st->nx.lo;
     st->nx_valid = 1;
 }

@@ -11,12 +11,9 @@
 
 #include "time_map.h"
 #include "kernel.h"
+#include "two_stage.h"
 
 #define GATHER_W 16.0   /* widest kernel computed by gather               */
-#define RPI_SINC_SETS 4 /* sets of recent weights the sinc loops keep     */
-#define RPI_SINC_BATCH 8 /* outputs the sinc loops sum together (8+ ch)  */
-#define RPI_SINC_BATCH_TAPS 400 /* the most taps of an output in a batch  */
-#define RPI_PHASE_MIN_SPAN 32768.0 /* outputs a phase table must serve  */
 #define POS_CHUNK 256   /* positions are computed this many at a time     */
 
 /* The positions of outputs [k0, k0 + n), computed POS_CHUNK at a time
@@ -44,6 +41,7 @@ static inline void pos_fill(const rp_map *map, pos_chunk *pc, long long k)
 
 typedef struct slot {
     double p, inv_w;
+    double w;           /* max(1, |h|): the two stages' choice of filter  */
     long long lo, hi;   /* candidate taps, inclusive                      */
     long long next;     /* next tap to add                                */
     double wsum;
@@ -94,15 +92,8 @@ struct rp_stream {
 
     double *scratch;    /* ch accumulators for direct gathers             */
     double *lane_acc;   /* lanes x ch partial sums (kernels with lanes)   */
-    double *wbuf;       /* the sinc loops' sets of weights: one of any    */
-                        /* width (wbuf_taps), RPI_SINC_SETS of w <= 2     */
-                        /* (wset_len each), their doubled copies for two  */
-                        /* channels; rpi_wbuf_doubles in all; then, for 8 */
-                        /* channels and more, tbuf (rpi_tbuf_doubles):    */
-                        /* no field of its own (see rpi_tbuf)             */
-    int *wjbuf;         /* their table pieces of one output (wbuf_taps)   */
-    size_t wbuf_taps;
-    size_t wset_len;    /* doubles of one set of w <= 2                   */
+    rpi_two *two;       /* the two stages (two_stage.c), for the sinc     */
+                        /* kernels; NULL for the others                   */
     int simd;           /* which copy of the fast loops: RPI_SIMD_*       */
     int no_fast;        /* tests: every output by the generic path        */
     long long direct_head; /* frames of a block that go through the window */
@@ -164,54 +155,25 @@ void rpi_put(const rp_stream *st, void *out, size_t at, const double *acc, doubl
 typedef void (*rpi_loop)(const rp_stream *st, pos_chunk *pos, void *out, size_t cap,
                          size_t *made);
 /* The one place a stream's loop is chosen, from what its kernel is (the
- * descriptor's family and lanes, the tables init built): the tent and Keys
- * loop (fast_core.h) for those families, the sinc loop (fast_sinc_core.h)
- * for a kernel of 16 lanes with the sinc kernels' tables, NULL (the
- * generic path does all: a new kernel starts so) otherwise, or when the
- * tests ask for the generic path. `renderer`: for the pull renderer, which
- * runs only a loop that reads a window of any place (the sinc loop). */
+ * descriptor's family, its two stages): the tent and Keys loop
+ * (fast_core.h) for those families, the two stages' loop (two_stage.c)
+ * for a kernel that has them, NULL (the generic path does all: a new
+ * kernel starts so) otherwise, or when the tests ask for the generic
+ * path. `renderer`: for the pull renderer, which runs only a loop that
+ * reads a window of any place (the two stages'). */
 rpi_loop rpi_loop_pick(const rp_stream *st, int renderer);
 /* Whether the stream's loop also reads a float block in place
  * (stream.c's direct(): the tent and Keys loop). */
 int rpi_loop_reads_floats(const rp_stream *st);
-/* The loops by name (loops.c: each takes its copy from simd.c's table). */
+/* The loops by name (loops.c: each takes its copy from simd.c's table;
+ * the two stages' loop is two_stage.h's rpi_two_run). */
 void rpi_fast_run(const rp_stream *st, pos_chunk *pos, void *out, size_t cap, size_t *made);
-void rpi_sinc_run(const rp_stream *st, pos_chunk *pos, void *out, size_t cap, size_t *made);
 /* The tent and Keys loop from a float block read in place. */
 void rpi_fast_direct(const rp_stream *st, pos_chunk *pos, void *out, size_t cap,
                      size_t *made, const src_view *v);
 
 /* n float samples into the double window, exactly. */
 void rpi_widen(const rp_stream *st, double *dst, const float *src, size_t n);
-
-/* The doubles of the sinc loops' sets (wbuf): one of any width, then
- * RPI_SINC_SETS of w <= 2; for two channels as much twice over again, for
- * each set's weights doubled (w0 w0 w1 w1 ...) once it is reused. */
-static inline size_t rpi_wbuf_doubles(const rp_stream *st)
-{
-    return (st->wbuf_taps + RPI_SINC_SETS * st->wset_len) * (st->ch == 2 ? 3 : 1);
-}
-
-/* The doubles of tbuf: 8 channels of the frames of RPI_SINC_BATCH
- * outputs of w <= 2 (each at most RPI_SINC_BATCH_TAPS taps, each a step of
- * at most 2 frames from the last; the loop ends a batch early rather than
- * pass it). */
-static inline size_t rpi_tbuf_doubles(const rp_stream *st)
-{
-    size_t taps = st->wset_len < RPI_SINC_BATCH_TAPS ? st->wset_len : RPI_SINC_BATCH_TAPS;
-    return st->ch >= 8 ? (taps + 2 * RPI_SINC_BATCH + 2) * 8 : 0;
-}
-
-/* tbuf: a block of 8 channels of the frames a batch of the sinc loop
- * reads, contiguous. It follows the sets in wbuf rather than having a
- * field: one more field in this struct made two-channel sinc at v = 2
- * 1.3x slower on an AVX2 machine (heap placement; measured, not
- * understood), so the struct keeps its size. */
-static inline double *rpi_tbuf(const rp_stream *st)
-{
-    return st->wbuf + rpi_wbuf_doubles(st);
-}
-
 
 /* Which level of the loops' copies (simd.h) a stream takes: by default
  * the best the CPU has, at most what REPARAM_SIMD allows. All give the

@@ -73,23 +73,13 @@ int rpi_core_init(rp_stream *st, const rp_map *map, int channels, rp_kernel kern
     rc = rpi_kernel_init(&st->kern, kd);
     if (rc != RP_OK)
         return rc;
-    if (kd->phase) {
-        /* the phase table for the map's longest piece of constant speed
-         * above 1 (doc/DESIGN.md, "The phase table"), where it is long
-         * enough to repay the table's making */
-        double span, h = rpi_map_flat_step(st->map, 1.0, GATHER_W, &span);
-        if (h > 0.0 && span >= RPI_PHASE_MIN_SPAN) {
-            rc = rpi_kernel_phase(&st->kern, h);
-            if (rc != RP_OK)
-                return rc;
-        }
-    }
     st->ch = channels;
     st->kernel = kernel;
     st->sample = sample;
     st->support = kd->support;
     st->r1 = (long long)ceil(kd->support);
-    return RP_OK;
+    /* the sinc kernels' two stages, for the widths this map asks */
+    return rpi_two_new(st);
 }
 
 int rpi_core_buffers(rp_stream *st, long long buf_cap)
@@ -101,15 +91,6 @@ int rpi_core_buffers(rp_stream *st, long long buf_cap)
     st->xlast = malloc(ch * sizeof(double));
     st->scratch = malloc(ch * sizeof(double));
     st->lane_acc = malloc((size_t)st->kern.d->lanes * ch * sizeof(double));
-    if (st->kern.d->lanes > 1) {
-        /* the sinc loops' sets of weights (stream_impl.h) */
-        st->wbuf_taps = (size_t)rpi_kernel_max_taps(st->kern.d, GATHER_W);
-        st->wset_len = (size_t)rpi_kernel_max_taps(st->kern.d, 2.0);
-        st->wbuf = malloc((rpi_wbuf_doubles(st) + rpi_tbuf_doubles(st)) * sizeof(double));
-        st->wjbuf = malloc(st->wbuf_taps * sizeof(int));
-        if (!st->wbuf || !st->wjbuf)
-            return RP_ERR_NOMEM;
-    }
     return st->buf && st->x0 && st->xlast && st->scratch && st->lane_acc ? RP_OK : RP_ERR_NOMEM;
 }
 
@@ -122,17 +103,16 @@ void rpi_core_free(rp_stream *st)
     free(st->xlast);
     free(st->scratch);
     free(st->lane_acc);
-    free(st->wbuf);
-    free(st->wjbuf);
+    rpi_two_free(st->two);
+    st->two = NULL;
 }
 
 size_t rpi_core_memory(const rp_stream *st)
 {
     return ((size_t)st->buf_cap + 3 + (size_t)st->kern.d->lanes) * (size_t)st->ch *
                sizeof(double) +
-           rpi_kernel_memory(&st->kern) +
-           (rpi_wbuf_doubles(st) + rpi_tbuf_doubles(st)) * sizeof(double) +
-           st->wbuf_taps * sizeof(int) + st->map->n_pieces * sizeof(rpi_piece) +
+           rpi_kernel_memory(&st->kern) + rpi_two_memory(st->two) +
+           st->map->n_pieces * sizeof(rpi_piece) +
            st->map->n_opieces * sizeof(rpi_opiece) + st->map->n_regions * sizeof(rp_region);
 }
 
@@ -180,6 +160,12 @@ rp_stream *rp_stream_new(const rp_map *map, int channels, rp_kernel kernel,
     st->margin = (long long)ceil(reach) + 4;
     window = 2.0 * S * fmin(fmax(st->map->h_max, 1.0), GATHER_W) + 8.0 +
              2.0 * reach + (double)st->margin;
+    if (st->two) {
+        /* the two stages: a span of blocks, and what a later output's
+         * filter reaches back before its place (stream.c's next_params) */
+        st->margin += rpi_two_reach(st->two);
+        window += (double)(rpi_two_width(st->two) + 2 * rpi_two_reach(st->two));
+    }
     buf_cap = 2 * (long long)ceil(window) + (channels < 64 ? 4096 / channels + 256 : 256);
     /* A window never needs more than the whole input: a short clip under
      * a curve with a huge change of h (v = 1e6 then 1) holds its N frames,

@@ -111,35 +111,21 @@ void rpi_slot_clear(const rp_stream *st, slot *s)
 
 /* The gathered sum of a kernel with lanes (doc/DESIGN.md, "The canonical
  * sum"): tap i into lane i mod L, each lane ascending, zero weights left
- * out, the lanes combined pairwise. The sinc loops compute exactly this. */
+ * out, the lanes combined pairwise. */
 static void gather_lanes(const rp_stream *st, const slot *s, double *acc, double *wsum)
 {
     const int L = st->kern.d->lanes, ch = st->ch;
     const kernel *kn = &st->kern;
     double *la = st->lane_acc, ws[KERNEL_MAX_LANES];
-    long long i, i0 = (long long)floor(s->p);
+    long long i;
     int c, l, step;
-    /* the phase table's outputs (kernel.h): candidate u = i - lo from its
-     * cell's rows, inside ua .. ub */
-    const int phase = s->inv_w != 1.0 && rpi_phase_serves(kn, s->inv_w, i0 - s->lo);
-    double f = s->p - (double)i0, t = 0.0;
-    const double *cell = phase ? rpi_phase_cell(kn, f, &t) : NULL;
-    long long ua = 0, ub = -1;
-    if (phase)
-        rpi_phase_span(kn, f, &ua, &ub);
     for (l = 0; l < L; l++)
         ws[l] = -0.0;
     for (c = 0; c < L * ch; c++)
         la[c] = -0.0;
     for (i = s->lo; i <= s->hi; i++) {
-        double wt;
+        double wt = kernel_weight(kn, ((double)i - s->p) * s->inv_w);
         const double *x;
-        if (!phase)
-            wt = kernel_weight(kn, ((double)i - s->p) * s->inv_w);
-        else if (i - s->lo >= ua && i - s->lo <= ub)
-            wt = rpi_phase_weight(cell, kn->ptaps, i - s->lo, t);
-        else
-            wt = 0.0;
         double *a;
         if (wt == 0.0)
             continue;
@@ -164,11 +150,22 @@ static void gather_lanes(const rp_stream *st, const slot *s, double *acc, double
 }
 
 /* The gathered sum of output `s` (all its frames present) into acc/wsum:
- * one lane (the short kernels) or the kernel's lanes. */
+ * the two stages, one lane (the short kernels) or the kernel's lanes. */
 void rpi_gather(const rp_stream *st, const slot *s, double *acc, double *wsum)
 {
     long long from = s->lo, to = s->hi;
     int c, ch = st->ch;
+    if (st->two) {
+        /* the sinc kernels up to their w_max: the two stages (two_stage.c),
+         * normalized there */
+        two_plan pl;
+        rpi_two_plan(st->two, s->w, &pl);
+        if (pl.n > 0) {
+            rpi_two_output(st, &pl, s->p, acc);
+            *wsum = 1.0;
+            return;
+        }
+    }
     if (st->kern.d->lanes > 1) {
         gather_lanes(st, s, acc, wsum);
         return;

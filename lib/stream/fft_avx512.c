@@ -1,0 +1,10 @@
+/*
+ * fft_avx512.c - the first stage's FFT (fft_core.h) compiled for avx512:
+ * -mavx512f (the Makefile, on x86-64 only); run where the CPU has it.
+ * One wrapper per core and instruction set, all alike (simd.h).
+ */
+#define RPI_ISA avx512
+#include "simd.h"
+#if RPI_HAVE_AVX2
+#include "fft_core.h"
+#endif
