@@ -150,7 +150,9 @@ static const geo *geo_cached(rpi_two *t, double w)
 /* The first input frame of block b. */
 static long long block_start(const geo *g, long long b)
 {
-    return (b * g->lz * g->dec - g->mh) / g->up;
+    /* exact: even on the 2x grid (geo_of); by 2 a shift, not a division */
+    long long q = b * g->lz * g->dec - g->mh;
+    return g->up == 2 ? q / 2 : q;
 }
 
 /* ---- the widths --------------------------------------------------------- */
@@ -607,6 +609,31 @@ static const double *block(const rp_stream *st, filt *s, long long b, long long 
 
 /* ---- stage B ------------------------------------------------------------ */
 
+/* Stage B's cell of the fraction of zpos: the coefficients, u, and
+ * 1 / the weights' sum. */
+static const double *b_cell(const kernel *k, double zpos, long long j0, double *u, double *inv)
+{
+    const size_t T = (size_t)k->btaps;
+    double v = (zpos - (double)j0) * k->bscale;
+    int cl = (int)v;
+    const double *bs = k->bsum + (size_t)cl * 4;
+    *u = v - (double)cl;
+    *inv = 1.0 / (bs[0] + *u * (bs[1] + *u * (bs[2] + *u * bs[3])));
+    return k->btab + (size_t)cl * 4 * T;
+}
+
+/* The rows of z from m0 on, T of them, where one held block has them all. */
+static const double *held_rows(const filt *s, long long m0, size_t T, size_t ch)
+{
+    int i;
+    for (i = 0; i < 2; i++) {
+        long long base = s->blk[i] * s->g.lz;
+        if (s->blk[i] != NO_BLOCK && m0 >= base && m0 + (long long)T <= base + s->g.lz)
+            return s->z[i] + (size_t)(m0 - base) * ch;
+    }
+    return NULL;
+}
+
 /* The output at p from slot s into y (ch values). */
 static void stage_b(const rp_stream *st, filt *s, double p, double *y)
 {
@@ -614,43 +641,29 @@ static void stage_b(const rp_stream *st, filt *s, double p, double *y)
     const kernel *k = t->k;
     const size_t T = (size_t)k->btaps, ch = (size_t)t->ch;
     const geo *g = &s->g;
-    double zpos = p * (double)g->up / (double)g->dec, f, u, W, inv;
+    double zpos = p * (double)g->up / (double)g->dec, u, inv;
     long long j0 = (long long)floor(zpos), m0 = j0 - t->d->b_half + 1, b0, b1;
-    const double *cell, *bs, *rows;
+    const double *cell = b_cell(k, zpos, j0, &u, &inv), *rows;
     size_t i;
-    int cl;
-    f = zpos - (double)j0;
-    u = f * k->bscale;
-    cl = (int)u;
-    u -= (double)cl;
-    cell = k->btab + (size_t)cl * 4 * T;
-    bs = k->bsum + (size_t)cl * 4;
-    W = bs[0] + u * (bs[1] + u * (bs[2] + u * bs[3]));
     /* most outputs read inside a block already made */
-    for (i = 0; i < 2; i++) {
-        long long base = s->blk[i] * g->lz;
-        if (s->blk[i] != NO_BLOCK && m0 >= base && m0 + (long long)T <= base + g->lz) {
-            rows = s->z[i] + (size_t)(m0 - base) * ch;
-            goto sum;
+    rows = held_rows(s, m0, T, ch);
+    if (!rows) {
+        b0 = block_of(g, m0);
+        b1 = block_of(g, m0 + (long long)T - 1);
+        if (b0 == b1) {
+            rows = block(st, s, b0, NO_BLOCK) + (size_t)(m0 - b0 * g->lz) * ch;
+        } else {
+            /* the taps straddle two blocks: their rows side by side */
+            const double *z0 = block(st, s, b0, NO_BLOCK), *z1 = block(st, s, b1, b0);
+            for (i = 0; i < T; i++) {
+                long long m = m0 + (long long)i;
+                const double *src = m < b1 * g->lz ? z0 + (size_t)(m - b0 * g->lz) * ch
+                                                   : z1 + (size_t)(m - b1 * g->lz) * ch;
+                memcpy(t->rows + i * ch, src, ch * sizeof(double));
+            }
+            rows = t->rows;
         }
     }
-    b0 = block_of(g, m0);
-    b1 = block_of(g, m0 + (long long)T - 1);
-    if (b0 == b1) {
-        rows = block(st, s, b0, NO_BLOCK) + (size_t)(m0 - b0 * g->lz) * ch;
-    } else {
-        /* the taps straddle two blocks: their rows side by side */
-        const double *z0 = block(st, s, b0, NO_BLOCK), *z1 = block(st, s, b1, b0);
-        for (i = 0; i < T; i++) {
-            long long m = m0 + (long long)i;
-            const double *src = m < b1 * g->lz ? z0 + (size_t)(m - b0 * g->lz) * ch
-                                               : z1 + (size_t)(m - b1 * g->lz) * ch;
-            memcpy(t->rows + i * ch, src, ch * sizeof(double));
-        }
-        rows = t->rows;
-    }
-sum:
-    inv = 1.0 / W;
     rpi_simd_row(st->simd)->two_b(cell, T, u, rows, ch, inv, y);
 }
 
@@ -673,13 +686,21 @@ void rpi_two_output(const rp_stream *st, const two_plan *pl, double p, double *y
 
 void rpi_two_run(const rp_stream *st, pos_chunk *pos, void *out, size_t cap, size_t *made)
 {
+    rpi_two *t = st->two;
+    const kernel *kn = t->k;
+    const size_t T = (size_t)kn->btaps, ch = (size_t)t->ch;
+    const int half = t->d->b_half, is_float = st->sample == RP_SAMPLE_FLOAT;
+    void (*sum)(const double *, size_t, double, const double *, size_t, double, double *) =
+        rpi_simd_row(st->simd)->two_b;
     long long k = st->k_act;
-    double last_w = -1.0;
+    double last_w = -1.0, r = 0.0;
     two_plan pl = { 0, { 0.0, 0.0 }, 0.0 };
+    filt *one = NULL;   /* the slot of a plan of one filter */
+    double *y = st->scratch;
     while (*made < cap && k < st->m_bound && (st->M < 0 || k < st->M)) {
-        size_t j;
+        size_t j, c;
         double p, h, w;
-        long long lo, hi;
+        const double *rows = NULL;
         if (k < pos->k0 || k >= pos->k0 + (long long)pos->n)
             pos_fill(st->map, pos, k);
         j = (size_t)(k - pos->k0);
@@ -687,24 +708,48 @@ void rpi_two_run(const rp_stream *st, pos_chunk *pos, void *out, size_t cap, siz
         h = pos->h[j];
         w = h > 1.0 ? h : 1.0;
         if (w != last_w) {
-            rpi_two_plan(st->two, w, &pl);
+            rpi_two_plan(t, w, &pl);
             last_w = w;
+            one = NULL;
+            if (pl.n == 1 || (pl.n == 2 && pl.alpha == 0.0)) {
+                one = slot_of(st, pl.w[0], NULL);
+                r = (double)one->g.up / (double)one->g.dec;
+            }
         }
         if (pl.n == 0)
             return;
-        rpi_two_span(st->two, &pl, p, &lo, &hi);
-        /* every frame of the span there: before 0 and from N-1 on held
-         * (once N-1 is in), the rest in the window */
-        {
-            long long a = lo < 1 ? 1 : lo, e = st->N >= 0 && hi > st->N - 2 ? st->N - 2 : hi;
+        if (one) {
+            /* one filter whose held block has the taps: no window to ask */
+            double zpos = p * r;
+            long long j0 = (long long)floor(zpos);
+            rows = held_rows(one, j0 - half + 1, T, ch);
+            if (rows) {
+                double u, inv;
+                const double *cell = b_cell(kn, zpos, j0, &u, &inv);
+                sum(cell, T, u, rows, ch, inv, y);
+            }
+        }
+        if (!rows) {
+            long long lo, hi, a, e;
+            rpi_two_span(t, &pl, p, &lo, &hi);
+            /* every frame of the span there: before 0 and from N-1 on held
+             * (once N-1 is in), the rest in the window */
+            a = lo < 1 ? 1 : lo;
+            e = st->N >= 0 && hi > st->N - 2 ? st->N - 2 : hi;
             if ((st->N >= 0 && hi > st->N - 1 ? st->N - 1 : hi) >= st->n_recv ||
                 (a <= e && a < st->buf_first))
                 return;
-        }
-        {
-            double *y = st->scratch;
             rpi_two_output(st, &pl, p, y);
-            rpi_put(st, out, *made, y, 1.0);
+            if (one && one->w != pl.w[0])
+                one = NULL;   /* not expected: its slot was taken */
+        }
+        /* rpi_put with a weight sum of 1: the same bytes */
+        if (is_float) {
+            float *o = (float *)out + *made * ch;
+            for (c = 0; c < ch; c++)
+                o[c] = (float)y[c];
+        } else {
+            memcpy((double *)out + *made * ch, y, ch * sizeof(double));
         }
         (*made)++;
         k++;
