@@ -581,9 +581,23 @@ static void make_block(const rp_stream *st, filt *s, long long b, double *z)
         real_pack(t, nf, pr, pi, qr, qi);
         yr = fft(st, hout, 1, qr, qi, pr, pi);
         yi = yr == qr ? qi : pi;
-        for (m = 0; m < g->lz; m++) {
-            long long at = first + m;
-            z[(size_t)m * ch + c] = (at & 1) ? yi[at >> 1] : yr[at >> 1];
+        /* z sample first + m is the real part of pair (first + m) / 2 when
+         * even, the imaginary part when odd */
+        {
+            double *zc = z + c;
+            const long long a = first;
+            m = 0;
+            if (a & 1) {
+                zc[0] = yi[a >> 1];
+                m = 1;
+            }
+            for (; m + 1 < g->lz; m += 2) {
+                const size_t pidx = (size_t)((a + m) >> 1);
+                zc[(size_t)m * ch] = yr[pidx];
+                zc[(size_t)(m + 1) * ch] = yi[pidx];
+            }
+            if (m < g->lz)
+                zc[(size_t)m * ch] = yr[(a + m) >> 1];
         }
     }
 }
