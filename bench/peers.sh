@@ -3,7 +3,7 @@
 # file, 60 s of 48 kHz 16-bit stereo at the speeds users ask for, reparam's
 # audio default (sinc) against `sox in out speed V` (soxr at sox's default
 # quality) and sinc-best against `speed V rate -v`, both dithered to 16
-# bits as each tool does by default. Best of 3 wall-clock runs each; the
+# bits as each tool does by default. Best of 5 runs each (the least CPU); the
 # ratio is reparam's CPU over sox's (above 1: reparam is slower), and
 # reparam -j 2's wall over sox's. The output lengths are printed beside
 # them: the same job.

@@ -79,13 +79,42 @@ void sample_conv_dither(sample_conv *c, const sample_choice *want)
  * channels + channel): the sum of two uniforms from a hash of i
  * (splitmix64's finalizer), so that it depends on the sample's place
  * alone: the same bytes for any block size, -j, and --range pieces. */
-static double tpdf(unsigned long long i)
+static inline double tpdf(unsigned long long i)
 {
     unsigned long long z = (i + 1) * 0x9E3779B97F4A7C15ULL;
     z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
     z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
     z ^= z >> 31;
     return (double)(z >> 32) * 0x1p-32 + (double)(z & 0xFFFFFFFFULL) * 0x1p-32 - 1.0;
+}
+
+/* nearbyint(x) in the default rounding (to nearest, ties to even), inline:
+ * below 2^51 adding and taking away 1.5 * 2^52 leaves the integer nearest
+ * (the same one, its sign kept for a zero); above, x is whole already or
+ * libm says. The same values as nearbyint, without a call a sample. */
+static inline double round_even(double x)
+{
+    if (fabs(x) < 0x1p51)
+        return copysign((x + 0x1.8p52) - 0x1.8p52, x);
+    return nearbyint(x);
+}
+
+/* One sample to the output's grid of `bits` (already scaled): dithered
+ * unless it is on it, rounded, clipped into [lo, hi] (counted). */
+static inline double to_grid(double x, int dither, unsigned long long at, double lo,
+                             double hi, long long *clip)
+{
+    double r = round_even(x);
+    if (dither && x != r)
+        r = round_even(x + tpdf(at));
+    if (r > hi) {
+        r = hi;
+        (*clip)++;
+    } else if (r < lo) {
+        r = lo;
+        (*clip)++;
+    }
+    return r;
 }
 
 const void *sample_convert(const sample_conv *c, const void *buf, long n, void *tmp,
@@ -99,26 +128,30 @@ const void *sample_convert(const sample_conv *c, const void *buf, long n, void *
         return buf;
     hi = c->out_int_bits ? ldexp(1.0, c->out_int_bits - 1) - 1.0 : INFINITY;
     lo = c->out_int_bits ? -ldexp(1.0, c->out_int_bits - 1) : -INFINITY;
+    /* round here: libsndfile's own rounding of unnormalized values
+     * differs between subtypes. A sample already on the output's grid is
+     * not dithered: a run that changes nothing (v = 1, linear) stays bit
+     * for bit, and digital silence stays silent. The common case, floats to
+     * a grid as floats, in a loop of its own */
+    if (!c->in_double && !c->out_double && c->out_int_bits) {
+        const float *in = buf;
+        float *out = tmp;
+        const double f = c->factor;
+        const int dither = c->dither;
+        if (dither)
+            for (i = 0; i < count; i++)
+                out[i] = (float)to_grid((double)in[i] * f, 1, at + i, lo, hi, &clip);
+        else
+            for (i = 0; i < count; i++)
+                out[i] = (float)to_grid((double)in[i] * f, 0, at + i, lo, hi, &clip);
+        *clipped += clip;
+        return tmp;
+    }
     for (i = 0; i < count; i++) {
         double x = c->in_double ? ((const double *)buf)[i] : ((const float *)buf)[i];
         x *= c->factor;
-        if (c->out_int_bits) {
-            /* round here: libsndfile's own rounding of unnormalized
-             * values differs between subtypes. A sample already on the
-             * output's grid is not dithered: a run that changes nothing
-             * (v = 1, linear) stays bit for bit, and digital silence
-             * stays silent */
-            if (c->dither && x != nearbyint(x))
-                x += tpdf(at + i);
-            x = nearbyint(x);
-            if (x > hi) {
-                x = hi;
-                clip++;
-            } else if (x < lo) {
-                x = lo;
-                clip++;
-            }
-        }
+        if (c->out_int_bits)
+            x = to_grid(x, c->dither, at + i, lo, hi, &clip);
         if (c->out_double)
             ((double *)tmp)[i] = x;
         else

@@ -11,7 +11,7 @@
  * lanes of them side by side: every copy gives the plain copy's bytes.
  */
 #include <stddef.h>
-#ifdef __AVX2__
+#if defined(__AVX2__) || defined(__AVX512F__)
 #include <immintrin.h>
 #endif
 
@@ -29,6 +29,31 @@ void TWOB_NAME(sum)(const double *cell, size_t T, double u, const double *rows, 
     const double *restrict c0 = cell, *restrict c1 = cell + T, *restrict c2 = cell + 2 * T;
     const double *restrict c3 = cell + 3 * T;
     size_t i, c;
+#ifdef __AVX512F__
+    if (ch == 2 && T % 8 == 0) {
+        /* eight weights a vector, and four taps of both channels a vector:
+         * lane (i mod 4) of channel c at 2 (i mod 4) + c, as below */
+        const __m512d uu = _mm512_set1_pd(u);
+        const __m512i lo = _mm512_set_epi64(3, 3, 2, 2, 1, 1, 0, 0);
+        const __m512i hi = _mm512_set_epi64(7, 7, 6, 6, 5, 5, 4, 4);
+        __m512d A = _mm512_set1_pd(-0.0);
+        double a[8];
+        for (i = 0; i < T; i += 8) {
+            __m512d v = _mm512_add_pd(_mm512_loadu_pd(c2 + i),
+                                      _mm512_mul_pd(uu, _mm512_loadu_pd(c3 + i)));
+            v = _mm512_add_pd(_mm512_loadu_pd(c1 + i), _mm512_mul_pd(uu, v));
+            v = _mm512_add_pd(_mm512_loadu_pd(c0 + i), _mm512_mul_pd(uu, v));
+            A = _mm512_add_pd(A, _mm512_mul_pd(_mm512_permutexvar_pd(lo, v),
+                                               _mm512_loadu_pd(rows + 2 * i)));
+            A = _mm512_add_pd(A, _mm512_mul_pd(_mm512_permutexvar_pd(hi, v),
+                                               _mm512_loadu_pd(rows + 2 * i + 8)));
+        }
+        _mm512_storeu_pd(a, A);
+        y[0] = ((a[0] + a[2]) + (a[4] + a[6])) * inv;
+        y[1] = ((a[1] + a[3]) + (a[5] + a[7])) * inv;
+        return;
+    }
+#endif
 #ifdef __AVX2__
     {
         const __m256d uu = _mm256_set1_pd(u);
