@@ -117,6 +117,95 @@ static inline double to_grid(double x, int dither, unsigned long long at, double
     return r;
 }
 
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#define HAVE_GRID4 1
+/* The float-to-grid loop four samples at a time with AVX2 where the CPU
+ * has it: the scalar loop's operations lane by lane (the hash in 32-bit
+ * pieces, the rounding, the dither's test and the clip), so the same
+ * values; a block of four with a sample past 2^51 goes the scalar way. */
+__attribute__((target("avx2"))) static __m256i mul64(__m256i a, __m256i b)
+{
+    /* the low 64 bits of a * b: lo lo + ((lo hi + hi lo) << 32) */
+    __m256i ah = _mm256_srli_epi64(a, 32), bh = _mm256_srli_epi64(b, 32);
+    __m256i cross = _mm256_add_epi64(_mm256_mul_epu32(a, bh), _mm256_mul_epu32(ah, b));
+    return _mm256_add_epi64(_mm256_mul_epu32(a, b), _mm256_slli_epi64(cross, 32));
+}
+
+/* A 32-bit unsigned part of each lane as doubles, exactly: through the
+ * signed range and back. */
+__attribute__((target("avx2"))) static __m256d u32_to_pd(__m256i v)
+{
+    const __m256i shuffle = _mm256_setr_epi32(0, 2, 4, 6, 0, 2, 4, 6);
+    __m128i lo = _mm256_castsi256_si128(_mm256_permutevar8x32_epi32(v, shuffle));
+    lo = _mm_xor_si128(lo, _mm_set1_epi32((int)0x80000000u));
+    return _mm256_add_pd(_mm256_cvtepi32_pd(lo), _mm256_set1_pd(2147483648.0));
+}
+
+__attribute__((target("avx2"))) static __m256d tpdf4(unsigned long long i)
+{
+    __m256i z = _mm256_add_epi64(_mm256_set1_epi64x((long long)i),
+                                 _mm256_setr_epi64x(1, 2, 3, 4));
+    __m256d hi, lo;
+    z = mul64(z, _mm256_set1_epi64x((long long)0x9E3779B97F4A7C15ULL));
+    z = mul64(_mm256_xor_si256(z, _mm256_srli_epi64(z, 30)),
+              _mm256_set1_epi64x((long long)0xBF58476D1CE4E5B9ULL));
+    z = mul64(_mm256_xor_si256(z, _mm256_srli_epi64(z, 27)),
+              _mm256_set1_epi64x((long long)0x94D049BB133111EBULL));
+    z = _mm256_xor_si256(z, _mm256_srli_epi64(z, 31));
+    hi = u32_to_pd(_mm256_srli_epi64(z, 32));
+    lo = u32_to_pd(_mm256_and_si256(z, _mm256_set1_epi64x(0xFFFFFFFFLL)));
+    return _mm256_sub_pd(_mm256_add_pd(_mm256_mul_pd(hi, _mm256_set1_pd(0x1p-32)),
+                                       _mm256_mul_pd(lo, _mm256_set1_pd(0x1p-32))),
+                         _mm256_set1_pd(1.0));
+}
+
+__attribute__((target("avx2"))) static __m256d round4(__m256d x)
+{
+    const __m256d C = _mm256_set1_pd(0x1.8p52), sign = _mm256_set1_pd(-0.0);
+    __m256d r = _mm256_sub_pd(_mm256_add_pd(x, C), C);
+    return _mm256_or_pd(_mm256_andnot_pd(sign, r), _mm256_and_pd(sign, x));
+}
+
+/* Samples i .. count - 1 in fours; returns where it stopped. */
+__attribute__((target("avx2"))) static size_t grid4(const float *in, float *out, size_t count,
+                                                     double f, int dither,
+                                                     unsigned long long at, double lo,
+                                                     double hi, long long *clip)
+{
+    const __m256d vf = _mm256_set1_pd(f), vlo = _mm256_set1_pd(lo), vhi = _mm256_set1_pd(hi);
+    const __m256d big = _mm256_set1_pd(0x1p51), absm = _mm256_castsi256_pd(
+                                                    _mm256_set1_epi64x(0x7FFFFFFFFFFFFFFFLL));
+    size_t i;
+    long long n = 0;
+    for (i = 0; i + 4 <= count; i += 4) {
+        __m256d x = _mm256_mul_pd(_mm256_cvtps_pd(_mm_loadu_ps(in + i)), vf), r, m;
+        if (_mm256_movemask_pd(_mm256_cmp_pd(_mm256_and_pd(x, absm), big, _CMP_LT_OQ)) != 15)
+            break;
+        r = round4(x);
+        if (dither) {
+            __m256d xd = _mm256_add_pd(x, tpdf4(at + i)), rd;
+            if (_mm256_movemask_pd(_mm256_cmp_pd(_mm256_and_pd(xd, absm), big, _CMP_LT_OQ)) !=
+                15)
+                break;
+            rd = round4(xd);
+            /* dithered where x is off the grid (x != r: unordered too) */
+            m = _mm256_cmp_pd(x, r, _CMP_NEQ_UQ);
+            r = _mm256_blendv_pd(r, rd, m);
+        }
+        m = _mm256_cmp_pd(r, vhi, _CMP_GT_OQ);
+        n += __builtin_popcount((unsigned)_mm256_movemask_pd(m));
+        r = _mm256_blendv_pd(r, vhi, m);
+        m = _mm256_cmp_pd(r, vlo, _CMP_LT_OQ);
+        n += __builtin_popcount((unsigned)_mm256_movemask_pd(m));
+        r = _mm256_blendv_pd(r, vlo, m);
+        _mm_storeu_ps(out + i, _mm256_cvtpd_ps(r));
+    }
+    *clip += n;
+    return i;
+}
+#endif
+
 const void *sample_convert(const sample_conv *c, const void *buf, long n, void *tmp,
                            long long *clipped, long long frame)
 {
@@ -138,11 +227,16 @@ const void *sample_convert(const sample_conv *c, const void *buf, long n, void *
         float *out = tmp;
         const double f = c->factor;
         const int dither = c->dither;
+        i = 0;
+#ifdef HAVE_GRID4
+        if (__builtin_cpu_supports("avx2"))
+            i = grid4(in, out, count, f, dither, at, lo, hi, &clip);
+#endif
         if (dither)
-            for (i = 0; i < count; i++)
+            for (; i < count; i++)
                 out[i] = (float)to_grid((double)in[i] * f, 1, at + i, lo, hi, &clip);
         else
-            for (i = 0; i < count; i++)
+            for (; i < count; i++)
                 out[i] = (float)to_grid((double)in[i] * f, 0, at + i, lo, hi, &clip);
         *clipped += clip;
         return tmp;

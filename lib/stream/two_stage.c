@@ -25,11 +25,12 @@
  * Which filter: an output of width w = max(1, |h|) on a piece of constant
  * speed reads the filter designed for its w; elsewhere (ramps, an LFO) it
  * blends the filters of the two points of the grid around w, y0 + alpha
- * (y1 - y0) with alpha linear in log w, the grid being 1.03^n, the map's
+ * (y1 - y0) with alpha linear in w, the grid being 1.03^n, the map's
  * constant widths and w_max: so the response moves with w without a step,
  * and where a ramp meets a constant piece the blend is that piece's
- * filter. A few filters are kept (SLOTS), each with its last two blocks;
- * another is designed when an output needs it.
+ * filter. A few filters are kept with their last two blocks (SLOTS) and
+ * more designs (DESIGNS, a ramp coming back to its widths); another is
+ * designed when an output needs it.
  */
 #include <limits.h>
 #include <math.h>
@@ -43,7 +44,8 @@
 #include "two_stage.h"
 
 #define GRID_STEP 1.03  /* the blends' grid: w a factor of 1.03 apart      */
-#define SLOTS 3         /* filters kept: the two of a blend and one more  */
+#define SLOTS 3         /* filters with blocks: the two of a blend, one more */
+#define DESIGNS 16      /* designs kept: a ramp comes back to its widths   */
 #define MAX_FLAT 64     /* the map's constant widths that get their own   */
 
 /* Where z of a filter of width w lives. */
@@ -56,10 +58,19 @@ typedef struct geo {
     long long lz;       /* z samples a block                              */
 } geo;
 
+/* One design: a width's geometry and its taps' spectrum over f_f points,
+ * times 2 / f_f. */
+typedef struct design {
+    double w;           /* 0 while empty                                   */
+    geo g;
+    double *h_re, *h_im;
+    unsigned long stamp;
+} design;
+
 typedef struct filt {
     double w;           /* its width; 0 while empty                       */
     geo g;
-    double *h_re, *h_im; /* the taps' spectrum over f_f points, times 2 / f_f */
+    const double *h_re, *h_im; /* its design's spectrum                   */
     long long blk[2];   /* the blocks held                                */
     double *z[2];       /* their z, lz frames of ch values                */
     unsigned long stamp;
@@ -76,6 +87,8 @@ struct rpi_two {
     size_t nflat;
     filt slot[SLOTS];
     size_t nslot;
+    design des[DESIGNS];
+    size_t ndes;
     size_t f_max;       /* the largest FFT, the work arrays' points        */
     long long lz_max, reach, width;
     double *tw_re, *tw_im; /* exp(-2 pi i j / f_max), j < f_max           */
@@ -200,7 +213,7 @@ void rpi_two_plan(const rpi_two *t, double w, two_plan *pl)
     pl->n = 2;
     pl->w[0] = t->grid[lo];
     pl->w[1] = t->grid[lo + 1];
-    pl->alpha = (log(w) - log(pl->w[0])) / (log(pl->w[1]) - log(pl->w[0]));
+    pl->alpha = (w - pl->w[0]) / (pl->w[1] - pl->w[0]);
 }
 
 /* z's taps of an output at p of filter g: m_first .. m_first + T - 1. */
@@ -248,10 +261,12 @@ void rpi_two_free(rpi_two *t)
     if (!t)
         return;
     for (i = 0; i < t->nslot; i++) {
-        free(t->slot[i].h_re);
-        free(t->slot[i].h_im);
         free(t->slot[i].z[0]);
         free(t->slot[i].z[1]);
+    }
+    for (i = 0; i < t->ndes; i++) {
+        free(t->des[i].h_re);
+        free(t->des[i].h_im);
     }
     free(t->grid);
     free(t->tw_re);
@@ -323,6 +338,7 @@ int rpi_two_new(rp_stream *st)
             t->width = span;
     }
     t->nslot = t->ngrid < SLOTS ? t->ngrid : SLOTS;
+    t->ndes = t->ngrid < DESIGNS ? t->ngrid : DESIGNS;
     t->tw_re = malloc(t->f_max * sizeof(double));
     t->tw_im = malloc(t->f_max * sizeof(double));
     t->ar = malloc(t->f_max * sizeof(double));
@@ -338,12 +354,18 @@ int rpi_two_new(rp_stream *st)
     }
     for (i = 0; i < t->nslot; i++) {
         filt *s = &t->slot[i];
-        s->h_re = malloc(t->f_max * sizeof(double));
-        s->h_im = malloc(t->f_max * sizeof(double));
         s->z[0] = malloc((size_t)t->lz_max * (size_t)t->ch * sizeof(double));
         s->z[1] = malloc((size_t)t->lz_max * (size_t)t->ch * sizeof(double));
         s->blk[0] = s->blk[1] = NO_BLOCK;
-        if (!s->h_re || !s->h_im || !s->z[0] || !s->z[1]) {
+        if (!s->z[0] || !s->z[1]) {
+            rpi_two_free(t);
+            return RP_ERR_NOMEM;
+        }
+    }
+    for (i = 0; i < t->ndes; i++) {
+        t->des[i].h_re = malloc(t->f_max * sizeof(double));
+        t->des[i].h_im = malloc(t->f_max * sizeof(double));
+        if (!t->des[i].h_re || !t->des[i].h_im) {
             rpi_two_free(t);
             return RP_ERR_NOMEM;
         }
@@ -387,7 +409,8 @@ size_t rpi_two_memory(const rpi_two *t)
     if (!t)
         return 0;
     return sizeof *t +
-           t->nslot * (2 * t->f_max + 2 * (size_t)t->lz_max * (size_t)t->ch) * sizeof(double) +
+           (t->ndes * 2 * t->f_max + t->nslot * 2 * (size_t)t->lz_max * (size_t)t->ch) *
+               sizeof(double) +
            (6 * t->f_max + t->ngrid + (size_t)t->k->btaps * (size_t)t->ch) * sizeof(double);
 }
 
@@ -401,34 +424,47 @@ static double *fft(const rp_stream *st, size_t n, int inverse, double *re, doubl
                                        t->f_max);
 }
 
-/* Design filter w into slot s: its geometry and its spectrum. */
-static void design(const rp_stream *st, filt *s, double w)
+/* The design of width w: kept, or made in the place least lately used. */
+static const design *design_of(const rp_stream *st, double w)
 {
     rpi_two *t = st->two;
-    size_t n, f;
+    design *d = NULL;
+    size_t i, n, f;
     long long m, j;
     double *r;
-    geo_of(t, w, &s->g);
-    f = s->g.f_f;
-    m = rpi_two_stage_a(t->k, w, s->g.up, t->taps);
+    for (i = 0; i < t->ndes; i++)
+        if (t->des[i].w == w) {
+            t->des[i].stamp = ++t->clock;
+            return &t->des[i];
+        }
+    for (i = 0; i < t->ndes; i++) {
+        design *c = &t->des[i];
+        if (!d || c->w == 0.0 || (d->w != 0.0 && c->stamp < d->stamp))
+            d = c;
+    }
+    geo_of(t, w, &d->g);
+    f = d->g.f_f;
+    m = rpi_two_stage_a(t->k, w, d->g.up, t->taps);
     for (n = 0; n < f; n++)
         t->ar[n] = t->ai[n] = 0.0;
     /* over f / 2: the real inverse of half the points (make_block) */
     for (j = -m; j <= m; j++)
         t->ar[(size_t)(j + (long long)f) % f] = t->taps[j + m] * (2.0 / (double)f);
     r = fft(st, f, 0, t->ar, t->ai, t->br, t->bi);
-    memcpy(s->h_re, r, f * sizeof(double));
-    memcpy(s->h_im, r == t->ar ? t->ai : t->bi, f * sizeof(double));
-    s->w = w;
-    s->blk[0] = s->blk[1] = NO_BLOCK;
+    memcpy(d->h_re, r, f * sizeof(double));
+    memcpy(d->h_im, r == t->ar ? t->ai : t->bi, f * sizeof(double));
+    d->w = w;
+    d->stamp = ++t->clock;
+    return d;
 }
 
-/* The slot of filter w, designed there if no slot has it (not `keep`, the
- * other filter of the output). */
+/* The slot of filter w, given its design if no slot has it (not `keep`,
+ * the other filter of the output): its blocks start anew. */
 static filt *slot_of(const rp_stream *st, double w, const filt *keep)
 {
     rpi_two *t = st->two;
     filt *s = NULL;
+    const design *d;
     size_t i;
     for (i = 0; i < t->nslot; i++)
         if (t->slot[i].w == w) {
@@ -443,7 +479,12 @@ static filt *slot_of(const rp_stream *st, double w, const filt *keep)
         if (!s || c->w == 0.0 || (s->w != 0.0 && c->stamp < s->stamp))
             s = c;
     }
-    design(st, s, w);
+    d = design_of(st, w);
+    s->g = d->g;
+    s->h_re = d->h_re;
+    s->h_im = d->h_im;
+    s->w = w;
+    s->blk[0] = s->blk[1] = NO_BLOCK;
     s->stamp = ++t->clock;
     return s;
 }
