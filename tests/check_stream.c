@@ -296,13 +296,17 @@ END_TEST
  * loops (the FFT's), for any blocks, with the generic path, for one, two
  * and three channels (a pair through one transform, and a lone channel),
  * at constant speeds below and above 2 (the oversampled grid and the
- * decimated one) and where a ramp runs into a constant piece (the blend of
- * the grid's filters meets that piece's own). */
+ * decimated one), where a ramp runs into a constant piece (the blend of
+ * the grid's filters meets that piece's own) and where steep ramps hand
+ * outputs to the sum over K and back. */
 START_TEST(two_stages_agree)
 {
+    /* the last: ramps steep enough for the sum over K (two_stage.c's
+     * STEEP_OUTPUTS), and a slow one for the two stages, in turn */
     const char *maps[] = { "0 1.0594630943592953\n", "0 2.3\n",
-                           "0 0.7\n2000f 1.35\n" };
-    const size_t lengths[] = { 36000, 78000, 47000 };
+                           "0 0.7\n2000f 1.35\n",
+                           "0 0.7\n3000f 2.6\n3100f 0.8\n9000f 1.5\n12000f 1.5\n12300f 3\n" };
+    const size_t lengths[] = { 36000, 78000, 47000, 20000 };
     const int chans[] = { 1, 2, 3 };
     size_t mi, ci;
     int t, level, k;
@@ -503,8 +507,9 @@ static long double two_naive(const kernel *kn, double w, const double *x, size_t
 /* y[k] by the formula, naively: all taps, ends held, in long double; an
  * output at or before the first frame is that frame, one at or past the
  * last the last frame (doc/DESIGN.md, "The ends"). A kernel in two stages
- * is their model above where they serve the output's width (the plan, the
- * filters and the blend as the stream's). */
+ * is their model above where they take the output (not on a ramp that
+ * crosses a grid cell in a few outputs; the plan, the filters and the blend
+ * as the stream's). */
 static void naive(const rp_map *map, rp_kernel kern, const double *x, size_t n, int ch,
                   double *y, size_t M)
 {
@@ -527,8 +532,11 @@ static void naive(const rp_map *map, rp_kernel kern, const double *x, size_t n, 
                 y[k * (size_t)ch + (size_t)c] = x[e * (size_t)ch + (size_t)c];
             continue;
         }
-        if (st->two)
-            rpi_two_plan(st->two, w, &pl);
+        if (st->two) {
+            double hn = rp_map_step(map, (double)(k + 1)), wn = hn > 1 ? hn : 1;
+            if (rpi_two_takes(st->two, w, wn))
+                rpi_two_plan(st->two, w, &pl);
+        }
         if (pl.n > 0) {
             for (c = 0; c < ch; c++) {
                 long double y0 = two_naive(&kn, pl.w[0], x, n, ch, c, p);

@@ -21,7 +21,9 @@
                               double *wim, const double *tw_re, const double *tw_im,       \
                               size_t tw_n);                                                \
     void rpi_two_b_sum_##ISA(const double *cell, size_t T, double u, const double *rows,    \
-                             size_t ch, double inv, double *y);
+                             size_t ch, double inv, double *y);                            \
+    void rpi_two_b_lanes_##ISA(const double *wt, const double *const *xs, size_t n,         \
+                               size_t lane0, int L, size_t ch, double *la, double *acc);
 RPI_SIMD_DECLARE(plain)
 void rpi_map_flat_plain(const struct rp_map *map, const struct rpi_piece *pc, long long first,
                         int n, double *p, double *h);
@@ -39,12 +41,15 @@ void rpi_map_ramp_avx2(const struct rp_map *map, const struct rpi_piece *pc, lon
 /* indexed by RPI_SIMD_* */
 static const rpi_simd_ops rows[] = {
     { "plain", rpi_fast_run_plain, rpi_fast_direct_plain, 0, rpi_fast_widen_plain,
-      rpi_fft_run_plain, rpi_two_b_sum_plain, rpi_map_flat_plain, rpi_map_ramp_plain },
+      rpi_fft_run_plain, rpi_two_b_sum_plain, rpi_two_b_lanes_plain,
+      rpi_map_flat_plain, rpi_map_ramp_plain },
 #if RPI_HAVE_AVX2
     { "avx2", rpi_fast_run_avx2, rpi_fast_direct_avx2, 0, rpi_fast_widen_avx2,
-      rpi_fft_run_avx2, rpi_two_b_sum_avx2, rpi_map_flat_avx2, rpi_map_ramp_avx2 },
+      rpi_fft_run_avx2, rpi_two_b_sum_avx2, rpi_two_b_lanes_avx2,
+      rpi_map_flat_avx2, rpi_map_ramp_avx2 },
     { "avx512", rpi_fast_run_avx512, rpi_fast_direct_avx512, 1, rpi_fast_widen_avx2,
-      rpi_fft_run_avx512, rpi_two_b_sum_avx512, rpi_map_flat_avx2, rpi_map_ramp_avx2 },
+      rpi_fft_run_avx512, rpi_two_b_sum_avx512, rpi_two_b_lanes_avx512,
+      rpi_map_flat_avx2, rpi_map_ramp_avx2 },
 #endif
 };
 

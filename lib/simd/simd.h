@@ -75,6 +75,9 @@ typedef struct rpi_simd_ops {
     /* two_b_core.h: stage B's weights and sums of one output */
     void (*two_b)(const double *cell, size_t T, double u, const double *rows, size_t ch,
                   double inv, double *y);
+    /* two_b_core.h: the gathered sum over K's taps in lanes (stream_sum.c) */
+    void (*lanes)(const double *wt, const double *const *xs, size_t n, size_t lane0, int L,
+                  size_t ch, double *la, double *acc);
     /* map_loops_core.h: outputs first .. first + n - 1 on one flat piece or
      * one ramp */
     void (*map_flat)(const struct rp_map *map, const struct rpi_piece *pc, long long first,

@@ -225,12 +225,12 @@ static void params(rp_render *r, long long k, slot *s)
     s->lo = i0 - rr;
     s->hi = i0 + rr + 1;
     s->acc = st->scratch;
-    if (st->two) {
+    s->two = st->two && rpi_two_takes(st->two, w, pos_w_next(st->map, &st->pos, k));
+    if (s->two) {
         /* the two stages read the input frames of their filters' blocks */
         two_plan pl;
         rpi_two_plan(st->two, w, &pl);
-        if (pl.n > 0)
-            rpi_two_span(st->two, &pl, p, &s->lo, &s->hi);
+        rpi_two_span(st->two, &pl, p, &s->lo, &s->hi);
     }
 }
 

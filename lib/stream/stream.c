@@ -75,13 +75,14 @@ static void next_params(rp_stream *st)
     st->nx.inv_w = w == 1.0 ? 1.0 : 1.0 / w;
     st->nx.lo = i0 - r;
     st->nx.hi = i0 + r + 1;
-    if (st->two) {
+    st->nx.two = st->two && rpi_two_takes(st->two, w, pos_w_next(st->map, &st->pos, st->k_act));
+    if (st->nx.two) {
         /* an output of the two stages reads the input frames of its filters'
          * blocks; the window keeps what a later output's filter may reach
          * back to */
         two_plan pl;
         rpi_two_plan(st->two, w, &pl);
-        if (pl.n > 0) {
+        {
             long long lo;
             rpi_two_span(st->two, &pl, p, &lo, &st->nx.hi);
             st->nx.lo = i0 - rpi_two_reach(st->two);

@@ -39,9 +39,27 @@ static inline void pos_fill(const rp_map *map, pos_chunk *pc, long long k)
     }
 }
 
+/* The width max(1, h) of output k + 1, from chunk pc where it holds it,
+ * else evaluated alone: the same value, since a run's values do not
+ * depend on where it starts. */
+static inline double pos_w_next(const rp_map *map, const pos_chunk *pc, long long k)
+{
+    double p, h;
+    size_t hint = pc->hint;
+    if (k + 1 >= pc->k0 && k + 1 < pc->k0 + (long long)pc->n) {
+        h = pc->h[k + 1 - pc->k0];
+    } else {
+        rpi_map_eval_run(map, k + 1, 1, &hint, &p, &h);
+        if (map->config.mode == RP_MODE_OUTPUT)
+            h = fabs(h);   /* as pos_fill */
+    }
+    return h > 1.0 ? h : 1.0;
+}
+
 typedef struct slot {
     double p, inv_w;
     double w;           /* max(1, |h|): the two stages' choice of filter  */
+    int two;            /* made by the two stages (rpi_two_takes)         */
     long long lo, hi;   /* candidate taps, inclusive                      */
     long long next;     /* next tap to add                                */
     double wsum;
@@ -92,6 +110,9 @@ struct rp_stream {
 
     double *scratch;    /* ch accumulators for direct gathers             */
     double *lane_acc;   /* lanes x ch partial sums (kernels with lanes)   */
+    double *gather_w;   /* a gathered output's weights and frames, at most */
+    const double **gather_x; /* gather_cap of them (kernels with lanes)   */
+    size_t gather_cap;
     rpi_two *two;       /* the two stages (two_stage.c), for the sinc     */
                         /* kernels; NULL for the others                   */
     int simd;           /* which copy of the fast loops: RPI_SIMD_*       */

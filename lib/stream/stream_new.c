@@ -91,6 +91,15 @@ int rpi_core_buffers(rp_stream *st, long long buf_cap)
     st->xlast = malloc(ch * sizeof(double));
     st->scratch = malloc(ch * sizeof(double));
     st->lane_acc = malloc((size_t)st->kern.d->lanes * ch * sizeof(double));
+    if (st->kern.d->lanes > 1) {
+        /* a gathered output's weights and frames (stream_sum.c) */
+        st->gather_cap = (size_t)rpi_kernel_max_taps(st->kern.d,
+                                                     fmin(fmax(st->map->h_max, 1.0), GATHER_W));
+        st->gather_w = malloc(st->gather_cap * sizeof *st->gather_w);
+        st->gather_x = malloc(st->gather_cap * sizeof *st->gather_x);
+        if (!st->gather_w || !st->gather_x)
+            return RP_ERR_NOMEM;
+    }
     return st->buf && st->x0 && st->xlast && st->scratch && st->lane_acc ? RP_OK : RP_ERR_NOMEM;
 }
 
@@ -103,6 +112,8 @@ void rpi_core_free(rp_stream *st)
     free(st->xlast);
     free(st->scratch);
     free(st->lane_acc);
+    free(st->gather_w);
+    free(st->gather_x);
     rpi_two_free(st->two);
     st->two = NULL;
 }
@@ -111,6 +122,7 @@ size_t rpi_core_memory(const rp_stream *st)
 {
     return ((size_t)st->buf_cap + 3 + (size_t)st->kern.d->lanes) * (size_t)st->ch *
                sizeof(double) +
+           st->gather_cap * (sizeof(double) + sizeof(double *)) +
            rpi_kernel_memory(&st->kern) + rpi_two_memory(st->two) +
            st->map->n_pieces * sizeof(rpi_piece) +
            st->map->n_opieces * sizeof(rpi_opiece) + st->map->n_regions * sizeof(rp_region);

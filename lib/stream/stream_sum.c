@@ -111,42 +111,32 @@ void rpi_slot_clear(const rp_stream *st, slot *s)
 
 /* The gathered sum of a kernel with lanes (doc/DESIGN.md, "The canonical
  * sum"): tap i into lane i mod L, each lane ascending, zero weights left
- * out, the lanes combined pairwise. */
+ * out, the lanes combined pairwise; the channels' sums in simd.c's copy
+ * (two_b_core.h), the same operations in every one. */
 static void gather_lanes(const rp_stream *st, const slot *s, double *acc, double *wsum)
 {
-    const int L = st->kern.d->lanes, ch = st->ch;
+    const int L = st->kern.d->lanes;
+    const size_t mask = (size_t)L - 1, lane0 = (size_t)((unsigned long long)s->lo & mask);
     const kernel *kn = &st->kern;
-    double *la = st->lane_acc, ws[KERNEL_MAX_LANES];
-    long long i;
-    int c, l, step;
+    double ws[KERNEL_MAX_LANES], *wt = st->gather_w;
+    const double **xs = st->gather_x;
+    size_t n = (size_t)(s->hi - s->lo + 1), j;
+    int l, step;
     for (l = 0; l < L; l++)
         ws[l] = -0.0;
-    for (c = 0; c < L * ch; c++)
-        la[c] = -0.0;
-    for (i = s->lo; i <= s->hi; i++) {
-        double wt = kernel_weight(kn, ((double)i - s->p) * s->inv_w);
-        const double *x;
-        double *a;
-        if (wt == 0.0)
-            continue;
-        l = (int)((unsigned long long)i & (unsigned long long)(L - 1));
-        x = frame(st, i);
-        a = la + (size_t)l * (size_t)ch;
-        ws[l] += wt;
-        for (c = 0; c < ch; c++)
-            a[c] += wt * x[c];
+    for (j = 0; j < n; j++) {
+        long long i = s->lo + (long long)j;
+        double w = kernel_weight(kn, ((double)i - s->p) * s->inv_w);
+        wt[j] = w;
+        xs[j] = frame(st, i);
+        if (w != 0.0)
+            ws[(lane0 + j) & mask] += w;
     }
-    /* pairwise: (l0 + l1) + (l2 + l3), and so on for wider L */
     for (step = 1; step < L; step *= 2)
-        for (l = 0; l + step < L; l += 2 * step) {
+        for (l = 0; l + step < L; l += 2 * step)
             ws[l] += ws[l + step];
-            for (c = 0; c < ch; c++)
-                la[(size_t)l * (size_t)ch + (size_t)c] +=
-                    la[(size_t)(l + step) * (size_t)ch + (size_t)c];
-        }
-    for (c = 0; c < ch; c++)
-        acc[c] = la[c];
     *wsum = ws[0];
+    rpi_simd_row(st->simd)->lanes(wt, xs, n, lane0, L, (size_t)st->ch, st->lane_acc, acc);
 }
 
 /* The gathered sum of output `s` (all its frames present) into acc/wsum:
@@ -155,16 +145,14 @@ void rpi_gather(const rp_stream *st, const slot *s, double *acc, double *wsum)
 {
     long long from = s->lo, to = s->hi;
     int c, ch = st->ch;
-    if (st->two) {
-        /* the sinc kernels up to their w_max: the two stages (two_stage.c),
-         * normalized there */
+    if (s->two) {
+        /* the sinc kernels where the two stages take the output
+         * (two_stage.c), normalized there */
         two_plan pl;
         rpi_two_plan(st->two, s->w, &pl);
-        if (pl.n > 0) {
-            rpi_two_output(st, &pl, s->p, acc);
-            *wsum = 1.0;
-            return;
-        }
+        rpi_two_output(st, &pl, s->p, acc);
+        *wsum = 1.0;
+        return;
     }
     if (st->kern.d->lanes > 1) {
         gather_lanes(st, s, acc, wsum);

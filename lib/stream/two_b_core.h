@@ -143,3 +143,40 @@ void TWOB_NAME(sum)(const double *cell, size_t T, double u, const double *rows, 
         }
     }
 }
+
+/* The gathered sum over K's taps (stream_sum.c, doc/DESIGN.md "The
+ * canonical sum"), where an output does not take the two stages: tap j,
+ * of weight wt[j] and frame xs[j], into lane (lane0 + j) mod L of every
+ * channel (la: L rows of ch), zero weights left out, each lane ascending,
+ * the lanes combined pairwise, lane 0 into acc. The same operations
+ * whatever the copy: across the channels a vector holds the same lane of
+ * neighbouring channels. */
+void TWOB_NAME(lanes)(const double *wt, const double *const *xs, size_t n, size_t lane0,
+                      int L, size_t ch, double *la, double *acc);
+void TWOB_NAME(lanes)(const double *wt, const double *const *xs, size_t n, size_t lane0,
+                      int L, size_t ch, double *la, double *acc)
+{
+    const size_t mask = (size_t)L - 1;
+    size_t j, c;
+    int l, step;
+    for (c = 0; c < (size_t)L * ch; c++)
+        la[c] = -0.0;
+    for (j = 0; j < n; j++) {
+        const double w = wt[j];
+        const double *restrict x = xs[j];
+        double *restrict a = la + ((lane0 + j) & mask) * ch;
+        if (w == 0.0)
+            continue;
+        for (c = 0; c < ch; c++)
+            a[c] += w * x[c];
+    }
+    for (step = 1; step < L; step *= 2)
+        for (l = 0; l + step < L; l += 2 * step) {
+            double *restrict a = la + (size_t)l * ch;
+            const double *restrict b = la + (size_t)(l + step) * ch;
+            for (c = 0; c < ch; c++)
+                a[c] += b[c];
+        }
+    for (c = 0; c < ch; c++)
+        acc[c] = la[c];
+}

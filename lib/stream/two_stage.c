@@ -31,6 +31,15 @@
  * filter. A few filters are kept with their last two blocks (SLOTS) and
  * more designs (DESIGNS, a ramp coming back to its widths); another is
  * designed when an output needs it.
+ *
+ * Where a ramp is so steep that w crosses a cell of the grid in fewer than
+ * STEEP_OUTPUTS outputs (a ramp of a few hundred frames: motion capture's
+ * rates), a filter's blocks would serve a few outputs each: those outputs
+ * take the gathered sum over K instead (rpi_two_takes, from w and the next
+ * output's w, so a function of the map). Measured on the bench's random
+ * ramp: 64 channels at 120 Hz 1.9 -> 17 M samples/s, 48 kHz audio the
+ * same speed as with no such rule (its ramps are thousands of outputs a
+ * cell).
  */
 #include <limits.h>
 #include <math.h>
@@ -47,6 +56,7 @@
 #define SLOTS 3         /* filters with blocks: the two of a blend, one more */
 #define DESIGNS 16      /* designs kept: a ramp comes back to its widths   */
 #define MAX_FLAT 64     /* the map's constant widths that get their own   */
+#define STEEP_OUTPUTS 128 /* fewer outputs a grid cell: the sum over K     */
 
 /* Where z of a filter of width w lives. */
 typedef struct geo {
@@ -214,6 +224,15 @@ void rpi_two_plan(const rpi_two *t, double w, two_plan *pl)
     pl->w[0] = t->grid[lo];
     pl->w[1] = t->grid[lo + 1];
     pl->alpha = (w - pl->w[0]) / (pl->w[1] - pl->w[0]);
+}
+
+int rpi_two_takes(const rpi_two *t, double w, double w_next)
+{
+    if (!(w <= t->w_top))
+        return 0;
+    if (w <= 1.0 && w_next <= 1.0)
+        return 1;   /* one filter below 1: nothing to cross */
+    return !(fabs(w_next - w) * STEEP_OUTPUTS > (GRID_STEP - 1.0) * w);
 }
 
 /* z's taps of an output at p of filter g: m_first .. m_first + T - 1. */
@@ -739,6 +758,17 @@ void rpi_two_output(const rp_stream *st, const two_plan *pl, double p, double *y
 
 /* ---- the loop ----------------------------------------------------------- */
 
+/* Whether the input frames lo .. hi an output reads are there: before 0
+ * and from N-1 on held (once N-1 is in), the rest in the window. */
+static int frames_there(const rp_stream *st, long long lo, long long hi)
+{
+    long long a = lo < 1 ? 1 : lo;
+    long long e = st->N >= 0 && hi > st->N - 2 ? st->N - 2 : hi;
+    if ((st->N >= 0 && hi > st->N - 1 ? st->N - 1 : hi) >= st->n_recv)
+        return 0;
+    return !(a <= e && a < st->buf_first);
+}
+
 void rpi_two_run(const rp_stream *st, pos_chunk *pos, void *out, size_t cap, size_t *made)
 {
     rpi_two *t = st->two;
@@ -762,6 +792,29 @@ void rpi_two_run(const rp_stream *st, pos_chunk *pos, void *out, size_t cap, siz
         p = pos->p[j];
         h = pos->h[j];
         w = h > 1.0 ? h : 1.0;
+        if (!rpi_two_takes(t, w, pos_w_next(st->map, pos, k))) {
+            /* the sum over K, gathered as the stream gathers it (wider
+             * outputs the generic path's) */
+            slot s;
+            long long i0 = (long long)floor(p), rr;
+            double wsum;
+            if (!(w <= t->w_top))
+                return;
+            rr = w == 1.0 ? st->r1 : (long long)ceil(st->support * w);
+            s.p = p;
+            s.w = w;
+            s.inv_w = w == 1.0 ? 1.0 : 1.0 / w;
+            s.lo = i0 - rr;
+            s.hi = i0 + rr + 1;
+            s.two = 0;
+            if (!frames_there(st, s.lo, s.hi))
+                return;
+            rpi_gather(st, &s, y, &wsum);
+            rpi_put(st, out, *made, y, wsum);
+            (*made)++;
+            k++;
+            continue;
+        }
         if (w != last_w) {
             rpi_two_plan(t, w, &pl);
             last_w = w;
@@ -771,8 +824,6 @@ void rpi_two_run(const rp_stream *st, pos_chunk *pos, void *out, size_t cap, siz
                 r = (double)one->g.up / (double)one->g.dec;
             }
         }
-        if (pl.n == 0)
-            return;
         if (one) {
             /* one filter whose held block has the taps: no window to ask */
             double zpos = p * r;
@@ -785,14 +836,9 @@ void rpi_two_run(const rp_stream *st, pos_chunk *pos, void *out, size_t cap, siz
             }
         }
         if (!rows) {
-            long long lo, hi, a, e;
+            long long lo, hi;
             rpi_two_span(t, &pl, p, &lo, &hi);
-            /* every frame of the span there: before 0 and from N-1 on held
-             * (once N-1 is in), the rest in the window */
-            a = lo < 1 ? 1 : lo;
-            e = st->N >= 0 && hi > st->N - 2 ? st->N - 2 : hi;
-            if ((st->N >= 0 && hi > st->N - 1 ? st->N - 1 : hi) >= st->n_recv ||
-                (a <= e && a < st->buf_first))
+            if (!frames_there(st, lo, hi))
                 return;
             rpi_two_output(st, &pl, p, y);
             if (one && one->w != pl.w[0])

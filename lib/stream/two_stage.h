@@ -30,6 +30,12 @@ void rpi_two_free(rpi_two *t);
 size_t rpi_two_memory(const rpi_two *t);
 
 void rpi_two_plan(const rpi_two *t, double w, two_plan *pl);
+/* Whether the two stages make the output of width w whose next output is
+ * of width w_next: not where w is wider than they make, nor on a ramp so
+ * steep that it crosses a grid cell in fewer than STEEP_OUTPUTS outputs
+ * (there stage A's blocks of a filter would serve a few outputs each: the
+ * sum over K costs less). A function of the map alone. */
+int rpi_two_takes(const rpi_two *t, double w, double w_next);
 /* The input frames lo .. hi that the output at p of plan pl reads
  * (stage A's blocks; frames outside [0, N) are the held ends). */
 void rpi_two_span(rpi_two *t, const two_plan *pl, double p, long long *lo, long long *hi);
