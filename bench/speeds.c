@@ -147,6 +147,20 @@ static int read_array(void *user, long long first, size_t count, void *frames)
     return 0;
 }
 
+typedef struct darray {
+    const double *x;
+    size_t n;
+} darray;
+
+static int read_darray(void *user, long long first, size_t count, void *frames)
+{
+    const darray *a = user;
+    if (first < 0 || (size_t)first + count > a->n)
+        return -1;
+    memcpy(frames, a->x + first, count * sizeof(double));
+    return 0;
+}
+
 /* One run of one engine; CPU seconds, *made the frames it gave (at most cap). */
 static double run(engine_kind e, const input *in, const rp_map *map, double v, float *out,
                   size_t cap, size_t *made)
@@ -255,31 +269,143 @@ static int plays(engine_kind e, const row *r)
     return 1;
 }
 
-/* The tone's SNR in dB against x(p(k)), 0.25 s trimmed at each end. */
-static double quality(engine_kind e, const row *r)
+/* Engine e's output of a tone of f Hz and amplitude amp through row r's
+ * map, in double: ours through the double API (what the engine can give:
+ * its own figure, not float32's); soxr through its double I/O; libsamplerate
+ * has float only. y: M + 64 values; returns the map (the caller frees it)
+ * and the frames made in *made. */
+static rp_map *tone_out(engine_kind e, const row *r, double f, double amp, double **y,
+                        size_t *M, size_t *made)
 {
     input in = { "tone", NULL, (size_t)(4 * RATE), 1, RATE };
+    double *xd;
     rp_map *map;
-    size_t M, made, k, trim = (size_t)(0.25 * RATE), i;
-    long double sig = 0, err = 0;
-    float *y;
+    size_t i;
     in.x = xmalloc(in.frames * sizeof *in.x);
-    for (i = 0; i < in.frames; i++)
-        in.x[i] = (float)(0.5 * sin(TWO_PI * 997.0 * (double)i / RATE));
+    xd = xmalloc(in.frames * sizeof *xd);
+    for (i = 0; i < in.frames; i++) {
+        xd[i] = amp * sin(TWO_PI * f * (double)i / RATE);
+        in.x[i] = (float)xd[i];
+    }
     map = row_map(r, &in, 0);
-    M = (size_t)rp_map_output_length(map, (long long)in.frames);
-    y = xmalloc((M + 64) * sizeof *y);
-    run(e, &in, map, r->v, y, M, &made);
+    *M = (size_t)rp_map_output_length(map, (long long)in.frames);
+    *y = xmalloc((*M + 64) * sizeof **y);
+    if (e == E_SINC || e == E_BEST) {
+        rp_kernel k = e == E_SINC ? RP_KERNEL_SINC : RP_KERNEL_SINC_BEST;
+        rp_stream *st;
+        int err;
+        if (rp_map_get_config(map)->mode == RP_MODE_OUTPUT) {
+            darray a = { xd, in.frames };
+            rp_render *rd = rp_render_new(map, (long long)in.frames, 1, k, RP_SAMPLE_DOUBLE,
+                                          read_darray, &a, &err);
+            size_t m = 0;
+            if (!rd)
+                die("render", rp_strerror(err));
+            *made = 0;
+            do {
+                err = rp_render_process(rd, *y + *made, *M - *made, &m);
+                *made += m;
+            } while (err == RP_OK && m > 0 && *made < *M);
+            rp_render_free(rd);
+        } else {
+            size_t pos = 0, used, m;
+            st = rp_stream_new(map, 1, k, RP_SAMPLE_DOUBLE, &err);
+            if (!st)
+                die("stream", rp_strerror(err));
+            *made = 0;
+            do {
+                used = m = 0;
+                err = rp_stream_process_double(st, xd + pos, in.frames - pos, &used, *y + *made,
+                                               *M + 64 - *made, &m, 1);
+                pos += used;
+                *made += m;
+            } while (err == RP_OK && (used > 0 || m > 0));
+            if (err < 0)
+                die("stream", rp_strerror(err));
+            rp_stream_free(st);
+        }
+    } else if (e == E_SOXR_HQ || e == E_SOXR_VHQ) {
+        soxr_error_t err;
+        soxr_quality_spec_t q = soxr_quality_spec(e == E_SOXR_HQ ? SOXR_HQ : SOXR_VHQ, 0);
+        soxr_io_spec_t io = soxr_io_spec(SOXR_FLOAT64_I, SOXR_FLOAT64_I);
+        size_t idone = 0, odone = 0, total = 0;
+        soxr_t sx = soxr_create(r->v, 1.0, 1, &err, &io, &q, NULL);
+        if (!sx)
+            die("soxr", err);
+        err = soxr_process(sx, xd, in.frames, &idone, *y, *M, &odone);
+        total = odone;
+        while (!err && total < *M) {
+            err = soxr_process(sx, NULL, 0, NULL, *y + total, *M - total, &odone);
+            if (odone == 0)
+                break;
+            total += odone;
+        }
+        if (err)
+            die("soxr", err);
+        soxr_delete(sx);
+        *made = total;
+    } else {
+        float *yf = xmalloc((*M + 64) * sizeof *yf);
+        run(e, &in, map, r->v, yf, *M, made);
+        for (i = 0; i < *made; i++)
+            (*y)[i] = yf[i];
+        free(yf);
+    }
+    free(in.x);
+    free(xd);
+    return map;
+}
+
+/* The SNR in dB of a tone of f Hz against x(p(k)), 0.25 s trimmed at each
+ * end: no delay fitted. */
+static double quality(engine_kind e, const row *r, double f)
+{
+    double *y;
+    size_t M, made, k, trim = (size_t)(0.25 * RATE);
+    long double sig = 0, err = 0;
+    rp_map *map = tone_out(e, r, f, 0.5, &y, &M, &made);
     for (k = trim; k + trim < M; k++) {
-        double ref = 0.5 * sin(TWO_PI * 997.0 * rp_map_position(map, (double)k) / RATE);
+        double ref = 0.5 * sin(TWO_PI * f * rp_map_position(map, (double)k) / RATE);
         double got = k < made ? y[k] : 0.0;
         sig += (long double)ref * ref;
         err += ((long double)got - ref) * ((long double)got - ref);
     }
     free(y);
-    free(in.x);
     rp_map_free(map);
     return err > 0 ? (double)(10.0L * log10l(sig / err)) : 400.0;
+}
+
+/* What is left, in dBFS (a full-scale sine is 0), of a full-scale tone
+ * just past the output's Nyquist: f = 1.02 x 0.5 RATE / v, at most 23.5
+ * kHz; the constant rows above v = 1 only (NAN elsewhere). */
+static double alias(engine_kind e, const row *r)
+{
+    double *y, f;
+    size_t M, made, k, trim = (size_t)(0.25 * RATE);
+    long double e2 = 0;
+    rp_map *map;
+    if (r->kind != ROW_CONST || r->v <= 1.0)
+        return NAN;
+    f = fmin(1.02 * 0.5 * RATE / r->v, 23500.0);
+    map = tone_out(e, r, f, 1.0, &y, &M, &made);
+    for (k = trim; k + trim < M && k < made; k++)
+        e2 += (long double)y[k] * y[k];
+    free(y);
+    rp_map_free(map);
+    if (k <= trim)
+        return NAN;
+    e2 = 2.0L * e2 / (long double)(k - trim);
+    return e2 > 0 ? (double)(10.0L * log10l(e2)) : -400.0;
+}
+
+/* The high tone of a row: 18 kHz, or lower where the row's widest step
+ * would take it past 0.85 of the output's Nyquist (so that x(p(k)) is the
+ * answer: the passband is flat to 0.9). */
+static double high_tone(const row *r)
+{
+    double hmax = r->kind == ROW_CONST ? r->v : r->kind == ROW_RAMP ? 2.5
+                : r->kind == ROW_PAPER ? 2.2 : 1.0;
+    return fmin(18000.0, 0.85 * 0.5 * RATE / fmax(hmax, 1.0));
 }
 
 /* ours / peer's, or "-" where the peer does not play the row */
@@ -311,17 +437,16 @@ int main(int argc, char **argv)
     inputs[1] = shorter(full[1], 2 * 60 * 120); /* 2 min of 64 channels */
     inputs[1].name = "mocap 120 Hz x64, 2 min";
     printf("reparam %s speeds bench: M input samples/s (frames x channels / CPU s), best of %d;"
-           "\nq: a 997 Hz tone's SNR in dB against x(p(k)), no delay fitted; peers' ratio "
-           "updated every %d output frames (slewed)\n",
+           "\npeers' ratio updated every %d output frames (slewed)\n",
            rp_version(), REPEAT, STEP);
     for (i = 0; i < 2; i++) {
         printf("\n%s\n%-12s", inputs[i].name, "row");
         for (e = 0; e < N_ENGINES; e++)
-            printf(" %9s %5s", engine_name[e], "q");
+            printf(" %9s", engine_name[e]);
         printf("   sinc/MED best/BEST sinc/HQ best/VHQ\n");
         for (ri = 0; ri < N_ROWS; ri++) {
             const row *r = &rows[ri];
-            double t[N_ENGINES], q[N_ENGINES];
+            double t[N_ENGINES];
             rp_map *map;
             size_t M, made;
             float *out;
@@ -334,7 +459,6 @@ int main(int argc, char **argv)
             for (e = 0; e < N_ENGINES; e++) {
                 int rep;
                 t[e] = -1;
-                q[e] = 0;
                 if (!plays((engine_kind)e, r))
                     continue;
                 for (rep = 0; rep < REPEAT; rep++) {
@@ -342,15 +466,12 @@ int main(int argc, char **argv)
                     t[e] = t[e] < 0 || s < t[e] ? s : t[e];
                 }
                 t[e] = (double)inputs[i].frames * inputs[i].channels / 1e6 / t[e];
-                q[e] = i == 0 ? quality((engine_kind)e, r) : 0;
             }
             for (e = 0; e < N_ENGINES; e++) {
                 if (t[e] < 0)
-                    printf(" %9s %5s", "-", "-");
-                else if (i == 0)
-                    printf(" %9.2f %5.1f", t[e], q[e]);
+                    printf(" %9s", "-");
                 else
-                    printf(" %9.2f %5s", t[e], "");
+                    printf(" %9.2f", t[e]);
             }
             printf("  ");
             ratio(t[E_SINC], t[E_SRC_MED], 9);
@@ -362,11 +483,11 @@ int main(int argc, char **argv)
                 rp_map *same = row_map(r, &inputs[i], 1);
                 size_t Ms = (size_t)rp_map_output_length(same, (long long)inputs[i].frames);
                 float *o2 = xmalloc((Ms + 64) * (size_t)inputs[i].channels * sizeof *o2);
-                double ts = -1, s;
+                double ts = -1, sec;
                 int rep;
                 for (rep = 0; rep < REPEAT; rep++) {
-                    s = run(E_SINC, &inputs[i], same, 1, o2, Ms, &made);
-                    ts = ts < 0 || s < ts ? s : ts;
+                    sec = run(E_SINC, &inputs[i], same, 1, o2, Ms, &made);
+                    ts = ts < 0 || sec < ts ? sec : ts;
                 }
                 /* per output frame: render's time over the stream's */
                 printf("  render/stream per output %.2fx",
@@ -380,6 +501,38 @@ int main(int argc, char **argv)
             free(out);
             rp_map_free(map);
         }
+    }
+    /* the quality of each row, one tone at a time, 4 s at 48 kHz */
+    printf("\nquality, 48 kHz: q, a 997 Hz tone's SNR in dB against x(p(k)) (no delay fitted);"
+           "\nq hi, the same of a tone of the kHz shown (18, or 0.85 of the output's Nyquist "
+           "at the row's widest step);\nalias, dBFS left of a full-scale tone 2%% past the "
+           "output's Nyquist (constant rows above 1).\nOurs in double; soxr in double; "
+           "libsamplerate in float (its only type)\n%-12s %5s", "row", "hi");
+    for (e = 0; e < N_ENGINES; e++)
+        printf(" %9s %5s %6s", engine_name[e], "q hi", "alias");
+    printf("\n");
+    for (ri = 0; ri < N_ROWS; ri++) {
+        const row *r = &rows[ri];
+        double fh = high_tone(r);
+        if (only && !strstr(r->name, only))
+            continue;
+        printf("%-12s %5.1f", r->name, fh / 1000.0);
+        for (e = 0; e < N_ENGINES; e++) {
+            double al;
+            if (!plays((engine_kind)e, r)) {
+                printf(" %9s %5s %6s", "-", "-", "-");
+                continue;
+            }
+            al = alias((engine_kind)e, r);
+            printf(" %9.1f %5.1f", quality((engine_kind)e, r, 997.0),
+                   quality((engine_kind)e, r, fh));
+            if (isnan(al))
+                printf(" %6s", "-");
+            else
+                printf(" %6.1f", al);
+        }
+        printf("\n");
+        fflush(stdout);
     }
     free(full[0].x);
     free(full[1].x);

@@ -319,7 +319,10 @@ int rpi_two_new(rp_stream *st)
     wmap = st->map->h_max > 1.0 ? st->map->h_max : 1.0;
     t->w_top = wmap < d->w_max ? wmap : d->w_max;
     t->nflat = rpi_map_flat_steps(st->map, 1.0, t->w_top, t->flat, MAX_FLAT);
-    for (n = 1, w = 1.0; w * GRID_STEP < t->w_top; w *= GRID_STEP)
+    /* the grid: 1.03^n up to w_top, where a blend may need it; a map whose
+     * width never changes above 1 (one constant piece) asks 1 and its
+     * flat widths alone */
+    for (n = 1, w = 1.0; st->map->h_change > 1.0 && w * GRID_STEP < t->w_top; w *= GRID_STEP)
         n++;
     t->grid = malloc((n + 1 + t->nflat) * sizeof *t->grid);
     if (!t->grid) {
@@ -328,7 +331,7 @@ int rpi_two_new(rp_stream *st)
     }
     for (i = 0, w = 1.0; i < n; i++, w *= GRID_STEP)
         t->grid[i] = w;
-    if (t->w_top > 1.0)
+    if (t->w_top > 1.0 && st->map->h_change > 1.0)
         t->grid[n++] = t->w_top;
     for (i = 0; i < t->nflat; i++)
         t->grid[n++] = t->flat[i];
