@@ -395,8 +395,9 @@ START_TEST(infinity_stays_in_its_taps)
                         double w = h > 1 ? h : 1, iw = w == 1.0 ? 1.0 : 1.0 / w;
                         int hits = fabs((double)bad - p) < S * w + 1 &&
                                    kern_w(&kn, ((double)bad - p) * iw) != 0.0, may = hits;
+                        double hn = rp_map_step(map, (double)(q + 1)), wn = hn > 1 ? hn : 1;
                         two_plan pl = { 0, { 0, 0 }, 0 };
-                        if (st->two)
+                        if (st->two && rpi_two_takes(st->two, w, wn))
                             rpi_two_plan(st->two, w, &pl);
                         if (pl.n > 0) {
                             /* the two stages: stage A's transform spreads it

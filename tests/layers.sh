@@ -17,18 +17,18 @@ for f in "$ROOT"/plugins/*.c; do
     cc -std=c99 -I"$ROOT/include" -I"$ROOT/plugins" -fPIC -c "$f" -o "$T/plugin_$(basename "$f" .c).o" \
         2>/dev/null || echo "layers: $f needs headers this machine lacks: not checked"
 done
-defined $(find "$OBJ/lib" -name '*.o') > lib.txt
-[ -s lib.txt ] && ok || bad "no library objects in $OBJ/lib"
+defined $(find "$OBJ/lib" -name '*.o') > "$T/lib.txt"
+[ -s "$T/lib.txt" ] && ok || bad "no library objects in $OBJ/lib"
 for part in cli plugins; do
     if [ $part = cli ]; then objs=$(find "$OBJ/cli" -name '*.o'); else objs=$(ls "$T"/plugin_*.o 2>/dev/null); fi
     [ -n "$objs" ] || { bad "no objects of $part"; continue; }
-    undefined $objs | comm -12 - lib.txt | grep -v '^rp_' > taken.txt
-    [ -s taken.txt ] && bad "$part takes from lib/ more than its public API: $(tr '\n' ' ' < taken.txt)" || ok
+    undefined $objs | comm -12 - "$T/lib.txt" | grep -v '^rp_' > "$T/taken.txt"
+    [ -s "$T/taken.txt" ] && bad "$part takes from lib/ more than its public API: $(tr '\n' ' ' < "$T/taken.txt")" || ok
 done
 for pair in kernel:map kernel:stream map:kernel map:stream; do
     a=${pair%%:*} b=${pair#*:}
-    defined $(find "$OBJ/lib/$b" -name '*.o') > b.txt
-    undefined $(find "$OBJ/lib/$a" -name '*.o') | comm -12 - b.txt > taken.txt
-    [ -s taken.txt ] && bad "lib/$a takes from lib/$b: $(tr '\n' ' ' < taken.txt)" || ok
+    defined $(find "$OBJ/lib/$b" -name '*.o') > "$T/b.txt"
+    undefined $(find "$OBJ/lib/$a" -name '*.o') | comm -12 - "$T/b.txt" > "$T/taken.txt"
+    [ -s "$T/taken.txt" ] && bad "lib/$a takes from lib/$b: $(tr '\n' ' ' < "$T/taken.txt")" || ok
 done
 summary
