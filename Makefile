@@ -184,7 +184,7 @@ $(SHARED): $(LIB_OBJ) lib/libreparam.map
 
 # sox is a test dependency: the CLI tests run real pipelines through it
 deps:
-	@tools/deps.sh sox parallel librsvg2-bin libxml2-utils ladspa-sdk ffmpeg lv2-dev lilv-utils \
+	@tools/deps.sh sox parallel librsvg2-bin libxml2-utils ladspa-sdk ffmpeg lv2-dev lilv-utils ecasound \
 	    python3-numpy python3-pytest
 
 # ---- demo -------------------------------------------------------------
@@ -273,7 +273,7 @@ check-run: $(TEST_BIN) $(B)/embed $(B)/embed-stream $(CLI) $(PLUGIN) $(HOST_EXAM
 	    RUN="$(RUN)" B="$(B)" SANITIZED="$$SANITIZED" PYTHON="$(PYTHON)" \
 	        $(LIMIT) tests/cli/$$n.sh tests/cli/$$n.sh || fail=1; done; \
 	if [ -z "$(RUN)" ] && [ -z "$$SANITIZED" ]; then \
-	    B="$(B)" $(LIMIT) tests/cli/hosts.sh tests/cli/hosts.sh || fail=1; \
+	    B="$(B)" PYTHON="$(PYTHON)" $(LIMIT) tests/cli/hosts.sh tests/cli/hosts.sh || fail=1; \
 	    PYTHON="$(PYTHON)" $(LIMIT) tests/toy_kernel.sh tests/toy_kernel.sh || fail=1; \
 	    REPARAM_LIB=$(B)/libreparam.so REPARAM_CLI=$(B)/reparam PYTHONPATH=python \
 	        $(LIMIT) tests/python $(PYTHON) -m pytest -q -p no:cacheprovider tests/python || fail=1; fi; \

@@ -57,7 +57,7 @@ static void cleanup(LADSPA_Handle h)
     "Speed (1 = pace, 0 = stopped, < 0 backwards)", "Ramp (ms) to a new speed",             \
         "LFO rate (Hz)", "LFO depth (speed)", "Stop (ramp to 0 over Stop time)",           \
         "Stop time (s)", "Tape level (follows the speed below 1)",                         \
-        "Kernel (0 cubic, 1 sinc, 2 sinc-best; on activate)",                              \
+        "Kernel (0 or 1 sinc, 2 sinc-best, 3 cubic; on activate)",                         \
         "Maximum lag (s; on activate)", "latency"
 #define AUDIO_HINT { 0, 0, 0 }
 
@@ -79,10 +79,13 @@ static const char *const pn_stereo[] = { CONTROLS_PN, "Input L", "Input R", "Out
         { LADSPA_HINT_BOUNDED_BELOW | LADSPA_HINT_BOUNDED_ABOVE | LADSPA_HINT_DEFAULT_1, 0, 10 }, \
         { LADSPA_HINT_TOGGLED | LADSPA_HINT_DEFAULT_0, 0, 0 },                              \
         { LADSPA_HINT_BOUNDED_BELOW | LADSPA_HINT_BOUNDED_ABOVE | LADSPA_HINT_INTEGER |     \
-              LADSPA_HINT_DEFAULT_1, 0, 2 },                                                \
+              LADSPA_HINT_DEFAULT_0, 0, 3 },                                                \
         { LADSPA_HINT_BOUNDED_BELOW | LADSPA_HINT_BOUNDED_ABOVE | LADSPA_HINT_LOGARITHMIC | \
               LADSPA_HINT_DEFAULT_MIDDLE, 1, 100 },                                         \
-        { 0, 0, 0 }
+        /* latency: an output, but sox's ladspa effect wants a value or a \
+         * default for every control port it is not told (-l) is the    \
+         * latency: a default lets a speed be given alone */            \
+        { LADSPA_HINT_DEFAULT_0, 0, 0 }
 static const LADSPA_PortRangeHint ph_mono[] = { HINTS, AUDIO_HINT, AUDIO_HINT };
 static const LADSPA_PortRangeHint ph_stereo[] = { HINTS, AUDIO_HINT, AUDIO_HINT, AUDIO_HINT,
                                                   AUDIO_HINT };

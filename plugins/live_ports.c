@@ -11,12 +11,17 @@
 
 #include "live_ports.h"
 
-/* The kernels the Kernel port chooses, by its value 0, 1, 2. */
-static const rp_kernel kernel_of[] = { RP_KERNEL_CUBIC, RP_KERNEL_SINC, RP_KERNEL_SINC_BEST };
+/* The kernels the Kernel port chooses, by its value: 0, what a host that
+ * ignores the declared defaults fills in (ecasound does), is sinc, and so
+ * is 1 (sinc's value before 0.10.0, in saved sessions); 2 sinc-best, 3
+ * cubic (the low-CPU choice; it was 0). */
+#define KERNELS 4
+static const rp_kernel kernel_of[KERNELS] = { RP_KERNEL_SINC, RP_KERNEL_SINC,
+                                              RP_KERNEL_SINC_BEST, RP_KERNEL_CUBIC };
 
 
 /* The defaults the hints say, for a host that runs before it sets a port. */
-static const float defaults[LP_CONTROLS] = { 1, 100, 0, 0, 0, 1, 0, 1, 10, 0 };
+static const float defaults[LP_CONTROLS] = { 1, 100, 0, 0, 0, 1, 0, 0, 10, 0 };
 
 live_ports *live_ports_new(int ch, double rate)
 {
@@ -44,8 +49,8 @@ static void sizing(const live_ports *in, int *kidx, long long *lag_frames)
 {
     double lag = control(in, LP_MAX_LAG);
     *kidx = (int)lrint(control(in, LP_KERNEL));
-    if (*kidx < 0 || *kidx > 2)
-        *kidx = 1;
+    if (*kidx < 0 || *kidx >= KERNELS)
+        *kidx = 0;
     if (!(lag >= 1.0))
         lag = 1.0;
     if (lag > 100.0)

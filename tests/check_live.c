@@ -231,14 +231,19 @@ START_TEST(held_between_the_ends)
     ck_assert_int_eq(rp_live_set_speed(L, 0.25, 0), RP_OK);
     for (i = 0; i < 40; i++)
         ck_assert_int_eq(rp_live_process(L, x, y, blk), RP_OK);
-    /* lag 6000 at 40000 frames: the next position is at most 6000 back */
-    ck_assert_double_ge(rp_live_position(L), 40000.0 - 6000.0 - 1.0);
-    ck_assert_double_le(rp_live_position(L), 40000.0 - 6000.0 + 0.25 + 1e-9);
+    /* lag 6000 at 40000 frames: the head glided to pace a frame short of
+     * the buffer's far end, and stays there at pace */
+    ck_assert_double_ge(rp_live_position(L), 40000.0 - 6000.0);
+    ck_assert_double_le(rp_live_position(L), 40000.0 - 6000.0 + 2.0);
+    ck_assert_double_eq(rp_live_speed(L), 1.0);
     ck_assert_int_eq(rp_live_set_speed(L, 3.0, 0), RP_OK);
     for (i = 0; i < 40; i++)
         ck_assert_int_eq(rp_live_process(L, x, y, blk), RP_OK);
-    /* at the newest frame the kernel can use: r1 + 1 behind, then + 3 */
-    ck_assert_double_le(rp_live_position(L), 80000.0 - 83.0 + 3.0 + 1e-9);
+    /* the lag eaten: at pace, short of the newest frame the kernel at
+     * speed 3 can use (ceil(82 x 3) + 1 behind), and never past r1 + 1 */
+    ck_assert_double_le(rp_live_position(L), 80000.0 - 83.0);
+    ck_assert_double_ge(rp_live_position(L), 80000.0 - 260.0);
+    ck_assert_double_eq(rp_live_speed(L), 1.0);
     ck_assert_uint_eq(rp_live_memory(L), mem);
     ck_assert_uint_lt(mem, 6000 * 2 * 2 * sizeof(float) + (4u << 20));
     free(x);
@@ -291,6 +296,89 @@ START_TEST(ramps_do_not_click)
 }
 END_TEST
 
+/* A host's automation at random (ramps of 10 to 300 ms between speeds of
+ * -0.5 to 2.5, tape stops, under a vibrato), with a lag of 0.4 s
+ * that it runs out of and fills up again and again: the head never jumps
+ * (each frame's step of position lies between the two speeds around it),
+ * its speed never jumps (the glides to pace are smooth in speed and slope,
+ * as the control's ramps are), and on a 1 kHz tone no sample-to-sample
+ * step is larger than the tone's slope at that step of position allows.
+ * 0.9.0 jumped 17 frames where a sinc head caught up. */
+START_TEST(catch_ups_do_not_click)
+{
+    static const rp_kernel kernels[] = { RP_KERNEL_CUBIC, RP_KERNEL_SINC, RP_KERNEL_SINC_BEST };
+    const double hz = 1000, amp = 0.5, slope = amp * 2 * PI * hz / RATE;
+    const size_t n = (size_t)((tu_light() ? 3 : 12) * RATE);
+    float *x = malloc(n * sizeof *x), *y = malloc(n * sizeof *y);
+    size_t ki, k;
+    for (k = 0; k < n; k++)
+        x[k] = (float)(amp * sin(2 * PI * hz * (double)k / RATE));
+    for (ki = 0; ki < sizeof kernels / sizeof kernels[0]; ki++) {
+        int err, paces = 0;
+        unsigned long long s = 20261223ULL + ki;
+        rp_live *L = rp_live_new(1, kernels[ki], RATE, 0, (long long)(0.4 * RATE), &err);
+        long long next = 2400;
+        double p0, u0, worst = 0, dp_last = 0;
+        ck_assert_ptr_nonnull(L);
+        rp_live_set_tape(L, 1);
+        /* a vibrato throughout (an LFO switched on or off is a step of
+         * the speed, as the host asks: not what this test is about) */
+        ck_assert_int_eq(rp_live_set_lfo(L, 4.5, 0.05, RP_LFO_SINE), RP_OK);
+        p0 = rp_live_position(L);
+        u0 = rp_live_speed(L);
+        for (k = 0; k < n; k++) {
+            double p1, u1, dp;
+            if ((long long)k == next) {
+                double r1, r2, r3;
+                s = s * 6364136223846793005ULL + 1442695040888963407ULL;
+                r1 = (double)(s >> 11) / 9007199254740992.0;
+                s = s * 6364136223846793005ULL + 1442695040888963407ULL;
+                r2 = (double)(s >> 11) / 9007199254740992.0;
+                s = s * 6364136223846793005ULL + 1442695040888963407ULL;
+                r3 = (double)(s >> 11) / 9007199254740992.0;
+                ck_assert_int_eq(rp_live_set_speed(L, r1 < 0.1 ? 0.0 : -0.5 + 3.0 * r2,
+                                                   (long long)((0.01 + 0.29 * r3) * RATE)),
+                                 RP_OK);
+                next += (long long)((0.05 + 0.6 * r2) * RATE);
+            }
+            ck_assert_int_eq(rp_live_process(L, x + k, y + k, 1), RP_OK);
+            p1 = rp_live_position(L);
+            u1 = rp_live_speed(L);
+            dp = p1 - p0;
+            /* no jump of the head: its step lies between the speeds */
+            ck_assert_msg(dp >= fmin(u0, u1) - 1e-6 && dp <= fmax(u0, u1) + 1e-6,
+                          "kernel %d, frame %zu: the head moved %.9g between speeds %.9g and "
+                          "%.9g", (int)kernels[ki], k, dp, u0, u1);
+            ck_assert_msg(fabs(u1 - u0) <= 0.01, "kernel %d, frame %zu: the speed jumped "
+                          "%.9g -> %.9g", (int)kernels[ki], k, u0, u1);
+            paces += u0 != 1.0 && u1 == 1.0;
+            /* the tone's step from frame k - 1 to k (the head's step before
+             * this one), where the kernel reads real frames only */
+            if (k > 0 && p0 > 1000) {
+                double d = fabs((double)y[k] - (double)y[k - 1]);
+                /* cubic widened past w = 1 weighs unevenly by the fraction
+                 * (its steps scatter by 3 %); the sincs are clean */
+                double allow = kernels[ki] == RP_KERNEL_CUBIC
+                                   ? slope * fmax(fabs(dp_last), 0.02) * 1.06 + 2e-4
+                                   : slope * fmax(fabs(dp_last), 0.02) * 1.002 + 2e-5;
+                if (d - allow > worst)
+                    worst = d - allow;
+                ck_assert_msg(d <= allow, "kernel %d, frame %zu: a step of %.6g where the "
+                              "tone allows %.6g (the head moved %.6g)", (int)kernels[ki], k,
+                              d, allow, dp_last);
+            }
+            dp_last = dp;
+            p0 = p1;
+            u0 = u1;
+        }
+        ck_assert_int_gt(paces, 3);   /* it did reach the ends */
+        rp_live_free(L);
+    }
+    free(x);
+    free(y);
+}
+END_TEST
+
 START_TEST(bad_arguments)
 {
     int err;
@@ -328,6 +416,7 @@ int main(void)
         { lfo_is_the_maps, 0 },
         { held_between_the_ends, 0 },
         { ramps_do_not_click, 0 },
+        { catch_ups_do_not_click, 0 },
         { bad_arguments, 0 }
     };
     return tu_main("live", 600, TU_TESTS(tests));
