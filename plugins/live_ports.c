@@ -51,7 +51,9 @@ static void sizing(const live_ports *in, int *kidx, long long *lag_frames)
     *kidx = (int)lrint(control(in, LP_KERNEL));
     if (*kidx < 0 || *kidx >= KERNELS)
         *kidx = 0;
-    if (!(lag >= 1.0))
+    if (!(lag > 0.0))
+        lag = defaults[LP_MAX_LAG];   /* 0: a host that fills in 0 (ecasound) */
+    else if (lag < 1.0)
         lag = 1.0;
     if (lag > 100.0)
         lag = 100.0;
