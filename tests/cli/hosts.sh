@@ -153,6 +153,17 @@ if command -v ecasound >/dev/null; then
 else
     bad "ecasound is missing (apt-get install ecasound): the host that automates the controls"
 fi
+# Ardour, where it is installed (not by make check: 85 packages), loads
+# the LV2 plugin headless and sets its speed. Automating it and exporting
+# a session by script are not done here yet: ecasound is the automating
+# host above
+ARDOUR_LUA=$(command -v ardour8-lua || command -v ardour7-lua || true)
+if [ -n "$ARDOUR_LUA" ]; then
+    (cd "$T" && LV2_PATH="$ROOT/$B/lv2" timeout 120 "$ARDOUR_LUA" "$ROOT/tests/cli/ardour_load.lua" \
+        "$T/ardour-session" > ardour.txt 2>&1)
+    grep -qx loaded ardour.txt && grep -qx set ardour.txt && ok ||
+        bad "Ardour does not load the LV2 plugin: $(tail -5 ardour.txt | tr '\n' ' ')"
+fi
 # the README's host lines, each as it is written there
 sox -n -r 48000 -c 2 -b 16 in.wav synth 1 sine 440 sine 660 gain -9
 awk '/^<!-- ladspa-recipes -->$/ { on = 1; next } /^<!-- \/ladspa-recipes -->$/ { on = 0 }
