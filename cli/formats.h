@@ -44,6 +44,9 @@ typedef struct sample_choice {
     int bits;          /* 8, 16, 24, 32, 64, or 0                   */
     sample_enc enc;
     int no_dither;     /* --no-dither: plain rounding to <= 16 bits */
+    int has_compression; /* -C N given: its N, in the format's unit  */
+    double compression;  /* (sndfile_io.c, compression_level)       */
+    int no_tags;       /* --no-tags: the input's tags left out      */
 } sample_choice;
 
 /* What a user asked for by extension or -t: kind, and for libsndfile its
@@ -126,6 +129,7 @@ typedef struct num_style {
     int sig;               /* significant digits, for an exponent or 'g' */
 } num_style;
 
+#define CLI_TAGS 10     /* SF_STR_TITLE .. SF_STR_GENRE               */
 typedef struct reader reader;
 struct reader {
     const char *name;      /* for messages: the path, or "stdin"        */
@@ -159,6 +163,9 @@ struct reader {
      * input keeps its header, time column and line ends; a BVH output
      * takes a BVH input's hierarchy and bytes. */
     const text_meta *text; /* a text input's, else NULL                  */
+    /* an audio input's tags (title, artist ...: libsndfile's strings, by
+     * SF_STR_* - SF_STR_FIRST), NULL where it has none */
+    const char *tags[CLI_TAGS];
     const bvh_meta *bvh;   /* a BVH input's, else NULL                   */
     chan_plan *plan;       /* what the pump does to its channels: the    */
                            /* reader's held and angle channels, what     */

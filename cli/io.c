@@ -106,6 +106,12 @@ int output_format(const char *output, const char *type, const reader *in, fmt_sp
 
 const char *output_choice_refusal(const sample_choice *want, const fmt_spec *spec)
 {
+    if (want->has_compression && spec->kind != FMT_NONE &&
+        !(spec->kind == FMT_SNDFILE &&
+          (spec->sf_major == SF_FORMAT_FLAC || spec->sf_major == SF_FORMAT_OGG ||
+           spec->sf_major == SF_FORMAT_MPEG)))
+        return "-C is for FLAC, MP3, Ogg Vorbis and Opus outputs: this format has no "
+               "compression to set";
     if (!want->bits && want->enc == ENC_ANY)
         return NULL;
     return spec->kind == FMT_NONE ? NULL : fmt_row_of(spec->kind)->no_samples;

@@ -243,6 +243,16 @@ static int apply(options *o, const opt_def *d, const char *val, const char *val2
     case OPT_NO_DITHER:
         o->want.no_dither = 1;
         return 0;
+    case OPT_COMPRESSION:
+        /* its range is the output format's (sndfile_io.c): a number here */
+        if (!parse_real(val, &o->want.compression) || !isfinite(o->want.compression))
+            return options_usage_error("-C '%s': give a number (FLAC 0-8, MP3 kbps, Ogg "
+                                       "quality -1 to 10, Opus kbps)", val);
+        o->want.has_compression = 1;
+        return 0;
+    case OPT_NO_TAGS:
+        o->want.no_tags = 1;
+        return 0;
     case OPT_BLOCK_SIZE: {
         long long b;
         if (!options_parse_whole(val, 1, MAX_BLOCK, &b))

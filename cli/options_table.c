@@ -83,6 +83,14 @@ static const opt_def table[] = {
       "round to 16 bits or fewer plainly: without it\n"
       "TPDF dither is added (not to a sample already\n"
       "on the grid: v = 1, linear stays bit for bit)" },
+    { OPT_COMPRESSION, 'C', "--compression", "N", 1,
+      "as sox's -C: FLAC level 0-8 (default 5); MP3\n"
+      "bitrate 32-320 kbps (constant); Ogg Vorbis\n"
+      "quality -1 to 10; Opus 6-256 kbps a channel" },
+    { OPT_NO_TAGS, 0, "--no-tags", NULL, 0,
+      "leave the input's tags (title, artist, ...) out:\n"
+      "by default they go to every output format that\n"
+      "holds them" },
     { OPT_OUT_RATE, 'r', "--out-rate", "HZ", 1,
       "the output at this rate, in the same pass (120 Hz\n"
       "mocap to 30 fps, 48 kHz to 44.1 kHz; anti-\n"

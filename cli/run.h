@@ -101,7 +101,9 @@ char *companion_name(const char *pattern, const char *input);
 
 /* ---- reports -------------------------------------------------------- */
 
-int report_regions(FILE *f, const rp_map *map, rp_mode mode);
+/* The region table; rin > 0 (audio): seconds beside the frames, output
+ * times at rout (0: rin). */
+int report_regions(FILE *f, const rp_map *map, rp_mode mode, double rin, double rout);
 /* Write the map's rows into the open output o (not committed). 0 or -1. */
 int report_map(outfile *o, const rp_map *map, long long frames);
 

@@ -375,7 +375,9 @@ int run_one(const options *base, const char *input, const char *output)
                       "a file", in.name);
             goto fail;
         }
-        rc = report_regions(stdout, map, o.mode);
+        rc = report_regions(stdout, map, o.mode,
+                            in.fmt.kind == FMT_SNDFILE && in.rate > 0 ? in.rate : 0.0,
+                            o.out_rate);
         if (fflush(stdout) != 0 || rc < 0) {
             cli_error("stdout: %s", cli_strerror(errno));
             goto fail;

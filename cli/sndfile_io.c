@@ -62,6 +62,7 @@ typedef struct sf_reader {
     int own_fd;         /* a pipe of ours to close, or -1                */
     int feeder;         /* the process that feeds it, to reap, or 0      */
     int *map;           /* the file's channel map, or NULL               */
+    char *tags[CLI_TAGS]; /* its strings (reader.tags), ours to free     */
 } sf_reader;
 
 static long sf_read(reader *r, void *buf, long n)
@@ -112,6 +113,7 @@ static int sf_range(reader *r, double *lo, double *hi)
 static void sf_rclose(reader *r)
 {
     sf_reader *s = r->impl;
+    int i;
     if (s) {
         sf_close(s->sf);
         /* libsndfile does not close a descriptor it was given: the pipe is
@@ -121,6 +123,10 @@ static void sf_rclose(reader *r)
         if (s->feeder > 0)
             waitpid(s->feeder, NULL, 0);
         free(s->map);
+        for (i = 0; i < CLI_TAGS; i++) {
+            free(s->tags[i]);
+            r->tags[i] = NULL;
+        }
         free(s);
     }
     r->impl = NULL;
@@ -234,6 +240,15 @@ int sndfile_reader_open(reader *r, const char *path, int fd)
         s->map = NULL;
     }
     r->channel_map = s->map;
+    /* the file's tags, copied: libsndfile's strings live while it is open */
+    {
+        int i;
+        for (i = 0; i < CLI_TAGS; i++) {
+            const char *t = sf_get_string(s->sf, SF_STR_FIRST + i);
+            if (t && *t && (s->tags[i] = strdup(t)) != NULL)
+                r->tags[i] = s->tags[i];
+        }
+    }
     s->own_fd = -1;
     r->read = sf_read;
     r->range = fd < 0 ? sf_range : NULL;
@@ -315,6 +330,52 @@ static int is_lossy(int sub)
            sub == SF_FORMAT_MPEG_LAYER_II || sub == SF_FORMAT_MPEG_LAYER_III;
 }
 
+/* -C N, in sox's units, as libsndfile's compression level (0 the best
+ * quality or least compression, 1 the most): FLAC level 0-8, MP3 a constant
+ * bitrate 32-320 kbps, Vorbis quality -1 to 10, Opus 6-256 kbps a channel
+ * (libsndfile: (1 - level) 250 + 6 kbps a channel). 0, or -1 after a
+ * message. */
+static int set_compression(SNDFILE *sf, int format, double n, const char *name)
+{
+    int sub = format & SF_FORMAT_SUBMASK, major = format & SF_FORMAT_TYPEMASK;
+    double level;
+    const char *what;
+    if (major == SF_FORMAT_FLAC) {
+        what = "FLAC's level is 0 to 8";
+        level = n / 8.0;
+        if (!(n >= 0 && n <= 8 && n == floor(n)))
+            level = -1;
+    } else if (sub == SF_FORMAT_MPEG_LAYER_III) {
+        int mode = SF_BITRATE_MODE_CONSTANT;
+        what = "MP3's bitrate is 32 to 320 kbps";
+        level = n >= 32 && n <= 320 ? (320.0 - n) / 288.0 : -1;
+        /* libsndfile 1.2.0 answers SF_FALSE even where it took the mode
+         * (the file's bitrate says it did: tests/cli/audio.sh) */
+        if (level >= 0)
+            sf_command(sf, SFC_SET_BITRATE_MODE, &mode, sizeof mode);
+    } else if (sub == SF_FORMAT_VORBIS) {
+        what = "Ogg Vorbis's quality is -1 to 10";
+        level = n >= -1 && n <= 10 ? 1.0 - (n + 1.0) / 11.0 : -1;
+    } else if (sub == SF_FORMAT_OPUS) {
+        what = "Opus's bitrate is 6 to 256 kbps a channel";
+        level = n >= 6 && n <= 256 ? 1.0 - (n - 6.0) / 250.0 : -1;
+    } else {
+        cli_error("%s: -C is for FLAC, MP3, Ogg Vorbis and Opus; this format has no "
+                  "compression to set", name);
+        return -1;
+    }
+    if (level == -1) {
+        cli_error("%s: -C %g: %s", name, n, what);
+        return -1;
+    }
+    if (level < 0 ||
+        sf_command(sf, SFC_SET_COMPRESSION_LEVEL, &level, sizeof level) != SF_TRUE) {
+        cli_error("%s: -C %g: libsndfile did not take it (%s)", name, n, sf_strerror(sf));
+        return -1;
+    }
+    return 0;
+}
+
 /* The subtype for `major`: the one the name asked for (.opus), else the
  * input's if the major takes it, else the nearest one it does take. */
 static int pick_subtype(int major, int want, const reader *in, int channels, int rate)
@@ -345,7 +406,9 @@ static int pick_subtype(int major, int want, const reader *in, int channels, int
         if (sf_format_check(&t))
             return t.format;
     }
-    pref = in->int_bits && in->int_bits <= 16 ? prefer_int : prefer_float;
+    /* a lossy input is written at the precision it is decoded to, 16 bits,
+     * as sox writes it (an MP3 to WAV or FLAC: 16-bit PCM, dithered) */
+    pref = (in->int_bits && in->int_bits <= 16) || is_lossy(sub) ? prefer_int : prefer_float;
     for (i = 0; pref[i]; i++) {
         t.format = major | pref[i];
         if (sf_format_check(&t))
@@ -491,6 +554,21 @@ int sndfile_writer_open(writer *w, const char *name, int fd, const fmt_spec *spe
     /* the PEAK chunk holds the time of writing: without it the same input
      * gives the same bytes on every run */
     sf_command(s->sf, SFC_SET_ADD_PEAK_CHUNK, NULL, SF_FALSE);
+    if (want->has_compression && set_compression(s->sf, info.format, want->compression, name) < 0) {
+        sf_close(s->sf);
+        free(s->tmp);
+        free(s);
+        return -1;
+    }
+    if (!want->no_tags) {
+        /* where the format holds strings (WAV's INFO, AIFF, FLAC's and
+         * Ogg's comments, CAF, MP3's ID3); elsewhere libsndfile refuses
+         * them, and they are left out */
+        int i;
+        for (i = 0; i < CLI_TAGS; i++)
+            if (in->tags[i])
+                sf_set_string(s->sf, SF_STR_FIRST + i, in->tags[i]);
+    }
     /* the input's speakers, where the format names them (WAVE extensible,
      * RF64, CAF); others have no place for them */
     if (in->channel_map)

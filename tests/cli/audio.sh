@@ -4,7 +4,9 @@
 # flatness, no truncation distortion), the same dithered bytes for any
 # block size, -j and --range pieces, the identity kept; WAVE extensible
 # channel masks kept (read back by libsndfile, tests/cli/chanmap.c), on a
-# pipe too; MP3 to WAV and FLAC. Each row was refused, or lost, before.
+# pipe too; MP3 to WAV and FLAC at 16 bits (sox's precision); -C for
+# FLAC, MP3, Vorbis and Opus; tags carried, --no-tags; --regions in
+# seconds. Each row was refused, or lost, before.
 #
 #   B=build RUN="" PYTHON=/usr/bin/python3 tests/cli/audio.sh
 set -u
@@ -85,15 +87,59 @@ rp --quiet -v 1.1 in16.wav plain.wav && [ "$("$ROOT/$B/chanmap" plain.wav)" = "1
 
 # ---- lossy inputs -------------------------------------------------------------
 if rp --quiet -v 1 -q linear in16.wav s.mp3 2> err.txt; then
-    rp --quiet -v 1.1 s.mp3 mp3.wav && [ "$(enc mp3.wav)" = "32-bit Floating Point PCM" ] && ok ||
+    # at the precision it decodes to, 16 bits, as sox writes it
+    rp --quiet -v 1.1 s.mp3 mp3.wav && [ "$(enc mp3.wav)" = "16-bit Signed Integer PCM" ] && ok ||
         bad "MP3 to WAV: $(enc mp3.wav)"
-    rp --quiet -v 1.1 s.mp3 mp3.flac && [ "$(enc mp3.flac)" = "24-bit FLAC" ] && ok || bad "MP3 to FLAC: $(enc mp3.flac)"
-    rp --quiet -v 1.1 -b 16 s.mp3 mp3-16.wav && [ "$(enc mp3-16.wav)" = "16-bit Signed Integer PCM" ] && ok ||
-        bad "MP3 to 16-bit WAV"
+    rp --quiet -v 1.1 s.mp3 mp3.flac && [ "$(enc mp3.flac)" = "16-bit FLAC" ] && ok || bad "MP3 to FLAC: $(enc mp3.flac)"
+    rp --quiet -v 1.1 -e float s.mp3 mp3-f.wav && [ "$(enc mp3-f.wav)" = "32-bit Floating Point PCM" ] && ok ||
+        bad "MP3 to float WAV: $(enc mp3-f.wav)"
+    rp --quiet -v 1.1 -b 24 s.mp3 mp3-24.flac && [ "$(enc mp3-24.flac)" = "24-bit FLAC" ] && ok ||
+        bad "MP3 to 24-bit FLAC"
     cat s.mp3 | rp --quiet -v 1.1 - mp3p.wav && same mp3.wav mp3p.wav "MP3 on a pipe to WAV"
 else
     bad "this libsndfile writes no MP3: $(cat err.txt)"
 fi
+# ---- -C as sox's, and the input's tags ------------------------------------
+sox -n -r 48000 -c 2 -b 16 pink.wav synth 4 pinknoise gain -6
+size() { wc -c < "$1" | tr -d ' '; }
+rp --quiet -v 1 -q linear -C 0 pink.wav c0.flac && rp --quiet -v 1 -q linear -C 8 pink.wav c8.flac &&
+    [ "$(size c8.flac)" -lt "$(size c0.flac)" ] && ok || bad "FLAC -C 8 is not smaller than -C 0"
+if rp --quiet -v 1 -C 64 pink.wav c64.mp3 2> err.txt && rp --quiet -v 1 -C 256 pink.wav c256.mp3; then
+    # the bitrate asked, as ffprobe reads it back (constant: within 2 %)
+    for b in 64 256; do
+        got=$(ffprobe -v error -show_entries format=bit_rate -of csv=p=0 c$b.mp3 2>/dev/null)
+        [ -n "$got" ] && [ $((got / 1000 * 100 / b)) -ge 98 ] && [ $((got / 1000 * 100 / b)) -le 102 ] &&
+            ok || bad "MP3 -C $b: ffprobe reads ${got:-nothing} b/s"
+    done
+else
+    bad "MP3 -C: $(cat err.txt)"
+fi
+rp --quiet -v 1 -C 0 pink.wav q0.ogg && rp --quiet -v 1 -C 9 pink.wav q9.ogg &&
+    [ "$(size q0.ogg)" -lt "$(size q9.ogg)" ] && ok || bad "Vorbis -C 9 is not larger than -C 0"
+rp --quiet -v 1 -C 16 pink.wav o16.opus && rp --quiet -v 1 -C 128 pink.wav o128.opus &&
+    [ "$(size o16.opus)" -lt "$(size o128.opus)" ] && ok || bad "Opus -C 128 is not larger than -C 16"
+expect 2 "o.wav: -C is for FLAC, MP3, Ogg Vorbis and Opus outputs" -- -v 1 -C 5 pink.wav o.wav
+expect 2 "o.csv: -C is for FLAC" -- -v 1 -C 5 pink.wav o.csv
+expect 1 "o.flac: -C 9: FLAC's level is 0 to 8" -- -v 1 -C 9 pink.wav o.flac
+expect 1 "o.mp3: -C 500: MP3's bitrate is 32 to 320 kbps" -- -v 1 -C 500 pink.wav o.mp3
+expect 2 "-C 'x': give a number" -- -v 1 -C x pink.wav o.flac
+[ ! -e o.flac ] && [ ! -e o.mp3 ] && ok || bad "a refused -C left a file"
+# tags: FLAC's comments in, to FLAC, Ogg, MP3 and WAV (read back by libsndfile:
+# tests/cli/chanmap.c --tags), and none with --no-tags
+sox -n -r 48000 -c 2 -b 16 --comment "Title=A Tune" --add-comment "Artist=Someone" tagged.flac synth 1 sine 440
+for ext in flac ogg mp3 wav; do
+    rp --quiet -v 1.1 tagged.flac tag.$ext && "$ROOT/$B/chanmap" --tags tag.$ext > tags.txt &&
+        grep -qx "title=A Tune" tags.txt && grep -qx "artist=Someone" tags.txt && ok ||
+        bad "the tags did not reach .$ext: $(tr '\n' ' ' < tags.txt 2>/dev/null)"
+done
+rp --quiet -v 1.1 --no-tags tagged.flac notag.flac && "$ROOT/$B/chanmap" --tags notag.flac > tags.txt &&
+    [ ! -s tags.txt ] && ok || bad "--no-tags kept: $(tr '\n' ' ' < tags.txt)"
+# --regions: an audio input's times in seconds beside the frames
+printf '0 1\n0.5 1\n0.5 0.5\n' > half.vel
+rp --regions -v half.vel in16.wav > reg.txt &&
+    head -1 reg.txt | grep -q "start_s.*end_s.*in_s.*out_s" &&
+    awk '$1 == "2" { exit !($10 == "0.5000" && $11 == "1.0000" && $12 == "0.5000" && $13 == "1.0000") }' reg.txt &&
+    ok || bad "--regions in seconds: $(cat reg.txt)"
 # ---- time as people say it: end-relative, clock times, % in output mode ---------
 # in16.wav is 1 s at 48 kHz: end-0.25s is 0.75 s, 0:00.75 too
 printf '0 1\n0.75 1\n1 0.25\n' > abs.vel
