@@ -197,7 +197,7 @@ demo:
 	@tools/deps.sh
 	@$(MAKE) --no-print-directory demo-run
 
-demo-run: $(CLI)
+demo-run: $(CLI) $(if $(LADSPA_H),$(LADSPA_PLUGIN))
 	@mkdir -p $(B)/demo
 	@echo "== a real clip: tests/data/mocap/cmu_131_01.bvh (CMU subject 131, start, walk, stop;"
 	@echo "   994 frames at 120 Hz, 31 joints)"
@@ -212,6 +212,21 @@ demo-run: $(CLI)
 	$(CLI) -m output -v examples/reverse-return.vel tests/data/mocap/cmu_131_01.bvh \
 	    $(B)/demo/cmu_131_01-reverse.bvh
 	@echo "== output mode: $(B)/demo/cmu_131_01-reverse.bvh walks 1 s, walks back, then on to the end"
+	@echo "== audio: a 3 s chord, written here as numbers (awk) and read as text at 48 kHz"
+	@awk 'BEGIN { for (i = 0; i < 144000; i++) { t = i / 48000; w = 6.283185307179586 * t; \
+	    printf "%.7f %.7f\n", 0.3 * sin(440 * w) + 0.15 * sin(660 * w), \
+	    0.3 * sin(554.365 * w) + 0.15 * sin(880 * w) } }' > $(B)/demo/chord.txt
+	$(CLI) -v 1 -q linear --rate 48000 -b 16 $(B)/demo/chord.txt $(B)/demo/chord.wav
+	$(CLI) --semitones 1 $(B)/demo/chord.wav $(B)/demo/chord-up.wav
+	@echo "== a semitone up (sinc, 2.83 s): $(B)/demo/chord-up.wav"
+	$(CLI) -m output --tape -v examples/tape-stop.vel $(B)/demo/chord.wav $(B)/demo/chord-stop.wav
+	@echo "== a tape stop at 2 s, the level falling with the speed: $(B)/demo/chord-stop.wav"
+	@if command -v sox > /dev/null && [ -e $(LADSPA_PLUGIN) ]; then \
+	    echo "LADSPA_PATH=$(B)/plugins sox $(B)/demo/chord.wav $(B)/demo/chord-wow.wav ladspa reparam-ladspa reparam_live_stereo 1 100 0.5 0.004"; \
+	    LADSPA_PATH=$(B)/plugins sox -V1 $(B)/demo/chord.wav $(B)/demo/chord-wow.wav \
+	        ladspa reparam-ladspa reparam_live_stereo 1 100 0.5 0.004 && \
+	    echo "== the LADSPA plugin in sox, a slow wow: $(B)/demo/chord-wow.wav"; \
+	else echo "== (with sox and ladspa-sdk, as make check installs them, the LADSPA plugin in sox too)"; fi
 
 $(B)/tests/check_%: tests/check_%.c tests/testutil.h $(STATIC)
 	@mkdir -p $(dir $@)
