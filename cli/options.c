@@ -253,6 +253,9 @@ static int apply(options *o, const opt_def *d, const char *val, const char *val2
     case OPT_NO_TAGS:
         o->want.no_tags = 1;
         return 0;
+    case OPT_NO_ANTIALIAS:
+        o->no_antialias = 1;
+        return 0;
     case OPT_BLOCK_SIZE: {
         long long b;
         if (!options_parse_whole(val, 1, MAX_BLOCK, &b))

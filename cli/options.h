@@ -42,6 +42,7 @@ typedef struct options {
     int no_keep_ends;      /* --no-keep-ends: BVH's length as audio's    */
     int tape;              /* --tape: the level follows the speed below 1 */
     double out_rate;       /* --out-rate HZ: a new output rate; 0: none  */
+    int no_antialias;      /* --no-antialias: kernels never widen       */
     struct {
         double hz, depth;      /* --lfo RATE:DEPTH[:SHAPE]; depth 0: none */
         rp_lfo_shape shape;
@@ -69,7 +70,7 @@ typedef enum {
     OPT_PLOT, OPT_PLOT_CHANNEL, OPT_RETIME_LABELS, OPT_RETIME_TIMES, OPT_PLUGIN, OPT_PARAM,
     OPT_LIST_PLUGINS, OPT_FORCE, OPT_PROGRESS, OPT_QUIET, OPT_HELP, OPT_VERSION,
     OPT_SEMITONES, OPT_CENTS, OPT_TAPE, OPT_RANGE, OPT_JOBS, OPT_BITS, OPT_ENCODING,
-    OPT_NO_DITHER, OPT_LFO, OPT_OUT_RATE, OPT_NO_KEEP_ENDS, OPT_COMPRESSION, OPT_NO_TAGS
+    OPT_NO_DITHER, OPT_LFO, OPT_OUT_RATE, OPT_NO_KEEP_ENDS, OPT_COMPRESSION, OPT_NO_TAGS, OPT_NO_ANTIALIAS
 } opt_id;
 
 /* One option: its names, its value ("KERNEL"; NULL for a flag) and how

@@ -91,6 +91,12 @@ static const opt_def table[] = {
       "leave the input's tags (title, artist, ...) out:\n"
       "by default they go to every output format that\n"
       "holds them" },
+    { OPT_NO_ANTIALIAS, 0, "--no-antialias", NULL, 0,
+      "the kernel never widens where time is compressed:\n"
+      "an integral step reads captured frames exactly\n"
+      "(120 Hz -> 30 fps: every 4th pose, with linear or\n"
+      "cubic); what is above the output's Nyquist folds\n"
+      "back" },
     { OPT_OUT_RATE, 'r', "--out-rate", "HZ", 1,
       "the output at this rate, in the same pass (120 Hz\n"
       "mocap to 30 fps, 48 kHz to 44.1 kHz; anti-\n"

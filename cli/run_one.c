@@ -247,8 +247,14 @@ static int range_frames(const options *o, const reader *in, const rp_map *map,
 static int input_choices(options *o, const reader *in)
 {
     const fmt_row *row = fmt_row_of(in->fmt.kind);
+    struct stat sb;
+    /* a rate change at a constant speed keeps its exact step (frame k at
+     * source frame k x step: 120 Hz -> 30 fps reads every 4th pose), so
+     * the last pose is not pulled onto the last frame there (doc/guide.md,
+     * "A new frame rate") */
+    int exact_step = o->out_rate > 0 && o->velocity && stat(o->velocity, &sb) != 0;
     if (row->poses && !o->keep_ends && !o->no_keep_ends && o->mode != RP_MODE_OUTPUT &&
-        !o->warp && o->length < 0 && o->duration < 0 && in->frames >= 0)
+        !o->warp && o->length < 0 && o->duration < 0 && in->frames >= 0 && !exact_step)
         o->keep_ends = 1;
     if (o->tape && !row->audio) {
         cli_error("%s: --tape is for audio: a level that follows the speed has no meaning "

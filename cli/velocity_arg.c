@@ -158,6 +158,8 @@ rp_map *make_map(const options *o, const reader *in)
         rp_map_free(map);
         return NULL;
     }
+    if (o->no_antialias)
+        rp_map_set_antialias(map, 0);
     if (load_velocity(map, o->velocity, o->mode, o->warp) < 0) {
         rp_map_free(map);
         return NULL;

@@ -204,6 +204,17 @@ int rp_map_set_output_rate(rp_map *map, double out_rate);
 typedef enum { RP_LFO_SINE = 0, RP_LFO_TRIANGLE = 1 } rp_lfo_shape;
 int rp_map_set_lfo(rp_map *map, double hz, double depth, rp_lfo_shape shape);
 
+/* The anti-alias rule (on by default): where the map compresses time
+ * (|h| > 1) the kernel widens by |h|, so that what it stops does not fold
+ * back. Off: it never widens (w = 1 everywhere), so an output at an
+ * integral position reads that input frame exactly (with linear, cubic
+ * and lanczos3: 120 Hz to 30 fps gives every 4th captured pose, bit for
+ * bit), and content above the output's Nyquist folds back. Streams and
+ * renderers made from the map follow it (a load keeps it). RP_OK, or
+ * RP_ERR_ARG (NULL). rp_map_antialias: 1 on, 0 off, -1 for NULL. */
+int rp_map_set_antialias(rp_map *map, int on);
+int rp_map_antialias(const rp_map *map);
+
 /* The output length M for an input of `frames` frames (the length rule
  * M = floor(tau(N) + 1/2), or the rescale's; in output mode floor(T) + 1
  * for the first T where p reaches N-1 if the curve never turns back after

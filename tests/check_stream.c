@@ -888,6 +888,55 @@ START_TEST(wide_outputs_cost_their_taps_inside)
 }
 END_TEST
 
+/* rp_map_set_antialias(map, 0): no kernel widens, so at v = 4 output k
+ * reads input frame 4k exactly with the kernels that interpolate (weight
+ * 1 on the frame), bit for bit; every copy of the loops and the generic
+ * path agree, the sinc kernels' too (their two stages at w = 1); the
+ * default widens (the output is not the frames). */
+START_TEST(no_antialias_reads_frames)
+{
+    const size_t n = 4001;
+    size_t ki, k;
+    int level;
+    for (ki = 0; ki < rp_kernel_count(); ki++) {
+        rp_kernel kern = (rp_kernel)tu_kernel_at(ki);
+        rp_map *map = tu_map("0 4", RP_MODE_SOURCE, 48000, (long long)n);
+        size_t M = (size_t)rp_map_output_length(map, (long long)n);
+        double *x = smooth_d(n, 2), *y0 = malloc((M + 1) * 2 * sizeof *y0),
+               *y1 = malloc((M + 1) * 2 * sizeof *y1);
+        int exact = kern == RP_KERNEL_LINEAR || kern == RP_KERNEL_CUBIC ||
+                    kern == RP_KERNEL_LANCZOS3;
+        ck_assert_int_eq(rp_map_antialias(map), 1);
+        if (exact) {
+            /* anti-aliased: the widened kernel averages the neighbours */
+            ck_assert_uint_eq(run_copy(map, 2, kern, RP_SAMPLE_DOUBLE, x, n, y0, M + 1, GENERIC),
+                              M);
+            ck_assert(memcmp(&y0[2 * 10], &x[2 * 40], 2 * sizeof *x) != 0);
+        }
+        ck_assert_int_eq(rp_map_set_antialias(map, 0), RP_OK);
+        ck_assert_int_eq(rp_map_antialias(map), 0);
+        ck_assert_uint_eq(run_copy(map, 2, kern, RP_SAMPLE_DOUBLE, x, n, y0, M + 1, GENERIC), M);
+        for (level = RPI_SIMD_NONE; level <= RPI_SIMD_AVX512; level++) {
+            ck_assert_uint_eq(run_copy(map, 2, kern, RP_SAMPLE_DOUBLE, x, n, y1, M + 1, level),
+                              M);
+            ck_assert_msg(memcmp(y0, y1, M * 2 * sizeof *y0) == 0,
+                          "kernel %d: copy %d differs without anti-aliasing", (int)kern, level);
+        }
+        if (exact)
+            for (k = 0; k < M; k++)
+                ck_assert_msg(memcmp(&y0[2 * k], &x[2 * 4 * k], 2 * sizeof *x) == 0,
+                              "kernel %d: output %zu is not input frame %zu", (int)kern, k,
+                              4 * k);
+        free(x);
+        free(y0);
+        free(y1);
+        rp_map_free(map);
+    }
+    ck_assert_int_eq(rp_map_set_antialias(NULL, 0), RP_ERR_ARG);
+    ck_assert_int_eq(rp_map_antialias(NULL), -1);
+}
+END_TEST
+
 START_TEST(misuse_gives_errors)
 {
     rp_map *map = tu_map("0 0.5", RP_MODE_SOURCE, 100, 10);
@@ -1040,6 +1089,7 @@ int main(void)
         { keep_ends_keeps_poses, 0 },
         { memory_is_bounded, 0 },
         { extreme_compression_is_exact, 0 },
+        { no_antialias_reads_frames, 0 },
         { misuse_gives_errors, 0 },
         { backpressure_and_map_copy, 0 },
         { end_of_input_is_latched, 0 },

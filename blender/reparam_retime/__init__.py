@@ -68,7 +68,21 @@ class ANIM_OT_reparam_retime(bpy.types.Operator):
                ("EULER", "Euler (unwrapped)", "each angle on its own, without 2 pi jumps")])
     keep_ends: BoolProperty(name="Keep ends", default=True,
                             description="the last output frame on the last pose (as reparam "
-                                        "does for BVH); off: the speed alone gives the length")
+                                        "does for BVH); off: the speed alone gives the length. "
+                                        "Source mode: an output-mode curve says itself where "
+                                        "the result ends")
+    antialias: BoolProperty(name="Anti-alias", default=True,
+                            description="widen the kernel where time is compressed (off: an "
+                                        "integral step reads the captured frames exactly, as "
+                                        "reparam --no-antialias)")
+    interpolation: EnumProperty(
+        name="Interpolation", default="SOURCE",
+        items=[("SOURCE", "As the source", "each new curve's keys as its source curve's "
+                "first key"),
+               ("LINEAR", "Linear", ""), ("BEZIER", "Bezier", ""), ("CONSTANT", "Constant", "")])
+    scene_range: BoolProperty(name="Set the scene range", default=True,
+                              description="the scene's start and end frames to the new "
+                                          "action's")
 
     @classmethod
     def poll(cls, context):
@@ -89,21 +103,26 @@ class ANIM_OT_reparam_retime(bpy.types.Operator):
         else:
             velocity = self.velocity
         try:
+            # keep-ends is the source mode's (an output-mode curve ends the
+            # result itself): the default works in every mode
+            keep_ends = self.keep_ends and self.mode == "source"
             if self.method == "MOVE":
                 if self.mode != "source":
                     raise ValueError("moving keys needs the source mode (an output-mode curve "
                                      "may pass a time twice): bake instead")
-                new = retime.move_keys(obj, action, velocity, rate=rate,
-                                       keep_ends=self.keep_ends)
+                new = retime.move_keys(obj, action, velocity, rate=rate, keep_ends=keep_ends)
             else:
                 new = retime.bake(obj, action, velocity, rate=rate, mode=self.mode,
-                                  kernel=self.kernel, keep_ends=self.keep_ends,
-                                  rotations=self.rotations)
+                                  kernel=self.kernel, keep_ends=keep_ends,
+                                  rotations=self.rotations, antialias=self.antialias,
+                                  interpolation=self.interpolation)
         except (ValueError, RuntimeError) as e:
             self.report({"ERROR"}, str(e))
             return {"CANCELLED"}
         action.use_fake_user = True
         obj.animation_data.action = new
+        if self.scene_range:
+            scene.frame_start, scene.frame_end = (int(round(f)) for f in new.frame_range)
         self.report({"INFO"}, f"{new.name}: {int(new.frame_range[1] - new.frame_range[0]) + 1} "
                               f"frames from {action.name}")
         return {"FINISHED"}

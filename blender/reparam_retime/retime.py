@@ -73,10 +73,22 @@ def _normalize(q):
     return q / n
 
 
+def _markers(action, new, m, f0, rate):
+    """The source action's pose markers on the new action, each at the
+    output frame its source frame maps to (source and paper mode: tau)."""
+    for mk in action.pose_markers:
+        t = float(m.tau((mk.frame - f0) / rate))
+        nm = new.pose_markers.new(mk.name)
+        nm.frame = int(round(f0 + t * rate))
+
+
 def bake(obj, action, velocity, *, rate, mode="source", kernel="cubic", curve="linear",
-         keep_ends=False, rotations="EULER", name=None):
+         keep_ends=False, rotations="EULER", name=None, antialias=True,
+         interpolation="LINEAR"):
     """The retimed copy of `action` (of object `obj`), baked: a key at every
-    output frame. Returns the new action."""
+    output frame, of `interpolation` (LINEAR, BEZIER, CONSTANT, or SOURCE:
+    each curve's source's first key's); its pose markers retimed (source
+    mode). Returns the new action."""
     import bpy
     from mathutils import Euler, Quaternion
 
@@ -106,7 +118,7 @@ def bake(obj, action, velocity, *, rate, mode="source", kernel="cubic", curve="l
         raise ValueError(f"{action.name}: no channels to retime")
     x = np.ascontiguousarray(np.array(cols).T)          # (n, channels)
     y = rp.retime(x, rate, velocity, mode=mode, kernel=kernel, curve=curve,
-                  keep_ends=keep_ends)
+                  keep_ends=keep_ends, antialias=antialias)
     m = y.shape[0]
     new = bpy.data.actions.new(name or f"{action.name}.retimed")
     out_frames = np.arange(f0, f0 + m, dtype=np.float64)
@@ -131,9 +143,16 @@ def bake(obj, action, velocity, *, rate, mode="source", kernel="cubic", curve="l
             co[0::2] = out_frames
             co[1::2] = v[:, j]
             nf.keyframe_points.foreach_set("co", co)
+            how = interpolation
+            if how == "SOURCE":
+                how = fc.keyframe_points[0].interpolation if len(fc.keyframe_points) else \
+                    "LINEAR"
             for kp in nf.keyframe_points:
-                kp.interpolation = "LINEAR"
+                kp.interpolation = how
             nf.update()
+    if mode == "source" and action.pose_markers:
+        _markers(action, new, rp.Map(rate, velocity, len(frames), mode="source", curve=curve,
+                                     keep_ends=keep_ends), f0, rate)
     return new
 
 
@@ -176,4 +195,5 @@ def move_keys(obj, action, velocity, *, rate, curve="linear", keep_ends=False, n
             if kp.handle_right_type in ("FREE", "ALIGNED"):
                 nk.handle_right = (nx + (kp.handle_right[0] - x) * g, kp.handle_right[1])
         nf.update()
+    _markers(action, new, m, f0, rate)
     return new

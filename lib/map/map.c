@@ -506,6 +506,19 @@ const rp_map_config *rp_map_get_config(const rp_map *map)
     return map ? &map->config : NULL;
 }
 
+int rp_map_set_antialias(rp_map *map, int on)
+{
+    if (!map)
+        return RP_ERR_ARG;
+    map->no_antialias = !on;
+    return RP_OK;
+}
+
+int rp_map_antialias(const rp_map *map)
+{
+    return map ? !map->no_antialias : -1;
+}
+
 int rp_map_set_output_rate(rp_map *map, double out_rate)
 {
     if (!map)

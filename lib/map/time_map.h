@@ -126,6 +126,8 @@ struct rp_map {
                             * a velocity curve                           */
     double last_point;     /* the last breakpoint, source frames         */
     int simd;              /* the copy of the loops it runs: RPI_SIMD_*  */
+    int no_antialias;      /* rp_map_set_antialias(map, 0): kernels never */
+                           /* widen (the stream reads w = 1, pos_fill)   */
     char error[512];
 };
 

@@ -74,10 +74,10 @@ static RPI_SPECIALIZE void chunk_position(const rp_stream *st, pos_chunk *pos, l
                                           double *h)
 {
     if (k >= *pc_end) {
-        pos->k0 = *pc_k0 = k;
-        pos->n = POS_CHUNK;
+        /* pos_fill: the chunk as every path fills it (the anti-alias rule) */
+        pos_fill(st->map, pos, k);
+        *pc_k0 = k;
         *pc_end = k + POS_CHUNK;
-        rpi_map_eval_run(st->map, k, POS_CHUNK, &pos->hint, pos->p, pos->h);
     }
     *p = pos->p[k - *pc_k0];
     *h = pos->h[k - *pc_k0];

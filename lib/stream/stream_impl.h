@@ -37,6 +37,12 @@ static inline void pos_fill(const rp_map *map, pos_chunk *pc, long long k)
         for (i = 0; i < POS_CHUNK; i++)
             pc->h[i] = fabs(pc->h[i]);
     }
+    if (map->no_antialias) {
+        /* the kernel never widens: every path reads its width from here */
+        size_t i;
+        for (i = 0; i < POS_CHUNK; i++)
+            pc->h[i] = pc->h[i] > 1.0 ? 1.0 : pc->h[i];
+    }
 }
 
 /* The width max(1, h) of output k + 1, from chunk pc where it holds it,
@@ -52,6 +58,8 @@ static inline double pos_w_next(const rp_map *map, const pos_chunk *pc, long lon
         rpi_map_eval_run(map, k + 1, 1, &hint, &p, &h);
         if (map->config.mode == RP_MODE_OUTPUT)
             h = fabs(h);   /* as pos_fill */
+        if (map->no_antialias && h > 1.0)
+            h = 1.0;
     }
     return h > 1.0 ? h : 1.0;
 }

@@ -316,7 +316,7 @@ int rpi_two_new(rp_stream *st)
     t->d = d;
     t->ch = st->ch;
     /* the widths the map can ask: up to its widest step, at most w_max */
-    wmap = st->map->h_max > 1.0 ? st->map->h_max : 1.0;
+    wmap = st->map->h_max > 1.0 && !st->map->no_antialias ? st->map->h_max : 1.0;
     t->w_top = wmap < d->w_max ? wmap : d->w_max;
     t->nflat = rpi_map_flat_steps(st->map, 1.0, t->w_top, t->flat, MAX_FLAT);
     /* the grid: 1.03^n up to w_top, where a blend may need it; a map whose

@@ -89,6 +89,7 @@ _map_new = _fn("rp_map_new", _vp, ctypes.POINTER(_Config), _c_int_p)
 _map_free = _fn("rp_map_free", None, _vp)
 _map_load_file = _fn("rp_map_load_file", ctypes.c_int, _vp, ctypes.c_char_p)
 _set_output_rate = _fn("rp_map_set_output_rate", ctypes.c_int, _vp, ctypes.c_double)
+_set_antialias = _fn("rp_map_set_antialias", ctypes.c_int, _vp, ctypes.c_int)
 _warp_load_file = _fn("rp_map_load_warp_file", ctypes.c_int, _vp, ctypes.c_char_p)
 _warp_load_string = _fn("rp_map_load_warp_string", ctypes.c_int, _vp, ctypes.c_char_p,
                         ctypes.c_char_p)
@@ -179,17 +180,24 @@ class Map:
     (a path, "OUTPUT_TIME SOURCE_TIME" text, or a pair of arrays in
     seconds: output times, source times);
     curve: "linear" or "smooth"; keep_ends: the output's last frame on the
-    input's last; length (frames) or duration (seconds): scale the map to
-    that output length; out_rate: the output at that frame rate (source
-    and paper mode; the command line's --out-rate).
+    input's last (source and paper mode: an output-mode curve or warp keys
+    say themselves where the output ends); length (frames) or duration
+    (seconds): scale the map to that output length; out_rate: the output
+    at that frame rate (source and paper mode; the command line's
+    --out-rate); antialias=False: the kernel never widens where time is
+    compressed, so an integral step reads captured frames exactly (the
+    command line's --no-antialias).
     """
 
     def __init__(self, rate: float, velocity: Velocity, frames: Optional[int] = None, *,
                  mode: str = "source", curve: str = "linear", keep_ends: bool = False,
                  length: Optional[int] = None, duration: Optional[float] = None,
-                 out_rate: Optional[float] = None) -> None:
+                 out_rate: Optional[float] = None, antialias: bool = True) -> None:
         if mode not in _MODES:
             raise ValueError(f"mode {mode!r}: use source, output, paper or warp")
+        if keep_ends and mode in ("output", "warp"):
+            raise ValueError(f"keep_ends is for source and paper mode: a {mode}-mode map "
+                             "says itself where the output ends (leave keep_ends off)")
         if curve not in _CURVES:
             raise ValueError(f"curve {curve!r}: use linear or smooth")
         if length is not None and duration is not None:
@@ -217,6 +225,8 @@ class Map:
         self.warp = mode == "warp"
         if out_rate is not None and _set_output_rate(self._m, float(out_rate)) != 0:
             raise ValueError(_map_error(self._m).decode())
+        if not antialias:
+            _set_antialias(self._m, 0)
         self._load(velocity)
 
     def _load(self, velocity: Velocity) -> None:
@@ -339,18 +349,19 @@ def _frames_channels(x: np.ndarray) -> Tuple[np.ndarray, int]:
 def retime(x: np.ndarray, rate: float, velocity: Velocity, *, mode: str = "source",
            kernel: Optional[str] = None, curve: str = "linear", keep_ends: bool = False,
            length: Optional[int] = None, duration: Optional[float] = None,
-           out_rate: Optional[float] = None) -> np.ndarray:
+           out_rate: Optional[float] = None, antialias: bool = True) -> np.ndarray:
     """Retime x (float32 or float64, (frames,) or (frames, channels)) at
     `rate` Hz by `velocity`: a number, a path, velocity-file text, or
     (times in s, velocities). kernel: linear, cubic, lanczos3, sinc or
-    sinc-best (default: sinc at 8 kHz and above, cubic below). Returns a
-    new array of the same dtype: the command line's bytes for the same job.
+    sinc-best (default: sinc at 8 kHz and above, cubic below);
+    antialias=False: the command line's --no-antialias. Returns a new array
+    of the same dtype: the command line's bytes for the same job.
     """
     x = np.asarray(x)
     a, ch = _frames_channels(x)
     n = a.shape[0]
     m = Map(rate, velocity, n, mode=mode, curve=curve, keep_ends=keep_ends, length=length,
-            duration=duration, out_rate=out_rate)
+            duration=duration, out_rate=out_rate, antialias=antialias)
     M = m.output_length()
     y = np.empty((M, ch) if x.ndim == 2 else (M,), dtype=a.dtype)
     made = ctypes.c_size_t()

@@ -205,6 +205,48 @@ for kp, (x, y) in zip(nf.keyframe_points, ((1, 0.0), (25, 3.0), (60, 0.0), (100,
     check(abs((kp.handle_left[0] - kp.co[0]) - (-10)) < 1e-3 and
           abs((kp.handle_right[0] - kp.co[0]) - 8) < 1e-3, f"move: handles of key {x} not scaled by 2")
 
+# ---- output mode with the defaults, markers, scene range, exact poses ---------
+oobj, oact = make_object("OWalker", "XYZ")
+fill(oact, "location", loc)
+OUT = "0 1\n0.5 1\n0.5 0\n0.8 0\n0.8 -1\n1.2 -1\n"   # play, hold, back
+ovel = bpy.app.tempdir + "out.vel"
+with open(ovel, "w") as f:
+    f.write(OUT)
+res = run_op(oobj, velocity_kind="FILE", velocity_file=ovel, mode="output", kernel="linear")
+check(res == {"FINISHED"}, f"output mode with the defaults (Keep ends on), a hold and a "
+                           f"reverse: {res}")
+_, ov = keys(oobj.animation_data.action, "location", 3)
+wo = rp.retime(np.ascontiguousarray(loc), rate, ovel, mode="output", kernel="linear")
+check(ov.shape == wo.shape and np.abs(ov - wo).max() < 2e-5,
+      f"output mode vs reparam.retime: {ov.shape} {wo.shape}")
+scene = bpy.context.scene
+new_range = tuple(int(round(f)) for f in oobj.animation_data.action.frame_range)
+check((scene.frame_start, scene.frame_end) == new_range,
+      f"the scene range {scene.frame_start}-{scene.frame_end}, the action's {new_range}")
+# pose markers go through the same map
+mobj, mact = make_object("MWalker", "XYZ")
+fill(mact, "location", loc)
+for name, fr_ in (("start", 1), ("step", 41), ("stop", 101)):
+    mk = mact.pose_markers.new(name)
+    mk.frame = fr_
+run_op(mobj, velocity_kind="CONSTANT", velocity=0.5, kernel="cubic")
+mm = rp.Map(rate, 0.5, n, keep_ends=True)
+got_m = {mk.name: mk.frame for mk in mobj.animation_data.action.pose_markers}
+for name, fr_ in (("start", 1), ("step", 41), ("stop", 101)):
+    want_f = int(round(1 + float(mm.tau((fr_ - 1) / rate)) * rate))
+    check(got_m.get(name) == want_f, f"marker {name}: frame {got_m.get(name)}, want {want_f}")
+# no anti-aliasing: at v = 2 the keys are every 2nd captured pose, as keyed
+aobj, aact = make_object("AWalker", "XYZ")
+fill(aact, "location", loc)
+run_op(aobj, velocity_kind="CONSTANT", velocity=2.0, kernel="linear", antialias=False,
+       keep_ends=False, interpolation="CONSTANT")
+_, av = keys(aobj.animation_data.action, "location", 3)
+_, src = keys(aact, "location", 3)
+check(np.array_equal(av, src[::2][:len(av)]) and len(av) == (n + 1) // 2,
+      f"no anti-aliasing at v = 2: not every 2nd pose ({len(av)} keys)")
+check(all(kp.interpolation == "CONSTANT" for fc in aobj.animation_data.action.fcurves
+          for kp in fc.keyframe_points), "the interpolation asked is not the keys'")
+
 # ---- errors -------------------------------------------------------------------
 bad = bpy.app.tempdir + "bad.vel"
 with open(bad, "w") as f:

@@ -2,7 +2,9 @@
 # tests/cli/rate.sh - --out-rate: a new output frame rate in the retime's
 # pass. Frame counts against the test's own integral, BVH's Frame Time,
 # a 1 Hz sine sampled at 120 Hz coming out at 30 fps within the cubic
-# kernel's error, its time column at 1/30 s, audio rates, errors.
+# kernel's error, its time column at 1/30 s, audio rates, errors; a
+# constant speed keeps its exact step, and --no-antialias reads every 4th
+# captured pose.
 #
 #   B=build RUN="" PYTHON=/usr/bin/python3 tests/cli/rate.sh
 set -u
@@ -11,15 +13,34 @@ NAME=rate
 PYTHON=${PYTHON:-python3}
 CLIP="$ROOT/tests/data/mocap/cmu_131_01.bvh"   # 994 frames at 120 Hz
 cd "$T" || exit 1
-# 120 Hz at v = 4 to 30 fps: a BVH clip ends on its last pose, tau(N-1) =
-# 993 / 4 input-rate frames, x 30/120 = 62.06: 63 frames, the last one the
-# input's last pose; without that, tau(N) = 994 / 4 x 30/120: 62
-rp -v 4 --out-rate 30 "$CLIP" g30.bvh && grep -q '^Frames: 63$' g30.bvh && grep -q '^Frame Time: 0.0333333$' g30.bvh &&
+# 120 Hz at v = 4 to 30 fps: a rate change at a constant speed keeps its
+# exact step (16 source frames), so the BVH's last pose is not pulled onto
+# the last frame: tau(N) = 994 / 4 x 30/120 = 62.1, 62 frames, the last at
+# source frame 976; --keep-ends asks for it: tau(N-1) = 62.06, 63 frames,
+# the last one the input's last pose
+rp -v 4 --out-rate 30 "$CLIP" g30.bvh && grep -q '^Frames: 62$' g30.bvh && grep -q '^Frame Time: 0.0333333$' g30.bvh &&
     ok || bad "120 Hz at -v 4 to 30 fps: $(grep -A1 Frames: g30.bvh | tr '\n' ' ')"
-[ "$(tail -n 1 g30.bvh | tr -d '\r')" = "$(tail -n 1 "$CLIP" | tr -d '\r')" ] && ok ||
-    bad "at 30 fps the last frame is not the last pose: $(tail -n 1 g30.bvh)"
+rp -v 4 --keep-ends --out-rate 30 "$CLIP" k30.bvh && grep -q '^Frames: 63$' k30.bvh && ok ||
+    bad "--keep-ends at 30 fps: $(grep Frames: k30.bvh)"
+[ "$(tail -n 1 k30.bvh | tr -d '\r')" = "$(tail -n 1 "$CLIP" | tr -d '\r')" ] && ok ||
+    bad "with --keep-ends the last frame is not the last pose: $(tail -n 1 k30.bvh)"
 rp -v 4 --no-keep-ends --out-rate 30 "$CLIP" n30.bvh && grep -q '^Frames: 62$' n30.bvh && ok ||
     bad "--no-keep-ends at 30 fps: $(grep Frames: n30.bvh)"
+# a velocity file still ends the clip on its last pose (keep-ends implied)
+printf '0 1\n' > one.vel
+rp -v one.vel --out-rate 30 "$CLIP" f30.bvh && grep -q '^Frames: 249$' f30.bvh &&
+    [ "$(tail -n 1 f30.bvh | tr -d '\r')" = "$(tail -n 1 "$CLIP" | tr -d '\r')" ] && ok ||
+    bad "-v FILE at 30 fps: $(grep Frames: f30.bvh)"
+# --no-antialias: 120 Hz -> 30 fps is every 4th captured pose, as written
+# in the file, with linear and cubic; the default (anti-aliased) is not
+poses() { awk 'f { print } /^Frame Time/ { f = 1 }' "$1" | tr -d '\r'; }
+poses "$CLIP" | awk 'NR % 4 == 1' > every4.txt
+for q in linear cubic; do
+    rp -q $q --no-antialias -v 1 --out-rate 30 "$CLIP" na-$q.bvh && poses na-$q.bvh > na.txt &&
+        cmp -s every4.txt na.txt && ok || bad "--no-antialias -q $q at 30 fps: not every 4th pose ($(wc -l < na.txt) frames)"
+done
+rp -q cubic -v 1 --out-rate 30 "$CLIP" aa.bvh && poses aa.bvh > aa.txt && ! cmp -s every4.txt aa.txt && ok ||
+    bad "anti-aliased at 30 fps gave the captured poses: the test above shows nothing"
 rp -v 0.5 --keep-ends --out-rate 60 "$CLIP" k60.bvh && grep -q '^Frames: 994$' k60.bvh && ok ||
     bad "--keep-ends at 60 fps: $(grep Frames: k60.bvh)"
 # a 1 Hz sine at 120 Hz, 4 s, to 30 fps at v = 1: the sine at k / 30

@@ -107,6 +107,23 @@ def test_out_rate_is_the_cli(tmp_path):
         reparam.Map(RATE, 1.0, 100, mode="output", out_rate=44100)
 
 
+def test_no_antialias_is_the_cli(tmp_path):
+    # every 4th frame exactly (120 Hz to 30 fps at v = 1), the CLI's bytes
+    x = np.cumsum(np.random.default_rng(7).standard_normal((4001, 3)), axis=0)
+    for kernel in ("linear", "cubic"):
+        y = reparam.retime(x, 120, 1, kernel=kernel, out_rate=30, antialias=False)
+        assert np.array_equal(y, x[::4][:len(y)]) and len(y) == 1000
+        want = cli(tmp_path, ["-q", kernel, "-v", "1", "--out-rate", "30", "--no-antialias",
+                              "--rate", "120"], x, "f64")
+        assert y.tobytes() == want.tobytes()
+    assert not np.array_equal(reparam.retime(x, 120, 1, kernel="cubic", out_rate=30), y)
+
+
+def test_keep_ends_in_output_mode_says_why():
+    with pytest.raises(ValueError, match="keep_ends is for source and paper mode"):
+        reparam.Map(30, "0 1\n1 0\n", 100, mode="output", keep_ends=True)
+
+
 def test_tau_round_trip():
     m = reparam.Map(RATE, RAMP, 48000)
     s = np.linspace(0, 0.99, 500)
