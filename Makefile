@@ -207,7 +207,7 @@ demo-run: $(CLI) $(if $(LADSPA_H),$(LADSPA_PLUGIN))
 	    tests/data/mocap/cmu_131_01.bvh $(B)/demo/cmu_131_01-fig3.bvh
 	@echo "== retimed: $(B)/demo/cmu_131_01-fig3.bvh ($$(sed -n 's/^Frames: *//p' $(B)/demo/cmu_131_01-fig3.bvh | tr -d '\r')" \
 	    "frames; open it in any BVH viewer, or in Blender: File > Import > Motion Capture (.bvh))"
-	@echo "== the picture: $(B)/demo/cmu_131_01-fig3.svg (the left knee; the README shows it as"
+	@echo "== the picture: $(B)/demo/cmu_131_01-fig3.svg (the left knee; doc/guide.md shows it as"
 	@echo "   doc/demo-fig3.svg)"
 	$(CLI) -m output -v examples/reverse-return.vel tests/data/mocap/cmu_131_01.bvh \
 	    $(B)/demo/cmu_131_01-reverse.bvh

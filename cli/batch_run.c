@@ -151,6 +151,13 @@ int batch(const options *o)
         cli_error("out of memory");
         return EXIT_RUN;
     }
+    /* a folder that is not there yet is made (its parent must be): as
+     * sox's and ffmpeg's users expect of an output name */
+    if (stat(o->out_dir, &sb) != 0 && errno == ENOENT && mkdir(o->out_dir, 0777) != 0 &&
+        errno != EEXIST) {
+        cli_error("-o %s: cannot make the folder: %s", o->out_dir, cli_strerror(errno));
+        goto end;
+    }
     if (stat(o->out_dir, &sb) != 0 || !S_ISDIR(sb.st_mode)) {
         cli_error("-o %s: %s", o->out_dir,
                   stat(o->out_dir, &sb) != 0 ? cli_strerror(errno) : "not a directory");

@@ -384,6 +384,11 @@ int run_one(const options *base, const char *input, const char *output)
         rc = report_regions(stdout, map, o.mode,
                             in.fmt.kind == FMT_SNDFILE && in.rate > 0 ? in.rate : 0.0,
                             o.out_rate);
+        /* n_out is tau's, before the length rule rounds it and keep-ends
+         * puts the last frame on the last pose: the file's count beside it */
+        if (rc == 0 && printf("# the output: %lld frames\n",
+                              rp_map_output_length(map, in.frames)) < 0)
+            rc = -1;
         if (fflush(stdout) != 0 || rc < 0) {
             cli_error("stdout: %s", cli_strerror(errno));
             goto fail;

@@ -354,5 +354,18 @@ else
     bad "GNU parallel is missing: the README's recipes need it (apt-get install parallel)"
 fi
 
+# two --range pieces joined as doc/guide.md joins them: the single run
+join_bvh() {
+    awk 'FNR == 1 { part++; rows = 0 } /^Frame Time/ { rows = 1; if (part == 1) t = $0; next }
+         /^Frames:/ { n += $2; next } rows { body = body $0 "\n"; next }
+         part == 1 { head = head $0 "\n" }
+         END { printf "%sFrames: %d\n%s\n%s", head, n, t, body }' "$@"
+}
+grep -qF "awk 'FNR == 1 { part++; rows = 0 } /^Frame Time/ { rows = 1; if (part == 1) t = \$0; next }" \
+    "$ROOT/doc/guide.md" && ok || bad "doc/guide.md's BVH join is not this test's"
+rp -v 0.5 --range 0:1000 "$CMU" ja.bvh && rp -v 0.5 --range 1000: "$CMU" jb.bvh &&
+    rp -v 0.5 "$CMU" jwhole.bvh && join_bvh ja.bvh jb.bvh > jab.bvh && cmp -s jab.bvh jwhole.bvh &&
+    ok || bad "two --range pieces of a BVH joined are not the single run"
+
 echo "bvh: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

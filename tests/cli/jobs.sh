@@ -50,6 +50,9 @@ if [ -w /dev/full ]; then
 fi
 mkdir -p jdir/out && cp jin.wav jdir/ && rp -j 2 --quiet -q sinc -v 1.0595 -o jdir/out jdir/jin.wav &&
     rp -q sinc -v 1.0595 jin.wav jone.wav && same jone.wav jdir/out/jin.wav "-j 2 -o DIR" || bad "-j 2 -o DIR"
+# -o DIR that is not there yet is made; one whose parent is missing is not
+rp --quiet -v 1.0595 -o newdir jin.wav && [ -f newdir/jin.wav ] && ok || bad "-o made no new folder"
+expect 1 "-o nowhere/deeper: cannot make the folder" -- -v 1 -o nowhere/deeper jin.wav
 # the batch form with several clips: the clips side by side (-j 2, -j 3;
 # -j 5 over 4 clips gives one clip 1 thread each, -j 8 two), a bad clip
 # failing alone, every line of stderr whole, the bytes of -j 1

@@ -388,6 +388,11 @@ expect 1 "stdin: no input" -- -v 1 - o.wav < /dev/null
 # paper mode and --map on the walk
 expect 0 "" -- --regions -m paper -v fig3.vel --time-column time walk.csv
 grep -c '^  [1-9]' out.txt | grep -q '^7$' && ok || bad "--regions: $(cat out.txt)"
+# its last line is the output's length, as the file has it (keep-ends on BVH)
+rp --regions -v fig3.vel "$ROOT/tests/data/mocap/cmu_131_01.bvh" > reg-bvh.txt &&
+    rp -v fig3.vel "$ROOT/tests/data/mocap/cmu_131_01.bvh" reg.bvh &&
+    [ "$(sed -n 's/^# the output: \([0-9]*\) frames$/\1/p' reg-bvh.txt)" = "$(sed -n 's/^Frames: //p' reg.bvh | tr -d '\r')" ] &&
+    ok || bad "--regions' output length is not the file's: $(tail -1 reg-bvh.txt)"
 head -1 out.txt | grep -q '^# region' && ok || bad "--regions header"
 grep -q '^  total' out.txt && ok || bad "--regions total line"
 expect 0 "" -- --map map.csv -v 1 in16.wav
