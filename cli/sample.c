@@ -334,5 +334,12 @@ int sample_audio_rate(const char *name, double rate)
                   name, rate);
         return -1;
     }
+    /* a header holds a whole rate: one that is not would play at another
+     * speed than it was made for (1.5 Hz written as 2) */
+    if (fabs(rate - (double)lround(rate)) > 1e-9 * rate) {
+        cli_error("%s: a rate of %.10g Hz: audio files hold whole rates (give --out-rate a "
+                  "whole number of Hz, such as %ld)", name, rate, lround(rate));
+        return -1;
+    }
     return (int)lround(rate);
 }

@@ -342,6 +342,12 @@ typedef enum {
 
 typedef struct rp_stream rp_stream;
 
+/* Finite input gives finite output: float samples are held inside
+ * float's range (a sum past FLT_MAX, an overshoot of a full-scale signal,
+ * is written as +-FLT_MAX); double samples are finite while the sums stay
+ * in double's range (input below about 1e307). An infinity or NaN in the
+ * input reaches the outputs that weigh it (and, for the sinc kernels, the
+ * block of stage A around it). */
 /* A stream over a copy of `map` (the map may be freed or reloaded after).
  * channels in 1 .. RP_MAX_CHANNELS. Errors: RP_ERR_ARG, RP_ERR_NOMEM,
  * RP_ERR_UNSUPPORTED (an output-mode map, which may read the input out of

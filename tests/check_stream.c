@@ -3,6 +3,7 @@
  * invariance, the formula against a naive evaluation, ramps and constants,
  * lengths, memory, and misuse.
  */
+#include <float.h>
 #include <limits.h>
 
 #include "time_map.h"
@@ -937,6 +938,49 @@ START_TEST(no_antialias_reads_frames)
 }
 END_TEST
 
+/* Finite float input gives finite float output (doc/DESIGN.md, "The
+ * canonical sum"): a square wave at +-FLT_MAX, whose Keys and sinc
+ * overshoots pass float's range in the double sums, comes out held at
+ * +-FLT_MAX, through every kernel, the stream and the live stream. 0.9.0
+ * wrote 33168 infinities of 68571 outputs for sinc at 0.7. */
+START_TEST(finite_input_gives_finite_output)
+{
+    const char *maps[] = { "0 0.7\n", "0 1.3\n", RAMPED };
+    const size_t n = 6000;
+    float *x = malloc(n * sizeof *x), *y;
+    size_t mi, ki, i;
+    for (i = 0; i < n; i++)
+        x[i] = (i / 37) % 2 ? FLT_MAX : -FLT_MAX;
+    for (mi = 0; mi < sizeof maps / sizeof maps[0]; mi++)
+        for (ki = 0; ki < rp_kernel_count(); ki++) {
+            rp_kernel kern = (rp_kernel)tu_kernel_at(ki);
+            rp_map *map = tu_map(maps[mi], RP_MODE_SOURCE, 48000, (long long)n);
+            size_t M = (size_t)rp_map_output_length(map, (long long)n), bad = 0;
+            y = malloc((M + 1) * sizeof *y);
+            ck_assert_uint_eq(run_copy(map, 1, kern, RP_SAMPLE_FLOAT, x, n, y, M + 1,
+                                       RPI_SIMD_AVX512), M);
+            for (i = 0; i < M; i++)
+                bad += !isfinite(y[i]);
+            ck_assert_msg(bad == 0, "map %zu, kernel %d: %zu of %zu outputs not finite", mi,
+                          (int)kern, bad, M);
+            free(y);
+            rp_map_free(map);
+        }
+    {
+        int err;
+        rp_live *L = rp_live_new(1, RP_KERNEL_SINC, 48000, 0, 48000, &err);
+        y = malloc(n * sizeof *y);
+        ck_assert_int_eq(rp_live_set_speed(L, 0.7, 0), RP_OK);
+        ck_assert_int_eq(rp_live_process(L, x, y, n), RP_OK);
+        for (i = 0; i < n; i++)
+            ck_assert_msg(isfinite(y[i]), "live: output %zu is %g", i, (double)y[i]);
+        rp_live_free(L);
+        free(y);
+    }
+    free(x);
+}
+END_TEST
+
 START_TEST(misuse_gives_errors)
 {
     rp_map *map = tu_map("0 0.5", RP_MODE_SOURCE, 100, 10);
@@ -1090,6 +1134,7 @@ int main(void)
         { memory_is_bounded, 0 },
         { extreme_compression_is_exact, 0 },
         { no_antialias_reads_frames, 0 },
+        { finite_input_gives_finite_output, 0 },
         { misuse_gives_errors, 0 },
         { backpressure_and_map_copy, 0 },
         { end_of_input_is_latched, 0 },

@@ -15,6 +15,7 @@
 #ifndef RPI_SIMD_H
 #define RPI_SIMD_H
 
+#include <float.h>
 #include <stddef.h>
 
 /* RPI_INLINE forces the loop bodies into each copy of the loops below. */
@@ -27,6 +28,18 @@
 #define RPI_INLINE_ATTR
 #define RPI_NOINLINE
 #endif
+
+/* A sum in double as a float sample: a finite sum past float's range (a
+ * Keys or sinc overshoot of a signal at FLT_MAX) is held at +-FLT_MAX, so
+ * that finite input gives finite output; an infinity (one the input
+ * carried) stays one, as does NaN. The same operations in every copy. */
+static inline float rpi_to_float(double y)
+{
+    return (float)(y > FLT_MAX && y <= DBL_MAX ? FLT_MAX
+                   : y < -FLT_MAX && y >= -DBL_MAX ? -FLT_MAX : y);
+}
+#define RPI_CVT_float(v) rpi_to_float(v)
+#define RPI_CVT_double(v) (v)
 
 
 /* x86-64 with GCC or Clang: the loops also get AVX2 and AVX-512 copies,

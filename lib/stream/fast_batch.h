@@ -171,7 +171,7 @@ static RPI_SPECIALIZE void put_frame(void *out, size_t f, const double *s, doubl
     for (c = 0; c < CH; c++) {
         double v = s[c] * inv;
         if (IS_FLOAT)
-            ((float *)out)[f * (size_t)CH + (size_t)c] = (float)v;
+            ((float *)out)[f * (size_t)CH + (size_t)c] = rpi_to_float(v);
         else
             ((double *)out)[f * (size_t)CH + (size_t)c] = v;
     }

@@ -325,7 +325,7 @@ static RPI_SPECIALIZE void small_loop(const rp_stream *st, pos_chunk *pos, void 
         if (IS_FLOAT) {
             float *o = (float *)out + m * CH;
             for (c = 0; c < CH; c++)
-                o[c] = (float)acc[c];
+                o[c] = rpi_to_float(acc[c]);
         } else {
             double *o = (double *)out + m * CH;
             for (c = 0; c < CH; c++)

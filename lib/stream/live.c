@@ -441,7 +441,7 @@ static void one_frame(rp_live *L, float *out)
     }
     g = L->tape && a < 1.0 ? a : 1.0;
     for (c = 0; c < ch; c++)
-        out[c] = wsum != 0.0 ? (float)(L->acc[c] * (1.0 / wsum) * g) : 0.0f;
+        out[c] = wsum != 0.0 ? rpi_to_float(L->acc[c] * (1.0 / wsum) * g) : 0.0f;
 }
 
 int rp_live_process(rp_live *L, const float *in, float *out, size_t n)

@@ -178,7 +178,7 @@ void rpi_put(const rp_stream *st, void *out, size_t at, const double *acc, doubl
     if (st->sample == RP_SAMPLE_FLOAT) {
         float *o = (float *)out + at * (size_t)ch;
         for (c = 0; c < ch; c++)
-            o[c] = (float)(acc[c] * inv);
+            o[c] = rpi_to_float(acc[c] * inv);
     } else {
         double *o = (double *)out + at * (size_t)ch;
         for (c = 0; c < ch; c++)

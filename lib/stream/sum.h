@@ -56,14 +56,14 @@
         for (j = 0; j < 8; j++)                                                           \
             w[j] = j < n ? wt[j] : 0.0;                                                   \
         switch (n) {                                                                      \
-        case 1: for (c = 0; c < ch; c++) o[c] = (OUT_T)(RPI_S1(c) * inv); return;          \
-        case 2: for (c = 0; c < ch; c++) o[c] = (OUT_T)(RPI_S2(c) * inv); return;          \
-        case 3: for (c = 0; c < ch; c++) o[c] = (OUT_T)(RPI_S3(c) * inv); return;          \
-        case 4: for (c = 0; c < ch; c++) o[c] = (OUT_T)(RPI_S4(c) * inv); return;          \
-        case 5: for (c = 0; c < ch; c++) o[c] = (OUT_T)(RPI_S5(c) * inv); return;          \
-        case 6: for (c = 0; c < ch; c++) o[c] = (OUT_T)(RPI_S6(c) * inv); return;          \
-        case 7: for (c = 0; c < ch; c++) o[c] = (OUT_T)(RPI_S7(c) * inv); return;          \
-        case 8: for (c = 0; c < ch; c++) o[c] = (OUT_T)(RPI_S8(c) * inv); return;          \
+        case 1: for (c = 0; c < ch; c++) o[c] = RPI_CVT_##OUT_T(RPI_S1(c) * inv); return;          \
+        case 2: for (c = 0; c < ch; c++) o[c] = RPI_CVT_##OUT_T(RPI_S2(c) * inv); return;          \
+        case 3: for (c = 0; c < ch; c++) o[c] = RPI_CVT_##OUT_T(RPI_S3(c) * inv); return;          \
+        case 4: for (c = 0; c < ch; c++) o[c] = RPI_CVT_##OUT_T(RPI_S4(c) * inv); return;          \
+        case 5: for (c = 0; c < ch; c++) o[c] = RPI_CVT_##OUT_T(RPI_S5(c) * inv); return;          \
+        case 6: for (c = 0; c < ch; c++) o[c] = RPI_CVT_##OUT_T(RPI_S6(c) * inv); return;          \
+        case 7: for (c = 0; c < ch; c++) o[c] = RPI_CVT_##OUT_T(RPI_S7(c) * inv); return;          \
+        case 8: for (c = 0; c < ch; c++) o[c] = RPI_CVT_##OUT_T(RPI_S8(c) * inv); return;          \
         default: break;                                                                   \
         }                                                                                 \
         /* wider kernels: eight taps at a time through acc */                             \
@@ -76,7 +76,7 @@
                 acc[c] += wj * b[c];                                                      \
         }                                                                                 \
         for (c = 0; c < ch; c++)                                                          \
-            o[c] = (OUT_T)(acc[c] * inv);                                                 \
+            o[c] = RPI_CVT_##OUT_T(acc[c] * inv);                                                 \
     }
 
 /* The same sum for at most 4 taps (interpolation at w = 1), inlined: there
@@ -96,13 +96,13 @@
         w[2] = n > 2 ? wt[2] : 0.0;                                                       \
         w[3] = n > 3 ? wt[3] : 0.0;                                                       \
         if (n == 1)                                                                       \
-            for (c = 0; c < ch; c++) o[c] = (OUT_T)(RPI_S1(c) * inv);                      \
+            for (c = 0; c < ch; c++) o[c] = RPI_CVT_##OUT_T(RPI_S1(c) * inv);                      \
         else if (n == 2)                                                                  \
-            for (c = 0; c < ch; c++) o[c] = (OUT_T)(RPI_S2(c) * inv);                      \
+            for (c = 0; c < ch; c++) o[c] = RPI_CVT_##OUT_T(RPI_S2(c) * inv);                      \
         else if (n == 3)                                                                  \
-            for (c = 0; c < ch; c++) o[c] = (OUT_T)(RPI_S3(c) * inv);                      \
+            for (c = 0; c < ch; c++) o[c] = RPI_CVT_##OUT_T(RPI_S3(c) * inv);                      \
         else                                                                              \
-            for (c = 0; c < ch; c++) o[c] = (OUT_T)(RPI_S4(c) * inv);                      \
+            for (c = 0; c < ch; c++) o[c] = RPI_CVT_##OUT_T(RPI_S4(c) * inv);                      \
     }
 
 RPI_DEFINE_SUM4(rpi_sum4_float, float, double)

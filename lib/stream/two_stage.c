@@ -851,7 +851,7 @@ void rpi_two_run(const rp_stream *st, pos_chunk *pos, void *out, size_t cap, siz
         if (is_float) {
             float *o = (float *)out + *made * ch;
             for (c = 0; c < ch; c++)
-                o[c] = (float)y[c];
+                o[c] = rpi_to_float(y[c]);
         } else {
             memcpy((double *)out + *made * ch, y, ch * sizeof(double));
         }

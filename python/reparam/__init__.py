@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import ctypes
 import ctypes.util
+import math
 import os
 from typing import Optional, Sequence, Tuple, Union
 
@@ -154,6 +155,23 @@ def kernels() -> list:
     return out
 
 
+_I64_MAX = (1 << 63) - 1
+
+
+def _whole(value, what: str, lo: int = 0, hi: int = _I64_MAX) -> int:
+    """value as a Python int in [lo, hi], or ValueError naming `what`:
+    before ctypes, which would wrap an int past 2^63 silently."""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        if isinstance(value, (float, np.floating)) and float(value).is_integer():
+            value = int(value)
+        else:
+            raise ValueError(f"{what} {value!r}: give a whole number")
+    v = int(value)
+    if not lo <= v <= hi:
+        raise ValueError(f"{what} {v}: give a whole number from {lo} to {hi}")
+    return v
+
+
 def _kernel(kernel: Optional[str]) -> int:
     if kernel is None:
         return _KERNEL_DEFAULT
@@ -207,15 +225,18 @@ class Map:
         cfg.mode = _MODES[mode]
         cfg.curve = _CURVES[curve]
         cfg.rate = float(rate)
-        cfg.frames = -1 if frames is None else int(frames)
+        if not (isinstance(rate, (int, float, np.integer, np.floating)) and
+                not isinstance(rate, bool) and math.isfinite(float(rate)) and float(rate) > 0):
+            raise ValueError(f"rate {rate!r}: give the signal's frames a second, above 0")
+        cfg.frames = -1 if frames is None else _whole(frames, "frames")
         if duration is not None:
             length = int(round(float(duration) * float(rate)))
         if keep_ends:
             cfg.rescale = 2
-            cfg.length = 0 if length is None else int(length)
+            cfg.length = 0 if length is None else _whole(length, "length", 1)
         elif length is not None:
             cfg.rescale = 1
-            cfg.length = int(length)
+            cfg.length = _whole(length, "length", 1)
         err = ctypes.c_int()
         self._m = _map_new(ctypes.byref(cfg), ctypes.byref(err))
         if not self._m:
@@ -240,7 +261,8 @@ class Map:
                 raise ValueError("velocity arrays: times and velocities of one length")
             rc = _map_set_points(self._m, t.ctypes.data_as(_c_double_p),
                                  v.ctypes.data_as(_c_double_p), t.size)
-        elif isinstance(velocity, (int, float)) and not isinstance(velocity, bool):
+        elif isinstance(velocity, (int, float, np.integer, np.floating)) and \
+                not isinstance(velocity, (bool, np.bool_)):
             rc = _map_load_string(self._m, f"0 {float(velocity)!r}\n".encode(), b"velocity")
         elif isinstance(velocity, (str, os.PathLike)):
             text = os.fspath(velocity)
@@ -249,6 +271,11 @@ class Map:
             except ValueError:
                 if "\n" not in text and os.path.exists(text):
                     rc = _map_load_file(self._m, text.encode())
+                elif isinstance(velocity, os.PathLike) or not text.split() or \
+                        len(text.split()) == 1:
+                    # one word that is neither a number nor a file: a path
+                    # that is not there (curve text has a time and a speed)
+                    raise ValueError(f"velocity file {text!r}: no such file")
                 else:
                     rc = _map_load_string(self._m, text.encode(), b"<string>")
         else:
@@ -289,7 +316,7 @@ class Map:
         n = self.frames if frames is None else frames
         if n is None:
             raise ValueError("output_length needs the input's frames")
-        m = _map_output_length(self._m, int(n))
+        m = _map_output_length(self._m, _whole(n, "frames"))
         if m < 0:
             raise ValueError("the output length does not fit 2^63 frames")
         return int(m)
@@ -298,8 +325,10 @@ class Map:
                   ) -> Tuple[np.ndarray, np.ndarray]:
         """p(k) and h(k) = p'(k) for output frames first .. first + count - 1
         (count default: to the output's end), in input frames."""
+        first = _whole(first, "first", -_I64_MAX, _I64_MAX)
         if count is None:
             count = self.output_length() - first
+        count = _whole(count, "count", 0, _I64_MAX - max(first, 0))
         p = np.empty(max(count, 0))
         h = np.empty(max(count, 0))
         if count > 0:
@@ -309,6 +338,8 @@ class Map:
 
     def _convert(self, f, times) -> np.ndarray:
         t = np.array(times, dtype=np.float64, ndmin=1, copy=True)
+        if not np.all(np.isfinite(t)):
+            raise ValueError("times: give finite numbers of seconds (not nan or inf)")
         rc = f(self._m, t.ctypes.data_as(_c_double_p), t.size, t.ctypes.data_as(_c_double_p),
                _UNIT_SECONDS)
         if rc != 0:

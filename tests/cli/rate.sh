@@ -71,4 +71,12 @@ rp --quiet --semitones 1 --out-rate 44100 in.wav - | sox -V1 -t wav - p.wav && [
 expect 2 "--out-rate is for source and paper mode" -- -m output --out-rate 30 -v 1 in.wav o.wav
 expect 2 "--out-rate '0': give a rate in Hz" -- --out-rate 0 -v 1 in.wav o.wav
 no_temp . "rate runs"
+# a rate an audio header cannot hold is refused, not rounded (1.5 Hz was
+# written as 2 Hz, 44100.5 as 44101)
+sox -n -r 48000 -c 1 -b 16 r1.wav synth 0.5 sine 440 gain -3
+for r in 1.5 44100.5; do
+    expect 1 "a rate of $r Hz: audio files hold whole rates" -- -v 1 -r $r r1.wav rr.wav
+    [ ! -e rr.wav ] && ok || bad "-r $r left a file"
+done
+rp -v 1 -r 44100 r1.wav r44.wav && [ "$(soxi -r r44.wav)" = 44100 ] && ok || bad "-r 44100"
 summary

@@ -124,6 +124,29 @@ def test_keep_ends_in_output_mode_says_why():
         reparam.Map(30, "0 1\n1 0\n", 100, mode="output", keep_ends=True)
 
 
+def test_integers_and_messages_are_checked():
+    # a Python int past 2^63 is refused, not wrapped by ctypes
+    x = signal(100, 1, np.float32)
+    with pytest.raises(ValueError, match="length 18446744073709551716: give a whole number"):
+        reparam.retime(x, RATE, 0.5, length=2**64 + 100)
+    m = reparam.Map(RATE, 0.5, 1000)
+    for bad in (2**64, -1):
+        with pytest.raises(ValueError, match="frames .*: give a whole number"):
+            m.output_length(bad)
+    with pytest.raises(ValueError, match="first 18446744073709551616"):
+        m.positions(2**64, 2)
+    assert m.positions(10, 2)[0][0] == 5.0
+    # the messages say what is wrong
+    with pytest.raises(ValueError, match="velocity file '/no/such.vel': no such file"):
+        reparam.Map(RATE, "/no/such.vel", 100)
+    with pytest.raises(ValueError, match="rate 0: give the signal's frames a second"):
+        reparam.Map(0, 1.0, 100)
+    with pytest.raises(ValueError, match="times: give finite numbers"):
+        m.tau(float("nan"))
+    y = reparam.retime(x, RATE, np.float32(0.5), kernel="linear")
+    assert len(y) == 200
+
+
 def test_tau_round_trip():
     m = reparam.Map(RATE, RAMP, 48000)
     s = np.linspace(0, 0.99, 500)
