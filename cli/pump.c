@@ -101,8 +101,14 @@ static int make_finite(void *buf, long made, int channels, int is_double, double
     long long clip = 0;
     for (i = 0; i < n; i++) {
         double x = is_double ? ((double *)buf)[i] : (double)((float *)buf)[i];
-        if (x >= -max && x <= max)
+        if (x > -max && x < max)
             continue;
+        if (x == max || x == -max) {
+            /* at the edge: the library holds a float sum past FLT_MAX
+             * there (rpi_to_float), so it counts as clipped */
+            clip++;
+            continue;
+        }
         if (isnan(x)) {
             cli_error("%s: output frame %lld (from 0), channel %d: the kernel's sum overflowed "
                       "(the input's values are near the largest a double holds: scale them "

@@ -12,8 +12,9 @@
  * good coder's ratio would not fit them: FLAC at a quarter of that bound
  * (a lossless coder's best on real audio is nearer a half), Ogg Vorbis,
  * Opus and MP3 at a fiftieth (64 kbit/s Opus of 48 kHz float stereo).
- * Free space is that of the output's file system; stdout is tested only
- * when it is a regular file (fstatvfs), never a pipe or a device.
+ * Free space is that of the output's file system, for an output of any
+ * size; stdout is tested only when it is a regular file (fstatvfs), never
+ * a pipe or a device.
  */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
@@ -78,8 +79,6 @@ int size_guard(const char *output, const fmt_spec *spec, const reader *in, long 
     if (frames < 0 || !output)
         return 0;
     bytes = (double)frames * fmt_row_of(spec->kind)->frame_bytes(spec, in, &ratio);
-    if (bytes <= NOTE_ABOVE)
-        return 0;
     if (!force && bytes / ratio > (double)LIMIT) {
         cli_error("%s: the output would be %s%s (%lld frames of %d channels), more than "
                   "reparam writes without --force (1 TiB%s)", name, ratio > 1 ? "up to " : "",
@@ -102,7 +101,10 @@ int size_guard(const char *output, const fmt_spec *spec, const reader *in, long 
             return -1;
         }
     }
-    cli_note("%s: the output will be %s%s (%lld frames)", name, ratio > 1 ? "up to " : "",
-             human(bytes, a, sizeof a), frames);
+    /* every output is held to the free space above; only a large one is
+     * worth a word */
+    if (bytes > NOTE_ABOVE)
+        cli_note("%s: the output will be %s%s (%lld frames)", name, ratio > 1 ? "up to " : "",
+                 human(bytes, a, sizeof a), frames);
     return 0;
 }

@@ -163,6 +163,22 @@ static const char *explain(const char *text)
     return NULL;
 }
 
+/* The frames that decode, read through once, the file then wound back to
+ * its start: -1 where it cannot be. */
+static long long count_frames(SNDFILE *sf, int channels)
+{
+    const sf_count_t chunk = 1024;
+    float *buf = malloc((size_t)chunk * (size_t)channels * sizeof *buf);
+    sf_count_t got;
+    long long n = 0;
+    if (!buf)
+        return -1;
+    while ((got = sf_readf_float(sf, buf, chunk)) > 0)
+        n += got;
+    free(buf);
+    return sf_seek(sf, 0, SEEK_SET) == 0 ? n : -1;
+}
+
 /* "name: libsndfile's text", explained where it says little. */
 static void sf_fail(const char *name, const char *text)
 {
@@ -221,6 +237,29 @@ int sndfile_reader_open(reader *r, const char *path, int fd)
     r->frames = (fd >= 0 && !(fstat(fd, &sb) == 0 && S_ISREG(sb.st_mode))) ||
                         info.frames < 0 || info.frames >= SF_COUNT_MAX
                     ? -1 : (long long)info.frames;
+    if (r->frames > 0 && (info.format & SF_FORMAT_TYPEMASK) == SF_FORMAT_MPEG) {
+        /* an MP3's length in libsndfile is an estimate where the file has
+         * no Xing header (as sox writes it): 266846 frames said, 264960
+         * decoded. The frames that decode are counted once, then read. */
+        long long n = count_frames(s->sf, info.channels);
+        if (n < 0) {
+            cli_error("%s: cannot read it through to count its frames", r->name);
+            sf_close(s->sf);
+            free(s);
+            return -1;
+        }
+        r->frames = n;
+    }
+    /* a file cut short (its header promises more than it holds): read
+     * what is there, and say so, as sox does */
+    {
+        char log[2048];
+        log[0] = '\0';
+        sf_command(s->sf, SFC_GET_LOG_INFO, log, sizeof log);
+        if (strstr(log, "(should be") && r->frames >= 0)
+            cli_note("%s: the file is shorter than its header says (cut short?): reading the "
+                     "%lld frames it holds", r->name, r->frames);
+    }
     r->sf_format = info.format;
     r->fmt.kind = FMT_SNDFILE;
     r->fmt.sf_major = info.format & SF_FORMAT_TYPEMASK;
@@ -517,6 +556,12 @@ int sndfile_writer_open(writer *w, const char *name, int fd, const fmt_spec *spe
     info.format = chosen_subtype(major, sub, want, in, rate, name);
     if (info.format < 0)
         return -1;
+    if (want->enc == ENC_UNSIGNED && !want->bits && in->int_bits != 8)
+        cli_note("%s: -e unsigned writes 8-bit samples (libsndfile's only unsigned type): "
+                 "the input's %s go to 8 bits (-b 8 says so and quiets this)", name,
+                 in->int_bits ? (in->int_bits == 16 ? "16 bits" : in->int_bits == 24 ? "24 bits"
+                                                                                     : "32 bits")
+                              : "float samples");
     if (!info.format)
         info.format = pick_subtype(major, sub, in, in->channels, rate);
     if (!info.format) {

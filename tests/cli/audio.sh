@@ -99,6 +99,24 @@ if rp --quiet -v 1 -q linear in16.wav s.mp3 2> err.txt; then
 else
     bad "this libsndfile writes no MP3: $(cat err.txt)"
 fi
+# an MP3 with no Xing header (as sox writes it): libsndfile's length is an
+# estimate (266846 frames said, fewer decode); read what decodes
+if command -v ffmpeg > /dev/null; then
+    sox -n -r 44100 -c 2 -b 16 song.wav synth 6 pluck 220 pluck 330 2> /dev/null
+    ffmpeg -v error -nostdin -y -i song.wav -c:a libmp3lame -b:a 128k -write_xing 0 noxing.mp3 &&
+        rp --quiet -v 1.1 noxing.mp3 noxing.wav 2> err.txt && [ -s noxing.wav ] && ok ||
+        bad "an MP3 with no Xing header: $(cat err.txt)"
+fi
+# a WAV cut short: read what is there, with a note
+sox -n -r 48000 -c 2 -b 16 full.wav synth 1 sine 440 gain -3
+head -c 100000 full.wav > cut.wav
+expect 0 "cut.wav: the file is shorter than its header says (cut short?): reading the 24989 frames it holds" -- \
+    -v 1 cut.wav cut-out.wav
+# -e unsigned alone is 8 bits: said, not done in silence
+expect 0 "u8.wav: -e unsigned writes 8-bit samples (libsndfile's only unsigned type): the input's 16 bits go to 8 bits" -- \
+    -v 1 -e unsigned in16.wav u8.wav
+expect 0 "" -- -v 1 -e unsigned -b 8 in16.wav u8b.wav
+[ ! -s err.txt ] && ok || bad "-e unsigned -b 8 still says: $(cat err.txt)"
 # ---- -C as sox's, and the input's tags ------------------------------------
 sox -n -r 48000 -c 2 -b 16 pink.wav synth 4 pinknoise gain -6
 size() { wc -c < "$1" | tr -d ' '; }

@@ -838,6 +838,18 @@ if [ -n "$free_kb" ] && [ "$free_kb" -lt 268435456 ]; then
     expect 1 "even compressed 4:1, and its file system has" -- --length $((free_kb * 2048)) -v 1 s3.wav s3big.flac
     [ ! -e s3big.flac ] && ok || bad "a refused FLAC was written"
 fi
+# a small output onto a smaller file system is refused too (before, only
+# outputs above 1 GiB were held to the free space): a 1 MiB tmpfs, where
+# this machine lets us mount one (root, as CI runs)
+mkdir -p small
+if [ "$(id -u)" = 0 ] && mount -t tmpfs -o size=1m tmpfs small 2> /dev/null; then
+    expect 1 "small/two.wav: the output would be 1.9 MB, and its file system has" -- \
+        --length 480000 -v 1 s3.wav small/two.wav
+    [ ! -e small/two.wav ] && ok || bad "a refused small output was written"
+    rp --quiet -v 1 s3.wav small/fits.wav 2> err.txt && [ -s small/fits.wav ] && ok ||
+        bad "an output that fits was refused: $(cat err.txt)"
+    umount small
+fi
 # --force writes it: the run is still going when timeout stops it
 if [ -z "$RUN" ]; then
     timeout 2 "$BIN" --force --quiet --length 1000000000000000 -v 1 s3.wav -t f32 /dev/null
