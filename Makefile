@@ -135,7 +135,7 @@ $(LV2_BUNDLE)/reparam-live.so: plugins/lv2.c plugins/live_ports.c plugins/live_p
 
 $(HOST_EXAMPLE): examples/host.c include/reparam_plugin.h
 	@mkdir -p $(dir $@)
-	$(CC) $(BASEFLAGS) $(SNDFILE_FLAGS) $(CFLAGS) $< -o $@ $(LDFLAGS) $(SNDFILE_LIBS) -ldl
+	$(CC) $(BASEFLAGS) $(SNDFILE_FLAGS) $(CFLAGS) $< -o $@ $(LDFLAGS) $(SNDFILE_LIBS) -ldl -lm
 
 # deliberately broken plugins for the loader's checks
 $(B)/tests/bad_major.so: tests/bad_plugin.c include/reparam_plugin.h

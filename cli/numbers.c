@@ -16,6 +16,13 @@
 int parse_real(const char *s, double *v)
 {
     char *end;
+    const char *d = s;
+    /* decimal only, as every number of the command line (--range's
+     * frames too): strtod would take 0x10 as sixteen */
+    while (*d == ' ' || *d == '\t' || *d == '+' || *d == '-')
+        d++;
+    if (d[0] == '0' && (d[1] == 'x' || d[1] == 'X'))
+        return 0;
     errno = 0;
     *v = strtod(s, &end);
     if (end == s)

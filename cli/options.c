@@ -120,6 +120,9 @@ static int apply(options *o, const opt_def *d, const char *val, const char *val2
         v = pow(2.0, n / (d->id == OPT_SEMITONES ? 12.0 : 1200.0));
         if (!(v >= RP_VELOCITY_MIN && v <= RP_VELOCITY_MAX))
             return options_usage_error("%s %s: a speed of %g, outside [1e-6, 1e6]", d->name, val, v);
+        if (o->velocity && o->velocity == o->velocity_text)
+            return options_usage_error("--semitones and --cents give the speed once: give one "
+                                       "of them, once");
         if (o->velocity)
             return options_usage_error("-v and --semitones/--cents both give the speed: choose one");
         snprintf(o->velocity_text, sizeof o->velocity_text, "%.17g", v);

@@ -103,7 +103,22 @@ int options_parse_lfo(options *o, const char *val)
         if (!parse_real(depth, &x) || !(x >= 0))
             return options_usage_error("--lfo '%s': the depth '%s%c' is not a number >= 0", val, depth,
                                unit);
-        x = unit == '%' ? x / 100.0 : pow(2.0, x / 1200.0) - 1.0;
+        if (unit == 'c') {
+            double c = x;
+            x = pow(2.0, c / 1200.0) - 1.0;
+            if (!(x <= 1e6))
+                return options_usage_error("--lfo '%s': %g cents is a depth of %g, past a "
+                                           "speed of 1e6", val, c, x);
+            /* cents name the swing's top; the LFO swings the speed by the
+             * same amount down (linear): far from 1 that is not the
+             * musical ratio below, so a large depth says what it is */
+            if (c >= 100)
+                cli_note("--lfo %s: %g cents is a speed depth of %.6g: the speed swings from "
+                         "%.6g to %.6g (2^(%g/1200) at the top, the same step below)", val, c,
+                         x, 1.0 - x, 1.0 + x, c);
+        } else {
+            x /= 100.0;
+        }
     } else if (!parse_real(depth, &x) || !(x >= 0)) {
         return options_usage_error("--lfo '%s': the depth '%s' is not a speed >= 0 (0.01), N%% or "
                            "N cents (20c)", val, depth);

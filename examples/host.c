@@ -10,6 +10,8 @@
  */
 #define _POSIX_C_SOURCE 200809L
 #include <dlfcn.h>
+#include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -74,9 +76,19 @@ int main(int argc, char **argv)
                 break;
         if (!eq || k == (int)d->param_count)
             return die("no such parameter", argv[i]);
-        if (d->params[k].type == RPP_PARAM_NUMBER || d->params[k].type == RPP_PARAM_INTEGER)
-            rc = d->set_param(inst, (uint32_t)k, atof(eq + 1), NULL);
-        else
+        if (d->params[k].type == RPP_PARAM_NUMBER || d->params[k].type == RPP_PARAM_INTEGER) {
+            /* the whole value a number (0.5junk is not 0.5, abc not 0); an
+             * integer as written, which a double holds to 2^53 */
+            char *end;
+            double v;
+            errno = 0;
+            v = strtod(eq + 1, &end);
+            if (end == eq + 1 || *end || errno == ERANGE)
+                return die(argv[i], "not a number");
+            if (d->params[k].type == RPP_PARAM_INTEGER && (v != floor(v) || fabs(v) > 9007199254740992.0))
+                return die(argv[i], "not a whole number up to 2^53");
+            rc = d->set_param(inst, (uint32_t)k, v, NULL);
+        } else
             rc = d->set_param(inst, (uint32_t)k, 0, eq + 1);
         if (rc != RPP_OK)
             return die(argv[i], d->error_detail(inst));

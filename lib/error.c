@@ -14,7 +14,9 @@ const char *rp_strerror(int code)
     case RP_ERR_NEEDS_LENGTH: return "the input length is needed (for % times or a rescale)";
     case RP_ERR_NEEDS_RATE: return "the sample rate is needed (for times in s or ms)";
     case RP_ERR_UNSUPPORTED: return "not available yet";
-    case RP_ERR_STATE: return "call out of order";
+    case RP_ERR_STATE: return "call out of order: input after the end of input, or an end of "
+                              "input taken back (once a call says the input has ended, every "
+                              "later call says so too, with no input)";
     case RP_ERR_LENGTH: return "input length differs from the map's";
     case RP_ERR_TYPE: return "sample type differs from the stream's";
     case RP_ERR_INTERNAL: return "internal limit reached";

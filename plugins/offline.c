@@ -237,7 +237,11 @@ static int set_param(rpp_instance *in, uint32_t index, double number, const char
         return RPP_OK;
     case P_LENGTH:
         if (!(number >= -1 && number <= 9007199254740992.0) || number != (long long)number)
-            return fail(in, RPP_ERR_PARAM, "length %s is not a whole number >= -1", num);
+            return fail(in, RPP_ERR_PARAM, "length %s: give a whole number of frames from 1 to "
+                        "2^53, or -1 for the length the speed gives", num);
+        if (number == 0)
+            return fail(in, RPP_ERR_PARAM, "length %s: an output of no frames; give 1 or more, "
+                        "or -1 for the length the speed gives", num);
         in->length = (long long)number;
         return RPP_OK;
     case P_KEEP_ENDS:

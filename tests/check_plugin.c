@@ -400,7 +400,12 @@ START_TEST(misuse)
     ck_assert_str_eq(d->error_detail(in), "mode 'fast': use source, output or paper");
     ck_assert_int_eq(param(d, in, "mode", 0, NULL), RPP_ERR_ARG);
     ck_assert_int_eq(param(d, in, "length", 2.5, NULL), RPP_ERR_PARAM);
-    ck_assert_str_eq(d->error_detail(in), "length 2.5 is not a whole number >= -1");
+    ck_assert_str_eq(d->error_detail(in), "length 2.5: give a whole number of frames from 1 to "
+                                          "2^53, or -1 for the length the speed gives");
+    ck_assert_int_eq(param(d, in, "length", 0, NULL), RPP_ERR_PARAM);
+    ck_assert_str_eq(d->error_detail(in), "length 0: an output of no frames; give 1 or more, "
+                                          "or -1 for the length the speed gives");
+    ck_assert_int_eq(param(d, in, "length", 9223372036854775807.0, NULL), RPP_ERR_PARAM);
     ck_assert_int_eq(param(d, in, "keep_ends", 3, NULL), RPP_ERR_PARAM);
     /* start without a velocity, then with a bad one */
     ck_assert_int_eq(d->start(in, &fi, &fo), RPP_ERR_PARAM);

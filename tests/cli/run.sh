@@ -695,6 +695,12 @@ grep -q "endless.so: its discovery function gives descriptors past index 255" li
     || bad "--list-plugins does not stop at an endless discovery: $(head -c 300 list.txt)"
 grep -q "null_id.so: descriptor 0: descriptor 'bad': parameter 0 has no id" list.txt && ok \
     || bad "--list-plugins does not refuse a parameter without an id"
+# the host example reads a number whole: abc is not 0, 0.5junk not 0.5
+for v in abc 0.5junk; do
+    $RUN "$ROOT/$B/examples/host" "$PLUG:speed" in3.wav hostbad.wav speed=$v > hostbad.txt 2>&1
+    [ $? -ne 0 ] && grep -qF "speed=$v: not a number" hostbad.txt && ok ||
+        bad "the host example took speed=$v: $(cat hostbad.txt)"
+done
 # examples/host.c, the README's walk-through, over the same file
 $RUN "$ROOT/$B/examples/host" "$PLUG:speed" in3.wav host.wav speed=0.5 > host.txt \
     && ok || bad "examples/host failed"
@@ -816,6 +822,15 @@ if [ -z "$RUN" ] && [ -z "${SANITIZED:-}" ]; then
         [ $st = 0 ] && ok || bad "1e6 breakpoints, --curve $curve: exit $st $(head -c 300 err.txt)"
     done
 fi
+
+# ---- messages that say what is wrong -------------------------------------
+expect 2 "--semitones and --cents give the speed once" -- --semitones 1 --cents 2 in16.wav o.wav
+expect 2 "--lfo '5:1e9c': 1e+09 cents is a depth of inf, past a speed of 1e6" -- \
+    -v 1 --lfo 5:1e9c in16.wav o.wav
+expect 0 "--lfo 5:600c: 600 cents is a speed depth of 0.414214: the speed swings from 0.585786 to 1.41421" -- \
+    -v 1 --lfo 5:600c in16.wav o.wav
+expect 2 "--lfo '0x5:20c': the rate '0x5' is not a number of Hz" -- -v 1 --lfo 0x5:20c in16.wav o.wav
+expect 2 "" -- -v 0x1 in16.wav o.wav
 
 # ---- huge outputs: said before the first sample, refused past 1 TiB or the free space ----
 sox -n -r 48000 -c 2 -b 16 s3.wav synth 3 sine 440 gain -6 2>/dev/null
