@@ -228,6 +228,9 @@ demo-run: $(CLI) $(if $(LADSPA_H),$(LADSPA_PLUGIN))
 	    echo "== the LADSPA plugin in sox, a slow wow: $(B)/demo/chord-wow.wav"; \
 	else echo "== (with sox and ladspa-sdk, as make check installs them, the LADSPA plugin in sox too)"; fi
 
+# check_live includes the plugins' ports (their controls from any host)
+$(B)/tests/check_live: plugins/live_ports.c plugins/live_ports.h
+
 $(B)/tests/check_%: tests/check_%.c tests/testutil.h $(STATIC)
 	@mkdir -p $(dir $@)
 	$(CC) $(BASEFLAGS) $(LIB_INC) $(CHECK_FLAGS) $(CFLAGS) -DTEST_DATA='"tests/data"' $< -o $@ \

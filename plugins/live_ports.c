@@ -39,9 +39,23 @@ void live_ports_connect(live_ports *in, unsigned long port, float *data)
         in->port[port] = data;
 }
 
+/* The ranges the ports declare (ladspa.c's hints, the TTL's minimum and
+ * maximum): a host may send anything, inf and NaN included. */
+static const float lo[LP_CONTROLS] = { -RP_LIVE_MAX_SPEED, 0, 0, 0, 0, 0, 0, 0, 0, 0 };
+static const float hi[LP_CONTROLS] = { RP_LIVE_MAX_SPEED, 10000, 20, 0.5f, 1, 10, 1,
+                                       KERNELS - 1, 100, 0 };
+
+/* A control's value held inside its declared range; NaN, or a port not
+ * connected, is its default (0 for the maximum lag: a host's fill, read
+ * as the default in sizing()). */
 static double control(const live_ports *in, int p)
 {
-    return in->port[p] ? (double)*in->port[p] : (double)defaults[p];
+    double v = in->port[p] ? (double)*in->port[p] : (double)defaults[p];
+    if (v != v)
+        return defaults[p];
+    if (p == LP_MAX_LAG && v <= 0)
+        return 0;
+    return v < lo[p] ? lo[p] : v > hi[p] ? hi[p] : v;
 }
 
 /* The kernel's index and the maximum lag (frames) the ports say now. */
@@ -57,7 +71,12 @@ static void sizing(const live_ports *in, int *kidx, long long *lag_frames)
         lag = 1.0;
     if (lag > 100.0)
         lag = 100.0;
-    *lag_frames = (long long)(lag * in->rate);
+    {
+        /* a host's rate may be anything: past 2^31 frames the live stream
+         * refuses the lag (silence), and the cast stays defined */
+        double f = lag * in->rate;
+        *lag_frames = f >= 1.0 && f < 2147483648.0 ? (long long)f : 2147483648LL;
+    }
 }
 
 /* The live stream for the ports' kernel and lag. */

@@ -9,6 +9,8 @@
  */
 #include "kernel.h"
 #include "testutil.h"
+/* the plugins' ports, for plugin_ports_take_anything */
+#include "../plugins/live_ports.c"
 
 #define RATE 48000.0
 #define PI 3.14159265358979323846
@@ -379,6 +381,47 @@ START_TEST(catch_ups_do_not_click)
 }
 END_TEST
 
+/* The plugins' ports (plugins/live_ports.c, included here) take whatever
+ * a host sends: every control at random among inf, -inf, NaN, +-1e30,
+ * the ends of its range and values inside, changed every block, with the
+ * kernel and the lag reread at activate; the output stays finite and no
+ * cast is undefined (make check-asan runs this under UBSan: 0.9.0's
+ * (long long)(ramp + 0.5) of Ramp = inf was undefined). */
+START_TEST(plugin_ports_take_anything)
+{
+    static const float odd[] = { INFINITY, -INFINITY, NAN, 1e30f, -1e30f, 0, -1, 0.5f, 4, 100 };
+    float ctl[LP_CONTROLS], in[2 * 300], out[2 * 300];
+    unsigned long long s = 99;
+    size_t i;
+    int round, p;
+    live_ports *lp = live_ports_new(2, 48000);
+    ck_assert_ptr_nonnull(lp);
+    for (p = 0; p < LP_CONTROLS; p++) {
+        ctl[p] = 0;
+        live_ports_connect(lp, (unsigned long)p, &ctl[p]);
+    }
+    live_ports_connect(lp, LP_CONTROLS, in);
+    live_ports_connect(lp, LP_CONTROLS + 1, in + 300);
+    live_ports_connect(lp, LP_CONTROLS + 2, out);
+    live_ports_connect(lp, LP_CONTROLS + 3, out + 300);
+    for (i = 0; i < 600; i++)
+        in[i] = (float)sin(0.05 * (double)i);
+    for (round = 0; round < (tu_light() ? 60 : 400); round++) {
+        for (p = 0; p < LP_CONTROLS - 1; p++) {
+            s = s * 6364136223846793005ULL + 1442695040888963407ULL;
+            ctl[p] = (s >> 60) < 10 ? odd[(s >> 60)] : (float)((s >> 11) % 1000) / 100.0f;
+        }
+        if (round % 50 == 0)
+            live_ports_activate(lp);
+        live_ports_run(lp, 300);
+        for (i = 0; i < 600; i++)
+            ck_assert_msg(isfinite(out[i]), "round %d: output %zu is %g", round, i,
+                          (double)out[i]);
+    }
+    live_ports_free(lp);
+}
+END_TEST
+
 START_TEST(bad_arguments)
 {
     int err;
@@ -417,6 +460,7 @@ int main(void)
         { held_between_the_ends, 0 },
         { ramps_do_not_click, 0 },
         { catch_ups_do_not_click, 0 },
+        { plugin_ports_take_anything, 0 },
         { bad_arguments, 0 }
     };
     return tu_main("live", 600, TU_TESTS(tests));
