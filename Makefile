@@ -424,12 +424,9 @@ bench:
 
 # ---- install ------------------------------------------------------------
 
-$(B)/reparam.pc: reparam.pc.in
-	@mkdir -p $(B)
-	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@LIBDIR@|$(LIBDIR)|' \
-	    -e 's|@INCLUDEDIR@|$(INCLUDEDIR)|' -e 's|@VERSION@|$(VERSION)|' $< > $@
-
-install: lib cli plugin $(B)/reparam.pc
+# reparam.pc is written by each install from its own PREFIX, LIBDIR and
+# INCLUDEDIR (a file kept in $(B) had the first install's)
+install: lib cli plugin
 	install -d $(DESTDIR)$(LIBDIR)/pkgconfig $(DESTDIR)$(INCLUDEDIR) $(DESTDIR)$(BINDIR) \
 	    $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(PLUGINDIR)
 	install -m 644 include/reparam_plugin.h $(DESTDIR)$(INCLUDEDIR)/
@@ -447,7 +444,10 @@ install: lib cli plugin $(B)/reparam.pc
 	install -m 755 $(SHARED) $(DESTDIR)$(LIBDIR)/
 	ln -sf libreparam.so.$(VERSION) $(DESTDIR)$(LIBDIR)/$(SONAME)
 	ln -sf $(SONAME) $(DESTDIR)$(LIBDIR)/libreparam.so
-	install -m 644 $(B)/reparam.pc $(DESTDIR)$(LIBDIR)/pkgconfig/
+	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@LIBDIR@|$(LIBDIR)|' \
+	    -e 's|@INCLUDEDIR@|$(INCLUDEDIR)|' -e 's|@VERSION@|$(VERSION)|' reparam.pc.in \
+	    > $(DESTDIR)$(LIBDIR)/pkgconfig/reparam.pc
+	chmod 644 $(DESTDIR)$(LIBDIR)/pkgconfig/reparam.pc
 
 uninstall:
 	rm -f $(DESTDIR)$(BINDIR)/reparam $(DESTDIR)$(MANDIR)/man1/reparam.1

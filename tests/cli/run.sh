@@ -945,6 +945,16 @@ EOF
     else
         bad "make install DESTDIR: $(tail -3 install.log)"
     fi
+    # a second install with another prefix writes its own reparam.pc (0.9.0
+    # kept the first install's in $B and installed it again)
+    D2="$T/dest2"
+    if make -s -C "$ROOT" install DESTDIR="$D2" PREFIX=/opt/rp B="$B" >install2.log 2>&1; then
+        grep -qx "prefix=/opt/rp" "$D2/opt/rp/lib/pkgconfig/reparam.pc" &&
+            grep -qx "prefix=/usr/local" "$D/usr/local/lib/pkgconfig/reparam.pc" && ok ||
+            bad "reparam.pc of the second prefix: $(head -3 "$D2/opt/rp/lib/pkgconfig/reparam.pc")"
+    else
+        bad "make install PREFIX=/opt/rp: $(tail -3 install2.log)"
+    fi
 fi
 
 echo "cli: $pass passed, $fail failed"
