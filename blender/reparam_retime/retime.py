@@ -50,12 +50,71 @@ def _owner(obj, data_path):
         return None
 
 
-def _groups(action):
-    """The action's F-curves as channels: (data_path, [fcurves by index])."""
+SPEED_PROP = "reparam_speed"   # the drawn speed: a property the animator keys
+WARP_PROP = "reparam_warp"     # the drawn warp: source frame over output frame
+TIMING = ('["%s"]' % SPEED_PROP, '["%s"]' % WARP_PROP)
+
+
+def _groups(action, keep=None):
+    """The action's F-curves as channels: (data_path, [fcurves by index]);
+    the timing curves left out, and with keep (a data_path test) only the
+    channels it takes."""
     by_path = {}
     for fc in action.fcurves:
+        if fc.data_path in TIMING or (keep and not keep(fc.data_path)):
+            continue
         by_path.setdefault(fc.data_path, []).append(fc)
     return [(p, sorted(fcs, key=lambda f: f.array_index)) for p, fcs in by_path.items()]
+
+
+def timing_curve(action, prop):
+    """The action's F-curve of the drawn timing property, or None."""
+    return action.fcurves.find('["%s"]' % prop)
+
+
+def drawn_speed(action, rate):
+    """The speed the animator drew (SPEED_PROP's curve, through Blender's
+    own evaluation), as a velocity over the action's time: one breakpoint a
+    source frame, (seconds, speeds)."""
+    fc = timing_curve(action, SPEED_PROP)
+    if fc is None:
+        raise ValueError(f"{action.name}: no '{SPEED_PROP}' curve to read the speed from "
+                         "(Key > Add Speed Curve (reparam) makes one)")
+    f0, f1 = (int(round(v)) for v in action.frame_range)
+    frames = np.arange(f0, f1 + 1, dtype=np.float64)
+    return ((frames - f0) / rate, np.array([fc.evaluate(f) for f in frames]))
+
+
+def drawn_warp(action, rate):
+    """The warp the animator drew (WARP_PROP's curve: the source frame
+    shown at each output frame, as Maya's timeWarp), as warp keys: one a
+    whole output frame over the curve's keyed span, (output seconds, source
+    seconds), both from the action's first frame."""
+    fc = timing_curve(action, WARP_PROP)
+    if fc is None or len(fc.keyframe_points) < 2:
+        raise ValueError(f"{action.name}: no '{WARP_PROP}' curve of two keys or more "
+                         "(Key > Add Warp Curve (reparam) makes one)")
+    f0 = int(round(action.frame_range[0]))
+    k0, k1 = fc.keyframe_points[0].co[0], fc.keyframe_points[-1].co[0]
+    out = np.arange(int(np.ceil(k0)), int(np.floor(k1)) + 1, dtype=np.float64)
+    src = np.array([fc.evaluate(f) for f in out])
+    return ((out - out[0]) / rate, (src - f0) / rate)
+
+
+def copy_curves(action, new, keep):
+    """The channels a selection leaves out, copied into new as they are."""
+    for fc in action.fcurves:
+        if fc.data_path in TIMING or keep(fc.data_path):
+            continue
+        nf = new.fcurves.new(fc.data_path, index=fc.array_index,
+                             action_group=fc.group.name if fc.group else "")
+        nf.keyframe_points.add(len(fc.keyframe_points))
+        for kp, nk in zip(fc.keyframe_points, nf.keyframe_points):
+            nk.co = kp.co
+            nk.interpolation = kp.interpolation
+            nk.handle_left_type, nk.handle_right_type = kp.handle_left_type, kp.handle_right_type
+            nk.handle_left, nk.handle_right = kp.handle_left, kp.handle_right
+        nf.update()
 
 
 def _hemisphere(q):
@@ -84,7 +143,7 @@ def _markers(action, new, m, f0, rate):
 
 def bake(obj, action, velocity, *, rate, mode="source", kernel="cubic", curve="linear",
          keep_ends=False, rotations="EULER", name=None, antialias=True,
-         interpolation="LINEAR"):
+         interpolation="LINEAR", keep=None):
     """The retimed copy of `action` (of object `obj`), baked: a key at every
     output frame, of `interpolation` (LINEAR, BEZIER, CONSTANT, or SOURCE:
     each curve's source's first key's); its pose markers retimed (source
@@ -96,7 +155,7 @@ def bake(obj, action, velocity, *, rate, mode="source", kernel="cubic", curve="l
     f0, f1 = (int(round(v)) for v in action.frame_range)
     frames = np.arange(f0, f1 + 1, dtype=np.float64)
     cols, plan = [], []   # plan: (data_path, fcurves, kind, columns, euler order)
-    for path, fcs in _groups(action):
+    for path, fcs in _groups(action, keep):
         owner = _owner(obj, path)
         order = getattr(owner, "rotation_mode", "XYZ") if owner is not None else "XYZ"
         vals = np.array([[fc.evaluate(f) for f in frames] for fc in fcs]).T  # (n, c)
@@ -150,6 +209,8 @@ def bake(obj, action, velocity, *, rate, mode="source", kernel="cubic", curve="l
             for kp in nf.keyframe_points:
                 kp.interpolation = how
             nf.update()
+    if keep:
+        copy_curves(action, new, keep)
     if mode == "source" and action.pose_markers:
         _markers(action, new, rp.Map(rate, velocity, len(frames), mode="source", curve=curve,
                                      keep_ends=keep_ends), f0, rate)
@@ -177,6 +238,8 @@ def move_keys(obj, action, velocity, *, rate, curve="linear", keep_ends=False, n
         return float(m.tau(t + eps) - m.tau(t - eps)) / (2 * eps)
 
     for fc in action.fcurves:
+        if fc.data_path in TIMING:
+            continue
         nf = new.fcurves.new(fc.data_path, index=fc.array_index,
                              action_group=fc.group.name if fc.group else "")
         nf.keyframe_points.add(len(fc.keyframe_points))

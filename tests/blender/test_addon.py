@@ -247,6 +247,74 @@ check(np.array_equal(av, src[::2][:len(av)]) and len(av) == (n + 1) // 2,
 check(all(kp.interpolation == "CONSTANT" for fc in aobj.animation_data.action.fcurves
           for kp in fc.keyframe_points), "the interpolation asked is not the keys'")
 
+# ---- timing drawn in the Graph Editor: a speed curve, a warp curve -----------
+for o in bpy.context.selected_objects:
+    o.select_set(False)
+cobj, cact = make_object("CWalker", "XYZ")
+fill(cact, "location", loc)
+bpy.context.view_layer.objects.active = cobj
+res = bpy.ops.anim.reparam_add_timing(kind="SPEED")
+check(res == {"FINISHED"}, f"add a speed curve: {res}")
+sfc = cact.fcurves.find('["reparam_speed"]')
+check(sfc is not None and len(sfc.keyframe_points) == 2, "the speed curve is not keyed")
+# the animator draws: 1 at the start, 0.5 at the end
+sfc.keyframe_points[-1].co[1] = 0.5
+sfc.update()
+res = run_op(cobj, velocity_kind="CURVE", kernel="cubic", keep_ends=False)
+check(res == {"FINISHED"}, f"bake by the drawn speed: {res}")
+f0 = int(round(cact.frame_range[0]))
+fr_all = np.arange(f0, int(round(cact.frame_range[1])) + 1, dtype=np.float64)
+drawn = ((fr_all - f0) / rate, np.array([sfc.evaluate(f) for f in fr_all]))
+wc = rp.retime(np.ascontiguousarray(loc), rate, drawn, kernel="cubic")
+_, cv = keys(cobj.animation_data.action, "location", 3)
+check(cv.shape == wc.shape and np.abs(cv - wc).max() < 2e-5,
+      f"drawn speed vs reparam.retime: {cv.shape} {wc.shape}")
+check(cobj.animation_data.action.fcurves.find('["reparam_speed"]') is None,
+      "the speed curve was retimed as a channel")
+# a warp: source frame over output frame, the identity at first, then drawn
+# to reach the action's middle at its end (half speed)
+wobj, wact = make_object("WWalker", "XYZ")
+fill(wact, "location", loc)
+bpy.context.view_layer.objects.active = wobj
+bpy.ops.anim.reparam_add_timing(kind="WARP")
+wfc = wact.fcurves.find('["reparam_warp"]')
+wfc.keyframe_points[-1].co[1] = 1 + (n - 1) / 2
+wfc.update()
+res = run_op(wobj, velocity_kind="WARP", kernel="cubic")
+check(res == {"FINISHED"}, f"bake by the drawn warp: {res}")
+out_f = np.arange(1, n + 1, dtype=np.float64)
+wkeys = ((out_f - 1) / rate, (np.array([wfc.evaluate(f) for f in out_f]) - 1) / rate)
+ww = rp.retime(np.ascontiguousarray(loc), rate, wkeys, mode="warp", kernel="cubic")
+_, wv = keys(wobj.animation_data.action, "location", 3)
+check(wv.shape == ww.shape and np.abs(wv - ww).max() < 2e-5 and len(wv) == n,
+      f"drawn warp vs reparam.retime: {wv.shape} {ww.shape}")
+check(abs(wv[-1, 0] - loc[(n - 1) // 2, 0]) < 0.5 * np.abs(np.diff(loc[:, 0])).max() + 1e-4,
+      "the warp's last frame is not the action's middle")
+
+# ---- a selection of curves, several objects at once ---------------------------
+pobj, pact = make_object("PWalker", "XYZ")
+fill(pact, "location", loc)
+fill(pact, "scale", np.abs(loc) + 1)
+for fc in pact.fcurves:
+    fc.select = fc.data_path == "location"
+qobj2, qact2 = make_object("P2Walker", "XYZ")
+fill(qact2, "location", loc)
+for o in bpy.context.selected_objects:
+    o.select_set(False)
+pobj.select_set(True)
+qobj2.select_set(True)
+res = run_op(pobj, velocity_kind="CONSTANT", velocity=0.5, kernel="cubic", channels="CURVES")
+check(res == {"FINISHED"}, f"selected curves, two objects: {res}")
+Mh = rp.Map(rate, 0.5, n, keep_ends=True).output_length()
+fl, _ = keys(pobj.animation_data.action, "location", 3)
+fs, sv = keys(pobj.animation_data.action, "scale", 3)
+_, ss = keys(pact, "scale", 3)
+check(len(fl) == Mh and np.array_equal(sv, ss) and len(fs) == n,
+      f"selected curves: location {len(fl)} keys (want {Mh}), scale copied {len(fs)}")
+check(qobj2.animation_data.action.name == "P2WalkerAction.retimed" and
+      len(keys(qobj2.animation_data.action, "location", 3)[0]) == Mh,
+      "the second selected object was not retimed")
+
 # ---- errors -------------------------------------------------------------------
 bad = bpy.app.tempdir + "bad.vel"
 with open(bad, "w") as f:
