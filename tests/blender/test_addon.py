@@ -315,6 +315,35 @@ check(qobj2.animation_data.action.name == "P2WalkerAction.retimed" and
       len(keys(qobj2.animation_data.action, "location", 3)[0]) == Mh,
       "the second selected object was not retimed")
 
+# ---- selected bones of an armature ---------------------------------------------
+arm = bpy.data.armatures.new("Rig")
+aobj2 = bpy.data.objects.new("Rig", arm)
+scene.collection.objects.link(aobj2)
+for o in bpy.context.selected_objects:
+    o.select_set(False)
+aobj2.select_set(True)
+bpy.context.view_layer.objects.active = aobj2
+bpy.ops.object.mode_set(mode="EDIT")
+for bname, y in (("Hip", 0.0), ("Knee", 1.0)):
+    eb = arm.edit_bones.new(bname)
+    eb.head, eb.tail = (0, y, 0), (0, y + 1, 0)
+bpy.ops.object.mode_set(mode="POSE")
+aobj2.animation_data_create()
+ract = bpy.data.actions.new("RigAction")
+aobj2.animation_data.action = ract
+fill(ract, 'pose.bones["Hip"].location', loc)
+fill(ract, 'pose.bones["Knee"].location', loc * 2)
+arm.bones["Hip"].select = True
+arm.bones["Knee"].select = False
+bpy.ops.object.mode_set(mode="OBJECT")
+res = run_op(aobj2, velocity_kind="CONSTANT", velocity=0.5, kernel="cubic", channels="BONES")
+check(res == {"FINISHED"}, f"selected bones: {res}")
+hf, _ = keys(aobj2.animation_data.action, 'pose.bones["Hip"].location', 3)
+kf, kv = keys(aobj2.animation_data.action, 'pose.bones["Knee"].location', 3)
+_, ksrc = keys(ract, 'pose.bones["Knee"].location', 3)
+check(len(hf) == Mh and len(kf) == n and np.array_equal(kv, ksrc),
+      f"selected bones: Hip {len(hf)} keys (want {Mh}), Knee copied {len(kf)}")
+
 # ---- errors -------------------------------------------------------------------
 bad = bpy.app.tempdir + "bad.vel"
 with open(bad, "w") as f:
