@@ -494,7 +494,7 @@ int bvh_reader_open(reader *r, const char *path, const read_opts *o)
     hi = calloc((size_t)h.channels, sizeof *hi);
     l = calloc((size_t)h.channels, sizeof *l);
     b->first = calloc((size_t)h.channels, sizeof *b->first);
-    r->plan = chan_plan_new(h.channels);
+    r->plan = rp_channels_new(h.channels);
     if (!b->meta.style || !b->meta.digits || !b->meta.keep || !b->meta.neg_zero || !lo || !hi || !l || !b->first || !r->plan) {
         cli_error("out of memory");
         goto fail;
@@ -522,9 +522,9 @@ int bvh_reader_open(reader *r, const char *path, const read_opts *o)
         goto nomem;
     for (c = 0; c < h.channels; c++) {
         if (!l[c].varies)
-            chan_plan_hold(r->plan, c, b->first[c]);
+            rp_channels_set_held(r->plan, c, b->first[c]);
         else if (h.rot[c])
-            chan_plan_angle(r->plan, c, 360.0, lo[c], hi[c]);
+            rp_channels_set_angle(r->plan, c, 360.0, lo[c], hi[c]);
     }
     free(lo);
     free(hi);
@@ -584,7 +584,7 @@ fail:
     bvh_hier_free(&h);
 fail_nofree:
     bvh_rclose(r);
-    chan_plan_free(r->plan);   /* reader_close frees it once open */
+    rp_channels_free(r->plan);   /* reader_close frees it once open */
     r->plan = NULL;
     return -1;
 }

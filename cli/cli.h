@@ -3,7 +3,6 @@
  * its own header (a file that needs one area includes that one):
  *
  *   diag.h       diagnostics (stderr only) and the leaf file helpers
- *   chan_plan.h  a reader's channels on the way in and out
  *   formats.h    readers, writers, the formats' kinds, the output format
  *   outfile.h    the size guard, file identity, the safe output file
  *   run.h        the pump, output mode, companions, reports, plugins,
@@ -13,7 +12,6 @@
 #define RPI_CLI_H
 
 #include "diag.h"
-#include "chan_plan.h"
 #include "formats.h"
 #include "outfile.h"
 #include "run.h"

@@ -14,7 +14,6 @@
 #include <stdio.h>
 
 #include "reparam.h"
-#include "chan_plan.h"
 #include "diag.h"
 
 
@@ -167,7 +166,7 @@ struct reader {
      * SF_STR_* - SF_STR_FIRST), NULL where it has none */
     const char *tags[CLI_TAGS];
     const bvh_meta *bvh;   /* a BVH input's, else NULL                   */
-    chan_plan *plan;       /* what the pump does to its channels: the    */
+    rp_channels *plan;     /* what the pump does to its channels: the    */
                            /* reader's held and angle channels, what     */
                            /* --unwrap and --rotations add; else NULL    */
                            /* (reader_close frees it)                    */

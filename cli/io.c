@@ -79,7 +79,7 @@ void reader_close(reader *r)
     if (r->close)
         r->close(r);
     r->close = NULL;
-    chan_plan_free(r->plan);
+    rp_channels_free(r->plan);
     r->plan = NULL;
 }
 

@@ -3,7 +3,7 @@
  * processor (the library's stream, or a plugin), write what it made, until
  * the processor says the output is complete. The built-in path (run_one.c)
  * and the plugin path (plugin_run.c) are two processors of this loop.
- * The reader's channel plan (chan_plan.c) applies on both sides, whatever
+ * The reader's channel plan (rp_channels, the library's) applies on both sides, whatever
  * the processor: angles unwrapped as they come in and wrapped back as they
  * go out, held channels restored, and quaternion joints expanded into 4
  * channels each for the processor and turned back into angles for the
@@ -19,7 +19,7 @@
 
 int pump_channels(const reader *in)
 {
-    return in->plan ? chan_plan_proc_channels(in->plan) : in->channels;
+    return in->plan ? rp_channels_wide(in->plan) : in->channels;
 }
 
 int pump_bufs_init(pump_bufs *b, const reader *in, int in_double, int out_double, long block,
@@ -72,14 +72,14 @@ long pump_read(reader *in, pump_bufs *b, long block)
         plot_input(b->x.plot, b->staged ? (void *)b->rbuf : (void *)b->ibuf, have, in->channels,
                    in->use_double);
     if (in->plan)
-        chan_plan_in(in->plan, b->staged ? (void *)b->rbuf : (void *)b->ibuf, have,
-                     in->use_double);
+        rp_channels_in(in->plan, b->staged ? (void *)b->rbuf : (void *)b->ibuf, have,
+                       (rp_sample)in->use_double);
     if (b->staged) {
         double *wide = b->rbuf;
         size_t i;
         if (b->expand) {
             wide = b->narrow ? b->xbuf : (double *)b->ibuf;
-            chan_plan_expand(in->plan, b->rbuf, wide, have);
+            rp_channels_expand(in->plan, b->rbuf, wide, have);
         }
         if (b->narrow)
             for (i = 0; i < (size_t)have * pch; i++)
@@ -158,11 +158,11 @@ int pump_emit(reader *in, pump_bufs *b, long made, writer *w)
     if (made <= 0 || (!w && !b->x.plot))
         return 0;
     if (b->expand) {
-        chan_plan_reduce(in->plan, b->obuf, b->wbuf, made, b->out_double);
+        rp_channels_reduce(in->plan, b->obuf, b->wbuf, made, (rp_sample)b->out_double);
         out = b->wbuf;
     }
     if (in->plan)
-        chan_plan_out(in->plan, out, made, b->out_double);
+        rp_channels_out(in->plan, out, made, (rp_sample)b->out_double);
     max = w ? w->finite_max : b->out_double ? DBL_MAX : FLT_MAX;
     if (!b->out_double && max > FLT_MAX)
         max = FLT_MAX;

@@ -153,7 +153,8 @@ static int channel_options(const options *o, reader *in)
                   "make one rotation)", in->name);
         return EXIT_RUN;
     }
-    if (chan_plan_quat(in->plan, in->joints, in->joint_channels, in->joint_axes) < 0) {
+    if (rp_channels_set_rotations(in->plan, in->joints, in->joint_channels, in->joint_axes) !=
+        RP_OK) {
         cli_error("out of memory");
         return EXIT_RUN;
     }

@@ -336,18 +336,18 @@ int unwrap_option(reader *r, const char *spec)
         have_range = 1;
     }
     if (!r->plan) {
-        r->plan = chan_plan_new(r->channels);
+        r->plan = rp_channels_new(r->channels);
         if (!r->plan) {
             cli_error("out of memory");
             goto out;
         }
     }
     for (c = 0; c < r->channels; c++)
-        if (want[c] && !r->plan->held[c] && !r->plan->is_angle[c]) {
+        if (want[c] && rp_channels_kind(r->plan, c) == RP_CHANNEL_PLAIN) {
             if (have_range)
-                chan_plan_angle(r->plan, c, period, lo[c], hi[c]);
+                rp_channels_set_angle(r->plan, c, period, lo[c], hi[c]);
             else
-                chan_plan_angle(r->plan, c, period, -period / 2, period / 2);
+                rp_channels_set_angle(r->plan, c, period, -period / 2, period / 2);
         }
     rc = 0;
 out:

@@ -505,6 +505,67 @@ double rp_live_speed(const rp_live *live);
 size_t rp_live_memory(const rp_live *live);
 
 /* ------------------------------------------------------------------ */
+/* Channels that are not plain numbers: angles, rotations, held values  */
+
+/* A plan for the channels of a signal that the stream should not blend as
+ * plain numbers (doc/DESIGN.md, "Angles and held channels"): run around a
+ * stream (or rp_retime), it makes the resampling of
+ * - an angle channel that of the motion: unwrapped as it is read (each
+ *   frame moved by whole turns to within half a turn of the one before)
+ *   and wrapped back into the input's own range [lo, hi] as it is written;
+ * - a channel the input holds constant exactly that value;
+ * - a joint of three Euler angles (in degrees, applied in the order of its
+ *   axes, 'X' 'Y' 'Z') a rotation: its quaternion, on the hemisphere of
+ *   the frame before, is resampled beside the angles in 4 more channels,
+ *   and the angles written are the renormalized quaternion's nearest the
+ *   angles blended on their own (those themselves where both are one
+ *   rotation: v = 1 gives the input back).
+ * The command line's BVH and --unwrap, Python's retime(unwrap=...,
+ * rotations=...) and the Blender add-on are this.
+ *
+ * Use: rp_channels_new; set the kinds (held values first, then angles and
+ * rotations); the stream then takes rp_channels_wide(plan) channels. Each
+ * block of input frames: rp_channels_in (in place), rp_channels_expand (to
+ * the wide frames, doubles); each block of output frames:
+ * rp_channels_reduce (wide to the input's channels), rp_channels_out (in
+ * place). in and expand keep a frame of state each (the last value read):
+ * give them the input's frames in order, once. reduce and out are a
+ * function of each frame alone, so any range of the output is the whole
+ * run's. */
+typedef struct rp_channels rp_channels;
+enum { RP_CHANNEL_PLAIN = 0, RP_CHANNEL_ANGLE = 1, RP_CHANNEL_HELD = 2 };
+
+/* A plan of `channels` plain channels (1 .. RP_MAX_CHANNELS); NULL when
+ * out of memory or outside that range. rp_channels_free accepts NULL. */
+rp_channels *rp_channels_new(int channels);
+void rp_channels_free(rp_channels *plan);
+/* Channel c an angle of `period` (360 for degrees) whose input lies in
+ * [lo, hi] (finite, lo <= hi). RP_OK, or RP_ERR_ARG (and nothing set):
+ * c out of range, a bad period or range, or after the first frame. */
+int rp_channels_set_angle(rp_channels *plan, int c, double period, double lo, double hi);
+/* Channel c constant at v in the input: written as v. Before angles are
+ * joined as rotations (a joint that moves on any axis is one rotation).
+ * RP_OK or RP_ERR_ARG. */
+int rp_channels_set_held(rp_channels *plan, int c, double v);
+/* `joints` joints of three angle channels each, idx[3 j + m] in the order
+ * their rotations apply, about axes[3 j + m]. Once. RP_OK, RP_ERR_NOMEM,
+ * or RP_ERR_ARG (a channel out of range, an axis not X, Y or Z). */
+int rp_channels_set_rotations(rp_channels *plan, int joints, const int *idx, const char *axes);
+/* RP_CHANNEL_PLAIN, _ANGLE or _HELD; RP_ERR_ARG for a channel out of range. */
+int rp_channels_kind(const rp_channels *plan, int c);
+/* The channels the stream takes: the input's and 4 a moving joint. */
+int rp_channels_wide(const rp_channels *plan);
+/* n input frames of the input's channels, unwrapped in place (float or
+ * double samples); then to n wide frames of doubles (dst may not be src). */
+void rp_channels_in(rp_channels *plan, void *frames, long n, rp_sample type);
+void rp_channels_expand(rp_channels *plan, const double *src, double *dst, long n);
+/* n output frames of the wide channels to the input's (src, dst of type);
+ * then in place: angles wrapped into their range, held channels restored. */
+void rp_channels_reduce(const rp_channels *plan, const void *src, void *dst, long n,
+                        rp_sample type);
+void rp_channels_out(const rp_channels *plan, void *frames, long n, rp_sample type);
+
+/* ------------------------------------------------------------------ */
 /* Batch helpers for whole arrays in memory                            */
 
 /* Retime all n_in frames of `in` into `out`. out_capacity must be at least

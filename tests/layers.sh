@@ -6,7 +6,8 @@
 #     public API, rp_* of include/reparam.h (the build gives them include/
 #     and their own folder alone: this checks the link too);
 #   - a kernel takes nothing from the map or the stream; the map nothing
-#     from the kernels or the stream (the stream is above both).
+#     from the kernels or the stream (the stream is above both); the
+#     channels (lib/chan) nothing from any of them.
 NAME=layers
 . tests/cli/common.sh
 OBJ="$ROOT/$B/obj"
@@ -25,7 +26,7 @@ for part in cli plugins; do
     undefined $objs | comm -12 - "$T/lib.txt" | grep -v '^rp_' > "$T/taken.txt"
     [ -s "$T/taken.txt" ] && bad "$part takes from lib/ more than its public API: $(tr '\n' ' ' < "$T/taken.txt")" || ok
 done
-for pair in kernel:map kernel:stream map:kernel map:stream; do
+for pair in kernel:map kernel:stream map:kernel map:stream chan:map chan:kernel chan:stream; do
     a=${pair%%:*} b=${pair#*:}
     defined $(find "$OBJ/lib/$b" -name '*.o') > "$T/b.txt"
     undefined $(find "$OBJ/lib/$a" -name '*.o') | comm -12 - "$T/b.txt" > "$T/taken.txt"

@@ -1,6 +1,8 @@
 /*
- * chan_plan.c - what the pump does to a reader's channels (doc/DESIGN.md,
- * "Angles and held channels").
+ * channels.c - rp_channels: what a resampling does to channels that are
+ * not plain numbers (doc/DESIGN.md, "Angles and held channels"; the
+ * command line's pump, Python's retime and the Blender add-on all run it
+ * around the stream).
  *
  * Angles: a rotation that
  * wraps at +-180 degrees is a jump of 360 in its samples but no motion at
@@ -23,13 +25,16 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "chan_plan.h"
+#include "channels.h"
 #include "quat.h"
 
-chan_plan *chan_plan_new(int channels)
+rp_channels *rp_channels_new(int channels)
 {
-    chan_plan *a = calloc(1, sizeof *a);
+    rp_channels *a;
     size_t n = (size_t)(channels > 0 ? channels : 1);
+    if (channels < 1 || channels > RP_MAX_CHANNELS)
+        return NULL;
+    a = calloc(1, sizeof *a);
     if (!a)
         return NULL;
     a->channels = channels;
@@ -44,13 +49,13 @@ chan_plan *chan_plan_new(int channels)
     a->held_value = calloc(n, sizeof(double));
     if (!a->is_angle || !a->period || !a->lo || !a->hi || !a->win || !a->prev || !a->offset ||
         !a->held || !a->held_value) {
-        chan_plan_free(a);
+        rp_channels_free(a);
         return NULL;
     }
     return a;
 }
 
-void chan_plan_free(chan_plan *a)
+void rp_channels_free(rp_channels *a)
 {
     if (!a)
         return;
@@ -69,7 +74,7 @@ void chan_plan_free(chan_plan *a)
     free(a);
 }
 
-void chan_plan_angle(chan_plan *a, int c, double period, double lo, double hi)
+static void set_angle(rp_channels *a, int c, double period, double lo, double hi)
 {
     double span = hi - lo;
     a->is_angle[c] = 1;
@@ -81,15 +86,36 @@ void chan_plan_angle(chan_plan *a, int c, double period, double lo, double hi)
     a->win[c] = span < period ? lo - (period - span) / 2 : lo;
 }
 
-void chan_plan_hold(chan_plan *a, int c, double v)
+int rp_channels_set_angle(rp_channels *a, int c, double period, double lo, double hi)
 {
-    a->held[c] = 1;
-    a->held_value[c] = v;
+    if (!a || c < 0 || c >= a->channels || !(period > 0 && period <= 1e300) ||
+        !(lo <= hi) || !isfinite(lo) || !isfinite(hi) || a->used)
+        return RP_ERR_ARG;
+    set_angle(a, c, period, lo, hi);
+    return RP_OK;
 }
 
-void chan_plan_in(chan_plan *a, void *buf, long n, int is_double)
+int rp_channels_set_held(rp_channels *a, int c, double v)
+{
+    if (!a || c < 0 || c >= a->channels || a->used || a->quats)
+        return RP_ERR_ARG;
+    a->held[c] = 1;
+    a->held_value[c] = v;
+    return RP_OK;
+}
+
+int rp_channels_kind(const rp_channels *a, int c)
+{
+    if (!a || c < 0 || c >= a->channels)
+        return RP_ERR_ARG;
+    return a->held[c] ? RP_CHANNEL_HELD : a->is_angle[c] ? RP_CHANNEL_ANGLE : RP_CHANNEL_PLAIN;
+}
+
+void rp_channels_in(rp_channels *a, void *buf, long n, rp_sample type)
 {
     size_t ch = (size_t)a->channels, i, c;
+    const int is_double = type == RP_SAMPLE_DOUBLE;
+    a->used = 1;
     for (i = 0; i < (size_t)n; i++) {
         for (c = 0; c < ch; c++) {
             size_t at = i * ch + c;
@@ -113,9 +139,10 @@ void chan_plan_in(chan_plan *a, void *buf, long n, int is_double)
     }
 }
 
-void chan_plan_out(const chan_plan *a, void *buf, long n, int is_double)
+void rp_channels_out(const rp_channels *a, void *buf, long n, rp_sample type)
 {
     size_t ch = (size_t)a->channels, i, c;
+    const int is_double = type == RP_SAMPLE_DOUBLE;
     for (i = 0; i < (size_t)n; i++)
         for (c = 0; c < ch; c++) {
             size_t at = i * ch + c;
@@ -143,15 +170,21 @@ void chan_plan_out(const chan_plan *a, void *buf, long n, int is_double)
 
 /* ---- quaternion joints (--rotations quat) ------------------------------ */
 
-int chan_plan_quat(chan_plan *a, int joints, const int *idx, const char *axes)
+int rp_channels_set_rotations(rp_channels *a, int joints, const int *idx, const char *axes)
 {
     size_t n = (size_t)(joints > 0 ? joints : 1);
+    int j, m, k = 0;
+    if (!a || joints < 0 || (joints > 0 && (!idx || !axes)) || a->used || a->q_idx)
+        return RP_ERR_ARG;
+    for (j = 0; j < 3 * joints; j++)
+        if (idx[j] < 0 || idx[j] >= a->channels ||
+            (axes[j] != 'X' && axes[j] != 'Y' && axes[j] != 'Z'))
+            return RP_ERR_ARG;
     a->q_idx = malloc(3 * n * sizeof *a->q_idx);
     a->q_axes = malloc(3 * n);
     a->q_in = calloc(4 * n, sizeof *a->q_in);
-    int j, m, k = 0;
     if (!a->q_idx || !a->q_axes || !a->q_in)
-        return -1;
+        return RP_ERR_NOMEM;
     for (j = 0; j < joints; j++) {
         const int *c = idx + 3 * j;
         /* a joint that never moves stays as it is; one that moves on some
@@ -161,24 +194,25 @@ int chan_plan_quat(chan_plan *a, int joints, const int *idx, const char *axes)
         for (m = 0; m < 3; m++)
             if (a->held[c[m]]) {
                 a->held[c[m]] = 0;
-                chan_plan_angle(a, c[m], 360.0, a->held_value[c[m]], a->held_value[c[m]]);
+                set_angle(a, c[m], 360.0, a->held_value[c[m]], a->held_value[c[m]]);
             }
         memcpy(a->q_idx + 3 * k, c, 3 * sizeof *c);
         memcpy(a->q_axes + 3 * k, axes + 3 * j, 3);
         k++;
     }
     a->quats = k;
-    return 0;
+    return RP_OK;
 }
 
-int chan_plan_proc_channels(const chan_plan *a)
+int rp_channels_wide(const rp_channels *a)
 {
-    return a->channels + 4 * a->quats;
+    return a ? a->channels + 4 * a->quats : RP_ERR_ARG;
 }
 
-void chan_plan_expand(chan_plan *a, const double *src, double *dst, long n)
+void rp_channels_expand(rp_channels *a, const double *src, double *dst, long n)
 {
-    size_t C = (size_t)a->channels, P = (size_t)chan_plan_proc_channels(a), i;
+    a->used = 1;
+    size_t C = (size_t)a->channels, P = (size_t)rp_channels_wide(a), i;
     int j, m;
     for (i = 0; i < (size_t)n; i++) {
         const double *f = src + i * C;
@@ -188,7 +222,7 @@ void chan_plan_expand(chan_plan *a, const double *src, double *dst, long n)
             double e[3], q[4], *prev = a->q_in + 4 * j, dot = 0;
             for (m = 0; m < 3; m++)
                 e[m] = f[a->q_idx[3 * j + m]];
-            quat_from_euler(e, a->q_axes + 3 * j, q);
+            rpi_quat_from_euler(e, a->q_axes + 3 * j, q);
             /* q and -q are one rotation: keep each on the side of the one
              * before, so that the kernel blends the short way */
             for (m = 0; m < 4; m++)
@@ -209,9 +243,10 @@ void chan_plan_expand(chan_plan *a, const double *src, double *dst, long n)
  * v = 1 run, whose angles are then the input's, bit for bit. */
 #define SAME_ROTATION (1.0 - 1e-15)
 
-void chan_plan_reduce(const chan_plan *a, const void *src, void *dst, long n, int is_double)
+void rp_channels_reduce(const rp_channels *a, const void *src, void *dst, long n, rp_sample type)
 {
-    size_t C = (size_t)a->channels, P = (size_t)chan_plan_proc_channels(a), i, sz;
+    size_t C = (size_t)a->channels, P = (size_t)rp_channels_wide(a), i, sz;
+    const int is_double = type == RP_SAMPLE_DOUBLE;
     int j, m;
     sz = is_double ? sizeof(double) : sizeof(float);
     for (i = 0; i < (size_t)n; i++) {
@@ -237,12 +272,12 @@ void chan_plan_reduce(const chan_plan *a, const void *src, void *dst, long n, in
                 continue;   /* opposite rotations blended: no direction; the angles' own */
             for (m = 0; m < 4; m++)
                 q[m] /= norm;
-            quat_from_euler(near, a->q_axes + 3 * j, qe);
+            rpi_quat_from_euler(near, a->q_axes + 3 * j, qe);
             for (m = 0; m < 4; m++)
                 dot += q[m] * qe[m];
             if (fabs(dot) >= SAME_ROTATION)
                 continue;
-            euler_from_quat(q, a->q_axes + 3 * j, near, e);
+            rpi_euler_from_quat(q, a->q_axes + 3 * j, near, e);
             for (m = 0; m < 3; m++) {
                 size_t at = (size_t)a->q_idx[3 * j + m];
                 if (is_double)

@@ -28,7 +28,7 @@ static void mul(const double a[4], const double b[4], double out[4])
     out[0] = w, out[1] = x, out[2] = y, out[3] = z;
 }
 
-void quat_from_euler(const double deg[3], const char axes[3], double q[4])
+void rpi_quat_from_euler(const double deg[3], const char axes[3], double q[4])
 {
     int n;
     q[0] = 1, q[1] = q[2] = q[3] = 0;
@@ -46,7 +46,7 @@ static double near_turn(double x, double near)
     return x + 360.0 * floor((near - x) / 360.0 + 0.5);
 }
 
-void euler_from_quat(const double q[4], const char axes[3], const double near[3],
+void rpi_euler_from_quat(const double q[4], const char axes[3], const double near[3],
                      double deg[3])
 {
     double w = q[0], x = q[1], y = q[2], z = q[3], M[3][3], s, sb;
