@@ -119,6 +119,18 @@ _retime = {np.dtype(np.float32): _fn("rp_retime", ctypes.c_int, _vp, ctypes.c_in
            np.dtype(np.float64): _fn("rp_retime_double", ctypes.c_int, _vp, ctypes.c_int,
                                      ctypes.c_int, _vp, ctypes.c_size_t, _vp, ctypes.c_size_t,
                                      _c_size_p)}
+_ch_new = _fn("rp_channels_new", _vp, ctypes.c_int)
+_ch_free = _fn("rp_channels_free", None, _vp)
+_ch_angle = _fn("rp_channels_set_angle", ctypes.c_int, _vp, ctypes.c_int, ctypes.c_double,
+                ctypes.c_double, ctypes.c_double)
+_ch_held = _fn("rp_channels_set_held", ctypes.c_int, _vp, ctypes.c_int, ctypes.c_double)
+_ch_rot = _fn("rp_channels_set_rotations", ctypes.c_int, _vp, ctypes.c_int, _c_int_p,
+              ctypes.c_char_p)
+_ch_wide = _fn("rp_channels_wide", ctypes.c_int, _vp)
+_ch_in = _fn("rp_channels_in", None, _vp, _vp, ctypes.c_long, ctypes.c_int)
+_ch_expand = _fn("rp_channels_expand", None, _vp, _c_double_p, _c_double_p, ctypes.c_long)
+_ch_reduce = _fn("rp_channels_reduce", None, _vp, _vp, _vp, ctypes.c_long, ctypes.c_int)
+_ch_out = _fn("rp_channels_out", None, _vp, _vp, ctypes.c_long, ctypes.c_int)
 _stream_new = _fn("rp_stream_new", _vp, _vp, ctypes.c_int, ctypes.c_int, ctypes.c_int, _c_int_p)
 _stream_free = _fn("rp_stream_free", None, _vp)
 _stream_process = {
@@ -377,16 +389,99 @@ def _frames_channels(x: np.ndarray) -> Tuple[np.ndarray, int]:
     raise ValueError("samples of shape (frames,) or (frames, channels)")
 
 
+class _Channels:
+    """The library's channel plan (rp_channels) for the columns of a."""
+
+    def __init__(self, a: np.ndarray, held, unwrap, rotations) -> None:
+        n, ch = a.shape
+        self._p = _ch_new(ch)
+        if not self._p:
+            raise ValueError(f"channels: {ch} columns, or out of memory")
+        self.ch = ch
+        try:
+            self._plan(a, held, unwrap, rotations)
+        except Exception:
+            _ch_free(self._p)
+            self._p = None
+            raise
+
+    def _columns(self, which, what):
+        cols = range(self.ch) if which is True else which
+        out = []
+        for c in cols:
+            c = _whole(c, f"{what}: channel", 0, self.ch - 1)
+            out.append(c)
+        return out
+
+    def _plan(self, a, held, unwrap, rotations) -> None:
+        if held:
+            # a channel constant over the input, bit for bit (0.0 and -0.0
+            # differ), comes out as that value
+            for c in self._columns(held, "held"):
+                col = np.ascontiguousarray(a[:, c]).view(np.uint64)
+                if np.all(col == col[0]):
+                    _ch_held(self._p, c, float(a[0, c]))
+        if unwrap is not None and unwrap is not False:
+            periods = unwrap.items() if isinstance(unwrap, dict) else \
+                ((c, 360.0) for c in self._columns(unwrap, "unwrap"))
+            for c, period in periods:
+                c = _whole(c, "unwrap: channel", 0, self.ch - 1)
+                if not (float(period) > 0 and math.isfinite(float(period))):
+                    raise ValueError(f"unwrap: channel {c}'s period {period!r}: give one above 0")
+                lo, hi = float(np.min(a[:, c])), float(np.max(a[:, c]))
+                if _kind(self, c) == 0 and _ch_angle(self._p, c, float(period), lo, hi) != 0:
+                    raise ValueError(f"unwrap: channel {c}: its values are not finite")
+        if rotations:
+            idx, axes = [], ""
+            for joint in rotations:
+                if len(joint) != 4 or not isinstance(joint[3], str) or len(joint[3]) != 3 or \
+                        set(joint[3].upper()) - set("XYZ"):
+                    raise ValueError(f"rotations: {joint!r}: give (channel, channel, channel, "
+                                     "axes) of one joint, axes such as 'ZXY'")
+                idx += [_whole(c, "rotations: channel", 0, self.ch - 1) for c in joint[:3]]
+                axes += joint[3].upper()
+            arr = (ctypes.c_int * len(idx))(*idx)
+            if _ch_rot(self._p, len(rotations), arr, axes.encode()) != 0:
+                raise ValueError("rotations: a channel out of range, or out of memory")
+
+    def wide(self) -> int:
+        return _ch_wide(self._p)
+
+    def __del__(self) -> None:
+        if getattr(self, "_p", None):
+            _ch_free(self._p)
+            self._p = None
+
+
+_ch_kind = _fn("rp_channels_kind", ctypes.c_int, _vp, ctypes.c_int)
+
+
+def _kind(plan: "_Channels", c: int) -> int:
+    return _ch_kind(plan._p, c)
+
+
 def retime(x: np.ndarray, rate: float, velocity: Velocity, *, mode: str = "source",
            kernel: Optional[str] = None, curve: str = "linear", keep_ends: bool = False,
            length: Optional[int] = None, duration: Optional[float] = None,
-           out_rate: Optional[float] = None, antialias: bool = True) -> np.ndarray:
+           out_rate: Optional[float] = None, antialias: bool = True, held=None,
+           unwrap=None, rotations=None) -> np.ndarray:
     """Retime x (float32 or float64, (frames,) or (frames, channels)) at
     `rate` Hz by `velocity`: a number, a path, velocity-file text, or
     (times in s, velocities). kernel: linear, cubic, lanczos3, sinc or
     sinc-best (default: sinc at 8 kHz and above, cubic below);
-    antialias=False: the command line's --no-antialias. Returns a new array
-    of the same dtype: the command line's bytes for the same job.
+    antialias=False: the command line's --no-antialias.
+
+    Channels that are not plain numbers, as the command line takes a BVH
+    clip (the library's rp_channels; x is then worked in float64):
+    unwrap: True (every column) or the columns that are angles, of period
+    360, or a dict {column: period}: unwrapped as read, wrapped back into
+    their input's range; held: True or columns: those constant over the
+    input come out as that value, bit for bit; rotations: joints of three
+    Euler angle columns in degrees, (i, j, k, "ZXY") each in the order the
+    rotations apply, resampled as quaternions (the short way).
+
+    Returns a new array of the same dtype: the command line's bytes for the
+    same job.
     """
     x = np.asarray(x)
     a, ch = _frames_channels(x)
@@ -394,6 +489,8 @@ def retime(x: np.ndarray, rate: float, velocity: Velocity, *, mode: str = "sourc
     m = Map(rate, velocity, n, mode=mode, curve=curve, keep_ends=keep_ends, length=length,
             duration=duration, out_rate=out_rate, antialias=antialias)
     M = m.output_length()
+    if held or (unwrap is not None and unwrap is not False) or rotations:
+        return _retime_channels(x, a, n, ch, m, M, kernel, held, unwrap, rotations)
     y = np.empty((M, ch) if x.ndim == 2 else (M,), dtype=a.dtype)
     made = ctypes.c_size_t()
     rc = _retime[a.dtype](m._m, ch, _kernel(kernel), a.ctypes.data, n, y.ctypes.data, M,
@@ -401,6 +498,29 @@ def retime(x: np.ndarray, rate: float, velocity: Velocity, *, mode: str = "sourc
     if rc != 0:
         raise ValueError(f"retime: {_err(rc)}")
     return y
+
+
+def _retime_channels(x, a, n, ch, m, M, kernel, held, unwrap, rotations):
+    """retime through a channel plan: the command line's pump, in order:
+    in (unwrap), expand (the joints' quaternions), the stream over the wide
+    channels, reduce (the angles from the quaternions), out (wrap, held)."""
+    d = np.ascontiguousarray(a.reshape(n, ch), dtype=np.float64).copy()
+    plan = _Channels(d, held, unwrap, rotations)
+    W = plan.wide()
+    _ch_in(plan._p, d.ctypes.data, n, 1)
+    wide = np.empty((n, W), dtype=np.float64)
+    _ch_expand(plan._p, d.ctypes.data_as(_c_double_p), wide.ctypes.data_as(_c_double_p), n)
+    yw = np.empty((M, W), dtype=np.float64)
+    made = ctypes.c_size_t()
+    rc = _retime[np.dtype(np.float64)](m._m, W, _kernel(kernel), wide.ctypes.data, n,
+                                        yw.ctypes.data, M, ctypes.byref(made))
+    if rc != 0:
+        raise ValueError(f"retime: {_err(rc)}")
+    y = np.empty((M, ch), dtype=np.float64)
+    _ch_reduce(plan._p, yw.ctypes.data, y.ctypes.data, M, 1)
+    _ch_out(plan._p, y.ctypes.data, M, 1)
+    y = y.astype(x.dtype, copy=False)
+    return y if x.ndim == 2 else y[:, 0].copy()
 
 
 class Stream:

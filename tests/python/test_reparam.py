@@ -147,6 +147,50 @@ def test_integers_and_messages_are_checked():
     assert len(y) == 200
 
 
+def bvh_channels(path):
+    """A BVH file's motion rows (float64), its rotation columns, and its
+    joints of three rotation columns each (columns in the order written,
+    axes from the names): what the command line's reader finds."""
+    text = open(path).read()
+    head, motion = text.split("MOTION", 1)
+    col, angles, joints = 0, [], []
+    for line in head.splitlines():
+        w = line.split()
+        if w and w[0] == "CHANNELS":
+            names = w[2:2 + int(w[1])]
+            rot = [(col + i, nm[0].upper()) for i, nm in enumerate(names)
+                   if nm.lower().endswith("rotation")]
+            angles += [c for c, _ in rot]
+            if len(rot) == 3:
+                joints.append((rot[0][0], rot[1][0], rot[2][0], "".join(a for _, a in rot)))
+            col += len(names)
+    rows = [l.split() for l in motion.strip().splitlines()[2:] if l.strip()]
+    return np.array(rows, dtype=np.float64), angles, joints
+
+
+@pytest.mark.parametrize("clip", ["cmu_131_01.bvh", "cmu_12_01.bvh"])
+def test_angles_and_rotations_are_the_cli(tmp_path, clip):
+    # Python's retime with the channel kinds is the command line's BVH run,
+    # byte for byte: held channels, angles unwrapped, joints as quaternions
+    path = os.path.join("tests", "data", "mocap", clip)
+    x, angles, joints = bvh_channels(path)
+    rate = 120
+    for v, kernel in ((0.5, "cubic"), (1.7, "linear")):
+        y = reparam.retime(x, rate, v, kernel=kernel, keep_ends=True, held=True,
+                           unwrap=angles, rotations=joints)
+        out = tmp_path / "out.f64"
+        subprocess.run([CLI, "--quiet", "-q", kernel, "-v", str(v), path, "-t", "f64",
+                        str(out)], check=True)
+        want = np.fromfile(out, dtype=np.float64).reshape(-1, x.shape[1])
+        assert y.shape == want.shape and y.tobytes() == want.tobytes(), \
+            f"{clip} at {v}: {np.abs(y - want).max()}"
+    # unwrapped, a turn through +-180 is not a spin through 0: every output
+    # stays within 10 degrees of 180 (plainly, the middle one is 0)
+    a = np.array([170, 175, 179, -179, -175, -170], dtype=np.float64)
+    assert np.abs(reparam.retime(a, 30, 0.5, kernel="linear", unwrap=True)).min() >= 170
+    assert np.abs(reparam.retime(a, 30, 0.5, kernel="linear")).min() == 0
+
+
 def test_tau_round_trip():
     m = reparam.Map(RATE, RAMP, 48000)
     s = np.linspace(0, 0.99, 500)
