@@ -373,7 +373,8 @@ START_TEST(catch_ups_do_not_click)
             p0 = p1;
             u0 = u1;
         }
-        ck_assert_int_gt(paces, 3);   /* it did reach the ends */
+        /* it did reach pace again (3 s of the light run: at least once) */
+        ck_assert_int_gt(paces, tu_light() ? 0 : 3);
         rp_live_free(L);
     }
     free(x);

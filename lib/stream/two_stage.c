@@ -704,8 +704,11 @@ static const double *held_rows(const filt *s, long long m0, size_t T, size_t ch)
 {
     int i;
     for (i = 0; i < 2; i++) {
-        long long base = s->blk[i] * s->g.lz;
-        if (s->blk[i] != NO_BLOCK && m0 >= base && m0 + (long long)T <= base + s->g.lz)
+        long long base;
+        if (s->blk[i] == NO_BLOCK) /* an empty slot: its index times lz overflows */
+            continue;
+        base = s->blk[i] * s->g.lz;
+        if (m0 >= base && m0 + (long long)T <= base + s->g.lz)
             return s->z[i] + (size_t)(m0 - base) * ch;
     }
     return NULL;
