@@ -390,59 +390,43 @@ def _frames_channels(x: np.ndarray) -> Tuple[np.ndarray, int]:
 
 
 class _Channels:
-    """The library's channel plan (rp_channels) for the columns of a."""
+    """The library's channel plan (rp_channels) for ch columns: held
+    [(column, value)], angles [(column, period, lo, hi)] (a held column is
+    not made an angle), rotations [(i, j, k, "ZXY")], set in the library's
+    order."""
 
-    def __init__(self, a: np.ndarray, held, unwrap, rotations) -> None:
-        n, ch = a.shape
+    def __init__(self, ch: int, held, angles, rotations) -> None:
         self._p = _ch_new(ch)
         if not self._p:
             raise ValueError(f"channels: {ch} columns, or out of memory")
         self.ch = ch
         try:
-            self._plan(a, held, unwrap, rotations)
+            for c, v in held:
+                _ch_held(self._p, c, v)
+            for c, period, lo, hi in angles:
+                if _kind(self, c) == 0 and _ch_angle(self._p, c, period, lo, hi) != 0:
+                    raise ValueError(f"unwrap: channel {c}: its range [{lo!r}, {hi!r}] is not "
+                                     "finite, or not lo <= hi")
+            self._rotations(rotations)
         except Exception:
             _ch_free(self._p)
             self._p = None
             raise
 
-    def _columns(self, which, what):
-        cols = range(self.ch) if which is True else which
-        out = []
-        for c in cols:
-            c = _whole(c, f"{what}: channel", 0, self.ch - 1)
-            out.append(c)
-        return out
-
-    def _plan(self, a, held, unwrap, rotations) -> None:
-        if held:
-            # a channel constant over the input, bit for bit (0.0 and -0.0
-            # differ), comes out as that value
-            for c in self._columns(held, "held"):
-                col = np.ascontiguousarray(a[:, c]).view(np.uint64)
-                if np.all(col == col[0]):
-                    _ch_held(self._p, c, float(a[0, c]))
-        if unwrap is not None and unwrap is not False:
-            periods = unwrap.items() if isinstance(unwrap, dict) else \
-                ((c, 360.0) for c in self._columns(unwrap, "unwrap"))
-            for c, period in periods:
-                c = _whole(c, "unwrap: channel", 0, self.ch - 1)
-                if not (float(period) > 0 and math.isfinite(float(period))):
-                    raise ValueError(f"unwrap: channel {c}'s period {period!r}: give one above 0")
-                lo, hi = float(np.min(a[:, c])), float(np.max(a[:, c]))
-                if _kind(self, c) == 0 and _ch_angle(self._p, c, float(period), lo, hi) != 0:
-                    raise ValueError(f"unwrap: channel {c}: its values are not finite")
-        if rotations:
-            idx, axes = [], ""
-            for joint in rotations:
-                if len(joint) != 4 or not isinstance(joint[3], str) or len(joint[3]) != 3 or \
-                        set(joint[3].upper()) - set("XYZ"):
-                    raise ValueError(f"rotations: {joint!r}: give (channel, channel, channel, "
-                                     "axes) of one joint, axes such as 'ZXY'")
-                idx += [_whole(c, "rotations: channel", 0, self.ch - 1) for c in joint[:3]]
-                axes += joint[3].upper()
-            arr = (ctypes.c_int * len(idx))(*idx)
-            if _ch_rot(self._p, len(rotations), arr, axes.encode()) != 0:
-                raise ValueError("rotations: a channel out of range, or out of memory")
+    def _rotations(self, rotations) -> None:
+        if not rotations:
+            return
+        idx, axes = [], ""
+        for joint in rotations:
+            if len(joint) != 4 or not isinstance(joint[3], str) or len(joint[3]) != 3 or \
+                    set(joint[3].upper()) - set("XYZ"):
+                raise ValueError(f"rotations: {joint!r}: give (channel, channel, channel, "
+                                 "axes) of one joint, axes such as 'ZXY'")
+            idx += [_whole(c, "rotations: channel", 0, self.ch - 1) for c in joint[:3]]
+            axes += joint[3].upper()
+        arr = (ctypes.c_int * len(idx))(*idx)
+        if _ch_rot(self._p, len(rotations), arr, axes.encode()) != 0:
+            raise ValueError("rotations: a channel out of range, or out of memory")
 
     def wide(self) -> int:
         return _ch_wide(self._p)
@@ -451,6 +435,75 @@ class _Channels:
         if getattr(self, "_p", None):
             _ch_free(self._p)
             self._p = None
+
+
+def _columns(which, ch: int, what: str) -> list:
+    cols = range(ch) if which is True else which
+    return [_whole(c, f"{what}: channel", 0, ch - 1) for c in cols]
+
+
+def _period(c: int, period) -> float:
+    try:
+        p = float(period)
+    except (TypeError, ValueError):
+        p = math.nan
+    if not (p > 0 and math.isfinite(p)):
+        raise ValueError(f"unwrap: channel {c}'s period {period!r}: give one above 0")
+    return p
+
+
+def _plan_of_data(a: np.ndarray, held, unwrap, rotations) -> _Channels:
+    """retime's plan: held columns are those constant over a (bit for bit:
+    0.0 and -0.0 differ), an angle's range is its input's."""
+    n, ch = a.shape
+    values = []
+    if held:
+        for c in _columns(held, ch, "held"):
+            col = np.ascontiguousarray(a[:, c]).view(np.uint64)
+            if np.all(col == col[0]):
+                values.append((c, float(a[0, c])))
+    angles = []
+    if unwrap is not None and unwrap is not False:
+        periods = unwrap.items() if isinstance(unwrap, dict) else \
+            ((c, 360.0) for c in _columns(unwrap, ch, "unwrap"))
+        for c, period in periods:
+            c = _whole(c, "unwrap: channel", 0, ch - 1)
+            angles.append((c, _period(c, period), float(np.min(a[:, c])),
+                           float(np.max(a[:, c]))))
+    return _Channels(ch, values, angles, rotations)
+
+
+def _plan_declared(ch: int, held, unwrap, rotations) -> _Channels:
+    """Stream's plan, declared before the input comes: held {column:
+    value}; unwrap True or columns (degrees, wrapped back into [-180,
+    180]), or {column: period} (into [-period/2, period/2]) or {column:
+    (period, lo, hi)}."""
+    values = []
+    if held:
+        if not isinstance(held, dict):
+            raise ValueError("held: a stream cannot see ahead: give {channel: value}")
+        for c, v in held.items():
+            c = _whole(c, "held: channel", 0, ch - 1)
+            v = float(v)
+            if not math.isfinite(v):
+                raise ValueError(f"held: channel {c}'s value {v!r} is not finite")
+            values.append((c, v))
+    angles = []
+    if unwrap is not None and unwrap is not False:
+        spec = unwrap.items() if isinstance(unwrap, dict) else \
+            ((c, 360.0) for c in _columns(unwrap, ch, "unwrap"))
+        for c, form in spec:
+            c = _whole(c, "unwrap: channel", 0, ch - 1)
+            if isinstance(form, (tuple, list)):
+                if len(form) != 3:
+                    raise ValueError(f"unwrap: channel {c}: give a period or (period, lo, hi)")
+                period = _period(c, form[0])
+                lo, hi = float(form[1]), float(form[2])
+            else:
+                period = _period(c, form)
+                lo, hi = -period / 2, period / 2
+            angles.append((c, period, lo, hi))
+    return _Channels(ch, values, angles, rotations)
 
 
 _ch_kind = _fn("rp_channels_kind", ctypes.c_int, _vp, ctypes.c_int)
@@ -505,7 +558,7 @@ def _retime_channels(x, a, n, ch, m, M, kernel, held, unwrap, rotations):
     in (unwrap), expand (the joints' quaternions), the stream over the wide
     channels, reduce (the angles from the quaternions), out (wrap, held)."""
     d = np.ascontiguousarray(a.reshape(n, ch), dtype=np.float64).copy()
-    plan = _Channels(d, held, unwrap, rotations)
+    plan = _plan_of_data(d, held, unwrap, rotations)
     W = plan.wide()
     _ch_in(plan._p, d.ctypes.data, n, 1)
     wide = np.empty((n, W), dtype=np.float64)
@@ -526,21 +579,33 @@ def _retime_channels(x, a, n, ch, m, M, kernel, held, unwrap, rotations):
 class Stream:
     """A retiming of input that comes in chunks: process(chunk) returns the
     output frames it completes, process(last_chunk, last=True) the rest.
-    The concatenated outputs equal retime's on the whole input."""
+    The concatenated outputs equal retime's on the whole input.
+
+    Channel kinds, declared before the input comes (retime finds them in
+    its input; these give the same bytes when they say the same):
+    held={column: value}; unwrap=True or columns (degrees, wrapped back
+    into [-180, 180]), {column: period} (into [-period/2, period/2]) or
+    {column: (period, lo, hi)}; rotations as retime's. The stream then
+    works in float64 over the wide channels (4 a moving joint)."""
 
     def __init__(self, map: Map, channels: int = 1, kernel: Optional[str] = None,
-                 dtype=np.float32) -> None:
+                 dtype=np.float32, *, held=None, unwrap=None, rotations=None) -> None:
         self.dtype = np.dtype(dtype)
         if self.dtype not in _SAMPLE:
             raise ValueError("Stream dtype: float32 or float64")
         self._map = map
-        self.channels = int(channels)
+        self.channels = _whole(channels, "channels", 1, 1 << 30)
+        self._plan = None
+        self._s = None
+        if held or (unwrap is not None and unwrap is not False) or rotations:
+            self._plan = _plan_declared(self.channels, held, unwrap, rotations)
+        self._wide = self._plan.wide() if self._plan else self.channels
+        self._type = np.dtype(np.float64) if self._plan else self.dtype
         err = ctypes.c_int()
-        self._s = _stream_new(map._m, self.channels, _kernel(kernel), _SAMPLE[self.dtype],
+        self._s = _stream_new(map._m, self._wide, _kernel(kernel), _SAMPLE[self._type],
                               ctypes.byref(err))
         if not self._s:
             raise ValueError(f"stream: {_err(err.value)}")
-        self._done = False
 
     def __del__(self) -> None:
         s = getattr(self, "_s", None)
@@ -555,13 +620,34 @@ class Stream:
         if a.ndim == 2 and a.shape[1] != self.channels or a.ndim > 2 or \
            (a.ndim == 1 and self.channels != 1 and n):
             raise ValueError(f"chunk of shape {a.shape} for {self.channels} channels")
+        if self._plan is None:
+            y = self._run(a, n, last)
+        else:
+            # the command line's pump: in (unwrap), expand, the stream over
+            # the wide channels, reduce, out (wrap, held)
+            d = np.array(a.reshape(n, self.channels), dtype=np.float64)
+            _ch_in(self._plan._p, d.ctypes.data, n, 1)
+            wide = np.empty((n, self._wide), dtype=np.float64)
+            _ch_expand(self._plan._p, d.ctypes.data_as(_c_double_p),
+                       wide.ctypes.data_as(_c_double_p), n)
+            yw = self._run(wide, n, last)
+            M = yw.shape[0]
+            y = np.empty((M, self.channels), dtype=np.float64)
+            _ch_reduce(self._plan._p, yw.ctypes.data, y.ctypes.data, M, 1)
+            _ch_out(self._plan._p, y.ctypes.data, M, 1)
+            y = y.astype(self.dtype, copy=False)
+        return y[:, 0].copy() if a.ndim == 1 else y
+
+    def _run(self, a: np.ndarray, n: int, last: bool) -> np.ndarray:
+        """n frames of a (the stream's own channels and type) through the
+        library's stream: every output frame they complete."""
         pieces = []
         pos = 0
         cap = 8192
-        fn = _stream_process[self.dtype]
-        size = self.dtype.itemsize * self.channels
+        fn = _stream_process[self._type]
+        size = self._type.itemsize * self._wide
         while True:
-            out = np.empty((cap, self.channels), dtype=self.dtype)
+            out = np.empty((cap, self._wide), dtype=self._type)
             used = ctypes.c_size_t()
             made = ctypes.c_size_t()
             rc = fn(self._s, a.ctypes.data + pos * size if n else None, n - pos,
@@ -572,5 +658,4 @@ class Stream:
             pieces.append(out[:made.value])
             if rc == 1 or (pos >= n and made.value < cap):
                 break
-        y = np.concatenate(pieces) if pieces else np.empty((0, self.channels), self.dtype)
-        return y[:, 0].copy() if a.ndim == 1 else y
+        return np.concatenate(pieces) if pieces else np.empty((0, self._wide), self._type)

@@ -191,6 +191,51 @@ def test_angles_and_rotations_are_the_cli(tmp_path, clip):
     assert np.abs(reparam.retime(a, 30, 0.5, kernel="linear")).min() == 0
 
 
+@pytest.mark.parametrize("clip", ["cmu_131_01.bvh", "cmu_12_01.bvh"])
+def test_stream_with_channel_kinds_is_retime(clip):
+    # a Stream told the kinds ahead (the held values, the angles' ranges,
+    # the joints) gives retime's bytes, so the command line's, in any chunks
+    path = os.path.join("tests", "data", "mocap", clip)
+    x, angles, joints = bvh_channels(path)
+    n, ch = x.shape
+    rate, v = 120, 0.7
+    want = reparam.retime(x, rate, v, kernel="cubic", keep_ends=True, held=True,
+                          unwrap=angles, rotations=joints)
+    bits = x.view(np.uint64)   # held as retime finds it: 0.0 and -0.0 differ
+    held = {c: x[0, c] for c in range(ch) if np.all(bits[:, c] == bits[0, c])}
+    ranges = {c: (360.0, x[:, c].min(), x[:, c].max()) for c in angles}
+    s = reparam.Stream(reparam.Map(rate, v, n, keep_ends=True), ch, kernel="cubic",
+                       dtype=np.float64, held=held, unwrap=ranges, rotations=joints)
+    rng = np.random.default_rng(11)
+    pieces, pos = [], 0
+    while pos < n:
+        k = int(rng.integers(1, 300))
+        pieces.append(s.process(x[pos:pos + k], last=pos + k >= n))
+        pos += k
+    y = np.concatenate(pieces)
+    assert y.shape == want.shape and y.tobytes() == want.tobytes()
+    # float32 chunks through the same kinds: retime's float32 answer
+    x32 = x.astype(np.float32)
+    s = reparam.Stream(reparam.Map(rate, v, n, keep_ends=True), ch, kernel="cubic",
+                       held={c: float(x32[0, c]) for c in held},
+                       unwrap={c: (360.0, float(x32[:, c].min()), float(x32[:, c].max()))
+                               for c in angles}, rotations=joints)
+    y32 = np.concatenate([s.process(x32[:500]), s.process(x32[500:], last=True)])
+    assert y32.dtype == np.float32
+    assert y32.tobytes() == reparam.retime(x32, rate, v, kernel="cubic", keep_ends=True,
+                                           held=True, unwrap=angles,
+                                           rotations=joints).tobytes()
+    # unwrapped by default into [-180, 180]: no spin through 0
+    a = np.array([170, 175, 179, -179, -175, -170], dtype=np.float64)
+    s = reparam.Stream(reparam.Map(30, 0.5, 6), 1, kernel="linear", dtype=np.float64,
+                       unwrap=True)
+    assert np.abs(s.process(a, last=True)).min() >= 170
+    with pytest.raises(ValueError, match="held: a stream cannot see ahead"):
+        reparam.Stream(reparam.Map(30, 0.5, 6), 1, held=True)
+    with pytest.raises(ValueError, match="period -1"):
+        reparam.Stream(reparam.Map(30, 0.5, 6), 1, unwrap={0: -1})
+
+
 def test_tau_round_trip():
     m = reparam.Map(RATE, RAMP, 48000)
     s = np.linspace(0, 0.99, 500)
