@@ -64,7 +64,7 @@ STATIC  = $(B)/libreparam.a
 SHARED  = $(B)/libreparam.so.$(VERSION)
 SONAME  = libreparam.so.$(SOVERSION)
 
-TESTS   = velocity map kernel stream batch quality output smooth plugin live lfo warp ends fft
+TESTS   = velocity map kernel stream batch quality output smooth plugin live lfo warp ends fft channels
 TEST_BIN= $(TESTS:%=$(B)/tests/check_%)
 
 CLI_SRC = $(wildcard cli/*.c)

@@ -533,15 +533,17 @@ size_t rp_live_memory(const rp_live *live);
  * function of each frame alone, so any range of the output is the whole
  * run's. */
 typedef struct rp_channels rp_channels;
-enum { RP_CHANNEL_PLAIN = 0, RP_CHANNEL_ANGLE = 1, RP_CHANNEL_HELD = 2 };
+enum { RP_CHANNEL_PLAIN = 0, RP_CHANNEL_ANGLE = 1, RP_CHANNEL_HELD = 2, RP_CHANNEL_QUATERNION = 3 };
 
 /* A plan of `channels` plain channels (1 .. RP_MAX_CHANNELS); NULL when
  * out of memory or outside that range. rp_channels_free accepts NULL. */
 rp_channels *rp_channels_new(int channels);
 void rp_channels_free(rp_channels *plan);
 /* Channel c an angle of `period` (360 for degrees) whose input lies in
- * [lo, hi] (finite, lo <= hi). RP_OK, or RP_ERR_ARG (and nothing set):
- * c out of range, a bad period or range, or after the first frame. */
+ * [lo, hi] (lo <= hi): outputs are wrapped back into that range. A side
+ * may be unbounded (lo = -HUGE_VAL, hi = HUGE_VAL): outputs past it stay
+ * unwrapped. RP_OK, or RP_ERR_ARG (and nothing set): c out of range or a
+ * quaternion's, a bad period or range, or after the first frame. */
 int rp_channels_set_angle(rp_channels *plan, int c, double period, double lo, double hi);
 /* Channel c constant at v in the input: written as v. Before angles are
  * joined as rotations (a joint that moves on any axis is one rotation).
@@ -551,7 +553,15 @@ int rp_channels_set_held(rp_channels *plan, int c, double v);
  * their rotations apply, about axes[3 j + m]. Once. RP_OK, RP_ERR_NOMEM,
  * or RP_ERR_ARG (a channel out of range, an axis not X, Y or Z). */
 int rp_channels_set_rotations(rp_channels *plan, int joints, const int *idx, const char *axes);
-/* RP_CHANNEL_PLAIN, _ANGLE or _HELD; RP_ERR_ARG for a channel out of range. */
+/* `groups` groups of four channels, idx[4 g + m], that hold a rotation's
+ * quaternion (its four components in any fixed order): each frame is read
+ * on the side of the one before (q and -q are one rotation: the kernel
+ * then blends the short way) and written as a unit quaternion. Once,
+ * before the first frame. RP_OK, RP_ERR_NOMEM, or RP_ERR_ARG (a channel
+ * out of range, in two groups, held or an angle). */
+int rp_channels_set_quaternions(rp_channels *plan, int groups, const int *idx);
+/* RP_CHANNEL_PLAIN, _ANGLE, _HELD or _QUATERNION; RP_ERR_ARG for a channel
+ * out of range. */
 int rp_channels_kind(const rp_channels *plan, int c);
 /* The channels the stream takes: the input's and 4 a moving joint. */
 int rp_channels_wide(const rp_channels *plan);

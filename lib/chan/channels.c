@@ -47,8 +47,9 @@ rp_channels *rp_channels_new(int channels)
     a->offset = calloc(n, sizeof(double));
     a->held = calloc(n, 1);
     a->held_value = calloc(n, sizeof(double));
+    a->is_quat = calloc(n, 1);
     if (!a->is_angle || !a->period || !a->lo || !a->hi || !a->win || !a->prev || !a->offset ||
-        !a->held || !a->held_value) {
+        !a->held || !a->held_value || !a->is_quat) {
         rp_channels_free(a);
         return NULL;
     }
@@ -71,6 +72,9 @@ void rp_channels_free(rp_channels *a)
     free(a->q_idx);
     free(a->q_axes);
     free(a->q_in);
+    free(a->qg_idx);
+    free(a->qg_prev);
+    free(a->is_quat);
     free(a);
 }
 
@@ -83,13 +87,20 @@ static void set_angle(rp_channels *a, int c, double period, double lo, double hi
     a->hi[c] = hi;
     /* the window of one turn centered on the range the input used: ±180
      * data stays in ±180, 0..360 data in 0..360 */
-    a->win[c] = span < period ? lo - (period - span) / 2 : lo;
+    a->win[c] = lo == -HUGE_VAL ? hi - period : span < period ? lo - (period - span) / 2 : lo;
+}
+
+/* [lo, hi] may be unbounded on a side (-inf, inf): outputs on that side
+ * stay unwrapped (a curve an editor draws goes on turning). */
+static int is_range(double lo, double hi)
+{
+    return lo <= hi && lo < HUGE_VAL && hi > -HUGE_VAL;
 }
 
 int rp_channels_set_angle(rp_channels *a, int c, double period, double lo, double hi)
 {
     if (!a || c < 0 || c >= a->channels || !(period > 0 && period <= 1e300) ||
-        !(lo <= hi) || !isfinite(lo) || !isfinite(hi) || a->used)
+        !is_range(lo, hi) || a->used || a->is_quat[c])
         return RP_ERR_ARG;
     set_angle(a, c, period, lo, hi);
     return RP_OK;
@@ -97,7 +108,7 @@ int rp_channels_set_angle(rp_channels *a, int c, double period, double lo, doubl
 
 int rp_channels_set_held(rp_channels *a, int c, double v)
 {
-    if (!a || c < 0 || c >= a->channels || a->used || a->quats)
+    if (!a || c < 0 || c >= a->channels || a->used || a->quats || a->is_quat[c])
         return RP_ERR_ARG;
     a->held[c] = 1;
     a->held_value[c] = v;
@@ -108,7 +119,92 @@ int rp_channels_kind(const rp_channels *a, int c)
 {
     if (!a || c < 0 || c >= a->channels)
         return RP_ERR_ARG;
-    return a->held[c] ? RP_CHANNEL_HELD : a->is_angle[c] ? RP_CHANNEL_ANGLE : RP_CHANNEL_PLAIN;
+    return a->held[c] ? RP_CHANNEL_HELD : a->is_angle[c] ? RP_CHANNEL_ANGLE
+         : a->is_quat[c] ? RP_CHANNEL_QUATERNION : RP_CHANNEL_PLAIN;
+}
+
+/* A frame's quaternion groups (the frame at buf + at), each turned to the
+ * side of the one before: q and -q are one rotation, and the kernel then
+ * blends the short way. A value is negated, never otherwise changed. */
+static void quats_in(rp_channels *a, void *buf, size_t at, int is_double)
+{
+    int g, m;
+    for (g = 0; g < a->qgroups; g++) {
+        double q[4], *prev = a->qg_prev + 4 * g, dot = 0;
+        const int *c = a->qg_idx + 4 * g;
+        for (m = 0; m < 4; m++) {
+            q[m] = is_double ? ((double *)buf)[at + (size_t)c[m]]
+                             : (double)((float *)buf)[at + (size_t)c[m]];
+            dot += q[m] * prev[m];
+        }
+        if (a->qg_started && dot < 0)
+            for (m = 0; m < 4; m++) {
+                q[m] = -q[m];
+                if (is_double)
+                    ((double *)buf)[at + (size_t)c[m]] = q[m];
+                else
+                    ((float *)buf)[at + (size_t)c[m]] = -((float *)buf)[at + (size_t)c[m]];
+            }
+        memcpy(prev, q, sizeof q);
+    }
+    a->qg_started = a->qgroups > 0;
+}
+
+/* A frame's quaternion groups written as unit quaternions (a group whose
+ * length is 0 or not finite is left as it is: no direction to keep). */
+static void quats_out(const rp_channels *a, void *buf, size_t at, int is_double)
+{
+    int g, m;
+    for (g = 0; g < a->qgroups; g++) {
+        double q[4], norm = 0;
+        const int *c = a->qg_idx + 4 * g;
+        for (m = 0; m < 4; m++) {
+            q[m] = is_double ? ((double *)buf)[at + (size_t)c[m]]
+                             : (double)((float *)buf)[at + (size_t)c[m]];
+            norm += q[m] * q[m];
+        }
+        norm = sqrt(norm);
+        if (!(norm > 0 && isfinite(norm)))
+            continue;
+        for (m = 0; m < 4; m++) {
+            if (is_double)
+                ((double *)buf)[at + (size_t)c[m]] = q[m] / norm;
+            else
+                ((float *)buf)[at + (size_t)c[m]] = (float)(q[m] / norm);
+        }
+    }
+}
+
+int rp_channels_set_quaternions(rp_channels *a, int groups, const int *idx)
+{
+    size_t n = (size_t)(groups > 0 ? groups : 1);
+    int g, m, k;
+    if (!a || groups < 0 || (groups > 0 && !idx) || a->used || a->qg_idx)
+        return RP_ERR_ARG;
+    for (g = 0; g < 4 * groups; g++) {
+        int c = idx[g];
+        if (c < 0 || c >= a->channels || a->held[c] || a->is_angle[c])
+            return RP_ERR_ARG;
+        for (k = 0; k < g; k++)
+            if (idx[k] == c)
+                return RP_ERR_ARG;
+    }
+    a->qg_idx = malloc(4 * n * sizeof *a->qg_idx);
+    a->qg_prev = calloc(4 * n, sizeof *a->qg_prev);
+    if (!a->qg_idx || !a->qg_prev) {
+        free(a->qg_idx);
+        free(a->qg_prev);
+        a->qg_idx = NULL;
+        a->qg_prev = NULL;
+        return RP_ERR_NOMEM;
+    }
+    for (g = 0; g < groups; g++)
+        for (m = 0; m < 4; m++) {
+            a->qg_idx[4 * g + m] = idx[4 * g + m];
+            a->is_quat[idx[4 * g + m]] = 1;
+        }
+    a->qgroups = groups;
+    return RP_OK;
 }
 
 void rp_channels_in(rp_channels *a, void *buf, long n, rp_sample type)
@@ -136,6 +232,7 @@ void rp_channels_in(rp_channels *a, void *buf, long n, rp_sample type)
                 ((float *)buf)[at] = (float)u;
         }
         a->started = 1;
+        quats_in(a, buf, i * ch, is_double);
     }
 }
 
@@ -143,7 +240,8 @@ void rp_channels_out(const rp_channels *a, void *buf, long n, rp_sample type)
 {
     size_t ch = (size_t)a->channels, i, c;
     const int is_double = type == RP_SAMPLE_DOUBLE;
-    for (i = 0; i < (size_t)n; i++)
+    for (i = 0; i < (size_t)n; i++) {
+        quats_out(a, buf, i * ch, is_double);
         for (c = 0; c < ch; c++) {
             size_t at = i * ch + c;
             double y, p;
@@ -166,6 +264,7 @@ void rp_channels_out(const rp_channels *a, void *buf, long n, rp_sample type)
             else
                 ((float *)buf)[at] = (float)y;
         }
+    }
 }
 
 /* ---- quaternion joints (--rotations quat) ------------------------------ */
@@ -177,7 +276,7 @@ int rp_channels_set_rotations(rp_channels *a, int joints, const int *idx, const 
     if (!a || joints < 0 || (joints > 0 && (!idx || !axes)) || a->used || a->q_idx)
         return RP_ERR_ARG;
     for (j = 0; j < 3 * joints; j++)
-        if (idx[j] < 0 || idx[j] >= a->channels ||
+        if (idx[j] < 0 || idx[j] >= a->channels || a->is_quat[idx[j]] ||
             (axes[j] != 'X' && axes[j] != 'Y' && axes[j] != 'Z'))
             return RP_ERR_ARG;
     a->q_idx = malloc(3 * n * sizeof *a->q_idx);

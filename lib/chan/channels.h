@@ -14,7 +14,9 @@
  *   joint that never moves stays bit-identical (kernels whose weights sum
  *   to 1 only to rounding would change its last bit, or a zero's sign);
  * - joints of three Euler angles are resampled as quaternions too, in 4
- *   more channels the stream sees after the input's. */
+ *   more channels the stream sees after the input's;
+ * - channels that are a quaternion already are kept on one hemisphere as
+ *   read and normalized as written. */
 struct rp_channels {
     int channels;
     unsigned char *is_angle;
@@ -34,6 +36,13 @@ struct rp_channels {
     char *q_axes;          /* and their axes                             */
     double *q_in;          /* the last quaternion read (4 a joint)       */
     int q_in_started;
+    /* quaternion channels as given (rp_channels_set_quaternions): each
+     * group of four read on the side of the one before, written unit */
+    int qgroups;
+    int *qg_idx;           /* each group's four channels                 */
+    double *qg_prev;       /* the last quaternion read (4 a group)       */
+    int qg_started;
+    unsigned char *is_quat;
 };
 
 #endif

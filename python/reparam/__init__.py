@@ -126,6 +126,7 @@ _ch_angle = _fn("rp_channels_set_angle", ctypes.c_int, _vp, ctypes.c_int, ctypes
 _ch_held = _fn("rp_channels_set_held", ctypes.c_int, _vp, ctypes.c_int, ctypes.c_double)
 _ch_rot = _fn("rp_channels_set_rotations", ctypes.c_int, _vp, ctypes.c_int, _c_int_p,
               ctypes.c_char_p)
+_ch_quats = _fn("rp_channels_set_quaternions", ctypes.c_int, _vp, ctypes.c_int, _c_int_p)
 _ch_wide = _fn("rp_channels_wide", ctypes.c_int, _vp)
 _ch_in = _fn("rp_channels_in", None, _vp, _vp, ctypes.c_long, ctypes.c_int)
 _ch_expand = _fn("rp_channels_expand", None, _vp, _c_double_p, _c_double_p, ctypes.c_long)
@@ -392,10 +393,10 @@ def _frames_channels(x: np.ndarray) -> Tuple[np.ndarray, int]:
 class _Channels:
     """The library's channel plan (rp_channels) for ch columns: held
     [(column, value)], angles [(column, period, lo, hi)] (a held column is
-    not made an angle), rotations [(i, j, k, "ZXY")], set in the library's
-    order."""
+    not made an angle), rotations [(i, j, k, "ZXY")], quaternions [(w, x,
+    y, z) columns], set in the library's order."""
 
-    def __init__(self, ch: int, held, angles, rotations) -> None:
+    def __init__(self, ch: int, held, angles, rotations, quaternions=None) -> None:
         self._p = _ch_new(ch)
         if not self._p:
             raise ValueError(f"channels: {ch} columns, or out of memory")
@@ -405,9 +406,10 @@ class _Channels:
                 _ch_held(self._p, c, v)
             for c, period, lo, hi in angles:
                 if _kind(self, c) == 0 and _ch_angle(self._p, c, period, lo, hi) != 0:
-                    raise ValueError(f"unwrap: channel {c}: its range [{lo!r}, {hi!r}] is not "
-                                     "finite, or not lo <= hi")
+                    raise ValueError(f"unwrap: channel {c}: its values or range [{lo!r}, "
+                                     f"{hi!r}] are not numbers")
             self._rotations(rotations)
+            self._quaternions(quaternions)
         except Exception:
             _ch_free(self._p)
             self._p = None
@@ -427,6 +429,19 @@ class _Channels:
         arr = (ctypes.c_int * len(idx))(*idx)
         if _ch_rot(self._p, len(rotations), arr, axes.encode()) != 0:
             raise ValueError("rotations: a channel out of range, or out of memory")
+
+    def _quaternions(self, groups) -> None:
+        if not groups:
+            return
+        idx = []
+        for g in groups:
+            if len(g) != 4:
+                raise ValueError(f"quaternions: {g!r}: give the four columns of one rotation")
+            idx += [_whole(c, "quaternions: channel", 0, self.ch - 1) for c in g]
+        arr = (ctypes.c_int * len(idx))(*idx)
+        if _ch_quats(self._p, len(groups), arr) != 0:
+            raise ValueError("quaternions: a column given twice, or also held, an angle or an "
+                             "Euler joint's")
 
     def wide(self) -> int:
         return _ch_wide(self._p)
@@ -452,7 +467,7 @@ def _period(c: int, period) -> float:
     return p
 
 
-def _plan_of_data(a: np.ndarray, held, unwrap, rotations) -> _Channels:
+def _plan_of_data(a: np.ndarray, held, unwrap, rotations, quaternions=None) -> _Channels:
     """retime's plan: held columns are those constant over a (bit for bit:
     0.0 and -0.0 differ), an angle's range is its input's."""
     n, ch = a.shape
@@ -468,12 +483,26 @@ def _plan_of_data(a: np.ndarray, held, unwrap, rotations) -> _Channels:
             ((c, 360.0) for c in _columns(unwrap, ch, "unwrap"))
         for c, period in periods:
             c = _whole(c, "unwrap: channel", 0, ch - 1)
-            angles.append((c, _period(c, period), float(np.min(a[:, c])),
-                           float(np.max(a[:, c]))))
-    return _Channels(ch, values, angles, rotations)
+            if isinstance(period, (tuple, list)):
+                angles.append(_angle_form(c, period))
+            else:
+                angles.append((c, _period(c, period), float(np.min(a[:, c])),
+                               float(np.max(a[:, c]))))
+    return _Channels(ch, values, angles, rotations, quaternions)
 
 
-def _plan_declared(ch: int, held, unwrap, rotations) -> _Channels:
+def _angle_form(c: int, form) -> tuple:
+    """(period, lo, hi) of channel c: outputs wrapped back into [lo, hi];
+    -inf or inf for a side with no bound (outputs past it stay unwrapped)."""
+    if len(form) != 3:
+        raise ValueError(f"unwrap: channel {c}: give a period or (period, lo, hi)")
+    lo, hi = float(form[1]), float(form[2])
+    if not (lo <= hi and lo < math.inf and hi > -math.inf):
+        raise ValueError(f"unwrap: channel {c}: the range [{lo!r}, {hi!r}]: give lo <= hi")
+    return (c, _period(c, form[0]), lo, hi)
+
+
+def _plan_declared(ch: int, held, unwrap, rotations, quaternions=None) -> _Channels:
     """Stream's plan, declared before the input comes: held {column:
     value}; unwrap True or columns (degrees, wrapped back into [-180,
     180]), or {column: period} (into [-period/2, period/2]) or {column:
@@ -495,15 +524,11 @@ def _plan_declared(ch: int, held, unwrap, rotations) -> _Channels:
         for c, form in spec:
             c = _whole(c, "unwrap: channel", 0, ch - 1)
             if isinstance(form, (tuple, list)):
-                if len(form) != 3:
-                    raise ValueError(f"unwrap: channel {c}: give a period or (period, lo, hi)")
-                period = _period(c, form[0])
-                lo, hi = float(form[1]), float(form[2])
+                angles.append(_angle_form(c, form))
             else:
                 period = _period(c, form)
-                lo, hi = -period / 2, period / 2
-            angles.append((c, period, lo, hi))
-    return _Channels(ch, values, angles, rotations)
+                angles.append((c, period, -period / 2, period / 2))
+    return _Channels(ch, values, angles, rotations, quaternions)
 
 
 _ch_kind = _fn("rp_channels_kind", ctypes.c_int, _vp, ctypes.c_int)
@@ -517,7 +542,7 @@ def retime(x: np.ndarray, rate: float, velocity: Velocity, *, mode: str = "sourc
            kernel: Optional[str] = None, curve: str = "linear", keep_ends: bool = False,
            length: Optional[int] = None, duration: Optional[float] = None,
            out_rate: Optional[float] = None, antialias: bool = True, held=None,
-           unwrap=None, rotations=None) -> np.ndarray:
+           unwrap=None, rotations=None, quaternions=None) -> np.ndarray:
     """Retime x (float32 or float64, (frames,) or (frames, channels)) at
     `rate` Hz by `velocity`: a number, a path, velocity-file text, or
     (times in s, velocities). kernel: linear, cubic, lanczos3, sinc or
@@ -527,11 +552,14 @@ def retime(x: np.ndarray, rate: float, velocity: Velocity, *, mode: str = "sourc
     Channels that are not plain numbers, as the command line takes a BVH
     clip (the library's rp_channels; x is then worked in float64):
     unwrap: True (every column) or the columns that are angles, of period
-    360, or a dict {column: period}: unwrapped as read, wrapped back into
-    their input's range; held: True or columns: those constant over the
-    input come out as that value, bit for bit; rotations: joints of three
-    Euler angle columns in degrees, (i, j, k, "ZXY") each in the order the
-    rotations apply, resampled as quaternions (the short way).
+    360, or a dict {column: period or (period, lo, hi)}: unwrapped as
+    read, wrapped back into their input's range (or [lo, hi]; -inf and inf
+    leave that side unwrapped); held: True or columns: those constant over
+    the input come out as that value, bit for bit; rotations: joints of
+    three Euler angle columns in degrees, (i, j, k, "ZXY") each in the
+    order the rotations apply, resampled as quaternions (the short way);
+    quaternions: groups of four columns that are a rotation's quaternion,
+    each frame read on the side of the one before, written unit.
 
     Returns a new array of the same dtype: the command line's bytes for the
     same job.
@@ -542,8 +570,8 @@ def retime(x: np.ndarray, rate: float, velocity: Velocity, *, mode: str = "sourc
     m = Map(rate, velocity, n, mode=mode, curve=curve, keep_ends=keep_ends, length=length,
             duration=duration, out_rate=out_rate, antialias=antialias)
     M = m.output_length()
-    if held or (unwrap is not None and unwrap is not False) or rotations:
-        return _retime_channels(x, a, n, ch, m, M, kernel, held, unwrap, rotations)
+    if held or (unwrap is not None and unwrap is not False) or rotations or quaternions:
+        return _retime_channels(x, a, n, ch, m, M, kernel, held, unwrap, rotations, quaternions)
     y = np.empty((M, ch) if x.ndim == 2 else (M,), dtype=a.dtype)
     made = ctypes.c_size_t()
     rc = _retime[a.dtype](m._m, ch, _kernel(kernel), a.ctypes.data, n, y.ctypes.data, M,
@@ -553,12 +581,12 @@ def retime(x: np.ndarray, rate: float, velocity: Velocity, *, mode: str = "sourc
     return y
 
 
-def _retime_channels(x, a, n, ch, m, M, kernel, held, unwrap, rotations):
+def _retime_channels(x, a, n, ch, m, M, kernel, held, unwrap, rotations, quaternions):
     """retime through a channel plan: the command line's pump, in order:
     in (unwrap), expand (the joints' quaternions), the stream over the wide
     channels, reduce (the angles from the quaternions), out (wrap, held)."""
     d = np.ascontiguousarray(a.reshape(n, ch), dtype=np.float64).copy()
-    plan = _plan_of_data(d, held, unwrap, rotations)
+    plan = _plan_of_data(d, held, unwrap, rotations, quaternions)
     W = plan.wide()
     _ch_in(plan._p, d.ctypes.data, n, 1)
     wide = np.empty((n, W), dtype=np.float64)
@@ -585,11 +613,12 @@ class Stream:
     its input; these give the same bytes when they say the same):
     held={column: value}; unwrap=True or columns (degrees, wrapped back
     into [-180, 180]), {column: period} (into [-period/2, period/2]) or
-    {column: (period, lo, hi)}; rotations as retime's. The stream then
+    {column: (period, lo, hi)}; rotations and quaternions as retime's. The stream then
     works in float64 over the wide channels (4 a moving joint)."""
 
     def __init__(self, map: Map, channels: int = 1, kernel: Optional[str] = None,
-                 dtype=np.float32, *, held=None, unwrap=None, rotations=None) -> None:
+                 dtype=np.float32, *, held=None, unwrap=None, rotations=None,
+                 quaternions=None) -> None:
         self.dtype = np.dtype(dtype)
         if self.dtype not in _SAMPLE:
             raise ValueError("Stream dtype: float32 or float64")
@@ -597,8 +626,8 @@ class Stream:
         self.channels = _whole(channels, "channels", 1, 1 << 30)
         self._plan = None
         self._s = None
-        if held or (unwrap is not None and unwrap is not False) or rotations:
-            self._plan = _plan_declared(self.channels, held, unwrap, rotations)
+        if held or (unwrap is not None and unwrap is not False) or rotations or quaternions:
+            self._plan = _plan_declared(self.channels, held, unwrap, rotations, quaternions)
         self._wide = self._plan.wide() if self._plan else self.channels
         self._type = np.dtype(np.float64) if self._plan else self.dtype
         err = ctypes.c_int()

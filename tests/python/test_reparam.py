@@ -236,6 +236,38 @@ def test_stream_with_channel_kinds_is_retime(clip):
         reparam.Stream(reparam.Map(30, 0.5, 6), 1, unwrap={0: -1})
 
 
+def test_quaternion_columns_and_open_ranges():
+    # quaternion columns: each frame on the side of the one before (by
+    # negation), resampled, written unit: the model's arrays bit for bit
+    n = 300
+    h = 0.03 * np.arange(n)
+    q = np.stack([np.cos(h), 0.6 * np.sin(h), 0.0 * h, 0.8 * np.sin(h)], axis=1)
+    q[1::3] *= -1                      # files flip the sign: q and -q are one rotation
+    x = np.hstack([np.arange(n, dtype=np.float64)[:, None], q])
+    model = x.copy()
+    for i in range(1, n):
+        if np.dot(model[i, 1:], model[i - 1, 1:]) < 0:
+            model[i, 1:] = -model[i, 1:]
+    want = reparam.retime(model, 30, 0.5, kernel="cubic")
+    want[:, 1:] /= np.sqrt(np.sum(want[:, 1:] ** 2, axis=1))[:, None]
+    y = reparam.retime(x, 30, 0.5, kernel="cubic", quaternions=[(1, 2, 3, 4)])
+    assert y.tobytes() == want.tobytes()
+    s = reparam.Stream(reparam.Map(30, 0.5, n), 5, kernel="cubic", dtype=np.float64,
+                       quaternions=[(1, 2, 3, 4)])
+    assert np.concatenate([s.process(x[:100]), s.process(x[100:], last=True)]).tobytes() \
+        == want.tobytes()
+    with pytest.raises(ValueError, match="quaternions: a column given twice"):
+        reparam.retime(x, 30, 0.5, quaternions=[(1, 2, 3, 1)])
+    # an angle with open sides stays unwrapped (a drawn curve goes on
+    # turning); with its input's range it is wrapped back
+    a = np.array([170, 175, 179, -179, -175, -170], dtype=np.float64)
+    open_ = reparam.retime(a, 30, 1, kernel="linear", unwrap={0: (360, -np.inf, np.inf)})
+    assert np.array_equal(open_, [170, 175, 179, 181, 185, 190])
+    assert np.array_equal(reparam.retime(a, 30, 1, kernel="linear", unwrap=True), a)
+    with pytest.raises(ValueError, match="the range"):
+        reparam.retime(a, 30, 1, unwrap={0: (360, 1, 0)})
+
+
 def test_tau_round_trip():
     m = reparam.Map(RATE, RAMP, 48000)
     s = np.linspace(0, 0.99, 500)
