@@ -8,12 +8,14 @@ move_keys(): the keys themselves moved through the map: each key's time
 Both write a new action; the original is left as it was.
 
 Rotations, as the command line takes them (doc/guide.md of the
-repository, "Angles and held channels" and "Quaternion rotations"):
-Euler channels are unwrapped (no 2 pi jump for the kernel to smear) and
-retimed per channel; quaternion channels are put on one hemisphere frame
-to frame, retimed, and normalized; with rotations="QUATERNION" an Euler
-triple goes through quaternions and back, each frame's angles chosen
-near the frame before's.
+repository, "Angles and held channels" and "Quaternion rotations"), by
+the library's channel kinds (reparam.retime's unwrap=, rotations= and
+quaternions=: no rotation math of the add-on's own): Euler channels are
+unwrapped (no 2 pi jump for the kernel to smear) and stay unwrapped (an
+F-curve goes on turning); quaternion channels are read on one hemisphere
+frame to frame, retimed, and written unit; with rotations="QUATERNION"
+an Euler triple goes through quaternions and back, each frame's angles
+the branch nearest the angles blended on their own.
 """
 from __future__ import annotations
 
@@ -117,19 +119,16 @@ def copy_curves(action, new, keep):
         nf.update()
 
 
-def _hemisphere(q):
-    """Quaternions (frames, 4) with each on the side of the one before."""
-    q = q.copy()
-    for i in range(1, len(q)):
-        if np.dot(q[i], q[i - 1]) < 0:
-            q[i] = -q[i]
-    return q
+OPEN = (-np.inf, np.inf)   # an angle's range left open: outputs stay unwrapped
+EULER_ORDERS = ("XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX")
 
 
-def _normalize(q):
-    n = np.linalg.norm(q, axis=1, keepdims=True)
-    n[n == 0] = 1
-    return q / n
+def _euler_joint(at, order):
+    """The library's joint for Blender's Euler `order` at columns at..at+2
+    (x, y, z): Blender's "XYZ" applies X first, R = Rz Ry Rx, and the
+    library takes the axes in the order of that product."""
+    axes = order[::-1]
+    return tuple(at + "XYZ".index(a) for a in axes) + (axes,)
 
 
 def _markers(action, new, m, f0, rate):
@@ -149,51 +148,43 @@ def bake(obj, action, velocity, *, rate, mode="source", kernel="cubic", curve="l
     each curve's source's first key's); its pose markers retimed (source
     mode). Returns the new action."""
     import bpy
-    from mathutils import Euler, Quaternion
 
     rp = reparam_module()
     f0, f1 = (int(round(v)) for v in action.frame_range)
     frames = np.arange(f0, f1 + 1, dtype=np.float64)
-    cols, plan = [], []   # plan: (data_path, fcurves, kind, columns, euler order)
+    cols, plan = [], []   # plan: (data_path, fcurves, kind, first column, width)
+    unwrap, joints, quats = {}, [], []   # the channel kinds, for the library
     for path, fcs in _groups(action, keep):
         owner = _owner(obj, path)
         order = getattr(owner, "rotation_mode", "XYZ") if owner is not None else "XYZ"
         vals = np.array([[fc.evaluate(f) for f in frames] for fc in fcs]).T  # (n, c)
-        kind = "plain"
+        at, kind = len(cols), "plain"
         if path.endswith("rotation_quaternion") and len(fcs) == 4:
-            kind = "quat"
-            vals = _hemisphere(vals)
+            quats.append(tuple(range(at, at + 4)))
         elif path.endswith("rotation_euler") and len(fcs) == 3:
-            if rotations == "QUATERNION" and order in ("XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"):
-                kind = "euler-quat"
-                vals = _hemisphere(np.array(
-                    [list(Euler(v, order).to_quaternion()) for v in vals]))
+            if rotations == "QUATERNION" and order in EULER_ORDERS:
+                # the library's Euler joints are in degrees
+                kind = "degrees"
+                vals = np.degrees(vals)
+                joints.append(_euler_joint(at, order))
+                unwrap.update({c: (360.0,) + OPEN for c in range(at, at + 3)})
             else:
-                kind = "euler"
-                vals = np.unwrap(vals, axis=0)
-        plan.append((path, fcs, kind, len(cols), vals.shape[1], order))
+                unwrap.update({c: (2 * np.pi,) + OPEN for c in range(at, at + 3)})
+        plan.append((path, fcs, kind, at, vals.shape[1]))
         cols.extend(vals.T)
     if not cols:
         raise ValueError(f"{action.name}: no channels to retime")
     x = np.ascontiguousarray(np.array(cols).T)          # (n, channels)
     y = rp.retime(x, rate, velocity, mode=mode, kernel=kernel, curve=curve,
-                  keep_ends=keep_ends, antialias=antialias)
+                  keep_ends=keep_ends, antialias=antialias, unwrap=unwrap or None,
+                  rotations=joints or None, quaternions=quats or None)
     m = y.shape[0]
     new = bpy.data.actions.new(name or f"{action.name}.retimed")
     out_frames = np.arange(f0, f0 + m, dtype=np.float64)
-    for path, fcs, kind, at, width, order in plan:
+    for path, fcs, kind, at, width in plan:
         v = y[:, at:at + width]
-        if kind == "quat":
-            v = _normalize(v)
-        elif kind == "euler-quat":
-            q = _normalize(v)
-            e, prev = np.empty((m, 3)), None
-            for i in range(m):
-                eu = Quaternion(q[i]).to_euler(order, prev) if prev else \
-                    Quaternion(q[i]).to_euler(order)
-                e[i] = eu[:]
-                prev = eu
-            v = e
+        if kind == "degrees":
+            v = np.radians(v)
         for j, fc in enumerate(fcs):
             nf = new.fcurves.new(fc.data_path, index=fc.array_index,
                                  action_group=fc.group.name if fc.group else "")

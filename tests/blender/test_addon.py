@@ -13,8 +13,9 @@ library's retime of the same channels, computed here:
     unwrapped channels (float32 keys: within 2e-5 relative), the key count
     is the map's output length, the original action is kept;
   - bake, quaternions: unit quaternions equal to the retimed, normalized,
-    hemisphere-aligned channels; Euler through quaternions: the same
-    rotations as the retimed quaternions;
+    hemisphere-aligned channels (the test's own model of the library's
+    quaternion channels, which the add-on now uses); Euler through
+    quaternions: the same rotations as the retimed quaternions;
   - move keys: sparse keys land on tau of their times, free handles scaled
     by the local speed, values kept;
   - errors: a bad velocity file reports FILE:LINE; moving keys in output
