@@ -360,6 +360,106 @@ try:
 except RuntimeError as e:
     check("moving keys needs the source mode" in str(e), f"move in output mode: {e}")
 
+# ---- a round trip through Blender's own FBX and glTF exporters ---------------
+# A clip the test builds (the capture's root position and the flipping
+# joint), exported, imported, retimed with the defaults, exported,
+# imported again: the twice-imported curves are reparam.retime of the
+# once-imported ones (positions; rotations as rotations, against the test's
+# own quaternion model), the length the map's.
+import addon_utils  # noqa: E402
+
+if not hasattr(np, "bool"):
+    np.bool = bool   # Blender 3.4's glTF importer still names np.bool (numpy >= 1.24 removed it)
+for mod in ("io_scene_fbx", "io_scene_gltf2"):
+    addon_utils.enable(mod, default_set=True)
+
+
+def only(o):
+    for other in bpy.context.selected_objects:
+        other.select_set(False)
+    o.select_set(True)
+    bpy.context.view_layer.objects.active = o
+
+
+def export_import(o, path):
+    """o written by Blender's exporter for path's format, deleted, read
+    back: the imported object."""
+    only(o)
+    if path.endswith(".fbx"):
+        bpy.ops.export_scene.fbx(filepath=path, use_selection=True, bake_anim=True,
+                                 bake_anim_use_all_actions=False,
+                                 bake_anim_use_nla_strips=False, bake_anim_simplify_factor=0)
+    else:
+        bpy.ops.export_scene.gltf(filepath=path, export_format="GLB", use_selection=True,
+                                  export_animations=True, export_nla_strips=False)
+    bpy.data.objects.remove(o)
+    before = set(bpy.data.objects)
+    if path.endswith(".fbx"):
+        bpy.ops.import_scene.fbx(filepath=path)
+    else:
+        bpy.ops.import_scene.gltf(filepath=path)
+    (got,) = [x for x in bpy.data.objects if x not in before]
+    return got
+
+
+def sampled(o):
+    """o's action at its whole frames: frames, location (m, 3), rotation
+    as unit quaternions (m, 4), whatever the importer's rotation mode."""
+    act = o.animation_data.action
+    f0, f1 = (int(round(v)) for v in act.frame_range)
+    fr = np.arange(f0, f1 + 1, dtype=np.float64)
+
+    def curves(path, width):
+        fcs = sorted([fc for fc in act.fcurves if fc.data_path == path],
+                     key=lambda fc: fc.array_index)
+        return np.array([[fc.evaluate(f) for f in fr] for fc in fcs]).T if len(fcs) == width \
+            else None
+    q = curves("rotation_quaternion", 4)
+    if q is None:
+        q = np.array([list(Euler(e, o.rotation_mode).to_quaternion())
+                      for e in curves("rotation_euler", 3)])
+    return fr, curves("location", 3), q / np.linalg.norm(q, axis=1, keepdims=True)
+
+
+clip_n = 240
+for ext in ("fbx", "glb"):
+    cobj = bpy.data.objects.new("Clip", bpy.data.meshes.new("ClipMesh"))
+    scene.collection.objects.link(cobj)
+    cobj.rotation_mode = "XYZ"
+    cobj.animation_data_create()
+    cact = bpy.data.actions.new("ClipAction")
+    cobj.animation_data.action = cact
+    fill(cact, "location", loc[:clip_n] / 100)
+    fill(cact, "rotation_euler", euler_cols[:clip_n])
+    scene.frame_start, scene.frame_end = 1, clip_n
+    path = bpy.app.tempdir + "clip." + ext
+    imp = export_import(cobj, path)
+    fr1, loc1, q1 = sampled(imp)
+    res = run_op(imp, velocity_kind="CONSTANT", velocity=0.5, kernel="cubic")
+    check(res == {"FINISHED"}, f"{ext}: the imported clip retimed: {res}")
+    scene.frame_start, scene.frame_end = (int(round(v)) for v in
+                                          imp.animation_data.action.frame_range)
+    imp2 = export_import(imp, bpy.app.tempdir + "retimed." + ext)
+    fr2, loc2, q2 = sampled(imp2)
+    want_loc = rp.retime(np.ascontiguousarray(loc1), rate, 0.5, kernel="cubic", keep_ends=True)
+    aligned = q1.copy()
+    for i in range(1, len(aligned)):
+        if np.dot(aligned[i], aligned[i - 1]) < 0:
+            aligned[i] = -aligned[i]
+    want_q = rp.retime(np.ascontiguousarray(aligned), rate, 0.5, kernel="cubic", keep_ends=True)
+    want_q /= np.linalg.norm(want_q, axis=1, keepdims=True)
+    M = rp.Map(rate, 0.5, len(fr1), keep_ends=True).output_length()
+    check(len(fr2) == M == len(want_loc),
+          f"{ext}: {len(fr2)} frames back, the map says {M} from {len(fr1)}")
+    if len(fr2) == M:
+        dl = np.abs(loc2 - want_loc).max() / max(1.0, np.abs(want_loc).max())
+        dq = (1 - np.abs(np.sum(q2 * want_q, axis=1))).max()
+        check(dl < 1e-5, f"{ext}: round-trip positions vs reparam.retime: {dl:.3g}")
+        check(dq < 1e-6, f"{ext}: round-trip rotations vs the quaternion model: {dq:.3g}")
+        print(f"blender: {ext} round trip {len(fr1)} -> {len(fr2)} frames, positions "
+              f"{dl:.2g}, rotations {dq:.2g}")
+    bpy.data.objects.remove(imp2)
+
 print(f"blender: {passes} passed, {len(fails)} failed")
 if fails:
     raise SystemExit(1)
