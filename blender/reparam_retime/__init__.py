@@ -2,7 +2,9 @@
 
 Graph Editor and Dope Sheet: Key > Retime by Velocity (reparam). The
 active object's action is retimed into a new action (NAME.retimed, made
-active; the original is kept with a fake user): baked, a key at every
+active; the original is kept with a fake user; or, with Preview, shown
+on a soloed NLA track over the original until applied or discarded):
+baked, a key at every
 output frame through the library's kernels (the default, for dense
 motion capture), or its own keys moved through the time map (sparse
 keyframed animation). The rules are the command line's: see the
@@ -96,6 +98,11 @@ class ANIM_OT_reparam_retime(bpy.types.Operator):
     scene_range: BoolProperty(name="Set the scene range", default=True,
                               description="the scene's start and end frames to the new "
                                           "action's")
+    preview: BoolProperty(name="Preview", default=False,
+                          description="show the result on a soloed NLA track "
+                                      f"'{retime.PREVIEW_TRACK}' over the original, which "
+                                      "stays the active action: Key > Apply or Discard "
+                                      "Preview (reparam), or undo")
 
     @classmethod
     def poll(cls, context):
@@ -173,6 +180,10 @@ class ANIM_OT_reparam_retime(bpy.types.Operator):
         except (ValueError, RuntimeError) as e:
             self.report({"ERROR"}, str(e))
             return None
+        if self.preview:
+            retime.show_preview(obj, new)
+            return new
+        retime.end_preview(obj, apply=False)
         action.use_fake_user = True
         obj.animation_data.action = new
         return new
@@ -214,9 +225,38 @@ class ANIM_OT_reparam_add_timing(bpy.types.Operator):
         return {"FINISHED"}
 
 
+class ANIM_OT_reparam_preview_end(bpy.types.Operator):
+    """End a preview of Retime by Velocity: apply it (the retimed action made
+    active, the original kept) or discard it (the preview action removed)"""
+
+    bl_idname = "anim.reparam_preview_end"
+    bl_label = "End Preview (reparam)"
+    bl_options = {"REGISTER", "UNDO"}
+
+    apply: BoolProperty(name="Apply", default=True,
+                        description="on: the previewed action becomes the active one; off: "
+                                    "it is discarded")
+
+    @classmethod
+    def poll(cls, context):
+        obj = context.object
+        return obj is not None and retime.preview_of(obj) is not None
+
+    def execute(self, context):
+        objs = [context.object] + [o for o in context.selected_objects
+                                   if o is not context.object]
+        ended = [o.name for o in objs if retime.end_preview(o, apply=self.apply)]
+        self.report({"INFO"}, f"{'applied' if self.apply else 'discarded'}: {', '.join(ended)}")
+        return {"FINISHED"}
+
+
 def _menu(self, context):
     self.layout.separator()
     self.layout.operator(ANIM_OT_reparam_retime.bl_idname)
+    self.layout.operator(ANIM_OT_reparam_preview_end.bl_idname, text="Apply Preview (reparam)"
+                         ).apply = True
+    self.layout.operator(ANIM_OT_reparam_preview_end.bl_idname,
+                         text="Discard Preview (reparam)").apply = False
     self.layout.operator(ANIM_OT_reparam_add_timing.bl_idname, text="Add Speed Curve (reparam)"
                          ).kind = "SPEED"
     self.layout.operator(ANIM_OT_reparam_add_timing.bl_idname, text="Add Warp Curve (reparam)"
@@ -226,6 +266,7 @@ def _menu(self, context):
 def register():
     bpy.utils.register_class(ANIM_OT_reparam_retime)
     bpy.utils.register_class(ANIM_OT_reparam_add_timing)
+    bpy.utils.register_class(ANIM_OT_reparam_preview_end)
     bpy.types.GRAPH_MT_key.append(_menu)
     bpy.types.DOPESHEET_MT_key.append(_menu)
 
@@ -233,5 +274,6 @@ def register():
 def unregister():
     bpy.types.DOPESHEET_MT_key.remove(_menu)
     bpy.types.GRAPH_MT_key.remove(_menu)
+    bpy.utils.unregister_class(ANIM_OT_reparam_preview_end)
     bpy.utils.unregister_class(ANIM_OT_reparam_add_timing)
     bpy.utils.unregister_class(ANIM_OT_reparam_retime)

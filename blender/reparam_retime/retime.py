@@ -208,6 +208,51 @@ def bake(obj, action, velocity, *, rate, mode="source", kernel="cubic", curve="l
     return new
 
 
+PREVIEW_TRACK = "reparam preview"
+
+
+def preview_of(obj):
+    """obj's preview track (a soloed NLA track of one strip), or None."""
+    ad = obj.animation_data
+    if ad is None:
+        return None
+    return next((t for t in ad.nla_tracks if t.name == PREVIEW_TRACK), None)
+
+
+def show_preview(obj, new):
+    """new shown on obj without replacing its action: one strip on a soloed
+    NLA track (a soloed track is evaluated alone, the active action
+    ignored), replacing an earlier preview."""
+    end_preview(obj, apply=False)
+    ad = obj.animation_data
+    track = ad.nla_tracks.new()
+    track.name = PREVIEW_TRACK
+    track.strips.new(new.name, int(round(new.frame_range[0])), new)
+    track.is_solo = True
+
+
+def end_preview(obj, *, apply):
+    """End obj's preview: apply (its action becomes obj's active action,
+    the one before kept with a fake user) or discard it (the action
+    removed). False when obj had none."""
+    track = preview_of(obj)
+    if track is None:
+        return False
+    import bpy
+    ad = obj.animation_data
+    shown = track.strips[0].action if len(track.strips) else None
+    ad.nla_tracks.remove(track)
+    if shown is None:
+        return True
+    if apply:
+        if ad.action is not None:
+            ad.action.use_fake_user = True
+        ad.action = shown
+    elif shown.users == 0:
+        bpy.data.actions.remove(shown)
+    return True
+
+
 def move_keys(obj, action, velocity, *, rate, curve="linear", keep_ends=False, name=None):
     """The retimed copy of `action` with its own keys moved through the map:
     for sparse keyframed animation. Source mode only (an output-mode curve

@@ -360,6 +360,37 @@ try:
 except RuntimeError as e:
     check("moving keys needs the source mode" in str(e), f"move in output mode: {e}")
 
+# ---- a preview: shown over the original, then discarded or applied -------------
+vobj, vact = make_object("Preview", "XYZ")
+fill(vact, "location", loc)
+for o in bpy.context.selected_objects:
+    o.select_set(False)
+vobj.select_set(True)
+res = run_op(vobj, velocity_kind="CONSTANT", velocity=0.5, kernel="cubic", preview=True)
+check(res == {"FINISHED"}, f"preview: {res}")
+track = addon.preview_of(vobj)
+check(vobj.animation_data.action is vact and track is not None and track.is_solo,
+      "preview: the original is not the active action under a soloed track")
+shown = track.strips[0].action if track else None
+want_p = rp.retime(np.ascontiguousarray(loc), rate, 0.5, kernel="cubic", keep_ends=True)
+_, pv = keys(shown, "location", 3)
+check(pv.shape == want_p.shape and np.abs(pv - want_p).max() < 2e-5,
+      "preview: the strip's action is not the retime")
+scene.frame_set(200)
+check(abs(vobj.location[0] - want_p[199, 0]) < 2e-5 * max(1, abs(want_p[199, 0])),
+      f"preview: frame 200 shows {vobj.location[0]}, the retime {want_p[199, 0]}")
+shown_name = shown.name
+bpy.ops.anim.reparam_preview_end(apply=False)
+check(addon.preview_of(vobj) is None and vobj.animation_data.action is vact and
+      shown_name not in bpy.data.actions, "discard: the preview is not gone")
+scene.frame_set(200)
+check(abs(vobj.location[0] - loc[199, 0]) < 1e-4, "discard: the original is not what shows")
+run_op(vobj, velocity_kind="CONSTANT", velocity=0.5, kernel="cubic", preview=True)
+bpy.ops.anim.reparam_preview_end(apply=True)
+check(addon.preview_of(vobj) is None and vobj.animation_data.action is not vact and
+      vact.use_fake_user and len(keys(vobj.animation_data.action, "location", 3)[0]) ==
+      len(want_p), "apply: the previewed action is not the active one")
+
 # ---- a round trip through Blender's own FBX and glTF exporters ---------------
 # A clip the test builds (the capture's root position and the flipping
 # joint), exported, imported, retimed with the defaults, exported,
