@@ -344,8 +344,9 @@ typedef struct rp_stream rp_stream;
 
 /* Finite input gives finite output: float samples are held inside
  * float's range (a sum past FLT_MAX, an overshoot of a full-scale signal,
- * is written as +-FLT_MAX); double samples are finite while the sums stay
- * in double's range (input below about 1e307). An infinity or NaN in the
+ * is written as +-FLT_MAX); double input is held within +-2^1000 (about
+ * 1.07e301) as it is read, so that no sum leaves double's range (values
+ * within are untouched). An infinity or NaN in the
  * input reaches the outputs that weigh it (and, for the sinc kernels, the
  * block of stage A around it). */
 /* A stream over a copy of `map` (the map may be freed or reloaded after).

@@ -966,6 +966,38 @@ START_TEST(finite_input_gives_finite_output)
             free(y);
             rp_map_free(map);
         }
+    /* double samples: a square wave at +-DBL_MAX (held at +-2^1000 as it
+     * is read: no sum overflows), streamed and rendered (output mode) */
+    {
+        const char *out_maps[] = { "0 0.7\n1 -1.3\n", "0 2.5\n" };
+        double *dx = malloc(n * sizeof *dx), *dy;
+        for (i = 0; i < n; i++)
+            dx[i] = (i / 37) % 2 ? DBL_MAX : -DBL_MAX;
+        for (mi = 0; mi < 5; mi++)
+            for (ki = 0; ki < rp_kernel_count(); ki++) {
+                rp_kernel kern = (rp_kernel)tu_kernel_at(ki);
+                rp_map *map = mi < 3 ? tu_map(maps[mi], RP_MODE_SOURCE, 48000, (long long)n)
+                                     : tu_map(out_maps[mi - 3], RP_MODE_OUTPUT, 48000,
+                                              (long long)n);
+                size_t M = (size_t)rp_map_output_length(map, (long long)n), bad = 0, made;
+                dy = malloc((M + 1) * sizeof *dy);
+                if (mi < 3)
+                    ck_assert_uint_eq(run_copy(map, 1, kern, RP_SAMPLE_DOUBLE, dx, n, dy, M + 1,
+                                               RPI_SIMD_AVX512), M);
+                else
+                    ck_assert_int_eq(rp_retime_double(map, 1, kern, dx, n, dy, M + 1, &made),
+                                     RP_OK);
+                for (i = 0; i < M; i++)
+                    bad += !isfinite(dy[i]);
+                ck_assert_msg(bad == 0, "double, map %zu, kernel %d: %zu of %zu outputs not "
+                              "finite", mi, (int)kern, bad, M);
+                /* and the wave is there, not flattened */
+                ck_assert(dy[M / 2] != 0 && fabs(dy[M / 2]) > 0x1p999);
+                free(dy);
+                rp_map_free(map);
+            }
+        free(dx);
+    }
     {
         int err;
         rp_live *L = rp_live_new(1, RP_KERNEL_SINC, 48000, 0, 48000, &err);

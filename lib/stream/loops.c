@@ -6,6 +6,8 @@
  * (fast_core.h); the sinc kernels' loop is their two stages'
  * (two_stage.c). All copies give the same bytes.
  */
+#include <float.h>
+
 #include "time_map.h"
 #include "kernel.h"
 #include "stream_impl.h"
@@ -34,6 +36,20 @@ void rpi_fast_direct(const rp_stream *st, pos_chunk *pos, void *out, size_t cap,
 void rpi_widen(const rp_stream *st, double *dst, const float *src, size_t n)
 {
     row_for(st, 1)->widen(dst, src, n);
+}
+
+void rpi_take_doubles(double *dst, const double *src, size_t n)
+{
+    size_t i;
+    for (i = 0; i < n; i++) {
+        double x = src[i];
+        /* NaN fails both tests, an infinity the second */
+        if (x > RPI_DOUBLE_HELD && x <= DBL_MAX)
+            x = RPI_DOUBLE_HELD;
+        else if (x < -RPI_DOUBLE_HELD && x >= -DBL_MAX)
+            x = -RPI_DOUBLE_HELD;
+        dst[i] = x;
+    }
 }
 
 rpi_loop rpi_loop_pick(const rp_stream *st, int renderer)

@@ -159,8 +159,12 @@ static int fetch(rp_render *r, long long first, long long n, double *dst)
     size_t count = (size_t)n * (size_t)st->ch;
     if (n <= 0)
         return RP_OK;
-    if (st->sample == RP_SAMPLE_DOUBLE)
-        return r->read(r->user, first, (size_t)n, dst) == 0 ? RP_OK : RP_ERR_IO;
+    if (st->sample == RP_SAMPLE_DOUBLE) {
+        if (r->read(r->user, first, (size_t)n, dst) != 0)
+            return RP_ERR_IO;
+        rpi_take_doubles(dst, dst, count);
+        return RP_OK;
+    }
     if (r->read(r->user, first, (size_t)n, r->io) != 0)
         return RP_ERR_IO;
     rpi_widen(st, dst, r->io, count);

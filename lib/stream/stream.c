@@ -246,7 +246,7 @@ static long long take_input(rp_stream *st, const void *in, size_t n)
     if (st->sample == RP_SAMPLE_FLOAT) {
         rpi_widen(st, dst, in, (size_t)take * ch);
     } else {
-        memcpy(dst, in, (size_t)take * ch * sizeof(double));
+        rpi_take_doubles(dst, in, (size_t)take * ch);
     }
     if (st->n_recv == 0 && take > 0)
         memcpy(st->x0, dst, ch * sizeof(double));

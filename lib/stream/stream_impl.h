@@ -204,6 +204,14 @@ void rpi_fast_direct(const rp_stream *st, pos_chunk *pos, void *out, size_t cap,
 /* n float samples into the double window, exactly. */
 void rpi_widen(const rp_stream *st, double *dst, const float *src, size_t n);
 
+/* n double samples into the window (dst may be src): a finite value past
+ * +-RPI_DOUBLE_HELD is held there, so that no sum a kernel makes (stage
+ * A's FFT of 2^12 values at most, the taps' weights) can overflow and a
+ * finite input gives a finite output (doc/DESIGN.md, "The canonical
+ * sum"); every other value, infinities and NaN too, is copied as it is. */
+#define RPI_DOUBLE_HELD 0x1p1000
+void rpi_take_doubles(double *dst, const double *src, size_t n);
+
 /* Which level of the loops' copies (simd.h) a stream takes: by default
  * the best the CPU has, at most what REPARAM_SIMD allows. All give the
  * same bytes; the tests compare them. It asks for `level`, takes the best
