@@ -268,6 +268,19 @@ def test_quaternion_columns_and_open_ranges():
         reparam.retime(a, 30, 1, unwrap={0: (360, 1, 0)})
 
 
+def test_full_scale_gives_finite_output():
+    # a square wave at the type's largest value: every output finite
+    # (float: held at +-FLT_MAX; double: the input held at +-2^1000)
+    for dtype in (np.float32, np.float64):
+        big = np.finfo(dtype).max
+        x = np.where((np.arange(48000) // 37) % 2 == 1, big, -big).astype(dtype)
+        for kernel in ("sinc", "cubic"):
+            y = reparam.retime(x, RATE, 0.7, kernel=kernel)
+            s = reparam.Stream(reparam.Map(RATE, 0.7, len(x)), 1, kernel=kernel, dtype=dtype)
+            ys = np.concatenate([s.process(x[:1000]), s.process(x[1000:], last=True)])
+            assert np.isfinite(y).all() and ys.tobytes() == y.tobytes(), (dtype, kernel)
+
+
 def test_tau_round_trip():
     m = reparam.Map(RATE, RAMP, 48000)
     s = np.linspace(0, 0.99, 500)
