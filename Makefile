@@ -40,7 +40,7 @@ B         ?= build
 # below them (doc/DESIGN.md, "Module map"): simd, then map and kernel, then
 # stream. So the build, not habit, keeps the CLI and the plugins on the
 # public API.
-LIB_DIRS = lib lib/simd lib/map lib/kernel lib/stream lib/chan
+LIB_DIRS = lib lib/simd lib/map lib/kernel lib/stream lib/chan lib/bvh
 LIB_SRC  = $(foreach d,$(LIB_DIRS),$(wildcard $(d)/*.c))
 LIB_OBJ  = $(LIB_SRC:%.c=$(B)/obj/%.o)
 LIB_HDR  = include/reparam.h $(foreach d,$(LIB_DIRS),$(wildcard $(d)/*.h))
@@ -48,9 +48,10 @@ lib_inc  = $(if $(findstring lib/stream/,$(1)),-Ilib/stream -Ilib/kernel -Ilib/m
            $(if $(findstring lib/map/,$(1)),-Ilib/map -Ilib/simd,\
            $(if $(findstring lib/kernel/,$(1)),-Ilib/kernel,\
            $(if $(findstring lib/simd/,$(1)),-Ilib/simd,\
-           $(if $(findstring lib/chan/,$(1)),-Ilib/chan)))))
+           $(if $(findstring lib/chan/,$(1)),-Ilib/chan,\
+           $(if $(findstring lib/bvh/,$(1)),-Ilib/bvh))))))
 # what the tests and fuzzers that look inside the library see
-LIB_INC  = -Ilib/stream -Ilib/kernel -Ilib/map -Ilib/simd -Ilib/chan
+LIB_INC  = -Ilib/stream -Ilib/kernel -Ilib/map -Ilib/simd -Ilib/chan -Ilib/bvh
 
 # One core compiled per instruction set (doc/DESIGN.md, "Fast paths"): the
 # files of the AVX2 and AVX-512 copies get their -m flags here, on x86-64.

@@ -1,10 +1,10 @@
 /*
- * bvh_write.c - a BVH file from what the BVH reader kept (doc/DESIGN.md,
- * "BVH"): the input's hierarchy byte for byte, the Frames: count of the
- * output, the Frame Time line as written (or, with --out-rate, its time
- * one over the new rate), and
- * each value in its channel's own format, rows laid out as the input's
- * were. At v = 1 the output is the input, byte for byte.
+ * bvh_write.c - a BVH output: the library's clip writer (rp_bvh_write_*,
+ * lib/bvh/bvh_write.c) over the input's clip (doc/DESIGN.md, "BVH"): the
+ * input's hierarchy byte for byte, the Frames: count of the output, the
+ * Frame Time line as written (or, with --out-rate, its time one over the
+ * new rate), each value in its channel's own format. At v = 1 the output
+ * is the input, byte for byte.
  *
  * The count comes before the frames: when the output length is not known
  * in advance (a plugin that does not say), the rows are spooled to an
@@ -22,71 +22,21 @@
 typedef struct bvh_writer {
     FILE *f;               /* the output                                  */
     FILE *rows;            /* the spool when the count is not known, or f */
-    const bvh_meta *m;
-    int is_double;
+    const rp_bvh *clip;    /* the input's: the hierarchy, the formats     */
     long long announced;   /* the count written, -1 until the end        */
     long long k;           /* frames written                             */
     double out_rate;       /* --out-rate: the Frame Time is 1 / this     */
 } bvh_writer;
 
-/* One value as its channel was written; a tiny negative that rounds to
- * zero is written as 0, unless the column has "-0.0000" of its own (its
- * writer printed the sign: the CMU clip's does). */
-static void put_value(FILE *f, const bvh_meta *m, int c, double v)
-{
-    char s[512];
-    char st = m->style[c];
-    int n = snprintf(s, sizeof s, st == 'e'   ? "%.*e"
-                                  : st == 'E' ? "%.*E"
-                                  : st == 'g' ? "%.*g"
-                                  : st == 'G' ? "%.*G"
-                                              : "%.*f",
-                     m->digits[c], v);
-    if (n > 0 && n < (int)sizeof s) {
-        text_number_fits(s, sizeof s, v);
-        n = (int)strlen(s);
-    }
-    if (st == 't' && n > 0 && n < (int)sizeof s) {
-        /* as the input's writer did: trailing zeros off, down to `keep` */
-        char *dot = strchr(s, '.');
-        if (dot) {
-            int dec = (int)strlen(dot + 1);
-            while (dec > m->keep[c] && s[n - 1] == '0')
-                s[--n] = '\0', dec--;
-            if (dec == 0)
-                s[--n] = '\0';
-        }
-    }
-    if (n > 0 && s[0] == '-' && v != 0 && !m->neg_zero[c] &&
-        strspn(s + 1, "0.") == strlen(s + 1))
-        fputs(s + 1, f);
-    else
-        fputs(s, f);
-}
-
 static int bvh_write(writer *w, const void *buf, long n)
 {
     bvh_writer *b = w->impl;
-    const bvh_meta *m = b->m;
-    long i;
-    int c;
-    for (i = 0; i < n; i++) {
-        /* rows are separated by what came between the input's first two */
-        if (b->k > 0)
-            fputs(m->row_end, b->rows);
-        for (c = 0; c < m->channels; c++) {
-            size_t at = (size_t)i * (size_t)m->channels + (size_t)c;
-            double v = b->is_double ? ((const double *)buf)[at] : ((const float *)buf)[at];
-            if (c)
-                fputs(m->sep, b->rows);
-            put_value(b->rows, m, c, v);
-        }
-        b->k++;
-    }
-    if (ferror(b->rows)) {
+    /* a BVH input is read as doubles: its frames come as doubles */
+    if (rp_bvh_write_frames(b->clip, b->rows, buf, n, b->k) != RP_OK) {
         cli_error("%s: %s", w->name, cli_strerror(errno));
         return -1;
     }
+    b->k += n;
     return 0;
 }
 
@@ -101,35 +51,10 @@ static void bvh_wfree(writer *w)
     w->impl = NULL;
 }
 
-/* The part after the count as written, or with --out-rate its Frame
- * Time's number replaced by one over the new rate (7 decimals, as
- * exporters write 0.0333333). */
-static void put_mid(bvh_writer *b)
-{
-    const bvh_meta *m = b->m;
-    size_t i, j;
-    for (i = 0; b->out_rate > 0 && i + 5 <= m->mid_len; i++)
-        if (!memcmp(m->mid + i, "Time:", 5)) {
-            for (i += 5; i < m->mid_len && (m->mid[i] == ' ' || m->mid[i] == '\t'); i++)
-                ;
-            for (j = i; j < m->mid_len && strchr("0123456789.eE+-", m->mid[j]); j++)
-                ;
-            fwrite(m->mid, 1, i, b->f);
-            fprintf(b->f, "%.7f", 1.0 / b->out_rate);
-            fwrite(m->mid + j, 1, m->mid_len - j, b->f);
-            return;
-        }
-    fwrite(m->mid, 1, m->mid_len, b->f);
-}
-
 static int put_header(bvh_writer *b, long long frames)
 {
-    const bvh_meta *m = b->m;
-    fwrite(m->head, 1, m->head_len, b->f);
-    fprintf(b->f, "%lld", frames);
-    put_mid(b);
     b->announced = frames;
-    return ferror(b->f) ? -1 : 0;
+    return rp_bvh_write_head(b->clip, b->f, frames, b->out_rate) == RP_OK ? 0 : -1;
 }
 
 static int bvh_finish(writer *w)
@@ -153,9 +78,10 @@ static int bvh_finish(writer *w)
                   b->announced);
         rc = -1;
     }
-    /* an input without a line end after its last value gets none */
-    if (rc == 0 && b->k > 0)
-        fputs(b->m->tail, b->f);
+    if (rc == 0 && rp_bvh_write_tail(b->clip, b->f, b->k) != RP_OK) {
+        cli_error("%s: %s", w->name, cli_strerror(errno));
+        rc = -1;
+    }
     if (b->rows != b->f)
         fclose(b->rows);
     b->rows = NULL;
@@ -175,9 +101,8 @@ int bvh_writer_open(writer *w, const char *name, int fd, const fmt_spec *spec,
         cli_error("out of memory");
         return -1;
     }
-    b->m = in->bvh;
+    b->clip = in->bvh;
     b->out_rate = spec->rate;
-    b->is_double = in->use_double;
     b->announced = -1;
     b->f = fdopen(dup(fd), "w");
     if (!b->f) {

@@ -90,30 +90,6 @@ typedef struct text_meta {
     double t0, dt;         /* the time column's start and step           */
 } text_meta;
 
-/* What a BVH reader saw (bvh_read.c), for the BVH writer: the file's own
- * bytes around the frames, so that v = 1 gives the input back byte for
- * byte, and how each channel's values were written. */
-typedef struct bvh_meta {
-    char *head;            /* from the start to the Frames: count        */
-    size_t head_len;
-    char *mid;             /* after the count to the first value: the    */
-    size_t mid_len;        /* Frame Time line, as written                */
-    char *sep;             /* between two values of a frame              */
-    char *row_end;         /* from a frame's last value to the next's    */
-    char *tail;            /* after the last value, to the end           */
-    int channels;
-    char **names;          /* "Hips.Xrotation", for messages and headers */
-    int triples;           /* joints with three rotation channels        */
-    int *triple;           /* their channels, 3 a joint, in file order   */
-    char *axes;            /* and their axes, 'X' 'Y' 'Z', 3 a joint     */
-    char *style;           /* 'f' fixed decimals, 't' the same with the  */
-                           /* trailing zeros taken off, 'e'/'E' exponent, */
-                           /* 'g'/'G' significant digits                 */
-    int *digits;           /* decimals ('f', 't', 'e') or significant    */
-    int *keep;             /* 't': the decimals always kept ("0.0")      */
-    char *neg_zero;        /* the column has "-0.0000": a tiny negative  */
-                           /* keeps its sign, as its writer did          */
-} bvh_meta;
 
 
 /* Split line into at most TEXT_MAX_COLS fields in place, at `delim` (' ':
@@ -165,7 +141,7 @@ struct reader {
     /* an audio input's tags (title, artist ...: libsndfile's strings, by
      * SF_STR_* - SF_STR_FIRST), NULL where it has none */
     const char *tags[CLI_TAGS];
-    const bvh_meta *bvh;   /* a BVH input's, else NULL                   */
+    const rp_bvh *bvh;     /* a BVH input's clip (the library's), else NULL */
     rp_channels *plan;     /* what the pump does to its channels: the    */
                            /* reader's held and angle channels, what     */
                            /* --unwrap and --rotations add; else NULL    */

@@ -68,6 +68,14 @@ long pump_read(reader *in, pump_bufs *b, long block)
     long have = in->read(in, b->staged ? (void *)b->rbuf : (void *)b->ibuf, block);
     if (have < 0)
         return -1;
+    if (in->use_double) {
+        /* the library holds finite doubles past +-2^1000 there, so that
+         * no sum overflows (doc/DESIGN.md, "The canonical sum"): said */
+        const double *v = b->staged ? b->rbuf : (const double *)b->ibuf;
+        size_t i;
+        for (i = 0; i < (size_t)have * (size_t)in->channels; i++)
+            b->held_in += fabs(v[i]) > 0x1p1000 && fabs(v[i]) <= DBL_MAX;
+    }
     if (b->x.plot) /* as read: angles as the file has them */
         plot_input(b->x.plot, b->staged ? (void *)b->rbuf : (void *)b->ibuf, have, in->channels,
                    in->use_double);
@@ -150,6 +158,13 @@ static void follow_speed(const rp_map *map, void *buf, long made, int channels, 
     }
 }
 
+void pump_note_held(const reader *in, long long n)
+{
+    if (n > 0)
+        cli_note("%s: %lld input values past +-1.07e301 (2^1000) taken as +-1.07e301, so "
+                 "that the kernel's sums stay finite", in->name, n);
+}
+
 int pump_emit(reader *in, pump_bufs *b, long made, writer *w)
 {
     void *out = b->obuf;
@@ -214,6 +229,7 @@ int pump(reader *in, const processor *p, writer *w, long block, int progress,
     if (frames_in)
         *frames_in = total;
     progress_done(&bar, total);
+    pump_note_held(in, b.held_in);
     result = 0;
 done:
     progress_end(&bar);

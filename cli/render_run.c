@@ -58,6 +58,8 @@ int spool_input(reader *in, spool *sp, long block, const pass_extras *x)
         }
         sp->frames += have;
     }
+    if (have == 0)
+        pump_note_held(in, b.held_in);
     pump_bufs_free(&b);
     if (have < 0) {
         spool_close(sp);

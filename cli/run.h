@@ -45,8 +45,12 @@ typedef struct pump_bufs {
     double *rbuf, *xbuf;
     int in_double, out_double, expand, narrow, staged;
     long long emitted;     /* output frames handed on so far            */
+    long long held_in;     /* double input values past +-2^1000, which  */
+                           /* the library holds there (pump_read)       */
     pass_extras x;         /* the run's picture and tape level          */
 } pump_bufs;
+/* The note that the library held n input values at +-2^1000, if any. */
+void pump_note_held(const reader *in, long long n);
 int pump_bufs_init(pump_bufs *b, const reader *in, int in_double, int out_double, long block,
                    const pass_extras *x);
 void pump_bufs_free(pump_bufs *b);

@@ -25,6 +25,7 @@
 #define REPARAM_H
 
 #include <stddef.h>
+#include <stdio.h>
 
 #ifdef __cplusplus
 extern "C" {
@@ -575,6 +576,69 @@ void rp_channels_expand(rp_channels *plan, const double *src, double *dst, long 
 void rp_channels_reduce(const rp_channels *plan, const void *src, void *dst, long n,
                         rp_sample type);
 void rp_channels_out(const rp_channels *plan, void *frames, long n, rp_sample type);
+
+/* ------------------------------------------------------------------ */
+/* BVH clips (motion capture): read and written as the command line does */
+
+/* A clip: its hierarchy and frames, and what it keeps of its file so that
+ * a clip written back at v = 1 is the file byte for byte (the hierarchy
+ * verbatim, each channel's number format, the rows' layout). Reading is
+ * two passes: rp_bvh_open reads the file through once, checking every
+ * value (a bad file is refused with "FILE:LINE: what" before any frame is
+ * given) and learning the formats and ranges; rp_bvh_read then gives the
+ * frames. Memory is one row, whatever the clip's length. Every function
+ * taking a clip returns RP_ERR_ARG for NULL or a clip not open.
+ *
+ * rp_bvh_new: an empty clip (NULL when out of memory); rp_bvh_free accepts
+ * NULL. */
+typedef struct rp_bvh rp_bvh;
+rp_bvh *rp_bvh_new(void);
+void rp_bvh_free(rp_bvh *clip);
+/* Open path (name for messages; NULL: the path) and read it through.
+ * RP_OK; RP_ERR_IO (the file cannot be read), RP_ERR_VALUE (it is not a
+ * BVH clip this reads: rp_bvh_error says where and why), RP_ERR_NOMEM.
+ * rp_bvh_open_file takes f (opened "rb", seekable) and closes it. */
+int rp_bvh_open(rp_bvh *clip, const char *path, const char *name);
+int rp_bvh_open_file(rp_bvh *clip, FILE *f, const char *name);
+/* The last failure's message ("walk.bvh:12: ..."), or "". */
+const char *rp_bvh_error(const rp_bvh *clip);
+/* Channels (1 .. 8192), frames, the rate in Hz (1 / Frame Time, a whole
+ * rate where the written time rounds it: 0.0083333 is 120). */
+int rp_bvh_channels(const rp_bvh *clip);
+long long rp_bvh_frames(const rp_bvh *clip);
+double rp_bvh_rate(const rp_bvh *clip);
+/* Channel c's name, "Hips.Xrotation" (NULL when out of range); its
+ * rotation axis 'X', 'Y' or 'Z', or 0 for a position. */
+const char *rp_bvh_channel_name(const rp_bvh *clip, int c);
+int rp_bvh_channel_axis(const rp_bvh *clip, int c);
+/* How channel c's numbers are written: decimals after the point, the
+ * exponent (0 none, 1 'e', 2 'E'), significant digits. RP_OK. */
+int rp_bvh_number_style(const rp_bvh *clip, int c, int *decimals, int *exponent, int *sig);
+/* The joints whose rotation is three channels: their count; *channels
+ * gets 3 a joint (file order), *axes their axes: as
+ * rp_channels_set_rotations takes them. */
+int rp_bvh_joints(const rp_bvh *clip, const int **channels, const char **axes);
+/* The clip's channel kinds on plan (rp_channels_new(channels)): channels
+ * constant over the clip held, the others' rotations angles of 360 in
+ * their range (the joints are the caller's choice: rp_bvh_joints). */
+int rp_bvh_plan(const rp_bvh *clip, rp_channels *plan);
+/* Up to n frames (channels doubles each) into frames, in order: frames
+ * given, 0 after the last; RP_ERR_IO when the file changed since it was
+ * opened. */
+long rp_bvh_read(rp_bvh *clip, double *frames, long n);
+/* Writing a clip's file with other frames: the head with the count of
+ * frames (out_rate > 0: the Frame Time of that rate; 0: as written), n
+ * frames (first: how many were written before them), then the tail
+ * (written: the frames in all). RP_OK, or RP_ERR_IO (errno says why). */
+int rp_bvh_write_head(const rp_bvh *clip, FILE *f, long long frames, double out_rate);
+int rp_bvh_write_frames(const rp_bvh *clip, FILE *f, const double *frames, long n,
+                        long long first);
+int rp_bvh_write_tail(const rp_bvh *clip, FILE *f, long long written);
+/* All of that to path, through a temporary file beside it renamed onto
+ * it when whole (mode 0644): nothing half-written. RP_OK, RP_ERR_IO or
+ * RP_ERR_NOMEM with rp_bvh_error's message. */
+int rp_bvh_save(rp_bvh *clip, const char *path, const double *frames, long long n,
+                double out_rate);
 
 /* ------------------------------------------------------------------ */
 /* Batch helpers for whole arrays in memory                            */

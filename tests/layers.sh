@@ -7,7 +7,8 @@
 #     and their own folder alone: this checks the link too);
 #   - a kernel takes nothing from the map or the stream; the map nothing
 #     from the kernels or the stream (the stream is above both); the
-#     channels (lib/chan) nothing from any of them.
+#     channels (lib/chan) nothing from any of them, nor the BVH clips
+#     (lib/bvh), which take lib/chan's public rp_channels_* alone.
 NAME=layers
 . tests/cli/common.sh
 OBJ="$ROOT/$B/obj"
@@ -26,7 +27,8 @@ for part in cli plugins; do
     undefined $objs | comm -12 - "$T/lib.txt" | grep -v '^rp_' > "$T/taken.txt"
     [ -s "$T/taken.txt" ] && bad "$part takes from lib/ more than its public API: $(tr '\n' ' ' < "$T/taken.txt")" || ok
 done
-for pair in kernel:map kernel:stream map:kernel map:stream chan:map chan:kernel chan:stream; do
+for pair in kernel:map kernel:stream map:kernel map:stream chan:map chan:kernel chan:stream \
+            bvh:map bvh:kernel bvh:stream; do
     a=${pair%%:*} b=${pair#*:}
     defined $(find "$OBJ/lib/$b" -name '*.o') > "$T/b.txt"
     undefined $(find "$OBJ/lib/$a" -name '*.o') | comm -12 - "$T/b.txt" > "$T/taken.txt"

@@ -12,7 +12,9 @@ for a velocity file). The C code runs without the GIL (ctypes releases
 it), so threads overlap.
 
 Also here: Map (the time map: output length, positions, source time <->
-output time, the regions) and Stream (chunked input). The library's rules
+output time, the regions), Stream (chunked input), and read_bvh (a BVH
+clip through the library's reader: its frames, rate and joints, retimed
+as the command line retimes it, written back in the file's own format). The library's rules
 are in the repository's doc/guide.md and doc/DESIGN.md.
 """
 from __future__ import annotations
@@ -25,7 +27,7 @@ from typing import Optional, Sequence, Tuple, Union
 
 import numpy as np
 
-__all__ = ["retime", "Map", "Stream", "kernels", "version"]
+__all__ = ["retime", "Map", "Stream", "Clip", "read_bvh", "kernels", "version"]
 
 # ---- the library ----------------------------------------------------------
 
@@ -688,3 +690,106 @@ class Stream:
             if rc == 1 or (pos >= n and made.value < cap):
                 break
         return np.concatenate(pieces) if pieces else np.empty((0, self._wide), self._type)
+
+
+# ---- BVH clips ---------------------------------------------------------------
+
+_bvh_new = _fn("rp_bvh_new", _vp)
+_bvh_free = _fn("rp_bvh_free", None, _vp)
+_bvh_open = _fn("rp_bvh_open", ctypes.c_int, _vp, ctypes.c_char_p, ctypes.c_char_p)
+_bvh_error = _fn("rp_bvh_error", ctypes.c_char_p, _vp)
+_bvh_channels = _fn("rp_bvh_channels", ctypes.c_int, _vp)
+_bvh_frames = _fn("rp_bvh_frames", ctypes.c_longlong, _vp)
+_bvh_rate = _fn("rp_bvh_rate", ctypes.c_double, _vp)
+_bvh_name = _fn("rp_bvh_channel_name", ctypes.c_char_p, _vp, ctypes.c_int)
+_bvh_axis = _fn("rp_bvh_channel_axis", ctypes.c_int, _vp, ctypes.c_int)
+_bvh_joints = _fn("rp_bvh_joints", ctypes.c_int, _vp, ctypes.POINTER(_c_int_p),
+                  ctypes.POINTER(ctypes.c_char_p))
+_bvh_read = _fn("rp_bvh_read", ctypes.c_long, _vp, _c_double_p, ctypes.c_long)
+_bvh_save = _fn("rp_bvh_save", ctypes.c_int, _vp, ctypes.c_char_p, _c_double_p,
+                ctypes.c_longlong, ctypes.c_double)
+
+
+class Clip:
+    """A BVH clip read through the library (rp_bvh: the command line's
+    reader): frames (frames, channels) float64, rate (Hz), names
+    ("Hips.Xrotation"), angles (the rotation columns), joints ((i, j, k,
+    "ZXY") for each joint of three rotation columns). It keeps what the
+    file looks like, so that write() gives the file's own hierarchy,
+    number formats and layout; write(path) of the frames as read is the
+    file byte for byte where the command line's -v 1 is."""
+
+    def __init__(self, path) -> None:
+        self._c = _bvh_new()
+        if not self._c:
+            raise MemoryError("BVH clip")
+        name = os.fsencode(path)
+        rc = _bvh_open(self._c, name, name)
+        if rc != 0:
+            msg = _bvh_error(self._c).decode(errors="replace")
+            _bvh_free(self._c)
+            self._c = None
+            raise (OSError if rc == -5 else ValueError)(msg)
+        ch, n = _bvh_channels(self._c), _bvh_frames(self._c)
+        self.rate = _bvh_rate(self._c)
+        self.names = [_bvh_name(self._c, c).decode(errors="replace") for c in range(ch)]
+        self.angles = [c for c in range(ch) if _bvh_axis(self._c, c) > 0]
+        idx, axes = _c_int_p(), ctypes.c_char_p()
+        j = _bvh_joints(self._c, ctypes.byref(idx), ctypes.byref(axes))
+        ax = ctypes.string_at(axes, 3 * j).decode() if j > 0 else ""
+        self.joints = [(idx[3 * k], idx[3 * k + 1], idx[3 * k + 2], ax[3 * k:3 * k + 3])
+                       for k in range(j)]
+        self.frames = np.empty((n, ch), dtype=np.float64)
+        got = _bvh_read(self._c, self.frames.ctypes.data_as(_c_double_p), n)
+        if got != n:
+            raise ValueError(_bvh_error(self._c).decode(errors="replace") or
+                             f"{path}: {got} of {n} frames read")
+
+    def __del__(self) -> None:
+        if getattr(self, "_c", None):
+            _bvh_free(self._c)
+            self._c = None
+
+    def retime(self, velocity: Velocity, *, mode: str = "source", kernel: Optional[str] = None,
+               curve: str = "linear", keep_ends: Optional[bool] = None,
+               out_rate: Optional[float] = None, antialias: bool = True,
+               rotations: bool = True, **kw) -> np.ndarray:
+        """The clip's frames retimed as the command line retimes a BVH file
+        (its bytes, written by write()): channels constant over the clip
+        held, rotations unwrapped, each joint's three angles as one
+        rotation (rotations=False: each angle alone, as --rotations euler),
+        cubic unless kernel says. The ends are kept by default, as the
+        command line keeps them: in source and paper mode, unless a length
+        or duration is given or a constant speed changes the rate (which
+        keeps its exact step); keep_ends says otherwise."""
+        if keep_ends is None:
+            exact_step = out_rate is not None and isinstance(velocity, (int, float, np.number))
+            keep_ends = mode in ("source", "paper") and not exact_step and \
+                kw.get("length") is None and kw.get("duration") is None
+        return retime(self.frames, self.rate, velocity, mode=mode, kernel=kernel, curve=curve,
+                      keep_ends=keep_ends, out_rate=out_rate, antialias=antialias, held=True,
+                      unwrap=self.angles, rotations=self.joints if rotations else None, **kw)
+
+    def write(self, path, frames: Optional[np.ndarray] = None,
+              out_rate: Optional[float] = None) -> None:
+        """frames (default: the clip's own) as a BVH file at path, in the
+        clip's hierarchy and formats; out_rate: the Frame Time of that rate
+        (default: the clip's line as written). Through a temporary file
+        renamed onto path when whole."""
+        f = self.frames if frames is None else np.ascontiguousarray(frames, dtype=np.float64)
+        if f.ndim != 2 or f.shape[1] != self.frames.shape[1]:
+            raise ValueError(f"frames of shape {f.shape}: give (frames, {self.frames.shape[1]})")
+        rate = 0.0 if out_rate is None else float(out_rate)
+        if not (rate >= 0 and math.isfinite(rate)):
+            raise ValueError(f"out_rate {out_rate!r}: give the rate in Hz")
+        rc = _bvh_save(self._c, os.fsencode(path), f.ctypes.data_as(_c_double_p), f.shape[0],
+                       rate)
+        if rc != 0:
+            raise OSError(_bvh_error(self._c).decode(errors="replace"))
+
+
+def read_bvh(path) -> Clip:
+    """A BVH file read through the library: a Clip (frames, rate, names,
+    angles, joints; retime(), write()). A file that is not one raises
+    ValueError with FILE:LINE and what is wrong."""
+    return Clip(path)

@@ -292,10 +292,12 @@ for ft in 1e-20 1e300; do
 done
 rp -v 1 --unwrap Hips.Xposition "$DATA/good/lf.bvh" lfu.bvh && same "$DATA/good/lf.bvh" lfu.bvh "--unwrap on a BVH channel, v = 1"
 
-# two poses at 1.7e308: the cubic's overshoot passes a double; clamped and
-# counted, never a literal inf that our own reader refuses (issue 25, item 4)
+# two poses at 1.7e308: the cubic's overshoot would pass a double; the
+# library holds the input at +-2^1000 (said, counted), never a literal inf
+# that our own reader refuses (issue 25, item 4; issue 32, item 4)
 awk 'NR == 20 || NR == 21 { $2 = "1.7e308" } { print }' "$DATA/good/lf.bvh" > huge.bvh
-rp -v 0.5 huge.bvh huge-o.bvh 2> err.txt && grep -qF "samples clipped to the format's range" err.txt &&
+rp -v 0.5 huge.bvh huge-o.bvh 2> err.txt &&
+    grep -qF "huge.bvh: 2 input values past +-1.07e301 (2^1000) taken as +-1.07e301" err.txt &&
     ok || bad "huge.bvh: $(cat err.txt)"
 grep -qi 'inf' huge-o.bvh && bad "huge-o.bvh holds an infinity" || ok
 rp -v 1 huge-o.bvh huge-o2.bvh 2> err.txt && ok || bad "huge-o.bvh does not read back: $(cat err.txt)"

@@ -378,12 +378,16 @@ same walk.tsv txt2.tsv "blank-separated in, TSV out"
 tr '\t' ',' < half.tsv > half-from-tsv.csv
 same half.csv half-from-tsv.csv "TSV and CSV give the same numbers"
 # text on stdin: told from audio by its first bytes, spooled, the same result
-rp -v 0.5 --time-column time - stdin-half.csv < walk.csv && ok || bad "text on stdin"
+# (the spool in a TMPDIR of this test's own: other runs may spool at once)
+mkdir stdintmp
+TMPDIR="$T/stdintmp" rp -v 0.5 --time-column time - stdin-half.csv < walk.csv && ok ||
+    bad "text on stdin"
 same half.csv stdin-half.csv "text on stdin and from a file"
-cat walk.csv | rp -v fig3.vel --time-column time - - > stdin-fig3.csv && ok || bad "text through a pipe"
+cat walk.csv | TMPDIR="$T/stdintmp" rp -v fig3.vel --time-column time - - > stdin-fig3.csv &&
+    ok || bad "text through a pipe"
 rp -v fig3.vel --time-column time walk.csv file-fig3.csv
 same file-fig3.csv stdin-fig3.csv "text through a pipe, % times included"
-ls /tmp | grep -q "reparam-stdin-" && bad "a spooled stdin was left in /tmp" || ok
+[ -z "$(ls stdintmp)" ] && ok || bad "a spooled stdin was left in TMPDIR: $(ls stdintmp)"
 expect 1 "stdin: no input" -- -v 1 - o.wav < /dev/null
 # paper mode and --map on the walk
 expect 0 "" -- --regions -m paper -v fig3.vel --time-column time walk.csv
@@ -459,9 +463,10 @@ rp -v 0.7 sqmax.wav -t f32 - 2> /dev/null | python3 -c "
 import math, struct, sys
 b = sys.stdin.buffer.read(); v = struct.unpack('%df' % (len(b) // 4), b)
 sys.exit(0 if v and all(math.isfinite(x) for x in v) else 1)" && ok || bad "sqmax: an infinity in the f32 output"
-# a column at 11 digits: the largest double rounds up past itself there
+# a column near the largest double: held at +-2^1000 as read (said), so
+# no sum passes it; at 11 digits nothing rounds past it either
 printf 'x\n1\n1.7000000000e308\n1.7000000000e308\n1\n1\n' > huge11.csv
-expect 0 "samples clipped to the format's range" -- -v 0.5 huge11.csv huge11-o.csv
+expect 0 "2 input values past +-1.07e301 (2^1000) taken as +-1.07e301" -- -v 0.5 huge11.csv huge11-o.csv
 expect 0 "" -- -v 1 huge11-o.csv huge11-o2.csv
 grep -qi 'inf' huge11-o.csv && bad "huge11-o.csv holds an infinity: $(cat huge11-o.csv)" || ok
 

@@ -1,8 +1,8 @@
 /*
  * fuzz_bvh.c - libFuzzer target: any bytes as a .bvh file for the CLI's
- * BVH reader. It must either refuse the file with a message or read
- * exactly the frames it announced, each frame through the channel plan
- * (unwrap in, wrap out) without a fault.
+ * BVH reader (the library's rp_bvh beneath it). It must either refuse the
+ * file with a message or read exactly the frames it announced, each frame
+ * through the channel plan (unwrap in, wrap out) without a fault.
  */
 #define _POSIX_C_SOURCE 200809L
 #include <stdint.h>
@@ -32,8 +32,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             abort();
         while ((n = r.read(&r, buf, r.channels <= 64 ? 16 : 0)) > 0) {
             if (r.plan) {
-                chan_plan_in(r.plan, buf, n, 1);
-                chan_plan_out(r.plan, buf, n, 1);
+                rp_channels_in(r.plan, buf, n, RP_SAMPLE_DOUBLE);
+                rp_channels_out(r.plan, buf, n, RP_SAMPLE_DOUBLE);
             }
             got += n;
         }

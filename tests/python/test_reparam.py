@@ -281,6 +281,46 @@ def test_full_scale_gives_finite_output():
             assert np.isfinite(y).all() and ys.tobytes() == y.tobytes(), (dtype, kernel)
 
 
+@pytest.mark.parametrize("clip", ["cmu_131_01.bvh", "cmu_12_01.bvh"])
+def test_bvh_read_retime_write_is_the_cli(tmp_path, clip):
+    # a BVH clip through the library's reader, retimed, written: the
+    # command line's file byte for byte (v = 1, a slow-down, a speed-up, a
+    # rate change)
+    path = os.path.join("tests", "data", "mocap", clip)
+    c = reparam.read_bvh(path)
+    x, angles, joints = bvh_channels(path)
+    assert c.frames.tobytes() == x.tobytes() and c.rate == 120
+    assert c.angles == angles and c.joints == joints and len(c.names) == x.shape[1]
+    for v, extra in ((1, []), (0.5, []), (1.7, ["-q", "linear"]), (0.8, ["--out-rate", "30"])):
+        kernel = "linear" if "linear" in extra else None
+        out_rate = 30.0 if "--out-rate" in extra else None
+        ours = tmp_path / "py.bvh"
+        c.write(ours, c.retime(v, kernel=kernel, out_rate=out_rate), out_rate=out_rate)
+        cli = tmp_path / "cli.bvh"
+        subprocess.run([CLI, "--quiet", "-v", str(v), *extra, path, str(cli)], check=True)
+        assert ours.read_bytes() == cli.read_bytes(), f"{clip} at {v} {extra}"
+    c.write(tmp_path / "same.bvh")
+    subprocess.run([CLI, "--quiet", "-v", "1", path, str(tmp_path / "cli1.bvh")], check=True)
+    assert (tmp_path / "same.bvh").read_bytes() == (tmp_path / "cli1.bvh").read_bytes()
+    assert not [p for p in os.listdir(tmp_path) if ".tmp-" in p]
+
+
+def test_bvh_errors_name_the_place(tmp_path):
+    bad = tmp_path / "bad.bvh"
+    bad.write_text("HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 0\n  CHANNELS 3 Xposition Yposition "
+                   "Zposition\n}\nMOTION\nFrames: 2\nFrame Time: 0.0083333\n1 2 3\n4 x 6\n")
+    with pytest.raises(ValueError, match=r"bad\.bvh:11: 'x' is not a number \(frame 2, "
+                       r"channel Hips\.Yposition\)"):
+        reparam.read_bvh(bad)
+    with pytest.raises(OSError, match="no/such.bvh"):
+        reparam.read_bvh(tmp_path / "no" / "such.bvh")
+    c = reparam.read_bvh(os.path.join("tests", "data", "mocap", "cmu_131_01.bvh"))
+    with pytest.raises(ValueError, match="frames of shape"):
+        c.write(tmp_path / "o.bvh", np.zeros((3, 2)))
+    with pytest.raises(OSError, match="no/dir/o.bvh"):
+        c.write(tmp_path / "no" / "dir" / "o.bvh")
+
+
 def test_tau_round_trip():
     m = reparam.Map(RATE, RAMP, 48000)
     s = np.linspace(0, 0.99, 500)

@@ -8,6 +8,8 @@
 #include <ctype.h>
 #include <errno.h>
 #include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
@@ -15,6 +17,16 @@
 #include "bvh.h"
 
 #define MAX_HEAD (64L << 20)       /* bytes of hierarchy: far past any rig  */
+
+void bvh_say(char *msg, const char *fmt, ...)
+{
+    va_list ap;
+    if (!msg || msg[0])
+        return;
+    va_start(ap, fmt);
+    vsnprintf(msg, BVH_MSG, fmt, ap);
+    va_end(ap);
+}
 
 /* ---- bytes with line numbers ------------------------------------------ */
 
@@ -161,11 +173,11 @@ static char *name_of(const char *rest, int *brace)
 static int open_brace(bvh_hier *h, const char *file, long line)
 {
     if (!h->pending) {
-        cli_error("%s:%ld: '{' without a ROOT, JOINT or End Site before it", file, line);
+        bvh_say(h->msg, "%s:%ld: '{' without a ROOT, JOINT or End Site before it", file, line);
         return -1;
     }
     if (h->depth == BVH_MAX_DEPTH) {
-        cli_error("%s:%ld: joints nested more than %d deep", file, line, BVH_MAX_DEPTH);
+        bvh_say(h->msg, "%s:%ld: joints nested more than %d deep", file, line, BVH_MAX_DEPTH);
         return -1;
     }
     h->stack[h->depth].name = h->pending;
@@ -186,28 +198,28 @@ static int add_channels(bvh_hier *h, char **w, int n, const char *file, long lin
     int i, k, seen = 0;
     bvh_joint *j = &h->stack[h->depth - 1];
     if (n < 2) {
-        cli_error("%s:%ld: CHANNELS needs a count", file, line);
+        bvh_say(h->msg, "%s:%ld: CHANNELS needs a count", file, line);
         return -1;
     }
     count = strtol(w[1], &end, 10);
     if (*end || end == w[1] || count < 0 || count > 6) {
-        cli_error("%s:%ld: CHANNELS '%s': give a count from 0 to 6", file, line, w[1]);
+        bvh_say(h->msg, "%s:%ld: CHANNELS '%s': give a count from 0 to 6", file, line, w[1]);
         return -1;
     }
     if (count != n - 2) {
-        cli_error("%s:%ld: CHANNELS %ld, but %d channel names follow", file, line, count, n - 2);
+        bvh_say(h->msg, "%s:%ld: CHANNELS %ld, but %d channel names follow", file, line, count, n - 2);
         return -1;
     }
     if (j->end_site) {
-        cli_error("%s:%ld: an End Site has no channels", file, line);
+        bvh_say(h->msg, "%s:%ld: an End Site has no channels", file, line);
         return -1;
     }
     if (h->has_channels[h->depth - 1]++) {
-        cli_error("%s:%ld: a second CHANNELS line for joint %s", file, line, j->name);
+        bvh_say(h->msg, "%s:%ld: a second CHANNELS line for joint %s", file, line, j->name);
         return -1;
     }
-    if (h->channels + count > CLI_MAX_CHANNELS) {
-        cli_error("%s:%ld: more than %d channels in all", file, line, CLI_MAX_CHANNELS);
+    if (h->channels + count > BVH_MAX_CHANNELS) {
+        bvh_say(h->msg, "%s:%ld: more than %d channels in all", file, line, BVH_MAX_CHANNELS);
         return -1;
     }
     for (i = 2; i < n; i++) {
@@ -215,12 +227,12 @@ static int add_channels(bvh_hier *h, char **w, int n, const char *file, long lin
             if (!strcasecmp(w[i], channel_names[k]))
                 break;
         if (k == 6) {
-            cli_error("%s:%ld: channel '%.40s': use Xposition .. Zposition, Xrotation .. "
+            bvh_say(h->msg, "%s:%ld: channel '%.40s': use Xposition .. Zposition, Xrotation .. "
                       "Zrotation", file, line, w[i]);
             return -1;
         }
         if (seen & (1 << k)) {
-            cli_error("%s:%ld: channel %s twice for joint %s", file, line, w[i], j->name);
+            bvh_say(h->msg, "%s:%ld: channel %s twice for joint %s", file, line, w[i], j->name);
             return -1;
         }
         seen |= 1 << k;
@@ -252,7 +264,7 @@ static int hier_line(bvh_hier *h, char *line, const char *file, long lineno)
         goto done;
     if (!h->seen_hierarchy) {
         if (strcasecmp(w[0], "HIERARCHY") != 0 || n > 1) {
-            cli_error("%s:%ld: not a BVH file: it does not start with HIERARCHY", file, lineno);
+            bvh_say(h->msg, "%s:%ld: not a BVH file: it does not start with HIERARCHY", file, lineno);
             rc = -1;
         }
         h->seen_hierarchy = 1;
@@ -264,23 +276,23 @@ static int hier_line(bvh_hier *h, char *line, const char *file, long lineno)
         int is_root = !strcasecmp(w[0], "ROOT"), is_end = !strcasecmp(w[0], "End");
         const char *rest = line + (w[is_end ? 1 : 0] - copy) + (is_end ? 4 : strlen(w[0]));
         if (h->pending) {
-            cli_error("%s:%ld: '%s' before the '{' of %s", file, lineno, w[0], h->pending);
+            bvh_say(h->msg, "%s:%ld: '%s' before the '{' of %s", file, lineno, w[0], h->pending);
             rc = -1;
             goto done;
         }
         if (is_root && h->depth > 0) {
-            cli_error("%s:%ld: ROOT inside joint %s (a '}' is missing)", file, lineno,
+            bvh_say(h->msg, "%s:%ld: ROOT inside joint %s (a '}' is missing)", file, lineno,
                       h->stack[h->depth - 1].name);
             rc = -1;
             goto done;
         }
         if (!is_root && h->depth == 0) {
-            cli_error("%s:%ld: %s outside any ROOT", file, lineno, is_end ? "End Site" : "JOINT");
+            bvh_say(h->msg, "%s:%ld: %s outside any ROOT", file, lineno, is_end ? "End Site" : "JOINT");
             rc = -1;
             goto done;
         }
         if (!is_root && h->stack[h->depth - 1].end_site) {
-            cli_error("%s:%ld: an End Site has no joints inside", file, lineno);
+            bvh_say(h->msg, "%s:%ld: an End Site has no joints inside", file, lineno);
             rc = -1;
             goto done;
         }
@@ -291,7 +303,7 @@ static int hier_line(bvh_hier *h, char *line, const char *file, long lineno)
             goto done;
         }
         if (!is_end && !*h->pending) {
-            cli_error("%s:%ld: %s without a name", file, lineno, w[0]);
+            bvh_say(h->msg, "%s:%ld: %s without a name", file, lineno, w[0]);
             rc = -1;
             goto done;
         }
@@ -318,10 +330,10 @@ static int hier_line(bvh_hier *h, char *line, const char *file, long lineno)
                     rc = open_brace(h, file, lineno);
                 } else if (*p == '}') {
                     if (h->pending) {
-                        cli_error("%s:%ld: '}' before the '{' of %s", file, lineno, h->pending);
+                        bvh_say(h->msg, "%s:%ld: '}' before the '{' of %s", file, lineno, h->pending);
                         rc = -1;
                     } else if (h->depth == 0) {
-                        cli_error("%s:%ld: '}' without a '{' (unbalanced braces)", file, lineno);
+                        bvh_say(h->msg, "%s:%ld: '}' without a '{' (unbalanced braces)", file, lineno);
                         rc = -1;
                     } else {
                         h->depth--;
@@ -329,7 +341,7 @@ static int hier_line(bvh_hier *h, char *line, const char *file, long lineno)
                         h->stack[h->depth].name = NULL;
                     }
                 } else {
-                    cli_error("%s:%ld: '%.40s' after a brace", file, lineno, w[i]);
+                    bvh_say(h->msg, "%s:%ld: '%.40s' after a brace", file, lineno, w[i]);
                     rc = -1;
                 }
             }
@@ -338,14 +350,14 @@ static int hier_line(bvh_hier *h, char *line, const char *file, long lineno)
     }
     if (!strcasecmp(w[0], "MOTION")) {
         if (h->pending || h->depth > 0) {
-            cli_error("%s:%ld: MOTION with %d '{' not closed (unbalanced braces)", file, lineno,
+            bvh_say(h->msg, "%s:%ld: MOTION with %d '{' not closed (unbalanced braces)", file, lineno,
                       h->depth + (h->pending != NULL));
             rc = -1;
         } else if (h->roots == 0) {
-            cli_error("%s:%ld: MOTION before any ROOT", file, lineno);
+            bvh_say(h->msg, "%s:%ld: MOTION before any ROOT", file, lineno);
             rc = -1;
         } else if (n > 1) {
-            cli_error("%s:%ld: '%.40s' after MOTION", file, lineno, w[1]);
+            bvh_say(h->msg, "%s:%ld: '%.40s' after MOTION", file, lineno, w[1]);
             rc = -1;
         } else {
             rc = 1;
@@ -353,7 +365,7 @@ static int hier_line(bvh_hier *h, char *line, const char *file, long lineno)
         goto done;
     }
     if (h->pending || h->depth == 0) {
-        cli_error("%s:%ld: %s outside a joint's braces", file, lineno, w[0]);
+        bvh_say(h->msg, "%s:%ld: %s outside a joint's braces", file, lineno, w[0]);
         rc = -1;
         goto done;
     }
@@ -361,18 +373,18 @@ static int hier_line(bvh_hier *h, char *line, const char *file, long lineno)
         double v;
         bvh_numfmt nf;
         if (n != 4) {
-            cli_error("%s:%ld: OFFSET needs 3 numbers, not %d", file, lineno, n - 1);
+            bvh_say(h->msg, "%s:%ld: OFFSET needs 3 numbers, not %d", file, lineno, n - 1);
             rc = -1;
             goto done;
         }
         for (i = 1; i < 4; i++)
             if (!bvh_parse_number(w[i], &v, &nf)) {
-                cli_error("%s:%ld: OFFSET: '%.40s' is not a number", file, lineno, w[i]);
+                bvh_say(h->msg, "%s:%ld: OFFSET: '%.40s' is not a number", file, lineno, w[i]);
                 rc = -1;
                 goto done;
             }
         if (h->has_offset[h->depth - 1]++) {
-            cli_error("%s:%ld: a second OFFSET for %s", file, lineno,
+            bvh_say(h->msg, "%s:%ld: a second OFFSET for %s", file, lineno,
                       h->stack[h->depth - 1].name);
             rc = -1;
         }
@@ -382,7 +394,7 @@ static int hier_line(bvh_hier *h, char *line, const char *file, long lineno)
         rc = add_channels(h, w, n, file, lineno);
         goto done;
     }
-    cli_error("%s:%ld: '%.40s' is not a BVH keyword (ROOT, JOINT, End Site, OFFSET, "
+    bvh_say(h->msg, "%s:%ld: '%.40s' is not a BVH keyword (ROOT, JOINT, End Site, OFFSET, "
               "CHANNELS, braces, MOTION)", file, lineno, w[0]);
     rc = -1;
 done:
@@ -406,7 +418,7 @@ int bvh_read_hierarchy(bvh_src *s, bvh_hier *h, char **head_out, size_t *head_le
                 break;
             }
             if (c == '\0') {
-                cli_error("%s:%ld: a NUL byte: this is not a BVH file", s->name, lineno);
+                bvh_say(h->msg, "%s:%ld: a NUL byte: this is not a BVH file", s->name, lineno);
                 rc = -1;
                 break;
             }
@@ -425,7 +437,7 @@ int bvh_read_hierarchy(bvh_src *s, bvh_hier *h, char **head_out, size_t *head_le
         if (rc)
             break;
         if ((long)head.n > MAX_HEAD) {
-            cli_error("%s: no MOTION in the first %ld MiB: not a BVH file", s->name,
+            bvh_say(h->msg, "%s: no MOTION in the first %ld MiB: not a BVH file", s->name,
                       MAX_HEAD >> 20);
             rc = -1;
             break;
@@ -441,18 +453,18 @@ int bvh_read_hierarchy(bvh_src *s, bvh_hier *h, char **head_out, size_t *head_le
         }
         if (c == EOF) {
             if (ferror(s->f))
-                cli_error("%s: %s", s->name, cli_strerror(errno));
+                bvh_say(h->msg, "%s: %s", s->name, strerror(errno));
             else if (!h->seen_hierarchy)
-                cli_error("%s: an empty file", s->name);
+                bvh_say(h->msg, "%s: an empty file", s->name);
             else
-                cli_error("%s:%ld: the file ends before MOTION", s->name, last);
+                bvh_say(h->msg, "%s:%ld: the file ends before MOTION", s->name, last);
             rc = -1;
             break;
         }
     }
     free(line.p);
     if (rc == -2)
-        cli_error("out of memory");
+        bvh_say(h->msg, "out of memory");
     if (rc < 0) {
         free(head.p);
         return -1;
