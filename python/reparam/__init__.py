@@ -479,18 +479,27 @@ def _plan_of_data(a: np.ndarray, held, unwrap, rotations, quaternions=None) -> _
             col = np.ascontiguousarray(a[:, c]).view(np.uint64)
             if np.all(col == col[0]):
                 values.append((c, float(a[0, c])))
-    angles = []
-    if unwrap is not None and unwrap is not False:
-        periods = unwrap.items() if isinstance(unwrap, dict) else \
-            ((c, 360.0) for c in _columns(unwrap, ch, "unwrap"))
-        for c, period in periods:
-            c = _whole(c, "unwrap: channel", 0, ch - 1)
-            if isinstance(period, (tuple, list)):
-                angles.append(_angle_form(c, period))
-            else:
-                angles.append((c, _period(c, period), float(np.min(a[:, c])),
-                               float(np.max(a[:, c]))))
+    angles = _angles(unwrap, ch, lambda c, p: (float(np.min(a[:, c])), float(np.max(a[:, c]))))
     return _Channels(ch, values, angles, rotations, quaternions)
+
+
+def _angles(unwrap, ch: int, default) -> list:
+    """unwrap's angles, [(column, period, lo, hi)]: True or columns (360),
+    {column: period} or {column: (period, lo, hi)}; default(c, period)
+    gives the range where only a period is given."""
+    if unwrap is None or unwrap is False:
+        return []
+    spec = unwrap.items() if isinstance(unwrap, dict) else \
+        ((c, 360.0) for c in _columns(unwrap, ch, "unwrap"))
+    out = []
+    for c, form in spec:
+        c = _whole(c, "unwrap: channel", 0, ch - 1)
+        if isinstance(form, (tuple, list)):
+            out.append(_angle_form(c, form))
+        else:
+            period = _period(c, form)
+            out.append((c, period) + tuple(default(c, period)))
+    return out
 
 
 def _angle_form(c: int, form) -> tuple:
@@ -519,17 +528,7 @@ def _plan_declared(ch: int, held, unwrap, rotations, quaternions=None) -> _Chann
             if not math.isfinite(v):
                 raise ValueError(f"held: channel {c}'s value {v!r} is not finite")
             values.append((c, v))
-    angles = []
-    if unwrap is not None and unwrap is not False:
-        spec = unwrap.items() if isinstance(unwrap, dict) else \
-            ((c, 360.0) for c in _columns(unwrap, ch, "unwrap"))
-        for c, form in spec:
-            c = _whole(c, "unwrap: channel", 0, ch - 1)
-            if isinstance(form, (tuple, list)):
-                angles.append(_angle_form(c, form))
-            else:
-                period = _period(c, form)
-                angles.append((c, period, -period / 2, period / 2))
+    angles = _angles(unwrap, ch, lambda c, p: (-p / 2, p / 2))
     return _Channels(ch, values, angles, rotations, quaternions)
 
 

@@ -163,12 +163,20 @@ fill(qact, "rotation_quaternion", quats)
 res = run_op(qobj, velocity_kind="CONSTANT", velocity=0.5, kernel="cubic")
 check(res == {"FINISHED"}, f"bake quaternions: {res}")
 _, qv = keys(qobj.animation_data.action, "rotation_quaternion", 4)
-aligned = quats.copy()
-for i in range(1, len(aligned)):
-    if np.dot(aligned[i], aligned[i - 1]) < 0:
-        aligned[i] = -aligned[i]
-wq = rp.retime(np.ascontiguousarray(aligned), rate, 0.5, kernel="cubic", keep_ends=True)
-wq /= np.linalg.norm(wq, axis=1, keepdims=True)
+
+
+def quaternion_model(q, v):
+    """The test's own model of quaternion channels at speed v: each frame
+    on the side of the one before, retimed, normalized."""
+    aligned = q.copy()
+    for i in range(1, len(aligned)):
+        if np.dot(aligned[i], aligned[i - 1]) < 0:
+            aligned[i] = -aligned[i]
+    w = rp.retime(np.ascontiguousarray(aligned), rate, v, kernel="cubic", keep_ends=True)
+    return w / np.linalg.norm(w, axis=1, keepdims=True)
+
+
+wq = quaternion_model(quats, 0.5)
 check(np.abs(np.linalg.norm(qv, axis=1) - 1).max() < 1e-5, "quaternion keys are unit")
 check(np.abs(qv - wq).max() < 2e-5, f"quaternion keys vs retime: {np.abs(qv - wq).max():.3g}")
 eobj, eact = make_object("EQWalker", order)
@@ -473,12 +481,7 @@ for ext in ("fbx", "glb"):
     imp2 = export_import(imp, bpy.app.tempdir + "retimed." + ext)
     fr2, loc2, q2 = sampled(imp2)
     want_loc = rp.retime(np.ascontiguousarray(loc1), rate, 0.5, kernel="cubic", keep_ends=True)
-    aligned = q1.copy()
-    for i in range(1, len(aligned)):
-        if np.dot(aligned[i], aligned[i - 1]) < 0:
-            aligned[i] = -aligned[i]
-    want_q = rp.retime(np.ascontiguousarray(aligned), rate, 0.5, kernel="cubic", keep_ends=True)
-    want_q /= np.linalg.norm(want_q, axis=1, keepdims=True)
+    want_q = quaternion_model(q1, 0.5)
     M = rp.Map(rate, 0.5, len(fr1), keep_ends=True).output_length()
     check(len(fr2) == M == len(want_loc),
           f"{ext}: {len(fr2)} frames back, the map says {M} from {len(fr1)}")
