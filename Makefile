@@ -381,7 +381,7 @@ fuzz: $(BF)/fuzz_velocity $(BF)/fuzz_stream $(BF)/fuzz_live $(FUZZ_READERS)
 	@cd $(BF) && for t in velocity:4096:"../tests/data/good ../tests/data/bad ../tests/fuzz/seeds/velocity" \
 	        stream:512:../tests/fuzz/seeds/stream live:512:../tests/fuzz/seeds/live \
 	        text:4096:../tests/fuzz/seeds/text \
-	        bvh:4096:"../tests/data/mocap/good ../tests/data/mocap/bad" \
+	        bvh:4096:"../tests/data/mocap/good ../tests/data/mocap/bad ../tests/fuzz/seeds/bvh" \
 	        pipe:4096:../tests/fuzz/seeds/pipe raw:1024:../tests/fuzz/seeds/raw \
 	        labels:2048:../tests/fuzz/seeds/labels; do \
 	    name=$${t%%:*}; rest=$${t#*:}; len=$${rest%%:*}; seeds=$${rest#*:}; \
