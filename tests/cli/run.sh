@@ -300,7 +300,9 @@ for isa in plain avx2 avx512; do
     rp -q cubic -v ramp.vel in64.wav simd64.wav 2>/dev/null
     same simd64.wav simd64-$isa.wav "REPARAM_SIMD=$isa, 64 channels"
 done
-sleep 1
+# the clock's next second, waited for (not slept): the run is a second later
+s0=$(date +%s)
+wait_for "the clock's next second" sh -c "[ \$(date +%s) -gt $s0 ]"
 expect 0 "" -- -v ramp.vel in3.wav again.wav
 same ref.wav again.wav "a second run a second later (no timestamp in the file)"
 
@@ -419,13 +421,21 @@ expect 0 "" -- --duration 2.5 -v fig3.vel --time-column time walk.csv d.csv
 
 # ---- the progress bar: on with --progress for a long run, never otherwise ----------
 if [ -z "$RUN" ]; then
-    # a run of over half a second: the input stays open a second
-    (sox in16.wav -t wav -; sleep 1) | rp --progress -v 0.5 - prog.wav 2> prog.err
-    grep -q 'reparam: \[\|reparam: [0-9]* frames' prog.err && ok || bad "--progress showed nothing"
-    (sox in16.wav -t wav -; sleep 1) | rp -v 0.5 - prog.wav 2> prog.err
-    [ -s prog.err ] && bad "a bar without a terminal: $(cat prog.err)" || ok
-    (sox in16.wav -t wav -; sleep 1) | rp --progress --quiet -v 0.5 - prog.wav 2> prog.err
-    [ -s prog.err ] && bad "--quiet showed a bar" || ok
+    # the input stays open until the --progress run shows its bar (waited
+    # for, under a time limit); a run without --progress and one with
+    # --quiet read the same bytes through FIFOs meanwhile: neither shows one
+    bar_shown() { grep -q 'reparam: \[\|reparam: [0-9]* frames' prog.err; }
+    : > prog.err
+    mkfifo nobar.fifo quiet.fifo
+    rp -v 0.5 nobar.fifo nobar.wav 2> nobar.err & p1=$!
+    rp --progress --quiet -v 0.5 quiet.fifo quiet.wav 2> quiet.err & p2=$!
+    (sox in16.wav -t wav -; WAIT_LIMIT=30 wait_for "the progress bar" bar_shown) |
+        tee nobar.fifo quiet.fifo | rp --progress -v 0.5 - prog.wav 2> prog.err
+    wait $p1
+    wait $p2
+    bar_shown && ok || bad "--progress showed nothing"
+    [ -s nobar.err ] && bad "a bar without a terminal: $(cat nobar.err)" || ok
+    [ -s quiet.err ] && bad "--quiet showed a bar" || ok
 fi
 
 # a steep drop from a very high speed needs a wide window: said, not silent
