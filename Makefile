@@ -355,9 +355,18 @@ FUZZ_CLI   = $(filter-out cli/entry.c,$(CLI_SRC))
 # the library once for every target (stream.c alone takes ~30 s here)
 FUZZ_LIB   = $(LIB_SRC:%.c=$(BF)/obj/%.o)
 
+# The inner loops (the per-ISA copies and the tap sums) keep their edge
+# counters but not libFuzzer's comparison hooks: their compares are loop
+# bounds, nothing a mutation can aim at, and the hooks took two thirds of
+# the stream target's time (perf): the targets run ~3x as many inputs.
+FUZZ_NOCMP = lib/stream/fast_% lib/stream/fft_% lib/stream/two_b_% lib/stream/stream_sum.c \
+             lib/map/map_loops_% lib/kernel/kernel_sinc.c lib/stream/live.c
+fuzz_cov   = $(if $(filter $(FUZZ_NOCMP),$(1)),-fno-sanitize-coverage=trace-cmp)
+
 $(BF)/obj/lib/%.o: lib/%.c $(LIB_HDR)
 	@mkdir -p $(dir $@)
-	$(FUZZ_CC) $(FUZZ_FLAGS) $(FUZZ_SAN) -fsanitize=fuzzer-no-link $(call isa_flags,$<) -c $< -o $@
+	$(FUZZ_CC) $(FUZZ_FLAGS) $(FUZZ_SAN) -fsanitize=fuzzer-no-link $(call fuzz_cov,$<) \
+	    $(call isa_flags,$<) -c $< -o $@
 
 $(BF)/fuzz_velocity: tests/fuzz/fuzz_velocity.c $(FUZZ_LIB)
 	$(FUZZ_CC) $(FUZZ_FLAGS) $(FUZZ_SAN) -fsanitize=fuzzer $< $(FUZZ_LIB) -o $@ -lm
