@@ -1,6 +1,7 @@
 /*
  * bvh.h - rp_bvh's inside (lib/bvh/: bvh_hier.c reads the hierarchy,
- * bvh_read.c the frames, bvh_write.c writes a clip back): bytes with line
+ * bvh_read.c the frames, bvh_clip.c holds the clip, bvh_write.c writes
+ * it back): bytes with line
  * numbers, a growing buffer, numbers as BVH writes them, the hierarchy's
  * state, and what a clip keeps of its file. Private to the library.
  */
@@ -132,5 +133,13 @@ struct rp_bvh {
     int opened;
     char msg[BVH_MSG];
 };
+
+/* bvh_clip.c. Close the clip's file and free what it holds, back to a
+ * new clip; the same keeping the failure's message for rp_bvh_error. */
+void bvh_clip_clear(rp_bvh *b);
+void bvh_clip_keep_message(rp_bvh *b);
+/* The joints of hierarchy h whose rotation is three channels into m
+ * (m->triple, m->axes, m->triples): 0, or -1 when out of memory. */
+int bvh_triples_of(bvh_meta *m, const bvh_hier *h);
 
 #endif

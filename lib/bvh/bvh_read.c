@@ -17,6 +17,9 @@
  * several lines; '{' on the joint's line or its own; joint names with
  * spaces, ':' or '.'; End Site in any case and with a name after it;
  * 0 to 6 channels per joint in any order; a different order per joint.
+ *
+ * This file reads; the clip's object, its accessors and its channel plan
+ * are bvh_clip.c.
  */
 #define _POSIX_C_SOURCE 200809L
 #include <ctype.h>
@@ -31,27 +34,6 @@
 
 #define MAX_FRAMES (1LL << 40)
 #define MAX_LAYOUT 4096            /* bytes kept of a separator or the tail */
-
-static void meta_free(bvh_meta *m)
-{
-    int c;
-    free(m->head);
-    free(m->mid);
-    free(m->sep);
-    free(m->row_end);
-    free(m->tail);
-    if (m->names)
-        for (c = 0; c < m->channels; c++)
-            free(m->names[c]);
-    free(m->names);
-    free(m->rot);
-    free(m->style);
-    free(m->digits);
-    free(m->keep);
-    free(m->neg_zero);
-    free(m->triple);
-    free(m->axes);
-}
 
 /* Read one token (a run of non-blanks) into b->tok, the blanks before it
  * into `gap` when given (kept up to MAX_LAYOUT bytes). *nl says whether
@@ -391,80 +373,12 @@ long rp_bvh_read(rp_bvh *b, double *out, long n)
     return got;
 }
 
-/* The joints whose rotation is three channels, for --rotations quat. */
-static int triples_of(bvh_meta *m, const bvh_hier *h)
-{
-    int c, j, n = 0;
-    m->triple = calloc((size_t)h->channels + 1, sizeof *m->triple);
-    m->axes = calloc((size_t)h->channels + 1, 1);
-    if (!m->triple || !m->axes)
-        return -1;
-    for (j = 0, c = 0; j < h->joints; j++) {
-        int at[3], k = 0;
-        for (; c < h->channels && h->joint_of[c] == j; c++)
-            if (m->rot[c] && k < 3)
-                at[k++] = c;
-            else if (m->rot[c])
-                k = 4;
-        if (k != 3)
-            continue;
-        for (k = 0; k < 3; k++) {
-            m->triple[3 * n + k] = at[k];
-            m->axes[3 * n + k] = m->rot[at[k]];
-        }
-        n++;
-    }
-    m->triples = n;
-    return 0;
-}
-
-rp_bvh *rp_bvh_new(void)
-{
-    return calloc(1, sizeof(rp_bvh));
-}
-
-static void clip_clear(rp_bvh *b)
-{
-    if (b->s.f)
-        fclose(b->s.f);
-    meta_free(&b->meta);
-    free(b->first);
-    free(b->varies);
-    free(b->lo);
-    free(b->hi);
-    free(b->tok.p);
-    free(b->name);
-    memset(b, 0, sizeof *b);
-}
-
-/* clip_clear, the failure's message kept for rp_bvh_error. */
-static void clip_keep_message(rp_bvh *b)
-{
-    char msg[BVH_MSG];
-    memcpy(msg, b->msg, sizeof msg);
-    clip_clear(b);
-    memcpy(b->msg, msg, sizeof msg);
-}
-
-void rp_bvh_free(rp_bvh *b)
-{
-    if (!b)
-        return;
-    clip_clear(b);
-    free(b);
-}
-
-const char *rp_bvh_error(const rp_bvh *b)
-{
-    return b ? b->msg : "no clip";
-}
-
 int rp_bvh_open(rp_bvh *b, const char *path, const char *name)
 {
     FILE *f;
     if (!b || !path)
         return RP_ERR_ARG;
-    clip_clear(b);
+    bvh_clip_clear(b);
     f = fopen(path, "rb");
     if (!f) {
         bvh_say(b->msg, "%s: %s", name ? name : path, strerror(errno));
@@ -483,7 +397,7 @@ int rp_bvh_open_file(rp_bvh *b, FILE *f, const char *name)
             fclose(f);
         return RP_ERR_ARG;
     }
-    clip_clear(b);
+    bvh_clip_clear(b);
     memset(&h, 0, sizeof h);
     h.msg = b->msg;
     b->s.msg = b->msg;
@@ -491,7 +405,7 @@ int rp_bvh_open_file(rp_bvh *b, FILE *f, const char *name)
     b->name = malloc(strlen(name) + 1);
     if (!b->name) {
         bvh_say(b->msg, "out of memory");
-        clip_keep_message(b);
+        bvh_clip_keep_message(b);
         return RP_ERR_NOMEM;
     }
     strcpy(b->name, name);
@@ -547,7 +461,7 @@ int rp_bvh_open_file(rp_bvh *b, FILE *f, const char *name)
         if (!(b->meta.row_end = strdup(eol)))
             goto nomem;
     }
-    if (triples_of(&b->meta, &h) < 0)
+    if (bvh_triples_of(&b->meta, &h) < 0)
         goto nomem;
     free(l);
     free(h.joint_of);
@@ -555,7 +469,7 @@ int rp_bvh_open_file(rp_bvh *b, FILE *f, const char *name)
     /* pass 2 starts at the first value */
     if (fseek(b->s.f, (long)b->data_pos, SEEK_SET) != 0) {
         bvh_say(b->msg, "%s: %s", name, strerror(errno));
-        clip_keep_message(b);
+        bvh_clip_keep_message(b);
         return RP_ERR_IO;
     }
     b->s.pos = b->data_pos;
@@ -578,70 +492,6 @@ fail:
     bvh_hier_free(&h);
     if (rc == RP_ERR_VALUE && b->s.f && ferror(b->s.f))
         rc = RP_ERR_IO;
-    clip_keep_message(b);
-    return rc;
-}
-
-int rp_bvh_channels(const rp_bvh *b)
-{
-    return b && b->opened ? b->meta.channels : RP_ERR_ARG;
-}
-
-long long rp_bvh_frames(const rp_bvh *b)
-{
-    return b && b->opened ? b->frames : RP_ERR_ARG;
-}
-
-double rp_bvh_rate(const rp_bvh *b)
-{
-    return b && b->opened ? b->rate : 0;
-}
-
-const char *rp_bvh_channel_name(const rp_bvh *b, int c)
-{
-    return b && b->opened && c >= 0 && c < b->meta.channels ? b->meta.names[c] : NULL;
-}
-
-int rp_bvh_channel_axis(const rp_bvh *b, int c)
-{
-    if (!b || !b->opened || c < 0 || c >= b->meta.channels)
-        return RP_ERR_ARG;
-    return b->meta.rot[c];
-}
-
-int rp_bvh_number_style(const rp_bvh *b, int c, int *decimals, int *exponent, int *sig)
-{
-    char st;
-    int d;
-    if (!b || !b->opened || c < 0 || c >= b->meta.channels || !decimals || !exponent || !sig)
-        return RP_ERR_ARG;
-    st = b->meta.style[c];
-    d = b->meta.digits[c];
-    *decimals = d;
-    *exponent = st == 'E' || st == 'G' ? 2 : st == 'e' || st == 'g';
-    *sig = st == 'e' || st == 'E' ? d + 1 : d;
-    return RP_OK;
-}
-
-int rp_bvh_joints(const rp_bvh *b, const int **channels, const char **axes)
-{
-    if (!b || !b->opened || !channels || !axes)
-        return RP_ERR_ARG;
-    *channels = b->meta.triple;
-    *axes = b->meta.axes;
-    return b->meta.triples;
-}
-
-int rp_bvh_plan(const rp_bvh *b, rp_channels *plan)
-{
-    int c, rc = RP_OK;
-    if (!b || !b->opened || !plan)
-        return RP_ERR_ARG;
-    for (c = 0; c < b->meta.channels && rc == RP_OK; c++) {
-        if (!b->varies[c])
-            rc = rp_channels_set_held(plan, c, b->first[c]);
-        else if (b->meta.rot[c])
-            rc = rp_channels_set_angle(plan, c, 360.0, b->lo[c], b->hi[c]);
-    }
+    bvh_clip_keep_message(b);
     return rc;
 }

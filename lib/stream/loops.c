@@ -4,7 +4,7 @@
  * and the entry points into them, each call taking the copy of the
  * stream's level from simd.c's one table (simd.h): the tent and Keys loops
  * (fast_core.h); the sinc kernels' loop is their two stages'
- * (two_stage.c). All copies give the same bytes.
+ * (two_stage_b.c). All copies give the same bytes.
  */
 #include <float.h>
 

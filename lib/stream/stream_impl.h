@@ -185,7 +185,7 @@ typedef void (*rpi_loop)(const rp_stream *st, pos_chunk *pos, void *out, size_t 
                          size_t *made);
 /* The one place a stream's loop is chosen, from what its kernel is (the
  * descriptor's family, its two stages): the tent and Keys loop
- * (fast_core.h) for those families, the two stages' loop (two_stage.c)
+ * (fast_core.h) for those families, the two stages' loop (two_stage_b.c)
  * for a kernel that has them, NULL (the generic path does all: a new
  * kernel starts so) otherwise, or when the tests ask for the generic
  * path. `renderer`: for the pull renderer, which runs only a loop that
