@@ -1,7 +1,7 @@
 /*
  * fileio.c - the two ways bytes leave the program, with the messages a
  * failure gets: a whole buffer onto a descriptor, and the end of a stdio
- * stream. A leaf: the formats (sndfile_io.c, text_write.c, ...) and the
+ * stream. A leaf: the formats (sndfile_write.c, text_write.c, ...) and the
  * spools call it; it knows none of them.
  */
 #define _POSIX_C_SOURCE 200809L

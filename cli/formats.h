@@ -44,7 +44,7 @@ typedef struct sample_choice {
     sample_enc enc;
     int no_dither;     /* --no-dither: plain rounding to <= 16 bits */
     int has_compression; /* -C N given: its N, in the format's unit  */
-    double compression;  /* (sndfile_io.c, compression_level)       */
+    double compression;  /* (sndfile_write.c, compression_level)    */
     int no_tags;       /* --no-tags: the input's tags left out      */
 } sample_choice;
 

@@ -247,7 +247,7 @@ static int apply(options *o, const opt_def *d, const char *val, const char *val2
         o->want.no_dither = 1;
         return 0;
     case OPT_COMPRESSION:
-        /* its range is the output format's (sndfile_io.c): a number here */
+        /* its range is the output format's (sndfile_write.c): a number here */
         if (!parse_real(val, &o->want.compression) || !isfinite(o->want.compression))
             return options_usage_error("-C '%s': give a number (FLAC 0-8, MP3 kbps, Ogg "
                                        "quality -1 to 10, Opus kbps)", val);
