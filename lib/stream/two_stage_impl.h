@@ -94,7 +94,7 @@ static inline long long block_of(const geo *g, long long m)
 /* The first input frame of block b. */
 static inline long long block_start(const geo *g, long long b)
 {
-    /* exact: even on the 2x grid (geo_of); by 2 a shift, not a division */
+    /* exact: even on the 2x grid (rpi_two_geo_of); by 2 a shift, not a division */
     long long q = b * g->lz * g->dec - g->mh;
     return g->up == 2 ? q / 2 : q;
 }
