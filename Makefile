@@ -6,7 +6,7 @@
 #   make check-asan      the tests under AddressSanitizer + UBSan
 #   make check-valgrind  the tests under valgrind (errors and leaks fail)
 #   make bench           throughput, memory, quality against libsamplerate, soxr
-#   make fuzz            libFuzzer targets, FUZZ_SECONDS each (needs clang)
+#   make fuzz            libFuzzer targets, FUZZ_SECONDS or FUZZ_RUNS each (needs clang)
 #   make install         PREFIX (/usr/local) and DESTDIR honoured
 #   make clean
 
@@ -384,8 +384,13 @@ $(FUZZ_READERS): $(BF)/fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/fuzz_file.h $(FUZZ
 	$(FUZZ_CC) $(FUZZ_FLAGS) $(FUZZ_SAN) -fsanitize=fuzzer -pthread $(SNDFILE_FLAGS) $< $(FUZZ_CLI) \
 	    $(FUZZ_LIB) -o $@ $(SNDFILE_LIBS) -ldl -lm
 
-# Each target runs FUZZ_SECONDS from the seeds; new inputs stay in
-# build-fuzz/corpus-*. A crash stops make with the input saved in build-fuzz.
+# Each target runs FUZZ_SECONDS from the seeds, or FUZZ_RUNS inputs when
+# that is given (a campaign by count: doc/guide.md); FUZZ_TARGETS picks
+# which. New inputs stay in build-fuzz/corpus-*. A crash stops make with
+# the input saved in build-fuzz.
+FUZZ_RUNS    ?=
+FUZZ_TARGETS ?= velocity stream live text bvh pipe raw labels
+FUZZ_LIMIT    = $(if $(FUZZ_RUNS),-runs=$(FUZZ_RUNS),-max_total_time=$(FUZZ_SECONDS))
 fuzz: $(BF)/fuzz_velocity $(BF)/fuzz_stream $(BF)/fuzz_live $(FUZZ_READERS)
 	@cd $(BF) && for t in velocity:4096:"../tests/data/good ../tests/data/bad ../tests/fuzz/seeds/velocity" \
 	        stream:512:../tests/fuzz/seeds/stream live:512:../tests/fuzz/seeds/live \
@@ -394,9 +399,10 @@ fuzz: $(BF)/fuzz_velocity $(BF)/fuzz_stream $(BF)/fuzz_live $(FUZZ_READERS)
 	        pipe:4096:../tests/fuzz/seeds/pipe raw:1024:../tests/fuzz/seeds/raw \
 	        labels:2048:../tests/fuzz/seeds/labels; do \
 	    name=$${t%%:*}; rest=$${t#*:}; len=$${rest%%:*}; seeds=$${rest#*:}; \
+	    case " $(FUZZ_TARGETS) " in *" $$name "*) ;; *) continue ;; esac; \
 	    mkdir -p corpus-$$name; \
-	    echo "== fuzz_$$name, $(FUZZ_SECONDS) s"; \
-	    ./fuzz_$$name -max_total_time=$(FUZZ_SECONDS) -timeout=$(FUZZ_TIMEOUT) -max_len=$$len \
+	    echo "== fuzz_$$name, $(if $(FUZZ_RUNS),$(FUZZ_RUNS) runs,$(FUZZ_SECONDS) s)"; \
+	    ./fuzz_$$name $(FUZZ_LIMIT) -timeout=$(FUZZ_TIMEOUT) -max_len=$$len \
 	        -print_final_stats=1 \
 	        $$( [ $$name != velocity ] && [ $$name != stream ] && [ $$name != live ] && echo -close_fd_mask=2 ) \
 	        corpus-$$name $$seeds \
