@@ -596,13 +596,28 @@ fi
 
 if [ -z "$RUN" ]; then
     # SIGPIPE: stderr (the progress bar) into a pipe whose reader is gone
-    # when the first bar is drawn (half a second in, here at the input's
-    # end, 2 s in). A reader that read the first byte and then left (head
-    # -c 1) raced with the run's last writes: under load reparam could draw
-    # again and commit its output before head had exited.
+    # when the first bar is drawn (after a read half a second into the
+    # run). The input comes as a live source's would, 20 ms of audio at a
+    # time, until the reader is gone (or 60 s, the failure): however late
+    # the run starts, its input is still coming when its bar is due. A
+    # reader that read the first byte and then left (head -c 1) raced with
+    # the run's last writes: under load reparam could draw again and commit
+    # its output before head had exited.
     mkdir -p sigpipe
-    (sox in16.wav -t wav -; sleep 2) | rp --progress -v 0.5 - sigpipe/out.wav 2>&1 >/dev/null |
-        true
+    live='import struct, sys, time
+o = sys.stdout.buffer
+o.write(b"RIFF" + struct.pack("<I", 0xFFFFFFFF) + b"WAVEfmt " +
+        struct.pack("<IHHIIHH", 16, 1, 2, 48000, 192000, 4, 16) + b"data" +
+        struct.pack("<I", 0xFFFFFFFF))
+end = time.monotonic() + 60
+try:
+    while time.monotonic() < end:
+        o.write(bytes(3840))
+        o.flush()
+        time.sleep(0.02)
+except BrokenPipeError:
+    pass'
+    python3 -c "$live" 2>/dev/null | rp --progress -v 0.5 - sigpipe/out.wav 2>&1 >/dev/null | true
     no_temp sigpipe "SIGPIPE on stderr"
     [ -e sigpipe/out.wav ] && bad "SIGPIPE left an output" || ok
     # SIGINT while text from stdin is being spooled
